@@ -1,0 +1,47 @@
+use crate::{AppliedInput, Command, FlatOutput, Measurement, Telemetry, VehicleParams};
+
+/// Everything a controller is given at one update.
+#[derive(Debug, Clone, Copy)]
+pub struct ControlInput<'a> {
+    /// The control period, s (the time since the previous update).
+    pub dt_s: f64,
+    /// The latest measurement.
+    pub measurement: &'a Measurement,
+    /// The reference at the measurement's time.
+    pub reference: &'a FlatOutput,
+    /// What the actuators produced during the previous control period.
+    pub applied: &'a AppliedInput,
+}
+
+/// A flight controller. The simulator calls [`Controller::update`] at the controller's declared rate
+/// and holds the command until the next update.
+///
+/// ```
+/// use quadsim_core::prelude::*;
+///
+/// /// Holds the hover thrust and no torque.
+/// struct HoverThrust { thrust_n: f64 }
+///
+/// impl Controller for HoverThrust {
+///     fn name(&self) -> &str { "hover_thrust" }
+///     fn reset(&mut self, vehicle: &VehicleParams, _initial: &Measurement) {
+///         self.thrust_n = vehicle.hover_thrust_n();
+///     }
+///     fn update(&mut self, _input: &ControlInput<'_>) -> Command {
+///         Command::ThrustTorque { thrust_n: self.thrust_n, torque_body: Vector3::zeros() }
+///     }
+/// }
+/// ```
+pub trait Controller: Send {
+    /// A short name for tables and logs.
+    fn name(&self) -> &str;
+
+    /// Prepares a new run: forget all internal state. Called once before the first update.
+    fn reset(&mut self, vehicle: &VehicleParams, initial: &Measurement);
+
+    /// The one mutation point: reads the input, updates internal state, returns the command.
+    fn update(&mut self, input: &ControlInput<'_>) -> Command;
+
+    /// Reports internal signals (funnel bounds, estimates, surfaces) for logging. Read-only.
+    fn telemetry(&self, _out: &mut Telemetry) {}
+}

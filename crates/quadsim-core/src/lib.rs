@@ -1,0 +1,53 @@
+//! # quadsim-core
+//!
+//! The vocabulary every other quadsim crate speaks: vehicle state, commands, wrenches, flat
+//! outputs, and the traits that controllers, observers, disturbances and trajectories implement.
+//! It knows nothing of rapier, files or logs, so control code built on it compiles and tests in
+//! milliseconds.
+//!
+//! Conventions (ROS REP 103): the world frame is z-up, the body frame is x-forward, y-left, z-up,
+//! attitude is the body-to-world rotation, Euler angles are roll/pitch/yaw in the ZYX order.
+//! Names carry their frame and unit: `position_world` (m), `rates_body` (rad/s), `torque_body` (N·m).
+#![warn(missing_docs)]
+
+mod command;
+mod controller;
+pub mod disturbance;
+pub mod euler;
+mod flat_output;
+mod gravity;
+mod measurement;
+mod observer;
+mod rotor_vec;
+mod state;
+mod telemetry;
+mod trajectory;
+mod vehicle_params;
+mod wrench;
+
+pub use command::{AppliedInput, Command};
+pub use controller::{ControlInput, Controller};
+pub use disturbance::Disturbance;
+pub use flat_output::FlatOutput;
+pub use gravity::STANDARD_GRAVITY_M_S2;
+pub use measurement::Measurement;
+pub use observer::Observer;
+pub use rotor_vec::{MAX_ROTORS, RotorVec};
+pub use state::VehicleState;
+pub use telemetry::Telemetry;
+pub use trajectory::Trajectory;
+pub use vehicle_params::VehicleParams;
+pub use wrench::Wrench;
+
+/// Re-export of nalgebra, the linear-algebra library of the public API.
+pub use nalgebra;
+
+/// The items most users need, for a glob import.
+pub mod prelude {
+    pub use crate::{
+        AppliedInput, Command, ControlInput, Controller, Disturbance, FlatOutput, MAX_ROTORS,
+        Measurement, Observer, RotorVec, STANDARD_GRAVITY_M_S2, Telemetry, Trajectory,
+        VehicleParams, VehicleState, Wrench,
+    };
+    pub use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+}

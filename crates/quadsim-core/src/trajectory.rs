@@ -1,0 +1,10 @@
+use crate::FlatOutput;
+
+/// A reference trajectory: a flat output for every time.
+pub trait Trajectory: Send + Sync {
+    /// A short name for tables and logs.
+    fn name(&self) -> &str;
+
+    /// The reference at time `t_s` (s, from the start of the run).
+    fn sample(&self, t_s: f64) -> FlatOutput;
+}

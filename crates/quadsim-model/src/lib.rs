@@ -1,0 +1,28 @@
+//! # quadsim-model
+//!
+//! The compiled description of a vehicle: mass properties, rotors, drag, collision geometry and the
+//! mixer that allocates thrust and torque to rotors. A [`VehicleModel`] is immutable and shared
+//! (`Arc`) between runs; per-run state lives in the simulator.
+//!
+//! Models are loaded from URDF with [`load_urdf`]: the standard part through `urdf-rs`, the rotors
+//! and aerodynamics from quadsim's `<quadsim>` extension or from gym-pybullet-drones'
+//! `<properties>` convention (see `models/README.md`).
+#![warn(missing_docs)]
+
+mod collision;
+mod drag;
+mod error;
+mod mass_properties;
+mod mixer;
+mod rotor;
+pub mod urdf;
+mod vehicle_model;
+
+pub use collision::{CollisionGeometry, CollisionShape};
+pub use drag::Drag;
+pub use error::ModelError;
+pub use mass_properties::MassProperties;
+pub use mixer::{Allocation, Mixer};
+pub use rotor::{Rotor, Spin};
+pub use urdf::{LoadedVehicle, ModelWarning, load_urdf, parse_urdf};
+pub use vehicle_model::VehicleModel;

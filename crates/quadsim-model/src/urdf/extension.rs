@@ -1,0 +1,139 @@
+//! quadsim's URDF extension: rotors and aerodynamics in a `<quadsim>` element under `<robot>`.
+//!
+//! ```xml
+//! <quadsim version="1">
+//!   <!-- acceleration-level damping per body axis, 1/s: f_p = -k_p v_air, f_a = -k_a ω -->
+//!   <drag linear="0.01 0.01 0.01" angular="0.012 0.012 0.012"/>
+//!   <!-- defaults for every rotor; each <rotor> may override any of them -->
+//!   <rotors torque_per_thrust="0.05" min_thrust="0" max_thrust="12" time_constant="0">
+//!     <rotor name="rotor1" xyz="0 0.4 0" spin="ccw"/>
+//!     …
+//!   </rotors>
+//! </quadsim>
+//! ```
+//! See `models/README.md` for every attribute with its unit and allowed range.
+
+use nalgebra::Vector3;
+use roxmltree::Node;
+
+use super::xml::Context;
+use crate::{Drag, ModelError, Rotor, Spin};
+
+/// What the extension declares.
+#[derive(Debug, Clone)]
+pub struct Extension {
+    /// Rotors in document order.
+    pub rotors: Vec<Rotor>,
+    /// Drag coefficients (zero when `<drag>` is absent).
+    pub drag: Drag,
+}
+
+/// The value of `attribute` on `rotor`, or else on its `<rotors>` parent, or `default`.
+fn inherited(
+    ctx: &Context,
+    rotor: Node,
+    attribute: &str,
+    lo: f64,
+    hi: f64,
+    allowed: &str,
+    default: Option<f64>,
+) -> Result<f64, ModelError> {
+    let parent_value = match rotor.parent_element().filter(|p| p.has_tag_name("rotors")) {
+        Some(p) if p.has_attribute(attribute) => {
+            Some(ctx.number_in(p, attribute, lo, hi, allowed, None)?)
+        }
+        _ => default,
+    };
+    ctx.number_in(rotor, attribute, lo, hi, allowed, parent_value)
+}
+
+pub(crate) fn parse(ctx: &Context, ext: Node) -> Result<Extension, ModelError> {
+    if let Some(version) = ext.attribute("version") {
+        if version.trim() != "1" {
+            return Err(ctx.out_of_range(ext, "version", version, "1"));
+        }
+    }
+    let drag = match ext.children().find(|n| n.has_tag_name("drag")) {
+        Some(d) => {
+            let linear = ctx.vector3(d, "linear")?.unwrap_or_else(Vector3::zeros);
+            let angular = ctx.vector3(d, "angular")?.unwrap_or_else(Vector3::zeros);
+            if linear.iter().any(|x| *x < 0.0) {
+                let text = d.attribute("linear").unwrap_or_default();
+                return Err(ctx.out_of_range(d, "linear", text, "three numbers >= 0 (1/s)"));
+            }
+            if angular.iter().any(|x| *x < 0.0) {
+                let text = d.attribute("angular").unwrap_or_default();
+                return Err(ctx.out_of_range(d, "angular", text, "three numbers >= 0 (1/s)"));
+            }
+            Drag {
+                linear_per_s: linear,
+                angular_per_s: angular,
+            }
+        }
+        None => Drag::none(),
+    };
+    let mut rotors = Vec::new();
+    for node in ext.descendants().filter(|n| n.has_tag_name("rotor")) {
+        let name = node
+            .attribute("name")
+            .map(str::to_string)
+            .unwrap_or_else(|| format!("rotor{}", rotors.len()));
+        let position_body = ctx.vector3(node, "xyz")?.ok_or_else(|| {
+            ctx.missing(node, "xyz=\"x y z\" (rotor hub in the base link frame, m)")
+        })?;
+        let spin = match node.attribute("spin") {
+            Some("ccw") => Spin::Ccw,
+            Some("cw") => Spin::Cw,
+            Some(other) => {
+                return Err(ctx.out_of_range(
+                    node,
+                    "spin",
+                    other,
+                    "\"ccw\" or \"cw\" (seen from above)",
+                ));
+            }
+            None => return Err(ctx.missing(node, "spin=\"ccw\" or spin=\"cw\" (seen from above)")),
+        };
+        let inf = f64::INFINITY;
+        let torque_per_thrust_m =
+            inherited(ctx, node, "torque_per_thrust", 0.0, inf, ">= 0 m", None)?;
+        let max_thrust_n = inherited(
+            ctx,
+            node,
+            "max_thrust",
+            f64::MIN_POSITIVE,
+            inf,
+            "> 0 N",
+            None,
+        )?;
+        let min_thrust_n = inherited(
+            ctx,
+            node,
+            "min_thrust",
+            -inf,
+            inf,
+            "< max_thrust N",
+            Some(0.0),
+        )?;
+        if min_thrust_n >= max_thrust_n {
+            let text = format!("{min_thrust_n}");
+            return Err(ctx.out_of_range(
+                node,
+                "min_thrust",
+                &text,
+                &format!("< max_thrust = {max_thrust_n} N"),
+            ));
+        }
+        let time_constant_s = inherited(ctx, node, "time_constant", 0.0, inf, ">= 0 s", Some(0.0))?;
+        rotors.push(Rotor {
+            name,
+            position_body,
+            spin,
+            torque_per_thrust_m,
+            min_thrust_n,
+            max_thrust_n,
+            time_constant_s,
+        });
+    }
+    Ok(Extension { rotors, drag })
+}

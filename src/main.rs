@@ -1,0 +1,4 @@
+//! The `quadsim` command-line tool.
+fn main() -> std::process::ExitCode {
+    quadsim_cli::main()
+}
