@@ -1,4 +1,77 @@
-//! stub
-pub fn main() -> std::process::ExitCode {
-    std::process::ExitCode::SUCCESS
+//! # quadsim-cli
+//!
+//! The `quadsim` command-line tool (the binary is the root package's `quadsim`).
+//!
+//! Exit codes: 0 when a run was flown to an outcome (whatever the outcome), 2 for bad input
+//! (a world or vehicle file that cannot be used), 1 for any other failure.
+#![warn(missing_docs)]
+
+mod run;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Command-line arguments.
+#[derive(Debug, Parser)]
+#[command(
+    name = "quadsim",
+    version,
+    about = "Quadrotor simulation on rapier, and flight-controller tests"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Fly a world file and print a summary.
+    Run(run::RunArgs),
+}
+
+/// An error and the exit code it deserves.
+#[derive(Debug)]
+pub struct Failure {
+    /// 2 for bad input, 1 otherwise.
+    pub code: u8,
+    /// What went wrong, with its context chain.
+    pub error: anyhow::Error,
+}
+
+impl Failure {
+    pub(crate) fn bad_input(error: impl Into<anyhow::Error>) -> Self {
+        Self {
+            code: 2,
+            error: error.into(),
+        }
+    }
+}
+
+impl From<anyhow::Error> for Failure {
+    fn from(error: anyhow::Error) -> Self {
+        Self { code: 1, error }
+    }
+}
+
+/// Runs the tool with the process's arguments.
+pub fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    let result = match cli.command {
+        Command::Run(args) => run::run(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(f) => {
+            eprintln!("error: {:#}", f.error);
+            ExitCode::from(f.code)
+        }
+    }
 }

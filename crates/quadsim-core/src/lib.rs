@@ -16,6 +16,7 @@ pub mod disturbance;
 pub mod euler;
 mod flat_output;
 mod gravity;
+mod log_sink;
 mod measurement;
 mod observer;
 mod rotor_vec;
@@ -30,6 +31,7 @@ pub use controller::{ControlInput, Controller};
 pub use disturbance::Disturbance;
 pub use flat_output::FlatOutput;
 pub use gravity::STANDARD_GRAVITY_M_S2;
+pub use log_sink::{LogError, LogSink, NullSink, StepRecord};
 pub use measurement::Measurement;
 pub use observer::Observer;
 pub use rotor_vec::{MAX_ROTORS, RotorVec};
@@ -45,9 +47,9 @@ pub use nalgebra;
 /// The items most users need, for a glob import.
 pub mod prelude {
     pub use crate::{
-        AppliedInput, Command, ControlInput, Controller, Disturbance, FlatOutput, MAX_ROTORS,
-        Measurement, Observer, RotorVec, STANDARD_GRAVITY_M_S2, Telemetry, Trajectory,
-        VehicleParams, VehicleState, Wrench,
+        AppliedInput, Command, ControlInput, Controller, Disturbance, FlatOutput, LogSink,
+        MAX_ROTORS, Measurement, Observer, RotorVec, STANDARD_GRAVITY_M_S2, StepRecord, Telemetry,
+        Trajectory, VehicleParams, VehicleState, Wrench,
     };
     pub use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 }

@@ -1,1 +1,33 @@
-//! stub
+//! # quadsim-sim
+//!
+//! The only crate that touches rapier. A [`Simulation`] flies one vehicle with one controller along
+//! one trajectory, on one of two dynamics backends:
+//! - [`BackendKind::Rapier`]: the vehicle is a rapier rigid body (gyroscopic torque, exact rotor
+//!   geometry, contacts); rotor thrusts, reaction torques, drag and disturbances are applied as
+//!   external forces every physics step.
+//! - [`BackendKind::Model`]: the paper's design model (1) integrated with classic RK4, to cross-check
+//!   rapier and reproduce the paper exactly.
+//!
+//! A run ends with a typed [`Outcome`]; a diverging controller is an outcome, not an error.
+#![warn(missing_docs)]
+
+mod actuators;
+mod backend;
+mod config;
+mod convert;
+mod error;
+mod forces;
+mod model_backend;
+mod outcome;
+mod rapier_backend;
+mod simulation;
+
+pub use actuators::Actuators;
+pub use backend::BackendKind;
+pub use config::{Bounds, SimulationConfig};
+pub use error::SimError;
+pub use forces::ExternalForces;
+pub use model_backend::ModelBackend;
+pub use outcome::{Outcome, RunSummary};
+pub use rapier_backend::RapierBackend;
+pub use simulation::{Simulation, StepStatus};

@@ -1,0 +1,126 @@
+use nalgebra::Vector3;
+use quadsim_core::VehicleState;
+
+use crate::{BackendKind, SimError};
+
+/// An axis-aligned box the vehicle must stay inside; leaving it ends the run with
+/// [`crate::Outcome::FlyAway`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bounds {
+    /// Lower corner, world frame, m.
+    pub min_world: Vector3<f64>,
+    /// Upper corner, world frame, m.
+    pub max_world: Vector3<f64>,
+}
+
+impl Bounds {
+    /// True when `p` is inside (boundary included).
+    pub fn contains(&self, p: &Vector3<f64>) -> bool {
+        (0..3).all(|i| p[i] >= self.min_world[i] && p[i] <= self.max_world[i])
+    }
+}
+
+/// How to run: rates, duration, backend, initial state, world limits and wind.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimulationConfig {
+    /// Physics rate, Hz.
+    pub physics_rate_hz: f64,
+    /// Controller rate, Hz; must divide the physics rate.
+    pub control_rate_hz: f64,
+    /// Simulated duration, s.
+    pub duration_s: f64,
+    /// Dynamics backend.
+    pub backend: BackendKind,
+    /// State at `t = 0`.
+    pub initial_state: VehicleState,
+    /// Where the vehicle may fly (`None`: anywhere).
+    pub bounds: Option<Bounds>,
+    /// Constant wind, world frame, m/s.
+    pub wind_world: Vector3<f64>,
+    /// Rotors start at the hover thrust (a vehicle already flying) rather than at 0.
+    pub rotors_start_at_hover: bool,
+    /// Adds the gyroscopic term `−J⁻¹(ω × Jω)` to the model backend (model (1) omits it; rapier
+    /// always has it).
+    pub model_gyroscopic: bool,
+}
+
+impl SimulationConfig {
+    /// 1 kHz physics and control on rapier, hovering from `initial_state` for `duration_s`.
+    pub fn new(initial_state: VehicleState, duration_s: f64) -> Self {
+        Self {
+            physics_rate_hz: 1000.0,
+            control_rate_hz: 1000.0,
+            duration_s,
+            backend: BackendKind::Rapier,
+            initial_state,
+            bounds: None,
+            wind_world: Vector3::zeros(),
+            rotors_start_at_hover: true,
+            model_gyroscopic: false,
+        }
+    }
+
+    /// Physics steps per control update; an error unless the control rate divides the physics
+    /// rate exactly.
+    pub fn control_divider(&self) -> Result<u64, SimError> {
+        let ratio = self.physics_rate_hz / self.control_rate_hz;
+        let rounded = ratio.round();
+        if !(ratio.is_finite() && rounded >= 1.0 && (ratio - rounded).abs() <= 1e-9 * ratio) {
+            return Err(SimError::ControlRateDoesNotDivide {
+                physics_rate_hz: self.physics_rate_hz,
+                control_rate_hz: self.control_rate_hz,
+            });
+        }
+        Ok(rounded as u64)
+    }
+
+    /// Number of physics steps of the run.
+    pub fn total_steps(&self) -> u64 {
+        (self.duration_s * self.physics_rate_hz).round() as u64
+    }
+
+    /// Checks every number; see [`SimError`] for what is rejected.
+    pub fn validate(&self) -> Result<(), SimError> {
+        let positive = |field: &'static str, value: f64, max: f64| {
+            if value.is_finite() && value > 0.0 && value <= max {
+                Ok(())
+            } else {
+                Err(SimError::OutOfRange {
+                    field,
+                    value,
+                    allowed: format!("(0, {max}]"),
+                })
+            }
+        };
+        positive("physics_rate_hz", self.physics_rate_hz, 1.0e6)?;
+        positive("control_rate_hz", self.control_rate_hz, 1.0e6)?;
+        positive("duration_s", self.duration_s, 1.0e6)?;
+        self.control_divider()?;
+        if self.total_steps() > 1_000_000_000 {
+            return Err(SimError::OutOfRange {
+                field: "duration_s",
+                value: self.duration_s,
+                allowed: format!(
+                    "at most 1e9 physics steps ({} s at this rate)",
+                    1e9 / self.physics_rate_hz
+                ),
+            });
+        }
+        if !self.initial_state.is_finite() {
+            return Err(SimError::NonFiniteInitialState);
+        }
+        if !self.wind_world.iter().all(|x| x.is_finite()) {
+            return Err(SimError::OutOfRange {
+                field: "wind_world",
+                value: f64::NAN,
+                allowed: "finite numbers".into(),
+            });
+        }
+        if let Some(b) = &self.bounds {
+            if !b.contains(&self.initial_state.position_world) {
+                return Err(SimError::StartsOutOfBounds);
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,49 @@
+//! nalgebra ⇄ glam at the boundary with rapier. The rest of quadsim speaks nalgebra.
+
+use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
+use rapier3d_f64::math::{Pose, Rotation, Vector};
+
+pub(crate) fn to_glam(v: &Vector3<f64>) -> Vector {
+    Vector::new(v.x, v.y, v.z)
+}
+
+pub(crate) fn from_glam(v: Vector) -> Vector3<f64> {
+    Vector3::new(v.x, v.y, v.z)
+}
+
+pub(crate) fn rotation_to_glam(q: &UnitQuaternion<f64>) -> Rotation {
+    Rotation::from_xyzw(q.i, q.j, q.k, q.w)
+}
+
+pub(crate) fn rotation_from_glam(q: Rotation) -> UnitQuaternion<f64> {
+    UnitQuaternion::new_normalize(Quaternion::new(q.w, q.x, q.y, q.z))
+}
+
+pub(crate) fn pose_to_glam(p: &Isometry3<f64>) -> Pose {
+    Pose::from_parts(
+        to_glam(&p.translation.vector),
+        rotation_to_glam(&p.rotation),
+    )
+}
+
+#[allow(dead_code)]
+pub(crate) fn pose_from_glam(p: &Pose) -> Isometry3<f64> {
+    Isometry3::from_parts(
+        Translation3::from(from_glam(p.translation)),
+        rotation_from_glam(p.rotation),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rotations_round_trip_and_act_alike() {
+        let q = UnitQuaternion::from_euler_angles(0.4, 0.3, 0.2);
+        let g = rotation_to_glam(&q);
+        let v = Vector3::new(1.0, -2.0, 0.5);
+        assert!((from_glam(g * to_glam(&v)) - q * v).norm() < 1e-14);
+        assert!(rotation_from_glam(g).angle_to(&q) < 1e-14);
+    }
+}

@@ -1,0 +1,41 @@
+use quadsim_core::LogError;
+
+/// Why a simulation could not be built or a run could not be logged.
+#[derive(Debug, thiserror::Error)]
+pub enum SimError {
+    /// A number outside its allowed range.
+    #[error("{field} = {value}: out of range; allowed: {allowed}")]
+    OutOfRange {
+        /// The setting.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+        /// The allowed range.
+        allowed: String,
+    },
+    /// The control rate does not divide the physics rate.
+    #[error(
+        "control_rate_hz = {control_rate_hz} does not divide physics_rate_hz = {physics_rate_hz}; \
+         allowed: physics_rate_hz / control_rate_hz a whole number >= 1"
+    )]
+    ControlRateDoesNotDivide {
+        /// Physics rate, Hz.
+        physics_rate_hz: f64,
+        /// Control rate, Hz.
+        control_rate_hz: f64,
+    },
+    /// The initial state has a NaN or an infinity.
+    #[error("the initial state is not finite")]
+    NonFiniteInitialState,
+    /// The initial position lies outside the world bounds.
+    #[error("the initial position lies outside the world bounds")]
+    StartsOutOfBounds,
+    /// The model backend cannot start at pitch ±90° (Euler angles are singular there).
+    #[error(
+        "the model backend needs |pitch| < 90° at the start (Euler angles are singular at ±90°)"
+    )]
+    SingularInitialAttitude,
+    /// A log sink failed.
+    #[error(transparent)]
+    Log(#[from] LogError),
+}

@@ -1,0 +1,76 @@
+use serde::Serialize;
+
+/// How a run ended. A controller that diverges is an outcome, not an error.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "type", rename_all = "snake_case")]
+pub enum Outcome {
+    /// The whole duration was flown.
+    Completed,
+    /// A NaN or an infinity appeared.
+    NonFinite {
+        /// When, s.
+        time_s: f64,
+        /// Where it was seen: `"controller command"` or `"vehicle state"`.
+        what: &'static str,
+    },
+    /// The vehicle left the world bounds.
+    FlyAway {
+        /// When, s.
+        time_s: f64,
+        /// Where it was, world frame, m.
+        position_world: [f64; 3],
+    },
+}
+
+impl Outcome {
+    /// The outcome's name, as in JSON.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Outcome::Completed => "completed",
+            Outcome::NonFinite { .. } => "non_finite",
+            Outcome::FlyAway { .. } => "fly_away",
+        }
+    }
+}
+
+impl std::fmt::Display for Outcome {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Outcome::Completed => write!(f, "completed"),
+            Outcome::NonFinite { time_s, what } => {
+                write!(f, "non_finite: {what} not finite at t = {time_s:.3} s")
+            }
+            Outcome::FlyAway {
+                time_s,
+                position_world: p,
+            } => write!(
+                f,
+                "fly_away: left the world bounds at t = {time_s:.3} s at ({:.2}, {:.2}, {:.2}) m",
+                p[0], p[1], p[2]
+            ),
+        }
+    }
+}
+
+/// What a run did, in numbers.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunSummary {
+    /// How it ended.
+    pub outcome: Outcome,
+    /// Simulated time flown, s.
+    pub sim_time_s: f64,
+    /// Physics steps taken.
+    pub steps: u64,
+    /// Wall-clock time of the run, s.
+    pub wall_time_s: f64,
+    /// `|p − r|` at the end, m.
+    pub final_position_error_m: f64,
+    /// Largest `|p − r|` over the run, m.
+    pub max_position_error_m: f64,
+    /// Root mean square of `|p − r|` over the run, m.
+    pub rms_position_error_m: f64,
+    /// Physics steps during which the command did not fit the rotor limits.
+    pub saturated_steps: u64,
+    /// Final position, world frame, m.
+    pub final_position_world: [f64; 3],
+}

@@ -1,0 +1,183 @@
+use nalgebra::{UnitQuaternion, Vector3};
+use quadsim_core::VehicleState;
+use quadsim_model::{CollisionGeometry, VehicleModel};
+use rapier3d_f64::prelude::*;
+
+use crate::ExternalForces;
+use crate::convert::{from_glam, pose_to_glam, rotation_from_glam, rotation_to_glam, to_glam};
+
+/// The vehicle as a rapier rigid body in a rapier world.
+///
+/// Mass properties come from the model's `<inertial>` (colliders have zero density); the body
+/// never sleeps; gyroscopic torque is on. Every step clears the forces of the previous one (rapier
+/// keeps them otherwise) and applies each rotor's thrust at its hub along body +z, the rotors'
+/// reaction torques, drag and the external disturbance.
+pub struct RapierBackend {
+    world: PhysicsWorld,
+    body: RigidBodyHandle,
+    /// Rotor hub positions in the body frame (glam), cached.
+    rotor_positions: Vec<Vector>,
+    /// Reaction torque about body +z per newton of each rotor's thrust, m.
+    reaction_per_newton: Vec<f64>,
+    mass_kg: f64,
+    inertia_body: nalgebra::Matrix3<f64>,
+    drag: quadsim_model::Drag,
+}
+
+impl std::fmt::Debug for RapierBackend {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("RapierBackend")
+            .field("body", &self.body)
+            .finish_non_exhaustive()
+    }
+}
+
+/// A rapier collider for a URDF shape (URDF cylinders and capsules run along z, parry's along y).
+pub(crate) fn collider_for(geometry: &CollisionGeometry) -> ColliderBuilder {
+    let along_z = Pose::from_rotation(Rotation::from_rotation_x(std::f64::consts::FRAC_PI_2));
+    match *geometry {
+        CollisionGeometry::Box { half_extents: h } => ColliderBuilder::cuboid(h[0], h[1], h[2]),
+        CollisionGeometry::Sphere { radius } => ColliderBuilder::ball(radius),
+        CollisionGeometry::Cylinder {
+            radius,
+            half_length,
+        } => ColliderBuilder::cylinder(half_length, radius).position(along_z),
+        CollisionGeometry::Capsule {
+            radius,
+            half_length,
+        } => ColliderBuilder::capsule_z(half_length, radius),
+    }
+}
+
+impl RapierBackend {
+    /// A world with gravity along −z holding the vehicle at `initial`, stepped every `dt_s`.
+    pub fn new(model: &VehicleModel, initial: &VehicleState, dt_s: f64) -> Self {
+        let mut world = PhysicsWorld::new();
+        world.gravity = Vector::new(0.0, 0.0, -model.gravity_m_s2);
+        world.integration_parameters.dt = dt_s;
+        let com = model.mass.com_body;
+        let j = model.mass.inertia_body;
+        let inertia = Matrix::from_cols_array(&[
+            j[(0, 0)],
+            j[(1, 0)],
+            j[(2, 0)],
+            j[(0, 1)],
+            j[(1, 1)],
+            j[(2, 1)],
+            j[(0, 2)],
+            j[(1, 2)],
+            j[(2, 2)],
+        ]);
+        let origin_world = initial.position_world - initial.attitude * com;
+        let body = RigidBodyBuilder::dynamic()
+            .pose(Pose::from_parts(
+                to_glam(&origin_world),
+                rotation_to_glam(&initial.attitude),
+            ))
+            .linvel(to_glam(&initial.velocity_world))
+            .angvel(to_glam(&(initial.attitude * initial.rates_body)))
+            .additional_mass_properties(MassProperties::with_inertia_matrix(
+                to_glam(&com),
+                model.mass.mass_kg,
+                inertia,
+            ))
+            .can_sleep(false)
+            .ccd_enabled(true)
+            .gyroscopic_forces_enabled(true)
+            .build();
+        let body = world.insert_body(body);
+        for shape in &model.collision {
+            let collider = collider_for(&shape.geometry).density(0.0).build();
+            let local = pose_to_glam(&shape.pose_body) * *collider.position();
+            let collider = ColliderBuilder::new(collider.shared_shape().clone())
+                .position(local)
+                .density(0.0)
+                .build();
+            world.insert_collider(collider, Some(body));
+        }
+        Self {
+            world,
+            body,
+            rotor_positions: model
+                .rotors
+                .iter()
+                .map(|r| to_glam(&r.position_body))
+                .collect(),
+            reaction_per_newton: model
+                .rotors
+                .iter()
+                .map(|r| r.spin.reaction_sign() * r.torque_per_thrust_m)
+                .collect(),
+            mass_kg: model.mass.mass_kg,
+            inertia_body: j,
+            drag: model.drag,
+        }
+    }
+
+    /// The vehicle's state (position and velocity of the centre of mass).
+    pub fn state(&self) -> VehicleState {
+        let rb = &self.world.bodies[self.body];
+        let attitude = rotation_from_glam(*rb.rotation());
+        VehicleState {
+            position_world: from_glam(rb.center_of_mass()),
+            velocity_world: from_glam(rb.linvel()),
+            attitude,
+            rates_body: attitude.inverse_transform_vector(&from_glam(rb.angvel())),
+        }
+    }
+
+    /// Applies `forces` (and drag from the current state) and advances the world by one step.
+    pub fn step(&mut self, forces: &ExternalForces) {
+        let state = self.state();
+        let rb = &mut self.world.bodies[self.body];
+        rb.reset_forces(false);
+        rb.reset_torques(false);
+        let pose = *rb.position();
+        let body_z_world = pose.rotation * Vector::Z;
+        let mut reaction_body_z = 0.0;
+        for (i, thrust) in forces.rotor_thrusts_n.iter().enumerate() {
+            let hub_world = pose.transform_point(self.rotor_positions[i]);
+            rb.add_force_at_point(body_z_world * *thrust, hub_world, false);
+            reaction_body_z += self.reaction_per_newton[i] * thrust;
+        }
+        let airspeed = state.velocity_world - forces.wind_world;
+        let force_world = self
+            .drag
+            .force_world(self.mass_kg, &state.attitude, &airspeed)
+            + forces.disturbance.force_world;
+        let torque_body = self.drag.torque_body(&self.inertia_body, &state.rates_body)
+            + forces.disturbance.torque_body
+            + Vector3::new(0.0, 0.0, reaction_body_z);
+        rb.add_force(to_glam(&force_world), false);
+        rb.add_torque(to_glam(&(state.attitude * torque_body)), false);
+        self.world.step();
+    }
+
+    /// One rapier step with no quadsim forces applied (the cost of the bare physics).
+    pub fn step_bare(&mut self) {
+        let rb = &mut self.world.bodies[self.body];
+        rb.reset_forces(false);
+        rb.reset_torques(false);
+        self.world.step();
+    }
+
+    /// The rapier world, for adding obstacles or queries.
+    pub fn physics_world(&self) -> &PhysicsWorld {
+        &self.world
+    }
+
+    /// The rapier world, mutable.
+    pub fn physics_world_mut(&mut self) -> &mut PhysicsWorld {
+        &mut self.world
+    }
+
+    /// The vehicle's rigid-body handle.
+    pub fn body_handle(&self) -> RigidBodyHandle {
+        self.body
+    }
+
+    /// Attitude of the body (convenience for tests).
+    pub fn attitude(&self) -> UnitQuaternion<f64> {
+        self.state().attitude
+    }
+}

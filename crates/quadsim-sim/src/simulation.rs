@@ -1,0 +1,354 @@
+use std::sync::Arc;
+use std::time::Instant;
+
+use quadsim_core::{
+    AppliedInput, ControlInput, Controller, Disturbance, FlatOutput, LogSink, Measurement,
+    RotorVec, StepRecord, Telemetry, Trajectory, VehicleParams, VehicleState, Wrench,
+};
+use quadsim_model::VehicleModel;
+
+use crate::{
+    Actuators, BackendKind, ExternalForces, ModelBackend, Outcome, RapierBackend, RunSummary,
+    SimError, SimulationConfig,
+};
+
+/// The dynamics of a run, chosen per run (enum dispatch: no virtual call per step).
+enum Dynamics {
+    Rapier(Box<RapierBackend>),
+    Model(ModelBackend),
+}
+
+impl Dynamics {
+    fn state(&self) -> VehicleState {
+        match self {
+            Dynamics::Rapier(b) => b.state(),
+            Dynamics::Model(b) => b.state(),
+        }
+    }
+
+    fn step(&mut self, forces: &ExternalForces) {
+        match self {
+            Dynamics::Rapier(b) => b.step(forces),
+            Dynamics::Model(b) => b.step(forces),
+        }
+    }
+}
+
+/// Whether a run goes on after a step.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StepStatus {
+    /// More steps to go.
+    Running,
+    /// The run has ended.
+    Finished(Outcome),
+}
+
+/// Running error statistics of `|p − r|`.
+#[derive(Debug, Clone, Copy, Default)]
+struct ErrorStats {
+    max_m: f64,
+    sum_squares: f64,
+    count: u64,
+    last_m: f64,
+}
+
+impl ErrorStats {
+    fn add(&mut self, error_m: f64) {
+        self.max_m = self.max_m.max(error_m);
+        self.sum_squares += error_m * error_m;
+        self.count += 1;
+        self.last_m = error_m;
+    }
+}
+
+/// One vehicle, one controller, one trajectory, flown for a fixed duration.
+///
+/// Each physics step: the controller runs if its period is due (it sees the measurement, the
+/// reference and the input applied during its previous period, never the disturbance); the
+/// command is allocated by the mixer and held; the motors advance through their lag; the
+/// disturbances are evaluated; the backend applies all forces and steps. The run stops early with
+/// [`Outcome::NonFinite`] or [`Outcome::FlyAway`].
+///
+/// Nothing is allocated per step.
+pub struct Simulation {
+    model: Arc<VehicleModel>,
+    params: VehicleParams,
+    config: SimulationConfig,
+    dynamics: Dynamics,
+    actuators: Actuators,
+    controller: Box<dyn Controller>,
+    trajectory: Box<dyn Trajectory>,
+    disturbances: Vec<Box<dyn Disturbance>>,
+    dt_s: f64,
+    control_divider: u64,
+    total_steps: u64,
+    step_index: u64,
+    state: VehicleState,
+    reference: FlatOutput,
+    applied: AppliedInput,
+    disturbance: Wrench,
+    telemetry: Telemetry,
+    stats: ErrorStats,
+    saturated_steps: u64,
+    outcome: Option<Outcome>,
+}
+
+impl std::fmt::Debug for Simulation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Simulation")
+            .field("vehicle", &self.model.name)
+            .field("controller", &self.controller.name())
+            .field("trajectory", &self.trajectory.name())
+            .field("step", &self.step_index)
+            .finish_non_exhaustive()
+    }
+}
+
+impl Simulation {
+    /// Builds a run. Validates `config` and resets the controller.
+    pub fn new(
+        model: Arc<VehicleModel>,
+        config: SimulationConfig,
+        mut controller: Box<dyn Controller>,
+        trajectory: Box<dyn Trajectory>,
+        disturbances: Vec<Box<dyn Disturbance>>,
+    ) -> Result<Self, SimError> {
+        config.validate()?;
+        let dt_s = 1.0 / config.physics_rate_hz;
+        let initial = config.initial_state;
+        let dynamics = match config.backend {
+            BackendKind::Rapier => {
+                Dynamics::Rapier(Box::new(RapierBackend::new(&model, &initial, dt_s)))
+            }
+            BackendKind::Model => {
+                if initial.euler_rpy().y.abs() >= std::f64::consts::FRAC_PI_2 - 1e-9 {
+                    return Err(SimError::SingularInitialAttitude);
+                }
+                Dynamics::Model(ModelBackend::new(
+                    &model,
+                    &initial,
+                    dt_s,
+                    config.model_gyroscopic,
+                ))
+            }
+        };
+        let state = dynamics.state();
+        let mut actuators = Actuators::new(&model, dt_s);
+        if config.rotors_start_at_hover {
+            let hover = model.mixer().allocate(
+                model.mass_kg() * model.gravity_m_s2,
+                &nalgebra::Vector3::zeros(),
+            );
+            actuators.set_thrusts(&hover.rotor_thrusts_n);
+        }
+        let params = model.params();
+        let measurement = Measurement { time_s: 0.0, state };
+        controller.reset(&params, &measurement);
+        let mut telemetry = Telemetry::new();
+        controller.telemetry(&mut telemetry);
+        let reference = trajectory.sample(0.0);
+        let applied = actuators.applied(&model);
+        let mut stats = ErrorStats::default();
+        stats.add((state.position_world - reference.position_world).norm());
+        Ok(Self {
+            control_divider: config.control_divider()?,
+            total_steps: config.total_steps(),
+            model,
+            params,
+            config,
+            dynamics,
+            actuators,
+            controller,
+            trajectory,
+            disturbances,
+            dt_s,
+            step_index: 0,
+            state,
+            reference,
+            applied,
+            disturbance: Wrench::zero(),
+            telemetry,
+            stats,
+            saturated_steps: 0,
+            outcome: None,
+        })
+    }
+
+    /// Simulated time, s.
+    pub fn time_s(&self) -> f64 {
+        self.step_index as f64 * self.dt_s
+    }
+
+    /// The true state now.
+    pub fn state(&self) -> &VehicleState {
+        &self.state
+    }
+
+    /// The reference now.
+    pub fn reference(&self) -> &FlatOutput {
+        &self.reference
+    }
+
+    /// What the actuators produced over the last step.
+    pub fn applied(&self) -> &AppliedInput {
+        &self.applied
+    }
+
+    /// The vehicle.
+    pub fn model(&self) -> &Arc<VehicleModel> {
+        &self.model
+    }
+
+    /// The run settings.
+    pub fn config(&self) -> &SimulationConfig {
+        &self.config
+    }
+
+    /// The outcome, once the run has ended.
+    pub fn outcome(&self) -> Option<&Outcome> {
+        self.outcome.as_ref()
+    }
+
+    /// The controller's latest telemetry.
+    pub fn telemetry(&self) -> &Telemetry {
+        &self.telemetry
+    }
+
+    /// The rapier backend, when the run uses it.
+    pub fn rapier(&mut self) -> Option<&mut RapierBackend> {
+        match &mut self.dynamics {
+            Dynamics::Rapier(b) => Some(b),
+            Dynamics::Model(_) => None,
+        }
+    }
+
+    fn finish(&mut self, outcome: Outcome) -> StepStatus {
+        self.outcome = Some(outcome.clone());
+        StepStatus::Finished(outcome)
+    }
+
+    /// Advances by one physics step.
+    pub fn step(&mut self) -> StepStatus {
+        if let Some(outcome) = &self.outcome {
+            return StepStatus::Finished(outcome.clone());
+        }
+        let t = self.time_s();
+        if self.step_index % self.control_divider == 0 {
+            let measurement = Measurement {
+                time_s: t,
+                state: self.state,
+            };
+            let input = ControlInput {
+                dt_s: self.dt_s * self.control_divider as f64,
+                measurement: &measurement,
+                reference: &self.reference,
+                applied: &self.applied,
+            };
+            let command = self.controller.update(&input);
+            self.telemetry.clear();
+            self.controller.telemetry(&mut self.telemetry);
+            if !command.is_finite() {
+                return self.finish(Outcome::NonFinite {
+                    time_s: t,
+                    what: "controller command",
+                });
+            }
+            self.actuators.command(&self.model, &command);
+        }
+        let rotor_thrusts_n: RotorVec = self.actuators.step();
+        let mut disturbance = Wrench::zero();
+        for d in &mut self.disturbances {
+            disturbance += d.wrench(t, &self.state, &self.params);
+        }
+        self.disturbance = disturbance;
+        self.dynamics.step(&ExternalForces {
+            rotor_thrusts_n,
+            disturbance,
+            wind_world: self.config.wind_world,
+        });
+        self.applied = self.actuators.applied(&self.model);
+        if self.actuators.saturated() {
+            self.saturated_steps += 1;
+        }
+        self.step_index += 1;
+        let t = self.time_s();
+        self.state = self.dynamics.state();
+        self.reference = self.trajectory.sample(t);
+        if !self.state.is_finite() {
+            return self.finish(Outcome::NonFinite {
+                time_s: t,
+                what: "vehicle state",
+            });
+        }
+        self.stats
+            .add((self.state.position_world - self.reference.position_world).norm());
+        if let Some(bounds) = &self.config.bounds {
+            if !bounds.contains(&self.state.position_world) {
+                let p = self.state.position_world;
+                return self.finish(Outcome::FlyAway {
+                    time_s: t,
+                    position_world: [p.x, p.y, p.z],
+                });
+            }
+        }
+        if self.step_index >= self.total_steps {
+            return self.finish(Outcome::Completed);
+        }
+        StepStatus::Running
+    }
+
+    fn record(&self, sink: &mut dyn LogSink) -> Result<(), SimError> {
+        sink.record(&StepRecord {
+            step: self.step_index,
+            time_s: self.time_s(),
+            state: &self.state,
+            reference: &self.reference,
+            applied: &self.applied,
+            disturbance: &self.disturbance,
+            telemetry: &self.telemetry,
+        })?;
+        Ok(())
+    }
+
+    /// Flies the run to its end, recording every step (the initial state included) into `sink`,
+    /// and finishes the sink whatever the outcome.
+    pub fn run(&mut self, sink: &mut dyn LogSink) -> Result<RunSummary, SimError> {
+        let started = Instant::now();
+        let result = self.run_steps(sink);
+        let finished = sink.finish();
+        result?;
+        finished?;
+        Ok(self.summary(started.elapsed().as_secs_f64()))
+    }
+
+    fn run_steps(&mut self, sink: &mut dyn LogSink) -> Result<(), SimError> {
+        if self.step_index == 0 {
+            self.record(sink)?;
+        }
+        loop {
+            let status = self.step();
+            if self.state.is_finite() {
+                self.record(sink)?;
+            }
+            if let StepStatus::Finished(_) = status {
+                return Ok(());
+            }
+        }
+    }
+
+    /// The summary of the run so far.
+    pub fn summary(&self, wall_time_s: f64) -> RunSummary {
+        let p = self.state.position_world;
+        RunSummary {
+            outcome: self.outcome.clone().unwrap_or(Outcome::Completed),
+            sim_time_s: self.time_s(),
+            steps: self.step_index,
+            wall_time_s,
+            final_position_error_m: self.stats.last_m,
+            max_position_error_m: self.stats.max_m,
+            rms_position_error_m: (self.stats.sum_squares / self.stats.count.max(1) as f64).sqrt(),
+            saturated_steps: self.saturated_steps,
+            final_position_world: [p.x, p.y, p.z],
+        }
+    }
+}

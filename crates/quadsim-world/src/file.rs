@@ -1,0 +1,215 @@
+//! The raw world file, as serde reads it. Every table denies unknown keys.
+
+use std::path::PathBuf;
+
+use quadsim_control::GeometricGains;
+use quadsim_sim::BackendKind;
+use serde::{Deserialize, Serialize};
+
+/// A world file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WorldFile {
+    /// A name for tables and output folders (default: the file's stem).
+    #[serde(default)]
+    pub name: Option<String>,
+    /// Free text.
+    #[serde(default)]
+    pub description: Option<String>,
+    /// The vehicle.
+    pub vehicle: VehicleConfig,
+    /// The state at `t = 0`.
+    #[serde(default)]
+    pub initial: InitialConfig,
+    /// Rates, duration, backend.
+    pub run: RunConfig,
+    /// Where the vehicle may fly.
+    #[serde(default)]
+    pub bounds: Option<BoundsConfig>,
+    /// Wind.
+    #[serde(default)]
+    pub wind: WindConfig,
+    /// The reference.
+    pub trajectory: TrajectoryConfig,
+    /// The controller and its parameters.
+    pub controller: ControllerConfig,
+    /// External disturbances.
+    #[serde(default)]
+    pub disturbances: Vec<DisturbanceConfig>,
+}
+
+/// `[vehicle]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VehicleConfig {
+    /// URDF file, relative to the world file.
+    pub urdf: PathBuf,
+    /// Rotor limits as the URDF gives them, or ideal actuators.
+    #[serde(default)]
+    pub actuators: ActuatorsConfig,
+}
+
+/// `vehicle.actuators`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum ActuatorsConfig {
+    /// Rotor thrusts held to the URDF's `[min, max]`, with its motor lag.
+    #[default]
+    Limited,
+    /// No limits, negative thrust allowed, no lag: the paper's model (1).
+    Ideal,
+}
+
+/// `[initial]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct InitialConfig {
+    /// Position, world frame, m.
+    pub position: [f64; 3],
+    /// Velocity, world frame, m/s.
+    pub velocity: [f64; 3],
+    /// Roll, pitch, yaw (ZYX), rad.
+    pub rpy: [f64; 3],
+    /// Body rates, rad/s.
+    pub rates_body: [f64; 3],
+}
+
+impl Default for InitialConfig {
+    fn default() -> Self {
+        Self {
+            position: [0.0; 3],
+            velocity: [0.0; 3],
+            rpy: [0.0; 3],
+            rates_body: [0.0; 3],
+        }
+    }
+}
+
+/// `[run]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunConfig {
+    /// Simulated duration, s.
+    pub duration_s: f64,
+    /// Physics rate, Hz (default 1000).
+    #[serde(default = "default_rate")]
+    pub physics_rate_hz: f64,
+    /// Control rate, Hz (default 1000); must divide the physics rate.
+    #[serde(default = "default_rate")]
+    pub control_rate_hz: f64,
+    /// `"rapier"` (default) or `"model"`.
+    #[serde(default)]
+    pub backend: BackendKind,
+    /// Rotors start at the hover thrust (default true).
+    #[serde(default = "default_true")]
+    pub rotors_start_at_hover: bool,
+    /// Adds the gyroscopic term to the model backend (default false, as model (1)).
+    #[serde(default)]
+    pub model_gyroscopic: bool,
+}
+
+fn default_rate() -> f64 {
+    1000.0
+}
+
+fn default_true() -> bool {
+    true
+}
+
+/// `[bounds]`: leaving the box ends the run with `fly_away`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BoundsConfig {
+    /// Lower corner, world frame, m.
+    pub min: [f64; 3],
+    /// Upper corner, world frame, m.
+    pub max: [f64; 3],
+}
+
+/// `[wind]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct WindConfig {
+    /// Constant wind, world frame, m/s.
+    #[serde(default)]
+    pub velocity_world: [f64; 3],
+}
+
+/// `[trajectory]`, chosen by `type`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum TrajectoryConfig {
+    /// Hold a point.
+    Hover {
+        /// Where, world frame, m.
+        position: [f64; 3],
+        /// Yaw, rad.
+        #[serde(default)]
+        yaw: f64,
+    },
+    /// The paper's reference (50), optionally with the `y` term blended in.
+    PaperReference {
+        /// Blend time after `t = 9 s`, s (absent: as printed).
+        #[serde(default)]
+        smoothing_s: Option<f64>,
+    },
+    /// A horizontal circle.
+    Circle {
+        /// Centre, world frame, m.
+        centre: [f64; 3],
+        /// Radius, m.
+        radius_m: f64,
+        /// Time per lap, s.
+        period_s: f64,
+        /// Yaw, rad.
+        #[serde(default)]
+        yaw: f64,
+    },
+}
+
+/// `[controller]`, chosen by `type`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case")]
+pub enum ControllerConfig {
+    /// The geometric SE(3) baseline; any gain may be given (see `GeometricGains`).
+    Geometric(GeometricGains),
+}
+
+/// One `[[disturbances]]` entry, chosen by `type`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum DisturbanceConfig {
+    /// The paper's Table 1 sinusoids (accelerations × mass and inertia).
+    PaperTable1 {
+        /// Multiplier on the amplitudes (default 1).
+        #[serde(default = "one")]
+        scale: f64,
+    },
+    /// A constant wrench.
+    Constant {
+        /// Force, world frame, N.
+        #[serde(default)]
+        force_world: [f64; 3],
+        /// Torque, body frame, N·m.
+        #[serde(default)]
+        torque_body: [f64; 3],
+    },
+    /// A wrench between two times.
+    StepGust {
+        /// Force, world frame, N.
+        #[serde(default)]
+        force_world: [f64; 3],
+        /// Torque, body frame, N·m.
+        #[serde(default)]
+        torque_body: [f64; 3],
+        /// Start, s.
+        start_s: f64,
+        /// End, s (absent: never).
+        #[serde(default)]
+        end_s: Option<f64>,
+    },
+}
+
+fn one() -> f64 {
+    1.0
+}

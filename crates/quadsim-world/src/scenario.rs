@@ -1,0 +1,396 @@
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use nalgebra::Vector3;
+use quadsim_control::{GeometricController, GeometricGains};
+use quadsim_core::disturbance::{ConstantWrench, PaperSinusoids, StepGust};
+use quadsim_core::{Controller, Disturbance, Trajectory, VehicleState, Wrench, euler};
+use quadsim_model::{ModelWarning, VehicleModel};
+use quadsim_sim::{BackendKind, Bounds, SimError, Simulation, SimulationConfig};
+use quadsim_trajectory::{Circle, Hover, PaperReference};
+
+use crate::file::{ActuatorsConfig, ControllerConfig, DisturbanceConfig, TrajectoryConfig};
+use crate::{WorldError, WorldFile};
+
+/// A validated world: the vehicle loaded, every number checked. Build runs from it with
+/// [`Scenario::simulation`]; each is identical (same inputs, same bits).
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    /// The world's name.
+    pub name: String,
+    /// The world file.
+    pub path: PathBuf,
+    /// The world file's text, as read (for logs' metadata).
+    pub text: String,
+    /// The parsed file.
+    pub file: WorldFile,
+    /// The vehicle, with the actuators the world asks for.
+    pub model: Arc<VehicleModel>,
+    /// What the vehicle loader warned about.
+    pub warnings: Vec<ModelWarning>,
+    /// Run settings.
+    pub config: SimulationConfig,
+}
+
+fn line_column(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, column)
+}
+
+fn vector(a: &[f64; 3]) -> Vector3<f64> {
+    Vector3::new(a[0], a[1], a[2])
+}
+
+impl Scenario {
+    /// Reads, parses and validates a world file.
+    pub fn load(path: impl AsRef<Path>) -> Result<Self, WorldError> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|source| WorldError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::parse(&text, path)
+    }
+
+    /// Parses and validates world-file text; `path` names it and anchors relative paths.
+    pub fn parse(text: &str, path: &Path) -> Result<Self, WorldError> {
+        let file: WorldFile = toml::from_str(text).map_err(|e| {
+            let (line, column) = e.span().map_or((1, 1), |s| line_column(text, s.start));
+            WorldError::Parse {
+                path: path.to_path_buf(),
+                line,
+                column,
+                message: e.message().trim().to_string(),
+            }
+        })?;
+        let invalid = |field: &str, value: String, reason: &str| WorldError::Invalid {
+            path: path.to_path_buf(),
+            field: field.to_string(),
+            value,
+            reason: reason.to_string(),
+        };
+        validate_numbers(&file, &invalid)?;
+
+        let dir = path.parent().unwrap_or_else(|| Path::new("."));
+        let urdf_path = dir.join(&file.vehicle.urdf);
+        let loaded =
+            quadsim_model::load_urdf(&urdf_path).map_err(|source| WorldError::Vehicle {
+                path: path.to_path_buf(),
+                source,
+            })?;
+        let model = match file.vehicle.actuators {
+            ActuatorsConfig::Limited => loaded.model,
+            ActuatorsConfig::Ideal => loaded.model.with_ideal_actuators(),
+        };
+
+        let initial = VehicleState {
+            position_world: vector(&file.initial.position),
+            velocity_world: vector(&file.initial.velocity),
+            attitude: euler::quaternion_from_rpy(&vector(&file.initial.rpy)),
+            rates_body: vector(&file.initial.rates_body),
+        };
+        let config = SimulationConfig {
+            physics_rate_hz: file.run.physics_rate_hz,
+            control_rate_hz: file.run.control_rate_hz,
+            duration_s: file.run.duration_s,
+            backend: file.run.backend,
+            initial_state: initial,
+            bounds: file.bounds.as_ref().map(|b| Bounds {
+                min_world: vector(&b.min),
+                max_world: vector(&b.max),
+            }),
+            wind_world: vector(&file.wind.velocity_world),
+            rotors_start_at_hover: file.run.rotors_start_at_hover,
+            model_gyroscopic: file.run.model_gyroscopic,
+        };
+        config.validate().map_err(|e| sim_error(path, &file, e))?;
+        let name = file.name.clone().unwrap_or_else(|| {
+            path.file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "world".into())
+        });
+        Ok(Self {
+            name,
+            path: path.to_path_buf(),
+            text: text.to_string(),
+            file,
+            model: Arc::new(model),
+            warnings: loaded.warnings,
+            config,
+        })
+    }
+
+    /// Switches the dynamics backend (the CLI's `--backend`).
+    pub fn set_backend(&mut self, backend: BackendKind) {
+        self.config.backend = backend;
+    }
+
+    /// A fresh controller as the world configures it.
+    pub fn controller(&self) -> Box<dyn Controller> {
+        match &self.file.controller {
+            ControllerConfig::Geometric(gains) => Box::new(GeometricController::new(*gains)),
+        }
+    }
+
+    /// The reference trajectory.
+    pub fn trajectory(&self) -> Box<dyn Trajectory> {
+        match &self.file.trajectory {
+            TrajectoryConfig::Hover { position, yaw } => Box::new(Hover {
+                position_world: vector(position),
+                yaw_rad: *yaw,
+            }),
+            TrajectoryConfig::PaperReference { smoothing_s } => Box::new(PaperReference {
+                smoothing_s: *smoothing_s,
+            }),
+            TrajectoryConfig::Circle {
+                centre,
+                radius_m,
+                period_s,
+                yaw,
+            } => Box::new(Circle {
+                centre_world: vector(centre),
+                radius_m: *radius_m,
+                period_s: *period_s,
+                yaw_rad: *yaw,
+            }),
+        }
+    }
+
+    /// Fresh disturbance sources.
+    pub fn disturbances(&self) -> Vec<Box<dyn Disturbance>> {
+        self.file
+            .disturbances
+            .iter()
+            .map(|d| -> Box<dyn Disturbance> {
+                match d {
+                    DisturbanceConfig::PaperTable1 { scale } => {
+                        Box::new(PaperSinusoids { scale: *scale })
+                    }
+                    DisturbanceConfig::Constant {
+                        force_world,
+                        torque_body,
+                    } => Box::new(ConstantWrench {
+                        wrench: Wrench {
+                            force_world: vector(force_world),
+                            torque_body: vector(torque_body),
+                        },
+                    }),
+                    DisturbanceConfig::StepGust {
+                        force_world,
+                        torque_body,
+                        start_s,
+                        end_s,
+                    } => Box::new(StepGust {
+                        wrench: Wrench {
+                            force_world: vector(force_world),
+                            torque_body: vector(torque_body),
+                        },
+                        start_s: *start_s,
+                        end_s: end_s.unwrap_or(f64::INFINITY),
+                    }),
+                }
+            })
+            .collect()
+    }
+
+    /// A ready run of this world.
+    pub fn simulation(&self) -> Result<Simulation, WorldError> {
+        Simulation::new(
+            self.model.clone(),
+            self.config.clone(),
+            self.controller(),
+            self.trajectory(),
+            self.disturbances(),
+        )
+        .map_err(|e| sim_error(&self.path, &self.file, e))
+    }
+}
+
+fn sim_error(path: &Path, file: &WorldFile, e: SimError) -> WorldError {
+    let (field, value) = match &e {
+        SimError::OutOfRange { field, value, .. } => match *field {
+            "wind_world" => (
+                "wind.velocity_world".to_string(),
+                format!("{:?}", file.wind.velocity_world),
+            ),
+            f => (format!("run.{f}"), value.to_string()),
+        },
+        SimError::ControlRateDoesNotDivide {
+            control_rate_hz, ..
+        } => ("run.control_rate_hz".into(), control_rate_hz.to_string()),
+        SimError::NonFiniteInitialState => ("initial".into(), format!("{:?}", file.initial)),
+        SimError::StartsOutOfBounds => (
+            "initial.position".into(),
+            format!("{:?}", file.initial.position),
+        ),
+        SimError::SingularInitialAttitude => {
+            ("initial.rpy".into(), format!("{:?}", file.initial.rpy))
+        }
+        SimError::Log(_) => ("log".into(), String::new()),
+    };
+    WorldError::Invalid {
+        path: path.to_path_buf(),
+        field,
+        value,
+        reason: e.to_string(),
+    }
+}
+
+type Invalid<'a> = dyn Fn(&str, String, &str) -> WorldError + 'a;
+
+fn finite3(field: &str, a: &[f64; 3], invalid: &Invalid) -> Result<(), WorldError> {
+    if a.iter().all(|x| x.is_finite()) {
+        Ok(())
+    } else {
+        Err(invalid(field, format!("{a:?}"), "allowed: finite numbers"))
+    }
+}
+
+fn positive(field: &str, x: f64, invalid: &Invalid) -> Result<(), WorldError> {
+    if x.is_finite() && x > 0.0 {
+        Ok(())
+    } else {
+        Err(invalid(
+            field,
+            x.to_string(),
+            "allowed: a finite number > 0",
+        ))
+    }
+}
+
+fn validate_numbers(file: &WorldFile, invalid: &Invalid) -> Result<(), WorldError> {
+    finite3("initial.position", &file.initial.position, invalid)?;
+    finite3("initial.velocity", &file.initial.velocity, invalid)?;
+    finite3("initial.rpy", &file.initial.rpy, invalid)?;
+    finite3("initial.rates_body", &file.initial.rates_body, invalid)?;
+    finite3("wind.velocity_world", &file.wind.velocity_world, invalid)?;
+    if let Some(b) = &file.bounds {
+        finite3("bounds.min", &b.min, invalid)?;
+        finite3("bounds.max", &b.max, invalid)?;
+        if (0..3).any(|i| b.min[i] >= b.max[i]) {
+            return Err(invalid(
+                "bounds.max",
+                format!("{:?}", b.max),
+                "allowed: each component greater than bounds.min's",
+            ));
+        }
+    }
+    match &file.trajectory {
+        TrajectoryConfig::Hover { position, yaw } => {
+            finite3("trajectory.position", position, invalid)?;
+            if !yaw.is_finite() {
+                return Err(invalid(
+                    "trajectory.yaw",
+                    yaw.to_string(),
+                    "allowed: a finite number (rad)",
+                ));
+            }
+        }
+        TrajectoryConfig::PaperReference { smoothing_s } => {
+            if let Some(s) = smoothing_s {
+                positive("trajectory.smoothing_s", *s, invalid)?;
+            }
+        }
+        TrajectoryConfig::Circle {
+            centre,
+            radius_m,
+            period_s,
+            yaw,
+        } => {
+            finite3("trajectory.centre", centre, invalid)?;
+            positive("trajectory.radius_m", *radius_m, invalid)?;
+            positive("trajectory.period_s", *period_s, invalid)?;
+            if !yaw.is_finite() {
+                return Err(invalid(
+                    "trajectory.yaw",
+                    yaw.to_string(),
+                    "allowed: a finite number (rad)",
+                ));
+            }
+        }
+    }
+    match &file.controller {
+        ControllerConfig::Geometric(g) => validate_geometric(g, invalid)?,
+    }
+    for (i, d) in file.disturbances.iter().enumerate() {
+        let at = |k: &str| format!("disturbances[{i}].{k}");
+        match d {
+            DisturbanceConfig::PaperTable1 { scale } => {
+                if !scale.is_finite() {
+                    return Err(invalid(
+                        &at("scale"),
+                        scale.to_string(),
+                        "allowed: a finite number",
+                    ));
+                }
+            }
+            DisturbanceConfig::Constant {
+                force_world,
+                torque_body,
+            } => {
+                finite3(&at("force_world"), force_world, invalid)?;
+                finite3(&at("torque_body"), torque_body, invalid)?;
+            }
+            DisturbanceConfig::StepGust {
+                force_world,
+                torque_body,
+                start_s,
+                end_s,
+            } => {
+                finite3(&at("force_world"), force_world, invalid)?;
+                finite3(&at("torque_body"), torque_body, invalid)?;
+                if !(start_s.is_finite() && *start_s >= 0.0) {
+                    return Err(invalid(
+                        &at("start_s"),
+                        start_s.to_string(),
+                        "allowed: a finite number >= 0 (s)",
+                    ));
+                }
+                if let Some(end) = end_s {
+                    if !(end.is_finite() && end > start_s) {
+                        return Err(invalid(
+                            &at("end_s"),
+                            end.to_string(),
+                            "allowed: a finite number > start_s (s)",
+                        ));
+                    }
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+fn validate_geometric(g: &GeometricGains, invalid: &Invalid) -> Result<(), WorldError> {
+    for (name, value) in [
+        ("position", g.position),
+        ("velocity", g.velocity),
+        ("attitude", g.attitude),
+        ("rate", g.rate),
+        ("max_tilt_rad", g.max_tilt_rad),
+    ] {
+        positive(&format!("controller.{name}"), value, invalid)?;
+    }
+    for (name, value) in [
+        ("integral", g.integral),
+        ("integral_limit", g.integral_limit),
+    ] {
+        if !(value.is_finite() && value >= 0.0) {
+            return Err(invalid(
+                &format!("controller.{name}"),
+                value.to_string(),
+                "allowed: a finite number >= 0",
+            ));
+        }
+    }
+    if g.max_tilt_rad >= std::f64::consts::FRAC_PI_2 {
+        return Err(invalid(
+            "controller.max_tilt_rad",
+            g.max_tilt_rad.to_string(),
+            "allowed: (0, π/2) rad",
+        ));
+    }
+    Ok(())
+}
