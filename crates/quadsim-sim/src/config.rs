@@ -116,10 +116,10 @@ impl SimulationConfig {
                 allowed: "finite numbers".into(),
             });
         }
-        if let Some(b) = &self.bounds {
-            if !b.contains(&self.initial_state.position_world) {
-                return Err(SimError::StartsOutOfBounds);
-            }
+        if let Some(b) = &self.bounds
+            && !b.contains(&self.initial_state.position_world)
+        {
+            return Err(SimError::StartsOutOfBounds);
         }
         Ok(())
     }

@@ -15,7 +15,7 @@ use crate::{
 /// The dynamics of a run, chosen per run (enum dispatch: no virtual call per step).
 enum Dynamics {
     Rapier(Box<RapierBackend>),
-    Model(ModelBackend),
+    Model(Box<ModelBackend>),
 }
 
 impl Dynamics {
@@ -124,12 +124,12 @@ impl Simulation {
                 if initial.euler_rpy().y.abs() >= std::f64::consts::FRAC_PI_2 - 1e-9 {
                     return Err(SimError::SingularInitialAttitude);
                 }
-                Dynamics::Model(ModelBackend::new(
+                Dynamics::Model(Box::new(ModelBackend::new(
                     &model,
                     &initial,
                     dt_s,
                     config.model_gyroscopic,
-                ))
+                )))
             }
         };
         let state = dynamics.state();
@@ -233,7 +233,7 @@ impl Simulation {
             return StepStatus::Finished(outcome.clone());
         }
         let t = self.time_s();
-        if self.step_index % self.control_divider == 0 {
+        if self.step_index.is_multiple_of(self.control_divider) {
             let measurement = Measurement {
                 time_s: t,
                 state: self.state,
@@ -282,14 +282,14 @@ impl Simulation {
         }
         self.stats
             .add((self.state.position_world - self.reference.position_world).norm());
-        if let Some(bounds) = &self.config.bounds {
-            if !bounds.contains(&self.state.position_world) {
-                let p = self.state.position_world;
-                return self.finish(Outcome::FlyAway {
-                    time_s: t,
-                    position_world: [p.x, p.y, p.z],
-                });
-            }
+        if let Some(bounds) = &self.config.bounds
+            && !bounds.contains(&self.state.position_world)
+        {
+            let p = self.state.position_world;
+            return self.finish(Outcome::FlyAway {
+                time_s: t,
+                position_world: [p.x, p.y, p.z],
+            });
         }
         if self.step_index >= self.total_steps {
             return self.finish(Outcome::Completed);

@@ -41,6 +41,6 @@ pub enum WorldError {
         /// The world file.
         path: PathBuf,
         /// What the model loader said.
-        source: quadsim_model::ModelError,
+        source: Box<quadsim_model::ModelError>,
     },
 }

@@ -58,11 +58,17 @@ impl Scenario {
     pub fn parse(text: &str, path: &Path) -> Result<Self, WorldError> {
         let file: WorldFile = toml::from_str(text).map_err(|e| {
             let (line, column) = e.span().map_or((1, 1), |s| line_column(text, s.start));
+            let source_line = text.lines().nth(line - 1).unwrap_or("").trim();
+            let message = if source_line.is_empty() {
+                e.message().trim().to_string()
+            } else {
+                format!("{} (in `{source_line}`)", e.message().trim())
+            };
             WorldError::Parse {
                 path: path.to_path_buf(),
                 line,
                 column,
-                message: e.message().trim().to_string(),
+                message,
             }
         })?;
         let invalid = |field: &str, value: String, reason: &str| WorldError::Invalid {
@@ -78,7 +84,7 @@ impl Scenario {
         let loaded =
             quadsim_model::load_urdf(&urdf_path).map_err(|source| WorldError::Vehicle {
                 path: path.to_path_buf(),
-                source,
+                source: Box::new(source),
             })?;
         let model = match file.vehicle.actuators {
             ActuatorsConfig::Limited => loaded.model,
@@ -348,14 +354,14 @@ fn validate_numbers(file: &WorldFile, invalid: &Invalid) -> Result<(), WorldErro
                         "allowed: a finite number >= 0 (s)",
                     ));
                 }
-                if let Some(end) = end_s {
-                    if !(end.is_finite() && end > start_s) {
-                        return Err(invalid(
-                            &at("end_s"),
-                            end.to_string(),
-                            "allowed: a finite number > start_s (s)",
-                        ));
-                    }
+                if let Some(end) = end_s
+                    && !(end.is_finite() && end > start_s)
+                {
+                    return Err(invalid(
+                        &at("end_s"),
+                        end.to_string(),
+                        "allowed: a finite number > start_s (s)",
+                    ));
                 }
             }
         }

@@ -48,10 +48,10 @@ fn inherited(
 }
 
 pub(crate) fn parse(ctx: &Context, ext: Node) -> Result<Extension, ModelError> {
-    if let Some(version) = ext.attribute("version") {
-        if version.trim() != "1" {
-            return Err(ctx.out_of_range(ext, "version", version, "1"));
-        }
+    if let Some(version) = ext.attribute("version")
+        && version.trim() != "1"
+    {
+        return Err(ctx.out_of_range(ext, "version", version, "1"));
     }
     let drag = match ext.children().find(|n| n.has_tag_name("drag")) {
         Some(d) => {

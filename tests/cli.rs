@@ -1,0 +1,101 @@
+//! `quadsim run` end to end: the binary, its JSON, its exit codes.
+
+mod common;
+
+use std::process::Command;
+
+fn quadsim(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_quadsim"))
+        .args(args)
+        .current_dir(common::repo())
+        .output()
+        .expect("the quadsim binary runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn run_hover_prints_a_json_summary_on_both_backends() {
+    for backend in ["rapier", "model"] {
+        let (code, stdout, stderr) =
+            quadsim(&["run", "worlds/hover.toml", "--json", "--backend", backend]);
+        assert_eq!(code, 0, "{stderr}");
+        let v: serde_json::Value = serde_json::from_str(&stdout).expect("one JSON object");
+        assert_eq!(v["outcome"], "completed");
+        assert_eq!(v["backend"], backend);
+        assert_eq!(v["sim_time_s"], 10.0);
+        assert_eq!(v["steps"], 10_000);
+        assert!(v["wall_time_s"].as_f64().unwrap() > 0.0);
+        assert!(v["final_position_error_m"].as_f64().unwrap() < 0.01);
+        let max = v["max_position_error_m"].as_f64().unwrap();
+        assert!(
+            (max - (0.5f64 * 0.5 + 0.3 * 0.3 + 0.4 * 0.4).sqrt()).abs() < 1e-6,
+            "{max}"
+        );
+    }
+}
+
+#[test]
+fn run_prints_a_human_summary() {
+    let (code, stdout, stderr) = quadsim(&["run", "worlds/hover.toml"]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("outcome    completed"), "{stdout}");
+    assert!(stdout.contains("position error: final"), "{stdout}");
+}
+
+fn bad(file: &str, expected: &[&str]) {
+    let path = format!("tests/data/bad/world/{file}");
+    let (code, stdout, stderr) = quadsim(&["run", &path]);
+    assert_eq!(
+        code, 2,
+        "{file}: exit code; stdout {stdout} stderr {stderr}"
+    );
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert!(
+        stderr.contains(file),
+        "{file}: the message must name the file: {stderr}"
+    );
+    for part in expected {
+        assert!(
+            stderr.contains(part),
+            "{file}: expected {part:?} in {stderr}"
+        );
+    }
+}
+
+#[test]
+fn bad_world_files_exit_with_code_2_and_say_what_is_wrong() {
+    bad(
+        "unknown_key.toml",
+        &["unknown_key.toml:16:1:", "unknown field `duraton`"],
+    );
+    bad(
+        "control_rate_does_not_divide.toml",
+        &["run.control_rate_hz", "does not divide"],
+    );
+    bad(
+        "unknown_trajectory_type.toml",
+        &["hoover", "hover", "paper_reference", "circle"],
+    );
+    bad("negative_duration.toml", &["run.duration_s", "allowed"]);
+    bad(
+        "missing_vehicle_file.toml",
+        &["vehicle.urdf", "no_such_vehicle.urdf", "cannot read"],
+    );
+    bad(
+        "bad_vehicle_file.toml",
+        &["vehicle.urdf", "zero_mass.urdf", "allowed: > 0 kg"],
+    );
+    bad("wrong_type.toml", &["physics_rate_hz", "invalid type"]);
+    bad("unknown_backend.toml", &["bullet", "rapier", "model"]);
+}
+
+#[test]
+fn a_missing_world_file_exits_with_code_2() {
+    let (code, _, stderr) = quadsim(&["run", "worlds/no_such_world.toml"]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("no_such_world.toml"), "{stderr}");
+}

@@ -1,0 +1,23 @@
+<?xml version="1.0"?>
+<robot name="paper_quad">
+  <link name="base_link">
+    <inertial>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="2.0"/>
+      <inertia ixx="0.16" ixy="0" ixz="0" iyy="0.16" iyz="0" izz="0.32"/>
+    </inertial>
+    <visual>
+      <geometry>
+        <cylinder radius="0.45" length="0.08"/>
+      </geometry>
+    </visual>
+    <collision>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry>
+        <!-- the rotor disc: arm length 0.4 m plus a 0.05 m propeller tip -->
+        <cylinder radius="0.45" length="0.08"/>
+      </geometry>
+    </collision>
+  </link>
+
+  </robot>

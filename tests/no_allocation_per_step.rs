@@ -1,0 +1,81 @@
+//! quadsim's loop allocates nothing per physics step: counted with a global allocator over 2 000
+//! steps after a warm-up. The model backend allocates nothing at all; on rapier, the closed loop
+//! allocates exactly as often as the bare rapier step does (rapier 0.36's pipeline itself makes a
+//! few small allocations per step, outside quadsim's control).
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use quadsim::sim::{BackendKind, RapierBackend};
+use quadsim::world::Scenario;
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations_per_step(backend: BackendKind) -> f64 {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/hover.toml");
+    let mut scenario = Scenario::load(path).unwrap();
+    scenario.set_backend(backend);
+    let mut sim = scenario.simulation().unwrap();
+    for _ in 0..500 {
+        sim.step();
+    }
+    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    let steps = 2000;
+    for _ in 0..steps {
+        sim.step();
+    }
+    (ALLOCATIONS.load(Ordering::Relaxed) - before) as f64 / steps as f64
+}
+
+fn allocations_per_bare_rapier_step() -> f64 {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/hover.toml");
+    let scenario = Scenario::load(path).unwrap();
+    let mut bare = RapierBackend::new(&scenario.model, &scenario.config.initial_state, 1e-3);
+    for _ in 0..500 {
+        bare.step_bare();
+    }
+    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    let steps = 2000;
+    for _ in 0..steps {
+        bare.step_bare();
+    }
+    (ALLOCATIONS.load(Ordering::Relaxed) - before) as f64 / steps as f64
+}
+
+#[test]
+fn the_simulation_loop_does_not_allocate_per_step() {
+    // One test function, so no other test thread allocates while counting.
+    let model = allocations_per_step(BackendKind::Model);
+    let rapier = allocations_per_step(BackendKind::Rapier);
+    let bare = allocations_per_bare_rapier_step();
+    println!(
+        "allocations per step: model backend {model}, rapier closed loop {rapier}, bare rapier step {bare}"
+    );
+    assert_eq!(
+        model, 0.0,
+        "the model backend allocates {model} times per step"
+    );
+    assert_eq!(
+        rapier, bare,
+        "the closed loop allocates beyond rapier's own step"
+    );
+}
