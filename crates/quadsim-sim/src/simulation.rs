@@ -326,8 +326,11 @@ impl Simulation {
             self.record(sink)?;
         }
         loop {
+            let before = self.step_index;
             let status = self.step();
-            if self.state.is_finite() {
+            // A step cut short before the physics ran (a non-finite command) adds no record, and a
+            // non-finite state is never handed to a sink: what is logged is always readable.
+            if self.step_index != before && self.state.is_finite() {
                 self.record(sink)?;
             }
             if let StepStatus::Finished(_) = status {

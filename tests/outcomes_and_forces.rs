@@ -1,0 +1,206 @@
+//! Typed outcomes, and each force the simulator applies, checked against its closed form.
+
+mod common;
+
+use std::sync::Arc;
+
+use nalgebra::Vector3;
+use quadsim::control::FnController;
+use quadsim::core::disturbance::ConstantWrench;
+use quadsim::core::{Command, ControlInput, NullSink, RotorVec, VehicleState, Wrench};
+use quadsim::model::{Drag, VehicleModel};
+use quadsim::sim::{BackendKind, Bounds, Outcome, Simulation, SimulationConfig};
+use quadsim::trajectory::Hover;
+
+use common::ErrorAfter;
+
+const BACKENDS: [BackendKind; 2] = [BackendKind::Rapier, BackendKind::Model];
+
+fn sim_with(
+    model: Arc<VehicleModel>,
+    config: SimulationConfig,
+    command: impl FnMut(&ControlInput<'_>) -> Command + Send + 'static,
+    disturbances: Vec<Box<dyn quadsim::core::Disturbance>>,
+) -> Simulation {
+    let hover = Hover {
+        position_world: config.initial_state.position_world,
+        yaw_rad: 0.0,
+    };
+    Simulation::new(
+        model,
+        config,
+        Box::new(FnController::new("test", command)),
+        Box::new(hover),
+        disturbances,
+    )
+    .unwrap()
+}
+
+fn hover_thrust() -> Command {
+    Command::ThrustTorque {
+        thrust_n: 2.0 * 9.81,
+        torque_body: Vector3::zeros(),
+    }
+}
+
+#[test]
+fn a_controller_that_returns_nan_ends_the_run_with_non_finite_and_a_finished_log() {
+    for backend in BACKENDS {
+        let mut config =
+            SimulationConfig::new(VehicleState::at_rest(Vector3::new(0.0, 0.0, 1.0)), 5.0);
+        config.backend = backend;
+        let mut sim = sim_with(
+            common::paper_quad(),
+            config,
+            |i: &ControlInput<'_>| {
+                if i.measurement.time_s < 1.0 {
+                    hover_thrust()
+                } else {
+                    Command::ThrustTorque {
+                        thrust_n: f64::NAN,
+                        torque_body: Vector3::zeros(),
+                    }
+                }
+            },
+            vec![],
+        );
+        let mut sink = ErrorAfter::new(0.0);
+        let summary = sim.run(&mut sink).unwrap();
+        match summary.outcome {
+            Outcome::NonFinite { time_s, what } => {
+                assert!((time_s - 1.0).abs() < 1e-9, "{time_s}");
+                assert_eq!(what, "controller command");
+            }
+            other => panic!("{backend}: {other:?}"),
+        }
+        assert!(sink.finished, "the sink is finished whatever the outcome");
+        assert_eq!(sink.records, 1001, "every step flown is recorded");
+        assert!(sink.last_state.unwrap().is_finite());
+    }
+}
+
+#[test]
+fn leaving_the_bounds_ends_the_run_with_fly_away() {
+    for backend in BACKENDS {
+        let mut config =
+            SimulationConfig::new(VehicleState::at_rest(Vector3::new(0.0, 0.0, 1.0)), 20.0);
+        config.backend = backend;
+        config.bounds = Some(Bounds {
+            min_world: Vector3::new(-5.0, -5.0, 0.0),
+            max_world: Vector3::new(5.0, 5.0, 5.0),
+        });
+        let full = RotorVec::splat(4, 12.0);
+        let mut sim = sim_with(
+            common::paper_quad(),
+            config,
+            move |_: &_| Command::RotorThrusts(full),
+            vec![],
+        );
+        let summary = sim.run(&mut NullSink).unwrap();
+        match summary.outcome {
+            Outcome::FlyAway {
+                time_s,
+                position_world,
+            } => {
+                // Net acceleration (48 N − m g)/m = 14.19 m/s² (minus a little drag): 4 m in ≈ 0.75 s.
+                assert!(time_s > 0.7 && time_s < 0.8, "{backend}: {time_s}");
+                assert!(position_world[2] > 5.0);
+            }
+            other => panic!("{backend}: {other:?}"),
+        }
+    }
+}
+
+#[test]
+fn a_constant_disturbance_force_accelerates_the_vehicle_by_force_over_mass() {
+    let model = Arc::new(common::model("paper_quad.urdf").with_drag(Drag::none()));
+    for backend in BACKENDS {
+        let mut config =
+            SimulationConfig::new(VehicleState::at_rest(Vector3::new(0.0, 0.0, 10.0)), 1.0);
+        config.backend = backend;
+        let push = ConstantWrench {
+            wrench: Wrench {
+                force_world: Vector3::new(1.0, -0.5, 0.0),
+                torque_body: Vector3::zeros(),
+            },
+        };
+        let mut sim = sim_with(
+            model.clone(),
+            config,
+            |_: &_| hover_thrust(),
+            vec![Box::new(push)],
+        );
+        sim.run(&mut NullSink).unwrap();
+        let v = sim.state().velocity_world;
+        assert!(
+            (v.x - 0.5).abs() < 1e-9 && (v.y + 0.25).abs() < 1e-9 && v.z.abs() < 1e-9,
+            "{backend}: {v}"
+        );
+    }
+}
+
+#[test]
+fn drag_acts_on_airspeed_so_wind_pushes_a_hovering_vehicle_downwind() {
+    for backend in BACKENDS {
+        let mut config =
+            SimulationConfig::new(VehicleState::at_rest(Vector3::new(0.0, 0.0, 10.0)), 0.01);
+        config.backend = backend;
+        config.wind_world = Vector3::new(5.0, 0.0, 0.0);
+        let mut sim = sim_with(common::paper_quad(), config, |_: &_| hover_thrust(), vec![]);
+        sim.run(&mut NullSink).unwrap();
+        // k_p = 0.01 1/s: acceleration 0.05 m/s² towards +x at the start.
+        let ax = sim.state().velocity_world.x / 0.01;
+        assert!((ax - 0.05).abs() < 1e-3, "{backend}: {ax}");
+    }
+}
+
+#[test]
+fn motor_lag_follows_a_first_order_step_response() {
+    let mut model = common::model("paper_quad.urdf");
+    for r in &mut model.rotors {
+        r.time_constant_s = 0.05;
+    }
+    let model = VehicleModel::new(
+        model.name.clone(),
+        model.mass,
+        model.rotors.clone(),
+        model.drag,
+        model.collision.clone(),
+    )
+    .unwrap();
+    let mut config =
+        SimulationConfig::new(VehicleState::at_rest(Vector3::new(0.0, 0.0, 10.0)), 0.05);
+    config.rotors_start_at_hover = false;
+    let step = RotorVec::splat(4, 6.0);
+    let mut sim = sim_with(
+        Arc::new(model),
+        config,
+        move |_: &_| Command::RotorThrusts(step),
+        vec![],
+    );
+    sim.run(&mut NullSink).unwrap();
+    // After one time constant: 1 − e⁻¹ of the step.
+    let expected = 6.0 * (1.0 - (-1.0f64).exp());
+    let got = sim.applied().rotor_thrusts_n[0];
+    assert!((got - expected).abs() < 1e-9, "{got} vs {expected}");
+}
+
+#[test]
+fn rotor_commands_outside_the_limits_are_clamped() {
+    let mut config =
+        SimulationConfig::new(VehicleState::at_rest(Vector3::new(0.0, 0.0, 10.0)), 0.01);
+    config.backend = BackendKind::Model;
+    let wild = RotorVec::from_slice(&[-3.0, 20.0, 5.0, 12.5]);
+    let mut sim = sim_with(
+        common::paper_quad(),
+        config,
+        move |_: &_| Command::RotorThrusts(wild),
+        vec![],
+    );
+    let summary = sim.run(&mut NullSink).unwrap();
+    assert_eq!(
+        sim.applied().rotor_thrusts_n.as_slice(),
+        &[0.0, 12.0, 5.0, 12.0]
+    );
+    assert_eq!(summary.saturated_steps, 10);
+}
