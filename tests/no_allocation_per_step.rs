@@ -30,35 +30,36 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-fn allocations_per_step(backend: BackendKind) -> f64 {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/hover.toml");
-    let mut scenario = Scenario::load(path).unwrap();
-    scenario.set_backend(backend);
-    let mut sim = scenario.simulation().unwrap();
+/// Allocations per call of `step`, over 2 000 calls after 500 of warm-up.
+fn allocations_per_call(mut step: impl FnMut()) -> f64 {
     for _ in 0..500 {
-        sim.step();
+        step();
     }
     let before = ALLOCATIONS.load(Ordering::Relaxed);
-    let steps = 2000;
-    for _ in 0..steps {
-        sim.step();
+    let calls = 2000;
+    for _ in 0..calls {
+        step();
     }
-    (ALLOCATIONS.load(Ordering::Relaxed) - before) as f64 / steps as f64
+    (ALLOCATIONS.load(Ordering::Relaxed) - before) as f64 / calls as f64
+}
+
+fn hover_world() -> Scenario {
+    Scenario::load(concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/hover.toml")).unwrap()
+}
+
+fn allocations_per_step(backend: BackendKind) -> f64 {
+    let mut scenario = hover_world();
+    scenario.set_backend(backend);
+    let mut sim = scenario.simulation().unwrap();
+    allocations_per_call(|| {
+        sim.step();
+    })
 }
 
 fn allocations_per_bare_rapier_step() -> f64 {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/hover.toml");
-    let scenario = Scenario::load(path).unwrap();
+    let scenario = hover_world();
     let mut bare = RapierBackend::new(&scenario.model, &scenario.config.initial_state, 1e-3);
-    for _ in 0..500 {
-        bare.step_bare();
-    }
-    let before = ALLOCATIONS.load(Ordering::Relaxed);
-    let steps = 2000;
-    for _ in 0..steps {
-        bare.step_bare();
-    }
-    (ALLOCATIONS.load(Ordering::Relaxed) - before) as f64 / steps as f64
+    allocations_per_call(|| bare.step_bare())
 }
 
 #[test]
