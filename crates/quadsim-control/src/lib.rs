@@ -5,7 +5,11 @@
 #![warn(missing_docs)]
 
 mod fn_controller;
+pub mod funnel;
 mod geometric;
+pub mod observer;
 
 pub use fn_controller::FnController;
+pub use funnel::{FunnelBoundary, FunnelError, FunnelVariable, funnel_variable};
 pub use geometric::{GeometricController, GeometricGains};
+pub use observer::{ObserverLevel, UnknownInputObserver};

@@ -1,0 +1,5 @@
+//! Disturbance observers behind [`quadsim_core::Observer`].
+
+mod unknown_input;
+
+pub use unknown_input::{ObserverLevel, UnknownInputObserver};

@@ -1,0 +1,239 @@
+use nalgebra::{Matrix3, Vector3};
+use quadsim_core::{AppliedInput, Measurement, Observer, VehicleParams, euler};
+
+/// Which part of the dynamics an [`UnknownInputObserver`] watches.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ObserverLevel {
+    /// Translation, eq. (2)–(5): signal `v` (m/s), known input `u_v = Φ(Θ) u_T/m − G_z`;
+    /// estimates `D_p` (m/s²).
+    Position,
+    /// Rotation, eq. (15)–(16): signal `ω` (rad/s, body), known input `J⁻¹ u_ω`;
+    /// estimates `D_a` (rad/s²).
+    Attitude,
+}
+
+/// The unknown input observer of the paper (Zhang, Shao et al. 2022, eq. 2–5 and 15–16):
+///
+/// ```text
+/// τ ẋ_f + x_f = x,      x_f(0) = 0
+/// τ u̇_f + u_f = u,      u_f(0) = 0
+/// D̂ = (x − x_f)/τ − u_f
+/// ```
+/// where `x` is the measured signal and `u` the known part of its derivative. Theorem 1: the error
+/// obeys `D̃̇ = −D̃/τ + Ḋ`, so it decays like `e^{−t/τ}` to a ball of radius about `τ·sup|Ḋ|`.
+///
+/// **Discretisation** (exact, no forward Euler): with `h = dt/τ`,
+/// - the signal, sampled and taken as linear between samples (first-order hold):
+///   `x_f ← e^{−h} x_f + (1 − e^{−h}) x_prev + (1 − (1 − e^{−h})/h)(x − x_prev)`;
+/// - the known input, held over the period it was applied (zero-order hold):
+///   `u_f ← e^{−h} u_f + (1 − e^{−h}) u`.
+///
+/// Both are the exact solutions of the filter ODEs for such inputs, so a constant disturbance under
+/// a constant input is estimated exactly once the `e^{−t/τ}` transient has passed.
+#[derive(Debug, Clone)]
+pub struct UnknownInputObserver {
+    level: ObserverLevel,
+    tau_s: f64,
+    mass_kg: f64,
+    gravity: f64,
+    inertia_inv: Matrix3<f64>,
+    signal_filtered: Vector3<f64>,
+    input_filtered: Vector3<f64>,
+    previous_signal: Vector3<f64>,
+    estimate: Vector3<f64>,
+}
+
+impl UnknownInputObserver {
+    /// An observer of `level` with filter constant `tau_s` (s, > 0; the paper: 0.02 for position,
+    /// 0.01 for attitude).
+    pub fn new(level: ObserverLevel, tau_s: f64) -> Self {
+        assert!(
+            tau_s > 0.0 && tau_s.is_finite(),
+            "the UIO filter constant must be > 0, got {tau_s}"
+        );
+        Self {
+            level,
+            tau_s,
+            mass_kg: 1.0,
+            gravity: quadsim_core::STANDARD_GRAVITY_M_S2,
+            inertia_inv: Matrix3::identity(),
+            signal_filtered: Vector3::zeros(),
+            input_filtered: Vector3::zeros(),
+            previous_signal: Vector3::zeros(),
+            estimate: Vector3::zeros(),
+        }
+    }
+
+    /// The level it observes.
+    pub fn level(&self) -> ObserverLevel {
+        self.level
+    }
+
+    /// The filter constant, s.
+    pub fn tau_s(&self) -> f64 {
+        self.tau_s
+    }
+
+    fn signal(&self, m: &Measurement) -> Vector3<f64> {
+        match self.level {
+            ObserverLevel::Position => m.state.velocity_world,
+            ObserverLevel::Attitude => m.state.rates_body,
+        }
+    }
+
+    /// The known part of the signal's derivative under `applied` at the measured attitude.
+    pub fn known_acceleration(&self, m: &Measurement, applied: &AppliedInput) -> Vector3<f64> {
+        match self.level {
+            ObserverLevel::Position => {
+                euler::thrust_direction_world(&m.state.euler_rpy())
+                    * (applied.thrust_n / self.mass_kg)
+                    - Vector3::new(0.0, 0.0, self.gravity)
+            }
+            ObserverLevel::Attitude => self.inertia_inv * applied.torque_body,
+        }
+    }
+}
+
+impl Observer for UnknownInputObserver {
+    fn name(&self) -> &str {
+        match self.level {
+            ObserverLevel::Position => "uio_position",
+            ObserverLevel::Attitude => "uio_attitude",
+        }
+    }
+
+    fn reset(&mut self, vehicle: &VehicleParams, initial: &Measurement) {
+        self.mass_kg = vehicle.mass_kg;
+        self.gravity = vehicle.gravity_m_s2;
+        self.inertia_inv = vehicle
+            .inertia_body
+            .try_inverse()
+            .unwrap_or_else(Matrix3::identity);
+        // x_f(0) = 0 and u_f(0) = 0 as in the paper; the first update starts from x(0).
+        self.signal_filtered = Vector3::zeros();
+        self.input_filtered = Vector3::zeros();
+        self.previous_signal = self.signal(initial);
+        self.estimate = Vector3::zeros();
+    }
+
+    fn update(
+        &mut self,
+        dt_s: f64,
+        measurement: &Measurement,
+        applied: &AppliedInput,
+    ) -> Vector3<f64> {
+        let h = dt_s / self.tau_s;
+        let decay = (-h).exp();
+        let gain = 1.0 - decay;
+        let ramp = 1.0 - gain / h;
+        let x = self.signal(measurement);
+        let u = self.known_acceleration(measurement, applied);
+        self.signal_filtered = decay * self.signal_filtered
+            + gain * self.previous_signal
+            + ramp * (x - self.previous_signal);
+        self.input_filtered = decay * self.input_filtered + gain * u;
+        self.previous_signal = x;
+        self.estimate = (x - self.signal_filtered) / self.tau_s - self.input_filtered;
+        self.estimate
+    }
+
+    fn estimate(&self) -> Vector3<f64> {
+        self.estimate
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use quadsim_core::{RotorVec, VehicleState};
+
+    fn params() -> VehicleParams {
+        VehicleParams::rigid_body(2.0, Matrix3::from_diagonal(&Vector3::new(0.16, 0.16, 0.32)))
+    }
+
+    /// Integrates `v̇ = u_v + D` exactly for constant `u_T` (level attitude) and returns the
+    /// estimate after `t_end`.
+    fn estimate_constant(
+        level: ObserverLevel,
+        tau: f64,
+        d: Vector3<f64>,
+        t_end: f64,
+    ) -> Vector3<f64> {
+        let p = params();
+        let dt = 1e-3;
+        let applied = AppliedInput {
+            rotor_thrusts_n: RotorVec::zeros(4),
+            thrust_n: 2.0 * 9.81 + 3.0,
+            torque_body: Vector3::new(0.02, -0.01, 0.005),
+        };
+        let mut obs = UnknownInputObserver::new(level, tau);
+        let mut state = VehicleState::at_rest(Vector3::zeros());
+        let m0 = Measurement { time_s: 0.0, state };
+        obs.reset(&p, &m0);
+        let known = obs.known_acceleration(&m0, &applied);
+        let steps = (t_end / dt).round() as usize;
+        for k in 1..=steps {
+            match level {
+                ObserverLevel::Position => state.velocity_world += (known + d) * dt,
+                ObserverLevel::Attitude => state.rates_body += (known + d) * dt,
+            }
+            obs.update(
+                dt,
+                &Measurement {
+                    time_s: k as f64 * dt,
+                    state,
+                },
+                &applied,
+            );
+        }
+        obs.estimate()
+    }
+
+    #[test]
+    fn exact_on_a_constant_disturbance_after_five_tau() {
+        let d = Vector3::new(1.5, -2.0, 0.7);
+        for (level, tau) in [
+            (ObserverLevel::Position, 0.02),
+            (ObserverLevel::Attitude, 0.01),
+        ] {
+            let e = estimate_constant(level, tau, d, 5.0 * tau);
+            // The transient e^{-5} of the initial error (|D| at t = 0) is all that is left.
+            assert!(
+                (e - d).norm() <= (-5.0f64).exp() * d.norm() * 1.01,
+                "{level:?}: {e} vs {d}"
+            );
+            let e = estimate_constant(level, tau, d, 20.0 * tau);
+            assert!(
+                (e - d).norm() < 1e-8 * d.norm(),
+                "{level:?} at 20τ: {e} vs {d}"
+            );
+        }
+    }
+
+    #[test]
+    fn tracks_a_sinusoid_within_tau_times_its_rate() {
+        // D(t) = sin t: the error ball is about τ·sup|Ḋ| = τ.
+        let p = params();
+        let tau = 0.02;
+        let dt = 1e-3;
+        let applied = AppliedInput {
+            rotor_thrusts_n: RotorVec::zeros(4),
+            thrust_n: 2.0 * 9.81,
+            torque_body: Vector3::zeros(),
+        };
+        let mut obs = UnknownInputObserver::new(ObserverLevel::Position, tau);
+        let mut state = VehicleState::at_rest(Vector3::zeros());
+        obs.reset(&p, &Measurement { time_s: 0.0, state });
+        let mut worst: f64 = 0.0;
+        for k in 1..=5000 {
+            let t = k as f64 * dt;
+            // v_x = 1 − cos t, so v̇_x = sin t and u_v = 0 at hover.
+            state.velocity_world.x = 1.0 - t.cos();
+            let e = obs.update(dt, &Measurement { time_s: t, state }, &applied);
+            if t > 1.0 {
+                worst = worst.max((e.x - t.sin()).abs());
+            }
+        }
+        assert!(worst < 1.05 * tau, "worst error {worst}");
+    }
+}
