@@ -74,7 +74,10 @@ fn a_controller_that_returns_nan_ends_the_run_with_non_finite_and_a_finished_log
             other => panic!("{backend}: {other:?}"),
         }
         assert!(sink.finished, "the sink is finished whatever the outcome");
-        assert_eq!(sink.records, 1001, "every step flown is recorded");
+        assert_eq!(
+            sink.records, 1000,
+            "every step flown is recorded, t = 0 to 0.999 s"
+        );
         assert!(sink.last_state.unwrap().is_finite());
     }
 }

@@ -4,12 +4,16 @@
 //! a controller is tested in milliseconds against the model backend or a hand-written input.
 #![warn(missing_docs)]
 
+mod filter;
 mod fn_controller;
 pub mod funnel;
+mod funnel_controller;
 mod geometric;
 pub mod observer;
 
+pub use filter::DirtyDerivative;
 pub use fn_controller::FnController;
 pub use funnel::{FunnelBoundary, FunnelError, FunnelVariable, funnel_variable};
+pub use funnel_controller::{FunnelController, FunnelParams, FunnelViolation, GainCondition};
 pub use geometric::{GeometricController, GeometricGains};
 pub use observer::{ObserverLevel, UnknownInputObserver};

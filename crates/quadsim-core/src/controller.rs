@@ -36,6 +36,17 @@ pub trait Controller: Send {
     /// A short name for tables and logs.
     fn name(&self) -> &str;
 
+    /// Checks, before a run starts, that the controller can fly from `initial` towards `reference`
+    /// (a funnel controller refuses an initial error outside its funnel). The default accepts.
+    fn check_start(
+        &self,
+        _vehicle: &VehicleParams,
+        _initial: &Measurement,
+        _reference: &FlatOutput,
+    ) -> Result<(), StartRefused> {
+        Ok(())
+    }
+
     /// Prepares a new run: forget all internal state. Called once before the first update.
     fn reset(&mut self, vehicle: &VehicleParams, initial: &Measurement);
 
@@ -44,4 +55,14 @@ pub trait Controller: Send {
 
     /// Reports internal signals (funnel bounds, estimates, surfaces) for logging. Read-only.
     fn telemetry(&self, _out: &mut Telemetry) {}
+}
+
+/// A controller's refusal to start a run, with its reason (which names the axis and the numbers).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("controller {controller} refuses to start: {reason}")]
+pub struct StartRefused {
+    /// The controller's name.
+    pub controller: String,
+    /// Why.
+    pub reason: String,
 }

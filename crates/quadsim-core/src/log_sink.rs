@@ -1,6 +1,6 @@
 use std::path::PathBuf;
 
-use crate::{AppliedInput, FlatOutput, Telemetry, VehicleState, Wrench};
+use crate::{AppliedInput, FlatOutput, LumpedDisturbance, Telemetry, VehicleState, Wrench};
 
 /// Everything known about one physics step, for logging. Borrowed: a sink copies what it keeps.
 #[derive(Debug, Clone, Copy)]
@@ -15,8 +15,11 @@ pub struct StepRecord<'a> {
     pub reference: &'a FlatOutput,
     /// What the actuators produced over the step that ends here.
     pub applied: &'a AppliedInput,
-    /// The true external disturbance wrench (ground truth, never shown to the controller).
+    /// The external disturbance wrench acting from this step on (ground truth, never shown to the
+    /// controller).
     pub disturbance: &'a Wrench,
+    /// The true lumped disturbance at this step (ground truth).
+    pub lumped: &'a LumpedDisturbance,
     /// The controller's latest telemetry.
     pub telemetry: &'a Telemetry,
 }

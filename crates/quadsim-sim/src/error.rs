@@ -1,4 +1,4 @@
-use quadsim_core::LogError;
+use quadsim_core::{LogError, StartRefused};
 
 /// Why a simulation could not be built or a run could not be logged.
 #[derive(Debug, thiserror::Error)]
@@ -35,6 +35,9 @@ pub enum SimError {
         "the model backend needs |pitch| < 90° at the start (Euler angles are singular at ±90°)"
     )]
     SingularInitialAttitude,
+    /// The controller refuses the initial state.
+    #[error(transparent)]
+    StartRefused(#[from] StartRefused),
     /// A log sink failed.
     #[error(transparent)]
     Log(#[from] LogError),

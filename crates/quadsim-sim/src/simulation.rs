@@ -2,8 +2,8 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use quadsim_core::{
-    AppliedInput, ControlInput, Controller, Disturbance, FlatOutput, LogSink, Measurement,
-    RotorVec, StepRecord, Telemetry, Trajectory, VehicleParams, VehicleState, Wrench,
+    AppliedInput, ControlInput, Controller, Disturbance, FlatOutput, LogSink, LumpedDisturbance,
+    Measurement, RotorVec, StepRecord, Telemetry, Trajectory, VehicleParams, VehicleState, Wrench,
 };
 use quadsim_model::VehicleModel;
 
@@ -87,6 +87,9 @@ pub struct Simulation {
     reference: FlatOutput,
     applied: AppliedInput,
     disturbance: Wrench,
+    lumped: LumpedDisturbance,
+    /// Whether the dynamics include the gyroscopic torque (then it is part of `D_a`).
+    gyroscopic: bool,
     telemetry: Telemetry,
     stats: ErrorStats,
     saturated_steps: u64,
@@ -143,14 +146,19 @@ impl Simulation {
         }
         let params = model.params();
         let measurement = Measurement { time_s: 0.0, state };
+        let reference = trajectory.sample(0.0);
+        controller.check_start(&params, &measurement, &reference)?;
         controller.reset(&params, &measurement);
         let mut telemetry = Telemetry::new();
         controller.telemetry(&mut telemetry);
-        let reference = trajectory.sample(0.0);
         let applied = actuators.applied(&model);
         let mut stats = ErrorStats::default();
         stats.add((state.position_world - reference.position_world).norm());
-        Ok(Self {
+        let gyroscopic = match config.backend {
+            BackendKind::Rapier => true,
+            BackendKind::Model => config.model_gyroscopic,
+        };
+        let mut sim = Self {
             control_divider: config.control_divider()?,
             total_steps: config.total_steps(),
             model,
@@ -167,11 +175,47 @@ impl Simulation {
             reference,
             applied,
             disturbance: Wrench::zero(),
+            lumped: LumpedDisturbance::default(),
+            gyroscopic,
             telemetry,
             stats,
             saturated_steps: 0,
             outcome: None,
-        })
+        };
+        sim.evaluate_disturbances();
+        Ok(sim)
+    }
+
+    /// Evaluates the disturbances at the current time and state (they then act over the next
+    /// step) and the true lumped disturbance they make together with drag and, where the dynamics
+    /// have it, the gyroscopic torque.
+    fn evaluate_disturbances(&mut self) {
+        let t = self.time_s();
+        let mut disturbance = Wrench::zero();
+        for d in &mut self.disturbances {
+            disturbance += d.wrench(t, &self.state, &self.params);
+        }
+        self.disturbance = disturbance;
+        let s = &self.state;
+        let mass = self.model.mass_kg();
+        let inertia = self.model.inertia_body();
+        let airspeed = s.velocity_world - self.config.wind_world;
+        let force =
+            self.model.drag.force_world(mass, &s.attitude, &airspeed) + disturbance.force_world;
+        let mut torque =
+            self.model.drag.torque_body(&inertia, &s.rates_body) + disturbance.torque_body;
+        if self.gyroscopic {
+            torque -= s.rates_body.cross(&(inertia * s.rates_body));
+        }
+        self.lumped = LumpedDisturbance {
+            acceleration_world: force / mass,
+            angular_acceleration_body: inertia.try_inverse().unwrap_or_default() * torque,
+        };
+    }
+
+    /// The true lumped disturbance now.
+    pub fn lumped_disturbance(&self) -> &LumpedDisturbance {
+        &self.lumped
     }
 
     /// Simulated time, s.
@@ -229,8 +273,19 @@ impl Simulation {
 
     /// Advances by one physics step.
     pub fn step(&mut self) -> StepStatus {
+        match self.step_recorded(&mut quadsim_core::NullSink) {
+            Ok(status) => status,
+            Err(_) => unreachable!("the null sink never fails"),
+        }
+    }
+
+    /// Advances by one physics step and hands `sink` the record of the step's start: the state at
+    /// `t_k`, the reference, the controller's telemetry of its update at `t_k` (or the held one),
+    /// the input applied over `[t_k, t_k+1]`, and the disturbances acting over it. When the run ends
+    /// here, the final state is recorded too (with the last input held).
+    pub fn step_recorded(&mut self, sink: &mut dyn LogSink) -> Result<StepStatus, SimError> {
         if let Some(outcome) = &self.outcome {
-            return StepStatus::Finished(outcome.clone());
+            return Ok(StepStatus::Finished(outcome.clone()));
         }
         let t = self.time_s();
         if self.step_index.is_multiple_of(self.control_divider) {
@@ -248,53 +303,56 @@ impl Simulation {
             self.telemetry.clear();
             self.controller.telemetry(&mut self.telemetry);
             if !command.is_finite() {
-                return self.finish(Outcome::NonFinite {
+                // Nothing of this step is recorded: its telemetry may hold the NaN.
+                return Ok(self.finish(Outcome::NonFinite {
                     time_s: t,
                     what: "controller command",
-                });
+                }));
             }
             self.actuators.command(&self.model, &command);
         }
         let rotor_thrusts_n: RotorVec = self.actuators.step();
-        let mut disturbance = Wrench::zero();
-        for d in &mut self.disturbances {
-            disturbance += d.wrench(t, &self.state, &self.params);
-        }
-        self.disturbance = disturbance;
-        self.dynamics.step(&ExternalForces {
-            rotor_thrusts_n,
-            disturbance,
-            wind_world: self.config.wind_world,
-        });
         self.applied = self.actuators.applied(&self.model);
         if self.actuators.saturated() {
             self.saturated_steps += 1;
         }
+        self.record(sink)?;
+        self.dynamics.step(&ExternalForces {
+            rotor_thrusts_n,
+            disturbance: self.disturbance,
+            wind_world: self.config.wind_world,
+        });
         self.step_index += 1;
         let t = self.time_s();
         self.state = self.dynamics.state();
         self.reference = self.trajectory.sample(t);
         if !self.state.is_finite() {
-            return self.finish(Outcome::NonFinite {
+            // A non-finite state is never handed to a sink: what is logged stays readable.
+            return Ok(self.finish(Outcome::NonFinite {
                 time_s: t,
                 what: "vehicle state",
-            });
+            }));
         }
         self.stats
             .add((self.state.position_world - self.reference.position_world).norm());
-        if let Some(bounds) = &self.config.bounds
+        self.evaluate_disturbances();
+        let status = if let Some(bounds) = &self.config.bounds
             && !bounds.contains(&self.state.position_world)
         {
             let p = self.state.position_world;
-            return self.finish(Outcome::FlyAway {
+            self.finish(Outcome::FlyAway {
                 time_s: t,
                 position_world: [p.x, p.y, p.z],
-            });
+            })
+        } else if self.step_index >= self.total_steps {
+            self.finish(Outcome::Completed)
+        } else {
+            StepStatus::Running
+        };
+        if status != StepStatus::Running {
+            self.record(sink)?;
         }
-        if self.step_index >= self.total_steps {
-            return self.finish(Outcome::Completed);
-        }
-        StepStatus::Running
+        Ok(status)
     }
 
     fn record(&self, sink: &mut dyn LogSink) -> Result<(), SimError> {
@@ -305,13 +363,14 @@ impl Simulation {
             reference: &self.reference,
             applied: &self.applied,
             disturbance: &self.disturbance,
+            lumped: &self.lumped,
             telemetry: &self.telemetry,
         })?;
         Ok(())
     }
 
-    /// Flies the run to its end, recording every step (the initial state included) into `sink`,
-    /// and finishes the sink whatever the outcome.
+    /// Flies the run to its end, recording every step into `sink` (from the initial state to the
+    /// final one), and finishes the sink whatever the outcome.
     pub fn run(&mut self, sink: &mut dyn LogSink) -> Result<RunSummary, SimError> {
         let started = Instant::now();
         let result = self.run_steps(sink);
@@ -322,21 +381,8 @@ impl Simulation {
     }
 
     fn run_steps(&mut self, sink: &mut dyn LogSink) -> Result<(), SimError> {
-        if self.step_index == 0 {
-            self.record(sink)?;
-        }
-        loop {
-            let before = self.step_index;
-            let status = self.step();
-            // A step cut short before the physics ran (a non-finite command) adds no record, and a
-            // non-finite state is never handed to a sink: what is logged is always readable.
-            if self.step_index != before && self.state.is_finite() {
-                self.record(sink)?;
-            }
-            if let StepStatus::Finished(_) = status {
-                return Ok(());
-            }
-        }
+        while let StepStatus::Running = self.step_recorded(sink)? {}
+        Ok(())
     }
 
     /// The summary of the run so far.

@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use quadsim_control::GeometricGains;
+use quadsim_control::{FunnelParams, GeometricGains};
 use quadsim_sim::BackendKind;
 use serde::{Deserialize, Serialize};
 
@@ -173,6 +173,9 @@ pub enum TrajectoryConfig {
 pub enum ControllerConfig {
     /// The geometric SE(3) baseline; any gain may be given (see `GeometricGains`).
     Geometric(GeometricGains),
+    /// The paper's UIO-based appointed-time funnel controller (see `FunnelParams`; defaults are
+    /// the paper's Table 2 with the spec's §8 funnel sizes).
+    Funnel(FunnelParams),
 }
 
 /// One `[[disturbances]]` entry, chosen by `type`.

@@ -2,7 +2,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use nalgebra::Vector3;
-use quadsim_control::{GeometricController, GeometricGains};
+use quadsim_control::{FunnelController, GeometricController, GeometricGains};
 use quadsim_core::disturbance::{ConstantWrench, PaperSinusoids, StepGust};
 use quadsim_core::{Controller, Disturbance, Trajectory, VehicleState, Wrench, euler};
 use quadsim_model::{ModelWarning, VehicleModel};
@@ -137,6 +137,10 @@ impl Scenario {
     pub fn controller(&self) -> Box<dyn Controller> {
         match &self.file.controller {
             ControllerConfig::Geometric(gains) => Box::new(GeometricController::new(*gains)),
+            ControllerConfig::Funnel(params) => Box::new(
+                FunnelController::new(*params)
+                    .expect("funnel parameters were validated by Scenario::parse"),
+            ),
         }
     }
 
@@ -234,6 +238,7 @@ fn sim_error(path: &Path, file: &WorldFile, e: SimError) -> WorldError {
         SimError::SingularInitialAttitude => {
             ("initial.rpy".into(), format!("{:?}", file.initial.rpy))
         }
+        SimError::StartRefused(r) => ("initial.position".into(), r.reason.clone()),
         SimError::Log(_) => ("log".into(), String::new()),
     };
     WorldError::Invalid {
@@ -319,6 +324,19 @@ fn validate_numbers(file: &WorldFile, invalid: &Invalid) -> Result<(), WorldErro
     }
     match &file.controller {
         ControllerConfig::Geometric(g) => validate_geometric(g, invalid)?,
+        ControllerConfig::Funnel(params) => {
+            if let Err(e) = FunnelController::new(*params) {
+                let (field, value) = match &e {
+                    quadsim_control::FunnelError::OutOfRange { field, value, .. } => {
+                        (format!("controller.{field}"), value.to_string())
+                    }
+                    quadsim_control::FunnelError::StartsOutside { error_m, .. } => {
+                        ("controller.phi0_m".to_string(), error_m.to_string())
+                    }
+                };
+                return Err(invalid(&field, value, &e.to_string()));
+            }
+        }
     }
     for (i, d) in file.disturbances.iter().enumerate() {
         let at = |k: &str| format!("disturbances[{i}].{k}");

@@ -1,6 +1,8 @@
 use nalgebra::{Matrix3, Vector3};
 use quadsim_core::{AppliedInput, Measurement, Observer, VehicleParams, euler};
 
+use crate::filter::{lag_held_input, lag_linear_input};
+
 /// Which part of the dynamics an [`UnknownInputObserver`] watches.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ObserverLevel {
@@ -122,16 +124,16 @@ impl Observer for UnknownInputObserver {
         measurement: &Measurement,
         applied: &AppliedInput,
     ) -> Vector3<f64> {
-        let h = dt_s / self.tau_s;
-        let decay = (-h).exp();
-        let gain = 1.0 - decay;
-        let ramp = 1.0 - gain / h;
         let x = self.signal(measurement);
         let u = self.known_acceleration(measurement, applied);
-        self.signal_filtered = decay * self.signal_filtered
-            + gain * self.previous_signal
-            + ramp * (x - self.previous_signal);
-        self.input_filtered = decay * self.input_filtered + gain * u;
+        self.signal_filtered = lag_linear_input(
+            self.signal_filtered,
+            self.previous_signal,
+            x,
+            dt_s,
+            self.tau_s,
+        );
+        self.input_filtered = lag_held_input(self.input_filtered, u, dt_s, self.tau_s);
         self.previous_signal = x;
         self.estimate = (x - self.signal_filtered) / self.tau_s - self.input_filtered;
         self.estimate

@@ -1,0 +1,542 @@
+//! The UIO-based appointed-time funnel controller of Zhang, Shao et al. (2022).
+
+use nalgebra::{Matrix3, Vector3};
+use quadsim_core::{
+    Command, ControlInput, Controller, FlatOutput, Measurement, Observer, StartRefused, Telemetry,
+    VehicleParams, euler,
+};
+use serde::{Deserialize, Serialize};
+
+use crate::DirtyDerivative;
+use crate::funnel::{FunnelBoundary, FunnelError, funnel_variable};
+use crate::observer::{ObserverLevel, UnknownInputObserver};
+
+const AXES: [char; 3] = ['x', 'y', 'z'];
+
+/// Parameters of [`FunnelController`]; the defaults are the paper's Table 2 with the funnel sizes
+/// and differentiator of the spec's §8.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FunnelParams {
+    /// `k_1` (position, 1/s), per axis x, y, z.
+    pub k1: [f64; 3],
+    /// `k_2` (velocity, 1/s).
+    pub k2: [f64; 3],
+    /// `k_3` (attitude, 1/s), per φ, θ, ψ.
+    pub k3: [f64; 3],
+    /// `k_4` (Euler rate, 1/s).
+    pub k4: [f64; 3],
+    /// `τ_1`: position UIO filter constant, s.
+    pub tau_position_s: f64,
+    /// `τ_2`: attitude UIO filter constant, s.
+    pub tau_attitude_s: f64,
+    /// Funnel start width `ϕ_0` per axis, m.
+    pub phi0_m: [f64; 3],
+    /// Funnel final width `ϕ_∞` per axis, m.
+    pub phi_inf_m: [f64; 3],
+    /// Appointed time `T` per axis, s.
+    pub appointed_time_s: [f64; 3],
+    /// Funnel shape `ε` per axis, in (0, 1).
+    pub epsilon: [f64; 3],
+    /// Time constant `τ_c` of the dirty derivatives `s/(τ_c s + 1)` for `α̇_1`, `ṙ_Θ`, `α̇_3`, s.
+    pub differentiator_tau_s: f64,
+    /// Where `|e| ≥ (1 − δ)B` the error is clamped to `(1 − δ)B` in (20)–(23).
+    pub clamp_delta: f64,
+    /// Use the UIO estimates (false: `D̂ = 0`, to see what the observers buy).
+    pub use_observers: bool,
+}
+
+impl Default for FunnelParams {
+    fn default() -> Self {
+        Self {
+            k1: [1.2, 1.2, 1.1],
+            k2: [4.0, 4.0, 4.0],
+            k3: [6.0, 6.0, 6.0],
+            k4: [10.0, 10.0, 10.0],
+            tau_position_s: 0.02,
+            tau_attitude_s: 0.01,
+            phi0_m: [5.0, 6.0, 4.0],
+            phi_inf_m: [0.5, 0.5, 0.5],
+            appointed_time_s: [2.0, 2.0, 2.0],
+            epsilon: [0.5, 0.5, 0.5],
+            differentiator_tau_s: 0.01,
+            clamp_delta: 1e-3,
+            use_observers: true,
+        }
+    }
+}
+
+/// One of the sufficient gain conditions (33) of the paper, evaluated.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GainCondition {
+    /// `κ_p`, `κ_v`, `κ_e` or `κ_ω`.
+    pub name: &'static str,
+    /// The expression, in words.
+    pub expression: &'static str,
+    /// Its value.
+    pub value: f64,
+}
+
+impl GainCondition {
+    /// True when the condition holds (`value > 0`).
+    pub fn holds(&self) -> bool {
+        self.value > 0.0
+    }
+}
+
+/// A funnel violation: the first time an axis's error reached its boundary.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FunnelViolation {
+    /// When, s.
+    pub time_s: f64,
+    /// `x`, `y` or `z`.
+    pub axis: char,
+    /// `|e|` then, m.
+    pub error_m: f64,
+    /// `B` then, m.
+    pub bound_m: f64,
+}
+
+/// The unknown-input-observer based appointed-time funnel controller (Zhang, Shao et al., AST 126,
+/// 2022), as the spec resolves it:
+///
+/// ```text
+/// e = p − r,  z_i = e_i/√(B_i² − e_i²),  γ_i = B_i²/(B_i² − e_i²)^{3/2},  ζ_i = −e_i Ḃ_i/B_i
+/// α_1 = −k_1 γ⁻¹ z + ṙ − ζ                      (23)
+/// η_1 = v − α_1                                 (24)
+/// α_2 = −k_2 η_1 + α̇_1 − D̂_p                    (27)
+/// u_T = m‖α_2 + G_z‖,  r_φ = asin(m(α_x2 s r_ψ − α_y2 c r_ψ)/u_T),  r_θ = atan((α_x2 c r_ψ + α_y2 s r_ψ)/(α_z2 + g))
+/// α_3 = −k_3 (Θ − r_Θ) + ṙ_Θ                    (29)
+/// η_2 = Ψ(Θ) ω − α_3                            (30)
+/// u_ω = J Ψ⁻¹(−k_4 η_2 + α̇_3 − Ψ̇ ω) − J D̂_a      (31)
+/// ```
+/// `D̂_p`, `D̂_a` come from two [`UnknownInputObserver`]s fed with the measured state and the input
+/// actually applied. `α̇_1`, `ṙ_Θ`, `α̇_3` come from [`DirtyDerivative`]s with constant
+/// `differentiator_tau_s`; `Ψ̇` is exact, from `Θ` and `Θ̇ = Ψω`. The yaw error is wrapped to
+/// `(−π, π]`.
+///
+/// Where `|e_i| ≥ B_i` the funnel is violated: the error is clamped to `(1 − δ)B_i` so that
+/// nothing becomes NaN, the violation is counted and the first one kept with its time and axis.
+/// The `asin` argument is clamped to `[−1, 1]` and `α_z2 + g` kept ≥ 0.1 g; both are counted.
+#[derive(Debug, Clone)]
+pub struct FunnelController {
+    params: FunnelParams,
+    funnels: [FunnelBoundary; 3],
+    position_uio: UnknownInputObserver,
+    attitude_uio: UnknownInputObserver,
+    d_alpha1: DirtyDerivative,
+    d_r_theta: DirtyDerivative,
+    d_alpha3: DirtyDerivative,
+    vehicle: VehicleParams,
+    first_update: bool,
+    violation_steps: u64,
+    first_violation: Option<FunnelViolation>,
+    guard_clamps: u64,
+    out: Outputs,
+}
+
+/// What the last update computed, for telemetry.
+#[derive(Debug, Clone, Copy, Default)]
+struct Outputs {
+    bound_m: [f64; 3],
+    error_m: [f64; 3],
+    z: [f64; 3],
+    z_dot: [f64; 3],
+    d_hat_p: Vector3<f64>,
+    d_hat_a: Vector3<f64>,
+    thrust_n: f64,
+    torque_body: Vector3<f64>,
+    r_theta: Vector3<f64>,
+}
+
+impl FunnelController {
+    /// Validates the parameters and builds the controller.
+    pub fn new(params: FunnelParams) -> Result<Self, FunnelError> {
+        let funnel = |i: usize| {
+            FunnelBoundary::new(
+                AXES[i],
+                params.phi0_m[i],
+                params.phi_inf_m[i],
+                params.appointed_time_s[i],
+                params.epsilon[i],
+            )
+        };
+        let funnels = [funnel(0)?, funnel(1)?, funnel(2)?];
+        let positive = |field: &'static str, value: f64| {
+            if value.is_finite() && value > 0.0 {
+                Ok(())
+            } else {
+                Err(FunnelError::OutOfRange {
+                    axis: '-',
+                    field,
+                    value,
+                    allowed: "a finite number > 0".into(),
+                })
+            }
+        };
+        for (name, gains) in [
+            ("k1", params.k1),
+            ("k2", params.k2),
+            ("k3", params.k3),
+            ("k4", params.k4),
+        ] {
+            for g in gains {
+                positive(name, g)?;
+            }
+        }
+        positive("tau_position_s", params.tau_position_s)?;
+        positive("tau_attitude_s", params.tau_attitude_s)?;
+        positive("differentiator_tau_s", params.differentiator_tau_s)?;
+        if !(params.clamp_delta > 0.0 && params.clamp_delta < 1.0) {
+            return Err(FunnelError::OutOfRange {
+                axis: '-',
+                field: "clamp_delta",
+                value: params.clamp_delta,
+                allowed: "0 < clamp_delta < 1".into(),
+            });
+        }
+        Ok(Self {
+            params,
+            funnels,
+            position_uio: UnknownInputObserver::new(ObserverLevel::Position, params.tau_position_s),
+            attitude_uio: UnknownInputObserver::new(ObserverLevel::Attitude, params.tau_attitude_s),
+            d_alpha1: DirtyDerivative::new(params.differentiator_tau_s),
+            d_r_theta: DirtyDerivative::new(params.differentiator_tau_s),
+            d_alpha3: DirtyDerivative::new(params.differentiator_tau_s),
+            vehicle: VehicleParams::rigid_body(1.0, Matrix3::identity()),
+            first_update: true,
+            violation_steps: 0,
+            first_violation: None,
+            guard_clamps: 0,
+            out: Outputs::default(),
+        })
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &FunnelParams {
+        &self.params
+    }
+
+    /// The funnel of axis `i` (0 = x, 1 = y, 2 = z).
+    pub fn funnel(&self, i: usize) -> &FunnelBoundary {
+        &self.funnels[i]
+    }
+
+    /// Control updates during which at least one axis was at or beyond its boundary.
+    pub fn violation_steps(&self) -> u64 {
+        self.violation_steps
+    }
+
+    /// The first violation, if any.
+    pub fn first_violation(&self) -> Option<&FunnelViolation> {
+        self.first_violation.as_ref()
+    }
+
+    /// Updates at which the `asin` or thrust-direction guard had to clamp.
+    pub fn guard_clamps(&self) -> u64 {
+        self.guard_clamps
+    }
+
+    /// The gain conditions (33), evaluated at the tightest point the paper's proof allows to know
+    /// in advance: `γ` at its smallest value `1/ϕ_∞` (at `e = 0` after the appointed time) and the
+    /// Young's-inequality constant `δ → 0`. They are sufficient, not necessary: a failed one is a
+    /// warning, never a refusal.
+    pub fn gain_conditions(&self) -> Vec<GainCondition> {
+        let min = |a: [f64; 3]| a.iter().copied().fold(f64::INFINITY, f64::min);
+        let gamma_max = self
+            .params
+            .phi_inf_m
+            .iter()
+            .map(|phi| 1.0 / phi)
+            .fold(0.0, f64::max);
+        vec![
+            GainCondition {
+                name: "kappa_p",
+                expression: "λmin(k1) − λmax(γ)/2",
+                value: min(self.params.k1) - gamma_max / 2.0,
+            },
+            GainCondition {
+                name: "kappa_v",
+                expression: "λmin(k2) − λmax(γ)/2 − λmax(δ)/2 − 1/2",
+                value: min(self.params.k2) - gamma_max / 2.0 - 0.5,
+            },
+            GainCondition {
+                name: "kappa_e",
+                expression: "λmin(k3) − λmax(δ)/2 − 1/2",
+                value: min(self.params.k3) - 0.5,
+            },
+            GainCondition {
+                name: "kappa_omega",
+                expression: "λmin(k4) − 1",
+                value: min(self.params.k4) - 1.0,
+            },
+        ]
+    }
+}
+
+fn wrap_angle(a: f64) -> f64 {
+    let two_pi = 2.0 * std::f64::consts::PI;
+    let w = (a + std::f64::consts::PI).rem_euclid(two_pi) - std::f64::consts::PI;
+    if w <= -std::f64::consts::PI {
+        w + two_pi
+    } else {
+        w
+    }
+}
+
+/// `Ψ̇(Θ, Θ̇)`: the time derivative of the body-rate-to-Euler-rate matrix.
+fn psi_dot(rpy: &Vector3<f64>, rpy_dot: &Vector3<f64>) -> Matrix3<f64> {
+    let (sphi, cphi) = rpy.x.sin_cos();
+    let (sth, cth) = rpy.y.sin_cos();
+    let tth = sth / cth;
+    let sec2 = 1.0 / (cth * cth);
+    let d_phi = Matrix3::new(
+        0.0,
+        tth * cphi,
+        -tth * sphi,
+        0.0,
+        -sphi,
+        -cphi,
+        0.0,
+        cphi / cth,
+        -sphi / cth,
+    );
+    let d_theta = Matrix3::new(
+        0.0,
+        sphi * sec2,
+        cphi * sec2,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        sphi * sth * sec2,
+        cphi * sth * sec2,
+    );
+    d_phi * rpy_dot.x + d_theta * rpy_dot.y
+}
+
+impl Controller for FunnelController {
+    fn name(&self) -> &str {
+        "funnel"
+    }
+
+    fn check_start(
+        &self,
+        _vehicle: &VehicleParams,
+        initial: &Measurement,
+        reference: &FlatOutput,
+    ) -> Result<(), StartRefused> {
+        let e = initial.state.position_world - reference.position_world;
+        for i in 0..3 {
+            self.funnels[i]
+                .check_initial_error(AXES[i], e[i])
+                .map_err(|err| StartRefused {
+                    controller: "funnel".into(),
+                    reason: err.to_string(),
+                })?;
+        }
+        Ok(())
+    }
+
+    fn reset(&mut self, vehicle: &VehicleParams, initial: &Measurement) {
+        self.vehicle = vehicle.clone();
+        self.position_uio.reset(vehicle, initial);
+        self.attitude_uio.reset(vehicle, initial);
+        self.d_alpha1.reset();
+        self.d_r_theta.reset();
+        self.d_alpha3.reset();
+        self.first_update = true;
+        self.violation_steps = 0;
+        self.first_violation = None;
+        self.guard_clamps = 0;
+        self.out = Outputs::default();
+    }
+
+    fn update(&mut self, input: &ControlInput<'_>) -> Command {
+        let p = &self.params;
+        let dt = input.dt_s;
+        let m = input.measurement;
+        let s = &m.state;
+        let r = input.reference;
+        let t = m.time_s;
+        let g = self.vehicle.gravity_m_s2;
+        let mass = self.vehicle.mass_kg;
+        let inertia = self.vehicle.inertia_body;
+
+        // Observers: the first update has no period behind it.
+        let (d_hat_p, d_hat_a) = if self.first_update {
+            (Vector3::zeros(), Vector3::zeros())
+        } else {
+            (
+                self.position_uio.update(dt, m, input.applied),
+                self.attitude_uio.update(dt, m, input.applied),
+            )
+        };
+        self.first_update = false;
+        let (d_hat_p, d_hat_a) = if p.use_observers {
+            (d_hat_p, d_hat_a)
+        } else {
+            (Vector3::zeros(), Vector3::zeros())
+        };
+
+        // Position loop, per axis.
+        let e = s.position_world - r.position_world;
+        let e_dot = s.velocity_world - r.velocity_world;
+        let mut alpha1 = Vector3::zeros();
+        let mut violated = false;
+        for i in 0..3 {
+            let b = self.funnels[i].value(t);
+            let b_dot = self.funnels[i].derivative(t);
+            let fv = funnel_variable(e[i], b, b_dot, p.clamp_delta);
+            if e[i].abs() >= b {
+                violated = true;
+                if self.first_violation.is_none() {
+                    self.first_violation = Some(FunnelViolation {
+                        time_s: t,
+                        axis: AXES[i],
+                        error_m: e[i].abs(),
+                        bound_m: b,
+                    });
+                }
+            }
+            alpha1[i] = -p.k1[i] * fv.z / fv.gamma + r.velocity_world[i] - fv.zeta;
+            self.out.bound_m[i] = b;
+            self.out.error_m[i] = e[i];
+            self.out.z[i] = fv.z;
+            self.out.z_dot[i] = fv.gamma * (e_dot[i] + fv.zeta);
+        }
+        if violated {
+            self.violation_steps += 1;
+        }
+        let alpha1_dot = self.d_alpha1.update(dt, alpha1);
+        let eta1 = s.velocity_world - alpha1;
+        let k2 = Vector3::from(p.k2);
+        let alpha2 = -k2.component_mul(&eta1) + alpha1_dot - d_hat_p;
+
+        // Thrust and attitude references (inverse of (25)).
+        let mut a = alpha2 + Vector3::new(0.0, 0.0, g);
+        if a.z < 0.1 * g {
+            a.z = 0.1 * g;
+            self.guard_clamps += 1;
+        }
+        let thrust_n = mass * a.norm();
+        let (s_psi, c_psi) = r.yaw_rad.sin_cos();
+        let mut sin_phi = (a.x * s_psi - a.y * c_psi) / a.norm();
+        if sin_phi.abs() > 1.0 {
+            sin_phi = sin_phi.clamp(-1.0, 1.0);
+            self.guard_clamps += 1;
+        }
+        let r_theta = Vector3::new(
+            sin_phi.asin(),
+            ((a.x * c_psi + a.y * s_psi) / a.z).atan(),
+            r.yaw_rad,
+        );
+        let r_theta_dot = self.d_r_theta.update(dt, r_theta);
+
+        // Attitude loop.
+        let rpy = s.euler_rpy();
+        let mut e2 = rpy - r_theta;
+        e2.z = wrap_angle(e2.z);
+        let k3 = Vector3::from(p.k3);
+        let alpha3 = -k3.component_mul(&e2) + r_theta_dot;
+        let psi = euler::body_rates_to_euler_rates(&rpy);
+        let rpy_dot = psi * s.rates_body;
+        let eta2 = rpy_dot - alpha3;
+        let alpha3_dot = self.d_alpha3.update(dt, alpha3);
+        let k4 = Vector3::from(p.k4);
+        let psi_inv = euler::euler_rates_to_body_rates(&rpy);
+        let torque_body = inertia
+            * (psi_inv
+                * (-k4.component_mul(&eta2) + alpha3_dot - psi_dot(&rpy, &rpy_dot) * s.rates_body))
+            - inertia * d_hat_a;
+
+        self.out.d_hat_p = d_hat_p;
+        self.out.d_hat_a = d_hat_a;
+        self.out.thrust_n = thrust_n;
+        self.out.torque_body = torque_body;
+        self.out.r_theta = r_theta;
+        Command::ThrustTorque {
+            thrust_n,
+            torque_body,
+        }
+    }
+
+    fn telemetry(&self, out: &mut Telemetry) {
+        let o = &self.out;
+        const B: [&str; 3] = ["funnel_bound_x_m", "funnel_bound_y_m", "funnel_bound_z_m"];
+        const E: [&str; 3] = ["error_x_m", "error_y_m", "error_z_m"];
+        const Z: [&str; 3] = ["z_x", "z_y", "z_z"];
+        const ZD: [&str; 3] = ["z_dot_x", "z_dot_y", "z_dot_z"];
+        const DP: [&str; 3] = ["d_hat_p_x", "d_hat_p_y", "d_hat_p_z"];
+        const DA: [&str; 3] = ["d_hat_a_x", "d_hat_a_y", "d_hat_a_z"];
+        const RT: [&str; 3] = ["r_phi_rad", "r_theta_rad", "r_psi_rad"];
+        for i in 0..3 {
+            out.push(B[i], o.bound_m[i]);
+            out.push(E[i], o.error_m[i]);
+            out.push(Z[i], o.z[i]);
+            out.push(ZD[i], o.z_dot[i]);
+            out.push(DP[i], o.d_hat_p[i]);
+            out.push(DA[i], o.d_hat_a[i]);
+            out.push(RT[i], o.r_theta[i]);
+        }
+        out.push("u_thrust_n", o.thrust_n);
+        out.push("u_phi_nm", o.torque_body.x);
+        out.push("u_theta_nm", o.torque_body.y);
+        out.push("u_psi_nm", o.torque_body.z);
+        out.push("funnel_violation_steps", self.violation_steps as f64);
+        out.push("guard_clamps", self.guard_clamps as f64);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn psi_dot_matches_finite_differences() {
+        let rpy = Vector3::new(0.4, 0.3, 0.2);
+        let rate = Vector3::new(0.5, -0.7, 0.3);
+        let h = 1e-6;
+        let fd = (euler::body_rates_to_euler_rates(&(rpy + rate * h))
+            - euler::body_rates_to_euler_rates(&(rpy - rate * h)))
+            / (2.0 * h);
+        assert!((fd - psi_dot(&rpy, &rate)).norm() < 1e-8);
+    }
+
+    #[test]
+    fn yaw_errors_wrap() {
+        assert!((wrap_angle(3.0 * std::f64::consts::PI) - std::f64::consts::PI).abs() < 1e-12);
+        assert!((wrap_angle(-0.1) + 0.1).abs() < 1e-15);
+    }
+
+    #[test]
+    fn refuses_a_start_outside_the_funnel_naming_the_axis() {
+        let c = FunnelController::new(FunnelParams {
+            phi0_m: [0.5, 0.6, 0.4],
+            phi_inf_m: [0.05, 0.05, 0.05],
+            ..FunnelParams::default()
+        })
+        .unwrap();
+        let m = Measurement {
+            time_s: 0.0,
+            state: quadsim_core::VehicleState::at_rest(Vector3::new(-2.0, 0.1, 0.1)),
+        };
+        let r = FlatOutput::stationary(Vector3::zeros(), 0.0);
+        let err = c
+            .check_start(&VehicleParams::rigid_body(2.0, Matrix3::identity()), &m, &r)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("funnel x") && err.contains("|e(0)| = 2"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn paper_gains_satisfy_the_conditions_at_the_final_funnel_width() {
+        let c = FunnelController::new(FunnelParams::default()).unwrap();
+        for cond in c.gain_conditions() {
+            assert!(cond.holds(), "{cond:?}");
+        }
+    }
+}
