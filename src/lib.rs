@@ -11,6 +11,8 @@
 //! | [`trajectory`] | `quadsim-trajectory` | references |
 //! | [`sim`] | `quadsim-sim` | rapier and model backends, the simulation loop |
 //! | [`world`] | `quadsim-world` | world files |
+//! | [`log`] | `quadsim-log` | sinks: in-memory recording |
+//! | [`metrics`] | `quadsim-metrics` | the paper's Table 3 metrics |
 //!
 //! ```no_run
 //! use quadsim::core::NullSink;
@@ -25,6 +27,8 @@
 
 pub use quadsim_control as control;
 pub use quadsim_core as core;
+pub use quadsim_log as log;
+pub use quadsim_metrics as metrics;
 pub use quadsim_model as model;
 pub use quadsim_sim as sim;
 pub use quadsim_trajectory as trajectory;

@@ -7,6 +7,7 @@
 #![warn(missing_docs)]
 
 mod run;
+mod table3;
 
 use std::process::ExitCode;
 

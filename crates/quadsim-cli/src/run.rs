@@ -4,7 +4,8 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use clap::Args;
-use quadsim_core::NullSink;
+use quadsim_log::Recording;
+use quadsim_metrics::{MetricsDefinition, PaperMetrics};
 use quadsim_sim::BackendKind;
 use quadsim_world::Scenario;
 use serde::Serialize;
@@ -46,6 +47,32 @@ struct JsonSummary<'a> {
     rms_position_error_m: f64,
     saturated_steps: u64,
     final_position_world: [f64; 3],
+    metrics: JsonMetrics,
+}
+
+#[derive(Serialize)]
+struct JsonMetrics {
+    convergence_time_s: [f64; 3],
+    tracking_std_m: [f64; 3],
+    tracking_std_no_transient_m: [f64; 3],
+    control_effort: quadsim_metrics::ControlEffort,
+    funnel_violations: quadsim_metrics::FunnelViolations,
+    estimation_rms: std::collections::BTreeMap<String, f64>,
+    estimation: Vec<quadsim_metrics::EstimationError>,
+}
+
+impl From<&PaperMetrics> for JsonMetrics {
+    fn from(m: &PaperMetrics) -> Self {
+        Self {
+            convergence_time_s: m.convergence_time_s,
+            tracking_std_m: m.tracking_std_m,
+            tracking_std_no_transient_m: m.tracking_std_no_transient_m,
+            control_effort: m.control_effort,
+            funnel_violations: m.funnel_violations.clone(),
+            estimation_rms: m.estimation.iter().map(|e| (e.channel.clone(), e.rms)).collect(),
+            estimation: m.estimation.clone(),
+        }
+    }
 }
 
 pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
@@ -58,9 +85,18 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
     }
     let mut sim = scenario.simulation().map_err(Failure::bad_input)?;
     let controller = scenario.controller().name().to_string();
+    let mut recording = Recording::with_capacity(scenario.config.total_steps() as usize + 1);
     let summary = sim
-        .run(&mut NullSink)
+        .run(&mut recording)
         .with_context(|| format!("running {}", scenario.path.display()))?;
+    let funnels = scenario.funnels();
+    let metrics = PaperMetrics::compute(
+        &recording,
+        scenario.model.mass_kg(),
+        scenario.model.gravity_m_s2,
+        funnels.as_ref(),
+        &MetricsDefinition::default(),
+    );
     let rtf = summary.sim_time_s / summary.wall_time_s.max(1e-9);
     if args.json {
         let out = JsonSummary {
@@ -80,6 +116,7 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
             rms_position_error_m: summary.rms_position_error_m,
             saturated_steps: summary.saturated_steps,
             final_position_world: summary.final_position_world,
+            metrics: JsonMetrics::from(&metrics),
         };
         println!(
             "{}",
@@ -113,6 +150,23 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
             summary.max_position_error_m,
             summary.rms_position_error_m
         );
+        if let Some(funnels) = &funnels {
+            let v = &metrics.funnel_violations;
+            match (v.first_time_s, v.first_axis) {
+                (Some(t), Some(axis)) => println!(
+                    "funnel     VIOLATED: |e_{axis}| reached B_{axis} first at t = {t:.3} s; {} steps at or beyond the boundary (axes {:?})",
+                    v.count, v.axes
+                ),
+                _ => println!(
+                    "funnel     held: |e_i(t)| < B_i(t) on every axis for the whole run (B_∞ = {:.3}/{:.3}/{:.3} m at T = {:.2} s)",
+                    funnels[0].phi_inf_m(),
+                    funnels[1].phi_inf_m(),
+                    funnels[2].phi_inf_m(),
+                    funnels[0].appointed_time_s()
+                ),
+            }
+        }
+        crate::table3::print(&metrics, scenario.is_paper_world());
         if summary.saturated_steps > 0 {
             println!(
                 "rotor limits: command did not fit during {} steps",

@@ -144,6 +144,22 @@ impl Scenario {
         }
     }
 
+    /// The funnel of each axis, when the controller is the funnel controller.
+    pub fn funnels(&self) -> Option<[quadsim_control::FunnelBoundary; 3]> {
+        match &self.file.controller {
+            ControllerConfig::Funnel(params) => {
+                let c = FunnelController::new(*params).ok()?;
+                Some([*c.funnel(0), *c.funnel(1), *c.funnel(2)])
+            }
+            ControllerConfig::Geometric(_) => None,
+        }
+    }
+
+    /// True when the world flies the paper's reference (50), so the paper's Table 3 applies.
+    pub fn is_paper_world(&self) -> bool {
+        matches!(self.file.trajectory, TrajectoryConfig::PaperReference { .. })
+    }
+
     /// The reference trajectory.
     pub fn trajectory(&self) -> Box<dyn Trajectory> {
         match &self.file.trajectory {

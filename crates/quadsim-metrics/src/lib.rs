@@ -1,0 +1,13 @@
+//! # quadsim-metrics
+//!
+//! The metrics of the paper's Table 3 and its qualitative claims, computed from a run's
+//! [`quadsim_log::Recording`] with explicit definitions ([`MetricsDefinition`]; the paper defines
+//! neither the convergence band nor the interval of the standard deviation).
+#![warn(missing_docs)]
+
+mod paper_metrics;
+pub mod table3;
+
+pub use paper_metrics::{
+    ControlEffort, EstimationError, FunnelViolations, MetricsDefinition, PaperMetrics,
+};
