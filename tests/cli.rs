@@ -99,3 +99,102 @@ fn a_missing_world_file_exits_with_code_2() {
     assert_eq!(code, 2);
     assert!(stderr.contains("no_such_world.toml"), "{stderr}");
 }
+
+#[test]
+fn run_paper_case1_reports_table3_metrics_in_json_and_text() {
+    let (code, stdout, stderr) = quadsim(&[
+        "run",
+        "worlds/paper_case1.toml",
+        "--json",
+        "--backend",
+        "model",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    let m = &v["metrics"];
+    for key in [
+        "convergence_time_s",
+        "tracking_std_m",
+        "tracking_std_no_transient_m",
+    ] {
+        let a = m[key].as_array().unwrap_or_else(|| panic!("{key}"));
+        assert_eq!(a.len(), 3, "{key}");
+        assert!(a.iter().all(|x| x.as_f64().unwrap().is_finite()), "{key}");
+    }
+    for key in ["q_phi", "q_theta", "q_psi", "q_thrust"] {
+        assert!(m["control_effort"][key].as_f64().unwrap() > 0.0, "{key}");
+    }
+    assert_eq!(m["funnel_violations"]["count"], 0);
+    assert!(m["funnel_violations"]["first_time_s"].is_null());
+    assert!(
+        m["funnel_violations"]["axes"]
+            .as_array()
+            .unwrap()
+            .is_empty()
+    );
+    for channel in [
+        "position_x",
+        "position_y",
+        "position_z",
+        "attitude_phi",
+        "attitude_theta",
+        "attitude_psi",
+    ] {
+        assert!(
+            m["estimation_rms"][channel].as_f64().unwrap() > 0.0,
+            "{channel}"
+        );
+    }
+
+    let (code, stdout, _) = quadsim(&["run", "worlds/paper_case1.toml"]);
+    assert_eq!(code, 0);
+    assert!(stdout.contains("funnel     held"), "{stdout}");
+    assert!(
+        stdout.contains("convergence time (s)") && stdout.contains("1.7010"),
+        "{stdout}"
+    );
+    assert!(stdout.contains("[1] last time before 9 s"), "{stdout}");
+}
+
+#[test]
+fn run_reports_a_funnel_violation_with_time_and_axis() {
+    let (code, stdout, stderr) = quadsim(&[
+        "run",
+        "worlds/paper_strict_funnel.toml",
+        "--backend",
+        "model",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(
+        stdout.contains("funnel     VIOLATED: |e_y| reached B_y first at t = 9.0"),
+        "{stdout}"
+    );
+}
+
+#[test]
+fn a_start_outside_the_funnel_exits_with_code_2_naming_the_axis() {
+    let world = std::fs::read_to_string(common::repo().join("worlds/paper_case1.toml"))
+        .unwrap()
+        .replace("phi0_m = [5.0, 6.0, 4.0]", "phi0_m = [0.5, 0.6, 0.4]")
+        .replace(
+            "phi_inf_m = [0.5, 0.5, 0.5]",
+            "phi_inf_m = [0.05, 0.05, 0.05]",
+        )
+        .replace(
+            "../models/",
+            &format!("{}/models/", common::repo().display()),
+        );
+    let dir = std::env::temp_dir().join(format!("quadsim-cli-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("printed_funnel.toml");
+    std::fs::write(&path, world).unwrap();
+    let (code, _, stderr) = quadsim(&["run", path.to_str().unwrap()]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(
+        stderr.contains("printed_funnel.toml")
+            && stderr.contains("funnel x")
+            && stderr.contains("|e(0)| = 2"),
+        "{stderr}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

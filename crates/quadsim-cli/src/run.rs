@@ -48,6 +48,7 @@ struct JsonSummary<'a> {
     saturated_steps: u64,
     final_position_world: [f64; 3],
     metrics: JsonMetrics,
+    variants: Vec<JsonVariant>,
 }
 
 #[derive(Serialize)]
@@ -69,10 +70,63 @@ impl From<&PaperMetrics> for JsonMetrics {
             tracking_std_no_transient_m: m.tracking_std_no_transient_m,
             control_effort: m.control_effort,
             funnel_violations: m.funnel_violations.clone(),
-            estimation_rms: m.estimation.iter().map(|e| (e.channel.clone(), e.rms)).collect(),
+            estimation_rms: m
+                .estimation
+                .iter()
+                .map(|e| (e.channel.clone(), e.rms))
+                .collect(),
             estimation: m.estimation.clone(),
         }
     }
+}
+
+/// One flown scenario: its summary and metrics.
+struct Flight {
+    summary: quadsim_sim::RunSummary,
+    metrics: PaperMetrics,
+}
+
+fn fly(scenario: &Scenario) -> Result<Flight, Failure> {
+    let mut sim = scenario.simulation().map_err(Failure::bad_input)?;
+    let mut recording = Recording::with_capacity(scenario.config.total_steps() as usize + 1);
+    let summary = sim
+        .run(&mut recording)
+        .with_context(|| format!("running {}", scenario.path.display()))?;
+    let metrics = PaperMetrics::compute(
+        &recording,
+        scenario.model.mass_kg(),
+        scenario.model.gravity_m_s2,
+        scenario.funnels().as_ref(),
+        &MetricsDefinition::default(),
+    );
+    Ok(Flight { summary, metrics })
+}
+
+#[derive(Serialize)]
+struct JsonVariant {
+    name: String,
+    initial_position: [f64; 3],
+    outcome: &'static str,
+    convergence_time_s: [f64; 3],
+    funnel_violations: u64,
+    tracking_std_no_transient_m: [f64; 3],
+}
+
+fn variant_rows(variants: &[(Scenario, Flight)]) -> Vec<JsonVariant> {
+    variants
+        .iter()
+        .map(|(s, f)| {
+            let p = s.config.initial_state.position_world;
+            JsonVariant {
+                name: s.name.clone(),
+                initial_position: [p.x, p.y, p.z],
+                outcome: f.summary.outcome.kind(),
+                convergence_time_s: f.metrics.convergence_time_s,
+                funnel_violations: f.metrics.funnel_violations.count,
+                tracking_std_no_transient_m: f.metrics.tracking_std_no_transient_m,
+            }
+        })
+        .collect()
 }
 
 pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
@@ -83,20 +137,15 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
     for w in &scenario.warnings {
         eprintln!("{w}");
     }
-    let mut sim = scenario.simulation().map_err(Failure::bad_input)?;
+    let variants = scenario.variants().map_err(Failure::bad_input)?;
     let controller = scenario.controller().name().to_string();
-    let mut recording = Recording::with_capacity(scenario.config.total_steps() as usize + 1);
-    let summary = sim
-        .run(&mut recording)
-        .with_context(|| format!("running {}", scenario.path.display()))?;
+    let Flight { summary, metrics } = fly(&scenario)?;
+    let mut flown_variants = Vec::new();
+    for v in variants {
+        let flight = fly(&v)?;
+        flown_variants.push((v, flight));
+    }
     let funnels = scenario.funnels();
-    let metrics = PaperMetrics::compute(
-        &recording,
-        scenario.model.mass_kg(),
-        scenario.model.gravity_m_s2,
-        funnels.as_ref(),
-        &MetricsDefinition::default(),
-    );
     let rtf = summary.sim_time_s / summary.wall_time_s.max(1e-9);
     if args.json {
         let out = JsonSummary {
@@ -117,60 +166,86 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
             saturated_steps: summary.saturated_steps,
             final_position_world: summary.final_position_world,
             metrics: JsonMetrics::from(&metrics),
+            variants: variant_rows(&flown_variants),
         };
         println!(
             "{}",
             serde_json::to_string_pretty(&out).context("encoding the summary")?
         );
-    } else {
-        println!("world      {} ({})", scenario.name, scenario.path.display());
-        println!(
-            "vehicle    {} ({:.3} kg, {} rotors, {} actuators)",
-            scenario.model.name,
-            scenario.model.mass_kg(),
-            scenario.model.rotors.len(),
-            if scenario.model.has_limited_actuators() {
-                "limited"
-            } else {
-                "ideal"
-            }
-        );
-        println!(
-            "controller {controller}   backend {}",
-            scenario.config.backend
-        );
-        println!("outcome    {}", summary.outcome);
-        println!(
-            "flown      {:.3} s in {} steps, {:.3} s wall ({:.0}× real time)",
-            summary.sim_time_s, summary.steps, summary.wall_time_s, rtf
-        );
-        println!(
-            "position error: final {:.4} m, max {:.4} m, rms {:.4} m",
-            summary.final_position_error_m,
-            summary.max_position_error_m,
-            summary.rms_position_error_m
-        );
-        if let Some(funnels) = &funnels {
-            let v = &metrics.funnel_violations;
-            match (v.first_time_s, v.first_axis) {
-                (Some(t), Some(axis)) => println!(
-                    "funnel     VIOLATED: |e_{axis}| reached B_{axis} first at t = {t:.3} s; {} steps at or beyond the boundary (axes {:?})",
-                    v.count, v.axes
-                ),
-                _ => println!(
-                    "funnel     held: |e_i(t)| < B_i(t) on every axis for the whole run (B_∞ = {:.3}/{:.3}/{:.3} m at T = {:.2} s)",
-                    funnels[0].phi_inf_m(),
-                    funnels[1].phi_inf_m(),
-                    funnels[2].phi_inf_m(),
-                    funnels[0].appointed_time_s()
-                ),
-            }
+        return Ok(());
+    }
+    println!("world      {} ({})", scenario.name, scenario.path.display());
+    println!(
+        "vehicle    {} ({:.3} kg, {} rotors, {} actuators)",
+        scenario.model.name,
+        scenario.model.mass_kg(),
+        scenario.model.rotors.len(),
+        if scenario.model.has_limited_actuators() {
+            "limited"
+        } else {
+            "ideal"
         }
-        crate::table3::print(&metrics, scenario.is_paper_world());
-        if summary.saturated_steps > 0 {
+    );
+    println!(
+        "controller {controller}   backend {}",
+        scenario.config.backend
+    );
+    println!("outcome    {}", summary.outcome);
+    println!(
+        "flown      {:.3} s in {} steps, {:.3} s wall ({:.0}× real time)",
+        summary.sim_time_s, summary.steps, summary.wall_time_s, rtf
+    );
+    println!(
+        "position error: final {:.4} m, max {:.4} m, rms {:.4} m",
+        summary.final_position_error_m, summary.max_position_error_m, summary.rms_position_error_m
+    );
+    if let Some(funnels) = &funnels {
+        let v = &metrics.funnel_violations;
+        match (v.first_time_s, v.first_axis) {
+            (Some(t), Some(axis)) => println!(
+                "funnel     VIOLATED: |e_{axis}| reached B_{axis} first at t = {t:.3} s; {} steps at or beyond the boundary (axes {:?})",
+                v.count, v.axes
+            ),
+            _ => println!(
+                "funnel     held: |e_i(t)| < B_i(t) on every axis for the whole run (B_∞ = {:.3}/{:.3}/{:.3} m at T = {:.2} s)",
+                funnels[0].phi_inf_m(),
+                funnels[1].phi_inf_m(),
+                funnels[2].phi_inf_m(),
+                funnels[0].appointed_time_s()
+            ),
+        }
+    }
+    if summary.saturated_steps > 0 {
+        println!(
+            "rotor limits: the command did not fit during {} steps (desaturated: thrust, then roll/pitch, then yaw)",
+            summary.saturated_steps
+        );
+    }
+    crate::table3::print(&metrics, scenario.is_paper_world());
+    if !flown_variants.is_empty() {
+        println!();
+        println!(
+            "{:<12} {:>24} {:>12} {:>8} {:>8} {:>8} {:>10}",
+            "variant",
+            "initial position (m)",
+            "outcome",
+            "t_x (s)",
+            "t_y (s)",
+            "t_z (s)",
+            "violations"
+        );
+        for row in variant_rows(&flown_variants) {
+            let p = row.initial_position;
+            let t = row.convergence_time_s;
             println!(
-                "rotor limits: command did not fit during {} steps",
-                summary.saturated_steps
+                "{:<12} {:>24} {:>12} {:>8.3} {:>8.3} {:>8.3} {:>10}",
+                row.name,
+                format!("({:.1}, {:.1}, {:.1})", p[0], p[1], p[2]),
+                row.outcome,
+                t[0],
+                t[1],
+                t[2],
+                row.funnel_violations
             );
         }
     }

@@ -1,78 +1,90 @@
-//! The Table-3-style comparison printed by `quadsim run` on paper worlds.
+//! The Table-3-style comparison printed by `quadsim run`.
 
 use quadsim_metrics::{PaperMetrics, table3};
 
 const AXES: [&str; 3] = ["e_x", "e_y", "e_z"];
 
+/// Three rows (x, y, z) of one metric, with the published values beside when given.
+fn rows(label: &str, values: &[f64; 3], published: Option<[f64; 3]>) {
+    for (i, (axis, value)) in AXES.iter().zip(values).enumerate() {
+        let paper = published.map_or(String::new(), |p| format!("{:>10.4}", p[i]));
+        let label = if i == 0 { label } else { "" };
+        println!("{label:<38} {axis:>8} {value:>10.4} {paper}");
+    }
+}
+
 /// Prints the metrics; with `paper`, the paper's proposed-method column beside them.
 pub(crate) fn print(m: &PaperMetrics, paper: bool) {
-    let p = |v: f64| if paper { format!("{v:>10.4}") } else { format!("{:>10}", "") };
+    let published = |v: [f64; 3]| if paper { Some(v) } else { None };
     println!();
     println!(
-        "{:<34} {:>4} {:>10} {:>10}",
+        "{:<38} {:>8} {:>10} {:>10}",
         "metric",
         "axis",
         "quadsim",
         if paper { "paper" } else { "" }
     );
-    for i in 0..3 {
-        println!(
-            "{:<34} {:>4} {:>10.4} {}",
-            if i == 0 { "convergence time (s) [1]" } else { "" },
-            AXES[i],
-            m.convergence_time_s[i],
-            p(table3::PROPOSED_CONVERGENCE_TIME_S[i])
-        );
-    }
-    for i in 0..3 {
-        println!(
-            "{:<34} {:>4} {:>10.4} {}",
-            if i == 0 { "tracking std (m) [2]" } else { "" },
-            AXES[i],
-            m.tracking_std_m[i],
-            p(table3::PROPOSED_TRACKING_STD_M[i])
-        );
-    }
-    for i in 0..3 {
-        println!(
-            "{:<34} {:>4} {:>10.4} {:>10}",
-            if i == 0 { "tracking std w/o [8.9, 12] s (m) [3]" } else { "" },
-            AXES[i],
-            m.tracking_std_no_transient_m[i],
-            ""
-        );
-    }
+    rows(
+        "convergence time (s) [1]",
+        &m.convergence_time_s,
+        published(table3::PROPOSED_CONVERGENCE_TIME_S),
+    );
+    rows(
+        "tracking std (m) [2]",
+        &m.tracking_std_m,
+        published(table3::PROPOSED_TRACKING_STD_M),
+    );
+    rows(
+        "tracking std w/o [8.9, 12] s (m) [3]",
+        &m.tracking_std_no_transient_m,
+        None,
+    );
     let e = &m.control_effort;
-    for (name, value, published) in [
-        ("Q_phi", e.q_phi, Some(table3::PROPOSED_CONTROL_EFFORT[0])),
-        ("Q_theta", e.q_theta, Some(table3::PROPOSED_CONTROL_EFFORT[1])),
-        ("Q_psi", e.q_psi, Some(table3::PROPOSED_CONTROL_EFFORT[2])),
-        ("Q_T = ∫|u_T − mg|", e.q_thrust, None),
-    ] {
-        println!(
-            "{:<34} {:>4} {:>10.3} {}",
-            if name == "Q_phi" { "control effort ∫|u| dt [4]" } else { "" },
-            name,
-            value,
-            match published {
-                Some(v) if paper => format!("{v:>10.3}"),
-                _ => String::new(),
-            }
-        );
+    let q = table3::PROPOSED_CONTROL_EFFORT;
+    for (i, (name, value, published)) in [
+        ("Q_phi", e.q_phi, Some(q[0])),
+        ("Q_theta", e.q_theta, Some(q[1])),
+        ("Q_psi", e.q_psi, Some(q[2])),
+        ("Q_T", e.q_thrust, None),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let label = if i == 0 {
+            "control effort ∫|u| dt [4]"
+        } else {
+            ""
+        };
+        let published = match published {
+            Some(v) if paper => format!("{v:>10.3}"),
+            _ => String::new(),
+        };
+        println!("{label:<38} {name:>8} {value:>10.3} {published}");
     }
     if !m.estimation.is_empty() {
         println!();
-        println!("{:<34} {:>10} {:>10} {:>10}", "observer channel (after 1 s)", "rms err", "max err", "rms truth");
+        println!(
+            "{:<24} {:>10} {:>10} {:>10} {:>8} {:>14}",
+            "observer (after 1 s)", "rms err", "max err", "rms truth", "rel", "rel w/o [3]"
+        );
         for c in &m.estimation {
-            println!("{:<34} {:>10.4} {:>10.4} {:>10.4}", c.channel, c.rms, c.max, c.true_rms);
+            println!(
+                "{:<24} {:>10.4} {:>10.4} {:>10.4} {:>7.1}% {:>13.1}%",
+                c.channel,
+                c.rms,
+                c.max,
+                c.true_rms,
+                100.0 * c.rms / c.true_rms,
+                100.0 * c.rms_no_transient / c.true_rms_no_transient
+            );
         }
     }
     println!();
-    println!("[1] last time before 9 s at which |e_i| > 5 % of |e_i(0)|");
+    println!("[1] last time before 9 s at which |e_i| > max(5 % of |e_i(0)|, 1 cm)");
     println!("[2] standard deviation of e_i over [t_conv,i, end]");
     println!("[3] the same without the t = 9 s velocity-step transient, [8.9, 12] s");
     println!(
-        "[4] ∫|u_j| dt of the applied torques (N·m·s); the paper's Q_psi ≈ 101 matches ∫|u_T − mg| dt, \
-         not a yaw torque (spec §8)"
+        "[4] ∫|u_j| dt of the applied torques (N·m·s) and Q_T = ∫|u_T − mg| dt (N·s); the paper's \
+         Q_psi ≈ 101 matches Q_T, not a yaw torque (spec §8)"
     );
 }

@@ -129,22 +129,29 @@ impl LogSink for Recording {
         self.velocity_world.push(r.state.velocity_world);
         self.attitude.push(r.state.attitude);
         self.rates_body.push(r.state.rates_body);
-        self.reference_position_world.push(r.reference.position_world);
-        self.reference_velocity_world.push(r.reference.velocity_world);
+        self.reference_position_world
+            .push(r.reference.position_world);
+        self.reference_velocity_world
+            .push(r.reference.velocity_world);
         self.reference_yaw_rad.push(r.reference.yaw_rad);
         self.thrust_n.push(r.applied.thrust_n);
         self.torque_body.push(r.applied.torque_body);
         self.rotor_thrusts_n.push(r.applied.rotor_thrusts_n);
         self.disturbance_force_world.push(r.disturbance.force_world);
         self.disturbance_torque_body.push(r.disturbance.torque_body);
-        self.lumped_acceleration_world.push(r.lumped.acceleration_world);
+        self.lumped_acceleration_world
+            .push(r.lumped.acceleration_world);
         self.lumped_angular_acceleration_body
             .push(r.lumped.angular_acceleration_body);
         let entries = r.telemetry.entries();
         let same_layout = entries.len() == self.telemetry_names.len()
-            && entries.iter().zip(&self.telemetry_names).all(|((n, _), m)| n == m);
+            && entries
+                .iter()
+                .zip(&self.telemetry_names)
+                .all(|((n, _), m)| n == m);
         if same_layout {
-            self.telemetry_values.extend(entries.iter().map(|(_, v)| *v));
+            self.telemetry_values
+                .extend(entries.iter().map(|(_, v)| *v));
         } else {
             // A controller whose channels change: keep the first layout, NaN where absent.
             for name in &self.telemetry_names {

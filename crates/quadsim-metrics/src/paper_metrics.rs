@@ -7,6 +7,8 @@ use serde::Serialize;
 pub struct MetricsDefinition {
     /// Convergence band, as a fraction of `|e_i(0)|` (0.05: 5 % settling).
     pub settle_fraction: f64,
+    /// Smallest band, m (an axis that starts on its reference would otherwise have a band of 0).
+    pub settle_floor_m: f64,
     /// Convergence is sought before this time, s (the reference's velocity step at 9 s).
     pub settle_before_s: f64,
     /// The window left out of the transient-free standard deviation, s.
@@ -19,6 +21,7 @@ impl Default for MetricsDefinition {
     fn default() -> Self {
         Self {
             settle_fraction: 0.05,
+            settle_floor_m: 0.01,
             settle_before_s: 9.0,
             transient_window_s: [8.9, 12.0],
             estimation_after_s: 1.0,
@@ -63,6 +66,10 @@ pub struct EstimationError {
     pub max: f64,
     /// RMS of the truth (for scale).
     pub true_rms: f64,
+    /// RMS of estimate − truth with `transient_window_s` left out.
+    pub rms_no_transient: f64,
+    /// RMS of the truth with `transient_window_s` left out.
+    pub true_rms_no_transient: f64,
 }
 
 impl EstimationError {
@@ -75,8 +82,8 @@ impl EstimationError {
 /// The paper's Table 3 metrics of one run.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PaperMetrics {
-    /// Per axis: the last time before `settle_before_s` at which `|e_i| > settle_fraction·|e_i(0)|`
-    /// (0 if never), s.
+    /// Per axis: the last time before `settle_before_s` at which
+    /// `|e_i| > max(settle_fraction·|e_i(0)|, settle_floor_m)` (0 if never), s.
     pub convergence_time_s: [f64; 3],
     /// Per axis: the standard deviation of `e_i` over `[t_conv,i, end]`, m.
     pub tracking_std_m: [f64; 3],
@@ -118,18 +125,26 @@ impl PaperMetrics {
         let mut tracking_std_no_transient_m = [f64::NAN; 3];
         if let Some(e0) = errors.first() {
             for i in 0..3 {
-                let band = def.settle_fraction * e0[i].abs();
+                let band = (def.settle_fraction * e0[i].abs()).max(def.settle_floor_m);
                 convergence_time_s[i] = errors
                     .iter()
                     .zip(t)
                     .filter(|(e, time)| **time < def.settle_before_s && e[i].abs() > band)
                     .map(|(_, time)| *time)
                     .fold(0.0, f64::max);
-                let after = || errors.iter().zip(t).filter(|(_, time)| **time >= convergence_time_s[i]);
+                let after = || {
+                    errors
+                        .iter()
+                        .zip(t)
+                        .filter(|(_, time)| **time >= convergence_time_s[i])
+                };
                 tracking_std_m[i] = std_dev(after().map(|(e, _)| e[i]));
                 let [w0, w1] = def.transient_window_s;
-                tracking_std_no_transient_m[i] =
-                    std_dev(after().filter(|(_, time)| **time < w0 || **time > w1).map(|(e, _)| e[i]));
+                tracking_std_no_transient_m[i] = std_dev(
+                    after()
+                        .filter(|(_, time)| **time < w0 || **time > w1)
+                        .map(|(e, _)| e[i]),
+                );
             }
         }
 
@@ -193,15 +208,23 @@ impl PaperMetrics {
                 &rec.lumped_angular_acceleration_body
             };
             let (mut n, mut sq, mut max, mut true_sq) = (0.0, 0.0, 0.0f64, 0.0);
+            let (mut n_q, mut sq_q, mut true_sq_q) = (0.0f64, 0.0, 0.0);
+            let [w0, w1] = def.transient_window_s;
             for k in 0..rec.len() {
                 if t[k] < def.estimation_after_s {
                     continue;
                 }
                 let err = estimate[k] - truth[k][i];
+                let truth_sq = truth[k][i] * truth[k][i];
                 n += 1.0;
                 sq += err * err;
                 max = max.max(err.abs());
-                true_sq += truth[k][i] * truth[k][i];
+                true_sq += truth_sq;
+                if t[k] < w0 || t[k] > w1 {
+                    n_q += 1.0;
+                    sq_q += err * err;
+                    true_sq_q += truth_sq;
+                }
             }
             if n > 0.0 {
                 estimation.push(EstimationError {
@@ -209,6 +232,8 @@ impl PaperMetrics {
                     rms: (sq / n).sqrt(),
                     max,
                     true_rms: (true_sq / n).sqrt(),
+                    rms_no_transient: (sq_q / n_q.max(1.0)).sqrt(),
+                    true_rms_no_transient: (true_sq_q / n_q.max(1.0)).sqrt(),
                 });
             }
         }

@@ -36,6 +36,24 @@ pub struct WorldFile {
     /// External disturbances.
     #[serde(default)]
     pub disturbances: Vec<DisturbanceConfig>,
+    /// Further runs of the same world from other initial states (the paper's Fig. 5).
+    #[serde(default)]
+    pub variants: Vec<VariantConfig>,
+}
+
+/// One `[[variants]]` entry: the world flown again from another initial state.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VariantConfig {
+    /// A name for tables (default: `variant<N>`).
+    #[serde(default)]
+    pub name: Option<String>,
+    /// Initial position, world frame, m (default: the world's).
+    #[serde(default)]
+    pub initial_position: Option<[f64; 3]>,
+    /// Initial roll, pitch, yaw, rad (default: the world's).
+    #[serde(default)]
+    pub initial_rpy: Option<[f64; 3]>,
 }
 
 /// `[vehicle]`.

@@ -12,6 +12,6 @@ mod scenario;
 pub use error::WorldError;
 pub use file::{
     ActuatorsConfig, BoundsConfig, ControllerConfig, DisturbanceConfig, InitialConfig, RunConfig,
-    TrajectoryConfig, VehicleConfig, WindConfig, WorldFile,
+    TrajectoryConfig, VariantConfig, VehicleConfig, WindConfig, WorldFile,
 };
 pub use scenario::Scenario;

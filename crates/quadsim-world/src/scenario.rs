@@ -128,6 +128,40 @@ impl Scenario {
         })
     }
 
+    /// The world's `[[variants]]`, each a scenario of its own (same world, other initial state),
+    /// checked like the world itself.
+    pub fn variants(&self) -> Result<Vec<Scenario>, WorldError> {
+        let mut out = Vec::new();
+        for (i, v) in self.file.variants.iter().enumerate() {
+            let invalid = |field: &str, value: String, reason: &str| WorldError::Invalid {
+                path: self.path.clone(),
+                field: format!("variants[{i}].{field}"),
+                value,
+                reason: reason.to_string(),
+            };
+            let mut s = self.clone();
+            s.name = v.name.clone().unwrap_or_else(|| format!("variant{i}"));
+            if let Some(p) = &v.initial_position {
+                finite3("initial_position", p, &invalid)?;
+                s.config.initial_state.position_world = vector(p);
+            }
+            if let Some(rpy) = &v.initial_rpy {
+                finite3("initial_rpy", rpy, &invalid)?;
+                s.config.initial_state.attitude = euler::quaternion_from_rpy(&vector(rpy));
+            }
+            s.config.validate().map_err(|e| {
+                invalid(
+                    "initial_position",
+                    format!("{:?}", v.initial_position),
+                    &e.to_string(),
+                )
+            })?;
+            s.file.variants.clear();
+            out.push(s);
+        }
+        Ok(out)
+    }
+
     /// Switches the dynamics backend (the CLI's `--backend`).
     pub fn set_backend(&mut self, backend: BackendKind) {
         self.config.backend = backend;
@@ -157,7 +191,10 @@ impl Scenario {
 
     /// True when the world flies the paper's reference (50), so the paper's Table 3 applies.
     pub fn is_paper_world(&self) -> bool {
-        matches!(self.file.trajectory, TrajectoryConfig::PaperReference { .. })
+        matches!(
+            self.file.trajectory,
+            TrajectoryConfig::PaperReference { .. }
+        )
     }
 
     /// The reference trajectory.
@@ -230,7 +267,12 @@ impl Scenario {
             self.trajectory(),
             self.disturbances(),
         )
-        .map_err(|e| sim_error(&self.path, &self.file, e))
+        .map_err(|e| {
+            let mut file = self.file.clone();
+            let p = self.config.initial_state.position_world;
+            file.initial.position = [p.x, p.y, p.z];
+            sim_error(&self.path, &file, e)
+        })
     }
 }
 
@@ -254,7 +296,10 @@ fn sim_error(path: &Path, file: &WorldFile, e: SimError) -> WorldError {
         SimError::SingularInitialAttitude => {
             ("initial.rpy".into(), format!("{:?}", file.initial.rpy))
         }
-        SimError::StartRefused(r) => ("initial.position".into(), r.reason.clone()),
+        SimError::StartRefused(_) => (
+            "initial.position".into(),
+            format!("{:?}", file.initial.position),
+        ),
         SimError::Log(_) => ("log".into(), String::new()),
     };
     WorldError::Invalid {
