@@ -137,6 +137,9 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
     for w in &scenario.warnings {
         eprintln!("{w}");
     }
+    for w in scenario.controller_warnings() {
+        eprintln!("{w}");
+    }
     let variants = scenario.variants().map_err(Failure::bad_input)?;
     let controller = scenario.controller().name().to_string();
     let Flight { summary, metrics } = fly(&scenario)?;

@@ -189,6 +189,31 @@ impl Scenario {
         }
     }
 
+    /// Warnings about the controller's configuration: for the funnel controller, the paper's
+    /// sufficient gain conditions (33) that do not hold (it flies anyway).
+    pub fn controller_warnings(&self) -> Vec<String> {
+        match &self.file.controller {
+            ControllerConfig::Funnel(params) => FunnelController::new(*params)
+                .map(|c| {
+                    c.gain_conditions()
+                        .into_iter()
+                        .filter(|g| !g.holds())
+                        .map(|g| {
+                            format!(
+                                "{}: warning: gain condition (33) {} = {} = {:.3} is not > 0 (sufficient, not necessary: flying anyway)",
+                                self.path.display(),
+                                g.name,
+                                g.expression,
+                                g.value
+                            )
+                        })
+                        .collect()
+                })
+                .unwrap_or_default(),
+            ControllerConfig::Geometric(_) => Vec::new(),
+        }
+    }
+
     /// True when the world flies the paper's reference (50), so the paper's Table 3 applies.
     pub fn is_paper_world(&self) -> bool {
         matches!(

@@ -1,0 +1,87 @@
+//! One `FunnelController::update` (both UIO updates included) and one geometric-controller update,
+//! on inputs of the paper's Case 1; and one closed-loop physics step of Case 1 on the model
+//! backend.
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use nalgebra::Vector3;
+use quadsim::control::{FunnelController, FunnelParams, GeometricController, GeometricGains};
+use quadsim::core::{
+    AppliedInput, ControlInput, Controller, Measurement, RotorVec, Trajectory, VehicleState, euler,
+};
+use quadsim::sim::BackendKind;
+use quadsim::trajectory::PaperReference;
+use quadsim::world::Scenario;
+
+fn controller_update(c: &mut Criterion) {
+    let params = quadsim::core::VehicleParams::rigid_body(
+        2.0,
+        nalgebra::Matrix3::from_diagonal(&Vector3::new(0.16, 0.16, 0.32)),
+    );
+    let state = VehicleState {
+        position_world: Vector3::new(-1.2, 2.1, 1.5),
+        velocity_world: Vector3::new(0.8, -1.1, 1.9),
+        attitude: euler::quaternion_from_rpy(&Vector3::new(0.2, 0.15, 0.05)),
+        rates_body: Vector3::new(0.3, -0.2, 0.1),
+    };
+    let reference = PaperReference::printed().sample(0.5);
+    let applied = AppliedInput {
+        rotor_thrusts_n: RotorVec::splat(4, 5.0),
+        thrust_n: 20.0,
+        torque_body: Vector3::new(0.1, -0.05, 0.01),
+    };
+    let mut group = c.benchmark_group("controller_update");
+    let mut controllers: Vec<Box<dyn Controller>> = vec![
+        Box::new(FunnelController::new(FunnelParams::default()).unwrap()),
+        Box::new(GeometricController::new(GeometricGains::default())),
+    ];
+    for controller in &mut controllers {
+        let initial = Measurement { time_s: 0.0, state };
+        controller.reset(&params, &initial);
+        let mut t = 0.0;
+        let name = controller.name().to_string();
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                t += 1e-3;
+                let m = Measurement {
+                    time_s: t % 2.0,
+                    state,
+                };
+                let input = ControlInput {
+                    dt_s: 1e-3,
+                    measurement: &m,
+                    reference: &reference,
+                    applied: &applied,
+                };
+                black_box(controller.update(black_box(&input)))
+            })
+        });
+    }
+    group.finish();
+
+    let mut s = Scenario::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/worlds/paper_case1.toml"
+    ))
+    .unwrap();
+    s.set_backend(BackendKind::Model);
+    s.config.duration_s = 1.0e5;
+    let mut sim = s.simulation().unwrap();
+    c.bench_function("physics_step/paper_case1/closed_loop_model", |b| {
+        b.iter(|| black_box(sim.step()))
+    });
+    let mut s = Scenario::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/worlds/paper_case1.toml"
+    ))
+    .unwrap();
+    s.config.duration_s = 1.0e5;
+    let mut sim = s.simulation().unwrap();
+    c.bench_function("physics_step/paper_case1/closed_loop_rapier", |b| {
+        b.iter(|| black_box(sim.step()))
+    });
+}
+
+criterion_group!(benches, controller_update);
+criterion_main!(benches);
