@@ -205,13 +205,19 @@ fn failed_gain_conditions_are_warnings_not_refusals() {
         .unwrap()
         .replace("k4 = [10.0, 10.0, 10.0]", "k4 = [0.9, 10.0, 10.0]")
         .replace("duration_s = 40.0", "duration_s = 1.0")
-        .replace("../models/", &format!("{}/models/", common::repo().display()));
+        .replace(
+            "../models/",
+            &format!("{}/models/", common::repo().display()),
+        );
     let dir = std::env::temp_dir().join(format!("quadsim-gain-test-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("weak_k4.toml");
     std::fs::write(&path, world).unwrap();
     let (code, _, stderr) = quadsim(&["run", path.to_str().unwrap(), "--json"]);
     assert_eq!(code, 0, "{stderr}");
-    assert!(stderr.contains("kappa_omega") && stderr.contains("not > 0"), "{stderr}");
+    assert!(
+        stderr.contains("kappa_omega") && stderr.contains("not > 0"),
+        "{stderr}"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -1,7 +1,8 @@
 //! quadsim's loop allocates nothing per physics step: counted with a global allocator over 2 000
 //! steps after a warm-up. The model backend allocates nothing at all; on rapier, the closed loop
-//! allocates exactly as often as the bare rapier step does (rapier 0.36's pipeline itself makes a
-//! few small allocations per step, outside quadsim's control).
+//! allocates exactly as often as a bare rapier step whose body has its force set (rapier 0.36
+//! allocates inside its own step: its pipeline twice, and once more for its change tracking
+//! whenever a body is touched, which applying forces must do; quadsim adds nothing).
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -59,7 +60,11 @@ fn allocations_per_step(backend: BackendKind) -> f64 {
 fn allocations_per_bare_rapier_step() -> f64 {
     let scenario = hover_world();
     let mut bare = RapierBackend::new(&scenario.model, &scenario.config.initial_state, 1e-3);
-    allocations_per_call(|| bare.step_bare())
+    let hover = nalgebra::Vector3::new(0.0, 0.0, 2.0 * 9.81);
+    allocations_per_call(|| {
+        bare.hold_force_world(&hover);
+        bare.step_bare()
+    })
 }
 
 #[test]
@@ -69,7 +74,7 @@ fn the_simulation_loop_does_not_allocate_per_step() {
     let rapier = allocations_per_step(BackendKind::Rapier);
     let bare = allocations_per_bare_rapier_step();
     println!(
-        "allocations per step: model backend {model}, rapier closed loop {rapier}, bare rapier step {bare}"
+        "allocations per step: model backend {model}, rapier closed loop {rapier}, bare rapier step with its force set {bare}"
     );
     assert_eq!(
         model, 0.0,

@@ -153,12 +153,20 @@ impl RapierBackend {
         self.world.step();
     }
 
-    /// One rapier step with no quadsim forces applied (the cost of the bare physics).
+    /// One rapier step and nothing else: no quadsim forces are computed, and whatever user force
+    /// rapier holds stays (rapier keeps forces until reset). With
+    /// [`RapierBackend::hold_force_world`] this is the cost of the bare physics of a hovering body.
     pub fn step_bare(&mut self) {
+        self.world.step();
+    }
+
+    /// Replaces the body's user force by `force_world` (N), which rapier then applies at every
+    /// step until the next reset (for benchmarks of the bare step, e.g. with `m g` upwards).
+    pub fn hold_force_world(&mut self, force_world: &Vector3<f64>) {
         let rb = &mut self.world.bodies[self.body];
         rb.reset_forces(false);
         rb.reset_torques(false);
-        self.world.step();
+        rb.add_force(to_glam(force_world), false);
     }
 
     /// The rapier world, for adding obstacles or queries.
