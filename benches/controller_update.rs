@@ -37,17 +37,14 @@ fn controller_update(c: &mut Criterion) {
         Box::new(GeometricController::new(GeometricGains::default())),
     ];
     for controller in &mut controllers {
-        let initial = Measurement { time_s: 0.0, state };
+        let initial = Measurement::new(0.0, state);
         controller.reset(&params, &initial);
         let mut t = 0.0;
         let name = controller.name().to_string();
         group.bench_function(name, |b| {
             b.iter(|| {
                 t += 1e-3;
-                let m = Measurement {
-                    time_s: t % 2.0,
-                    state,
-                };
+                let m = Measurement::new(t % 2.0, state);
                 let input = ControlInput {
                     dt_s: 1e-3,
                     measurement: &m,

@@ -517,10 +517,10 @@ mod tests {
             ..FunnelParams::default()
         })
         .unwrap();
-        let m = Measurement {
-            time_s: 0.0,
-            state: quadsim_core::VehicleState::at_rest(Vector3::new(-2.0, 0.1, 0.1)),
-        };
+        let m = Measurement::new(
+            0.0,
+            quadsim_core::VehicleState::at_rest(Vector3::new(-2.0, 0.1, 0.1)),
+        );
         let r = FlatOutput::stationary(Vector3::zeros(), 0.0);
         let err = c
             .check_start(&VehicleParams::rigid_body(2.0, Matrix3::identity()), &m, &r)

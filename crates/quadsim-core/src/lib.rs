@@ -36,7 +36,7 @@ pub use log_sink::{LogError, LogSink, NullSink, StepRecord};
 pub use lumped::LumpedDisturbance;
 pub use measurement::Measurement;
 pub use observer::Observer;
-pub use rotor_vec::{MAX_ROTORS, RotorVec};
+pub use rotor_vec::{FixedVec, MAX_RANGES, MAX_ROTORS, RangeVec, RotorVec};
 pub use state::VehicleState;
 pub use telemetry::Telemetry;
 pub use trajectory::Trajectory;

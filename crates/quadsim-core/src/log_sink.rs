@@ -1,6 +1,8 @@
 use std::path::PathBuf;
 
-use crate::{AppliedInput, FlatOutput, LumpedDisturbance, Telemetry, VehicleState, Wrench};
+use crate::{
+    AppliedInput, FlatOutput, LumpedDisturbance, RangeVec, Telemetry, VehicleState, Wrench,
+};
 
 /// Everything known about one physics step, for logging. Borrowed: a sink copies what it keeps.
 #[derive(Debug, Clone, Copy)]
@@ -20,6 +22,8 @@ pub struct StepRecord<'a> {
     pub disturbance: &'a Wrench,
     /// The true lumped disturbance at this step (ground truth).
     pub lumped: &'a LumpedDisturbance,
+    /// Range-finder readings, m (empty without a range finder).
+    pub ranges_m: &'a RangeVec,
     /// The controller's latest telemetry.
     pub telemetry: &'a Telemetry,
 }

@@ -3,22 +3,36 @@ use std::ops::{Index, IndexMut};
 /// The largest number of rotors a vehicle may have (an octocopter).
 pub const MAX_ROTORS: usize = 8;
 
-/// One value per rotor (thrust in N, speed, …) without a heap allocation, so commands can be made
-/// and copied every physics step for free.
+/// The largest number of range-finder beams on a vehicle.
+pub const MAX_RANGES: usize = 16;
+
+/// One value per rotor (thrust in N, speed, …).
+pub type RotorVec = FixedVec<MAX_ROTORS>;
+
+/// One reading per range-finder beam, m.
+pub type RangeVec = FixedVec<MAX_RANGES>;
+
+/// Up to `N` numbers without a heap allocation, so commands and readings can be made and copied
+/// every physics step for free.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RotorVec {
-    values: [f64; MAX_ROTORS],
+pub struct FixedVec<const N: usize> {
+    values: [f64; N],
     len: usize,
 }
 
-impl RotorVec {
-    /// `len` zeros. Panics if `len > MAX_ROTORS` (vehicle models are validated against that).
+impl<const N: usize> FixedVec<N> {
+    /// `len` zeros. Panics if `len > N` (vehicle models and sensors are validated against that).
     pub fn zeros(len: usize) -> Self {
-        assert!(len <= MAX_ROTORS, "at most {MAX_ROTORS} rotors, got {len}");
+        assert!(len <= N, "at most {N} values, got {len}");
         Self {
-            values: [0.0; MAX_ROTORS],
+            values: [0.0; N],
             len,
         }
+    }
+
+    /// An empty vector.
+    pub fn new() -> Self {
+        Self::zeros(0)
     }
 
     /// `len` copies of `value`.
@@ -28,19 +42,19 @@ impl RotorVec {
         v
     }
 
-    /// The values of a slice. Panics if it has more than `MAX_ROTORS` entries.
+    /// The values of a slice. Panics if it has more than `N` entries.
     pub fn from_slice(values: &[f64]) -> Self {
         let mut v = Self::zeros(values.len());
         v.as_mut_slice().copy_from_slice(values);
         v
     }
 
-    /// Number of rotors.
+    /// Number of values.
     pub fn len(&self) -> usize {
         self.len
     }
 
-    /// True for a vector of no rotors.
+    /// True for a vector of no values.
     pub fn is_empty(&self) -> bool {
         self.len == 0
     }
@@ -71,14 +85,20 @@ impl RotorVec {
     }
 }
 
-impl Index<usize> for RotorVec {
+impl<const N: usize> Default for FixedVec<N> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<const N: usize> Index<usize> for FixedVec<N> {
     type Output = f64;
     fn index(&self, i: usize) -> &f64 {
         &self.as_slice()[i]
     }
 }
 
-impl IndexMut<usize> for RotorVec {
+impl<const N: usize> IndexMut<usize> for FixedVec<N> {
     fn index_mut(&mut self, i: usize) -> &mut f64 {
         &mut self.as_mut_slice()[i]
     }

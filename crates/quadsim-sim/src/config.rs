@@ -1,7 +1,9 @@
+use std::sync::Arc;
+
 use nalgebra::Vector3;
 use quadsim_core::VehicleState;
 
-use crate::{BackendKind, SimError};
+use crate::{BackendKind, Environment, SimError};
 
 /// An axis-aligned box the vehicle must stay inside; leaving it ends the run with
 /// [`crate::Outcome::FlyAway`].
@@ -42,6 +44,8 @@ pub struct SimulationConfig {
     /// Adds the gyroscopic term `−J⁻¹(ω × Jω)` to the model backend (model (1) omits it; rapier
     /// always has it).
     pub model_gyroscopic: bool,
+    /// Obstacles, collision policy and sensors (shared between runs).
+    pub environment: Arc<Environment>,
 }
 
 impl SimulationConfig {
@@ -57,6 +61,7 @@ impl SimulationConfig {
             wind_world: Vector3::zeros(),
             rotors_start_at_hover: true,
             model_gyroscopic: false,
+            environment: Arc::new(Environment::default()),
         }
     }
 

@@ -38,6 +38,14 @@ pub enum SimError {
     /// The controller refuses the initial state.
     #[error(transparent)]
     StartRefused(#[from] StartRefused),
+    /// An obstacle parry cannot use (a degenerate mesh).
+    #[error("obstacle {obstacle}: {message}")]
+    BadObstacle {
+        /// The obstacle's name.
+        obstacle: String,
+        /// What parry said.
+        message: String,
+    },
     /// A log sink failed.
     #[error(transparent)]
     Log(#[from] LogError),

@@ -13,6 +13,15 @@ pub enum Outcome {
         /// Where it was seen: `"controller command"` or `"vehicle state"`.
         what: &'static str,
     },
+    /// The vehicle touched an obstacle (with `on_collision = "stop"`).
+    Collision {
+        /// When, s.
+        time_s: f64,
+        /// The obstacle's name.
+        obstacle: String,
+        /// A contact point, world frame, m.
+        point_world: [f64; 3],
+    },
     /// The vehicle left the world bounds.
     FlyAway {
         /// When, s.
@@ -29,6 +38,7 @@ impl Outcome {
             Outcome::Completed => "completed",
             Outcome::NonFinite { .. } => "non_finite",
             Outcome::FlyAway { .. } => "fly_away",
+            Outcome::Collision { .. } => "collision",
         }
     }
 }
@@ -40,6 +50,15 @@ impl std::fmt::Display for Outcome {
             Outcome::NonFinite { time_s, what } => {
                 write!(f, "non_finite: {what} not finite at t = {time_s:.3} s")
             }
+            Outcome::Collision {
+                time_s,
+                obstacle,
+                point_world: p,
+            } => write!(
+                f,
+                "collision: hit {obstacle} at t = {time_s:.3} s at ({:.2}, {:.2}, {:.2}) m",
+                p[0], p[1], p[2]
+            ),
             Outcome::FlyAway {
                 time_s,
                 position_world: p,

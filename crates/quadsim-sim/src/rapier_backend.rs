@@ -3,8 +3,8 @@ use quadsim_core::VehicleState;
 use quadsim_model::{CollisionGeometry, VehicleModel};
 use rapier3d_f64::prelude::*;
 
-use crate::ExternalForces;
 use crate::convert::{from_glam, pose_to_glam, rotation_from_glam, rotation_to_glam, to_glam};
+use crate::{ExternalForces, Obstacle};
 
 /// The vehicle as a rapier rigid body in a rapier world.
 ///
@@ -15,6 +15,7 @@ use crate::convert::{from_glam, pose_to_glam, rotation_from_glam, rotation_to_gl
 pub struct RapierBackend {
     world: PhysicsWorld,
     body: RigidBodyHandle,
+    vehicle_colliders: Vec<ColliderHandle>,
     /// Rotor hub positions in the body frame (glam), cached.
     rotor_positions: Vec<Vector>,
     /// Reaction torque about body +z per newton of each rotor's thrust, m.
@@ -86,6 +87,7 @@ impl RapierBackend {
             .gyroscopic_forces_enabled(true)
             .build();
         let body = world.insert_body(body);
+        let mut vehicle_colliders = Vec::new();
         for shape in &model.collision {
             let collider = collider_for(&shape.geometry).density(0.0).build();
             let local = pose_to_glam(&shape.pose_body) * *collider.position();
@@ -93,11 +95,12 @@ impl RapierBackend {
                 .position(local)
                 .density(0.0)
                 .build();
-            world.insert_collider(collider, Some(body));
+            vehicle_colliders.push(world.insert_collider(collider, Some(body)));
         }
         Self {
             world,
             body,
+            vehicle_colliders,
             rotor_positions: model
                 .rotors
                 .iter()
@@ -167,6 +170,84 @@ impl RapierBackend {
         rb.reset_forces(false);
         rb.reset_torques(false);
         rb.add_force(to_glam(force_world), false);
+    }
+
+    /// Adds fixed obstacles (collider user data: the obstacle's index + 1) and detects the
+    /// contacts of the initial state. An error names an obstacle whose mesh parry rejects.
+    pub fn add_obstacles(&mut self, obstacles: &[Obstacle]) -> Result<(), (String, String)> {
+        for (i, o) in obstacles.iter().enumerate() {
+            let (shape, pose) = o.parry_shape().map_err(|e| (o.name.clone(), e))?;
+            let collider = ColliderBuilder::new(shape)
+                .position(pose)
+                .friction(o.friction)
+                .restitution(o.restitution)
+                .user_data(i as u128 + 1)
+                .build();
+            self.world.insert_collider(collider, None);
+        }
+        self.world.detect_collisions(&(), &());
+        Ok(())
+    }
+
+    /// Calls `f(obstacle index, contact point in the world, depth)` for every contact point between
+    /// the vehicle and an obstacle whose distance is at most `max_distance_m` (0: touching or
+    /// penetrating), from rapier's narrow phase.
+    pub fn for_each_contact(
+        &self,
+        max_distance_m: f64,
+        mut f: impl FnMut(usize, Vector3<f64>, f64),
+    ) {
+        for &handle in &self.vehicle_colliders {
+            for pair in self.world.narrow_phase.contact_pairs_with(handle) {
+                let (other, vehicle_is_first) = if pair.collider1 == handle {
+                    (pair.collider2, true)
+                } else {
+                    (pair.collider1, false)
+                };
+                let Some(other_collider) = self.world.colliders.get(other) else {
+                    continue;
+                };
+                let index = other_collider.user_data;
+                if index == 0 {
+                    continue;
+                }
+                let (c1, c2) = (pair.collider1, pair.collider2);
+                for manifold in pair.manifolds() {
+                    for point in &manifold.points {
+                        if point.dist <= max_distance_m {
+                            let (collider, local) = if vehicle_is_first {
+                                (c1, point.local_p1)
+                            } else {
+                                (c2, point.local_p2)
+                            };
+                            let world_point = self.world.colliders[collider]
+                                .position()
+                                .transform_point(local);
+                            f(
+                                (index - 1) as usize,
+                                from_glam(world_point),
+                                (-point.dist).max(0.0),
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// Range along a ray from `origin_world` in the unit direction `direction_world` to the nearest
+    /// obstacle (the vehicle excluded), capped at `max_range_m`.
+    pub fn cast_ray(
+        &self,
+        origin_world: &Vector3<f64>,
+        direction_world: &Vector3<f64>,
+        max_range_m: f64,
+    ) -> f64 {
+        let ray = Ray::new(to_glam(origin_world), to_glam(direction_world));
+        let filter = QueryFilter::default().exclude_rigid_body(self.body);
+        self.world
+            .cast_ray(&ray, max_range_m, true, filter)
+            .map_or(max_range_m, |(_, toi)| toi)
     }
 
     /// The rapier world, for adding obstacles or queries.

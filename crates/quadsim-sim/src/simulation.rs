@@ -7,32 +7,12 @@ use quadsim_core::{
 };
 use quadsim_model::VehicleModel;
 
+use crate::dynamics::Dynamics;
+use crate::surroundings::Surroundings;
 use crate::{
     Actuators, BackendKind, ExternalForces, ModelBackend, Outcome, RapierBackend, RunSummary,
     SimError, SimulationConfig,
 };
-
-/// The dynamics of a run, chosen per run (enum dispatch: no virtual call per step).
-enum Dynamics {
-    Rapier(Box<RapierBackend>),
-    Model(Box<ModelBackend>),
-}
-
-impl Dynamics {
-    fn state(&self) -> VehicleState {
-        match self {
-            Dynamics::Rapier(b) => b.state(),
-            Dynamics::Model(b) => b.state(),
-        }
-    }
-
-    fn step(&mut self, forces: &ExternalForces) {
-        match self {
-            Dynamics::Rapier(b) => b.step(forces),
-            Dynamics::Model(b) => b.step(forces),
-        }
-    }
-}
 
 /// Whether a run goes on after a step.
 #[derive(Debug, Clone, PartialEq)]
@@ -91,6 +71,8 @@ pub struct Simulation {
     /// Whether the dynamics include the gyroscopic torque (then it is part of `D_a`).
     gyroscopic: bool,
     telemetry: Telemetry,
+    surroundings: Surroundings,
+    ranges_m: quadsim_core::RangeVec,
     stats: ErrorStats,
     saturated_steps: u64,
     outcome: Option<Outcome>,
@@ -119,7 +101,7 @@ impl Simulation {
         config.validate()?;
         let dt_s = 1.0 / config.physics_rate_hz;
         let initial = config.initial_state;
-        let dynamics = match config.backend {
+        let mut dynamics = match config.backend {
             BackendKind::Rapier => {
                 Dynamics::Rapier(Box::new(RapierBackend::new(&model, &initial, dt_s)))
             }
@@ -136,6 +118,9 @@ impl Simulation {
             }
         };
         let state = dynamics.state();
+        let surroundings = Surroundings::new(&config.environment, &model, &mut dynamics)?;
+        let mut ranges_m = quadsim_core::RangeVec::new();
+        surroundings.read_ranges(&dynamics, &state, &mut ranges_m);
         let mut actuators = Actuators::new(&model, dt_s);
         if config.rotors_start_at_hover {
             let hover = model.mixer().allocate(
@@ -145,7 +130,11 @@ impl Simulation {
             actuators.set_thrusts(&hover.rotor_thrusts_n);
         }
         let params = model.params();
-        let measurement = Measurement { time_s: 0.0, state };
+        let measurement = Measurement {
+            time_s: 0.0,
+            state,
+            ranges_m,
+        };
         let reference = trajectory.sample(0.0);
         controller.check_start(&params, &measurement, &reference)?;
         controller.reset(&params, &measurement);
@@ -178,6 +167,8 @@ impl Simulation {
             lumped: LumpedDisturbance::default(),
             gyroscopic,
             telemetry,
+            surroundings,
+            ranges_m,
             stats,
             saturated_steps: 0,
             outcome: None,
@@ -253,6 +244,16 @@ impl Simulation {
         self.outcome.as_ref()
     }
 
+    /// Contacts recorded so far (with `on_collision = "continue"`).
+    pub fn contacts(&self) -> &[crate::Contact] {
+        self.surroundings.contacts()
+    }
+
+    /// The latest range-finder readings, m.
+    pub fn ranges_m(&self) -> &quadsim_core::RangeVec {
+        &self.ranges_m
+    }
+
     /// The controller's latest telemetry.
     pub fn telemetry(&self) -> &Telemetry {
         &self.telemetry
@@ -292,6 +293,7 @@ impl Simulation {
             let measurement = Measurement {
                 time_s: t,
                 state: self.state,
+                ranges_m: self.ranges_m,
             };
             let input = ControlInput {
                 dt_s: self.dt_s * self.control_divider as f64,
@@ -336,7 +338,14 @@ impl Simulation {
         self.stats
             .add((self.state.position_world - self.reference.position_world).norm());
         self.evaluate_disturbances();
-        let status = if let Some(bounds) = &self.config.bounds
+        self.surroundings
+            .read_ranges(&self.dynamics, &self.state, &mut self.ranges_m);
+        let collision = self
+            .surroundings
+            .check_contacts(&self.dynamics, &self.state, t);
+        let status = if let Some(outcome) = collision {
+            self.finish(outcome)
+        } else if let Some(bounds) = &self.config.bounds
             && !bounds.contains(&self.state.position_world)
         {
             let p = self.state.position_world;
@@ -364,6 +373,7 @@ impl Simulation {
             applied: &self.applied,
             disturbance: &self.disturbance,
             lumped: &self.lumped,
+            ranges_m: &self.ranges_m,
             telemetry: &self.telemetry,
         })?;
         Ok(())

@@ -6,7 +6,7 @@ use quadsim_control::{FunnelController, GeometricController, GeometricGains};
 use quadsim_core::disturbance::{ConstantWrench, PaperSinusoids, StepGust};
 use quadsim_core::{Controller, Disturbance, Trajectory, VehicleState, Wrench, euler};
 use quadsim_model::{ModelWarning, VehicleModel};
-use quadsim_sim::{BackendKind, Bounds, SimError, Simulation, SimulationConfig};
+use quadsim_sim::{BackendKind, Bounds, Environment, SimError, Simulation, SimulationConfig};
 use quadsim_trajectory::{Circle, Hover, PaperReference};
 
 use crate::file::{ActuatorsConfig, ControllerConfig, DisturbanceConfig, TrajectoryConfig};
@@ -110,6 +110,7 @@ impl Scenario {
             wind_world: vector(&file.wind.velocity_world),
             rotors_start_at_hover: file.run.rotors_start_at_hover,
             model_gyroscopic: file.run.model_gyroscopic,
+            environment: Arc::new(Environment::default()),
         };
         config.validate().map_err(|e| sim_error(path, &file, e))?;
         let name = file.name.clone().unwrap_or_else(|| {
@@ -325,6 +326,9 @@ fn sim_error(path: &Path, file: &WorldFile, e: SimError) -> WorldError {
             "initial.position".into(),
             format!("{:?}", file.initial.position),
         ),
+        SimError::BadObstacle { obstacle, .. } => {
+            ("obstacles".into(), format!("name = {obstacle:?}"))
+        }
         SimError::Log(_) => ("log".into(), String::new()),
     };
     WorldError::Invalid {

@@ -170,7 +170,7 @@ mod tests {
         };
         let mut obs = UnknownInputObserver::new(level, tau);
         let mut state = VehicleState::at_rest(Vector3::zeros());
-        let m0 = Measurement { time_s: 0.0, state };
+        let m0 = Measurement::new(0.0, state);
         obs.reset(&p, &m0);
         let known = obs.known_acceleration(&m0, &applied);
         let steps = (t_end / dt).round() as usize;
@@ -179,14 +179,7 @@ mod tests {
                 ObserverLevel::Position => state.velocity_world += (known + d) * dt,
                 ObserverLevel::Attitude => state.rates_body += (known + d) * dt,
             }
-            obs.update(
-                dt,
-                &Measurement {
-                    time_s: k as f64 * dt,
-                    state,
-                },
-                &applied,
-            );
+            obs.update(dt, &Measurement::new(k as f64 * dt, state), &applied);
         }
         obs.estimate()
     }
@@ -225,13 +218,13 @@ mod tests {
         };
         let mut obs = UnknownInputObserver::new(ObserverLevel::Position, tau);
         let mut state = VehicleState::at_rest(Vector3::zeros());
-        obs.reset(&p, &Measurement { time_s: 0.0, state });
+        obs.reset(&p, &Measurement::new(0.0, state));
         let mut worst: f64 = 0.0;
         for k in 1..=5000 {
             let t = k as f64 * dt;
             // v_x = 1 − cos t, so v̇_x = sin t and u_v = 0 at hover.
             state.velocity_world.x = 1.0 - t.cos();
-            let e = obs.update(dt, &Measurement { time_s: t, state }, &applied);
+            let e = obs.update(dt, &Measurement::new(t, state), &applied);
             if t > 1.0 {
                 worst = worst.max((e.x - t.sin()).abs());
             }

@@ -1,0 +1,220 @@
+//! The vehicle's surroundings during a run: contacts with obstacles and range readings.
+
+use nalgebra::Vector3;
+use quadsim_core::{RangeVec, VehicleState};
+use quadsim_model::VehicleModel;
+use rapier3d_f64::prelude::{Pose, SharedShape};
+
+use crate::convert::{pose_to_glam, to_glam};
+use crate::dynamics::Dynamics;
+use crate::rapier_backend::collider_for;
+use crate::{CollisionPolicy, Contact, Environment, ObstacleWorld, Outcome, SimError};
+
+/// Contacts closer than this at `t = 0` are "resting" contacts (standing on the ground before
+/// take-off), m.
+const RESTING_CONTACT_M: f64 = 0.01;
+
+/// Contacts and range readings of one run.
+///
+/// **Take-off is not a collision.** An obstacle the vehicle touches (within 1 cm) at `t = 0` — the
+/// ground it stands on — is exempt until the two have separated once; any contact after that, with
+/// it or any other obstacle, is a collision.
+pub(crate) struct Surroundings {
+    names: Vec<String>,
+    policy: CollisionPolicy,
+    /// On the model backend: the obstacles as parry shapes and the vehicle as one compound shape.
+    geometric: Option<(ObstacleWorld, SharedShape)>,
+    com_body: Vector3<f64>,
+    directions_body: Vec<Vector3<f64>>,
+    max_range_m: f64,
+    exempt: Vec<usize>,
+    near: Vec<usize>,
+    touching: Vec<(usize, Vector3<f64>, f64)>,
+    touching_before: Vec<(usize, Vector3<f64>, f64)>,
+    contacts: Vec<Contact>,
+}
+
+fn vehicle_shape(model: &VehicleModel) -> SharedShape {
+    let parts: Vec<(Pose, SharedShape)> = model
+        .collision
+        .iter()
+        .map(|c| {
+            let collider = collider_for(&c.geometry).build();
+            (
+                pose_to_glam(&c.pose_body) * *collider.position(),
+                collider.shared_shape().clone(),
+            )
+        })
+        .collect();
+    if parts.is_empty() {
+        SharedShape::ball(model.bounding_radius_m().max(0.01))
+    } else {
+        SharedShape::compound(parts)
+    }
+}
+
+impl Surroundings {
+    pub(crate) fn new(
+        env: &Environment,
+        model: &VehicleModel,
+        dynamics: &mut Dynamics,
+    ) -> Result<Self, SimError> {
+        let mesh_error =
+            |(obstacle, message): (String, String)| SimError::BadObstacle { obstacle, message };
+        let geometric = match dynamics {
+            Dynamics::Rapier(b) => {
+                b.add_obstacles(&env.obstacles).map_err(mesh_error)?;
+                None
+            }
+            Dynamics::Model(_) if env.obstacles.is_empty() => None,
+            Dynamics::Model(_) => Some((
+                ObstacleWorld::new(&env.obstacles).map_err(mesh_error)?,
+                vehicle_shape(model),
+            )),
+        };
+        let (directions_body, max_range_m) = match &env.range_finder {
+            Some(r) => (
+                r.directions_body.iter().map(|d| d.normalize()).collect(),
+                r.max_range_m,
+            ),
+            None => (Vec::new(), 0.0),
+        };
+        if directions_body.len() > quadsim_core::MAX_RANGES {
+            return Err(SimError::OutOfRange {
+                field: "range_finder.directions_body",
+                value: directions_body.len() as f64,
+                allowed: format!("at most {} beams", quadsim_core::MAX_RANGES),
+            });
+        }
+        let mut s = Self {
+            names: env.obstacles.iter().map(|o| o.name.clone()).collect(),
+            policy: env.on_collision,
+            geometric,
+            com_body: model.mass.com_body,
+            directions_body,
+            max_range_m,
+            exempt: Vec::with_capacity(8),
+            near: Vec::with_capacity(8),
+            touching: Vec::with_capacity(16),
+            touching_before: Vec::with_capacity(16),
+            contacts: Vec::with_capacity(64),
+        };
+        let state = dynamics.state();
+        let mut exempt = Vec::new();
+        s.visit_contacts(dynamics, &state, RESTING_CONTACT_M, |i, _, _| {
+            if !exempt.contains(&i) {
+                exempt.push(i);
+            }
+        });
+        s.exempt = exempt;
+        Ok(s)
+    }
+
+    /// Contacts recorded so far (with [`CollisionPolicy::Continue`], every contact that began).
+    pub(crate) fn contacts(&self) -> &[Contact] {
+        &self.contacts
+    }
+
+    fn visit_contacts(
+        &self,
+        dynamics: &Dynamics,
+        state: &VehicleState,
+        max_distance_m: f64,
+        mut f: impl FnMut(usize, Vector3<f64>, f64),
+    ) {
+        match (dynamics, &self.geometric) {
+            (Dynamics::Rapier(b), _) => b.for_each_contact(max_distance_m, f),
+            (Dynamics::Model(_), Some((world, shape))) => {
+                let origin = state.position_world - state.attitude * self.com_body;
+                let pose = Pose::from_parts(
+                    to_glam(&origin),
+                    crate::convert::rotation_to_glam(&state.attitude),
+                );
+                if let Some((i, point, depth)) = world.first_contact(shape, &pose) {
+                    f(i, point, depth);
+                }
+            }
+            (Dynamics::Model(_), None) => {}
+        }
+    }
+
+    /// Looks at the contacts after a step at time `t_s`: the collision outcome under
+    /// [`CollisionPolicy::Stop`], else `None` (contacts that began are recorded).
+    pub(crate) fn check_contacts(
+        &mut self,
+        dynamics: &Dynamics,
+        state: &VehicleState,
+        t_s: f64,
+    ) -> Option<Outcome> {
+        if self.names.is_empty() {
+            return None;
+        }
+        // An exempt (resting) obstacle more than 1 cm away has separated: from now on it counts.
+        if !self.exempt.is_empty() {
+            let mut near = std::mem::take(&mut self.near);
+            near.clear();
+            self.visit_contacts(dynamics, state, RESTING_CONTACT_M, |i, _, _| {
+                if !near.contains(&i) {
+                    near.push(i);
+                }
+            });
+            self.exempt.retain(|i| near.contains(i));
+            self.near = near;
+        }
+        std::mem::swap(&mut self.touching, &mut self.touching_before);
+        let mut touching = std::mem::take(&mut self.touching);
+        touching.clear();
+        self.visit_contacts(dynamics, state, 0.0, |i, p, depth| {
+            if !touching.iter().any(|(j, _, _)| *j == i) {
+                touching.push((i, p, depth));
+            }
+        });
+        let mut outcome = None;
+        for &(i, p, depth) in &touching {
+            let began = !self.touching_before.iter().any(|(j, _, _)| *j == i);
+            if self.exempt.contains(&i) || !began {
+                continue;
+            }
+            match self.policy {
+                CollisionPolicy::Stop => {
+                    outcome = Some(Outcome::Collision {
+                        time_s: t_s,
+                        obstacle: self.names[i].clone(),
+                        point_world: [p.x, p.y, p.z],
+                    });
+                    break;
+                }
+                CollisionPolicy::Continue => self.contacts.push(Contact {
+                    time_s: t_s,
+                    obstacle: self.names[i].clone(),
+                    point_world: [p.x, p.y, p.z],
+                    depth_m: depth,
+                }),
+            }
+        }
+        self.touching = touching;
+        outcome
+    }
+
+    /// Reads the range finder at `state` into `out`.
+    pub(crate) fn read_ranges(
+        &self,
+        dynamics: &Dynamics,
+        state: &VehicleState,
+        out: &mut RangeVec,
+    ) {
+        *out = RangeVec::zeros(self.directions_body.len());
+        for (k, d) in self.directions_body.iter().enumerate() {
+            let direction = state.attitude * d;
+            out[k] = match (dynamics, &self.geometric) {
+                (Dynamics::Rapier(b), _) => {
+                    b.cast_ray(&state.position_world, &direction, self.max_range_m)
+                }
+                (Dynamics::Model(_), Some((world, _))) => {
+                    world.cast_ray(&state.position_world, &direction, self.max_range_m)
+                }
+                (Dynamics::Model(_), None) => self.max_range_m,
+            };
+        }
+    }
+}

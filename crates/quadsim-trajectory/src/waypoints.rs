@@ -1,0 +1,441 @@
+use nalgebra::{DMatrix, DVector, Vector3};
+use quadsim_core::{FlatOutput, Trajectory};
+
+/// Why a waypoint trajectory cannot be built.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum WaypointError {
+    /// Fewer than two waypoints.
+    #[error("waypoints: {count} given; allowed: at least 2")]
+    TooFew {
+        /// How many were given.
+        count: usize,
+    },
+    /// Times that do not increase, or a time list of the wrong length.
+    #[error("waypoints: {reason}")]
+    BadTimes {
+        /// What is wrong.
+        reason: String,
+    },
+    /// A non-positive or non-finite maximum speed.
+    #[error("waypoints: max_speed_m_s = {0}; allowed: a finite number > 0")]
+    BadSpeed(f64),
+    /// Two consecutive waypoints at the same place.
+    #[error("waypoints {0} and {1} coincide; allowed: distinct consecutive waypoints")]
+    Coincident(usize, usize),
+}
+
+/// When the waypoints are reached.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Timing {
+    /// At these times, s (one per waypoint, increasing; the first is the start).
+    Times(Vec<f64>),
+    /// As soon as the speed limit allows: segment times are chosen so that the speed never exceeds
+    /// this value, m/s.
+    MaxSpeed(f64),
+}
+
+/// One quintic segment per axis: `x(τ) = Σ c_k τ^k`, `τ = t − t_start`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Segment {
+    start_s: f64,
+    duration_s: f64,
+    coefficients: [Vector3<f64>; 6],
+}
+
+/// The quintic with the given position, velocity and acceleration at both ends (duration `t`).
+fn quintic(p0: f64, v0: f64, a0: f64, p1: f64, v1: f64, a1: f64, t: f64) -> [f64; 6] {
+    let (c0, c1, c2) = (p0, v0, a0 / 2.0);
+    let h = p1 - (c0 + c1 * t + c2 * t * t);
+    let hv = v1 - (c1 + 2.0 * c2 * t);
+    let ha = a1 - 2.0 * c2;
+    let (t2, t3) = (t * t, t * t * t);
+    [
+        c0,
+        c1,
+        c2,
+        (10.0 * h - 4.0 * hv * t + 0.5 * ha * t2) / t3,
+        (-15.0 * h + 7.0 * hv * t - ha * t2) / (t3 * t),
+        (6.0 * h - 3.0 * hv * t + 0.5 * ha * t2) / (t3 * t2),
+    ]
+}
+
+/// `∫₀ᵀ (x‴)² dt` of a quintic.
+fn jerk_cost(c: &[f64; 6], t: f64) -> f64 {
+    let (a, b, cc) = (6.0 * c[3], 24.0 * c[4], 60.0 * c[5]);
+    a * a * t
+        + a * b * t * t
+        + (b * b + 2.0 * a * cc) * t.powi(3) / 3.0
+        + b * cc * t.powi(4) / 2.0
+        + cc * cc * t.powi(5) / 5.0
+}
+
+/// A smooth trajectory through waypoints: one quintic polynomial per segment and axis, with the
+/// velocities and accelerations at the interior waypoints chosen to **minimise the total squared
+/// jerk** `Σ∫|x‴|² dt` (the global minimum-jerk solution for the segment times; a linear solve).
+/// Position, velocity and acceleration are continuous everywhere; it starts and ends at rest.
+/// Before the first time it holds the first waypoint, after the last the last; yaw is fixed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Waypoints {
+    segments: Vec<Segment>,
+    yaw_rad: f64,
+}
+
+impl Waypoints {
+    /// Builds the trajectory through `points` (world frame, m) with `timing`.
+    pub fn new(
+        points: &[Vector3<f64>],
+        timing: &Timing,
+        yaw_rad: f64,
+    ) -> Result<Self, WaypointError> {
+        let n = points.len();
+        if n < 2 {
+            return Err(WaypointError::TooFew { count: n });
+        }
+        for i in 1..n {
+            if (points[i] - points[i - 1]).norm() < 1e-9 {
+                return Err(WaypointError::Coincident(i - 1, i));
+            }
+        }
+        match timing {
+            Timing::Times(times) => {
+                if times.len() != n {
+                    return Err(WaypointError::BadTimes {
+                        reason: format!(
+                            "{} times for {n} waypoints; allowed: one per waypoint",
+                            times.len()
+                        ),
+                    });
+                }
+                if let Some(i) = (1..n).find(|&i| {
+                    times[i] <= times[i - 1] || !times[i].is_finite() || !times[i - 1].is_finite()
+                }) {
+                    return Err(WaypointError::BadTimes {
+                        reason: format!(
+                            "time {} = {} s does not follow {} s; allowed: increasing finite times",
+                            i,
+                            times[i],
+                            times[i - 1]
+                        ),
+                    });
+                }
+                if !times[0].is_finite() {
+                    return Err(WaypointError::BadTimes {
+                        reason: "the first time is not finite".into(),
+                    });
+                }
+                Ok(Self::solve(points, times, yaw_rad))
+            }
+            Timing::MaxSpeed(v) => {
+                if !(v.is_finite() && *v > 0.0) {
+                    return Err(WaypointError::BadSpeed(*v));
+                }
+                // Rest-to-rest quintics peak at 1.875 × the mean speed: start there, then scale all
+                // times (scaling time by k scales every velocity by 1/k) until the limit holds.
+                let mut times = vec![0.0];
+                for i in 1..n {
+                    let d = (points[i] - points[i - 1]).norm();
+                    times.push(times[i - 1] + 1.875 * d / v);
+                }
+                let mut trajectory = Self::solve(points, &times, yaw_rad);
+                for _ in 0..3 {
+                    let peak = trajectory.peak_speed();
+                    if peak <= *v * (1.0 + 1e-9) {
+                        break;
+                    }
+                    let k = peak / v * 1.001;
+                    times.iter_mut().for_each(|t| *t *= k);
+                    trajectory = Self::solve(points, &times, yaw_rad);
+                }
+                Ok(trajectory)
+            }
+        }
+    }
+
+    fn solve(points: &[Vector3<f64>], times: &[f64], yaw_rad: f64) -> Self {
+        let n = points.len();
+        let segments_count = n - 1;
+        let interior = n - 2;
+        let durations: Vec<f64> = (0..segments_count)
+            .map(|i| times[i + 1] - times[i])
+            .collect();
+        let mut coefficients = vec![[Vector3::zeros(); 6]; segments_count];
+        for axis in 0..3 {
+            // Unknowns z = [v_1, a_1, …, v_{n-2}, a_{n-2}] at the interior waypoints.
+            let m = 2 * interior;
+            let cost = |z: &DVector<f64>| -> f64 {
+                let va = |k: usize| {
+                    if k == 0 || k == n - 1 {
+                        (0.0, 0.0)
+                    } else {
+                        (z[2 * (k - 1)], z[2 * (k - 1) + 1])
+                    }
+                };
+                (0..segments_count)
+                    .map(|i| {
+                        let (v0, a0) = va(i);
+                        let (v1, a1) = va(i + 1);
+                        let c = quintic(
+                            points[i][axis],
+                            v0,
+                            a0,
+                            points[i + 1][axis],
+                            v1,
+                            a1,
+                            durations[i],
+                        );
+                        jerk_cost(&c, durations[i])
+                    })
+                    .sum()
+            };
+            let z = if m == 0 {
+                DVector::zeros(0)
+            } else {
+                // The cost is exactly quadratic: read its Hessian and gradient off unit vectors.
+                let zero = DVector::zeros(m);
+                let j0 = cost(&zero);
+                let unit = |i: usize| {
+                    let mut e = DVector::zeros(m);
+                    e[i] = 1.0;
+                    e
+                };
+                let ji: Vec<f64> = (0..m).map(|i| cost(&unit(i))).collect();
+                let mut h = DMatrix::zeros(m, m);
+                for i in 0..m {
+                    for j in i..m {
+                        let hij = cost(&(unit(i) + unit(j))) - ji[i] - ji[j] + j0;
+                        h[(i, j)] = hij;
+                        h[(j, i)] = hij;
+                    }
+                }
+                let g = DVector::from_iterator(m, (0..m).map(|i| ji[i] - j0 - 0.5 * h[(i, i)]));
+                h.clone()
+                    .cholesky()
+                    .map(|c| c.solve(&(-&g)))
+                    .unwrap_or_else(|| h.lu().solve(&(-g)).unwrap_or_else(|| DVector::zeros(m)))
+            };
+            let va = |k: usize| {
+                if k == 0 || k == n - 1 {
+                    (0.0, 0.0)
+                } else {
+                    (z[2 * (k - 1)], z[2 * (k - 1) + 1])
+                }
+            };
+            for i in 0..segments_count {
+                let (v0, a0) = va(i);
+                let (v1, a1) = va(i + 1);
+                let c = quintic(
+                    points[i][axis],
+                    v0,
+                    a0,
+                    points[i + 1][axis],
+                    v1,
+                    a1,
+                    durations[i],
+                );
+                for k in 0..6 {
+                    coefficients[i][k][axis] = c[k];
+                }
+            }
+        }
+        let segments = (0..segments_count)
+            .map(|i| Segment {
+                start_s: times[i],
+                duration_s: durations[i],
+                coefficients: coefficients[i],
+            })
+            .collect();
+        Self { segments, yaw_rad }
+    }
+
+    /// Time of the first waypoint, s.
+    pub fn start_s(&self) -> f64 {
+        self.segments[0].start_s
+    }
+
+    /// Time of the last waypoint, s.
+    pub fn end_s(&self) -> f64 {
+        let last = self.segments[self.segments.len() - 1];
+        last.start_s + last.duration_s
+    }
+
+    /// The times at which the waypoints are reached, s.
+    pub fn waypoint_times_s(&self) -> Vec<f64> {
+        let mut t: Vec<f64> = self.segments.iter().map(|s| s.start_s).collect();
+        t.push(self.end_s());
+        t
+    }
+
+    /// Largest speed along the trajectory (sampled every millisecond), m/s.
+    pub fn peak_speed(&self) -> f64 {
+        let (t0, t1) = (self.start_s(), self.end_s());
+        let steps = ((t1 - t0) / 1e-3).ceil() as usize;
+        (0..=steps)
+            .map(|k| self.sample(t0 + k as f64 * 1e-3).velocity_world.norm())
+            .fold(0.0, f64::max)
+    }
+}
+
+impl Trajectory for Waypoints {
+    fn name(&self) -> &str {
+        "waypoints"
+    }
+
+    fn sample(&self, t: f64) -> FlatOutput {
+        let i = self
+            .segments
+            .partition_point(|s| s.start_s + s.duration_s < t)
+            .min(self.segments.len() - 1);
+        let s = &self.segments[i];
+        let tau = (t - s.start_s).clamp(0.0, s.duration_s);
+        let c = &s.coefficients;
+        let (t2, t3, t4) = (tau * tau, tau * tau * tau, tau * tau * tau * tau);
+        let moving = t > s.start_s - 1e-12 && t < s.start_s + s.duration_s + 1e-12;
+        let position = c[0] + c[1] * tau + c[2] * t2 + c[3] * t3 + c[4] * t4 + c[5] * t4 * tau;
+        let (velocity, acceleration, jerk) = if moving {
+            (
+                c[1] + c[2] * (2.0 * tau)
+                    + c[3] * (3.0 * t2)
+                    + c[4] * (4.0 * t3)
+                    + c[5] * (5.0 * t4),
+                c[2] * 2.0 + c[3] * (6.0 * tau) + c[4] * (12.0 * t2) + c[5] * (20.0 * t3),
+                c[3] * 6.0 + c[4] * (24.0 * tau) + c[5] * (60.0 * t2),
+            )
+        } else {
+            (Vector3::zeros(), Vector3::zeros(), Vector3::zeros())
+        };
+        FlatOutput {
+            position_world: position,
+            velocity_world: velocity,
+            acceleration_world: acceleration,
+            jerk_world: jerk,
+            yaw_rad: self.yaw_rad,
+            yaw_rate_rad_s: 0.0,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn course() -> Vec<Vector3<f64>> {
+        vec![
+            Vector3::new(0.0, 0.0, 1.0),
+            Vector3::new(4.0, 1.0, 2.0),
+            Vector3::new(6.0, 5.0, 1.5),
+            Vector3::new(2.0, 7.0, 3.0),
+            Vector3::new(-1.0, 3.0, 1.0),
+        ]
+    }
+
+    #[test]
+    fn passes_through_every_waypoint_at_its_time() {
+        let times = vec![0.0, 3.0, 5.5, 9.0, 12.0];
+        let w = Waypoints::new(&course(), &Timing::Times(times.clone()), 0.0).unwrap();
+        for (p, t) in course().iter().zip(&times) {
+            assert!((w.sample(*t).position_world - p).norm() < 1e-9, "{t}");
+        }
+        assert!(w.sample(0.0).velocity_world.norm() < 1e-12);
+        assert!(w.sample(12.0).velocity_world.norm() < 1e-9);
+    }
+
+    #[test]
+    fn position_velocity_and_acceleration_are_continuous_at_every_waypoint() {
+        let w = Waypoints::new(
+            &course(),
+            &Timing::Times(vec![0.0, 3.0, 5.5, 9.0, 12.0]),
+            0.0,
+        )
+        .unwrap();
+        for t in w.waypoint_times_s() {
+            let (a, b) = (w.sample(t - 1e-9), w.sample(t + 1e-9));
+            assert!(
+                (a.position_world - b.position_world).norm() < 1e-7,
+                "p at {t}"
+            );
+            assert!(
+                (a.velocity_world - b.velocity_world).norm() < 1e-6,
+                "v at {t}"
+            );
+            assert!(
+                (a.acceleration_world - b.acceleration_world).norm() < 1e-5,
+                "a at {t}"
+            );
+        }
+    }
+
+    #[test]
+    fn derivatives_are_consistent_inside_segments() {
+        let w = Waypoints::new(&course(), &Timing::MaxSpeed(2.0), 0.0).unwrap();
+        let h = 1e-6;
+        for k in 1..40 {
+            let t = w.end_s() * k as f64 / 40.0;
+            let d = |f: fn(&FlatOutput) -> Vector3<f64>| {
+                (f(&w.sample(t + h)) - f(&w.sample(t - h))) / (2.0 * h)
+            };
+            let s = w.sample(t);
+            assert!((d(|o| o.position_world) - s.velocity_world).norm() < 1e-5);
+            assert!((d(|o| o.velocity_world) - s.acceleration_world).norm() < 1e-4);
+        }
+    }
+
+    #[test]
+    fn the_speed_limit_holds() {
+        let w = Waypoints::new(&course(), &Timing::MaxSpeed(1.5), 0.0).unwrap();
+        let peak = w.peak_speed();
+        assert!(peak <= 1.5 * (1.0 + 1e-6) && peak > 1.0, "{peak}");
+    }
+
+    #[test]
+    fn interior_velocities_minimise_jerk() {
+        // Perturbing the optimum's interior velocity increases the cost.
+        let pts = course();
+        let times = vec![0.0, 3.0, 5.5, 9.0, 12.0];
+        let w = Waypoints::new(&pts, &Timing::Times(times.clone()), 0.0).unwrap();
+        let total = |w: &Waypoints| -> f64 {
+            w.segments
+                .iter()
+                .map(|s| {
+                    (0..3)
+                        .map(|axis| {
+                            let c: [f64; 6] = std::array::from_fn(|k| s.coefficients[k][axis]);
+                            jerk_cost(&c, s.duration_s)
+                        })
+                        .sum::<f64>()
+                })
+                .sum()
+        };
+        let best = total(&w);
+        let mut other = w.clone();
+        let v = other.sample(3.0).velocity_world + Vector3::new(0.1, 0.0, 0.0);
+        let a = other.sample(3.0).acceleration_world;
+        let s0 = &w.segments[0];
+        let c = quintic(pts[0].x, 0.0, 0.0, pts[1].x, v.x, a.x, s0.duration_s);
+        let s1 = &w.segments[1];
+        let p2v = w.sample(5.5).velocity_world.x;
+        let p2a = w.sample(5.5).acceleration_world.x;
+        let c1 = quintic(pts[1].x, v.x, a.x, pts[2].x, p2v, p2a, s1.duration_s);
+        for k in 0..6 {
+            other.segments[0].coefficients[k].x = c[k];
+            other.segments[1].coefficients[k].x = c1[k];
+        }
+        assert!(total(&other) > best);
+    }
+
+    #[test]
+    fn rejects_bad_input() {
+        assert!(Waypoints::new(&course()[..1], &Timing::MaxSpeed(1.0), 0.0).is_err());
+        assert!(Waypoints::new(&course(), &Timing::Times(vec![0.0, 1.0]), 0.0).is_err());
+        assert!(
+            Waypoints::new(
+                &course(),
+                &Timing::Times(vec![0.0, 1.0, 1.0, 2.0, 3.0]),
+                0.0
+            )
+            .is_err()
+        );
+        assert!(Waypoints::new(&course(), &Timing::MaxSpeed(0.0), 0.0).is_err());
+        let same = vec![Vector3::zeros(), Vector3::zeros()];
+        assert!(Waypoints::new(&same, &Timing::MaxSpeed(1.0), 0.0).is_err());
+    }
+}
