@@ -2,10 +2,12 @@
 //!
 //! The `quadsim` command-line tool (the binary is the root package's `quadsim`).
 //!
-//! Exit codes: 0 when a run was flown to an outcome (whatever the outcome), 2 for bad input
-//! (a world or vehicle file that cannot be used), 1 for any other failure.
+//! Exit codes: `run`: 0 when a run was flown to an outcome (whatever the outcome); `check`: 0 when
+//! the world is certified collision-free, 1 when it is not; both: 2 for bad input (a world or
+//! vehicle file that cannot be used), 1 for any other failure.
 #![warn(missing_docs)]
 
+mod check;
 mod run;
 mod table3;
 
@@ -29,6 +31,9 @@ pub struct Cli {
 enum Command {
     /// Fly a world file and print a summary.
     Run(run::RunArgs),
+    /// Certify a world without flying it: sweep the funnel tube around the reference against
+    /// every obstacle (exit 0 certified, 1 not, 2 bad input).
+    Check(check::CheckArgs),
 }
 
 /// An error and the exit code it deserves.
@@ -67,6 +72,7 @@ pub fn main() -> ExitCode {
     };
     let result = match cli.command {
         Command::Run(args) => run::run(&args),
+        Command::Check(args) => check::check(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

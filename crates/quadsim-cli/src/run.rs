@@ -49,6 +49,9 @@ struct JsonSummary<'a> {
     final_position_world: [f64; 3],
     metrics: JsonMetrics,
     variants: Vec<JsonVariant>,
+    obstacles: usize,
+    certified: Option<bool>,
+    contacts: &'a [quadsim_sim::Contact],
 }
 
 #[derive(Serialize)]
@@ -84,6 +87,7 @@ impl From<&PaperMetrics> for JsonMetrics {
 struct Flight {
     summary: quadsim_sim::RunSummary,
     metrics: PaperMetrics,
+    contacts: Vec<quadsim_sim::Contact>,
 }
 
 fn fly(scenario: &Scenario) -> Result<Flight, Failure> {
@@ -99,7 +103,11 @@ fn fly(scenario: &Scenario) -> Result<Flight, Failure> {
         scenario.funnels().as_ref(),
         &MetricsDefinition::default(),
     );
-    Ok(Flight { summary, metrics })
+    Ok(Flight {
+        summary,
+        metrics,
+        contacts: sim.contacts().to_vec(),
+    })
 }
 
 #[derive(Serialize)]
@@ -140,9 +148,26 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
     for w in scenario.controller_warnings() {
         eprintln!("{w}");
     }
+    let clearance = if scenario.obstacles().is_empty() {
+        None
+    } else {
+        let report = scenario.clearance(0.01).map_err(Failure::bad_input)?;
+        if !report.certified() {
+            eprintln!(
+                "{}: warning: {} (flying anyway; see `quadsim check`)",
+                scenario.path.display(),
+                crate::check::verdict(&report)
+            );
+        }
+        Some(report.certified())
+    };
     let variants = scenario.variants().map_err(Failure::bad_input)?;
     let controller = scenario.controller().name().to_string();
-    let Flight { summary, metrics } = fly(&scenario)?;
+    let Flight {
+        summary,
+        metrics,
+        contacts,
+    } = fly(&scenario)?;
     let mut flown_variants = Vec::new();
     for v in variants {
         let flight = fly(&v)?;
@@ -170,6 +195,9 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
             final_position_world: summary.final_position_world,
             metrics: JsonMetrics::from(&metrics),
             variants: variant_rows(&flown_variants),
+            obstacles: scenario.obstacles().len(),
+            certified: clearance,
+            contacts: &contacts,
         };
         println!(
             "{}",
@@ -194,6 +222,27 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
         scenario.config.backend
     );
     println!("outcome    {}", summary.outcome);
+    if let Some(certified) = clearance {
+        println!(
+            "obstacles  {} ({}){}",
+            scenario.obstacles().len(),
+            if certified {
+                "certified collision-free"
+            } else {
+                "not certified"
+            },
+            if contacts.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    "; {} contacts, first with `{}` at t = {:.3} s",
+                    contacts.len(),
+                    contacts[0].obstacle,
+                    contacts[0].time_s
+                )
+            }
+        );
+    }
     println!(
         "flown      {:.3} s in {} steps, {:.3} s wall ({:.0}× real time)",
         summary.sim_time_s, summary.steps, summary.wall_time_s, rtf

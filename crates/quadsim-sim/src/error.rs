@@ -46,6 +46,16 @@ pub enum SimError {
         /// What parry said.
         message: String,
     },
+    /// The vehicle starts inside an obstacle (deeper than a resting contact, 1 cm).
+    #[error(
+        "the vehicle starts {depth_m:.3} m inside obstacle {obstacle}; allowed: at most 0.01 m (resting on it)"
+    )]
+    StartsInsideObstacle {
+        /// The obstacle's name.
+        obstacle: String,
+        /// Penetration depth, m.
+        depth_m: f64,
+    },
     /// A log sink failed.
     #[error(transparent)]
     Log(#[from] LogError),

@@ -12,6 +12,7 @@
 #![warn(missing_docs)]
 
 mod actuators;
+mod clearance;
 mod backend;
 mod config;
 mod convert;
@@ -29,6 +30,7 @@ mod surroundings;
 
 pub use actuators::Actuators;
 pub use backend::BackendKind;
+pub use clearance::{ClearanceReport, ObstacleClearance, TubeContact, sweep_clearance};
 pub use config::{Bounds, SimulationConfig};
 pub use environment::{CollisionPolicy, Contact, Environment, RangeFinder};
 pub use error::SimError;

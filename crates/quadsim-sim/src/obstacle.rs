@@ -90,3 +90,15 @@ impl Obstacle {
         })
     }
 }
+
+impl Obstacle {
+    /// The smallest distance from any of `points_world` to the obstacle's surface, m (0 inside
+    /// it; infinite without points).
+    pub fn min_distance_to_points_m(&self, points_world: &[Vector3<f64>]) -> Result<f64, String> {
+        let (shape, pose) = self.parry_shape()?;
+        Ok(points_world
+            .iter()
+            .map(|p| shape.distance_to_point(&pose, to_glam(p), true))
+            .fold(f64::INFINITY, f64::min))
+    }
+}

@@ -2,6 +2,7 @@
 //! contacts and range readings, and the clearance certificate.
 
 use nalgebra::Vector3;
+use rapier3d_f64::parry::bounding_volume::Aabb;
 use rapier3d_f64::parry::query::{self, Ray};
 use rapier3d_f64::prelude::{Pose, SharedShape};
 
@@ -12,6 +13,7 @@ use crate::convert::{from_glam, to_glam};
 #[derive(Clone)]
 pub struct ObstacleWorld {
     entries: Vec<(SharedShape, Pose)>,
+    aabbs: Vec<Aabb>,
 }
 
 impl std::fmt::Debug for ObstacleWorld {
@@ -28,8 +30,9 @@ impl ObstacleWorld {
         let entries = obstacles
             .iter()
             .map(|o| o.parry_shape().map_err(|e| (o.name.clone(), e)))
-            .collect::<Result<_, _>>()?;
-        Ok(Self { entries })
+            .collect::<Result<Vec<_>, _>>()?;
+        let aabbs = entries.iter().map(|(s, p)| s.compute_aabb(p)).collect();
+        Ok(Self { entries, aabbs })
     }
 
     /// Number of obstacles.
@@ -42,28 +45,43 @@ impl ObstacleWorld {
         self.entries.is_empty()
     }
 
-    /// The first obstacle (index) that `shape` at `pose` penetrates, with a contact point (world)
-    /// and the depth.
-    pub fn first_contact(
+    /// Calls `f(obstacle index, contact point (world), depth)` for every obstacle within
+    /// `max_distance_m` of `shape` at `pose` (0: touching or penetrating; depth ≥ 0).
+    pub fn for_each_contact(
         &self,
         shape: &SharedShape,
         pose: &Pose,
-    ) -> Option<(usize, Vector3<f64>, f64)> {
+        max_distance_m: f64,
+        mut f: impl FnMut(usize, Vector3<f64>, f64),
+    ) {
         for (i, (s, p)) in self.entries.iter().enumerate() {
-            if let Ok(Some(c)) = query::contact(pose, shape.as_ref(), p, s.as_ref(), 0.0)
-                && c.dist <= 0.0
+            // Obstacle first: parry 0.31's contact(support map, half-space) returns a wrong,
+            // penetrating contact for a shape far above the plane; (half-space, support map) is
+            // right. `point1` is then the obstacle's surface point.
+            if let Ok(Some(c)) = query::contact(p, s.as_ref(), pose, shape.as_ref(), max_distance_m)
+                && c.dist <= max_distance_m
             {
-                return Some((i, from_glam(c.point1), -c.dist));
+                f(i, from_glam(c.point1), (-c.dist).max(0.0));
             }
         }
-        None
     }
 
     /// Distance from `shape` at `pose` to obstacle `i`, m (0 when they touch or overlap; NaN where
     /// parry has no distance for the pair).
     pub fn distance(&self, i: usize, shape: &SharedShape, pose: &Pose) -> f64 {
         let (s, p) = &self.entries[i];
-        query::distance(pose, shape.as_ref(), p, s.as_ref()).map_or(f64::NAN, |d| d.distance)
+        query::distance(p, s.as_ref(), pose, shape.as_ref()).map_or(f64::NAN, |d| d.distance)
+    }
+
+    /// A lower bound on the distance from `aabb` to obstacle `i`: the gap between their
+    /// axis-aligned bounding boxes, m.
+    pub fn aabb_distance(&self, i: usize, aabb: &Aabb) -> f64 {
+        let b = &self.aabbs[i];
+        let gap = |lo_a: f64, hi_a: f64, lo_b: f64, hi_b: f64| (lo_a - hi_b).max(lo_b - hi_a).max(0.0);
+        let x = gap(aabb.mins.x, aabb.maxs.x, b.mins.x, b.maxs.x);
+        let y = gap(aabb.mins.y, aabb.maxs.y, b.mins.y, b.maxs.y);
+        let z = gap(aabb.mins.z, aabb.maxs.z, b.mins.z, b.maxs.z);
+        (x * x + y * y + z * z).sqrt()
     }
 
     /// Length along the ray from `origin_world` in `direction_world` (unit) to the nearest

@@ -1,6 +1,7 @@
 use nalgebra::{UnitQuaternion, Vector3};
 use quadsim_core::VehicleState;
 use quadsim_model::{CollisionGeometry, VehicleModel};
+use rapier3d_f64::parry::query;
 use rapier3d_f64::prelude::*;
 
 use crate::convert::{from_glam, pose_to_glam, rotation_from_glam, rotation_to_glam, to_glam};
@@ -191,18 +192,19 @@ impl RapierBackend {
 
     /// Calls `f(obstacle index, contact point in the world, depth)` for every contact point between
     /// the vehicle and an obstacle whose distance is at most `max_distance_m` (0: touching or
-    /// penetrating), from rapier's narrow phase.
+    /// penetrating): rapier's narrow phase finds the close pairs, parry measures them.
     pub fn for_each_contact(
         &self,
         max_distance_m: f64,
         mut f: impl FnMut(usize, Vector3<f64>, f64),
     ) {
+        let body_pose = *self.world.bodies[self.body].position();
         for &handle in &self.vehicle_colliders {
             for pair in self.world.narrow_phase.contact_pairs_with(handle) {
-                let (other, vehicle_is_first) = if pair.collider1 == handle {
-                    (pair.collider2, true)
+                let other = if pair.collider1 == handle {
+                    pair.collider2
                 } else {
-                    (pair.collider1, false)
+                    pair.collider1
                 };
                 let Some(other_collider) = self.world.colliders.get(other) else {
                     continue;
@@ -211,25 +213,28 @@ impl RapierBackend {
                 if index == 0 {
                     continue;
                 }
-                let (c1, c2) = (pair.collider1, pair.collider2);
-                for manifold in pair.manifolds() {
-                    for point in &manifold.points {
-                        if point.dist <= max_distance_m {
-                            let (collider, local) = if vehicle_is_first {
-                                (c1, point.local_p1)
-                            } else {
-                                (c2, point.local_p2)
-                            };
-                            let world_point = self.world.colliders[collider]
-                                .position()
-                                .transform_point(local);
-                            f(
-                                (index - 1) as usize,
-                                from_glam(world_point),
-                                (-point.dist).max(0.0),
-                            );
-                        }
-                    }
+                // The manifold's own distances are those rapier computed before its solver moved
+                // the bodies (and are not refreshed for resting pairs), so the pair only says
+                // "close"; parry measures the distance at the poses after the step.
+                let vehicle = &self.world.colliders[handle];
+                // The body's pose, not the collider's: rapier moves colliders to their bodies only
+                // inside a step, so before the first one they still sit where they were built.
+                let vehicle_pose = body_pose
+                    * vehicle
+                        .position_wrt_parent()
+                        .copied()
+                        .unwrap_or(Pose::IDENTITY);
+                // Obstacle first: parry 0.31 gets (support map, half-space) wrong in the other
+                // order (see `obstacle_world::contact`).
+                if let Ok(Some(c)) = query::contact(
+                    other_collider.position(),
+                    other_collider.shape(),
+                    &vehicle_pose,
+                    vehicle.shape(),
+                    max_distance_m,
+                ) && c.dist <= max_distance_m
+                {
+                    f((index - 1) as usize, from_glam(c.point1), (-c.dist).max(0.0));
                 }
             }
         }

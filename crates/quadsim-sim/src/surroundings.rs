@@ -14,16 +14,22 @@ use crate::{CollisionPolicy, Contact, Environment, ObstacleWorld, Outcome, SimEr
 /// take-off), m.
 const RESTING_CONTACT_M: f64 = 0.01;
 
+/// Shapes closer than this are touching, m. rapier's speculative contacts stop a body *at* an
+/// obstacle's surface (distance ≈ 0⁺) rather than in it, so "penetrating" alone would miss most
+/// contacts; 1 mm is a third of what the vehicle covers in one 1 ms step at 3 m/s.
+const TOUCHING_M: f64 = 0.001;
+
 /// Contacts and range readings of one run.
 ///
 /// **Take-off is not a collision.** An obstacle the vehicle touches (within 1 cm) at `t = 0` — the
-/// ground it stands on — is exempt until the two have separated once; any contact after that, with
-/// it or any other obstacle, is a collision.
+/// ground it stands on — is exempt until the two have separated once (more than 1 cm apart); any
+/// contact after that, with it or any other obstacle, is a collision. A vehicle that starts more
+/// than 1 cm *inside* an obstacle is refused ([`SimError::StartsInsideObstacle`]).
 pub(crate) struct Surroundings {
     names: Vec<String>,
     policy: CollisionPolicy,
     /// On the model backend: the obstacles as parry shapes and the vehicle as one compound shape.
-    geometric: Option<(ObstacleWorld, SharedShape)>,
+    geometric: Option<(ObstacleWorld, Vec<(Pose, SharedShape)>)>,
     com_body: Vector3<f64>,
     directions_body: Vec<Vector3<f64>>,
     max_range_m: f64,
@@ -34,7 +40,10 @@ pub(crate) struct Surroundings {
     contacts: Vec<Contact>,
 }
 
-fn vehicle_shape(model: &VehicleModel) -> SharedShape {
+/// The vehicle's collision shapes with their poses in the body frame (a ball of the bounding
+/// radius when the URDF has none). Kept apart rather than as one parry compound: parry 0.31's
+/// compound-vs-half-space contact goes through the (support map, half-space) order it gets wrong.
+fn vehicle_parts(model: &VehicleModel) -> Vec<(Pose, SharedShape)> {
     let parts: Vec<(Pose, SharedShape)> = model
         .collision
         .iter()
@@ -47,9 +56,12 @@ fn vehicle_shape(model: &VehicleModel) -> SharedShape {
         })
         .collect();
     if parts.is_empty() {
-        SharedShape::ball(model.bounding_radius_m().max(0.01))
+        vec![(
+            Pose::IDENTITY,
+            SharedShape::ball(model.bounding_radius_m().max(0.01)),
+        )]
     } else {
-        SharedShape::compound(parts)
+        parts
     }
 }
 
@@ -69,7 +81,7 @@ impl Surroundings {
             Dynamics::Model(_) if env.obstacles.is_empty() => None,
             Dynamics::Model(_) => Some((
                 ObstacleWorld::new(&env.obstacles).map_err(mesh_error)?,
-                vehicle_shape(model),
+                vehicle_parts(model),
             )),
         };
         let (directions_body, max_range_m) = match &env.range_finder {
@@ -101,11 +113,21 @@ impl Surroundings {
         };
         let state = dynamics.state();
         let mut exempt = Vec::new();
-        s.visit_contacts(dynamics, &state, RESTING_CONTACT_M, |i, _, _| {
+        let mut inside: Option<(usize, f64)> = None;
+        s.visit_contacts(dynamics, &state, RESTING_CONTACT_M, |i, _, depth| {
             if !exempt.contains(&i) {
                 exempt.push(i);
             }
+            if depth > RESTING_CONTACT_M && inside.is_none_or(|(_, d)| depth > d) {
+                inside = Some((i, depth));
+            }
         });
+        if let Some((i, depth_m)) = inside {
+            return Err(SimError::StartsInsideObstacle {
+                obstacle: s.names[i].clone(),
+                depth_m,
+            });
+        }
         s.exempt = exempt;
         Ok(s)
     }
@@ -124,14 +146,14 @@ impl Surroundings {
     ) {
         match (dynamics, &self.geometric) {
             (Dynamics::Rapier(b), _) => b.for_each_contact(max_distance_m, f),
-            (Dynamics::Model(_), Some((world, shape))) => {
+            (Dynamics::Model(_), Some((world, parts))) => {
                 let origin = state.position_world - state.attitude * self.com_body;
-                let pose = Pose::from_parts(
+                let body = Pose::from_parts(
                     to_glam(&origin),
                     crate::convert::rotation_to_glam(&state.attitude),
                 );
-                if let Some((i, point, depth)) = world.first_contact(shape, &pose) {
-                    f(i, point, depth);
+                for (part_pose, shape) in parts {
+                    world.for_each_contact(shape, &(body * *part_pose), max_distance_m, &mut f);
                 }
             }
             (Dynamics::Model(_), None) => {}
@@ -164,7 +186,7 @@ impl Surroundings {
         std::mem::swap(&mut self.touching, &mut self.touching_before);
         let mut touching = std::mem::take(&mut self.touching);
         touching.clear();
-        self.visit_contacts(dynamics, state, 0.0, |i, p, depth| {
+        self.visit_contacts(dynamics, state, TOUCHING_M, |i, p, depth| {
             if !touching.iter().any(|(j, _, _)| *j == i) {
                 touching.push((i, p, depth));
             }

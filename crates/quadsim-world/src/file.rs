@@ -3,7 +3,9 @@
 use std::path::PathBuf;
 
 use quadsim_control::{FunnelParams, GeometricGains};
-use quadsim_sim::BackendKind;
+use quadsim_sim::{BackendKind, CollisionPolicy};
+
+use crate::obstacle_config::{ObstacleConfig, RangeFinderConfig};
 use serde::{Deserialize, Serialize};
 
 /// A world file.
@@ -39,6 +41,12 @@ pub struct WorldFile {
     /// Further runs of the same world from other initial states (the paper's Fig. 5).
     #[serde(default)]
     pub variants: Vec<VariantConfig>,
+    /// Fixed obstacles (the ground among them, if any).
+    #[serde(default)]
+    pub obstacles: Vec<ObstacleConfig>,
+    /// A ray-cast range finder on the vehicle.
+    #[serde(default)]
+    pub range_finder: Option<RangeFinderConfig>,
 }
 
 /// One `[[variants]]` entry: the world flown again from another initial state.
@@ -124,6 +132,10 @@ pub struct RunConfig {
     /// Adds the gyroscopic term to the model backend (default false, as model (1)).
     #[serde(default)]
     pub model_gyroscopic: bool,
+    /// `"stop"` (default: the first contact with an obstacle ends the run with `collision`) or
+    /// `"continue"` (contacts are physical and recorded).
+    #[serde(default)]
+    pub on_collision: CollisionPolicy,
 }
 
 fn default_rate() -> f64 {
@@ -171,6 +183,16 @@ pub enum TrajectoryConfig {
         #[serde(default)]
         smoothing_s: Option<f64>,
     },
+    /// Straight flight at constant velocity from `start`.
+    Line {
+        /// Position at `t = 0`, world frame, m.
+        start: [f64; 3],
+        /// Velocity, world frame, m/s.
+        velocity: [f64; 3],
+        /// Yaw, rad.
+        #[serde(default)]
+        yaw: f64,
+    },
     /// A horizontal circle.
     Circle {
         /// Centre, world frame, m.
@@ -179,6 +201,34 @@ pub enum TrajectoryConfig {
         radius_m: f64,
         /// Time per lap, s.
         period_s: f64,
+        /// Yaw, rad.
+        #[serde(default)]
+        yaw: f64,
+    },
+    /// A horizontal figure eight (lemniscate of Gerono) at the centre's height.
+    Lemniscate {
+        /// Centre, world frame, m.
+        centre: [f64; 3],
+        /// Half-width along x, m (the half-height along y is half of it).
+        amplitude_m: f64,
+        /// Time per figure eight, s.
+        period_s: f64,
+        /// Yaw, rad.
+        #[serde(default)]
+        yaw: f64,
+    },
+    /// Through waypoints, joined by minimum-jerk quintic segments (continuous position,
+    /// velocity and acceleration), starting and ending at rest. Give exactly one of `times` and
+    /// `max_speed_m_s`.
+    Waypoints {
+        /// The waypoints, world frame, m (at least 2).
+        points: Vec<[f64; 3]>,
+        /// When each is reached, s (increasing, one per point).
+        #[serde(default)]
+        times: Option<Vec<f64>>,
+        /// Or: the speed limit the segment times are chosen for, m/s.
+        #[serde(default)]
+        max_speed_m_s: Option<f64>,
         /// Yaw, rad.
         #[serde(default)]
         yaw: f64,

@@ -6,10 +6,16 @@ use quadsim_control::{FunnelController, GeometricController, GeometricGains};
 use quadsim_core::disturbance::{ConstantWrench, PaperSinusoids, StepGust};
 use quadsim_core::{Controller, Disturbance, Trajectory, VehicleState, Wrench, euler};
 use quadsim_model::{ModelWarning, VehicleModel};
-use quadsim_sim::{BackendKind, Bounds, Environment, SimError, Simulation, SimulationConfig};
-use quadsim_trajectory::{Circle, Hover, PaperReference};
+use quadsim_sim::{
+    BackendKind, Bounds, ClearanceReport, Environment, Obstacle, RangeFinder, SimError, Simulation,
+    SimulationConfig,
+};
+use quadsim_trajectory::{
+    Circle, Hover, Lemniscate, Line, PaperReference, Timing, Waypoints,
+};
 
 use crate::file::{ActuatorsConfig, ControllerConfig, DisturbanceConfig, TrajectoryConfig};
+use crate::obstacle_layout::{LayoutContext, build_obstacles};
 use crate::{WorldError, WorldFile};
 
 /// A validated world: the vehicle loaded, every number checked. Build runs from it with
@@ -113,6 +119,29 @@ impl Scenario {
             environment: Arc::new(Environment::default()),
         };
         config.validate().map_err(|e| sim_error(path, &file, e))?;
+        let trajectory = build_trajectory(&file.trajectory).map_err(|reason| {
+            invalid("trajectory", format!("{:?}", file.trajectory), &reason)
+        })?;
+        check_inside_bounds(&file, trajectory.as_ref(), &invalid)?;
+        let obstacles = build_obstacles(
+            &file.obstacles,
+            &LayoutContext {
+                dir,
+                trajectory: trajectory.as_ref(),
+                duration_s: file.run.duration_s,
+                invalid: &invalid,
+            },
+        )?;
+        let range_finder = match &file.range_finder {
+            None => None,
+            Some(r) => Some(range_finder(r, &invalid)?),
+        };
+        let mut config = config;
+        config.environment = Arc::new(Environment {
+            obstacles,
+            on_collision: file.run.on_collision,
+            range_finder,
+        });
         let name = file.name.clone().unwrap_or_else(|| {
             path.file_stem()
                 .map(|s| s.to_string_lossy().into_owned())
@@ -225,26 +254,48 @@ impl Scenario {
 
     /// The reference trajectory.
     pub fn trajectory(&self) -> Box<dyn Trajectory> {
-        match &self.file.trajectory {
-            TrajectoryConfig::Hover { position, yaw } => Box::new(Hover {
-                position_world: vector(position),
-                yaw_rad: *yaw,
-            }),
-            TrajectoryConfig::PaperReference { smoothing_s } => Box::new(PaperReference {
-                smoothing_s: *smoothing_s,
-            }),
-            TrajectoryConfig::Circle {
-                centre,
-                radius_m,
-                period_s,
-                yaw,
-            } => Box::new(Circle {
-                centre_world: vector(centre),
-                radius_m: *radius_m,
-                period_s: *period_s,
-                yaw_rad: *yaw,
-            }),
-        }
+        build_trajectory(&self.file.trajectory)
+            .expect("the trajectory was validated by Scenario::parse")
+    }
+
+    /// The world's obstacles, expanded (gates into bars, grids and scatters into copies).
+    pub fn obstacles(&self) -> &[Obstacle] {
+        &self.config.environment.obstacles
+    }
+
+    /// The per-axis bound on the position error the controller guarantees at `t_s`, m: the funnel
+    /// `B(t)` for the funnel controller, `None` for controllers without a guarantee.
+    pub fn error_bound(&self) -> Option<impl Fn(f64) -> Vector3<f64> + use<>> {
+        let funnels = self.funnels()?;
+        Some(move |t: f64| {
+            Vector3::new(
+                funnels[0].value(t),
+                funnels[1].value(t),
+                funnels[2].value(t),
+            )
+        })
+    }
+
+    /// The clearance certificate (`quadsim check`): the reference swept over the run, inflated by
+    /// the funnel (when the controller has one) and the vehicle's bounding radius, against every
+    /// obstacle, sampled every `step_s`.
+    pub fn clearance(&self, step_s: f64) -> Result<ClearanceReport, WorldError> {
+        let trajectory = self.trajectory();
+        let zero = |_: f64| Vector3::zeros();
+        let bound = self.error_bound();
+        let half_width: &dyn Fn(f64) -> Vector3<f64> = match &bound {
+            Some(b) => b,
+            None => &zero,
+        };
+        quadsim_sim::sweep_clearance(
+            self.obstacles(),
+            trajectory.as_ref(),
+            half_width,
+            self.model.bounding_radius_m(),
+            self.config.duration_s,
+            step_s,
+        )
+        .map_err(|e| sim_error(&self.path, &self.file, e))
     }
 
     /// Fresh disturbance sources.
@@ -326,6 +377,10 @@ fn sim_error(path: &Path, file: &WorldFile, e: SimError) -> WorldError {
             "initial.position".into(),
             format!("{:?}", file.initial.position),
         ),
+        SimError::StartsInsideObstacle { obstacle, .. } => (
+            "initial.position".into(),
+            format!("{:?} (inside obstacle {obstacle})", file.initial.position),
+        ),
         SimError::BadObstacle { obstacle, .. } => {
             ("obstacles".into(), format!("name = {obstacle:?}"))
         }
@@ -339,7 +394,130 @@ fn sim_error(path: &Path, file: &WorldFile, e: SimError) -> WorldError {
     }
 }
 
-type Invalid<'a> = dyn Fn(&str, String, &str) -> WorldError + 'a;
+/// Builds a [`WorldError::Invalid`] for the world file at hand: `(field, value, reason)`.
+pub(crate) type Invalid<'a> = dyn Fn(&str, String, &str) -> WorldError + 'a;
+
+/// The trajectory a `[trajectory]` table describes; the error says why it cannot be built.
+fn build_trajectory(config: &TrajectoryConfig) -> Result<Box<dyn Trajectory>, String> {
+    Ok(match config {
+        TrajectoryConfig::Hover { position, yaw } => Box::new(Hover {
+            position_world: vector(position),
+            yaw_rad: *yaw,
+        }),
+        TrajectoryConfig::PaperReference { smoothing_s } => Box::new(PaperReference {
+            smoothing_s: *smoothing_s,
+        }),
+        TrajectoryConfig::Circle {
+            centre,
+            radius_m,
+            period_s,
+            yaw,
+        } => Box::new(Circle {
+            centre_world: vector(centre),
+            radius_m: *radius_m,
+            period_s: *period_s,
+            yaw_rad: *yaw,
+        }),
+        TrajectoryConfig::Line {
+            start,
+            velocity,
+            yaw,
+        } => Box::new(Line {
+            start_world: vector(start),
+            velocity_world: vector(velocity),
+            yaw_rad: *yaw,
+        }),
+        TrajectoryConfig::Lemniscate {
+            centre,
+            amplitude_m,
+            period_s,
+            yaw,
+        } => Box::new(Lemniscate {
+            centre_world: vector(centre),
+            amplitude_m: *amplitude_m,
+            period_s: *period_s,
+            yaw_rad: *yaw,
+        }),
+        TrajectoryConfig::Waypoints {
+            points,
+            times,
+            max_speed_m_s,
+            yaw,
+        } => {
+            let timing = match (times, max_speed_m_s) {
+                (Some(t), None) => Timing::Times(t.clone()),
+                (None, Some(v)) => Timing::MaxSpeed(*v),
+                _ => {
+                    return Err(
+                        "give exactly one of `times` and `max_speed_m_s`; allowed: one of them"
+                            .into(),
+                    );
+                }
+            };
+            let points: Vec<_> = points.iter().map(vector).collect();
+            Box::new(Waypoints::new(&points, &timing, *yaw).map_err(|e| e.to_string())?)
+        }
+    })
+}
+
+/// Rejects a reference that leaves `[bounds]` during the run (sampled every 10 ms).
+fn check_inside_bounds(
+    file: &WorldFile,
+    trajectory: &dyn Trajectory,
+    invalid: &Invalid,
+) -> Result<(), WorldError> {
+    let Some(b) = &file.bounds else {
+        return Ok(());
+    };
+    let step = 0.01;
+    let n = (file.run.duration_s / step).ceil() as usize;
+    for k in 0..=n {
+        let t = (k as f64 * step).min(file.run.duration_s);
+        let p = trajectory.sample(t).position_world;
+        if (0..3).any(|i| !(p[i] >= b.min[i] && p[i] <= b.max[i])) {
+            return Err(invalid(
+                "trajectory",
+                format!("{:?}", file.trajectory),
+                &format!(
+                    "the reference leaves the world bounds at t = {t:.2} s, at ({:.3}, {:.3}, {:.3}) m; \
+                     allowed: inside bounds.min = {:?} .. bounds.max = {:?} for the whole run",
+                    p.x, p.y, p.z, b.min, b.max
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn range_finder(
+    r: &crate::obstacle_config::RangeFinderConfig,
+    invalid: &Invalid,
+) -> Result<RangeFinder, WorldError> {
+    if r.directions_body.is_empty() || r.directions_body.len() > quadsim_core::MAX_RANGES {
+        return Err(invalid(
+            "range_finder.directions_body",
+            format!("{} beams", r.directions_body.len()),
+            &format!("allowed: 1 to {} beams", quadsim_core::MAX_RANGES),
+        ));
+    }
+    let mut directions_body = Vec::with_capacity(r.directions_body.len());
+    for (i, d) in r.directions_body.iter().enumerate() {
+        let v = vector(d);
+        if !(v.iter().all(|x| x.is_finite()) && v.norm() > 1e-9) {
+            return Err(invalid(
+                &format!("range_finder.directions_body[{i}]"),
+                format!("{d:?}"),
+                "allowed: a finite, non-zero vector",
+            ));
+        }
+        directions_body.push(v.normalize());
+    }
+    positive("range_finder.max_range_m", r.max_range_m, invalid)?;
+    Ok(RangeFinder {
+        directions_body,
+        max_range_m: r.max_range_m,
+    })
+}
 
 fn finite3(field: &str, a: &[f64; 3], invalid: &Invalid) -> Result<(), WorldError> {
     if a.iter().all(|x| x.is_finite()) {
@@ -410,6 +588,55 @@ fn validate_numbers(file: &WorldFile, invalid: &Invalid) -> Result<(), WorldErro
                     "allowed: a finite number (rad)",
                 ));
             }
+        }
+        TrajectoryConfig::Line { .. }
+        | TrajectoryConfig::Lemniscate { .. }
+        | TrajectoryConfig::Waypoints { .. } => {}
+    }
+    if let TrajectoryConfig::Lemniscate {
+        centre,
+        amplitude_m,
+        period_s,
+        yaw,
+    } = &file.trajectory
+    {
+        finite3("trajectory.centre", centre, invalid)?;
+        positive("trajectory.amplitude_m", *amplitude_m, invalid)?;
+        positive("trajectory.period_s", *period_s, invalid)?;
+        if !yaw.is_finite() {
+            return Err(invalid(
+                "trajectory.yaw",
+                yaw.to_string(),
+                "allowed: a finite number (rad)",
+            ));
+        }
+    }
+    if let TrajectoryConfig::Line {
+        start,
+        velocity,
+        yaw,
+    } = &file.trajectory
+    {
+        finite3("trajectory.start", start, invalid)?;
+        finite3("trajectory.velocity", velocity, invalid)?;
+        if !yaw.is_finite() {
+            return Err(invalid(
+                "trajectory.yaw",
+                yaw.to_string(),
+                "allowed: a finite number (rad)",
+            ));
+        }
+    }
+    if let TrajectoryConfig::Waypoints { points, yaw, .. } = &file.trajectory {
+        for (i, p) in points.iter().enumerate() {
+            finite3(&format!("trajectory.points[{i}]"), p, invalid)?;
+        }
+        if !yaw.is_finite() {
+            return Err(invalid(
+                "trajectory.yaw",
+                yaw.to_string(),
+                "allowed: a finite number (rad)",
+            ));
         }
     }
     match &file.controller {

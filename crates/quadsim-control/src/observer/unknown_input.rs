@@ -111,8 +111,10 @@ impl Observer for UnknownInputObserver {
             .inertia_body
             .try_inverse()
             .unwrap_or_else(Matrix3::identity);
-        // x_f(0) = 0 and u_f(0) = 0 as in the paper; the first update starts from x(0).
-        self.signal_filtered = Vector3::zeros();
+        // x_f(0) = x(0) and u_f(0) = 0, so that d̂(0) = 0. The paper writes x_f(0) = 0, which is
+        // the same for its start at rest; for a vehicle that starts moving it would inject a
+        // spurious estimate x(0)/τ (150 m/s² for 3 m/s and τ = 0.02 s).
+        self.signal_filtered = self.signal(initial);
         self.input_filtered = Vector3::zeros();
         self.previous_signal = self.signal(initial);
         self.estimate = Vector3::zeros();
