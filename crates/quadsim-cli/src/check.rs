@@ -55,9 +55,7 @@ pub(crate) fn verdict(report: &ClearanceReport) -> String {
 
 pub(crate) fn check(args: &CheckArgs) -> Result<(), Failure> {
     let scenario = Scenario::load(&args.world).map_err(Failure::bad_input)?;
-    let report = scenario
-        .clearance(args.step)
-        .map_err(Failure::bad_input)?;
+    let report = scenario.clearance(args.step).map_err(Failure::bad_input)?;
     if args.json {
         println!(
             "{}",
@@ -77,7 +75,10 @@ pub(crate) fn check(args: &CheckArgs) -> Result<(), Failure> {
         rows.sort_by(|a, b| a.min_clearance_m.total_cmp(&b.min_clearance_m));
         if !rows.is_empty() {
             println!();
-            println!("{:<28} {:>14} {:>10}", "obstacle", "clearance (m)", "at t (s)");
+            println!(
+                "{:<28} {:>14} {:>10}",
+                "obstacle", "clearance (m)", "at t (s)"
+            );
             for row in rows.iter().take(args.top) {
                 println!(
                     "{:<28} {:>14.3} {:>10.2}",

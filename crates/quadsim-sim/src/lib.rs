@@ -12,8 +12,8 @@
 #![warn(missing_docs)]
 
 mod actuators;
-mod clearance;
 mod backend;
+mod clearance;
 mod config;
 mod convert;
 mod dynamics;

@@ -77,7 +77,8 @@ impl ObstacleWorld {
     /// axis-aligned bounding boxes, m.
     pub fn aabb_distance(&self, i: usize, aabb: &Aabb) -> f64 {
         let b = &self.aabbs[i];
-        let gap = |lo_a: f64, hi_a: f64, lo_b: f64, hi_b: f64| (lo_a - hi_b).max(lo_b - hi_a).max(0.0);
+        let gap =
+            |lo_a: f64, hi_a: f64, lo_b: f64, hi_b: f64| (lo_a - hi_b).max(lo_b - hi_a).max(0.0);
         let x = gap(aabb.mins.x, aabb.maxs.x, b.mins.x, b.maxs.x);
         let y = gap(aabb.mins.y, aabb.maxs.y, b.mins.y, b.maxs.y);
         let z = gap(aabb.mins.z, aabb.maxs.z, b.mins.z, b.maxs.z);

@@ -234,7 +234,11 @@ impl RapierBackend {
                     max_distance_m,
                 ) && c.dist <= max_distance_m
                 {
-                    f((index - 1) as usize, from_glam(c.point1), (-c.dist).max(0.0));
+                    f(
+                        (index - 1) as usize,
+                        from_glam(c.point1),
+                        (-c.dist).max(0.0),
+                    );
                 }
             }
         }

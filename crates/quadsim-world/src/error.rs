@@ -4,7 +4,7 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 pub enum WorldError {
     /// The file could not be read.
-    #[error("{path}: cannot read the world file: {source}")]
+    #[error("{}: cannot read the world file: {source}", path.display())]
     Io {
         /// The file.
         path: PathBuf,
@@ -12,7 +12,7 @@ pub enum WorldError {
         source: std::io::Error,
     },
     /// Not valid TOML, an unknown key, a wrong type, an unknown `type = "…"`.
-    #[error("{path}:{line}:{column}: {message}")]
+    #[error("{}:{line}:{column}: {message}", path.display())]
     Parse {
         /// The file.
         path: PathBuf,
@@ -24,10 +24,12 @@ pub enum WorldError {
         message: String,
     },
     /// A value that parses but is not allowed.
-    #[error("{path}: {field} = {value}: {reason}")]
+    #[error("{}{}: {field} = {value}: {reason}", path.display(), at_line(*line))]
     Invalid {
         /// The file.
         path: PathBuf,
+        /// The line the key is on (or its table's), when it is written in the file.
+        line: Option<usize>,
         /// The key, dotted (`run.physics_rate_hz`).
         field: String,
         /// Its value as written.
@@ -36,11 +38,48 @@ pub enum WorldError {
         reason: String,
     },
     /// The vehicle file named by `vehicle.urdf` could not be loaded.
-    #[error("{path}: vehicle.urdf: {source}")]
+    #[error("{}{}: vehicle.urdf: {error}", path.display(), at_line(*line))]
     Vehicle {
         /// The world file.
         path: PathBuf,
-        /// What the model loader said.
-        source: Box<quadsim_model::ModelError>,
+        /// The line of `urdf = …`.
+        line: Option<usize>,
+        /// What the model loader said (it names the URDF file).
+        error: Box<quadsim_model::ModelError>,
     },
+}
+
+fn at_line(line: Option<usize>) -> String {
+    line.map(|l| format!(":{l}")).unwrap_or_default()
+}
+
+impl WorldError {
+    /// Fills in the line of the offending key from the world file's text.
+    pub(crate) fn located(self, text: &str) -> Self {
+        match self {
+            Self::Invalid {
+                path,
+                line: None,
+                field,
+                value,
+                reason,
+            } => Self::Invalid {
+                line: crate::locate::line_of(text, &field),
+                path,
+                field,
+                value,
+                reason,
+            },
+            Self::Vehicle {
+                path,
+                line: None,
+                error,
+            } => Self::Vehicle {
+                line: crate::locate::line_of(text, "vehicle.urdf"),
+                path,
+                error,
+            },
+            other => other,
+        }
+    }
 }

@@ -7,6 +7,7 @@
 
 mod error;
 mod file;
+mod locate;
 mod mesh_file;
 mod obstacle_config;
 mod obstacle_layout;

@@ -14,6 +14,7 @@ pub struct MeshData {
 /// Reads an `.obj` or `.stl` file (by extension, case-insensitive). The error says what is wrong
 /// and, for an unknown extension, which are allowed.
 pub fn read_mesh(path: &Path) -> Result<MeshData, String> {
+    std::fs::metadata(path).map_err(|e| format!("cannot read the mesh file: {e}"))?;
     let extension = path
         .extension()
         .map(|e| e.to_string_lossy().to_ascii_lowercase())
@@ -30,8 +31,14 @@ pub fn read_mesh(path: &Path) -> Result<MeshData, String> {
     if mesh.triangles.is_empty() {
         return Err("the mesh has no triangles; allowed: at least one".into());
     }
-    if let Some(v) = mesh.vertices.iter().find(|v| v.iter().any(|x| !x.is_finite())) {
-        return Err(format!("vertex {v:?} is not finite; allowed: finite numbers"));
+    if let Some(v) = mesh
+        .vertices
+        .iter()
+        .find(|v| v.iter().any(|x| !x.is_finite()))
+    {
+        return Err(format!(
+            "vertex {v:?} is not finite; allowed: finite numbers"
+        ));
     }
     let n = mesh.vertices.len() as u32;
     if let Some(t) = mesh.triangles.iter().find(|t| t.iter().any(|&i| i >= n)) {

@@ -109,29 +109,33 @@ impl Checker<'_> {
         Ok((friction, restitution))
     }
 
-    fn primitive(&self, shape: &PrimitiveConfig) -> Result<ObstacleShape, WorldError> {
+    fn primitive(
+        &self,
+        prefix: &str,
+        shape: &PrimitiveConfig,
+    ) -> Result<ObstacleShape, WorldError> {
         Ok(match *shape {
             PrimitiveConfig::Box { size } => {
-                self.positive3("shape.size", &size)?;
+                self.positive3(&format!("{prefix}size"), &size)?;
                 ObstacleShape::Box {
                     half_extents: [size[0] / 2.0, size[1] / 2.0, size[2] / 2.0],
                 }
             }
             PrimitiveConfig::Sphere { radius } => {
-                self.positive("shape.radius", radius)?;
+                self.positive(&format!("{prefix}radius"), radius)?;
                 ObstacleShape::Sphere { radius }
             }
             PrimitiveConfig::Cylinder { radius, length } => {
-                self.positive("shape.radius", radius)?;
-                self.positive("shape.length", length)?;
+                self.positive(&format!("{prefix}radius"), radius)?;
+                self.positive(&format!("{prefix}length"), length)?;
                 ObstacleShape::Cylinder {
                     radius,
                     half_length: length / 2.0,
                 }
             }
             PrimitiveConfig::Capsule { radius, length } => {
-                self.positive("shape.radius", radius)?;
-                self.non_negative("shape.length", length)?;
+                self.positive(&format!("{prefix}radius"), radius)?;
+                self.non_negative(&format!("{prefix}length"), length)?;
                 ObstacleShape::Capsule {
                     radius,
                     half_length: length / 2.0,
@@ -244,7 +248,7 @@ fn expand(
         } => {
             check.finite3("xyz", xyz)?;
             check.finite3("rpy", rpy)?;
-            let shape = check.primitive(&PrimitiveConfig::Box { size: *size })?;
+            let shape = check.primitive("", &PrimitiveConfig::Box { size: *size })?;
             push(
                 name,
                 pose(xyz, rpy),
@@ -260,7 +264,7 @@ fn expand(
             ..
         } => {
             check.finite3("xyz", xyz)?;
-            let shape = check.primitive(&PrimitiveConfig::Sphere { radius: *radius })?;
+            let shape = check.primitive("", &PrimitiveConfig::Sphere { radius: *radius })?;
             push(
                 name,
                 pose(xyz, &[0.0; 3]),
@@ -279,10 +283,13 @@ fn expand(
         } => {
             check.finite3("xyz", xyz)?;
             check.finite3("rpy", rpy)?;
-            let shape = check.primitive(&PrimitiveConfig::Cylinder {
-                radius: *radius,
-                length: *length,
-            })?;
+            let shape = check.primitive(
+                "",
+                &PrimitiveConfig::Cylinder {
+                    radius: *radius,
+                    length: *length,
+                },
+            )?;
             push(
                 name,
                 pose(xyz, rpy),
@@ -301,10 +308,13 @@ fn expand(
         } => {
             check.finite3("xyz", xyz)?;
             check.finite3("rpy", rpy)?;
-            let shape = check.primitive(&PrimitiveConfig::Capsule {
-                radius: *radius,
-                length: *length,
-            })?;
+            let shape = check.primitive(
+                "",
+                &PrimitiveConfig::Capsule {
+                    radius: *radius,
+                    length: *length,
+                },
+            )?;
             push(
                 name,
                 pose(xyz, rpy),
@@ -411,12 +421,10 @@ fn expand(
                 return Err((check.invalid)(
                     &check.field("count"),
                     format!("{count:?}"),
-                    &format!(
-                        "allowed: each at least 1, at most {MAX_OBSTACLES_PER_ENTRY} in all"
-                    ),
+                    &format!("allowed: each at least 1, at most {MAX_OBSTACLES_PER_ENTRY} in all"),
                 ));
             }
-            let shape = check.primitive(shape)?;
+            let shape = check.primitive("shape.", shape)?;
             let surface = check.surface(*friction, *restitution)?;
             for i in 0..count[0] {
                 for j in 0..count[1] {
@@ -466,7 +474,7 @@ fn expand(
             }
             check.non_negative("min_spacing_m", *min_spacing_m)?;
             check.non_negative("keep_clear_m", *keep_clear_m)?;
-            let shape = check.primitive(shape)?;
+            let shape = check.primitive("shape.", shape)?;
             let surface = check.surface(*friction, *restitution)?;
             let path = path.get_or_insert_with(|| sample_path(cx.trajectory, cx.duration_s));
             let mut rng = SplitMix64::new(*seed);

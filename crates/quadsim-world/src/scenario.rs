@@ -10,9 +10,7 @@ use quadsim_sim::{
     BackendKind, Bounds, ClearanceReport, Environment, Obstacle, RangeFinder, SimError, Simulation,
     SimulationConfig,
 };
-use quadsim_trajectory::{
-    Circle, Hover, Lemniscate, Line, PaperReference, Timing, Waypoints,
-};
+use quadsim_trajectory::{Circle, Hover, Lemniscate, Line, PaperReference, Timing, Waypoints};
 
 use crate::file::{ActuatorsConfig, ControllerConfig, DisturbanceConfig, TrajectoryConfig};
 use crate::obstacle_layout::{LayoutContext, build_obstacles};
@@ -62,8 +60,16 @@ impl Scenario {
 
     /// Parses and validates world-file text; `path` names it and anchors relative paths.
     pub fn parse(text: &str, path: &Path) -> Result<Self, WorldError> {
+        Self::parse_unlocated(text, path).map_err(|e| e.located(text))
+    }
+
+    fn parse_unlocated(text: &str, path: &Path) -> Result<Self, WorldError> {
         let file: WorldFile = toml::from_str(text).map_err(|e| {
             let (line, column) = e.span().map_or((1, 1), |s| line_column(text, s.start));
+            // Inside `type = "…"` tables serde buffers the table and toml's span is the table's
+            // header: look for the key (or the bad value) in the table's own lines.
+            let (line, column) =
+                crate::locate::refine(text, line, e.message()).map_or((line, column), |l| (l, 1));
             let source_line = text.lines().nth(line - 1).unwrap_or("").trim();
             let message = if source_line.is_empty() {
                 e.message().trim().to_string()
@@ -79,6 +85,7 @@ impl Scenario {
         })?;
         let invalid = |field: &str, value: String, reason: &str| WorldError::Invalid {
             path: path.to_path_buf(),
+            line: None,
             field: field.to_string(),
             value,
             reason: reason.to_string(),
@@ -87,11 +94,11 @@ impl Scenario {
 
         let dir = path.parent().unwrap_or_else(|| Path::new("."));
         let urdf_path = dir.join(&file.vehicle.urdf);
-        let loaded =
-            quadsim_model::load_urdf(&urdf_path).map_err(|source| WorldError::Vehicle {
-                path: path.to_path_buf(),
-                source: Box::new(source),
-            })?;
+        let loaded = quadsim_model::load_urdf(&urdf_path).map_err(|error| WorldError::Vehicle {
+            path: path.to_path_buf(),
+            line: None,
+            error: Box::new(error),
+        })?;
         let model = match file.vehicle.actuators {
             ActuatorsConfig::Limited => loaded.model,
             ActuatorsConfig::Ideal => loaded.model.with_ideal_actuators(),
@@ -119,9 +126,8 @@ impl Scenario {
             environment: Arc::new(Environment::default()),
         };
         config.validate().map_err(|e| sim_error(path, &file, e))?;
-        let trajectory = build_trajectory(&file.trajectory).map_err(|reason| {
-            invalid("trajectory", format!("{:?}", file.trajectory), &reason)
-        })?;
+        let trajectory = build_trajectory(&file.trajectory)
+            .map_err(|reason| invalid("trajectory", format!("{:?}", file.trajectory), &reason))?;
         check_inside_bounds(&file, trajectory.as_ref(), &invalid)?;
         let obstacles = build_obstacles(
             &file.obstacles,
@@ -165,6 +171,7 @@ impl Scenario {
         for (i, v) in self.file.variants.iter().enumerate() {
             let invalid = |field: &str, value: String, reason: &str| WorldError::Invalid {
                 path: self.path.clone(),
+                line: crate::locate::line_of(&self.text, &format!("variants[{i}].{field}")),
                 field: format!("variants[{i}].{field}"),
                 value,
                 reason: reason.to_string(),
@@ -295,7 +302,7 @@ impl Scenario {
             self.config.duration_s,
             step_s,
         )
-        .map_err(|e| sim_error(&self.path, &self.file, e))
+        .map_err(|e| sim_error(&self.path, &self.file, e).located(&self.text))
     }
 
     /// Fresh disturbance sources.
@@ -348,7 +355,7 @@ impl Scenario {
             let mut file = self.file.clone();
             let p = self.config.initial_state.position_world;
             file.initial.position = [p.x, p.y, p.z];
-            sim_error(&self.path, &file, e)
+            sim_error(&self.path, &file, e).located(&self.text)
         })
     }
 }
@@ -388,6 +395,7 @@ fn sim_error(path: &Path, file: &WorldFile, e: SimError) -> WorldError {
     };
     WorldError::Invalid {
         path: path.to_path_buf(),
+        line: None,
         field,
         value,
         reason: e.to_string(),
@@ -396,6 +404,19 @@ fn sim_error(path: &Path, file: &WorldFile, e: SimError) -> WorldError {
 
 /// Builds a [`WorldError::Invalid`] for the world file at hand: `(field, value, reason)`.
 pub(crate) type Invalid<'a> = dyn Fn(&str, String, &str) -> WorldError + 'a;
+
+/// `{ type = "…" }` of a trajectory, for messages.
+fn trajectory_type(config: &TrajectoryConfig) -> String {
+    let name = match config {
+        TrajectoryConfig::Hover { .. } => "hover",
+        TrajectoryConfig::PaperReference { .. } => "paper_reference",
+        TrajectoryConfig::Line { .. } => "line",
+        TrajectoryConfig::Circle { .. } => "circle",
+        TrajectoryConfig::Lemniscate { .. } => "lemniscate",
+        TrajectoryConfig::Waypoints { .. } => "waypoints",
+    };
+    format!("{{ type = \"{name}\", … }}")
+}
 
 /// The trajectory a `[trajectory]` table describes; the error says why it cannot be built.
 fn build_trajectory(config: &TrajectoryConfig) -> Result<Box<dyn Trajectory>, String> {
@@ -477,7 +498,7 @@ fn check_inside_bounds(
         if (0..3).any(|i| !(p[i] >= b.min[i] && p[i] <= b.max[i])) {
             return Err(invalid(
                 "trajectory",
-                format!("{:?}", file.trajectory),
+                trajectory_type(&file.trajectory),
                 &format!(
                     "the reference leaves the world bounds at t = {t:.2} s, at ({:.3}, {:.3}, {:.3}) m; \
                      allowed: inside bounds.min = {:?} .. bounds.max = {:?} for the whole run",
