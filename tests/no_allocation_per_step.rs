@@ -2,7 +2,8 @@
 //! steps after a warm-up. The model backend allocates nothing at all; on rapier, the closed loop
 //! allocates exactly as often as a bare rapier step whose body has its force set (rapier 0.36
 //! allocates inside its own step: its pipeline twice, and once more for its change tracking
-//! whenever a body is touched, which applying forces must do; quadsim adds nothing).
+//! whenever a body is touched, which applying forces must do; quadsim adds nothing). The same
+//! holds among the 61 obstacles and four range-finder beams of `worlds/forest.toml`.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -48,6 +49,18 @@ fn hover_world() -> Scenario {
     Scenario::load(concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/hover.toml")).unwrap()
 }
 
+fn forest_world() -> Scenario {
+    Scenario::load(concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/forest.toml")).unwrap()
+}
+
+fn allocations_per_step_in(mut scenario: Scenario, backend: BackendKind) -> f64 {
+    scenario.set_backend(backend);
+    let mut sim = scenario.simulation().unwrap();
+    allocations_per_call(|| {
+        sim.step();
+    })
+}
+
 fn allocations_per_step(backend: BackendKind) -> f64 {
     let mut scenario = hover_world();
     scenario.set_backend(backend);
@@ -73,6 +86,9 @@ fn the_simulation_loop_does_not_allocate_per_step() {
     let model = allocations_per_step(BackendKind::Model);
     let rapier = allocations_per_step(BackendKind::Rapier);
     let bare = allocations_per_bare_rapier_step();
+    let forest_model = allocations_per_step_in(forest_world(), BackendKind::Model);
+    let forest_rapier = allocations_per_step_in(forest_world(), BackendKind::Rapier);
+    println!("forest: model backend {forest_model}, rapier {forest_rapier}");
     println!(
         "allocations per step: model backend {model}, rapier closed loop {rapier}, bare rapier step with its force set {bare}"
     );
@@ -83,5 +99,16 @@ fn the_simulation_loop_does_not_allocate_per_step() {
     assert_eq!(
         rapier, bare,
         "the closed loop allocates beyond rapier's own step"
+    );
+    // Among 61 obstacles, with contact queries and four range-finder beams every step: nothing on
+    // the model backend (parry queries only); on rapier, its own three per step plus, rarely, one
+    // when its narrow phase meets a new pair (once in the 2 000 steps measured).
+    assert_eq!(
+        forest_model, 0.0,
+        "contacts and ranges allocate {forest_model} times per step"
+    );
+    assert!(
+        forest_rapier - bare < 0.005,
+        "rapier among obstacles allocates {forest_rapier} times per step (bare: {bare})"
     );
 }

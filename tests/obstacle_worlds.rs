@@ -701,3 +701,12 @@ fn waypoint_trajectories_need_exactly_one_of_times_and_max_speed() {
         .to_string();
     assert_names(&backwards, &["increasing"]);
 }
+
+#[test]
+fn an_obstacle_world_flies_bit_identically_twice() {
+    let s = load("forest.toml");
+    let (a, _, _) = fly(&s);
+    let (b, _, _) = fly(&load("forest.toml"));
+    assert_eq!(a.position_world, b.position_world);
+    assert_eq!(a.attitude, b.attitude);
+}
