@@ -226,7 +226,10 @@ fn failed_gain_conditions_are_warnings_not_refusals() {
 fn check_certifies_paper_obstacles_and_exits_0() {
     let (code, stdout, stderr) = quadsim(&["check", "worlds/paper_obstacles.toml"]);
     assert_eq!(code, 0, "{stdout}{stderr}");
-    assert!(stdout.contains("certified: the tube clears every obstacle"), "{stdout}");
+    assert!(
+        stdout.contains("certified: the tube clears every obstacle"),
+        "{stdout}"
+    );
     assert!(stdout.contains("pillar_west"), "{stdout}");
 }
 
@@ -234,8 +237,14 @@ fn check_certifies_paper_obstacles_and_exits_0() {
 fn check_refuses_crash_and_exits_1_naming_the_wall() {
     let (code, stdout, stderr) = quadsim(&["check", "worlds/crash.toml"]);
     assert_eq!(code, 1, "{stdout}{stderr}");
-    assert!(stdout.contains("NOT certified") && stdout.contains("`wall`"), "{stdout}");
-    assert!(stderr.contains("not certified") && stderr.contains("wall"), "{stderr}");
+    assert!(
+        stdout.contains("NOT certified") && stdout.contains("`wall`"),
+        "{stdout}"
+    );
+    assert!(
+        stderr.contains("not certified") && stderr.contains("wall"),
+        "{stderr}"
+    );
     let (code, stdout, _) = quadsim(&["check", "worlds/crash.toml", "--json"]);
     assert_eq!(code, 1);
     let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
@@ -260,7 +269,10 @@ fn run_warns_before_flying_an_uncertified_world_and_reports_the_collision() {
 
 #[test]
 fn bad_obstacle_worlds_exit_with_code_2() {
-    bad("unknown_obstacle_type.toml", &[":26:", "cone", "gate", "scatter"]);
+    bad(
+        "unknown_obstacle_type.toml",
+        &[":26:", "cone", "gate", "scatter"],
+    );
     bad("duplicate_obstacle_name.toml", &["already used"]);
     bad("starts_inside_obstacle.toml", &["inside obstacle boulder"]);
 }

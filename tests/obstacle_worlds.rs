@@ -388,7 +388,9 @@ fn a_range_finder_facing_a_wall_reads_its_distance_within_a_millimetre() {
                 // Left: nothing within 20 m.
                 assert_eq!(r[2], 20.0, "{backend}");
             }
-            assert!(rec.time_s.len() > 1000);
+            // Recorded every step: the forward beam reads the wall all along.
+            assert_eq!(rec.ranges_m.len(), rec.time_s.len());
+            assert!(rec.ranges_m.iter().all(|r| (r[0] - distance).abs() < 1e-3));
         }
     }
 }

@@ -1,5 +1,5 @@
 use nalgebra::{UnitQuaternion, Vector3};
-use quadsim_core::{LogError, LogSink, RotorVec, StepRecord};
+use quadsim_core::{LogError, LogSink, RangeVec, RotorVec, StepRecord};
 
 /// Every step of a run in memory, one column per quantity (reserve the run's length with
 /// [`Recording::with_capacity`] and recording never reallocates).
@@ -39,6 +39,9 @@ pub struct Recording {
     pub lumped_acceleration_world: Vec<Vector3<f64>>,
     /// True lumped disturbance `D_a`, rad/s².
     pub lumped_angular_acceleration_body: Vec<Vector3<f64>>,
+    /// Range-finder readings, m: one entry per record when the world has a range finder, none
+    /// otherwise.
+    pub ranges_m: Vec<RangeVec>,
     telemetry_names: Vec<&'static str>,
     telemetry_values: Vec<f64>,
     finished: bool,
@@ -68,6 +71,7 @@ impl Recording {
             disturbance_torque_body: Vec::with_capacity(steps),
             lumped_acceleration_world: Vec::with_capacity(steps),
             lumped_angular_acceleration_body: Vec::with_capacity(steps),
+            ranges_m: Vec::new(),
             telemetry_names: Vec::new(),
             telemetry_values: Vec::new(),
             finished: false,
@@ -143,6 +147,12 @@ impl LogSink for Recording {
             .push(r.lumped.acceleration_world);
         self.lumped_angular_acceleration_body
             .push(r.lumped.angular_acceleration_body);
+        if !r.ranges_m.is_empty() {
+            if self.ranges_m.capacity() == 0 {
+                self.ranges_m.reserve(self.time_s.capacity());
+            }
+            self.ranges_m.push(*r.ranges_m);
+        }
         let entries = r.telemetry.entries();
         let same_layout = entries.len() == self.telemetry_names.len()
             && entries
