@@ -4,9 +4,14 @@ mod common;
 
 use std::process::Command;
 
+/// Runs the binary; `run` without `--out` gets `--no-log`, so tests leave no `runs/` folders.
 fn quadsim(args: &[&str]) -> (i32, String, String) {
+    let mut args: Vec<&str> = args.to_vec();
+    if args.first() == Some(&"run") && !args.contains(&"--out") {
+        args.push("--no-log");
+    }
     let out = Command::new(env!("CARGO_BIN_EXE_quadsim"))
-        .args(args)
+        .args(&args)
         .current_dir(common::repo())
         .output()
         .expect("the quadsim binary runs");

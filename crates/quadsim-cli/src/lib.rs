@@ -4,10 +4,18 @@
 //!
 //! Exit codes: `run`: 0 when a run was flown to an outcome (whatever the outcome); `check`: 0 when
 //! the world is certified collision-free, 1 when it is not; both: 2 for bad input (a world or
-//! vehicle file that cannot be used), 1 for any other failure.
+//! vehicle file that cannot be used), 1 for any other failure; `run` interrupted by Ctrl-C: 130
+//! (its log and summary are written).
 #![warn(missing_docs)]
 
 mod check;
+mod export;
+mod inspect;
+mod interrupt;
+mod log_setup;
+mod output;
+mod plot;
+mod progress;
 mod run;
 mod table3;
 
@@ -34,12 +42,18 @@ enum Command {
     /// Certify a world without flying it: sweep the funnel tube around the reference against
     /// every obstacle (exit 0 certified, 1 not, 2 bad input).
     Check(check::CheckArgs),
+    /// List an MCAP log's channels, message counts, duration and run summary.
+    Inspect(inspect::InspectArgs),
+    /// Export an MCAP log's channels as CSV files (one per channel, with a header row).
+    Export(export::ExportArgs),
+    /// Draw the paper's figures (Figs. 3-8, SVG and PNG) from MCAP logs.
+    Plot(plot::PlotArgs),
 }
 
 /// An error and the exit code it deserves.
 #[derive(Debug)]
 pub struct Failure {
-    /// 2 for bad input, 1 otherwise.
+    /// 2 for bad input, 130 after Ctrl-C, 1 otherwise.
     pub code: u8,
     /// What went wrong, with its context chain.
     pub error: anyhow::Error,
@@ -73,6 +87,9 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Run(args) => run::run(&args),
         Command::Check(args) => check::check(&args),
+        Command::Inspect(args) => inspect::inspect(&args),
+        Command::Export(args) => export::export(&args),
+        Command::Plot(args) => plot::plot(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,16 +1,31 @@
 //! `quadsim run`.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
 
 use anyhow::Context;
-use clap::Args;
+use clap::{Args, ValueEnum};
+use quadsim_core::{EventLevel, LogEvent, LogSink, Tee};
 use quadsim_log::Recording;
+use quadsim_mcap::{LogCompression, McapOptions, McapSink};
 use quadsim_metrics::{MetricsDefinition, PaperMetrics};
-use quadsim_sim::BackendKind;
+use quadsim_sim::{BackendKind, StepStatus};
 use quadsim_world::Scenario;
 use serde::Serialize;
 
 use crate::Failure;
+use crate::progress::Progress;
+
+/// MCAP chunk compression, on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum CompressionArg {
+    /// No compression.
+    None,
+    /// LZ4.
+    Lz4,
+    /// Zstandard.
+    Zstd,
+}
 
 /// `quadsim run <world>`.
 #[derive(Debug, Args)]
@@ -23,6 +38,62 @@ pub struct RunArgs {
     /// Override the world's dynamics backend.
     #[arg(long, value_parser = parse_backend)]
     backend: Option<BackendKind>,
+    /// Write the run's files (run.mcap, summary.json, plots) into DIR instead of
+    /// runs/<world>-<UTC time>/.
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Write no files at all.
+    #[arg(long)]
+    no_log: bool,
+    /// Write the paper's figures into DIR (default: the run's folder).
+    #[arg(long, value_name = "DIR")]
+    plots: Option<PathBuf>,
+    /// Draw no figures.
+    #[arg(long)]
+    no_plots: bool,
+    /// No progress bar.
+    #[arg(long, short)]
+    quiet: bool,
+    /// Rate of the MCAP data channels, Hz (default: the control rate).
+    #[arg(long, value_name = "HZ")]
+    data_rate: Option<f64>,
+    /// Rate of the MCAP scene channel, Hz.
+    #[arg(long, value_name = "HZ", default_value_t = 30.0)]
+    scene_rate: f64,
+    /// MCAP chunk compression.
+    #[arg(long, value_enum, default_value_t = CompressionArg::Zstd)]
+    compression: CompressionArg,
+    /// Zstandard worker threads (0: compress on the simulating thread).
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    log_threads: u32,
+}
+
+impl RunArgs {
+    fn mcap_options(&self) -> Result<McapOptions, Failure> {
+        if let Some(r) = self.data_rate
+            && !(r.is_finite() && r > 0.0)
+        {
+            return Err(Failure::bad_input(anyhow::anyhow!(
+                "--data-rate {r}: allowed: a finite number > 0 (Hz)"
+            )));
+        }
+        if !(self.scene_rate.is_finite() && self.scene_rate > 0.0) {
+            return Err(Failure::bad_input(anyhow::anyhow!(
+                "--scene-rate {}: allowed: a finite number > 0 (Hz)",
+                self.scene_rate
+            )));
+        }
+        Ok(McapOptions {
+            data_rate_hz: self.data_rate,
+            scene_rate_hz: self.scene_rate,
+            compression: match self.compression {
+                CompressionArg::None => LogCompression::None,
+                CompressionArg::Lz4 => LogCompression::Lz4,
+                CompressionArg::Zstd => LogCompression::Zstd,
+            },
+            compression_threads: self.log_threads,
+        })
+    }
 }
 
 fn parse_backend(s: &str) -> Result<BackendKind, String> {
@@ -52,6 +123,7 @@ struct JsonSummary<'a> {
     obstacles: usize,
     certified: Option<bool>,
     contacts: &'a [quadsim_sim::Contact],
+    log: Option<String>,
 }
 
 #[derive(Serialize)]
@@ -83,19 +155,66 @@ impl From<&PaperMetrics> for JsonMetrics {
     }
 }
 
-/// One flown scenario: its summary and metrics.
+/// One flown scenario: its summary, metrics, recording and contacts.
 struct Flight {
     summary: quadsim_sim::RunSummary,
     metrics: PaperMetrics,
     contacts: Vec<quadsim_sim::Contact>,
+    recording: Recording,
 }
 
-fn fly(scenario: &Scenario) -> Result<Flight, Failure> {
+/// Flies `scenario`, recording in memory and, with `log`, into an MCAP file; hands `warnings` to
+/// the log first. The log is finished whatever happens: completion, any outcome, an error, Ctrl-C.
+fn fly(
+    scenario: &Scenario,
+    log: Option<(&Path, McapOptions)>,
+    warnings: &[String],
+    quiet: bool,
+) -> Result<Flight, Failure> {
     let mut sim = scenario.simulation().map_err(Failure::bad_input)?;
     let mut recording = Recording::with_capacity(scenario.config.total_steps() as usize + 1);
-    let summary = sim
-        .run(&mut recording)
-        .with_context(|| format!("running {}", scenario.path.display()))?;
+    let mcap = match log {
+        Some((path, options)) => Some({
+            if let Some(dir) = path.parent() {
+                std::fs::create_dir_all(dir)
+                    .with_context(|| format!("creating the run folder {}", dir.display()))?;
+            }
+            McapSink::create(path, &crate::log_setup::run_info(scenario), options)
+                .with_context(|| format!("creating {}", path.display()))?
+        }),
+        None => None,
+    };
+    let mut sink = Tee(&mut recording, mcap);
+    let started = Instant::now();
+    let result = (|| -> Result<(), quadsim_sim::SimError> {
+        for w in warnings {
+            sink.event(&LogEvent {
+                time_s: 0.0,
+                level: EventLevel::Warning,
+                kind: "warning",
+                message: w,
+            })?;
+        }
+        let mut progress = Progress::new(&scenario.name, scenario.config.duration_s, quiet);
+        let mut step = 0u64;
+        loop {
+            if crate::interrupt::requested() {
+                sim.interrupt(&mut sink)?;
+                break;
+            }
+            if let StepStatus::Finished(_) = sim.step_recorded(&mut sink)? {
+                break;
+            }
+            step += 1;
+            progress.update(step, sim.time_s());
+        }
+        progress.finish();
+        Ok(())
+    })();
+    let finished = sink.finish();
+    result.with_context(|| format!("running {}", scenario.path.display()))?;
+    finished.with_context(|| format!("finishing the log of {}", scenario.path.display()))?;
+    let summary = sim.summary(started.elapsed().as_secs_f64());
     let metrics = PaperMetrics::compute(
         &recording,
         scenario.model.mass_kg(),
@@ -107,6 +226,7 @@ fn fly(scenario: &Scenario) -> Result<Flight, Failure> {
         summary,
         metrics,
         contacts: sim.contacts().to_vec(),
+        recording,
     })
 }
 
@@ -142,68 +262,111 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
     if let Some(b) = args.backend {
         scenario.set_backend(b);
     }
-    for w in &scenario.warnings {
-        eprintln!("{w}");
-    }
-    for w in scenario.controller_warnings() {
-        eprintln!("{w}");
-    }
+    let mut warnings: Vec<String> = scenario.warnings.iter().map(|w| w.to_string()).collect();
+    warnings.extend(scenario.controller_warnings());
     let clearance = if scenario.obstacles().is_empty() {
         None
     } else {
         let report = scenario.clearance(0.01).map_err(Failure::bad_input)?;
         if !report.certified() {
-            eprintln!(
+            warnings.push(format!(
                 "{}: warning: {} (flying anyway; see `quadsim check`)",
                 scenario.path.display(),
                 crate::check::verdict(&report)
-            );
+            ));
         }
         Some(report.certified())
     };
+    for w in &warnings {
+        eprintln!("{w}");
+    }
+    let options = args.mcap_options()?;
+    let folder =
+        (!args.no_log).then(|| crate::output::run_folder(&scenario.name, args.out.as_deref()));
     let variants = scenario.variants().map_err(Failure::bad_input)?;
+    let log_path = folder.as_ref().map(|d| d.join("run.mcap"));
     let controller = scenario.controller().name().to_string();
+    crate::interrupt::install();
     let Flight {
         summary,
         metrics,
         contacts,
-    } = fly(&scenario)?;
+        recording,
+    } = fly(
+        &scenario,
+        log_path.as_deref().map(|p| (p, options)),
+        &warnings,
+        args.quiet || args.json,
+    )?;
+    let interrupted = matches!(summary.outcome, quadsim_sim::Outcome::Interrupted { .. });
     let mut flown_variants = Vec::new();
-    for v in variants {
-        let flight = fly(&v)?;
-        flown_variants.push((v, flight));
+    if !interrupted {
+        for v in variants {
+            let path = folder
+                .as_ref()
+                .map(|d| d.join(format!("variant-{}.mcap", v.name)));
+            let flight = fly(
+                &v,
+                path.as_deref().map(|p| (p, options)),
+                &[],
+                args.quiet || args.json,
+            )?;
+            flown_variants.push((v, flight));
+        }
     }
     let funnels = scenario.funnels();
     let rtf = summary.sim_time_s / summary.wall_time_s.max(1e-9);
-    if args.json {
-        let out = JsonSummary {
-            world: &scenario.name,
-            vehicle: &scenario.model.name,
-            controller,
-            backend: scenario.config.backend,
-            outcome: summary.outcome.kind(),
-            outcome_detail: &summary.outcome,
-            outcome_message: summary.outcome.to_string(),
-            sim_time_s: summary.sim_time_s,
-            steps: summary.steps,
-            wall_time_s: summary.wall_time_s,
-            real_time_factor: rtf,
-            final_position_error_m: summary.final_position_error_m,
-            max_position_error_m: summary.max_position_error_m,
-            rms_position_error_m: summary.rms_position_error_m,
-            saturated_steps: summary.saturated_steps,
-            final_position_world: summary.final_position_world,
-            metrics: JsonMetrics::from(&metrics),
-            variants: variant_rows(&flown_variants),
-            obstacles: scenario.obstacles().len(),
-            certified: clearance,
-            contacts: &contacts,
-        };
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&out).context("encoding the summary")?
+    let out = JsonSummary {
+        world: &scenario.name,
+        vehicle: &scenario.model.name,
+        controller: controller.clone(),
+        backend: scenario.config.backend,
+        outcome: summary.outcome.kind(),
+        outcome_detail: &summary.outcome,
+        outcome_message: summary.outcome.to_string(),
+        sim_time_s: summary.sim_time_s,
+        steps: summary.steps,
+        wall_time_s: summary.wall_time_s,
+        real_time_factor: rtf,
+        final_position_error_m: summary.final_position_error_m,
+        max_position_error_m: summary.max_position_error_m,
+        rms_position_error_m: summary.rms_position_error_m,
+        saturated_steps: summary.saturated_steps,
+        final_position_world: summary.final_position_world,
+        metrics: JsonMetrics::from(&metrics),
+        variants: variant_rows(&flown_variants),
+        obstacles: scenario.obstacles().len(),
+        certified: clearance,
+        contacts: &contacts,
+        log: log_path.as_ref().map(|p| p.display().to_string()),
+    };
+    let json = serde_json::to_string_pretty(&out).context("encoding the summary")?;
+    let mut files: Vec<PathBuf> = log_path.iter().cloned().collect();
+    if let Some(dir) = &folder {
+        let path = dir.join("summary.json");
+        std::fs::write(&path, format!("{json}\n"))
+            .with_context(|| format!("writing {}", path.display()))?;
+        files.push(path);
+    }
+    let plot_dir = args.plots.clone().or_else(|| folder.clone());
+    if let Some(dir) = plot_dir.filter(|_| !args.no_plots && !recording.is_empty()) {
+        let main = quadsim_plot::FlightSeries::from_recording(
+            &scenario.name,
+            &recording,
+            scenario.obstacles(),
         );
-        return Ok(());
+        let others: Vec<_> = flown_variants
+            .iter()
+            .map(|(v, f)| quadsim_plot::FlightSeries::from_recording(&v.name, &f.recording, &[]))
+            .collect();
+        files.extend(
+            quadsim_plot::write_figures(&dir, &main, &others)
+                .with_context(|| format!("drawing the figures into {}", dir.display()))?,
+        );
+    }
+    if args.json {
+        println!("{json}");
+        return interrupted_failure(interrupted, &summary);
     }
     println!("world      {} ({})", scenario.name, scenario.path.display());
     println!(
@@ -301,5 +464,27 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
             );
         }
     }
-    Ok(())
+    if !files.is_empty() {
+        println!();
+        println!("files:");
+        for f in &files {
+            println!("  {}", f.display());
+        }
+    }
+    interrupted_failure(interrupted, &summary)
+}
+
+/// Exit code 130 after an interrupted run (its files are written).
+fn interrupted_failure(
+    interrupted: bool,
+    summary: &quadsim_sim::RunSummary,
+) -> Result<(), Failure> {
+    if interrupted {
+        Err(Failure {
+            code: 130,
+            error: anyhow::anyhow!("{} (the log and summary are written)", summary.outcome),
+        })
+    } else {
+        Ok(())
+    }
 }

@@ -32,7 +32,7 @@ pub use controller::{ControlInput, Controller, StartRefused};
 pub use disturbance::Disturbance;
 pub use flat_output::FlatOutput;
 pub use gravity::STANDARD_GRAVITY_M_S2;
-pub use log_sink::{LogError, LogSink, NullSink, StepRecord};
+pub use log_sink::{EventLevel, LogError, LogEvent, LogSink, NullSink, StepRecord, Tee};
 pub use lumped::LumpedDisturbance;
 pub use measurement::Measurement;
 pub use observer::Observer;

@@ -49,10 +49,41 @@ pub enum LogError {
     },
 }
 
+/// How much an event matters (the levels of Foxglove's `foxglove.Log`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum EventLevel {
+    /// Something that happened as expected (a run completed).
+    Info,
+    /// Something to look at (a contact with `continue`, a configuration warning).
+    Warning,
+    /// Something went wrong (a collision, a NaN, an interruption).
+    Error,
+}
+
+/// Something that happened during a run, at a time: an outcome, a contact, a warning.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LogEvent<'a> {
+    /// Simulated time, s.
+    pub time_s: f64,
+    /// How much it matters.
+    pub level: EventLevel,
+    /// What kind: `"outcome"`, `"contact"`, `"warning"`, `"funnel_violation"`.
+    pub kind: &'a str,
+    /// What happened, in words.
+    pub message: &'a str,
+}
+
 /// Where a run's records go: memory, an MCAP file, CSV, or nowhere.
 pub trait LogSink {
     /// Takes one step's record.
     fn record(&mut self, record: &StepRecord<'_>) -> Result<(), LogError>;
+    /// Takes an event. The simulation reports each contact that begins (with
+    /// `on_collision = "continue"`) and, last, the run's outcome. Sinks without an event channel
+    /// ignore events (the default).
+    fn event(&mut self, event: &LogEvent<'_>) -> Result<(), LogError> {
+        let _ = event;
+        Ok(())
+    }
     /// Completes the output (indexes, footers). Called once, whatever the outcome of the run.
     fn finish(&mut self) -> Result<(), LogError>;
 }
@@ -67,5 +98,50 @@ impl LogSink for NullSink {
     }
     fn finish(&mut self) -> Result<(), LogError> {
         Ok(())
+    }
+}
+
+/// Two sinks fed the same records and events (memory and a file, say). Both are finished even
+/// when the first fails; the first error is returned.
+#[derive(Debug, Default)]
+pub struct Tee<A, B>(pub A, pub B);
+
+impl<A: LogSink, B: LogSink> LogSink for Tee<A, B> {
+    fn record(&mut self, record: &StepRecord<'_>) -> Result<(), LogError> {
+        self.0.record(record)?;
+        self.1.record(record)
+    }
+    fn event(&mut self, event: &LogEvent<'_>) -> Result<(), LogError> {
+        self.0.event(event)?;
+        self.1.event(event)
+    }
+    fn finish(&mut self) -> Result<(), LogError> {
+        let a = self.0.finish();
+        let b = self.1.finish();
+        a.and(b)
+    }
+}
+
+impl<S: LogSink + ?Sized> LogSink for &mut S {
+    fn record(&mut self, record: &StepRecord<'_>) -> Result<(), LogError> {
+        (**self).record(record)
+    }
+    fn event(&mut self, event: &LogEvent<'_>) -> Result<(), LogError> {
+        (**self).event(event)
+    }
+    fn finish(&mut self) -> Result<(), LogError> {
+        (**self).finish()
+    }
+}
+
+impl<S: LogSink> LogSink for Option<S> {
+    fn record(&mut self, record: &StepRecord<'_>) -> Result<(), LogError> {
+        self.as_mut().map_or(Ok(()), |s| s.record(record))
+    }
+    fn event(&mut self, event: &LogEvent<'_>) -> Result<(), LogError> {
+        self.as_mut().map_or(Ok(()), |s| s.event(event))
+    }
+    fn finish(&mut self) -> Result<(), LogError> {
+        self.as_mut().map_or(Ok(()), |s| s.finish())
     }
 }

@@ -22,6 +22,11 @@ pub enum Outcome {
         /// A contact point, world frame, m.
         point_world: [f64; 3],
     },
+    /// The run was stopped from outside (Ctrl-C) before its end.
+    Interrupted {
+        /// When, s.
+        time_s: f64,
+    },
     /// The vehicle left the world bounds.
     FlyAway {
         /// When, s.
@@ -39,7 +44,13 @@ impl Outcome {
             Outcome::NonFinite { .. } => "non_finite",
             Outcome::FlyAway { .. } => "fly_away",
             Outcome::Collision { .. } => "collision",
+            Outcome::Interrupted { .. } => "interrupted",
         }
+    }
+
+    /// True for [`Outcome::Completed`].
+    pub fn is_completed(&self) -> bool {
+        matches!(self, Outcome::Completed)
     }
 }
 
@@ -59,6 +70,9 @@ impl std::fmt::Display for Outcome {
                 "collision: hit {obstacle} at t = {time_s:.3} s at ({:.2}, {:.2}, {:.2}) m",
                 p[0], p[1], p[2]
             ),
+            Outcome::Interrupted { time_s } => {
+                write!(f, "interrupted: stopped at t = {time_s:.3} s")
+            }
             Outcome::FlyAway {
                 time_s,
                 position_world: p,

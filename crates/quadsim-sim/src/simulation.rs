@@ -2,8 +2,9 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use quadsim_core::{
-    AppliedInput, ControlInput, Controller, Disturbance, FlatOutput, LogSink, LumpedDisturbance,
-    Measurement, RotorVec, StepRecord, Telemetry, Trajectory, VehicleParams, VehicleState, Wrench,
+    AppliedInput, ControlInput, Controller, Disturbance, EventLevel, FlatOutput, LogEvent, LogSink,
+    LumpedDisturbance, Measurement, RotorVec, StepRecord, Telemetry, Trajectory, VehicleParams,
+    VehicleState, Wrench,
 };
 use quadsim_model::VehicleModel;
 
@@ -76,6 +77,8 @@ pub struct Simulation {
     stats: ErrorStats,
     saturated_steps: u64,
     outcome: Option<Outcome>,
+    /// Contacts already handed to a sink as events.
+    contacts_reported: usize,
 }
 
 impl std::fmt::Debug for Simulation {
@@ -172,6 +175,7 @@ impl Simulation {
             stats,
             saturated_steps: 0,
             outcome: None,
+            contacts_reported: 0,
         };
         sim.evaluate_disturbances();
         Ok(sim)
@@ -284,10 +288,68 @@ impl Simulation {
     /// `t_k`, the reference, the controller's telemetry of its update at `t_k` (or the held one),
     /// the input applied over `[t_k, t_k+1]`, and the disturbances acting over it. When the run ends
     /// here, the final state is recorded too (with the last input held).
+    ///
+    /// Events go to the sink too: each contact that begins (with `on_collision = "continue"`) and,
+    /// once, the outcome, after the final record.
     pub fn step_recorded(&mut self, sink: &mut dyn LogSink) -> Result<StepStatus, SimError> {
         if let Some(outcome) = &self.outcome {
             return Ok(StepStatus::Finished(outcome.clone()));
         }
+        let status = self.advance_recorded(sink)?;
+        self.report_events(sink)?;
+        Ok(status)
+    }
+
+    /// Ends the run now with [`Outcome::Interrupted`] (Ctrl-C): records the current state, reports
+    /// the outcome, and leaves the sink to be finished. Does nothing to a run that has ended.
+    pub fn interrupt(&mut self, sink: &mut dyn LogSink) -> Result<(), SimError> {
+        if self.outcome.is_some() {
+            return Ok(());
+        }
+        self.finish(Outcome::Interrupted {
+            time_s: self.time_s(),
+        });
+        self.record(sink)?;
+        self.report_events(sink)
+    }
+
+    fn report_events(&mut self, sink: &mut dyn LogSink) -> Result<(), SimError> {
+        let contacts = self.surroundings.contacts();
+        for c in &contacts[self.contacts_reported..] {
+            let message = format!(
+                "contact with {} at t = {:.3} s at ({:.2}, {:.2}, {:.2}) m, depth {:.4} m",
+                c.obstacle,
+                c.time_s,
+                c.point_world[0],
+                c.point_world[1],
+                c.point_world[2],
+                c.depth_m
+            );
+            sink.event(&LogEvent {
+                time_s: c.time_s,
+                level: EventLevel::Warning,
+                kind: "contact",
+                message: &message,
+            })?;
+        }
+        self.contacts_reported = contacts.len();
+        if let Some(outcome) = &self.outcome {
+            let message = format!("outcome: {outcome}");
+            sink.event(&LogEvent {
+                time_s: self.time_s(),
+                level: if outcome.is_completed() {
+                    EventLevel::Info
+                } else {
+                    EventLevel::Error
+                },
+                kind: "outcome",
+                message: &message,
+            })?;
+        }
+        Ok(())
+    }
+
+    fn advance_recorded(&mut self, sink: &mut dyn LogSink) -> Result<StepStatus, SimError> {
         let t = self.time_s();
         if self.step_index.is_multiple_of(self.control_divider) {
             let measurement = Measurement {

@@ -1,0 +1,77 @@
+//! `quadsim plot run.mcap [more.mcap …] [--out DIR]`.
+
+use std::path::PathBuf;
+
+use anyhow::Context;
+use clap::Args;
+use quadsim_mcap::McapLog;
+use quadsim_plot::FlightSeries;
+
+use crate::Failure;
+
+/// `quadsim plot <log>…`.
+#[derive(Debug, Args)]
+pub struct PlotArgs {
+    /// MCAP logs: the first is the main flight; all are overlaid in Fig. 5. The `variant-*.mcap`
+    /// files beside the first are added automatically.
+    #[arg(required = true)]
+    logs: Vec<PathBuf>,
+    /// Folder for the figures (default: the first log's folder).
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+}
+
+fn series(path: &PathBuf) -> Result<FlightSeries, Failure> {
+    let log = McapLog::open(path).map_err(Failure::bad_input)?;
+    let name = log
+        .metadata
+        .get("quadsim")
+        .and_then(|m| m.get("world"))
+        .cloned()
+        .unwrap_or_else(|| path.display().to_string());
+    let name = match path.file_stem().and_then(|s| s.to_str()) {
+        Some(stem) if stem.starts_with("variant-") => {
+            stem.trim_start_matches("variant-").to_string()
+        }
+        _ => name,
+    };
+    FlightSeries::from_mcap(&name, &log).map_err(Failure::bad_input)
+}
+
+pub(crate) fn plot(args: &PlotArgs) -> Result<(), Failure> {
+    let first = &args.logs[0];
+    let main = series(first)?;
+    let mut paths: Vec<PathBuf> = args.logs[1..].to_vec();
+    if let Some(dir) = first.parent()
+        && let Ok(entries) = std::fs::read_dir(if dir.as_os_str().is_empty() {
+            std::path::Path::new(".")
+        } else {
+            dir
+        })
+    {
+        let mut siblings: Vec<PathBuf> = entries
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| {
+                p.file_name()
+                    .and_then(|n| n.to_str())
+                    .is_some_and(|n| n.starts_with("variant-") && n.ends_with(".mcap"))
+                    && !paths.contains(p)
+                    && p != first
+            })
+            .collect();
+        siblings.sort();
+        paths.extend(siblings);
+    }
+    let others = paths.iter().map(series).collect::<Result<Vec<_>, _>>()?;
+    let dir = args
+        .out
+        .clone()
+        .or_else(|| first.parent().map(PathBuf::from))
+        .unwrap_or_else(|| PathBuf::from("."));
+    let files = quadsim_plot::write_figures(&dir, &main, &others)
+        .with_context(|| format!("drawing the figures into {}", dir.display()))?;
+    for f in files {
+        println!("{}", f.display());
+    }
+    Ok(())
+}

@@ -1,0 +1,274 @@
+//! Reading a quadsim MCAP log back: channels, counts, metadata, typed messages, CSV export.
+
+use std::collections::BTreeMap;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use serde::de::DeserializeOwned;
+
+/// Why a log could not be read or exported.
+#[derive(Debug, thiserror::Error)]
+pub enum ReadError {
+    /// The file could not be read or written.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// Not a valid (finished) MCAP file.
+    #[error("{path}: not a readable MCAP file: {message}")]
+    Mcap {
+        /// The file.
+        path: PathBuf,
+        /// What the mcap crate said.
+        message: String,
+    },
+    /// A message that does not decode as its channel's type.
+    #[error("{path}: {topic}: message {index}: {message}")]
+    Decode {
+        /// The file.
+        path: PathBuf,
+        /// The channel.
+        topic: String,
+        /// Index of the message in its channel.
+        index: usize,
+        /// What serde said.
+        message: String,
+    },
+}
+
+/// One channel of a log.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ChannelInfo {
+    /// Topic.
+    pub topic: String,
+    /// Schema name.
+    pub schema_name: String,
+    /// Schema encoding (`jsonschema`).
+    pub schema_encoding: String,
+    /// The schema text.
+    pub schema: String,
+    /// Message encoding (`json`).
+    pub message_encoding: String,
+    /// Messages in the file.
+    pub message_count: u64,
+}
+
+/// A whole MCAP log in memory.
+#[derive(Debug, Clone)]
+pub struct McapLog {
+    path: PathBuf,
+    bytes: Vec<u8>,
+    /// Channels, by topic.
+    pub channels: BTreeMap<String, ChannelInfo>,
+    /// Metadata records, by name (`quadsim`, `quadsim.summary`).
+    pub metadata: BTreeMap<String, BTreeMap<String, String>>,
+    /// First and last message times, ns.
+    pub time_range_ns: (u64, u64),
+}
+
+impl McapLog {
+    /// Reads and indexes `path`.
+    pub fn open(path: impl AsRef<Path>) -> Result<Self, ReadError> {
+        let path = path.as_ref().to_path_buf();
+        let bytes = std::fs::read(&path).map_err(|source| ReadError::Io {
+            path: path.clone(),
+            source,
+        })?;
+        let bad = |message: String| ReadError::Mcap {
+            path: path.clone(),
+            message,
+        };
+        let summary = mcap::Summary::read(&bytes)
+            .map_err(|e| bad(e.to_string()))?
+            .ok_or_else(|| bad("no summary section (the log was not finished)".into()))?;
+        let stats = summary
+            .stats
+            .clone()
+            .ok_or_else(|| bad("no statistics record".into()))?;
+        let mut channels = BTreeMap::new();
+        for (id, c) in &summary.channels {
+            let schema = c.schema.as_ref();
+            channels.insert(
+                c.topic.clone(),
+                ChannelInfo {
+                    topic: c.topic.clone(),
+                    schema_name: schema.map(|s| s.name.clone()).unwrap_or_default(),
+                    schema_encoding: schema.map(|s| s.encoding.clone()).unwrap_or_default(),
+                    schema: schema
+                        .map(|s| String::from_utf8_lossy(&s.data).into_owned())
+                        .unwrap_or_default(),
+                    message_encoding: c.message_encoding.clone(),
+                    message_count: stats.channel_message_counts.get(id).copied().unwrap_or(0),
+                },
+            );
+        }
+        let mut metadata = BTreeMap::new();
+        for index in &summary.metadata_indexes {
+            let m = mcap::read::metadata(&bytes, index).map_err(|e| bad(e.to_string()))?;
+            metadata.insert(m.name, m.metadata);
+        }
+        Ok(Self {
+            path,
+            bytes,
+            channels,
+            metadata,
+            time_range_ns: (stats.message_start_time, stats.message_end_time),
+        })
+    }
+
+    /// The file.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Duration covered by messages, s.
+    pub fn duration_s(&self) -> f64 {
+        (self.time_range_ns.1 - self.time_range_ns.0) as f64 * 1e-9
+    }
+
+    /// Every message of `topic` in file order: log time (ns) and raw JSON.
+    pub fn raw(&self, topic: &str) -> Result<Vec<(u64, Vec<u8>)>, ReadError> {
+        let stream = mcap::MessageStream::new(&self.bytes).map_err(|e| ReadError::Mcap {
+            path: self.path.clone(),
+            message: e.to_string(),
+        })?;
+        let mut out = Vec::new();
+        for m in stream {
+            let m = m.map_err(|e| ReadError::Mcap {
+                path: self.path.clone(),
+                message: e.to_string(),
+            })?;
+            if m.channel.topic == topic {
+                out.push((m.log_time, m.data.into_owned()));
+            }
+        }
+        Ok(out)
+    }
+
+    /// Every message of `topic`, decoded as `T`.
+    pub fn decode<T: DeserializeOwned>(&self, topic: &str) -> Result<Vec<T>, ReadError> {
+        self.raw(topic)?
+            .iter()
+            .enumerate()
+            .map(|(index, (_, data))| {
+                serde_json::from_slice(data).map_err(|e| ReadError::Decode {
+                    path: self.path.clone(),
+                    topic: topic.to_string(),
+                    index,
+                    message: e.to_string(),
+                })
+            })
+            .collect()
+    }
+
+    /// The `quadsim.summary` metadata's outcome, if the log has one.
+    pub fn outcome(&self) -> Option<&str> {
+        self.metadata
+            .get("quadsim.summary")
+            .and_then(|m| m.get("outcome"))
+            .map(String::as_str)
+    }
+
+    /// Writes one CSV file per channel into `dir` (`vehicle_state.csv` for `/vehicle/state`):
+    /// a header row of dotted field names (`position_world.x`, `rotor_thrusts_n.0`) after
+    /// `log_time_s`, then one row per message. Returns the files written.
+    pub fn export_csv(&self, dir: &Path) -> Result<Vec<PathBuf>, ReadError> {
+        std::fs::create_dir_all(dir).map_err(|source| ReadError::Io {
+            path: dir.to_path_buf(),
+            source,
+        })?;
+        let mut written = Vec::new();
+        for topic in self.channels.keys() {
+            let rows: Vec<(u64, Vec<(String, String)>)> = self
+                .raw(topic)?
+                .into_iter()
+                .enumerate()
+                .map(|(index, (t, data))| {
+                    let value: serde_json::Value =
+                        serde_json::from_slice(&data).map_err(|e| ReadError::Decode {
+                            path: self.path.clone(),
+                            topic: topic.clone(),
+                            index,
+                            message: e.to_string(),
+                        })?;
+                    let mut fields = Vec::new();
+                    flatten("", &value, &mut fields);
+                    Ok((t, fields))
+                })
+                .collect::<Result<_, ReadError>>()?;
+            let mut columns: Vec<String> = Vec::new();
+            let mut seen = std::collections::HashSet::new();
+            for (_, fields) in &rows {
+                for (k, _) in fields {
+                    if seen.insert(k.clone()) {
+                        columns.push(k.clone());
+                    }
+                }
+            }
+            let name = topic.trim_start_matches('/').replace('/', "_");
+            let file = dir.join(format!("{name}.csv"));
+            let io = |source| ReadError::Io {
+                path: file.clone(),
+                source,
+            };
+            let mut out = std::io::BufWriter::new(std::fs::File::create(&file).map_err(io)?);
+            let header: Vec<String> = std::iter::once("log_time_s".to_string())
+                .chain(columns.iter().map(|c| csv_field(c)))
+                .collect();
+            writeln!(out, "{}", header.join(",")).map_err(io)?;
+            for (t, fields) in &rows {
+                let map: BTreeMap<&str, &str> = fields
+                    .iter()
+                    .map(|(k, v)| (k.as_str(), v.as_str()))
+                    .collect();
+                let mut line = format!("{}", *t as f64 * 1e-9);
+                for c in &columns {
+                    line.push(',');
+                    if let Some(v) = map.get(c.as_str()) {
+                        line.push_str(&csv_field(v));
+                    }
+                }
+                writeln!(out, "{line}").map_err(io)?;
+            }
+            out.flush().map_err(io)?;
+            written.push(file);
+        }
+        Ok(written)
+    }
+}
+
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+fn flatten(prefix: &str, v: &serde_json::Value, out: &mut Vec<(String, String)>) {
+    let key = |k: &str| {
+        if prefix.is_empty() {
+            k.to_string()
+        } else {
+            format!("{prefix}.{k}")
+        }
+    };
+    match v {
+        serde_json::Value::Object(m) => {
+            for (k, v) in m {
+                flatten(&key(k), v, out);
+            }
+        }
+        serde_json::Value::Array(a) => {
+            for (i, v) in a.iter().enumerate() {
+                flatten(&key(&i.to_string()), v, out);
+            }
+        }
+        serde_json::Value::Null => out.push((prefix.to_string(), String::new())),
+        serde_json::Value::String(s) => out.push((prefix.to_string(), s.clone())),
+        other => out.push((prefix.to_string(), other.to_string())),
+    }
+}

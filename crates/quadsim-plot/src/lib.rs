@@ -1,0 +1,17 @@
+//! # quadsim-plot
+//!
+//! The paper's figures from a flight, without any script: Fig. 3 (3D trajectory against the
+//! reference, with the obstacles), Fig. 4 (tracking errors inside `±B(t)` and the funnel
+//! variables' derivatives), Fig. 5 (errors from several initial states), Fig. 6 (position and
+//! attitude against their references), Fig. 7 (true against estimated disturbances) and Fig. 8
+//! (control inputs), each as SVG and PNG. The flight comes from an in-memory
+//! [`quadsim_log::Recording`] or from an MCAP log ([`FlightSeries`]).
+//!
+//! PNG text uses DejaVu Sans, embedded (Bitstream Vera licence, `fonts/LICENSE-DejaVu`).
+#![warn(missing_docs)]
+
+mod figures;
+mod series;
+
+pub use figures::{PlotError, write_figures};
+pub use series::{FlightSeries, Outline, OutlineKind, outlines};
