@@ -586,7 +586,8 @@ impl<W: Write + Seek> LogSink for McapSink<W> {
             self.check_funnel(r, &error, b)?;
         }
         // Scene k is due at k / rate: written at the first record at or after it.
-        let due = |k: u64| k as f64 * self.scene_every_s - 1e-9;
+        let every = self.scene_every_s;
+        let due = |k: u64| k as f64 * every - 1e-9;
         if r.time_s >= due(self.next_scene) {
             self.write_vehicle_scene(r, bound)?;
             while r.time_s >= due(self.next_scene) {
