@@ -10,6 +10,8 @@
 //! | [`control`] | `quadsim-control` | controllers and observers |
 //! | [`trajectory`] | `quadsim-trajectory` | references |
 //! | [`sim`] | `quadsim-sim` | rapier and model backends, the simulation loop |
+//! | [`mcap`] | `quadsim-mcap` | MCAP logs for Foxglove: sink, reader, CSV export |
+//! | [`plot`] | `quadsim-plot` | the paper's figures as SVG and PNG |
 //! | [`world`] | `quadsim-world` | world files |
 //! | [`log`] | `quadsim-log` | sinks: in-memory recording |
 //! | [`metrics`] | `quadsim-metrics` | the paper's Table 3 metrics |
@@ -28,8 +30,10 @@
 pub use quadsim_control as control;
 pub use quadsim_core as core;
 pub use quadsim_log as log;
+pub use quadsim_mcap as mcap;
 pub use quadsim_metrics as metrics;
 pub use quadsim_model as model;
+pub use quadsim_plot as plot;
 pub use quadsim_sim as sim;
 pub use quadsim_trajectory as trajectory;
 pub use quadsim_world as world;

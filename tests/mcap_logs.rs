@@ -1,0 +1,462 @@
+//! MCAP logs: a run read back has every channel with the counts its rates give, monotonic
+//! times, JSON that decodes into quadsim's message types and validates against the official
+//! Foxglove JSON Schemas; the metadata reproduces the world file; runs ended by NaN, collision
+//! and Ctrl-C leave a readable log whose last `foxglove.Log` is the outcome; CSV export and the
+//! figures.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+use nalgebra::Vector3;
+use quadsim::control::FnController;
+use quadsim::core::{Command as Cmd, ControlInput};
+use quadsim::mcap::foxglove::{FrameTransform, Log, SceneUpdate};
+use quadsim::mcap::{
+    ControlMsg, DisturbanceMsg, McapLog, McapOptions, McapSink, ReferenceMsg, RunInfo, StateMsg,
+    TelemetryMsg, TrackingErrorMsg, channels,
+};
+use quadsim::sim::{BackendKind, Simulation, SimulationConfig};
+use quadsim::trajectory::Hover;
+
+fn quadsim(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_quadsim"))
+        .args(args)
+        .current_dir(common::repo())
+        .output()
+        .expect("the quadsim binary runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// A fresh folder under the target directory.
+fn scratch(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Flies `world` with the CLI into `dir`, returning its log.
+fn run_to(world: &str, dir: &Path, extra: &[&str]) -> McapLog {
+    let mut args = vec!["run", world, "--out", dir.to_str().unwrap(), "--quiet"];
+    args.extend_from_slice(extra);
+    let (code, stdout, stderr) = quadsim(&args);
+    assert_eq!(code, 0, "{world}: {stdout}\n{stderr}");
+    McapLog::open(dir.join("run.mcap")).unwrap()
+}
+
+fn last_log(log: &McapLog) -> Log<'static> {
+    let logs: Vec<Log<'static>> = log.decode(channels::LOG.topic).unwrap();
+    logs.last().expect("at least the outcome").clone()
+}
+
+#[test]
+fn a_run_reads_back_with_every_channel_its_counts_monotonic_times_and_the_world_file() {
+    let dir = scratch("round_trip");
+    let log = run_to("worlds/forest.toml", &dir, &["--no-plots"]);
+    // forest.toml: 25 s, physics 1 kHz, control 500 Hz (the data rate), scene 30 Hz, a range
+    // finder, 61 obstacles.
+    let data = 25_000 / 2 + 1;
+    let scene = 25 * 30 + 1;
+    let expected: &[(&str, u64)] = &[
+        ("/tf", data),
+        ("/vehicle/state", data),
+        ("/reference", data),
+        ("/tracking_error", data),
+        ("/control", data),
+        ("/disturbance", data),
+        ("/ranges", data),
+        ("/controller/telemetry", data),
+        ("/scene/vehicle", scene),
+        ("/scene/world", 1),
+        ("/log", 2), // the gain-condition warning and the outcome
+    ];
+    for (topic, count) in expected {
+        let c = log
+            .channels
+            .get(*topic)
+            .unwrap_or_else(|| panic!("{topic} missing"));
+        assert_eq!(c.message_count, *count, "{topic}");
+        assert_eq!(c.message_encoding, "json");
+        assert_eq!(c.schema_encoding, "jsonschema");
+    }
+    assert_eq!(log.channels.len(), expected.len());
+    // Monotonic log times, per channel.
+    for topic in log.channels.keys() {
+        let times: Vec<u64> = log.raw(topic).unwrap().iter().map(|(t, _)| *t).collect();
+        assert!(times.windows(2).all(|w| w[0] <= w[1]), "{topic}");
+        assert_eq!(times.len() as u64, log.channels[topic].message_count);
+    }
+    // Every message decodes into quadsim's own types.
+    let states: Vec<StateMsg> = log.decode("/vehicle/state").unwrap();
+    let _: Vec<ReferenceMsg> = log.decode("/reference").unwrap();
+    let errors: Vec<TrackingErrorMsg> = log.decode("/tracking_error").unwrap();
+    let _: Vec<ControlMsg<'static>> = log.decode("/control").unwrap();
+    let _: Vec<DisturbanceMsg> = log.decode("/disturbance").unwrap();
+    let _: Vec<TelemetryMsg> = log.decode("/controller/telemetry").unwrap();
+    let _: Vec<FrameTransform<'static>> = log.decode("/tf").unwrap();
+    let world: Vec<SceneUpdate<'static>> = log.decode("/scene/world").unwrap();
+    assert_eq!(
+        world[0].entities.len(),
+        61 + 1,
+        "61 obstacles and the reference path"
+    );
+    assert!((states[0].position_world.z - 1.5).abs() < 1e-12);
+    assert!((states.last().unwrap().timestamp.as_secs_f64() - 25.0).abs() < 1e-9);
+    assert!(
+        errors.iter().all(|e| e.bound_m.is_some()),
+        "the funnel is logged"
+    );
+    // The metadata reproduces the world file, and says seed, backend and version.
+    let meta = &log.metadata["quadsim"];
+    let text = std::fs::read_to_string(common::repo().join("worlds/forest.toml")).unwrap();
+    assert_eq!(meta["world_file"], text);
+    assert_eq!(meta["seed"], "tree=7");
+    assert_eq!(meta["backend"], "rapier");
+    assert_eq!(meta["quadsim_version"], env!("CARGO_PKG_VERSION"));
+    assert_eq!(log.outcome(), Some("completed"));
+    assert_eq!(last_log(&log).message, "outcome: completed");
+}
+
+/// Compiles one of the official Foxglove schemas copied into `tests/data/foxglove-schemas`.
+fn compile(name: &str) -> (boon::Schemas, boon::SchemaIndex, String) {
+    let path = common::repo()
+        .join("tests/data/foxglove-schemas")
+        .join(format!("{name}.json"));
+    let text = std::fs::read_to_string(&path).unwrap();
+    let mut schemas = boon::Schemas::new();
+    let mut compiler = boon::Compiler::new();
+    let url = format!("file:///foxglove/{name}.json");
+    compiler
+        .add_resource(&url, serde_json::from_str(&text).unwrap())
+        .unwrap();
+    let index = compiler.compile(&url, &mut schemas).unwrap();
+    (schemas, index, text)
+}
+
+#[test]
+fn every_foxglove_message_validates_against_the_official_schema() {
+    let dir = scratch("schemas");
+    let log = run_to(
+        "worlds/gates.toml",
+        &dir,
+        &["--no-plots", "--data-rate", "50"],
+    );
+    for (topic, name) in [
+        ("/tf", "FrameTransform"),
+        ("/scene/world", "SceneUpdate"),
+        ("/scene/vehicle", "SceneUpdate"),
+        ("/log", "Log"),
+    ] {
+        let (schemas, index, text) = compile(name);
+        let c = &log.channels[topic];
+        assert_eq!(c.schema_name, format!("foxglove.{name}"), "{topic}");
+        assert_eq!(
+            c.schema, text,
+            "{topic}: the schema record holds the exact schema text"
+        );
+        let messages = log.raw(topic).unwrap();
+        assert!(!messages.is_empty(), "{topic}");
+        for (i, (_, data)) in messages.iter().enumerate() {
+            let value: serde_json::Value = serde_json::from_slice(data).unwrap();
+            if let Err(e) = schemas.validate(&value, index) {
+                panic!("{topic} message {i} does not validate: {e}");
+            }
+        }
+        // The validator does reject what breaks the schema: a message without its timestamp
+        // (SceneUpdate: an entity without one).
+        let mut broken: serde_json::Value = serde_json::from_slice(&messages[0].1).unwrap();
+        match broken.get_mut("entities") {
+            Some(entities) => {
+                entities[0].as_object_mut().unwrap().remove("timestamp");
+            }
+            None => {
+                broken.as_object_mut().unwrap().remove("timestamp");
+            }
+        }
+        assert!(
+            schemas.validate(&broken, index).is_err(),
+            "{topic}: {broken}"
+        );
+    }
+    // quadsim's own channels validate against their own embedded schemas.
+    for topic in [
+        "/vehicle/state",
+        "/tracking_error",
+        "/disturbance",
+        "/control",
+    ] {
+        let c = &log.channels[topic];
+        let mut schemas = boon::Schemas::new();
+        let mut compiler = boon::Compiler::new();
+        compiler
+            .add_resource("file:///own.json", serde_json::from_str(&c.schema).unwrap())
+            .unwrap();
+        let index = compiler.compile("file:///own.json", &mut schemas).unwrap();
+        for (_, data) in log.raw(topic).unwrap() {
+            let value: serde_json::Value = serde_json::from_slice(&data).unwrap();
+            assert!(schemas.validate(&value, index).is_ok(), "{topic}: {value}");
+        }
+    }
+}
+
+#[test]
+fn a_collision_leaves_a_finished_log_ending_with_the_outcome() {
+    let dir = scratch("collision");
+    let log = run_to("worlds/crash.toml", &dir, &["--no-plots"]);
+    let last = last_log(&log);
+    assert!(
+        last.message.starts_with("outcome: collision"),
+        "{}",
+        last.message
+    );
+    assert!(last.message.contains("wall"));
+    assert_eq!(last.level, 4);
+    assert_eq!(last.name, "quadsim.outcome");
+    assert!(log.outcome().unwrap().starts_with("collision"));
+    assert!(
+        (log.duration_s() - 1.517).abs() < 0.003,
+        "{}",
+        log.duration_s()
+    );
+}
+
+#[test]
+fn a_non_finite_command_leaves_a_finished_log_ending_with_the_outcome() {
+    let dir = scratch("nan");
+    let path = dir.join("run.mcap");
+    let model = common::paper_quad();
+    let config = SimulationConfig::new(
+        quadsim::core::VehicleState::at_rest(Vector3::new(0.0, 0.0, 1.0)),
+        3.0,
+    );
+    assert_eq!(config.backend, BackendKind::Rapier);
+    let mut sim = Simulation::new(
+        model.clone(),
+        config.clone(),
+        Box::new(FnController::new("nan_at_1s", |i: &ControlInput<'_>| {
+            Cmd::ThrustTorque {
+                thrust_n: if i.measurement.time_s < 1.0 {
+                    2.0 * 9.81
+                } else {
+                    f64::NAN
+                },
+                torque_body: Vector3::zeros(),
+            }
+        })),
+        Box::new(Hover {
+            position_world: Vector3::new(0.0, 0.0, 1.0),
+            yaw_rad: 0.0,
+        }),
+        vec![],
+    )
+    .unwrap();
+    let info = RunInfo {
+        world_name: "nan".into(),
+        physics_rate_hz: config.physics_rate_hz,
+        control_rate_hz: config.control_rate_hz,
+        duration_s: config.duration_s,
+        ..RunInfo::default()
+    };
+    let mut sink = McapSink::create(&path, &info, McapOptions::default()).unwrap();
+    let summary = sim.run(&mut sink).unwrap();
+    assert_eq!(summary.outcome.kind(), "non_finite");
+    drop(sink);
+    let log = McapLog::open(&path).unwrap();
+    let last = last_log(&log);
+    assert!(
+        last.message.starts_with("outcome: non_finite"),
+        "{}",
+        last.message
+    );
+    let states: Vec<StateMsg> = log.decode("/vehicle/state").unwrap();
+    // Everything up to the NaN is there, and nothing non-finite.
+    assert_eq!(states.len(), 1000);
+    assert!(states.iter().all(|s| s.position_world.z.is_finite()));
+}
+
+#[test]
+fn ctrl_c_leaves_a_finished_log_ending_with_the_outcome() {
+    let dir = scratch("sigint");
+    let world = common::repo().join("tests/data/long_hover.toml");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_quadsim"))
+        .args([
+            "run",
+            world.to_str().unwrap(),
+            "--out",
+            dir.to_str().unwrap(),
+            "--quiet",
+            "--no-plots",
+        ])
+        .current_dir(common::repo())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Wait until the run is under way (the log exists and has grown), then interrupt it.
+    let started = Instant::now();
+    let log_path = dir.join("run.mcap");
+    while std::fs::metadata(&log_path).map_or(0, |m| m.len()) < 4096 {
+        assert!(
+            started.elapsed() < Duration::from_secs(60),
+            "the run did not start"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    std::thread::sleep(Duration::from_millis(300));
+    let status = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{stderr}");
+    assert!(stderr.contains("interrupted"), "{stderr}");
+    let log = McapLog::open(&log_path).unwrap();
+    let last = last_log(&log);
+    assert!(
+        last.message.starts_with("outcome: interrupted"),
+        "{}",
+        last.message
+    );
+    assert!(log.duration_s() > 0.0 && log.duration_s() < 600.0);
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["outcome"], "interrupted");
+}
+
+#[test]
+fn inspect_lists_channels_counts_duration_and_summary() {
+    let dir = scratch("inspect");
+    run_to("worlds/hover.toml", &dir, &["--no-plots"]);
+    let (code, stdout, stderr) = quadsim(&["inspect", dir.join("run.mcap").to_str().unwrap()]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("world      hover"), "{stdout}");
+    assert!(stdout.contains("duration   10.000 s"), "{stdout}");
+    assert!(
+        stdout.contains("summary    outcome = completed"),
+        "{stdout}"
+    );
+    // hover.toml: 10 s at a 500 Hz control rate.
+    assert!(
+        stdout
+            .lines()
+            .any(|l| l.starts_with("/vehicle/state") && l.ends_with(" 5001")),
+        "{stdout}"
+    );
+}
+
+#[test]
+fn csv_export_writes_a_header_and_one_parsable_row_per_message() {
+    let dir = scratch("csv");
+    let log = run_to(
+        "worlds/hover.toml",
+        &dir,
+        &["--no-plots", "--data-rate", "100"],
+    );
+    let csv = dir.join("csv");
+    let (code, stdout, stderr) = quadsim(&[
+        "export",
+        dir.join("run.mcap").to_str().unwrap(),
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("vehicle_state.csv"));
+    let text = std::fs::read_to_string(csv.join("vehicle_state.csv")).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(header[0], "log_time_s");
+    assert!(header.contains(&"position_world.x") && header.contains(&"rpy_rad.z"));
+    let rows: Vec<&str> = lines.collect();
+    assert_eq!(
+        rows.len() as u64,
+        log.channels["/vehicle/state"].message_count
+    );
+    assert_eq!(rows.len(), 1001);
+    for row in &rows {
+        let cells: Vec<&str> = row.split(',').collect();
+        assert_eq!(cells.len(), header.len());
+        for c in cells {
+            c.parse::<f64>()
+                .unwrap_or_else(|_| panic!("{c:?} in {row}"));
+        }
+    }
+    let control = std::fs::read_to_string(csv.join("control.csv")).unwrap();
+    assert!(
+        control
+            .lines()
+            .next()
+            .unwrap()
+            .contains("rotor_thrusts_n.3")
+    );
+}
+
+#[test]
+fn plot_draws_the_six_figures_of_paper_case1_from_its_log() {
+    let dir = scratch("plots");
+    run_to("worlds/paper_case1.toml", &dir, &["--no-plots"]);
+    let figures = dir.join("figures");
+    let (code, _, stderr) = quadsim(&[
+        "plot",
+        dir.join("run.mcap").to_str().unwrap(),
+        "--out",
+        figures.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let expected: &[(&str, &[&str])] = &[
+        ("fig3_trajectory_3d", &["reference", "trajectory", "Fig. 3"]),
+        ("fig4_tracking_errors", &["e_x", "+B_y", "−B_z", "ż_x"]),
+        ("fig5_initial_states", &["paper_case1", "e_z"]),
+        ("fig6_states", &["reference x", "reference ψ", "θ"]),
+        (
+            "fig7_disturbances",
+            &["D_px true", "D_px estimated", "D_aψ estimated"],
+        ),
+        ("fig8_control_inputs", &["u_T", "u_φ", "u_ψ"]),
+    ];
+    for (stem, names) in expected {
+        let svg = std::fs::read_to_string(figures.join(format!("{stem}.svg"))).unwrap();
+        assert!(svg.len() > 20_000, "{stem}.svg is {} bytes", svg.len());
+        for n in *names {
+            assert!(svg.contains(n), "{stem}.svg lacks {n:?}");
+        }
+        let png = std::fs::read(figures.join(format!("{stem}.png"))).unwrap();
+        assert!(
+            png.len() > 20_000 && png.starts_with(b"\x89PNG"),
+            "{stem}.png"
+        );
+    }
+}
+
+#[test]
+fn the_run_folder_holds_the_log_the_summary_and_the_figures() {
+    let dir = scratch("folder");
+    let (code, stdout, stderr) = quadsim(&[
+        "run",
+        "worlds/hover.toml",
+        "--out",
+        dir.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("run.mcap"));
+    for f in [
+        "run.mcap",
+        "summary.json",
+        "fig4_tracking_errors.svg",
+        "fig8_control_inputs.png",
+    ] {
+        assert!(dir.join(f).exists(), "{f}");
+    }
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["outcome"], "completed");
+}
