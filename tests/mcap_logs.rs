@@ -285,7 +285,7 @@ fn a_non_finite_command_leaves_a_finished_log_ending_with_the_outcome() {
 fn ctrl_c_leaves_a_finished_log_ending_with_the_outcome() {
     let dir = scratch("sigint");
     let world = common::repo().join("tests/data/long_hover.toml");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_quadsim"))
+    let child = Command::new(env!("CARGO_BIN_EXE_quadsim"))
         .args([
             "run",
             world.to_str().unwrap(),
