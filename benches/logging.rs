@@ -1,6 +1,6 @@
 //! What logging costs: the paper's Case 1 (40 s, 40 000 steps on rapier) flown with no sink, the
-//! in-memory recording, and the MCAP sink at full rate (every channel every step, zstd on the
-//! simulating thread; also uncompressed). Criterion reports whole runs; divide by 40 000 for
+//! in-memory recording, and the MCAP sink at full rate (every data channel every step; zstd on the
+//! simulating thread, zstd with one worker thread, LZ4, uncompressed) and at 100 Hz. Criterion reports whole runs; divide by 40 000 for
 //! the cost per step.
 
 use std::hint::black_box;
@@ -35,12 +35,22 @@ fn logging(c: &mut Criterion) {
             black_box(scenario.simulation().unwrap().run(&mut rec).unwrap())
         })
     });
-    for (name, compression) in [
-        ("mcap_full_rate_zstd", LogCompression::Zstd),
-        ("mcap_full_rate_uncompressed", LogCompression::None),
+    for (name, compression, threads, data_rate_hz) in [
+        ("mcap_full_rate_zstd", LogCompression::Zstd, 0, None),
+        (
+            "mcap_full_rate_zstd_1_worker",
+            LogCompression::Zstd,
+            1,
+            None,
+        ),
+        ("mcap_full_rate_lz4", LogCompression::Lz4, 0, None),
+        ("mcap_full_rate_uncompressed", LogCompression::None, 0, None),
+        ("mcap_100_hz_zstd", LogCompression::Zstd, 0, Some(100.0)),
     ] {
         let options = McapOptions {
             compression,
+            compression_threads: threads,
+            data_rate_hz,
             ..McapOptions::default()
         };
         group.bench_function(name, |b| {

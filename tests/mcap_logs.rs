@@ -60,8 +60,8 @@ fn last_log(log: &McapLog) -> Log<'static> {
 fn a_run_reads_back_with_every_channel_its_counts_monotonic_times_and_the_world_file() {
     let dir = scratch("round_trip");
     let log = run_to("worlds/forest.toml", &dir, &["--no-plots"]);
-    // forest.toml: 25 s, physics 1 kHz, control 500 Hz (the data rate), scene 30 Hz, a range
-    // finder, 61 obstacles.
+    // forest.toml: 25 s, physics 1 kHz, control 500 Hz (the data rate), scene and telemetry
+    // 30 Hz, a range finder, 61 obstacles.
     let data = 25_000 / 2 + 1;
     let scene = 25 * 30 + 1;
     let expected: &[(&str, u64)] = &[
@@ -72,7 +72,7 @@ fn a_run_reads_back_with_every_channel_its_counts_monotonic_times_and_the_world_
         ("/control", data),
         ("/disturbance", data),
         ("/ranges", data),
-        ("/controller/telemetry", data),
+        ("/controller/telemetry", scene), // 30 Hz, like the scene
         ("/scene/vehicle", scene),
         ("/scene/world", 1),
         ("/log", 2), // the gain-condition warning and the outcome

@@ -60,6 +60,9 @@ pub struct RunArgs {
     /// Rate of the MCAP scene channel, Hz.
     #[arg(long, value_name = "HZ", default_value_t = 30.0)]
     scene_rate: f64,
+    /// Rate of the MCAP controller-telemetry channel, Hz.
+    #[arg(long, value_name = "HZ", default_value_t = 30.0)]
+    telemetry_rate: f64,
     /// MCAP chunk compression.
     #[arg(long, value_enum, default_value_t = CompressionArg::Zstd)]
     compression: CompressionArg,
@@ -77,15 +80,20 @@ impl RunArgs {
                 "--data-rate {r}: allowed: a finite number > 0 (Hz)"
             )));
         }
-        if !(self.scene_rate.is_finite() && self.scene_rate > 0.0) {
-            return Err(Failure::bad_input(anyhow::anyhow!(
-                "--scene-rate {}: allowed: a finite number > 0 (Hz)",
-                self.scene_rate
-            )));
+        for (flag, rate) in [
+            ("--scene-rate", self.scene_rate),
+            ("--telemetry-rate", self.telemetry_rate),
+        ] {
+            if !(rate.is_finite() && rate > 0.0) {
+                return Err(Failure::bad_input(anyhow::anyhow!(
+                    "{flag} {rate}: allowed: a finite number > 0 (Hz)"
+                )));
+            }
         }
         Ok(McapOptions {
             data_rate_hz: self.data_rate,
             scene_rate_hz: self.scene_rate,
+            telemetry_rate_hz: self.telemetry_rate,
             compression: match self.compression {
                 CompressionArg::None => LogCompression::None,
                 CompressionArg::Lz4 => LogCompression::Lz4,

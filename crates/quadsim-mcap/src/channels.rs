@@ -11,6 +11,8 @@ pub enum Cadence {
     Once,
     /// When something happens.
     Events,
+    /// At the telemetry rate (30 Hz by default).
+    Telemetry,
 }
 
 /// One channel.
@@ -108,12 +110,13 @@ pub const RANGES: ChannelSpec = ChannelSpec {
     schema: schema!("quadsim", "Ranges.json"),
     cadence: Cadence::Data,
 };
-/// `quadsim.Telemetry`.
+/// `quadsim.Telemetry`: everything the controller reports, at the telemetry rate (the values
+/// the figures need are in the data channels at the data rate).
 pub const TELEMETRY: ChannelSpec = ChannelSpec {
     topic: "/controller/telemetry",
     schema_name: "quadsim.Telemetry",
     schema: schema!("quadsim", "Telemetry.json"),
-    cadence: Cadence::Data,
+    cadence: Cadence::Telemetry,
 };
 
 /// Every channel, in the order the sink registers them (`/ranges` only with a range finder).

@@ -38,6 +38,9 @@ pub struct ReferenceMsg {
     pub acceleration_world: Vector3,
     /// Yaw, rad.
     pub yaw_rad: f64,
+    /// Attitude reference (roll, pitch from the controller's `r_Θ`, yaw from the reference), rad;
+    /// null when the controller reports none.
+    pub attitude_reference_rad: Option<Vector3>,
 }
 
 /// `quadsim.TrackingError` on `/tracking_error`: `e = p − r` with the funnel `±B(t)`.

@@ -26,8 +26,8 @@ pub enum LogCompression {
     None,
     /// LZ4.
     Lz4,
-    /// Zstandard (the default): small files, compressed on the simulating thread unless
-    /// [`McapOptions::compression_threads`] asks for workers.
+    /// Zstandard at level 1 (the default): small files, compressed on the simulating thread
+    /// unless [`McapOptions::compression_threads`] asks for workers.
     #[default]
     Zstd,
 }
@@ -40,6 +40,8 @@ pub struct McapOptions {
     pub data_rate_hz: Option<f64>,
     /// Rate of `/scene/vehicle`, Hz (30 by default).
     pub scene_rate_hz: f64,
+    /// Rate of `/controller/telemetry`, Hz (30 by default).
+    pub telemetry_rate_hz: f64,
     /// Chunk compression.
     pub compression: LogCompression,
     /// Zstandard worker threads (0, the default: none; compression runs inside the simulation
@@ -52,6 +54,7 @@ impl Default for McapOptions {
         Self {
             data_rate_hz: None,
             scene_rate_hz: 30.0,
+            telemetry_rate_hz: 30.0,
             compression: LogCompression::Zstd,
             compression_threads: 0,
         }
@@ -130,8 +133,8 @@ pub struct McapSink<W: Write + Seek> {
     ids: Ids,
     buf: Vec<u8>,
     data_every: u64,
-    scene_every_s: f64,
-    next_scene: u64,
+    scene: Ticker,
+    telemetry: Ticker,
     sequence: u32,
     rotors_body: Vec<[f64; 3]>,
     vehicle_radius_m: f64,
@@ -145,6 +148,32 @@ impl<W: Write + Seek> std::fmt::Debug for McapSink<W> {
             .field("path", &self.path)
             .field("records", &self.tally.records)
             .finish()
+    }
+}
+
+/// Something due at `k / rate` for k = 0, 1, …: due at the first record at or after each.
+struct Ticker {
+    every_s: f64,
+    next: u64,
+}
+
+impl Ticker {
+    fn new(rate_hz: f64) -> Self {
+        Self {
+            every_s: 1.0 / rate_hz.max(1e-9),
+            next: 0,
+        }
+    }
+
+    fn due(&mut self, time_s: f64) -> bool {
+        let at = |k: u64| k as f64 * self.every_s - 1e-9;
+        if time_s < at(self.next) {
+            return false;
+        }
+        while time_s >= at(self.next) {
+            self.next += 1;
+        }
+        true
     }
 }
 
@@ -191,6 +220,7 @@ impl<W: Write + Seek> McapSink<W> {
         };
         let mut w = mcap::WriteOptions::new()
             .compression(compression)
+            .compression_level(1)
             .compression_threads(options.compression_threads)
             .profile("")
             .library(concat!("quadsim ", env!("CARGO_PKG_VERSION")))
@@ -257,8 +287,8 @@ impl<W: Write + Seek> McapSink<W> {
             ids,
             buf: Vec::with_capacity(64 * 1024),
             data_every,
-            scene_every_s: 1.0 / options.scene_rate_hz.max(1e-9),
-            next_scene: 0,
+            scene: Ticker::new(options.scene_rate_hz),
+            telemetry: Ticker::new(options.telemetry_rate_hz),
             sequence: 0,
             rotors_body: info.rotor_positions_body.clone(),
             vehicle_radius_m: info.vehicle_radius_m,
@@ -585,14 +615,19 @@ impl<W: Write + Seek> LogSink for McapSink<W> {
         if let Some(b) = &bound {
             self.check_funnel(r, &error, b)?;
         }
-        // Scene k is due at k / rate: written at the first record at or after it.
-        let every = self.scene_every_s;
-        let due = |k: u64| k as f64 * every - 1e-9;
-        if r.time_s >= due(self.next_scene) {
+        if self.scene.due(r.time_s) {
             self.write_vehicle_scene(r, bound)?;
-            while r.time_s >= due(self.next_scene) {
-                self.next_scene += 1;
-            }
+        }
+        if self.telemetry.due(r.time_s) {
+            let ts = Time::from_nanos(nanos(r.time_s));
+            self.write_json(
+                self.ids.telemetry,
+                r.time_s,
+                &TelemetryOut {
+                    timestamp: ts,
+                    values: r.telemetry,
+                },
+            )?;
         }
         if !r.step.is_multiple_of(self.data_every) {
             return Ok(());
@@ -632,6 +667,17 @@ impl<W: Write + Seek> LogSink for McapSink<W> {
                 velocity_world: r.reference.velocity_world.into(),
                 acceleration_world: r.reference.acceleration_world.into(),
                 yaw_rad: r.reference.yaw_rad,
+                attitude_reference_rad: match (
+                    r.telemetry.get("r_phi_rad"),
+                    r.telemetry.get("r_theta_rad"),
+                ) {
+                    (Some(x), Some(y)) => Some(Vector3 {
+                        x,
+                        y,
+                        z: r.reference.yaw_rad,
+                    }),
+                    _ => None,
+                },
             },
         )?;
         self.write_json(
@@ -681,14 +727,7 @@ impl<W: Write + Seek> LogSink for McapSink<W> {
                 },
             )?;
         }
-        self.write_json(
-            self.ids.telemetry,
-            t,
-            &TelemetryOut {
-                timestamp: ts,
-                values: r.telemetry,
-            },
-        )
+        Ok(())
     }
 
     fn event(&mut self, event: &LogEvent<'_>) -> Result<(), LogError> {

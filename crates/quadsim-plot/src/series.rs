@@ -4,8 +4,8 @@
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use quadsim_log::Recording;
 use quadsim_mcap::{
-    ControlMsg, DisturbanceMsg, McapLog, ReadError, ReferenceMsg, StateMsg, TelemetryMsg,
-    TrackingErrorMsg, channels, foxglove,
+    ControlMsg, DisturbanceMsg, McapLog, ReadError, ReferenceMsg, StateMsg, TrackingErrorMsg,
+    channels, foxglove,
 };
 use quadsim_sim::{Obstacle, ObstacleShape};
 
@@ -206,17 +206,14 @@ impl FlightSeries {
         let errors: Vec<TrackingErrorMsg> = log.decode(channels::TRACKING_ERROR.topic)?;
         let controls: Vec<ControlMsg<'static>> = log.decode(channels::CONTROL.topic)?;
         let disturbances: Vec<DisturbanceMsg> = log.decode(channels::DISTURBANCE.topic)?;
-        let telemetry: Vec<TelemetryMsg> = log.decode(channels::TELEMETRY.topic)?;
         let scenes: Vec<foxglove::SceneUpdate<'static>> =
             log.decode(channels::SCENE_WORLD.topic)?;
         let all3 = |v: &[Option<foxglove::Vector3>]| -> Option<Vec<[f64; 3]>> {
             v.iter().map(|o| o.as_ref().map(fox)).collect()
         };
-        let value = |m: &TelemetryMsg, k: &str| m.values.get(k).copied().flatten();
-        let rpy_reference: Option<Vec<[f64; 3]>> = telemetry
+        let rpy_reference: Option<Vec<[f64; 3]>> = refs
             .iter()
-            .zip(&refs)
-            .map(|(m, r)| Some([value(m, "r_phi_rad")?, value(m, "r_theta_rad")?, r.yaw_rad]))
+            .map(|r| r.attitude_reference_rad.as_ref().map(fox))
             .collect();
         let mut obstacles = Vec::new();
         for update in &scenes {
