@@ -9,6 +9,7 @@
 #![warn(missing_docs)]
 
 mod check;
+mod compare_observers;
 mod export;
 mod inspect;
 mod interrupt;
@@ -42,6 +43,9 @@ enum Command {
     /// Certify a world without flying it: sweep the funnel tube around the reference against
     /// every obstacle (exit 0 certified, 1 not, 2 bad input).
     Check(check::CheckArgs),
+    /// Case 3: the UIO, the sliding-mode observer and the RBF network estimating the
+    /// position-level disturbance on the same flight.
+    CompareObservers(compare_observers::CompareObserversArgs),
     /// List an MCAP log's channels, message counts, duration and run summary.
     Inspect(inspect::InspectArgs),
     /// Export an MCAP log's channels as CSV files (one per channel, with a header row).
@@ -88,6 +92,7 @@ pub fn main() -> ExitCode {
         Command::Run(args) => run::run(&args),
         Command::Check(args) => check::check(&args),
         Command::Inspect(args) => inspect::inspect(&args),
+        Command::CompareObservers(args) => compare_observers::compare_observers(&args),
         Command::Export(args) => export::export(&args),
         Command::Plot(args) => plot::plot(&args),
     };

@@ -16,4 +16,7 @@ pub use fn_controller::FnController;
 pub use funnel::{FunnelBoundary, FunnelError, FunnelVariable, funnel_variable};
 pub use funnel_controller::{FunnelController, FunnelParams, FunnelViolation, GainCondition};
 pub use geometric::{GeometricController, GeometricGains};
-pub use observer::{ObserverLevel, UnknownInputObserver};
+pub use observer::{
+    ObserverLevel, RBF_NODES, RbfnnObserver, RbfnnParams, SlidingModeObserver, SmoGains,
+    UnknownInputObserver, position_known_acceleration,
+};

@@ -5,9 +5,11 @@
 //! neither the convergence band nor the interval of the standard deviation).
 #![warn(missing_docs)]
 
+mod observer_trial;
 mod paper_metrics;
 pub mod table3;
 
+pub use observer_trial::{ObserverScore, ObserverTrial};
 pub use paper_metrics::{
     ControlEffort, EstimationError, FunnelViolations, MetricsDefinition, PaperMetrics,
 };

@@ -1,5 +1,7 @@
 use nalgebra::{Matrix3, Vector3};
-use quadsim_core::{AppliedInput, Measurement, Observer, VehicleParams, euler};
+use quadsim_core::{AppliedInput, Measurement, Observer, VehicleParams};
+
+use super::known_input::position_known_acceleration;
 
 use crate::filter::{lag_held_input, lag_linear_input};
 
@@ -17,7 +19,7 @@ pub enum ObserverLevel {
 /// The unknown input observer of the paper (Zhang, Shao et al. 2022, eq. 2–5 and 15–16):
 ///
 /// ```text
-/// τ ẋ_f + x_f = x,      x_f(0) = 0
+/// τ ẋ_f + x_f = x,      x_f(0) = x(0)   (the paper: 0; the same for a start at rest)
 /// τ u̇_f + u_f = u,      u_f(0) = 0
 /// D̂ = (x − x_f)/τ − u_f
 /// ```
@@ -87,9 +89,7 @@ impl UnknownInputObserver {
     pub fn known_acceleration(&self, m: &Measurement, applied: &AppliedInput) -> Vector3<f64> {
         match self.level {
             ObserverLevel::Position => {
-                euler::thrust_direction_world(&m.state.euler_rpy())
-                    * (applied.thrust_n / self.mass_kg)
-                    - Vector3::new(0.0, 0.0, self.gravity)
+                position_known_acceleration(m, applied, self.mass_kg, self.gravity)
             }
             ObserverLevel::Attitude => self.inertia_inv * applied.torque_body,
         }
