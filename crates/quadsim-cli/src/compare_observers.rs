@@ -49,7 +49,7 @@ pub(crate) fn compare_observers(args: &CompareObserversArgs) -> Result<(), Failu
     }
     let tau = match &scenario.file.controller {
         ControllerConfig::Funnel(p) => p.tau_position_s,
-        ControllerConfig::Geometric(_) => 0.02,
+        ControllerConfig::Geometric(_) | ControllerConfig::Smc(_) => 0.02,
     };
     let observers: Vec<Box<dyn Observer>> = vec![
         Box::new(UnknownInputObserver::new(ObserverLevel::Position, tau)),

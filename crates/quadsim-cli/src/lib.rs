@@ -9,6 +9,7 @@
 #![warn(missing_docs)]
 
 mod check;
+mod compare;
 mod compare_observers;
 mod export;
 mod inspect;
@@ -43,6 +44,8 @@ enum Command {
     /// Certify a world without flying it: sweep the funnel tube around the reference against
     /// every obstacle (exit 0 certified, 1 not, 2 bad input).
     Check(check::CheckArgs),
+    /// Fly one world with several controllers and compare them (the paper's Table 3).
+    Compare(compare::CompareArgs),
     /// Case 3: the UIO, the sliding-mode observer and the RBF network estimating the
     /// position-level disturbance on the same flight.
     CompareObservers(compare_observers::CompareObserversArgs),
@@ -92,6 +95,7 @@ pub fn main() -> ExitCode {
         Command::Run(args) => run::run(&args),
         Command::Check(args) => check::check(&args),
         Command::Inspect(args) => inspect::inspect(&args),
+        Command::Compare(args) => compare::compare(&args),
         Command::CompareObservers(args) => compare_observers::compare_observers(&args),
         Command::Export(args) => export::export(&args),
         Command::Plot(args) => plot::plot(&args),

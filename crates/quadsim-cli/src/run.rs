@@ -444,7 +444,13 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
             summary.saturated_steps
         );
     }
-    crate::table3::print(&metrics, scenario.is_paper_world());
+    let column = scenario
+        .is_paper_world()
+        .then(|| match scenario.file.controller {
+            quadsim_world::ControllerConfig::Smc(_) => crate::table3::PaperColumn::Csmc,
+            _ => crate::table3::PaperColumn::Proposed,
+        });
+    crate::table3::print(&metrics, column);
     if !flown_variants.is_empty() {
         println!();
         println!(

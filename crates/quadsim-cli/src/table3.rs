@@ -13,8 +13,30 @@ fn rows(label: &str, values: &[f64; 3], published: Option<[f64; 3]>) {
     }
 }
 
-/// Prints the metrics; with `paper`, the paper's proposed-method column beside them.
-pub(crate) fn print(m: &PaperMetrics, paper: bool) {
+/// Which column of the paper's Table 3 a run compares with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum PaperColumn {
+    /// The proposed method (the funnel controller).
+    Proposed,
+    /// The continuous sliding-mode controller of ref. [43].
+    Csmc,
+}
+
+/// Prints the metrics; with `paper`, that column of the paper's Table 3 beside them.
+pub(crate) fn print(m: &PaperMetrics, column: Option<PaperColumn>) {
+    let paper = column.is_some();
+    let (conv, std, effort) = match column {
+        Some(PaperColumn::Csmc) => (
+            table3::CSMC_CONVERGENCE_TIME_S,
+            table3::CSMC_TRACKING_STD_M,
+            table3::CSMC_CONTROL_EFFORT,
+        ),
+        _ => (
+            table3::PROPOSED_CONVERGENCE_TIME_S,
+            table3::PROPOSED_TRACKING_STD_M,
+            table3::PROPOSED_CONTROL_EFFORT,
+        ),
+    };
     let published = |v: [f64; 3]| if paper { Some(v) } else { None };
     println!();
     println!(
@@ -22,25 +44,25 @@ pub(crate) fn print(m: &PaperMetrics, paper: bool) {
         "metric",
         "axis",
         "quadsim",
-        if paper { "paper" } else { "" }
+        match column {
+            Some(PaperColumn::Proposed) => "paper",
+            Some(PaperColumn::Csmc) => "paper CSMC",
+            None => "",
+        }
     );
     rows(
         "convergence time (s) [1]",
         &m.convergence_time_s,
-        published(table3::PROPOSED_CONVERGENCE_TIME_S),
+        published(conv),
     );
-    rows(
-        "tracking std (m) [2]",
-        &m.tracking_std_m,
-        published(table3::PROPOSED_TRACKING_STD_M),
-    );
+    rows("tracking std (m) [2]", &m.tracking_std_m, published(std));
     rows(
         "tracking std w/o [8.9, 12] s (m) [3]",
         &m.tracking_std_no_transient_m,
         None,
     );
     let e = &m.control_effort;
-    let q = table3::PROPOSED_CONTROL_EFFORT;
+    let q = effort;
     for (i, (name, value, published)) in [
         ("Q_phi", e.q_phi, Some(q[0])),
         ("Q_theta", e.q_theta, Some(q[1])),

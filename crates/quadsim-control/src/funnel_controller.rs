@@ -8,6 +8,7 @@ use quadsim_core::{
 use serde::{Deserialize, Serialize};
 
 use crate::DirtyDerivative;
+use crate::attitude_reference::{psi_dot, thrust_and_attitude, wrap_angle};
 use crate::funnel::{FunnelBoundary, FunnelError, funnel_variable};
 use crate::observer::{ObserverLevel, UnknownInputObserver};
 
@@ -274,47 +275,6 @@ impl FunnelController {
     }
 }
 
-fn wrap_angle(a: f64) -> f64 {
-    let two_pi = 2.0 * std::f64::consts::PI;
-    let w = (a + std::f64::consts::PI).rem_euclid(two_pi) - std::f64::consts::PI;
-    if w <= -std::f64::consts::PI {
-        w + two_pi
-    } else {
-        w
-    }
-}
-
-/// `Ψ̇(Θ, Θ̇)`: the time derivative of the body-rate-to-Euler-rate matrix.
-fn psi_dot(rpy: &Vector3<f64>, rpy_dot: &Vector3<f64>) -> Matrix3<f64> {
-    let (sphi, cphi) = rpy.x.sin_cos();
-    let (sth, cth) = rpy.y.sin_cos();
-    let tth = sth / cth;
-    let sec2 = 1.0 / (cth * cth);
-    let d_phi = Matrix3::new(
-        0.0,
-        tth * cphi,
-        -tth * sphi,
-        0.0,
-        -sphi,
-        -cphi,
-        0.0,
-        cphi / cth,
-        -sphi / cth,
-    );
-    let d_theta = Matrix3::new(
-        0.0,
-        sphi * sec2,
-        cphi * sec2,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        sphi * sth * sec2,
-        cphi * sth * sec2,
-    );
-    d_phi * rpy_dot.x + d_theta * rpy_dot.y
-}
-
 impl Controller for FunnelController {
     fn name(&self) -> &str {
         "funnel"
@@ -414,23 +374,8 @@ impl Controller for FunnelController {
         let alpha2 = -k2.component_mul(&eta1) + alpha1_dot - d_hat_p;
 
         // Thrust and attitude references (inverse of (25)).
-        let mut a = alpha2 + Vector3::new(0.0, 0.0, g);
-        if a.z < 0.1 * g {
-            a.z = 0.1 * g;
-            self.guard_clamps += 1;
-        }
-        let thrust_n = mass * a.norm();
-        let (s_psi, c_psi) = r.yaw_rad.sin_cos();
-        let mut sin_phi = (a.x * s_psi - a.y * c_psi) / a.norm();
-        if sin_phi.abs() > 1.0 {
-            sin_phi = sin_phi.clamp(-1.0, 1.0);
-            self.guard_clamps += 1;
-        }
-        let r_theta = Vector3::new(
-            sin_phi.asin(),
-            ((a.x * c_psi + a.y * s_psi) / a.z).atan(),
-            r.yaw_rad,
-        );
+        let (thrust_n, r_theta, clamps) = thrust_and_attitude(&alpha2, r.yaw_rad, mass, g);
+        self.guard_clamps += clamps;
         let r_theta_dot = self.d_r_theta.update(dt, r_theta);
 
         // Attitude loop.

@@ -4,12 +4,14 @@
 //! a controller is tested in milliseconds against the model backend or a hand-written input.
 #![warn(missing_docs)]
 
+mod attitude_reference;
 mod filter;
 mod fn_controller;
 pub mod funnel;
 mod funnel_controller;
 mod geometric;
 pub mod observer;
+mod sliding_mode_controller;
 
 pub use filter::DirtyDerivative;
 pub use fn_controller::FnController;
@@ -20,3 +22,4 @@ pub use observer::{
     ObserverLevel, RBF_NODES, RbfnnObserver, RbfnnParams, SlidingModeObserver, SmoGains,
     UnknownInputObserver, position_known_acceleration,
 };
+pub use sliding_mode_controller::{SlidingModeController, SmcParams, SmcSurface};

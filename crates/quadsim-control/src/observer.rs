@@ -2,6 +2,7 @@
 //! and its Case 2/3 comparators, the sliding-mode observer and the RBF-network estimator.
 
 mod known_input;
+pub(crate) mod levant;
 mod rbfnn;
 mod sliding_mode;
 mod unknown_input;

@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use quadsim_control::{FunnelParams, GeometricGains};
+use quadsim_control::{FunnelParams, GeometricGains, SmcParams};
 use quadsim_sim::{BackendKind, CollisionPolicy};
 
 use crate::obstacle_config::{ObstacleConfig, RangeFinderConfig};
@@ -244,6 +244,9 @@ pub enum ControllerConfig {
     /// The paper's UIO-based appointed-time funnel controller (see `FunnelParams`; defaults are
     /// the paper's Table 2 with the spec's §8 funnel sizes).
     Funnel(FunnelParams),
+    /// The paper's Case 2 comparator: continuous terminal sliding-mode control with sliding-mode
+    /// observers (see `SmcParams`; defaults are the paper's gains with the spec's §8 surface).
+    Smc(SmcParams),
 }
 
 /// One `[[disturbances]]` entry, chosen by `type`.

@@ -2,7 +2,9 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use nalgebra::Vector3;
-use quadsim_control::{FunnelController, GeometricController, GeometricGains};
+use quadsim_control::{
+    FunnelController, GeometricController, GeometricGains, SlidingModeController,
+};
 use quadsim_core::disturbance::{ConstantWrench, PaperSinusoids, StepGust};
 use quadsim_core::{Controller, Disturbance, Trajectory, VehicleState, Wrench, euler};
 use quadsim_model::{ModelWarning, VehicleModel};
@@ -212,7 +214,25 @@ impl Scenario {
                 FunnelController::new(*params)
                     .expect("funnel parameters were validated by Scenario::parse"),
             ),
+            ControllerConfig::Smc(params) => Box::new(SlidingModeController::new(*params)),
         }
+    }
+
+    /// The same world with another controller (`quadsim compare`).
+    pub fn with_controller(&self, controller: ControllerConfig) -> Result<Scenario, WorldError> {
+        let mut file = self.file.clone();
+        file.controller = controller;
+        let invalid = |field: &str, value: String, reason: &str| WorldError::Invalid {
+            path: self.path.clone(),
+            line: None,
+            field: field.to_string(),
+            value,
+            reason: reason.to_string(),
+        };
+        validate_numbers(&file, &invalid)?;
+        let mut s = self.clone();
+        s.file = file;
+        Ok(s)
     }
 
     /// The funnel of each axis, when the controller is the funnel controller.
@@ -222,7 +242,7 @@ impl Scenario {
                 let c = FunnelController::new(*params).ok()?;
                 Some([*c.funnel(0), *c.funnel(1), *c.funnel(2)])
             }
-            ControllerConfig::Geometric(_) => None,
+            ControllerConfig::Geometric(_) | ControllerConfig::Smc(_) => None,
         }
     }
 
@@ -247,7 +267,7 @@ impl Scenario {
                         .collect()
                 })
                 .unwrap_or_default(),
-            ControllerConfig::Geometric(_) => Vec::new(),
+            ControllerConfig::Geometric(_) | ControllerConfig::Smc(_) => Vec::new(),
         }
     }
 
@@ -662,6 +682,7 @@ fn validate_numbers(file: &WorldFile, invalid: &Invalid) -> Result<(), WorldErro
     }
     match &file.controller {
         ControllerConfig::Geometric(g) => validate_geometric(g, invalid)?,
+        ControllerConfig::Smc(p) => validate_smc(p, invalid)?,
         ControllerConfig::Funnel(params) => {
             if let Err(e) = FunnelController::new(*params) {
                 let (field, value) = match &e {
@@ -723,6 +744,39 @@ fn validate_numbers(file: &WorldFile, invalid: &Invalid) -> Result<(), WorldErro
         }
     }
     Ok(())
+}
+
+fn validate_smc(p: &quadsim_control::SmcParams, invalid: &Invalid) -> Result<(), WorldError> {
+    for (name, gains) in [
+        ("ks1", p.ks1),
+        ("ks2", p.ks2),
+        ("ks3", p.ks3),
+        ("ks4", p.ks4),
+        ("ks5", p.ks5),
+        ("ks6", p.ks6),
+        ("observer_position.lambda", p.observer_position.lambda),
+        ("observer_attitude.lambda", p.observer_attitude.lambda),
+    ] {
+        if !gains.iter().all(|g| g.is_finite() && *g > 0.0) {
+            return Err(invalid(
+                &format!("controller.{name}"),
+                format!("{gains:?}"),
+                "allowed: finite numbers > 0",
+            ));
+        }
+    }
+    if !(p.exponent > 1.0 && p.exponent < 2.0) {
+        return Err(invalid(
+            "controller.exponent",
+            p.exponent.to_string(),
+            "allowed: (1, 2) (a nonsingular terminal surface)",
+        ));
+    }
+    positive(
+        "controller.differentiator_tau_s",
+        p.differentiator_tau_s,
+        invalid,
+    )
 }
 
 fn validate_geometric(g: &GeometricGains, invalid: &Invalid) -> Result<(), WorldError> {

@@ -3,6 +3,7 @@ use quadsim_core::{AppliedInput, Measurement, Observer, VehicleParams};
 use serde::{Deserialize, Serialize};
 
 use super::known_input::position_known_acceleration;
+use super::levant::Levant3;
 
 /// Gains of the [`SlidingModeObserver`]: Levant's differentiator gains from `λ` per axis.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -34,35 +35,20 @@ impl Default for SmoGains {
 /// Starts from `p̂ = p(0)`, `v̂ = v(0)`, `D̂ = 0`.
 #[derive(Debug, Clone)]
 pub struct SlidingModeObserver {
-    k1: Vector3<f64>,
-    k2: Vector3<f64>,
-    k3: Vector3<f64>,
+    core: Levant3,
     mass_kg: f64,
     gravity: f64,
-    p_hat: Vector3<f64>,
-    v_hat: Vector3<f64>,
-    d_hat: Vector3<f64>,
 }
 
 impl SlidingModeObserver {
     /// An observer with `gains`.
     pub fn new(gains: SmoGains) -> Self {
-        let l = Vector3::from(gains.lambda);
         Self {
-            k1: l.map(|x| 3.0 * x.cbrt()),
-            k2: l.map(|x| 1.5 * x.sqrt()),
-            k3: l.map(|x| 1.1 * x),
+            core: Levant3::new(gains.lambda),
             mass_kg: 1.0,
             gravity: quadsim_core::STANDARD_GRAVITY_M_S2,
-            p_hat: Vector3::zeros(),
-            v_hat: Vector3::zeros(),
-            d_hat: Vector3::zeros(),
         }
     }
-}
-
-fn signed_power(x: f64, a: f64) -> f64 {
-    x.abs().powf(a) * x.signum() * f64::from(u8::from(x != 0.0))
 }
 
 impl Observer for SlidingModeObserver {
@@ -73,9 +59,8 @@ impl Observer for SlidingModeObserver {
     fn reset(&mut self, vehicle: &VehicleParams, initial: &Measurement) {
         self.mass_kg = vehicle.mass_kg;
         self.gravity = vehicle.gravity_m_s2;
-        self.p_hat = initial.state.position_world;
-        self.v_hat = initial.state.velocity_world;
-        self.d_hat = Vector3::zeros();
+        self.core
+            .reset(initial.state.position_world, initial.state.velocity_world);
     }
 
     fn update(
@@ -85,20 +70,12 @@ impl Observer for SlidingModeObserver {
         applied: &AppliedInput,
     ) -> Vector3<f64> {
         let u = position_known_acceleration(measurement, applied, self.mass_kg, self.gravity);
-        let e = measurement.state.position_world - self.p_hat;
-        for i in 0..3 {
-            let p_dot = self.v_hat[i] + self.k1[i] * signed_power(e[i], 2.0 / 3.0);
-            let v_dot = u[i] + self.d_hat[i] + self.k2[i] * signed_power(e[i], 1.0 / 3.0);
-            let d_dot = self.k3[i] * signed_power(e[i], 0.0);
-            self.p_hat[i] += dt_s * p_dot;
-            self.v_hat[i] += dt_s * v_dot;
-            self.d_hat[i] += dt_s * d_dot;
-        }
-        self.d_hat
+        let error = measurement.state.position_world - self.core.x_hat;
+        self.core.update(dt_s, error, u)
     }
 
     fn estimate(&self) -> Vector3<f64> {
-        self.d_hat
+        self.core.d_hat
     }
 }
 
