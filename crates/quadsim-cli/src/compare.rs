@@ -128,6 +128,7 @@ pub(crate) fn compare(args: &CompareArgs) -> Result<(), Failure> {
     Ok(())
 }
 
+#[allow(clippy::needless_range_loop)]
 fn print_table(out: &Output<'_>, markdown: bool) {
     let mut header = vec!["metric".to_string(), "axis".to_string()];
     header.extend(out.controllers.iter().map(|e| e.controller.clone()));
