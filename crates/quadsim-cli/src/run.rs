@@ -446,7 +446,7 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
     }
     let column = scenario
         .is_paper_world()
-        .then(|| match scenario.file.controller {
+        .then_some(match scenario.file.controller {
             quadsim_world::ControllerConfig::Smc(_) => crate::table3::PaperColumn::Csmc,
             _ => crate::table3::PaperColumn::Proposed,
         });
