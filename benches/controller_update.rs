@@ -1,12 +1,18 @@
-//! One `FunnelController::update` (both UIO updates included) and one geometric-controller update,
-//! on inputs of the paper's Case 1; and one closed-loop physics step of Case 1 on the model
-//! backend.
+//! One update of each controller (`FunnelController` with both UIO updates, the geometric baseline,
+//! the sliding-mode controller with both sliding-mode observers) and of each observer (UIO position
+//! and attitude, SMO, RBFNN), on inputs of the paper's Case 1; and one closed-loop physics step of
+//! Case 1 on both backends.
 
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::Vector3;
-use quadsim::control::{FunnelController, FunnelParams, GeometricController, GeometricGains};
+use quadsim::control::{
+    FunnelController, FunnelParams, GeometricController, GeometricGains, ObserverLevel,
+    RbfnnObserver, RbfnnParams, SlidingModeController, SlidingModeObserver, SmcParams, SmoGains,
+    UnknownInputObserver,
+};
+use quadsim::core::Observer;
 use quadsim::core::{
     AppliedInput, ControlInput, Controller, Measurement, RotorVec, Trajectory, VehicleState, euler,
 };
@@ -35,6 +41,7 @@ fn controller_update(c: &mut Criterion) {
     let mut controllers: Vec<Box<dyn Controller>> = vec![
         Box::new(FunnelController::new(FunnelParams::default()).unwrap()),
         Box::new(GeometricController::new(GeometricGains::default())),
+        Box::new(SlidingModeController::new(SmcParams::default())),
     ];
     for controller in &mut controllers {
         let initial = Measurement::new(0.0, state);
@@ -52,6 +59,27 @@ fn controller_update(c: &mut Criterion) {
                     applied: &applied,
                 };
                 black_box(controller.update(black_box(&input)))
+            })
+        });
+    }
+    group.finish();
+
+    let mut group = c.benchmark_group("observer_update");
+    let mut observers: Vec<Box<dyn Observer>> = vec![
+        Box::new(UnknownInputObserver::new(ObserverLevel::Position, 0.02)),
+        Box::new(UnknownInputObserver::new(ObserverLevel::Attitude, 0.01)),
+        Box::new(SlidingModeObserver::new(SmoGains::default())),
+        Box::new(RbfnnObserver::new(RbfnnParams::default())),
+    ];
+    for observer in &mut observers {
+        observer.reset(&params, &Measurement::new(0.0, state));
+        let mut t = 0.0;
+        let name = observer.name().to_string();
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                t += 1e-3;
+                let m = Measurement::new(t % 2.0, state);
+                black_box(observer.update(1e-3, black_box(&m), &applied))
             })
         });
     }

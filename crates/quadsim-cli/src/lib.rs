@@ -8,6 +8,7 @@
 //! (its log and summary are written).
 #![warn(missing_docs)]
 
+mod bench;
 mod check;
 mod compare;
 mod compare_observers;
@@ -44,6 +45,9 @@ enum Command {
     /// Certify a world without flying it: sweep the funnel tube around the reference against
     /// every obstacle (exit 0 certified, 1 not, 2 bad input).
     Check(check::CheckArgs),
+    /// Throughput: µs per physics step and real-time factor, bare rapier step against the closed
+    /// loop without logging, with the in-memory recording and with MCAP, on both backends.
+    Bench(bench::BenchArgs),
     /// Fly one world with several controllers and compare them (the paper's Table 3).
     Compare(compare::CompareArgs),
     /// Case 3: the UIO, the sliding-mode observer and the RBF network estimating the
@@ -96,6 +100,7 @@ pub fn main() -> ExitCode {
         Command::Check(args) => check::check(&args),
         Command::Inspect(args) => inspect::inspect(&args),
         Command::Compare(args) => compare::compare(&args),
+        Command::Bench(args) => bench::bench(&args),
         Command::CompareObservers(args) => compare_observers::compare_observers(&args),
         Command::Export(args) => export::export(&args),
         Command::Plot(args) => plot::plot(&args),

@@ -3,7 +3,7 @@
 
 use nalgebra::Vector3;
 use rapier3d_f64::parry::bounding_volume::Aabb;
-use rapier3d_f64::parry::query::{self, Ray};
+use rapier3d_f64::parry::query::{self, Ray, RayCast};
 use rapier3d_f64::prelude::{Pose, SharedShape};
 
 use crate::Obstacle;
@@ -54,7 +54,12 @@ impl ObstacleWorld {
         max_distance_m: f64,
         mut f: impl FnMut(usize, Vector3<f64>, f64),
     ) {
+        let aabb = shape.compute_aabb(pose);
         for (i, (s, p)) in self.entries.iter().enumerate() {
+            // Broad phase: boxes further apart than `max_distance_m` cannot be in contact.
+            if self.aabb_distance(i, &aabb) > max_distance_m {
+                continue;
+            }
             // Obstacle first: parry 0.31's contact(support map, half-space) returns a wrong,
             // penetrating contact for a shape far above the plane; (half-space, support map) is
             // right. `point1` is then the obstacle's surface point.
@@ -94,9 +99,17 @@ impl ObstacleWorld {
         max_range_m: f64,
     ) -> f64 {
         let ray = Ray::new(to_glam(origin_world), to_glam(direction_world));
-        self.entries
-            .iter()
-            .filter_map(|(s, p)| s.cast_ray(p, &ray, max_range_m, true))
-            .fold(max_range_m, f64::min)
+        let mut best = max_range_m;
+        for ((s, p), aabb) in self.entries.iter().zip(&self.aabbs) {
+            // Broad phase: a ray that misses the box (or meets it beyond the best hit so far)
+            // cannot hit the shape any nearer.
+            if aabb.cast_local_ray(&ray, best, true).is_none() {
+                continue;
+            }
+            if let Some(toi) = s.cast_ray(p, &ray, best, true) {
+                best = best.min(toi);
+            }
+        }
+        best
     }
 }

@@ -30,6 +30,9 @@ pub(crate) struct Surroundings {
     policy: CollisionPolicy,
     /// On the model backend: the obstacles as parry shapes and the vehicle as one compound shape.
     geometric: Option<(ObstacleWorld, Vec<(Pose, SharedShape)>)>,
+    /// The obstacles for the range finder's rays, on both backends (static shapes with a box
+    /// test first: cheaper than rapier's query pipeline for a few beams).
+    rays: Option<ObstacleWorld>,
     com_body: Vector3<f64>,
     directions_body: Vec<Vector3<f64>>,
     max_range_m: f64,
@@ -84,6 +87,12 @@ impl Surroundings {
                 vehicle_parts(model),
             )),
         };
+        let rays = match (&geometric, &env.range_finder) {
+            (_, None) => None,
+            (Some((world, _)), Some(_)) => Some(world.clone()),
+            (None, Some(_)) if env.obstacles.is_empty() => None,
+            (None, Some(_)) => Some(ObstacleWorld::new(&env.obstacles).map_err(mesh_error)?),
+        };
         let (directions_body, max_range_m) = match &env.range_finder {
             Some(r) => (
                 r.directions_body.iter().map(|d| d.normalize()).collect(),
@@ -102,6 +111,7 @@ impl Surroundings {
             names: env.obstacles.iter().map(|o| o.name.clone()).collect(),
             policy: env.on_collision,
             geometric,
+            rays,
             com_body: model.mass.com_body,
             directions_body,
             max_range_m,
@@ -221,21 +231,16 @@ impl Surroundings {
     /// Reads the range finder at `state` into `out`.
     pub(crate) fn read_ranges(
         &self,
-        dynamics: &Dynamics,
+        _dynamics: &Dynamics,
         state: &VehicleState,
         out: &mut RangeVec,
     ) {
         *out = RangeVec::zeros(self.directions_body.len());
         for (k, d) in self.directions_body.iter().enumerate() {
             let direction = state.attitude * d;
-            out[k] = match (dynamics, &self.geometric) {
-                (Dynamics::Rapier(b), _) => {
-                    b.cast_ray(&state.position_world, &direction, self.max_range_m)
-                }
-                (Dynamics::Model(_), Some((world, _))) => {
-                    world.cast_ray(&state.position_world, &direction, self.max_range_m)
-                }
-                (Dynamics::Model(_), None) => self.max_range_m,
+            out[k] = match &self.rays {
+                Some(world) => world.cast_ray(&state.position_world, &direction, self.max_range_m),
+                None => self.max_range_m,
             };
         }
     }
