@@ -1,8 +1,9 @@
 //! quadsim's loop allocates nothing per physics step: counted with a global allocator over 2 000
 //! steps after a warm-up. The model backend allocates nothing at all; on rapier, the closed loop
 //! allocates exactly as often as a bare rapier step whose body has its force set (rapier 0.36
-//! allocates inside its own step: its pipeline twice, and once more for its change tracking
-//! whenever a body is touched, which applying forces must do; quadsim adds nothing). The same
+//! allocates twice inside its own step: its island solver's `StageSync::new`, and its change
+//! tracking (`ModifiedObjects::push_once`) whenever a body is touched, which applying forces must
+//! do; quadsim adds nothing). The same
 //! holds among the 61 obstacles and four range-finder beams of `worlds/forest.toml`.
 
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -101,7 +102,7 @@ fn the_simulation_loop_does_not_allocate_per_step() {
         "the closed loop allocates beyond rapier's own step"
     );
     // Among 61 obstacles, with contact queries and four range-finder beams every step: nothing on
-    // the model backend (parry queries only); on rapier, its own three per step plus, rarely, one
+    // the model backend (parry queries only); on rapier, its own two per step plus, rarely, one
     // when its narrow phase meets a new pair (once in the 2 000 steps measured).
     assert_eq!(
         forest_model, 0.0,
