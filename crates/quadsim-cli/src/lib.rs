@@ -20,6 +20,7 @@ mod output;
 mod plot;
 mod progress;
 mod run;
+mod sweep;
 mod table3;
 
 use std::process::ExitCode;
@@ -48,6 +49,9 @@ enum Command {
     /// Throughput: µs per physics step and real-time factor, bare rapier step against the closed
     /// loop without logging, with the in-memory recording and with MCAP, on both backends.
     Bench(bench::BenchArgs),
+    /// Seeded Monte Carlo batches of a world in parallel (`quadsim sweep <world> --vary KEY=LO..HI`),
+    /// sharded with `--shard K/N`; `quadsim sweep merge` combines shards.
+    Sweep(sweep::SweepArgs),
     /// Fly one world with several controllers and compare them (the paper's Table 3).
     Compare(compare::CompareArgs),
     /// Case 3: the UIO, the sliding-mode observer and the RBF network estimating the
@@ -101,6 +105,7 @@ pub fn main() -> ExitCode {
         Command::Inspect(args) => inspect::inspect(&args),
         Command::Compare(args) => compare::compare(&args),
         Command::Bench(args) => bench::bench(&args),
+        Command::Sweep(args) => sweep::sweep(&args),
         Command::CompareObservers(args) => compare_observers::compare_observers(&args),
         Command::Export(args) => export::export(&args),
         Command::Plot(args) => plot::plot(&args),

@@ -1,0 +1,408 @@
+//! `quadsim sweep <world> --samples N --vary KEY=LO..HI …`: seeded Monte Carlo batches in
+//! parallel (rayon), with deterministic shards (`--shard K/N`) and `quadsim sweep merge`.
+//!
+//! Sample `i` draws its values from SplitMix64 seeded with `seed` and `i` alone, so a sample is the
+//! same whatever the thread count, the shard, or the machine: the merged shards equal one run.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use anyhow::{Context, anyhow};
+use clap::{Args, Subcommand};
+use quadsim_control::FunnelParams;
+use quadsim_log::Recording;
+use quadsim_metrics::{MetricsDefinition, PaperMetrics};
+use quadsim_world::{ControllerConfig, DisturbanceConfig, Scenario, SplitMix64};
+use rayon::prelude::*;
+
+use crate::Failure;
+
+/// `quadsim sweep`.
+#[derive(Debug, Args)]
+#[command(args_conflicts_with_subcommands = true)]
+pub struct SweepArgs {
+    #[command(subcommand)]
+    action: Option<SweepAction>,
+    #[command(flatten)]
+    run: Option<SweepRun>,
+}
+
+#[derive(Debug, Subcommand)]
+enum SweepAction {
+    /// Combine the CSVs of the shards of one sweep into the CSV the unsharded sweep writes.
+    Merge {
+        /// The shards' CSV files.
+        #[arg(required = true)]
+        inputs: Vec<PathBuf>,
+        /// The merged CSV.
+        #[arg(long, short)]
+        output: PathBuf,
+    },
+}
+
+/// `quadsim sweep <world> …`.
+#[derive(Debug, Args)]
+struct SweepRun {
+    /// The world file.
+    world: PathBuf,
+    /// Number of samples.
+    #[arg(long, default_value_t = 100)]
+    samples: u64,
+    /// Seed of the draws.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// `KEY=LO..HI`, uniform in [LO, HI]; KEY is one of `initial.position.x|y|z` (m),
+    /// `wind.x|y|z` (m/s), `mass_scale`, `inertia_scale`, `disturbance_scale` (multipliers),
+    /// `controller.tau_position_s`, `controller.appointed_time_s` (s; funnel controller).
+    #[arg(long = "vary", value_name = "KEY=LO..HI")]
+    vary: Vec<String>,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Run only shard K of N (1-based): the samples i with i mod N = K − 1.
+    #[arg(long, value_name = "K/N")]
+    shard: Option<String>,
+    /// Write one CSV row per sample here.
+    #[arg(long)]
+    csv: Option<PathBuf>,
+}
+
+#[derive(Debug, Clone)]
+struct Variation {
+    key: String,
+    lo: f64,
+    hi: f64,
+}
+
+const KEYS: [&str; 11] = [
+    "initial.position.x",
+    "initial.position.y",
+    "initial.position.z",
+    "wind.x",
+    "wind.y",
+    "wind.z",
+    "mass_scale",
+    "inertia_scale",
+    "disturbance_scale",
+    "controller.tau_position_s",
+    "controller.appointed_time_s",
+];
+
+fn parse_variation(s: &str) -> Result<Variation, Failure> {
+    let bad = |why: &str| Failure::bad_input(anyhow!("--vary {s:?}: {why}"));
+    let (key, range) = s
+        .split_once('=')
+        .ok_or_else(|| bad("expected KEY=LO..HI"))?;
+    if !KEYS.contains(&key) {
+        return Err(bad(&format!("unknown KEY; allowed: {}", KEYS.join(", "))));
+    }
+    let (lo, hi) = range
+        .split_once("..")
+        .ok_or_else(|| bad("expected LO..HI"))?;
+    let lo: f64 = lo.trim().parse().map_err(|_| bad("LO is not a number"))?;
+    let hi: f64 = hi.trim().parse().map_err(|_| bad("HI is not a number"))?;
+    if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
+        return Err(bad("allowed: finite LO <= HI"));
+    }
+    Ok(Variation {
+        key: key.to_string(),
+        lo,
+        hi,
+    })
+}
+
+fn parse_shard(s: &str) -> Result<(u64, u64), Failure> {
+    let bad = || Failure::bad_input(anyhow!("--shard {s:?}: allowed: K/N with 1 <= K <= N"));
+    let (k, n) = s.split_once('/').ok_or_else(bad)?;
+    let (k, n): (u64, u64) = (k.parse().map_err(|_| bad())?, n.parse().map_err(|_| bad())?);
+    if k == 0 || n == 0 || k > n {
+        return Err(bad());
+    }
+    Ok((k, n))
+}
+
+/// One sample's result: its draws and what the run did.
+struct SampleResult {
+    index: u64,
+    values: Vec<f64>,
+    outcome: String,
+    collision: bool,
+    funnel_violation_steps: u64,
+    metrics: [f64; 8],
+    max_error_m: f64,
+}
+
+const METRIC_NAMES: [&str; 8] = [
+    "t_conv_x_s",
+    "t_conv_y_s",
+    "t_conv_z_s",
+    "std_x_m",
+    "std_y_m",
+    "std_z_m",
+    "q_phi",
+    "q_theta",
+];
+
+fn apply(base: &Scenario, v: &Variation, x: f64) -> Result<Scenario, Failure> {
+    let mut s = base.clone();
+    let p = &mut s.config.initial_state.position_world;
+    match v.key.as_str() {
+        "initial.position.x" => p.x = x,
+        "initial.position.y" => p.y = x,
+        "initial.position.z" => p.z = x,
+        "wind.x" => s.config.wind_world.x = x,
+        "wind.y" => s.config.wind_world.y = x,
+        "wind.z" => s.config.wind_world.z = x,
+        "mass_scale" | "inertia_scale" => {
+            let mut model = (*s.model).clone();
+            if v.key == "mass_scale" {
+                model.mass.mass_kg *= x;
+            } else {
+                model.mass.inertia_body *= x;
+            }
+            s.model = Arc::new(model);
+        }
+        "disturbance_scale" => {
+            for d in &mut s.file.disturbances {
+                if let DisturbanceConfig::PaperTable1 { scale } = d {
+                    *scale *= x;
+                }
+            }
+        }
+        "controller.tau_position_s" | "controller.appointed_time_s" => {
+            let ControllerConfig::Funnel(params) = &s.file.controller else {
+                return Err(Failure::bad_input(anyhow!(
+                    "--vary {}: the world's controller is not the funnel controller",
+                    v.key
+                )));
+            };
+            let mut params: FunnelParams = *params;
+            if v.key == "controller.tau_position_s" {
+                params.tau_position_s = x;
+            } else {
+                params.appointed_time_s = [x; 3];
+            }
+            s = s
+                .with_controller(ControllerConfig::Funnel(params))
+                .map_err(Failure::bad_input)?;
+        }
+        _ => unreachable!("keys are checked when parsed"),
+    }
+    Ok(s)
+}
+
+fn run_sample(
+    base: &Scenario,
+    vary: &[Variation],
+    seed: u64,
+    index: u64,
+) -> Result<SampleResult, Failure> {
+    // One generator per sample, from the seed and the index alone.
+    let mut rng = SplitMix64::new(seed ^ index.wrapping_mul(0x9e37_79b9_7f4a_7c15));
+    let mut s = base.clone();
+    let mut values = Vec::with_capacity(vary.len());
+    for v in vary {
+        let x = rng.uniform(v.lo, v.hi);
+        values.push(x);
+        s = apply(&s, v, x)?;
+    }
+    let mut rec = Recording::with_capacity(s.config.total_steps() as usize + 1);
+    let summary = match s.simulation() {
+        Ok(mut sim) => sim
+            .run(&mut rec)
+            .with_context(|| format!("sample {index}"))?,
+        Err(e) => {
+            // A draw the world refuses (a start outside the funnel, say) is a failed sample.
+            return Ok(SampleResult {
+                index,
+                values,
+                outcome: format!("refused: {e}").replace(',', ";"),
+                collision: false,
+                funnel_violation_steps: 0,
+                metrics: [f64::NAN; 8],
+                max_error_m: f64::NAN,
+            });
+        }
+    };
+    let m = PaperMetrics::compute(
+        &rec,
+        s.model.mass_kg(),
+        s.model.gravity_m_s2,
+        s.funnels().as_ref(),
+        &MetricsDefinition::default(),
+    );
+    Ok(SampleResult {
+        index,
+        values,
+        outcome: summary.outcome.kind().to_string(),
+        collision: matches!(summary.outcome, quadsim_sim::Outcome::Collision { .. }),
+        funnel_violation_steps: m.funnel_violations.count,
+        metrics: [
+            m.convergence_time_s[0],
+            m.convergence_time_s[1],
+            m.convergence_time_s[2],
+            m.tracking_std_m[0],
+            m.tracking_std_m[1],
+            m.tracking_std_m[2],
+            m.control_effort.q_phi,
+            m.control_effort.q_theta,
+        ],
+        max_error_m: summary.max_position_error_m,
+    })
+}
+
+fn csv_text(vary: &[Variation], results: &[SampleResult]) -> String {
+    let mut out = String::new();
+    let mut header = vec!["sample".to_string()];
+    header.extend(vary.iter().map(|v| v.key.clone()));
+    header.extend(
+        ["outcome", "collision", "funnel_violation_steps"]
+            .iter()
+            .map(|s| s.to_string()),
+    );
+    header.extend(METRIC_NAMES.iter().map(|s| s.to_string()));
+    header.push("max_position_error_m".into());
+    let _ = writeln!(out, "{}", header.join(","));
+    for r in results {
+        let mut row = vec![r.index.to_string()];
+        row.extend(r.values.iter().map(|x| format!("{x:?}")));
+        row.push(r.outcome.clone());
+        row.push(r.collision.to_string());
+        row.push(r.funnel_violation_steps.to_string());
+        row.extend(r.metrics.iter().map(|x| format!("{x:?}")));
+        row.push(format!("{:?}", r.max_error_m));
+        let _ = writeln!(out, "{}", row.join(","));
+    }
+    out
+}
+
+fn quantile(sorted: &[f64], q: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    let i = ((sorted.len() - 1) as f64 * q).round() as usize;
+    sorted[i]
+}
+
+fn merge(inputs: &[PathBuf], output: &Path) -> Result<(), Failure> {
+    let mut header: Option<String> = None;
+    let mut rows: Vec<(u64, String)> = Vec::new();
+    for path in inputs {
+        let text = std::fs::read_to_string(path)
+            .with_context(|| format!("reading {}", path.display()))
+            .map_err(Failure::bad_input)?;
+        let mut lines = text.lines();
+        let h = lines.next().unwrap_or("").to_string();
+        match &header {
+            None => header = Some(h),
+            Some(first) if *first != h => {
+                return Err(Failure::bad_input(anyhow!(
+                    "{}: its header differs from {}'s: not shards of one sweep",
+                    path.display(),
+                    inputs[0].display()
+                )));
+            }
+            Some(_) => {}
+        }
+        for line in lines.filter(|l| !l.is_empty()) {
+            let index: u64 = line
+                .split(',')
+                .next()
+                .and_then(|s| s.parse().ok())
+                .ok_or_else(|| {
+                    Failure::bad_input(anyhow!("{}: a row without a sample index", path.display()))
+                })?;
+            rows.push((index, line.to_string()));
+        }
+    }
+    rows.sort_by_key(|(i, _)| *i);
+    if let Some(w) = rows.windows(2).find(|w| w[0].0 == w[1].0) {
+        return Err(Failure::bad_input(anyhow!(
+            "sample {} appears twice: overlapping shards",
+            w[0].0
+        )));
+    }
+    let mut out = header.unwrap_or_default();
+    out.push('\n');
+    for (_, r) in rows {
+        out.push_str(&r);
+        out.push('\n');
+    }
+    std::fs::write(output, out).with_context(|| format!("writing {}", output.display()))?;
+    println!("{}", output.display());
+    Ok(())
+}
+
+pub(crate) fn sweep(args: &SweepArgs) -> Result<(), Failure> {
+    if let Some(SweepAction::Merge { inputs, output }) = &args.action {
+        return merge(inputs, output);
+    }
+    let Some(run) = &args.run else {
+        return Err(Failure::bad_input(anyhow!(
+            "quadsim sweep: give a world file (or `merge`)"
+        )));
+    };
+    let base = Scenario::load(&run.world).map_err(Failure::bad_input)?;
+    let vary = run
+        .vary
+        .iter()
+        .map(|s| parse_variation(s))
+        .collect::<Result<Vec<_>, _>>()?;
+    let (k, n) = match &run.shard {
+        Some(s) => parse_shard(s)?,
+        None => (1, 1),
+    };
+    let indices: Vec<u64> = (0..run.samples).filter(|i| i % n == k - 1).collect();
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(t) = run.threads {
+        builder = builder.num_threads(t.max(1));
+    }
+    let pool = builder
+        .build()
+        .map_err(|e| Failure::from(anyhow!("starting the thread pool: {e}")))?;
+    let started = std::time::Instant::now();
+    let results: Vec<SampleResult> = pool.install(|| {
+        indices
+            .par_iter()
+            .map(|&i| run_sample(&base, &vary, run.seed, i))
+            .collect::<Result<Vec<_>, _>>()
+    })?;
+    let wall = started.elapsed().as_secs_f64();
+    if let Some(path) = &run.csv {
+        std::fs::write(path, csv_text(&vary, &results))
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
+    let total = results.len().max(1) as f64;
+    let count = |f: &dyn Fn(&SampleResult) -> bool| results.iter().filter(|r| f(r)).count() as f64;
+    println!(
+        "world {}   samples {} (shard {k}/{n})   seed {}   {:.2} s wall, {} threads",
+        base.name,
+        results.len(),
+        run.seed,
+        wall,
+        pool.current_num_threads()
+    );
+    println!(
+        "success (completed, funnel held) {:.1} %   funnel violations {:.1} %   collisions {:.1} %",
+        100.0 * count(&|r| r.outcome == "completed" && r.funnel_violation_steps == 0) / total,
+        100.0 * count(&|r| r.funnel_violation_steps > 0) / total,
+        100.0 * count(&|r| r.collision) / total
+    );
+    println!("{:<22} {:>12} {:>12}", "metric", "median", "p95");
+    for (j, name) in METRIC_NAMES.iter().enumerate() {
+        let mut v: Vec<f64> = results
+            .iter()
+            .map(|r| r.metrics[j])
+            .filter(|x| x.is_finite())
+            .collect();
+        v.sort_by(f64::total_cmp);
+        println!(
+            "{:<22} {:>12.4} {:>12.4}",
+            name,
+            quantile(&v, 0.5),
+            quantile(&v, 0.95)
+        );
+    }
+    Ok(())
+}

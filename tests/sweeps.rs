@@ -1,0 +1,120 @@
+//! Seeded sweeps: the same CSV with 1 and 2 threads, and the merged shards equal the unsharded
+//! run (so a sweep spreads over a cluster with identical results).
+
+mod common;
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn quadsim(args: &[&str]) -> String {
+    let out = Command::new(env!("CARGO_BIN_EXE_quadsim"))
+        .args(args)
+        .current_dir(common::repo())
+        .output()
+        .expect("the quadsim binary runs");
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn sweep(csv: &PathBuf, extra: &[&str]) -> String {
+    let mut args = vec![
+        "sweep",
+        "worlds/hover.toml",
+        "--samples",
+        "6",
+        "--seed",
+        "42",
+        "--vary",
+        "initial.position.x=-1..1",
+        "--vary",
+        "mass_scale=0.8..1.2",
+        "--vary",
+        "wind.y=-2..2",
+        "--csv",
+        csv.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    quadsim(&args)
+}
+
+#[test]
+fn a_seeded_sweep_is_identical_on_1_and_2_threads_and_across_shards() {
+    let dir = scratch("sweep");
+    let one = dir.join("one.csv");
+    let two = dir.join("two.csv");
+    let summary = sweep(&one, &["--threads", "1"]);
+    sweep(&two, &["--threads", "2"]);
+    assert!(summary.contains("success"), "{summary}");
+    let a = std::fs::read_to_string(&one).unwrap();
+    assert_eq!(a, std::fs::read_to_string(&two).unwrap());
+    let lines: Vec<&str> = a.lines().collect();
+    assert_eq!(lines.len(), 7, "a header and one row per sample");
+    assert!(lines[0].starts_with("sample,initial.position.x,mass_scale,wind.y,outcome"));
+    // Every sample drew different values.
+    let xs: Vec<&str> = lines[1..]
+        .iter()
+        .map(|l| l.split(',').nth(1).unwrap())
+        .collect();
+    for (i, x) in xs.iter().enumerate() {
+        assert!(!xs[i + 1..].contains(x));
+    }
+    let s1 = dir.join("s1.csv");
+    let s2 = dir.join("s2.csv");
+    sweep(&s1, &["--shard", "1/2"]);
+    sweep(&s2, &["--shard", "2/2"]);
+    let merged = dir.join("merged.csv");
+    quadsim(&[
+        "sweep",
+        "merge",
+        s2.to_str().unwrap(),
+        s1.to_str().unwrap(),
+        "--output",
+        merged.to_str().unwrap(),
+    ]);
+    assert_eq!(std::fs::read_to_string(&merged).unwrap(), a);
+    // Another seed, another sweep.
+    let other = dir.join("other.csv");
+    quadsim(&[
+        "sweep",
+        "worlds/hover.toml",
+        "--samples",
+        "6",
+        "--seed",
+        "43",
+        "--vary",
+        "initial.position.x=-1..1",
+        "--vary",
+        "mass_scale=0.8..1.2",
+        "--vary",
+        "wind.y=-2..2",
+        "--csv",
+        other.to_str().unwrap(),
+    ]);
+    assert_ne!(std::fs::read_to_string(&other).unwrap(), a);
+}
+
+#[test]
+fn bad_sweep_keys_are_refused_with_the_allowed_ones() {
+    let out = Command::new(env!("CARGO_BIN_EXE_quadsim"))
+        .args(["sweep", "worlds/hover.toml", "--vary", "gravity=1..2"])
+        .current_dir(common::repo())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("unknown KEY") && stderr.contains("mass_scale"),
+        "{stderr}"
+    );
+}
