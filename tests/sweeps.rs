@@ -27,7 +27,7 @@ fn scratch(name: &str) -> PathBuf {
     dir
 }
 
-fn sweep(csv: &PathBuf, extra: &[&str]) -> String {
+fn sweep(csv: &std::path::Path, extra: &[&str]) -> String {
     let mut args = vec![
         "sweep",
         "worlds/hover.toml",
