@@ -7,7 +7,7 @@ use anyhow::Context;
 use clap::Args;
 use quadsim_control::{FunnelParams, GeometricGains, SmcParams};
 use quadsim_log::Recording;
-use quadsim_metrics::{MetricsDefinition, PaperMetrics, table3};
+use quadsim_metrics::table3;
 use quadsim_sim::BackendKind;
 use quadsim_world::{ControllerConfig, Scenario};
 use serde::Serialize;
@@ -90,13 +90,7 @@ pub(crate) fn compare(args: &CompareArgs) -> Result<(), Failure> {
             .map_err(Failure::bad_input)?
             .run(&mut rec)
             .with_context(|| format!("flying {} with {name}", s.path.display()))?;
-        let m = PaperMetrics::compute(
-            &rec,
-            s.model.mass_kg(),
-            s.model.gravity_m_s2,
-            s.funnels().as_ref(),
-            &MetricsDefinition::default(),
-        );
+        let m = crate::run::paper_metrics(&s, &rec);
         entries.push(Entry {
             controller: name.clone(),
             outcome: summary.outcome.to_string(),

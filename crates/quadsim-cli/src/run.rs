@@ -163,6 +163,17 @@ impl From<&PaperMetrics> for JsonMetrics {
     }
 }
 
+/// The paper's metrics of a recorded run of `scenario`, with the documented definitions.
+pub(crate) fn paper_metrics(scenario: &Scenario, recording: &Recording) -> PaperMetrics {
+    PaperMetrics::compute(
+        recording,
+        scenario.model.mass_kg(),
+        scenario.model.gravity_m_s2,
+        scenario.funnels().as_ref(),
+        &MetricsDefinition::default(),
+    )
+}
+
 /// One flown scenario: its summary, metrics, recording and contacts.
 struct Flight {
     summary: quadsim_sim::RunSummary,
@@ -223,13 +234,7 @@ fn fly(
     result.with_context(|| format!("running {}", scenario.path.display()))?;
     finished.with_context(|| format!("finishing the log of {}", scenario.path.display()))?;
     let summary = sim.summary(started.elapsed().as_secs_f64());
-    let metrics = PaperMetrics::compute(
-        &recording,
-        scenario.model.mass_kg(),
-        scenario.model.gravity_m_s2,
-        scenario.funnels().as_ref(),
-        &MetricsDefinition::default(),
-    );
+    let metrics = paper_metrics(scenario, &recording);
     Ok(Flight {
         summary,
         metrics,

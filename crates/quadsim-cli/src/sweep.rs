@@ -12,7 +12,6 @@ use anyhow::{Context, anyhow};
 use clap::{Args, Subcommand};
 use quadsim_control::FunnelParams;
 use quadsim_log::Recording;
-use quadsim_metrics::{MetricsDefinition, PaperMetrics};
 use quadsim_world::{ControllerConfig, DisturbanceConfig, Scenario, SplitMix64};
 use rayon::prelude::*;
 
@@ -225,13 +224,7 @@ fn run_sample(
             });
         }
     };
-    let m = PaperMetrics::compute(
-        &rec,
-        s.model.mass_kg(),
-        s.model.gravity_m_s2,
-        s.funnels().as_ref(),
-        &MetricsDefinition::default(),
-    );
+    let m = crate::run::paper_metrics(&s, &rec);
     Ok(SampleResult {
         index,
         values,

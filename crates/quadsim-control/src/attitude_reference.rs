@@ -74,3 +74,34 @@ pub(crate) fn psi_dot(rpy: &Vector3<f64>, rpy_dot: &Vector3<f64>) -> Matrix3<f64
     );
     d_phi * rpy_dot.x + d_theta * rpy_dot.y
 }
+
+/// What both model-based controllers report, under the same names (the metrics, the MCAP sink and
+/// the plots read these): position error, both disturbance estimates, the attitude reference and
+/// the commanded wrench.
+pub(crate) struct CommonTelemetry {
+    pub(crate) error_m: Vector3<f64>,
+    pub(crate) d_hat_p: Vector3<f64>,
+    pub(crate) d_hat_a: Vector3<f64>,
+    pub(crate) r_theta: Vector3<f64>,
+    pub(crate) thrust_n: f64,
+    pub(crate) torque_body: Vector3<f64>,
+}
+
+impl CommonTelemetry {
+    pub(crate) fn push(&self, out: &mut quadsim_core::Telemetry) {
+        const E: [&str; 3] = ["error_x_m", "error_y_m", "error_z_m"];
+        const DP: [&str; 3] = ["d_hat_p_x", "d_hat_p_y", "d_hat_p_z"];
+        const DA: [&str; 3] = ["d_hat_a_x", "d_hat_a_y", "d_hat_a_z"];
+        const RT: [&str; 3] = ["r_phi_rad", "r_theta_rad", "r_psi_rad"];
+        for i in 0..3 {
+            out.push(E[i], self.error_m[i]);
+            out.push(DP[i], self.d_hat_p[i]);
+            out.push(DA[i], self.d_hat_a[i]);
+            out.push(RT[i], self.r_theta[i]);
+        }
+        out.push("u_thrust_n", self.thrust_n);
+        out.push("u_phi_nm", self.torque_body.x);
+        out.push("u_theta_nm", self.torque_body.y);
+        out.push("u_psi_nm", self.torque_body.z);
+    }
+}

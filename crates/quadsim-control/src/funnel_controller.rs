@@ -8,7 +8,7 @@ use quadsim_core::{
 use serde::{Deserialize, Serialize};
 
 use crate::DirtyDerivative;
-use crate::attitude_reference::{psi_dot, thrust_and_attitude, wrap_angle};
+use crate::attitude_reference::{CommonTelemetry, psi_dot, thrust_and_attitude, wrap_angle};
 use crate::funnel::{FunnelBoundary, FunnelError, funnel_variable};
 use crate::observer::{ObserverLevel, UnknownInputObserver};
 
@@ -409,25 +409,22 @@ impl Controller for FunnelController {
     fn telemetry(&self, out: &mut Telemetry) {
         let o = &self.out;
         const B: [&str; 3] = ["funnel_bound_x_m", "funnel_bound_y_m", "funnel_bound_z_m"];
-        const E: [&str; 3] = ["error_x_m", "error_y_m", "error_z_m"];
         const Z: [&str; 3] = ["z_x", "z_y", "z_z"];
         const ZD: [&str; 3] = ["z_dot_x", "z_dot_y", "z_dot_z"];
-        const DP: [&str; 3] = ["d_hat_p_x", "d_hat_p_y", "d_hat_p_z"];
-        const DA: [&str; 3] = ["d_hat_a_x", "d_hat_a_y", "d_hat_a_z"];
-        const RT: [&str; 3] = ["r_phi_rad", "r_theta_rad", "r_psi_rad"];
         for i in 0..3 {
             out.push(B[i], o.bound_m[i]);
-            out.push(E[i], o.error_m[i]);
             out.push(Z[i], o.z[i]);
             out.push(ZD[i], o.z_dot[i]);
-            out.push(DP[i], o.d_hat_p[i]);
-            out.push(DA[i], o.d_hat_a[i]);
-            out.push(RT[i], o.r_theta[i]);
         }
-        out.push("u_thrust_n", o.thrust_n);
-        out.push("u_phi_nm", o.torque_body.x);
-        out.push("u_theta_nm", o.torque_body.y);
-        out.push("u_psi_nm", o.torque_body.z);
+        CommonTelemetry {
+            error_m: o.error_m.into(),
+            d_hat_p: o.d_hat_p,
+            d_hat_a: o.d_hat_a,
+            r_theta: o.r_theta,
+            thrust_n: o.thrust_n,
+            torque_body: o.torque_body,
+        }
+        .push(out);
         out.push("funnel_violation_steps", self.violation_steps as f64);
         out.push("guard_clamps", self.guard_clamps as f64);
     }

@@ -5,7 +5,7 @@ use quadsim_core::{
 use serde::{Deserialize, Serialize};
 
 use crate::DirtyDerivative;
-use crate::attitude_reference::{psi_dot, thrust_and_attitude, wrap_angle};
+use crate::attitude_reference::{CommonTelemetry, psi_dot, thrust_and_attitude, wrap_angle};
 use crate::observer::levant::{Levant3, signed_power};
 use crate::observer::{SlidingModeObserver, SmoGains};
 
@@ -238,24 +238,21 @@ impl Controller for SlidingModeController {
 
     fn telemetry(&self, out: &mut Telemetry) {
         let o = &self.out;
-        const E: [&str; 3] = ["error_x_m", "error_y_m", "error_z_m"];
+        CommonTelemetry {
+            error_m: o.error_m,
+            d_hat_p: o.d_hat_p,
+            d_hat_a: o.d_hat_a,
+            r_theta: o.r_theta,
+            thrust_n: o.thrust_n,
+            torque_body: o.torque_body,
+        }
+        .push(out);
         const S1: [&str; 3] = ["s1_x", "s1_y", "s1_z"];
         const S2: [&str; 3] = ["s2_phi", "s2_theta", "s2_psi"];
-        const DP: [&str; 3] = ["d_hat_p_x", "d_hat_p_y", "d_hat_p_z"];
-        const DA: [&str; 3] = ["d_hat_a_x", "d_hat_a_y", "d_hat_a_z"];
-        const RT: [&str; 3] = ["r_phi_rad", "r_theta_rad", "r_psi_rad"];
         for i in 0..3 {
-            out.push(E[i], o.error_m[i]);
             out.push(S1[i], o.s1[i]);
             out.push(S2[i], o.s2[i]);
-            out.push(DP[i], o.d_hat_p[i]);
-            out.push(DA[i], o.d_hat_a[i]);
-            out.push(RT[i], o.r_theta[i]);
         }
-        out.push("u_thrust_n", o.thrust_n);
-        out.push("u_phi_nm", o.torque_body.x);
-        out.push("u_theta_nm", o.torque_body.y);
-        out.push("u_psi_nm", o.torque_body.z);
         out.push("guard_clamps", self.guard_clamps as f64);
     }
 }

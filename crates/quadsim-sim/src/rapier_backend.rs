@@ -244,21 +244,6 @@ impl RapierBackend {
         }
     }
 
-    /// Range along a ray from `origin_world` in the unit direction `direction_world` to the nearest
-    /// obstacle (the vehicle excluded), capped at `max_range_m`.
-    pub fn cast_ray(
-        &self,
-        origin_world: &Vector3<f64>,
-        direction_world: &Vector3<f64>,
-        max_range_m: f64,
-    ) -> f64 {
-        let ray = Ray::new(to_glam(origin_world), to_glam(direction_world));
-        let filter = QueryFilter::default().exclude_rigid_body(self.body);
-        self.world
-            .cast_ray(&ray, max_range_m, true, filter)
-            .map_or(max_range_m, |(_, toi)| toi)
-    }
-
     /// The rapier world, for adding obstacles or queries.
     pub fn physics_world(&self) -> &PhysicsWorld {
         &self.world

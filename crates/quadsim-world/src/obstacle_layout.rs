@@ -245,33 +245,28 @@ fn expand(
             friction,
             restitution,
             ..
-        } => {
-            check.finite3("xyz", xyz)?;
-            check.finite3("rpy", rpy)?;
-            let shape = check.primitive("", &PrimitiveConfig::Box { size: *size })?;
-            push(
-                name,
-                pose(xyz, rpy),
-                shape,
-                check.surface(*friction, *restitution)?,
-            );
-        }
+        } => place(
+            check,
+            &mut push,
+            name,
+            (xyz, rpy),
+            PrimitiveConfig::Box { size: *size },
+            (*friction, *restitution),
+        )?,
         ObstacleConfig::Sphere {
             xyz,
             radius,
             friction,
             restitution,
             ..
-        } => {
-            check.finite3("xyz", xyz)?;
-            let shape = check.primitive("", &PrimitiveConfig::Sphere { radius: *radius })?;
-            push(
-                name,
-                pose(xyz, &[0.0; 3]),
-                shape,
-                check.surface(*friction, *restitution)?,
-            );
-        }
+        } => place(
+            check,
+            &mut push,
+            name,
+            (xyz, &[0.0; 3]),
+            PrimitiveConfig::Sphere { radius: *radius },
+            (*friction, *restitution),
+        )?,
         ObstacleConfig::Cylinder {
             xyz,
             rpy,
@@ -280,23 +275,17 @@ fn expand(
             friction,
             restitution,
             ..
-        } => {
-            check.finite3("xyz", xyz)?;
-            check.finite3("rpy", rpy)?;
-            let shape = check.primitive(
-                "",
-                &PrimitiveConfig::Cylinder {
-                    radius: *radius,
-                    length: *length,
-                },
-            )?;
-            push(
-                name,
-                pose(xyz, rpy),
-                shape,
-                check.surface(*friction, *restitution)?,
-            );
-        }
+        } => place(
+            check,
+            &mut push,
+            name,
+            (xyz, rpy),
+            PrimitiveConfig::Cylinder {
+                radius: *radius,
+                length: *length,
+            },
+            (*friction, *restitution),
+        )?,
         ObstacleConfig::Capsule {
             xyz,
             rpy,
@@ -305,23 +294,17 @@ fn expand(
             friction,
             restitution,
             ..
-        } => {
-            check.finite3("xyz", xyz)?;
-            check.finite3("rpy", rpy)?;
-            let shape = check.primitive(
-                "",
-                &PrimitiveConfig::Capsule {
-                    radius: *radius,
-                    length: *length,
-                },
-            )?;
-            push(
-                name,
-                pose(xyz, rpy),
-                shape,
-                check.surface(*friction, *restitution)?,
-            );
-        }
+        } => place(
+            check,
+            &mut push,
+            name,
+            (xyz, rpy),
+            PrimitiveConfig::Capsule {
+                radius: *radius,
+                length: *length,
+            },
+            (*friction, *restitution),
+        )?,
         ObstacleConfig::Mesh {
             file,
             xyz,
@@ -518,6 +501,27 @@ fn expand(
             }
         }
     }
+    Ok(())
+}
+
+/// Checks and pushes one primitive obstacle at `(xyz, rpy)`.
+fn place(
+    check: &Checker,
+    push: &mut impl FnMut(String, Isometry3<f64>, ObstacleShape, (f64, f64)),
+    name: String,
+    (xyz, rpy): (&[f64; 3], &[f64; 3]),
+    primitive: PrimitiveConfig,
+    (friction, restitution): (Option<f64>, Option<f64>),
+) -> Result<(), WorldError> {
+    check.finite3("xyz", xyz)?;
+    check.finite3("rpy", rpy)?;
+    let shape = check.primitive("", &primitive)?;
+    push(
+        name,
+        pose(xyz, rpy),
+        shape,
+        check.surface(friction, restitution)?,
+    );
     Ok(())
 }
 
