@@ -87,6 +87,34 @@ fn on_case1_the_smc_spends_at_least_five_times_the_funnel_controllers_roll_pitch
         let t = smc["convergence_time_s"][i].as_f64().unwrap();
         assert!(t < 3.0, "SMC axis {i}: {t} s");
     }
+    // Figs. 9 and 10 of the comparison.
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("compare_plots");
+    let _ = std::fs::remove_dir_all(&dir);
+    quadsim_json(&[
+        "compare",
+        "worlds/paper_case1.toml",
+        "--backend",
+        "model",
+        "--controllers",
+        "funnel,smc",
+        "--json",
+        "--plots",
+        dir.to_str().unwrap(),
+    ]);
+    for (stem, names) in [
+        (
+            "fig9_comparison_errors",
+            ["funnel observer", "smc observer"],
+        ),
+        ("fig10_comparison_inputs", ["funnel", "smc"]),
+    ] {
+        let svg = std::fs::read_to_string(dir.join(format!("{stem}.svg"))).unwrap();
+        assert!(svg.len() > 20_000, "{stem}");
+        for n in names {
+            assert!(svg.contains(n), "{stem} lacks {n}");
+        }
+        assert!(dir.join(format!("{stem}.png")).exists());
+    }
     let markdown = Command::new(env!("CARGO_BIN_EXE_quadsim"))
         .args([
             "compare",

@@ -32,6 +32,10 @@ pub struct CompareArgs {
     /// Print a Markdown table.
     #[arg(long)]
     markdown: bool,
+    /// Draw Figs. 9 (tracking and estimation errors) and 10 (control inputs) of the comparison
+    /// into DIR.
+    #[arg(long, value_name = "DIR")]
+    plots: Option<PathBuf>,
 }
 
 #[derive(Serialize)]
@@ -80,6 +84,7 @@ pub(crate) fn compare(args: &CompareArgs) -> Result<(), Failure> {
         scenario.set_backend(b);
     }
     let mut entries = Vec::new();
+    let mut series = Vec::new();
     for name in &args.controllers {
         let s = scenario
             .with_controller(config_for(name, &scenario)?)
@@ -91,6 +96,9 @@ pub(crate) fn compare(args: &CompareArgs) -> Result<(), Failure> {
             .run(&mut rec)
             .with_context(|| format!("flying {} with {name}", s.path.display()))?;
         let m = crate::run::paper_metrics(&s, &rec);
+        if args.plots.is_some() {
+            series.push(quadsim_plot::FlightSeries::from_recording(name, &rec, &[]));
+        }
         entries.push(Entry {
             controller: name.clone(),
             outcome: summary.outcome.to_string(),
@@ -104,6 +112,13 @@ pub(crate) fn compare(args: &CompareArgs) -> Result<(), Failure> {
             funnel_violations: m.funnel_violations.count,
             wall_time_s: summary.wall_time_s,
         });
+    }
+    if let Some(dir) = &args.plots {
+        let files = quadsim_plot::write_comparison_figures(dir, &series)
+            .with_context(|| format!("drawing the figures into {}", dir.display()))?;
+        for f in files {
+            eprintln!("wrote {}", f.display());
+        }
     }
     let out = Output {
         world: &scenario.name,

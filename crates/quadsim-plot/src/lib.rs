@@ -13,5 +13,5 @@
 mod figures;
 mod series;
 
-pub use figures::{PlotError, write_figures};
+pub use figures::{PlotError, write_comparison_figures, write_figures};
 pub use series::{FlightSeries, Outline, OutlineKind, outlines};
