@@ -687,7 +687,14 @@ fn validate_numbers(file: &WorldFile, invalid: &Invalid) -> Result<(), WorldErro
             if let Err(e) = FunnelController::new(*params) {
                 let (field, value) = match &e {
                     quadsim_control::FunnelError::OutOfRange { field, value, .. } => {
-                        (format!("controller.{field}"), value.to_string())
+                        // The funnel's own names for what the world file calls these keys.
+                        let key = match *field {
+                            "T" => "appointed_time_s",
+                            "phi_0" => "phi0_m",
+                            "phi_inf" => "phi_inf_m",
+                            other => other,
+                        };
+                        (format!("controller.{key}"), value.to_string())
                     }
                     quadsim_control::FunnelError::StartsOutside { error_m, .. } => {
                         ("controller.phi0_m".to_string(), error_m.to_string())
