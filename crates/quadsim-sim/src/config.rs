@@ -3,6 +3,7 @@ use std::sync::Arc;
 use nalgebra::Vector3;
 use quadsim_core::VehicleState;
 
+use crate::faults::Faults;
 use crate::{BackendKind, Environment, SimError};
 
 /// An axis-aligned box the vehicle must stay inside; leaving it ends the run with
@@ -46,6 +47,8 @@ pub struct SimulationConfig {
     pub model_gyroscopic: bool,
     /// Obstacles, collision policy and sensors (shared between runs).
     pub environment: Arc<Environment>,
+    /// Injected faults (none by default).
+    pub faults: Faults,
 }
 
 impl SimulationConfig {
@@ -62,6 +65,7 @@ impl SimulationConfig {
             rotors_start_at_hover: true,
             model_gyroscopic: false,
             environment: Arc::new(Environment::default()),
+            faults: Faults::default(),
         }
     }
 

@@ -19,6 +19,7 @@ mod convert;
 mod dynamics;
 mod environment;
 mod error;
+mod faults;
 mod forces;
 mod model_backend;
 mod obstacle;
@@ -34,6 +35,7 @@ pub use clearance::{ClearanceReport, ObstacleClearance, TubeContact, sweep_clear
 pub use config::{Bounds, SimulationConfig};
 pub use environment::{CollisionPolicy, Contact, Environment, RangeFinder};
 pub use error::SimError;
+pub use faults::{Dropout, Faults, RotorFault, SensorNoise};
 pub use forces::ExternalForces;
 pub use model_backend::ModelBackend;
 pub use obstacle::{Obstacle, ObstacleShape};

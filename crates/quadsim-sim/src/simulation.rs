@@ -79,6 +79,7 @@ pub struct Simulation {
     outcome: Option<Outcome>,
     /// Contacts already handed to a sink as events.
     contacts_reported: usize,
+    faults: crate::faults::FaultState,
 }
 
 impl std::fmt::Debug for Simulation {
@@ -122,6 +123,7 @@ impl Simulation {
         };
         let state = dynamics.state();
         let surroundings = Surroundings::new(&config.environment, &model, &mut dynamics)?;
+        let faults = crate::faults::FaultState::new(&config.faults);
         let mut ranges_m = quadsim_core::RangeVec::new();
         surroundings.read_ranges(&dynamics, &state, &mut ranges_m);
         let mut actuators = Actuators::new(&model, dt_s);
@@ -176,6 +178,7 @@ impl Simulation {
             saturated_steps: 0,
             outcome: None,
             contacts_reported: 0,
+            faults,
         };
         sim.evaluate_disturbances();
         Ok(sim)
@@ -352,18 +355,28 @@ impl Simulation {
     fn advance_recorded(&mut self, sink: &mut dyn LogSink) -> Result<StepStatus, SimError> {
         let t = self.time_s();
         if self.step_index.is_multiple_of(self.control_divider) {
-            let measurement = Measurement {
-                time_s: t,
-                state: self.state,
-                ranges_m: self.ranges_m,
-            };
+            let dt_control = self.dt_s * self.control_divider as f64;
+            let measurement = self.faults.sense(
+                &Measurement {
+                    time_s: t,
+                    state: self.state,
+                    ranges_m: self.ranges_m,
+                },
+                dt_control,
+            );
             let input = ControlInput {
-                dt_s: self.dt_s * self.control_divider as f64,
+                dt_s: dt_control,
                 measurement: &measurement,
                 reference: &self.reference,
                 applied: &self.applied,
             };
-            let command = self.controller.update(&input);
+            let mut command = self.controller.update(&input);
+            if self.faults.controller_nan(t) {
+                command = quadsim_core::Command::ThrustTorque {
+                    thrust_n: f64::NAN,
+                    torque_body: nalgebra::Vector3::zeros(),
+                };
+            }
             self.telemetry.clear();
             self.controller.telemetry(&mut self.telemetry);
             if !command.is_finite() {
@@ -375,8 +388,18 @@ impl Simulation {
             }
             self.actuators.command(&self.model, &command);
         }
-        let rotor_thrusts_n: RotorVec = self.actuators.step();
-        self.applied = self.actuators.applied(&self.model);
+        let mut rotor_thrusts_n: RotorVec = self.actuators.step();
+        self.applied = if self.faults.any_rotor_fault(t) {
+            self.faults.rotor_thrusts(t, &mut rotor_thrusts_n);
+            let (thrust_n, torque_body) = self.model.mixer().wrench(&rotor_thrusts_n);
+            AppliedInput {
+                rotor_thrusts_n,
+                thrust_n,
+                torque_body,
+            }
+        } else {
+            self.actuators.applied(&self.model)
+        };
         if self.actuators.saturated() {
             self.saturated_steps += 1;
         }

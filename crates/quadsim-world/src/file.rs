@@ -47,6 +47,58 @@ pub struct WorldFile {
     /// A ray-cast range finder on the vehicle.
     #[serde(default)]
     pub range_finder: Option<RangeFinderConfig>,
+    /// Injected faults.
+    #[serde(default)]
+    pub faults: Vec<FaultConfig>,
+}
+
+/// One `[[faults]]` entry, chosen by `type`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum FaultConfig {
+    /// A rotor that fails or loses efficiency from `time_s` on.
+    RotorFailure {
+        /// The rotor's index in the URDF's rotor list (0-based).
+        rotor: usize,
+        /// From when, s.
+        time_s: f64,
+        /// Fraction of its thrust it still makes (default 0: it fails), in [0, 1].
+        #[serde(default)]
+        efficiency: f64,
+    },
+    /// Noise on the measurements the controller sees.
+    SensorNoise {
+        /// Position, standard deviation, m.
+        #[serde(default)]
+        position_std_m: f64,
+        /// Velocity, m/s.
+        #[serde(default)]
+        velocity_std_m_s: f64,
+        /// Attitude, rad.
+        #[serde(default)]
+        attitude_std_rad: f64,
+        /// Body rates, rad/s.
+        #[serde(default)]
+        rates_std_rad_s: f64,
+        /// Body-rate bias random walk, rad/s per √s.
+        #[serde(default)]
+        rates_bias_walk_rad_s: f64,
+        /// Seed of the noise.
+        #[serde(default)]
+        seed: u64,
+    },
+    /// No new measurement between `start_s` and `end_s` (the last one is held).
+    Dropout {
+        /// Start, s.
+        start_s: f64,
+        /// End, s.
+        end_s: f64,
+    },
+    /// The controller's command becomes NaN from `time_s` on (to test how runs end).
+    ControllerNan {
+        /// From when, s.
+        time_s: f64,
+    },
 }
 
 /// One `[[variants]]` entry: the world flown again from another initial state.

@@ -12,15 +12,14 @@ mod mesh_file;
 mod obstacle_config;
 mod obstacle_layout;
 mod scenario;
-mod split_mix;
 
 pub use error::WorldError;
 pub use file::{
-    ActuatorsConfig, BoundsConfig, ControllerConfig, DisturbanceConfig, InitialConfig, RunConfig,
-    TrajectoryConfig, VariantConfig, VehicleConfig, WindConfig, WorldFile,
+    ActuatorsConfig, BoundsConfig, ControllerConfig, DisturbanceConfig, FaultConfig, InitialConfig,
+    RunConfig, TrajectoryConfig, VariantConfig, VehicleConfig, WindConfig, WorldFile,
 };
 pub use mesh_file::{MeshData, read_mesh};
 pub use obstacle_config::{ObstacleConfig, PrimitiveConfig, RangeFinderConfig};
 pub use obstacle_layout::MAX_OBSTACLES_PER_ENTRY;
+pub use quadsim_core::SplitMix64;
 pub use scenario::Scenario;
-pub use split_mix::SplitMix64;

@@ -10,8 +10,8 @@ use quadsim_sim::{Obstacle, ObstacleShape};
 
 use crate::mesh_file::read_mesh;
 use crate::obstacle_config::{ObstacleConfig, PrimitiveConfig};
-use crate::split_mix::SplitMix64;
 use crate::{WorldError, scenario::Invalid};
+use quadsim_core::SplitMix64;
 
 /// Most obstacles one entry may make.
 pub const MAX_OBSTACLES_PER_ENTRY: u64 = 10_000;

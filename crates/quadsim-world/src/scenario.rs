@@ -126,6 +126,7 @@ impl Scenario {
             rotors_start_at_hover: file.run.rotors_start_at_hover,
             model_gyroscopic: file.run.model_gyroscopic,
             environment: Arc::new(Environment::default()),
+            faults: build_faults(&file, model.rotors.len(), &invalid)?,
         };
         config.validate().map_err(|e| sim_error(path, &file, e))?;
         let trajectory = build_trajectory(&file.trajectory)
@@ -420,6 +421,109 @@ fn sim_error(path: &Path, file: &WorldFile, e: SimError) -> WorldError {
         value,
         reason: e.to_string(),
     }
+}
+
+/// The `[[faults]]` of a world, checked.
+fn build_faults(
+    file: &WorldFile,
+    rotor_count: usize,
+    invalid: &Invalid,
+) -> Result<quadsim_sim::Faults, WorldError> {
+    use crate::file::FaultConfig;
+    let mut faults = quadsim_sim::Faults::default();
+    let time = |field: String, t: f64| {
+        if t.is_finite() && t >= 0.0 {
+            Ok(())
+        } else {
+            Err(invalid(
+                &field,
+                t.to_string(),
+                "allowed: a finite number >= 0 (s)",
+            ))
+        }
+    };
+    for (i, f) in file.faults.iter().enumerate() {
+        let at = |k: &str| format!("faults[{i}].{k}");
+        match f {
+            FaultConfig::RotorFailure {
+                rotor,
+                time_s,
+                efficiency,
+            } => {
+                if *rotor >= rotor_count {
+                    return Err(invalid(
+                        &at("rotor"),
+                        rotor.to_string(),
+                        &format!("allowed: 0 to {} (the vehicle's rotors)", rotor_count - 1),
+                    ));
+                }
+                time(at("time_s"), *time_s)?;
+                if !(0.0..=1.0).contains(efficiency) {
+                    return Err(invalid(
+                        &at("efficiency"),
+                        efficiency.to_string(),
+                        "allowed: 0 to 1",
+                    ));
+                }
+                faults.rotors.push(quadsim_sim::RotorFault {
+                    rotor: *rotor,
+                    start_s: *time_s,
+                    efficiency: *efficiency,
+                });
+            }
+            FaultConfig::SensorNoise {
+                position_std_m,
+                velocity_std_m_s,
+                attitude_std_rad,
+                rates_std_rad_s,
+                rates_bias_walk_rad_s,
+                seed,
+            } => {
+                for (k, v) in [
+                    ("position_std_m", position_std_m),
+                    ("velocity_std_m_s", velocity_std_m_s),
+                    ("attitude_std_rad", attitude_std_rad),
+                    ("rates_std_rad_s", rates_std_rad_s),
+                    ("rates_bias_walk_rad_s", rates_bias_walk_rad_s),
+                ] {
+                    if !(v.is_finite() && *v >= 0.0) {
+                        return Err(invalid(
+                            &at(k),
+                            v.to_string(),
+                            "allowed: a finite number >= 0",
+                        ));
+                    }
+                }
+                faults.noise = Some(quadsim_sim::SensorNoise {
+                    position_std_m: *position_std_m,
+                    velocity_std_m_s: *velocity_std_m_s,
+                    attitude_std_rad: *attitude_std_rad,
+                    rates_std_rad_s: *rates_std_rad_s,
+                    rates_bias_walk_rad_s: *rates_bias_walk_rad_s,
+                    seed: *seed,
+                });
+            }
+            FaultConfig::Dropout { start_s, end_s } => {
+                time(at("start_s"), *start_s)?;
+                if !(end_s.is_finite() && end_s > start_s) {
+                    return Err(invalid(
+                        &at("end_s"),
+                        end_s.to_string(),
+                        "allowed: a finite number > start_s (s)",
+                    ));
+                }
+                faults.dropouts.push(quadsim_sim::Dropout {
+                    start_s: *start_s,
+                    end_s: *end_s,
+                });
+            }
+            FaultConfig::ControllerNan { time_s } => {
+                time(at("time_s"), *time_s)?;
+                faults.controller_nan_at_s = Some(*time_s);
+            }
+        }
+    }
+    Ok(faults)
 }
 
 /// Builds a [`WorldError::Invalid`] for the world file at hand: `(field, value, reason)`.

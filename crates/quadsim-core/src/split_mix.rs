@@ -30,6 +30,13 @@ impl SplitMix64 {
     pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
         lo + (hi - lo) * self.next_unit()
     }
+
+    /// A standard normal number (Box–Muller; uses two draws).
+    pub fn normal(&mut self) -> f64 {
+        let u1 = 1.0 - self.next_unit(); // (0, 1]
+        let u2 = self.next_unit();
+        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+    }
 }
 
 #[cfg(test)]
@@ -43,6 +50,19 @@ mod tests {
         assert_eq!(g.next_u64(), 6457827717110365317);
         assert_eq!(g.next_u64(), 3203168211198807973);
         assert_eq!(g.next_u64(), 9817491932198370423);
+    }
+
+    #[test]
+    fn normal_numbers_have_zero_mean_and_unit_variance() {
+        let mut g = SplitMix64::new(11);
+        let n = 200_000;
+        let xs: Vec<f64> = (0..n).map(|_| g.normal()).collect();
+        let mean = xs.iter().sum::<f64>() / n as f64;
+        let var = xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n as f64;
+        assert!(
+            mean.abs() < 0.01 && (var - 1.0).abs() < 0.01,
+            "{mean} {var}"
+        );
     }
 
     #[test]

@@ -1,0 +1,128 @@
+//! Fault injection: rotors that fail or weaken, noisy and dropped-out measurements, a controller
+//! that returns NaN. Configured per run in [`crate::SimulationConfig::faults`].
+
+use nalgebra::{UnitQuaternion, Vector3};
+use quadsim_core::{Measurement, RotorVec, SplitMix64};
+
+/// A rotor that fails (efficiency 0) or loses efficiency from a time on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RotorFault {
+    /// The rotor's index in the vehicle's rotor list.
+    pub rotor: usize,
+    /// From when, s.
+    pub start_s: f64,
+    /// The fraction of its thrust it still makes, in [0, 1].
+    pub efficiency: f64,
+}
+
+/// Noise on the measurements the controller sees (the simulation and the logs keep the truth):
+/// white noise per component and a random-walk bias on the body rates.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SensorNoise {
+    /// Position noise, standard deviation, m.
+    pub position_std_m: f64,
+    /// Velocity noise, m/s.
+    pub velocity_std_m_s: f64,
+    /// Attitude noise (a small random rotation), rad.
+    pub attitude_std_rad: f64,
+    /// Body-rate noise, rad/s.
+    pub rates_std_rad_s: f64,
+    /// Body-rate bias random walk, rad/s per √s.
+    pub rates_bias_walk_rad_s: f64,
+    /// Seed of the noise.
+    pub seed: u64,
+}
+
+/// An interval during which the controller gets no new measurement (it keeps the last one).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Dropout {
+    /// Start, s.
+    pub start_s: f64,
+    /// End, s.
+    pub end_s: f64,
+}
+
+/// Every fault of a run.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Faults {
+    /// Rotor failures.
+    pub rotors: Vec<RotorFault>,
+    /// Measurement noise.
+    pub noise: Option<SensorNoise>,
+    /// Measurement dropouts.
+    pub dropouts: Vec<Dropout>,
+    /// From this time on the controller's command is replaced by NaN, s.
+    pub controller_nan_at_s: Option<f64>,
+}
+
+/// The faults' running state during a run.
+#[derive(Debug, Clone)]
+pub(crate) struct FaultState {
+    faults: Faults,
+    rng: SplitMix64,
+    rates_bias: Vector3<f64>,
+    last: Option<Measurement>,
+}
+
+impl FaultState {
+    pub(crate) fn new(faults: &Faults) -> Self {
+        Self {
+            rng: SplitMix64::new(faults.noise.map_or(0, |n| n.seed)),
+            faults: faults.clone(),
+            rates_bias: Vector3::zeros(),
+            last: None,
+        }
+    }
+
+    /// True when the controller's command is to be replaced by NaN at `t_s`.
+    pub(crate) fn controller_nan(&self, t_s: f64) -> bool {
+        self.faults.controller_nan_at_s.is_some_and(|t| t_s >= t)
+    }
+
+    /// The thrusts the rotors make at `t_s` given what the motors would make.
+    pub(crate) fn rotor_thrusts(&self, t_s: f64, thrusts: &mut RotorVec) {
+        for f in &self.faults.rotors {
+            if t_s >= f.start_s && f.rotor < thrusts.len() {
+                thrusts[f.rotor] *= f.efficiency;
+            }
+        }
+    }
+
+    /// True when some rotor fault is active at `t_s`.
+    pub(crate) fn any_rotor_fault(&self, t_s: f64) -> bool {
+        self.faults.rotors.iter().any(|f| t_s >= f.start_s)
+    }
+
+    fn noise3(&mut self, std: f64) -> Vector3<f64> {
+        if std == 0.0 {
+            return Vector3::zeros();
+        }
+        Vector3::new(self.rng.normal(), self.rng.normal(), self.rng.normal()) * std
+    }
+
+    /// What the controller sees of `truth` at a control update `dt_s` after the previous one.
+    pub(crate) fn sense(&mut self, truth: &Measurement, dt_s: f64) -> Measurement {
+        let t = truth.time_s;
+        if let Some(last) = &self.last
+            && self
+                .faults
+                .dropouts
+                .iter()
+                .any(|d| t >= d.start_s && t < d.end_s)
+        {
+            return Measurement { time_s: t, ..*last };
+        }
+        let mut m = *truth;
+        if let Some(n) = self.faults.noise {
+            m.state.position_world += self.noise3(n.position_std_m);
+            m.state.velocity_world += self.noise3(n.velocity_std_m_s);
+            let tilt = self.noise3(n.attitude_std_rad);
+            m.state.attitude = UnitQuaternion::from_scaled_axis(tilt) * m.state.attitude;
+            let step = self.noise3(n.rates_bias_walk_rad_s * dt_s.sqrt());
+            self.rates_bias += step;
+            m.state.rates_body += self.noise3(n.rates_std_rad_s) + self.rates_bias;
+        }
+        self.last = Some(m);
+        m
+    }
+}
