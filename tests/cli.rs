@@ -281,3 +281,15 @@ fn bad_obstacle_worlds_exit_with_code_2() {
     bad("duplicate_obstacle_name.toml", &["already used"]);
     bad("starts_inside_obstacle.toml", &["inside obstacle boulder"]);
 }
+
+#[test]
+fn an_output_folder_that_cannot_be_made_is_refused_before_flying() {
+    let (code, stdout, stderr) =
+        quadsim(&["run", "worlds/hover.toml", "--out", "/proc/quadsim-no"]);
+    assert_eq!(code, 2, "{stdout}{stderr}");
+    assert!(
+        stderr.contains("--out") && stderr.contains("/proc/quadsim-no"),
+        "{stderr}"
+    );
+    assert!(!stdout.contains("outcome"), "nothing was flown: {stdout}");
+}

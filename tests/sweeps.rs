@@ -118,3 +118,47 @@ fn bad_sweep_keys_are_refused_with_the_allowed_ones() {
         "{stderr}"
     );
 }
+
+#[test]
+fn ctrl_c_during_a_sweep_keeps_the_finished_samples_in_the_csv() {
+    let dir = scratch("sweep_sigint");
+    let csv = dir.join("partial.csv");
+    let child = Command::new(env!("CARGO_BIN_EXE_quadsim"))
+        .args([
+            "sweep",
+            "worlds/hover.toml",
+            "--samples",
+            "5000",
+            "--threads",
+            "2",
+            "--vary",
+            "initial.position.x=-1..1",
+            "--csv",
+            csv.to_str().unwrap(),
+        ])
+        .current_dir(common::repo())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    assert!(
+        Command::new("kill")
+            .args(["-INT", &child.id().to_string()])
+            .status()
+            .unwrap()
+            .success()
+    );
+    let out = child.wait_with_output().unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(130), "{stdout}");
+    assert!(stdout.contains("interrupted:"), "{stdout}");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let rows: Vec<&str> = text.lines().skip(1).collect();
+    assert!(!rows.is_empty() && rows.len() < 5000, "{} rows", rows.len());
+    let indices: Vec<u64> = rows
+        .iter()
+        .map(|r| r.split(',').next().unwrap().parse().unwrap())
+        .collect();
+    assert!(indices.windows(2).all(|w| w[0] < w[1]));
+}

@@ -194,12 +194,20 @@ fn fly(
     let mut recording = Recording::with_capacity(scenario.config.total_steps() as usize + 1);
     let mcap = match log {
         Some((path, options)) => Some({
+            // An output folder that cannot be written is bad input, refused before flying.
             if let Some(dir) = path.parent() {
                 std::fs::create_dir_all(dir)
-                    .with_context(|| format!("creating the run folder {}", dir.display()))?;
+                    .with_context(|| {
+                        format!(
+                            "--out: cannot create the run folder {}; allowed: a writable folder",
+                            dir.display()
+                        )
+                    })
+                    .map_err(Failure::bad_input)?;
             }
             McapSink::create(path, &crate::log_setup::run_info(scenario), options)
-                .with_context(|| format!("creating {}", path.display()))?
+                .with_context(|| format!("--out: cannot create {}", path.display()))
+                .map_err(Failure::bad_input)?
         }),
         None => None,
     };

@@ -355,12 +355,22 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(), Failure> {
         .build()
         .map_err(|e| Failure::from(anyhow!("starting the thread pool: {e}")))?;
     let started = std::time::Instant::now();
-    let results: Vec<SampleResult> = pool.install(|| {
+    // Ctrl-C: samples not yet started are skipped; those done are kept and written.
+    crate::interrupt::install();
+    let results: Vec<Option<SampleResult>> = pool.install(|| {
         indices
             .par_iter()
-            .map(|&i| run_sample(&base, &vary, run.seed, i))
+            .map(|&i| {
+                if crate::interrupt::requested() {
+                    Ok(None)
+                } else {
+                    run_sample(&base, &vary, run.seed, i).map(Some)
+                }
+            })
             .collect::<Result<Vec<_>, _>>()
     })?;
+    let interrupted = results.iter().any(Option::is_none);
+    let results: Vec<SampleResult> = results.into_iter().flatten().collect();
     let wall = started.elapsed().as_secs_f64();
     if let Some(path) = &run.csv {
         std::fs::write(path, csv_text(&vary, &results))
@@ -382,6 +392,13 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(), Failure> {
         100.0 * count(&|r| r.funnel_violation_steps > 0) / total,
         100.0 * count(&|r| r.collision) / total
     );
+    if interrupted {
+        println!(
+            "interrupted: {} of {} samples done (the CSV holds those)",
+            results.len(),
+            indices.len()
+        );
+    }
     println!("{:<22} {:>12} {:>12}", "metric", "median", "p95");
     for (j, name) in METRIC_NAMES.iter().enumerate() {
         let mut v: Vec<f64> = results
@@ -396,6 +413,12 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(), Failure> {
             quantile(&v, 0.5),
             quantile(&v, 0.95)
         );
+    }
+    if interrupted {
+        return Err(Failure {
+            code: 130,
+            error: anyhow!("interrupted (the CSV holds the completed samples)"),
+        });
     }
     Ok(())
 }
