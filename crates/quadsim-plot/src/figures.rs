@@ -118,6 +118,18 @@ fn line(name: &str, color: RGBColor, dashed: bool, t: &[f64], y: impl Fn(usize) 
     }
 }
 
+/// One line per run, named after it, coloured in turn.
+fn per_run(runs: &[&FlightSeries], get: impl Fn(&FlightSeries, usize) -> f64) -> Vec<Line> {
+    runs.iter()
+        .enumerate()
+        .map(|(n, f)| {
+            line(&f.name, COLORS[n % COLORS.len()], false, &f.time_s, |k| {
+                get(f, k)
+            })
+        })
+        .collect()
+}
+
 fn range(lines: &[Line]) -> ((f64, f64), (f64, f64)) {
     let mut x = (f64::INFINITY, f64::NEG_INFINITY);
     let mut y = (f64::INFINITY, f64::NEG_INFINITY);
@@ -301,15 +313,7 @@ fn fig4(dir: &Path, f: &FlightSeries) -> Result<Vec<PathBuf>, PlotError> {
 fn fig5(dir: &Path, runs: &[&FlightSeries]) -> Result<Vec<PathBuf>, PlotError> {
     let mut panels = Vec::new();
     for i in 0..3 {
-        let lines = runs
-            .iter()
-            .enumerate()
-            .map(|(n, f)| {
-                line(&f.name, COLORS[n % COLORS.len()], false, &f.time_s, |k| {
-                    f.error[k][i]
-                })
-            })
-            .collect();
+        let lines = per_run(runs, |f, k| f.error[k][i]);
         panels.push(Panel {
             title: format!("tracking error e_{} from each initial state", AXES[i]),
             y_label: format!("e_{} (m)", AXES[i]),
@@ -377,49 +381,47 @@ fn fig6(dir: &Path, f: &FlightSeries) -> Result<Vec<PathBuf>, PlotError> {
 fn fig7(dir: &Path, f: &FlightSeries) -> Result<Vec<PathBuf>, PlotError> {
     let t = &f.time_s;
     let mut panels = Vec::new();
+    // One panel: the truth, and the estimate when the controller has that observer.
+    let panel = |name: String,
+                 title: String,
+                 unit: &str,
+                 truth: &[[f64; 3]],
+                 estimate: Option<&Vec<[f64; 3]>>,
+                 color: RGBColor,
+                 i: usize| {
+        let mut lines = vec![line(&format!("{name} true"), BLACK_ISH, false, t, |k| {
+            truth[k][i]
+        })];
+        if let Some(e) = estimate {
+            lines.push(line(&format!("{name} estimated"), color, true, t, |k| {
+                e[k][i]
+            }));
+        }
+        Panel {
+            title,
+            y_label: unit.into(),
+            lines,
+        }
+    };
     for i in 0..3 {
-        let mut lines = vec![line(
-            &format!("D_p{} true", AXES[i]),
-            BLACK_ISH,
-            false,
-            t,
-            |k| f.d_position[k][i],
-        )];
-        if let Some(e) = &f.d_position_estimate {
-            lines.push(line(
-                &format!("D_p{} estimated", AXES[i]),
-                COLORS[1],
-                true,
-                t,
-                |k| e[k][i],
-            ));
-        }
-        panels.push(Panel {
-            title: format!("position-level disturbance D_p,{}", AXES[i]),
-            y_label: "m/s²".into(),
-            lines,
-        });
-        let mut lines = vec![line(
-            &format!("D_a{} true", ANGLES[i]),
-            BLACK_ISH,
-            false,
-            t,
-            |k| f.d_attitude[k][i],
-        )];
-        if let Some(e) = &f.d_attitude_estimate {
-            lines.push(line(
-                &format!("D_a{} estimated", ANGLES[i]),
-                COLORS[0],
-                true,
-                t,
-                |k| e[k][i],
-            ));
-        }
-        panels.push(Panel {
-            title: format!("attitude-level disturbance D_a,{}", ANGLES[i]),
-            y_label: "rad/s²".into(),
-            lines,
-        });
+        panels.push(panel(
+            format!("D_p{}", AXES[i]),
+            format!("position-level disturbance D_p,{}", AXES[i]),
+            "m/s²",
+            &f.d_position,
+            f.d_position_estimate.as_ref(),
+            COLORS[1],
+            i,
+        ));
+        panels.push(panel(
+            format!("D_a{}", ANGLES[i]),
+            format!("attitude-level disturbance D_a,{}", ANGLES[i]),
+            "rad/s²",
+            &f.d_attitude,
+            f.d_attitude_estimate.as_ref(),
+            COLORS[0],
+            i,
+        ));
     }
     grid_figure(
         dir,
@@ -676,15 +678,7 @@ fn fig9(dir: &Path, runs: &[&FlightSeries]) -> Result<Vec<PathBuf>, PlotError> {
         panels.push(Panel {
             title: format!("tracking error e_{}", AXES[i]),
             y_label: format!("e_{} (m)", AXES[i]),
-            lines: runs
-                .iter()
-                .enumerate()
-                .map(|(n, f)| {
-                    line(&f.name, COLORS[n % COLORS.len()], false, &f.time_s, |k| {
-                        f.error[k][i]
-                    })
-                })
-                .collect(),
+            lines: per_run(runs, |f, k| f.error[k][i]),
         });
         panels.push(Panel {
             title: format!("estimation error of D_p,{}: estimated − true", AXES[i]),
@@ -719,15 +713,7 @@ fn fig10(dir: &Path, runs: &[&FlightSeries]) -> Result<Vec<PathBuf>, PlotError> 
     let input = |title: &str, unit: &str, get: &dyn Fn(&FlightSeries, usize) -> f64| Panel {
         title: title.to_string(),
         y_label: unit.to_string(),
-        lines: runs
-            .iter()
-            .enumerate()
-            .map(|(n, f)| {
-                line(&f.name, COLORS[n % COLORS.len()], false, &f.time_s, |k| {
-                    get(f, k)
-                })
-            })
-            .collect(),
+        lines: per_run(runs, get),
     };
     let panels = [
         input("collective thrust u_T", "u_T (N)", &|f, k| f.thrust_n[k]),

@@ -125,7 +125,7 @@ impl Simulation {
         let surroundings = Surroundings::new(&config.environment, &model, &mut dynamics)?;
         let faults = crate::faults::FaultState::new(&config.faults);
         let mut ranges_m = quadsim_core::RangeVec::new();
-        surroundings.read_ranges(&dynamics, &state, &mut ranges_m);
+        surroundings.read_ranges(&state, &mut ranges_m);
         let mut actuators = Actuators::new(&model, dt_s);
         if config.rotors_start_at_hover {
             let hover = model.mixer().allocate(
@@ -424,7 +424,7 @@ impl Simulation {
             .add((self.state.position_world - self.reference.position_world).norm());
         self.evaluate_disturbances();
         self.surroundings
-            .read_ranges(&self.dynamics, &self.state, &mut self.ranges_m);
+            .read_ranges(&self.state, &mut self.ranges_m);
         let collision = self
             .surroundings
             .check_contacts(&self.dynamics, &self.state, t);

@@ -229,12 +229,7 @@ impl Surroundings {
     }
 
     /// Reads the range finder at `state` into `out`.
-    pub(crate) fn read_ranges(
-        &self,
-        _dynamics: &Dynamics,
-        state: &VehicleState,
-        out: &mut RangeVec,
-    ) {
+    pub(crate) fn read_ranges(&self, state: &VehicleState, out: &mut RangeVec) {
         *out = RangeVec::zeros(self.directions_body.len());
         for (k, d) in self.directions_body.iter().enumerate() {
             let direction = state.attitude * d;

@@ -684,6 +684,67 @@ fn positive(field: &str, x: f64, invalid: &Invalid) -> Result<(), WorldError> {
     }
 }
 
+fn validate_trajectory(t: &TrajectoryConfig, invalid: &Invalid) -> Result<(), WorldError> {
+    let yaw = |yaw: &f64| {
+        if yaw.is_finite() {
+            Ok(())
+        } else {
+            Err(invalid(
+                "trajectory.yaw",
+                yaw.to_string(),
+                "allowed: a finite number (rad)",
+            ))
+        }
+    };
+    match t {
+        TrajectoryConfig::Hover { position, yaw: y } => {
+            finite3("trajectory.position", position, invalid)?;
+            yaw(y)
+        }
+        TrajectoryConfig::PaperReference { smoothing_s } => match smoothing_s {
+            Some(s) => positive("trajectory.smoothing_s", *s, invalid),
+            None => Ok(()),
+        },
+        TrajectoryConfig::Line {
+            start,
+            velocity,
+            yaw: y,
+        } => {
+            finite3("trajectory.start", start, invalid)?;
+            finite3("trajectory.velocity", velocity, invalid)?;
+            yaw(y)
+        }
+        TrajectoryConfig::Circle {
+            centre,
+            radius_m,
+            period_s,
+            yaw: y,
+        } => {
+            finite3("trajectory.centre", centre, invalid)?;
+            positive("trajectory.radius_m", *radius_m, invalid)?;
+            positive("trajectory.period_s", *period_s, invalid)?;
+            yaw(y)
+        }
+        TrajectoryConfig::Lemniscate {
+            centre,
+            amplitude_m,
+            period_s,
+            yaw: y,
+        } => {
+            finite3("trajectory.centre", centre, invalid)?;
+            positive("trajectory.amplitude_m", *amplitude_m, invalid)?;
+            positive("trajectory.period_s", *period_s, invalid)?;
+            yaw(y)
+        }
+        TrajectoryConfig::Waypoints { points, yaw: y, .. } => {
+            for (i, p) in points.iter().enumerate() {
+                finite3(&format!("trajectory.points[{i}]"), p, invalid)?;
+            }
+            yaw(y)
+        }
+    }
+}
+
 fn validate_numbers(file: &WorldFile, invalid: &Invalid) -> Result<(), WorldError> {
     finite3("initial.position", &file.initial.position, invalid)?;
     finite3("initial.velocity", &file.initial.velocity, invalid)?;
@@ -701,89 +762,7 @@ fn validate_numbers(file: &WorldFile, invalid: &Invalid) -> Result<(), WorldErro
             ));
         }
     }
-    match &file.trajectory {
-        TrajectoryConfig::Hover { position, yaw } => {
-            finite3("trajectory.position", position, invalid)?;
-            if !yaw.is_finite() {
-                return Err(invalid(
-                    "trajectory.yaw",
-                    yaw.to_string(),
-                    "allowed: a finite number (rad)",
-                ));
-            }
-        }
-        TrajectoryConfig::PaperReference { smoothing_s } => {
-            if let Some(s) = smoothing_s {
-                positive("trajectory.smoothing_s", *s, invalid)?;
-            }
-        }
-        TrajectoryConfig::Circle {
-            centre,
-            radius_m,
-            period_s,
-            yaw,
-        } => {
-            finite3("trajectory.centre", centre, invalid)?;
-            positive("trajectory.radius_m", *radius_m, invalid)?;
-            positive("trajectory.period_s", *period_s, invalid)?;
-            if !yaw.is_finite() {
-                return Err(invalid(
-                    "trajectory.yaw",
-                    yaw.to_string(),
-                    "allowed: a finite number (rad)",
-                ));
-            }
-        }
-        TrajectoryConfig::Line { .. }
-        | TrajectoryConfig::Lemniscate { .. }
-        | TrajectoryConfig::Waypoints { .. } => {}
-    }
-    if let TrajectoryConfig::Lemniscate {
-        centre,
-        amplitude_m,
-        period_s,
-        yaw,
-    } = &file.trajectory
-    {
-        finite3("trajectory.centre", centre, invalid)?;
-        positive("trajectory.amplitude_m", *amplitude_m, invalid)?;
-        positive("trajectory.period_s", *period_s, invalid)?;
-        if !yaw.is_finite() {
-            return Err(invalid(
-                "trajectory.yaw",
-                yaw.to_string(),
-                "allowed: a finite number (rad)",
-            ));
-        }
-    }
-    if let TrajectoryConfig::Line {
-        start,
-        velocity,
-        yaw,
-    } = &file.trajectory
-    {
-        finite3("trajectory.start", start, invalid)?;
-        finite3("trajectory.velocity", velocity, invalid)?;
-        if !yaw.is_finite() {
-            return Err(invalid(
-                "trajectory.yaw",
-                yaw.to_string(),
-                "allowed: a finite number (rad)",
-            ));
-        }
-    }
-    if let TrajectoryConfig::Waypoints { points, yaw, .. } = &file.trajectory {
-        for (i, p) in points.iter().enumerate() {
-            finite3(&format!("trajectory.points[{i}]"), p, invalid)?;
-        }
-        if !yaw.is_finite() {
-            return Err(invalid(
-                "trajectory.yaw",
-                yaw.to_string(),
-                "allowed: a finite number (rad)",
-            ));
-        }
-    }
+    validate_trajectory(&file.trajectory, invalid)?;
     match &file.controller {
         ControllerConfig::Geometric(g) => validate_geometric(g, invalid)?,
         ControllerConfig::Smc(p) => validate_smc(p, invalid)?,
