@@ -332,6 +332,66 @@ fn ctrl_c_leaves_a_finished_log_ending_with_the_outcome() {
     assert_eq!(summary["outcome"], "interrupted");
 }
 
+/// A disk that fills up mid-run, made with a file-size limit (`ulimit -f`, SIGXFSZ ignored so
+/// that writes fail with an error instead of killing the process, as ENOSPC does): the run stops
+/// with an error naming the log, exit 1, no panic; the log keeps every complete chunk and reads
+/// back (inspect, decode, CSV) as an unfinished log.
+#[test]
+fn a_full_disk_mid_run_names_the_file_and_leaves_what_was_written_readable() {
+    let dir = scratch("full_disk");
+    let log_path = dir.join("run.mcap");
+    let limit_blocks = 4096; // 2 MiB (dash counts 512-byte blocks), Case 1 writes ~28 MB
+    let script = format!(
+        "trap '' XFSZ; ulimit -f {limit_blocks}; exec \"$0\" run worlds/paper_case1.toml --out \"$1\" --quiet --no-plots"
+    );
+    let out = Command::new("sh")
+        .args([
+            "-c",
+            &script,
+            env!("CARGO_BIN_EXE_quadsim"),
+            dir.to_str().unwrap(),
+        ])
+        .current_dir(common::repo())
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert!(stderr.contains(log_path.to_str().unwrap()), "{stderr}");
+    assert!(stderr.contains("File too large"), "{stderr}");
+    assert!(stderr.contains("the run stopped at t = "), "{stderr}");
+    let size = std::fs::metadata(&log_path).unwrap().len();
+    assert!(size <= 4096 * 1024, "{size} bytes");
+
+    let log = McapLog::open(&log_path).unwrap();
+    assert!(log.unfinished.is_some());
+    assert!(
+        log.metadata.contains_key("quadsim"),
+        "the run's metadata survives"
+    );
+    let states: Vec<StateMsg> = log.decode(channels::STATE.topic).unwrap();
+    assert!(states.len() > 100, "{} states recovered", states.len());
+    let times: Vec<f64> = states.iter().map(|s| s.timestamp.as_secs_f64()).collect();
+    assert!(times.windows(2).all(|w| w[1] > w[0]));
+    assert_eq!(
+        log.channels[channels::STATE.topic].message_count,
+        states.len() as u64
+    );
+    let (code, stdout, stderr) = quadsim(&["inspect", log_path.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("unfinished"), "{stdout}");
+    let csv = dir.join("csv");
+    let (code, _, stderr) = quadsim(&[
+        "export",
+        log_path.to_str().unwrap(),
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let rows = std::fs::read_to_string(csv.join("vehicle_state.csv")).unwrap();
+    assert_eq!(rows.lines().count(), states.len() + 1);
+}
+
 #[test]
 fn inspect_lists_channels_counts_duration_and_summary() {
     let dir = scratch("inspect");

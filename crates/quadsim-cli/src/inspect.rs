@@ -17,6 +17,9 @@ pub struct InspectArgs {
 pub(crate) fn inspect(args: &InspectArgs) -> Result<(), Failure> {
     let log = McapLog::open(&args.log).map_err(Failure::bad_input)?;
     println!("log        {}", log.path().display());
+    if let Some(why) = &log.unfinished {
+        println!("unfinished the log was never finished ({why}); what follows was recovered");
+    }
     if let Some(m) = log.metadata.get("quadsim") {
         let get = |k: &str| m.get(k).map_or("?", String::as_str);
         println!(

@@ -89,6 +89,23 @@ impl From<anyhow::Error> for Failure {
     }
 }
 
+/// The error and its causes, joined by `: `, each said once: library errors that print their
+/// source (`{path}: {source}`) would otherwise repeat it.
+fn render(error: &anyhow::Error) -> String {
+    let mut out = String::new();
+    for cause in error.chain() {
+        let text = cause.to_string();
+        if out.ends_with(&text) {
+            continue;
+        }
+        if !out.is_empty() {
+            out.push_str(": ");
+        }
+        out.push_str(&text);
+    }
+    out
+}
+
 /// Runs the tool with the process's arguments.
 pub fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
@@ -113,7 +130,7 @@ pub fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(f) => {
-            eprintln!("error: {:#}", f.error);
+            eprintln!("error: {}", render(&f.error));
             ExitCode::from(f.code)
         }
     }

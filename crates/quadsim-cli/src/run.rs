@@ -239,7 +239,23 @@ fn fly(
         Ok(())
     })();
     let finished = sink.finish();
-    result.with_context(|| format!("running {}", scenario.path.display()))?;
+    if let Err(e) = result {
+        // A log that cannot be written (a full disk) stops the run where it failed; the log
+        // keeps every complete chunk written before, and `quadsim inspect` reads it back.
+        let stopped = format!(
+            "running {}: the run stopped at t = {:.3} s",
+            scenario.path.display(),
+            sim.time_s()
+        );
+        let context = match log {
+            Some((path, _)) if matches!(e, quadsim_sim::SimError::Log(_)) => format!(
+                "{stopped}; what was written stays readable (`quadsim inspect {}`)",
+                path.display()
+            ),
+            _ => stopped,
+        };
+        return Err(anyhow::Error::new(e).context(context).into());
+    }
     finished.with_context(|| format!("finishing the log of {}", scenario.path.display()))?;
     let summary = sim.summary(started.elapsed().as_secs_f64());
     let metrics = paper_metrics(scenario, &recording);

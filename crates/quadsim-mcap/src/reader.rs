@@ -67,6 +67,10 @@ pub struct McapLog {
     pub metadata: BTreeMap<String, BTreeMap<String, String>>,
     /// First and last message times, ns.
     pub time_range_ns: (u64, u64),
+    /// `Some(why)` for a log that was never finished (the writer was killed, the disk filled
+    /// up): it has no summary section, and what it holds was recovered by reading its records
+    /// in order up to the first incomplete one.
+    pub unfinished: Option<String>,
 }
 
 impl McapLog {
@@ -81,29 +85,20 @@ impl McapLog {
             path: path.clone(),
             message,
         };
-        let summary = mcap::Summary::read(&bytes)
-            .map_err(|e| bad(e.to_string()))?
-            .ok_or_else(|| bad("no summary section (the log was not finished)".into()))?;
+        let summary = match mcap::Summary::read(&bytes) {
+            Ok(Some(summary)) => summary,
+            Ok(None) => return Self::recover(path, bytes, "no summary section".into()),
+            Err(e) => return Self::recover(path, bytes, e.to_string()),
+        };
         let stats = summary
             .stats
             .clone()
             .ok_or_else(|| bad("no statistics record".into()))?;
         let mut channels = BTreeMap::new();
         for (id, c) in &summary.channels {
-            let schema = c.schema.as_ref();
-            channels.insert(
-                c.topic.clone(),
-                ChannelInfo {
-                    topic: c.topic.clone(),
-                    schema_name: schema.map(|s| s.name.clone()).unwrap_or_default(),
-                    schema_encoding: schema.map(|s| s.encoding.clone()).unwrap_or_default(),
-                    schema: schema
-                        .map(|s| String::from_utf8_lossy(&s.data).into_owned())
-                        .unwrap_or_default(),
-                    message_encoding: c.message_encoding.clone(),
-                    message_count: stats.channel_message_counts.get(id).copied().unwrap_or(0),
-                },
-            );
+            let mut info = channel_info(c);
+            info.message_count = stats.channel_message_counts.get(id).copied().unwrap_or(0);
+            channels.insert(c.topic.clone(), info);
         }
         let mut metadata = BTreeMap::new();
         for index in &summary.metadata_indexes {
@@ -116,6 +111,66 @@ impl McapLog {
             channels,
             metadata,
             time_range_ns: (stats.message_start_time, stats.message_end_time),
+            unfinished: None,
+        })
+    }
+
+    /// Reads an unfinished log record by record, keeping everything up to the first record that
+    /// is incomplete or damaged (a chunk cut off by a full disk). `why` is what the summary
+    /// reader said.
+    fn recover(path: PathBuf, bytes: Vec<u8>, why: String) -> Result<Self, ReadError> {
+        if !bytes.starts_with(mcap::MAGIC) {
+            return Err(ReadError::Mcap {
+                path,
+                message: "no MCAP magic at the start".into(),
+            });
+        }
+        let mut channels: BTreeMap<String, ChannelInfo> = BTreeMap::new();
+        let mut metadata = BTreeMap::new();
+        let mut time_range_ns = (u64::MAX, 0);
+        let mut stopped = None;
+        let options = enumset::enum_set!(mcap::read::Options::IgnoreEndMagic);
+        if let Ok(records) = mcap::read::LinearReader::new_with_options(&bytes, options) {
+            for record in records {
+                match record {
+                    Ok(mcap::records::Record::Metadata(m)) => {
+                        metadata.insert(m.name, m.metadata);
+                    }
+                    Ok(_) => {}
+                    Err(e) => {
+                        stopped = Some(e.to_string());
+                        break;
+                    }
+                }
+            }
+        }
+        if let Ok(messages) = mcap::MessageStream::new_with_options(&bytes, options) {
+            for m in messages {
+                let Ok(m) = m else { break };
+                let c = channels
+                    .entry(m.channel.topic.clone())
+                    .or_insert_with(|| channel_info(&m.channel));
+                c.message_count += 1;
+                time_range_ns = (
+                    time_range_ns.0.min(m.log_time),
+                    time_range_ns.1.max(m.log_time),
+                );
+            }
+        }
+        if time_range_ns.0 > time_range_ns.1 {
+            time_range_ns = (0, 0);
+        }
+        let why = match stopped {
+            Some(at) => format!("{why}; records read up to: {at}"),
+            None => why,
+        };
+        Ok(Self {
+            path,
+            bytes,
+            channels,
+            metadata,
+            time_range_ns,
+            unfinished: Some(why),
         })
     }
 
@@ -131,16 +186,30 @@ impl McapLog {
 
     /// Every message of `topic` in file order: log time (ns) and raw JSON.
     pub fn raw(&self, topic: &str) -> Result<Vec<(u64, Vec<u8>)>, ReadError> {
-        let stream = mcap::MessageStream::new(&self.bytes).map_err(|e| ReadError::Mcap {
-            path: self.path.clone(),
-            message: e.to_string(),
+        let options = if self.unfinished.is_some() {
+            enumset::enum_set!(mcap::read::Options::IgnoreEndMagic)
+        } else {
+            enumset::EnumSet::empty()
+        };
+        let stream = mcap::MessageStream::new_with_options(&self.bytes, options).map_err(|e| {
+            ReadError::Mcap {
+                path: self.path.clone(),
+                message: e.to_string(),
+            }
         })?;
         let mut out = Vec::new();
         for m in stream {
-            let m = m.map_err(|e| ReadError::Mcap {
-                path: self.path.clone(),
-                message: e.to_string(),
-            })?;
+            let m = match m {
+                Ok(m) => m,
+                // An unfinished log ends at its first incomplete record.
+                Err(_) if self.unfinished.is_some() => break,
+                Err(e) => {
+                    return Err(ReadError::Mcap {
+                        path: self.path.clone(),
+                        message: e.to_string(),
+                    });
+                }
+            };
             if m.channel.topic == topic {
                 out.push((m.log_time, m.data.into_owned()));
             }
@@ -237,6 +306,20 @@ impl McapLog {
             written.push(file);
         }
         Ok(written)
+    }
+}
+
+fn channel_info(c: &mcap::Channel<'_>) -> ChannelInfo {
+    let schema = c.schema.as_ref();
+    ChannelInfo {
+        topic: c.topic.clone(),
+        schema_name: schema.map(|s| s.name.clone()).unwrap_or_default(),
+        schema_encoding: schema.map(|s| s.encoding.clone()).unwrap_or_default(),
+        schema: schema
+            .map(|s| String::from_utf8_lossy(&s.data).into_owned())
+            .unwrap_or_default(),
+        message_encoding: c.message_encoding.clone(),
+        message_count: 0,
     }
 }
 

@@ -190,6 +190,21 @@ fn gray(a: f64) -> Color {
     }
 }
 
+/// An error of the MCAP writer on `path`: an I/O error (a full disk, a file size limit) names the
+/// file and keeps the operating system's error; anything else is an encoding error.
+fn write_error(path: &Path, e: mcap::McapError) -> LogError {
+    match e {
+        mcap::McapError::Io(source) => LogError::Io {
+            path: path.to_path_buf(),
+            source,
+        },
+        other => LogError::Encode {
+            channel: path.display().to_string(),
+            message: other.to_string(),
+        },
+    }
+}
+
 impl McapSink<BufWriter<File>> {
     /// Creates `path` and writes the header, schemas, channels, metadata and the static scene.
     pub fn create(path: &Path, info: &RunInfo, options: McapOptions) -> Result<Self, LogError> {
@@ -209,10 +224,7 @@ impl<W: Write + Seek> McapSink<W> {
         info: &RunInfo,
         options: McapOptions,
     ) -> Result<Self, LogError> {
-        let io = |e: mcap::McapError| LogError::Encode {
-            channel: path.display().to_string(),
-            message: e.to_string(),
-        };
+        let io = |e: mcap::McapError| write_error(path, e);
         let compression = match options.compression {
             LogCompression::None => None,
             LogCompression::Lz4 => Some(mcap::Compression::Lz4),
@@ -333,10 +345,7 @@ impl<W: Write + Seek> McapSink<W> {
                 },
                 &self.buf,
             )
-            .map_err(|e| LogError::Encode {
-                channel: self.path.display().to_string(),
-                message: e.to_string(),
-            })
+            .map_err(|e| write_error(&self.path, e))
     }
 
     fn write_static_scene(&mut self, info: &RunInfo) -> Result<(), LogError> {
@@ -758,10 +767,7 @@ impl<W: Write + Seek> LogSink for McapSink<W> {
         .into_iter()
         .map(|(k, v)| (k.to_string(), v))
         .collect();
-        let io = |e: mcap::McapError| LogError::Encode {
-            channel: self.path.display().to_string(),
-            message: e.to_string(),
-        };
+        let io = |e: mcap::McapError| write_error(&self.path, e);
         writer
             .write_metadata(&mcap::records::Metadata {
                 name: "quadsim.summary".into(),

@@ -265,14 +265,46 @@ impl Waypoints {
         t
     }
 
-    /// Largest speed along the trajectory (sampled every millisecond), m/s.
+    /// Largest speed along the trajectory, m/s: each segment's speed sampled at
+    /// [`PEAK_SAMPLES`] points, then the best sample refined by golden-section search on its
+    /// bracket (the speed of a quintic is smooth and has few maxima per segment). The cost does
+    /// not grow with the duration: a waypoint a kilometre away is as cheap as one a metre away.
     pub fn peak_speed(&self) -> f64 {
-        let (t0, t1) = (self.start_s(), self.end_s());
-        let steps = ((t1 - t0) / 1e-3).ceil() as usize;
-        (0..=steps)
-            .map(|k| self.sample(t0 + k as f64 * 1e-3).velocity_world.norm())
+        self.segments
+            .iter()
+            .map(|s| {
+                let speed = |tau: f64| segment_velocity(&s.coefficients, tau).norm();
+                let h = s.duration_s / PEAK_SAMPLES as f64;
+                let (best, peak) = (0..=PEAK_SAMPLES)
+                    .map(|k| (k, speed(k as f64 * h)))
+                    .fold((0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
+                let (mut lo, mut hi) = (
+                    (best.saturating_sub(1)) as f64 * h,
+                    ((best + 1).min(PEAK_SAMPLES)) as f64 * h,
+                );
+                let ratio = 0.5 * (5f64.sqrt() - 1.0);
+                for _ in 0..40 {
+                    let a = hi - ratio * (hi - lo);
+                    let b = lo + ratio * (hi - lo);
+                    if speed(a) > speed(b) {
+                        hi = b;
+                    } else {
+                        lo = a;
+                    }
+                }
+                peak.max(speed(0.5 * (lo + hi)))
+            })
             .fold(0.0, f64::max)
     }
+}
+
+/// Samples per segment of [`Waypoints::peak_speed`]'s search.
+const PEAK_SAMPLES: usize = 256;
+
+/// Velocity of the quintic `c` at `tau` s into its segment.
+fn segment_velocity(c: &[Vector3<f64>; 6], tau: f64) -> Vector3<f64> {
+    let (t2, t3, t4) = (tau * tau, tau * tau * tau, tau * tau * tau * tau);
+    c[1] + c[2] * (2.0 * tau) + c[3] * (3.0 * t2) + c[4] * (4.0 * t3) + c[5] * (5.0 * t4)
 }
 
 impl Trajectory for Waypoints {
@@ -293,10 +325,7 @@ impl Trajectory for Waypoints {
         let position = c[0] + c[1] * tau + c[2] * t2 + c[3] * t3 + c[4] * t4 + c[5] * t4 * tau;
         let (velocity, acceleration, jerk) = if moving {
             (
-                c[1] + c[2] * (2.0 * tau)
-                    + c[3] * (3.0 * t2)
-                    + c[4] * (4.0 * t3)
-                    + c[5] * (5.0 * t4),
+                segment_velocity(c, tau),
                 c[2] * 2.0 + c[3] * (6.0 * tau) + c[4] * (12.0 * t2) + c[5] * (20.0 * t3),
                 c[3] * 6.0 + c[4] * (24.0 * tau) + c[5] * (60.0 * t2),
             )
@@ -384,6 +413,31 @@ mod tests {
         let w = Waypoints::new(&course(), &Timing::MaxSpeed(1.5), 0.0).unwrap();
         let peak = w.peak_speed();
         assert!(peak <= 1.5 * (1.0 + 1e-6) && peak > 1.0, "{peak}");
+        // Against dense sampling (every 0.1 ms) of the trajectory itself.
+        let steps = ((w.end_s() - w.start_s()) / 1e-4) as usize;
+        let dense = (0..=steps)
+            .map(|k| {
+                w.sample(w.start_s() + k as f64 * 1e-4)
+                    .velocity_world
+                    .norm()
+            })
+            .fold(0.0, f64::max);
+        assert!(dense <= 1.5 * (1.0 + 1e-6), "{dense}");
+        assert!((dense - peak).abs() < 1e-9, "{dense} vs {peak}");
+    }
+
+    #[test]
+    fn the_speed_limit_costs_the_same_for_a_far_waypoint() {
+        // Found by fuzzing: a waypoint 1.2 km away made the limit search sample 10⁶ points.
+        let far = vec![
+            Vector3::new(0.0, 0.0, 1.5),
+            Vector3::new(1200.0, 4.0, 3.0),
+            Vector3::new(1.0e6, 0.0, 3.0),
+        ];
+        let started = std::time::Instant::now();
+        let w = Waypoints::new(&far, &Timing::MaxSpeed(2.0), 0.0).unwrap();
+        assert!(w.peak_speed() <= 2.0 * (1.0 + 1e-6));
+        assert!(started.elapsed() < std::time::Duration::from_millis(200));
     }
 
     #[test]
