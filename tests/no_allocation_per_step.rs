@@ -1,10 +1,14 @@
-//! quadsim's loop allocates nothing per physics step: counted with a global allocator over 2 000
-//! steps after a warm-up. The model backend allocates nothing at all; on rapier, the closed loop
-//! allocates exactly as often as a bare rapier step whose body has its force set (rapier 0.36
-//! allocates twice inside its own step: its island solver's `StageSync::new`, and its change
-//! tracking (`ModifiedObjects::push_once`) whenever a body is touched, which applying forces must
-//! do; quadsim adds nothing). The same
-//! holds among the 61 obstacles and four range-finder beams of `worlds/forest.toml`.
+//! Nothing allocates per physics step: counted with a global allocator over 10 000 closed-loop
+//! steps after a warm-up of 500, on both backends, in the paper world (funnel controller and both
+//! UIOs), a hover world (geometric controller) and among the 61 obstacles and four range-finder
+//! beams of `worlds/forest.toml`; and a fleet of ten paper runs in one shared rapier world.
+//!
+//! On rapier this holds because quadsim builds rapier 0.36.1 with a two-line patch
+//! (`vendor/rapier3d-f64/QUADSIM-PATCH.md`): unpatched, rapier's own step allocates twice (its
+//! island solver's `StageSync::new`, and the list of modified bodies that every force application
+//! pushes into, dropped after each step). The one thing left is rapier's narrow phase meeting a
+//! new collider pair, which allocates the pair's contact manifold once: in the forest that is one
+//! allocation in thousands of steps, as the vehicle passes new trees.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -33,21 +37,25 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-/// Allocations per call of `step`, over 2 000 calls after 500 of warm-up.
+/// Allocations per call of `step`, over 10 000 calls after 500 of warm-up.
 fn allocations_per_call(mut step: impl FnMut()) -> f64 {
     for _ in 0..500 {
         step();
     }
     let before = ALLOCATIONS.load(Ordering::Relaxed);
-    let calls = 2000;
+    let calls = 10_000;
     for _ in 0..calls {
         step();
     }
     (ALLOCATIONS.load(Ordering::Relaxed) - before) as f64 / calls as f64
 }
 
+/// The hover world, made long enough that the counted steps are all inside the flight (its end
+/// allocates the outcome's message, once).
 fn hover_world() -> Scenario {
-    Scenario::load(concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/hover.toml")).unwrap()
+    let mut s = Scenario::load(concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/hover.toml")).unwrap();
+    s.config.duration_s = 60.0;
+    s
 }
 
 fn forest_world() -> Scenario {
@@ -81,35 +89,50 @@ fn allocations_per_bare_rapier_step() -> f64 {
     })
 }
 
+fn paper_world() -> Scenario {
+    Scenario::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/worlds/paper_case1.toml"
+    ))
+    .unwrap()
+}
+
 #[test]
 fn the_simulation_loop_does_not_allocate_per_step() {
     // One test function, so no other test thread allocates while counting.
+    let paper_model = allocations_per_step_in(paper_world(), BackendKind::Model);
+    let paper_rapier = allocations_per_step_in(paper_world(), BackendKind::Rapier);
     let model = allocations_per_step(BackendKind::Model);
     let rapier = allocations_per_step(BackendKind::Rapier);
     let bare = allocations_per_bare_rapier_step();
     let forest_model = allocations_per_step_in(forest_world(), BackendKind::Model);
     let forest_rapier = allocations_per_step_in(forest_world(), BackendKind::Rapier);
+    let mut fleet = quadsim::sim::Fleet::new(
+        (0..10)
+            .map(|_| paper_world().shared_simulation().unwrap())
+            .collect(),
+    )
+    .unwrap();
+    let fleet_step = allocations_per_call(|| fleet.step().unwrap());
+    println!("fleet of 10 paper_case1 runs in one rapier world: {fleet_step} per fleet step");
+    println!("paper_case1 (funnel + UIOs): model backend {paper_model}, rapier {paper_rapier}");
+    println!("hover (geometric): model backend {model}, rapier {rapier}, bare rapier step {bare}");
     println!("forest: model backend {forest_model}, rapier {forest_rapier}");
-    println!(
-        "allocations per step: model backend {model}, rapier closed loop {rapier}, bare rapier step with its force set {bare}"
-    );
-    assert_eq!(
-        model, 0.0,
-        "the model backend allocates {model} times per step"
-    );
-    assert_eq!(
-        rapier, bare,
-        "the closed loop allocates beyond rapier's own step"
-    );
-    // Among 61 obstacles, with contact queries and four range-finder beams every step: nothing on
-    // the model backend (parry queries only); on rapier, its own two per step plus, rarely, one
-    // when its narrow phase meets a new pair (once in the 2 000 steps measured).
-    assert_eq!(
-        forest_model, 0.0,
-        "contacts and ranges allocate {forest_model} times per step"
-    );
+    for (what, n) in [
+        ("paper_case1 on the model backend", paper_model),
+        ("paper_case1 on rapier", paper_rapier),
+        ("hover on the model backend", model),
+        ("hover on rapier", rapier),
+        ("a bare rapier step with its force set", bare),
+        ("forest on the model backend", forest_model),
+        ("a fleet of 10 paper_case1 runs", fleet_step),
+    ] {
+        assert_eq!(n, 0.0, "{what} allocates {n} times per step");
+    }
+    // Contact queries and four beams every step among 61 obstacles: on rapier, only its narrow
+    // phase's new pairs allocate (a few in 10 000 steps).
     assert!(
-        forest_rapier - bare < 0.005,
-        "rapier among obstacles allocates {forest_rapier} times per step (bare: {bare})"
+        forest_rapier < 0.001,
+        "rapier among obstacles allocates {forest_rapier} times per step"
     );
 }

@@ -58,6 +58,10 @@ fn a_seeded_sweep_is_identical_on_1_and_2_threads_and_across_shards() {
     assert!(summary.contains("success"), "{summary}");
     let a = std::fs::read_to_string(&one).unwrap();
     assert_eq!(a, std::fs::read_to_string(&two).unwrap());
+    // Flown four at a time in shared rapier worlds: the same rows.
+    let fleet = dir.join("fleet.csv");
+    sweep(&fleet, &["--threads", "2", "--fleet", "4"]);
+    assert_eq!(a, std::fs::read_to_string(&fleet).unwrap());
     let lines: Vec<&str> = a.lines().collect();
     assert_eq!(lines.len(), 7, "a header and one row per sample");
     assert!(lines[0].starts_with("sample,initial.position.x,mass_scale,wind.y,outcome"));
@@ -161,4 +165,37 @@ fn ctrl_c_during_a_sweep_keeps_the_finished_samples_in_the_csv() {
         .map(|r| r.split(',').next().unwrap().parse().unwrap())
         .collect();
     assert!(indices.windows(2).all(|w| w[0] < w[1]));
+}
+
+#[test]
+fn a_paper_world_sweep_gives_the_same_rows_in_shared_rapier_worlds() {
+    // Funnel controller, both UIOs, the paper's disturbances; x drawn in [-7, 7] m, so the starts
+    // beyond the funnel's 5 m are refused, inside a fleet as alone.
+    let dir = scratch("sweep_fleet");
+    let run = |csv: &std::path::Path, extra: &[&str]| {
+        let mut args = vec![
+            "sweep",
+            "worlds/paper_case1.toml",
+            "--samples",
+            "5",
+            "--seed",
+            "7",
+            "--vary",
+            "initial.position.x=-7..7",
+            "--vary",
+            "disturbance_scale=0.5..1.5",
+            "--csv",
+            csv.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        quadsim(&args)
+    };
+    let alone = dir.join("alone.csv");
+    let shared = dir.join("shared.csv");
+    run(&alone, &["--threads", "1"]);
+    run(&shared, &["--threads", "1", "--fleet", "5"]);
+    let a = std::fs::read_to_string(&alone).unwrap();
+    assert_eq!(a, std::fs::read_to_string(&shared).unwrap());
+    assert!(a.contains("refused"), "{a}");
+    assert!(a.contains("completed"), "{a}");
 }

@@ -11,8 +11,10 @@ use std::sync::Arc;
 use anyhow::{Context, anyhow};
 use clap::{Args, Subcommand};
 use quadsim_control::FunnelParams;
+use quadsim_core::LogSink;
 use quadsim_log::Recording;
-use quadsim_world::{ControllerConfig, DisturbanceConfig, Scenario, SplitMix64};
+use quadsim_sim::RunSummary;
+use quadsim_world::{ControllerConfig, DisturbanceConfig, Scenario, SplitMix64, WorldError};
 use rayon::prelude::*;
 
 use crate::Failure;
@@ -65,6 +67,10 @@ struct SweepRun {
     /// Write one CSV row per sample here.
     #[arg(long)]
     csv: Option<PathBuf>,
+    /// Fly the samples N at a time in one shared rapier world (`Fleet`): the same rows, faster
+    /// for many samples of a rapier world; N recordings are held in memory per thread.
+    #[arg(long, value_name = "N")]
+    fleet: Option<usize>,
 }
 
 #[derive(Debug, Clone)]
@@ -191,13 +197,14 @@ fn apply(base: &Scenario, v: &Variation, x: f64) -> Result<Scenario, Failure> {
     Ok(s)
 }
 
-fn run_sample(
+/// The scenario of sample `index` and the values drawn for it: one generator per sample, from the
+/// seed and the index alone.
+fn draw(
     base: &Scenario,
     vary: &[Variation],
     seed: u64,
     index: u64,
-) -> Result<SampleResult, Failure> {
-    // One generator per sample, from the seed and the index alone.
+) -> Result<(Scenario, Vec<f64>), Failure> {
     let mut rng = SplitMix64::new(seed ^ index.wrapping_mul(0x9e37_79b9_7f4a_7c15));
     let mut s = base.clone();
     let mut values = Vec::with_capacity(vary.len());
@@ -206,26 +213,31 @@ fn run_sample(
         values.push(x);
         s = apply(&s, v, x)?;
     }
-    let mut rec = Recording::with_capacity(s.config.total_steps() as usize + 1);
-    let summary = match s.simulation() {
-        Ok(mut sim) => sim
-            .run(&mut rec)
-            .with_context(|| format!("sample {index}"))?,
-        Err(e) => {
-            // A draw the world refuses (a start outside the funnel, say) is a failed sample.
-            return Ok(SampleResult {
-                index,
-                values,
-                outcome: format!("refused: {e}").replace(',', ";"),
-                collision: false,
-                funnel_violation_steps: 0,
-                metrics: [f64::NAN; 8],
-                max_error_m: f64::NAN,
-            });
-        }
-    };
-    let m = crate::run::paper_metrics(&s, &rec);
-    Ok(SampleResult {
+    Ok((s, values))
+}
+
+/// A draw the world refuses (a start outside the funnel, say): a failed sample.
+fn refused(index: u64, values: Vec<f64>, e: &WorldError) -> SampleResult {
+    SampleResult {
+        index,
+        values,
+        outcome: format!("refused: {e}").replace(',', ";"),
+        collision: false,
+        funnel_violation_steps: 0,
+        metrics: [f64::NAN; 8],
+        max_error_m: f64::NAN,
+    }
+}
+
+fn flown(
+    index: u64,
+    values: Vec<f64>,
+    s: &Scenario,
+    summary: &RunSummary,
+    rec: &Recording,
+) -> SampleResult {
+    let m = crate::run::paper_metrics(s, rec);
+    SampleResult {
         index,
         values,
         outcome: summary.outcome.kind().to_string(),
@@ -242,7 +254,84 @@ fn run_sample(
             m.control_effort.q_theta,
         ],
         max_error_m: summary.max_position_error_m,
-    })
+    }
+}
+
+fn run_sample(
+    base: &Scenario,
+    vary: &[Variation],
+    seed: u64,
+    index: u64,
+) -> Result<SampleResult, Failure> {
+    let (s, values) = draw(base, vary, seed, index)?;
+    let mut rec = Recording::with_capacity(s.config.total_steps() as usize + 1);
+    let summary = match s.simulation() {
+        Ok(mut sim) => sim
+            .run(&mut rec)
+            .with_context(|| format!("sample {index}"))?,
+        Err(e) => return Ok(refused(index, values, &e)),
+    };
+    Ok(flown(index, values, &s, &summary, &rec))
+}
+
+/// `--fleet` needs a world whose runs can share one rapier world (the draws cannot change that).
+fn check_shareable(base: &Scenario) -> Result<(), Failure> {
+    let env = &base.config.environment;
+    let reason = if base.config.backend != quadsim_sim::BackendKind::Rapier {
+        format!("run.backend = \"{}\"", base.config.backend)
+    } else if !env.obstacles.is_empty() && env.on_collision != quadsim_sim::CollisionPolicy::Stop {
+        "run.on_collision = \"continue\" among obstacles".to_string()
+    } else {
+        return Ok(());
+    };
+    Err(Failure::bad_input(anyhow!(
+        "--fleet: {}: {reason}; allowed: the rapier backend, with on_collision = \"stop\" among \
+         obstacles (or leave out --fleet)",
+        base.path.display()
+    )))
+}
+
+/// Samples `indices` flown together in one rapier world ([`quadsim_sim::Fleet`]); the same rows
+/// as [`run_sample`] gives one by one (each vehicle flies bit for bit as alone).
+fn run_fleet(
+    base: &Scenario,
+    vary: &[Variation],
+    seed: u64,
+    indices: &[u64],
+) -> Result<Vec<SampleResult>, Failure> {
+    let mut results: Vec<Option<SampleResult>> = Vec::with_capacity(indices.len());
+    let mut members = Vec::new();
+    let mut runs = Vec::new();
+    for &index in indices {
+        let (s, values) = draw(base, vary, seed, index)?;
+        match s.shared_simulation() {
+            Ok(sim) => {
+                runs.push(sim);
+                members.push((results.len(), index, values, s));
+                results.push(None);
+            }
+            Err(e) => results.push(Some(refused(index, values, &e))),
+        }
+    }
+    let mut recordings: Vec<Recording> = members
+        .iter()
+        .map(|(.., s)| Recording::with_capacity(s.config.total_steps() as usize + 1))
+        .collect();
+    let mut fleet =
+        quadsim_sim::Fleet::new(runs).map_err(|e| Failure::from(anyhow!("--fleet: {e}")))?;
+    let mut sinks: Vec<&mut dyn LogSink> = recordings
+        .iter_mut()
+        .map(|r| r as &mut dyn LogSink)
+        .collect();
+    let summaries = fleet
+        .run_recorded(&mut sinks)
+        .with_context(|| format!("samples {indices:?}"))?;
+    for (((slot, index, values, s), summary), rec) in
+        members.into_iter().zip(&summaries).zip(&recordings)
+    {
+        results[slot] = Some(flown(index, values, &s, summary, rec));
+    }
+    Ok(results.into_iter().flatten().collect())
 }
 
 fn csv_text(vary: &[Variation], results: &[SampleResult]) -> String {
@@ -347,6 +436,9 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(), Failure> {
         None => (1, 1),
     };
     let indices: Vec<u64> = (0..run.samples).filter(|i| i % n == k - 1).collect();
+    if run.fleet.is_some() {
+        check_shareable(&base)?;
+    }
     let mut builder = rayon::ThreadPoolBuilder::new();
     if let Some(t) = run.threads {
         builder = builder.num_threads(t.max(1));
@@ -357,18 +449,36 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(), Failure> {
     let started = std::time::Instant::now();
     // Ctrl-C: samples not yet started are skipped; those done are kept and written.
     crate::interrupt::install();
-    let results: Vec<Option<SampleResult>> = pool.install(|| {
-        indices
-            .par_iter()
-            .map(|&i| {
-                if crate::interrupt::requested() {
-                    Ok(None)
-                } else {
-                    run_sample(&base, &vary, run.seed, i).map(Some)
-                }
-            })
-            .collect::<Result<Vec<_>, _>>()
-    })?;
+    let results: Vec<Option<SampleResult>> = match run.fleet {
+        None => pool.install(|| {
+            indices
+                .par_iter()
+                .map(|&i| {
+                    if crate::interrupt::requested() {
+                        Ok(None)
+                    } else {
+                        run_sample(&base, &vary, run.seed, i).map(Some)
+                    }
+                })
+                .collect::<Result<Vec<_>, _>>()
+        })?,
+        Some(size) => {
+            let chunks: Vec<Vec<Option<SampleResult>>> = pool.install(|| {
+                indices
+                    .par_chunks(size.max(1))
+                    .map(|chunk| {
+                        if crate::interrupt::requested() {
+                            Ok(vec![None])
+                        } else {
+                            run_fleet(&base, &vary, run.seed, chunk)
+                                .map(|r| r.into_iter().map(Some).collect())
+                        }
+                    })
+                    .collect::<Result<Vec<_>, _>>()
+            })?;
+            chunks.into_iter().flatten().collect()
+        }
+    };
     let interrupted = results.iter().any(Option::is_none);
     let results: Vec<SampleResult> = results.into_iter().flatten().collect();
     let wall = started.elapsed().as_secs_f64();

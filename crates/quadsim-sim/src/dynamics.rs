@@ -6,6 +6,15 @@ use crate::{ExternalForces, ModelBackend, RapierBackend};
 pub(crate) enum Dynamics {
     Rapier(Box<RapierBackend>),
     Model(Box<ModelBackend>),
+    /// A body in a [`crate::Fleet`]'s shared rapier world: stepping only hands the forces over;
+    /// the fleet steps the world and writes the new state back.
+    Shared(Box<SharedBody>),
+}
+
+/// What a run in a fleet exchanges with the fleet's world every step.
+pub(crate) struct SharedBody {
+    pub(crate) state: VehicleState,
+    pub(crate) forces: ExternalForces,
 }
 
 impl Dynamics {
@@ -13,6 +22,7 @@ impl Dynamics {
         match self {
             Dynamics::Rapier(b) => b.state(),
             Dynamics::Model(b) => b.state(),
+            Dynamics::Shared(b) => b.state,
         }
     }
 
@@ -20,6 +30,7 @@ impl Dynamics {
         match self {
             Dynamics::Rapier(b) => b.step(forces),
             Dynamics::Model(b) => b.step(forces),
+            Dynamics::Shared(b) => b.forces = *forces,
         }
     }
 }

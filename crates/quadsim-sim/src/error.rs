@@ -56,6 +56,12 @@ pub enum SimError {
         /// Penetration depth, m.
         depth_m: f64,
     },
+    /// A run that cannot be flown in a shared rapier world ([`crate::Fleet`]).
+    #[error("this run cannot share a rapier world with others: {reason}")]
+    NotShareable {
+        /// Why.
+        reason: String,
+    },
     /// A log sink failed.
     #[error(transparent)]
     Log(#[from] LogError),

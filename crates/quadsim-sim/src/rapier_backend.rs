@@ -17,6 +17,13 @@ pub struct RapierBackend {
     world: PhysicsWorld,
     body: RigidBodyHandle,
     vehicle_colliders: Vec<ColliderHandle>,
+    forces: BodyForces,
+}
+
+/// What turns a step's [`ExternalForces`] into rapier forces on one vehicle's body: the rotor
+/// hubs, their reaction torques, mass, inertia and drag of its model.
+#[derive(Debug, Clone)]
+pub(crate) struct BodyForces {
     /// Rotor hub positions in the body frame (glam), cached.
     rotor_positions: Vec<Vector>,
     /// Reaction torque about body +z per newton of each rotor's thrust, m.
@@ -24,6 +31,98 @@ pub struct RapierBackend {
     mass_kg: f64,
     inertia_body: nalgebra::Matrix3<f64>,
     drag: quadsim_model::Drag,
+}
+
+impl BodyForces {
+    pub(crate) fn new(model: &VehicleModel) -> Self {
+        Self {
+            rotor_positions: model
+                .rotors
+                .iter()
+                .map(|r| to_glam(&r.position_body))
+                .collect(),
+            reaction_per_newton: model
+                .rotors
+                .iter()
+                .map(|r| r.spin.reaction_sign() * r.torque_per_thrust_m)
+                .collect(),
+            mass_kg: model.mass.mass_kg,
+            inertia_body: model.mass.inertia_body,
+            drag: model.drag,
+        }
+    }
+
+    /// Replaces the forces `rb` holds by those of `forces`: each rotor's thrust at its hub along
+    /// body +z, the rotors' reaction torques, drag at the body's current state, the disturbance.
+    pub(crate) fn apply(&self, rb: &mut RigidBody, forces: &ExternalForces) {
+        let state = body_state(rb);
+        rb.reset_forces(false);
+        rb.reset_torques(false);
+        let pose = *rb.position();
+        let body_z_world = pose.rotation * Vector::Z;
+        let mut reaction_body_z = 0.0;
+        for (i, thrust) in forces.rotor_thrusts_n.iter().enumerate() {
+            let hub_world = pose.transform_point(self.rotor_positions[i]);
+            rb.add_force_at_point(body_z_world * *thrust, hub_world, false);
+            reaction_body_z += self.reaction_per_newton[i] * thrust;
+        }
+        let airspeed = state.velocity_world - forces.wind_world;
+        let force_world = self
+            .drag
+            .force_world(self.mass_kg, &state.attitude, &airspeed)
+            + forces.disturbance.force_world;
+        let torque_body = self.drag.torque_body(&self.inertia_body, &state.rates_body)
+            + forces.disturbance.torque_body
+            + Vector3::new(0.0, 0.0, reaction_body_z);
+        rb.add_force(to_glam(&force_world), false);
+        rb.add_torque(to_glam(&(state.attitude * torque_body)), false);
+    }
+}
+
+/// The state of a vehicle's body (position and velocity of the centre of mass).
+pub(crate) fn body_state(rb: &RigidBody) -> VehicleState {
+    let attitude = rotation_from_glam(*rb.rotation());
+    VehicleState {
+        position_world: from_glam(rb.center_of_mass()),
+        velocity_world: from_glam(rb.linvel()),
+        attitude,
+        rates_body: attitude.inverse_transform_vector(&from_glam(rb.angvel())),
+    }
+}
+
+/// The rigid body of `model` at `initial`: mass properties from its `<inertial>`, never asleep,
+/// gyroscopic torque on, CCD on.
+pub(crate) fn vehicle_body(model: &VehicleModel, initial: &VehicleState) -> RigidBody {
+    let com = model.mass.com_body;
+    let j = model.mass.inertia_body;
+    let inertia = Matrix::from_cols_array(&[
+        j[(0, 0)],
+        j[(1, 0)],
+        j[(2, 0)],
+        j[(0, 1)],
+        j[(1, 1)],
+        j[(2, 1)],
+        j[(0, 2)],
+        j[(1, 2)],
+        j[(2, 2)],
+    ]);
+    let origin_world = initial.position_world - initial.attitude * com;
+    RigidBodyBuilder::dynamic()
+        .pose(Pose::from_parts(
+            to_glam(&origin_world),
+            rotation_to_glam(&initial.attitude),
+        ))
+        .linvel(to_glam(&initial.velocity_world))
+        .angvel(to_glam(&(initial.attitude * initial.rates_body)))
+        .additional_mass_properties(MassProperties::with_inertia_matrix(
+            to_glam(&com),
+            model.mass.mass_kg,
+            inertia,
+        ))
+        .can_sleep(false)
+        .ccd_enabled(true)
+        .gyroscopic_forces_enabled(true)
+        .build()
 }
 
 impl std::fmt::Debug for RapierBackend {
@@ -51,109 +150,51 @@ pub(crate) fn collider_for(geometry: &CollisionGeometry) -> ColliderBuilder {
     }
 }
 
+/// The colliders of `model`'s collision shapes, in the body frame, of zero density (the body's
+/// mass properties are the model's `<inertial>`).
+pub(crate) fn vehicle_colliders(model: &VehicleModel) -> Vec<Collider> {
+    model
+        .collision
+        .iter()
+        .map(|shape| {
+            let collider = collider_for(&shape.geometry).density(0.0).build();
+            let local = pose_to_glam(&shape.pose_body) * *collider.position();
+            ColliderBuilder::new(collider.shared_shape().clone())
+                .position(local)
+                .density(0.0)
+                .build()
+        })
+        .collect()
+}
+
 impl RapierBackend {
     /// A world with gravity along −z holding the vehicle at `initial`, stepped every `dt_s`.
     pub fn new(model: &VehicleModel, initial: &VehicleState, dt_s: f64) -> Self {
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::new(0.0, 0.0, -model.gravity_m_s2);
         world.integration_parameters.dt = dt_s;
-        let com = model.mass.com_body;
-        let j = model.mass.inertia_body;
-        let inertia = Matrix::from_cols_array(&[
-            j[(0, 0)],
-            j[(1, 0)],
-            j[(2, 0)],
-            j[(0, 1)],
-            j[(1, 1)],
-            j[(2, 1)],
-            j[(0, 2)],
-            j[(1, 2)],
-            j[(2, 2)],
-        ]);
-        let origin_world = initial.position_world - initial.attitude * com;
-        let body = RigidBodyBuilder::dynamic()
-            .pose(Pose::from_parts(
-                to_glam(&origin_world),
-                rotation_to_glam(&initial.attitude),
-            ))
-            .linvel(to_glam(&initial.velocity_world))
-            .angvel(to_glam(&(initial.attitude * initial.rates_body)))
-            .additional_mass_properties(MassProperties::with_inertia_matrix(
-                to_glam(&com),
-                model.mass.mass_kg,
-                inertia,
-            ))
-            .can_sleep(false)
-            .ccd_enabled(true)
-            .gyroscopic_forces_enabled(true)
-            .build();
+        let body = vehicle_body(model, initial);
         let body = world.insert_body(body);
-        let mut vehicle_colliders = Vec::new();
-        for shape in &model.collision {
-            let collider = collider_for(&shape.geometry).density(0.0).build();
-            let local = pose_to_glam(&shape.pose_body) * *collider.position();
-            let collider = ColliderBuilder::new(collider.shared_shape().clone())
-                .position(local)
-                .density(0.0)
-                .build();
-            vehicle_colliders.push(world.insert_collider(collider, Some(body)));
-        }
+        let vehicle_colliders = vehicle_colliders(model)
+            .into_iter()
+            .map(|c| world.insert_collider(c, Some(body)))
+            .collect();
         Self {
             world,
             body,
             vehicle_colliders,
-            rotor_positions: model
-                .rotors
-                .iter()
-                .map(|r| to_glam(&r.position_body))
-                .collect(),
-            reaction_per_newton: model
-                .rotors
-                .iter()
-                .map(|r| r.spin.reaction_sign() * r.torque_per_thrust_m)
-                .collect(),
-            mass_kg: model.mass.mass_kg,
-            inertia_body: j,
-            drag: model.drag,
+            forces: BodyForces::new(model),
         }
     }
 
     /// The vehicle's state (position and velocity of the centre of mass).
     pub fn state(&self) -> VehicleState {
-        let rb = &self.world.bodies[self.body];
-        let attitude = rotation_from_glam(*rb.rotation());
-        VehicleState {
-            position_world: from_glam(rb.center_of_mass()),
-            velocity_world: from_glam(rb.linvel()),
-            attitude,
-            rates_body: attitude.inverse_transform_vector(&from_glam(rb.angvel())),
-        }
+        body_state(&self.world.bodies[self.body])
     }
 
     /// Applies `forces` (and drag from the current state) and advances the world by one step.
     pub fn step(&mut self, forces: &ExternalForces) {
-        let state = self.state();
-        let rb = &mut self.world.bodies[self.body];
-        rb.reset_forces(false);
-        rb.reset_torques(false);
-        let pose = *rb.position();
-        let body_z_world = pose.rotation * Vector::Z;
-        let mut reaction_body_z = 0.0;
-        for (i, thrust) in forces.rotor_thrusts_n.iter().enumerate() {
-            let hub_world = pose.transform_point(self.rotor_positions[i]);
-            rb.add_force_at_point(body_z_world * *thrust, hub_world, false);
-            reaction_body_z += self.reaction_per_newton[i] * thrust;
-        }
-        let airspeed = state.velocity_world - forces.wind_world;
-        let force_world = self
-            .drag
-            .force_world(self.mass_kg, &state.attitude, &airspeed)
-            + forces.disturbance.force_world;
-        let torque_body = self.drag.torque_body(&self.inertia_body, &state.rates_body)
-            + forces.disturbance.torque_body
-            + Vector3::new(0.0, 0.0, reaction_body_z);
-        rb.add_force(to_glam(&force_world), false);
-        rb.add_torque(to_glam(&(state.attitude * torque_body)), false);
+        self.forces.apply(&mut self.world.bodies[self.body], forces);
         self.world.step();
     }
 

@@ -8,7 +8,7 @@ use quadsim_core::{
 };
 use quadsim_model::VehicleModel;
 
-use crate::dynamics::Dynamics;
+use crate::dynamics::{Dynamics, SharedBody};
 use crate::surroundings::Surroundings;
 use crate::{
     Actuators, BackendKind, ExternalForces, ModelBackend, Outcome, RapierBackend, RunSummary,
@@ -98,14 +98,62 @@ impl Simulation {
     pub fn new(
         model: Arc<VehicleModel>,
         config: SimulationConfig,
+        controller: Box<dyn Controller>,
+        trajectory: Box<dyn Trajectory>,
+        disturbances: Vec<Box<dyn Disturbance>>,
+    ) -> Result<Self, SimError> {
+        Self::build(model, config, controller, trajectory, disturbances, false)
+    }
+
+    /// Builds a run to be flown in a [`crate::Fleet`], whose one rapier world steps many such runs
+    /// together. Its vehicle's rapier colliders are disabled there (vehicles never touch each other):
+    /// obstacles are met through quadsim's own obstacle world, as on the model backend, so a
+    /// contact is detected and ends the run, but has no physical response. Hence `config` must
+    /// use the rapier backend and, where there are obstacles, `on_collision = "stop"`.
+    pub fn new_shared(
+        model: Arc<VehicleModel>,
+        config: SimulationConfig,
+        controller: Box<dyn Controller>,
+        trajectory: Box<dyn Trajectory>,
+        disturbances: Vec<Box<dyn Disturbance>>,
+    ) -> Result<Self, SimError> {
+        if config.backend != BackendKind::Rapier {
+            return Err(SimError::NotShareable {
+                reason: format!("backend {}; allowed: rapier", config.backend),
+            });
+        }
+        if !config.environment.obstacles.is_empty()
+            && config.environment.on_collision != crate::CollisionPolicy::Stop
+        {
+            return Err(SimError::NotShareable {
+                reason: "run.on_collision = \"continue\" among obstacles (a shared world has no \
+                         contact response); allowed: \"stop\""
+                    .into(),
+            });
+        }
+        Self::build(model, config, controller, trajectory, disturbances, true)
+    }
+
+    fn build(
+        model: Arc<VehicleModel>,
+        config: SimulationConfig,
         mut controller: Box<dyn Controller>,
         trajectory: Box<dyn Trajectory>,
         disturbances: Vec<Box<dyn Disturbance>>,
+        shared: bool,
     ) -> Result<Self, SimError> {
         config.validate()?;
         let dt_s = 1.0 / config.physics_rate_hz;
         let initial = config.initial_state;
         let mut dynamics = match config.backend {
+            BackendKind::Rapier if shared => Dynamics::Shared(Box::new(SharedBody {
+                state: initial,
+                forces: ExternalForces {
+                    rotor_thrusts_n: RotorVec::zeros(model.rotors.len()),
+                    disturbance: Wrench::zero(),
+                    wind_world: config.wind_world,
+                },
+            })),
             BackendKind::Rapier => {
                 Dynamics::Rapier(Box::new(RapierBackend::new(&model, &initial, dt_s)))
             }
@@ -270,7 +318,7 @@ impl Simulation {
     pub fn rapier(&mut self) -> Option<&mut RapierBackend> {
         match &mut self.dynamics {
             Dynamics::Rapier(b) => Some(b),
-            Dynamics::Model(_) => None,
+            Dynamics::Model(_) | Dynamics::Shared(_) => None,
         }
     }
 
@@ -353,6 +401,50 @@ impl Simulation {
     }
 
     fn advance_recorded(&mut self, sink: &mut dyn LogSink) -> Result<StepStatus, SimError> {
+        if let Some(status) = self.before_physics(sink)? {
+            return Ok(status);
+        }
+        self.after_physics(sink)
+    }
+
+    /// The first half of a step of a run in a fleet; the fleet then steps its world, writes the
+    /// new state back ([`Self::shared_body`]) and calls [`Self::end_shared_step`]. `Some` when
+    /// the run has ended here (or had before).
+    pub(crate) fn begin_shared_step(
+        &mut self,
+        sink: &mut dyn LogSink,
+    ) -> Result<Option<StepStatus>, SimError> {
+        if let Some(outcome) = &self.outcome {
+            return Ok(Some(StepStatus::Finished(outcome.clone())));
+        }
+        let status = self.before_physics(sink)?;
+        if status.is_some() {
+            self.report_events(sink)?;
+        }
+        Ok(status)
+    }
+
+    /// The second half of a step of a run in a fleet.
+    pub(crate) fn end_shared_step(
+        &mut self,
+        sink: &mut dyn LogSink,
+    ) -> Result<StepStatus, SimError> {
+        let status = self.after_physics(sink)?;
+        self.report_events(sink)?;
+        Ok(status)
+    }
+
+    /// The state and forces exchanged with a fleet's world (`None` for a run of its own).
+    pub(crate) fn shared_body(&mut self) -> Option<&mut SharedBody> {
+        match &mut self.dynamics {
+            Dynamics::Shared(b) => Some(b),
+            _ => None,
+        }
+    }
+
+    /// The first half of a step: the controller when due, the actuators, the record of the
+    /// step's start, the forces handed to the dynamics. `Some` when the run ends here.
+    fn before_physics(&mut self, sink: &mut dyn LogSink) -> Result<Option<StepStatus>, SimError> {
         let t = self.time_s();
         if self.step_index.is_multiple_of(self.control_divider) {
             let dt_control = self.dt_s * self.control_divider as f64;
@@ -381,10 +473,10 @@ impl Simulation {
             self.controller.telemetry(&mut self.telemetry);
             if !command.is_finite() {
                 // Nothing of this step is recorded: its telemetry may hold the NaN.
-                return Ok(self.finish(Outcome::NonFinite {
+                return Ok(Some(self.finish(Outcome::NonFinite {
                     time_s: t,
                     what: "controller command",
-                }));
+                })));
             }
             self.actuators.command(&self.model, &command);
         }
@@ -409,6 +501,11 @@ impl Simulation {
             disturbance: self.disturbance,
             wind_world: self.config.wind_world,
         });
+        Ok(None)
+    }
+
+    /// The second half of a step, after the physics: the new state, the reference, the checks.
+    fn after_physics(&mut self, sink: &mut dyn LogSink) -> Result<StepStatus, SimError> {
         self.step_index += 1;
         let t = self.time_s();
         self.state = self.dynamics.state();

@@ -81,8 +81,8 @@ impl Surroundings {
                 b.add_obstacles(&env.obstacles).map_err(mesh_error)?;
                 None
             }
-            Dynamics::Model(_) if env.obstacles.is_empty() => None,
-            Dynamics::Model(_) => Some((
+            Dynamics::Model(_) | Dynamics::Shared(_) if env.obstacles.is_empty() => None,
+            Dynamics::Model(_) | Dynamics::Shared(_) => Some((
                 ObstacleWorld::new(&env.obstacles).map_err(mesh_error)?,
                 vehicle_parts(model),
             )),
@@ -156,7 +156,7 @@ impl Surroundings {
     ) {
         match (dynamics, &self.geometric) {
             (Dynamics::Rapier(b), _) => b.for_each_contact(max_distance_m, f),
-            (Dynamics::Model(_), Some((world, parts))) => {
+            (Dynamics::Model(_) | Dynamics::Shared(_), Some((world, parts))) => {
                 let origin = state.position_world - state.attitude * self.com_body;
                 let body = Pose::from_parts(
                     to_glam(&origin),
@@ -166,7 +166,7 @@ impl Surroundings {
                     world.for_each_contact(shape, &(body * *part_pose), max_distance_m, &mut f);
                 }
             }
-            (Dynamics::Model(_), None) => {}
+            (Dynamics::Model(_) | Dynamics::Shared(_), None) => {}
         }
     }
 

@@ -365,7 +365,26 @@ impl Scenario {
 
     /// A ready run of this world.
     pub fn simulation(&self) -> Result<Simulation, WorldError> {
-        Simulation::new(
+        self.build_simulation(Simulation::new)
+    }
+
+    /// A ready run of this world for a [`quadsim_sim::Fleet`] (many runs in one rapier world;
+    /// see [`Simulation::new_shared`]).
+    pub fn shared_simulation(&self) -> Result<Simulation, WorldError> {
+        self.build_simulation(Simulation::new_shared)
+    }
+
+    fn build_simulation(
+        &self,
+        new: fn(
+            Arc<quadsim_model::VehicleModel>,
+            quadsim_sim::SimulationConfig,
+            Box<dyn Controller>,
+            Box<dyn quadsim_core::Trajectory>,
+            Vec<Box<dyn quadsim_core::Disturbance>>,
+        ) -> Result<Simulation, SimError>,
+    ) -> Result<Simulation, WorldError> {
+        new(
             self.model.clone(),
             self.config.clone(),
             self.controller(),
@@ -412,6 +431,7 @@ fn sim_error(path: &Path, file: &WorldFile, e: SimError) -> WorldError {
         SimError::BadObstacle { obstacle, .. } => {
             ("obstacles".into(), format!("name = {obstacle:?}"))
         }
+        SimError::NotShareable { .. } => ("run".into(), String::new()),
         SimError::Log(_) => ("log".into(), String::new()),
     };
     WorldError::Invalid {

@@ -1,0 +1,212 @@
+//! Many runs in one rapier world.
+
+use quadsim_core::{LogSink, NullSink};
+use rapier3d_f64::prelude::*;
+
+use crate::rapier_backend::{BodyForces, body_state, vehicle_body, vehicle_colliders};
+use crate::{RunSummary, SimError, Simulation, StepStatus};
+
+/// Runs that share one rapier world: each vehicle is a rigid body of the same world, stepped by
+/// one `PhysicsWorld::step` for all of them, with its own controller, actuators, disturbances,
+/// faults and checks (everything of [`Simulation`] but the world). rapier's fixed cost per step
+/// is paid once for the fleet instead of once per vehicle.
+///
+/// The vehicles never interact: their rapier colliders are disabled in the shared world, so
+/// rapier has no pair of them to consider (collision groups would not do: rapier's broad phase
+/// pairs overlapping colliders before groups filter them, and the runs of a sweep start at the
+/// same place — 100 co-located vehicles with collision groups cost 3.6 µs per vehicle-step, more
+/// than 100 separate worlds). Obstacles are met through quadsim's own obstacle world, as on the
+/// model backend: contacts are detected and end a run (see [`Simulation::new_shared`]).
+///
+/// Each vehicle's body is integrated exactly as in a world of its own (tested bit for bit), so a
+/// sweep gives the same rows in a fleet or one world per sample.
+///
+/// ```no_run
+/// # fn runs() -> Vec<quadsim_sim::Simulation> { unimplemented!() }
+/// use quadsim_sim::Fleet;
+///
+/// let mut fleet = Fleet::new(runs())?; // built with `Simulation::new_shared`
+/// let summaries = fleet.run()?;
+/// # Ok::<(), quadsim_sim::SimError>(())
+/// ```
+pub struct Fleet {
+    world: PhysicsWorld,
+    members: Vec<Member>,
+}
+
+struct Member {
+    sim: Simulation,
+    body: RigidBodyHandle,
+    forces: BodyForces,
+    running: bool,
+}
+
+impl std::fmt::Debug for Fleet {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Fleet")
+            .field("vehicles", &self.members.len())
+            .finish_non_exhaustive()
+    }
+}
+
+impl Fleet {
+    /// A fleet of `runs`, each built with [`Simulation::new_shared`], all with the same physics
+    /// rate and gravity.
+    pub fn new(runs: Vec<Simulation>) -> Result<Self, SimError> {
+        let mut world = PhysicsWorld::new();
+        let mut members = Vec::with_capacity(runs.len());
+        let mut rate: Option<(f64, f64)> = None;
+        for (i, mut sim) in runs.into_iter().enumerate() {
+            let model = sim.model().clone();
+            let this = (sim.config().physics_rate_hz, model.gravity_m_s2);
+            match rate {
+                None => {
+                    rate = Some(this);
+                    world.gravity = Vector::new(0.0, 0.0, -this.1);
+                    world.integration_parameters.dt = 1.0 / this.0;
+                }
+                Some(first) if first != this => {
+                    return Err(SimError::NotShareable {
+                        reason: format!(
+                            "run {i} has physics rate {} Hz and gravity {} m/s², the fleet's first \
+                             run {} Hz and {} m/s²; allowed: the same for all",
+                            this.0, this.1, first.0, first.1
+                        ),
+                    });
+                }
+                Some(_) => {}
+            }
+            let Some(shared) = sim.shared_body() else {
+                return Err(SimError::NotShareable {
+                    reason: format!("run {i} was not built with Simulation::new_shared"),
+                });
+            };
+            let body = world.insert_body(vehicle_body(&model, &shared.state));
+            // The vehicle's colliders, disabled: rapier's broad phase never sees them, but the
+            // body keeps the collider extent a body of its own world has, which rapier's
+            // integration reads; with them, a vehicle flies bit for bit as alone.
+            for mut c in vehicle_colliders(&model) {
+                c.set_enabled(false);
+                world.insert_collider(c, Some(body));
+            }
+            members.push(Member {
+                sim,
+                body,
+                forces: BodyForces::new(&model),
+                running: true,
+            });
+        }
+        Ok(Self { world, members })
+    }
+
+    /// Vehicles in the fleet.
+    pub fn len(&self) -> usize {
+        self.members.len()
+    }
+
+    /// Whether the fleet is empty.
+    pub fn is_empty(&self) -> bool {
+        self.members.is_empty()
+    }
+
+    /// The runs, in the order given.
+    pub fn runs(&self) -> impl Iterator<Item = &Simulation> {
+        self.members.iter().map(|m| &m.sim)
+    }
+
+    /// Whether any run is still going.
+    pub fn running(&self) -> bool {
+        self.members.iter().any(|m| m.running)
+    }
+
+    /// One physics step of every run still going, each recorded into its own sink
+    /// (`sinks[i]` for run `i`; `sinks` as long as the fleet).
+    pub fn step_recorded(&mut self, sinks: &mut [&mut dyn LogSink]) -> Result<(), SimError> {
+        assert_eq!(sinks.len(), self.members.len(), "one sink per run");
+        self.step_into(sinks)
+    }
+
+    fn step_into<S: Sinks + ?Sized>(&mut self, sinks: &mut S) -> Result<(), SimError> {
+        for (i, m) in self.members.iter_mut().enumerate() {
+            if m.running && m.sim.begin_shared_step(sinks.sink(i))?.is_some() {
+                m.running = false;
+            }
+        }
+        for m in &mut self.members {
+            let rb = &mut self.world.bodies[m.body];
+            if m.running {
+                let shared = m.sim.shared_body().expect("fleet runs are shared");
+                m.forces.apply(rb, &shared.forces);
+            } else if rb.is_enabled() {
+                // An ended run's vehicle leaves the world's work.
+                rb.set_enabled(false);
+            }
+        }
+        self.world.step();
+        for (i, m) in self.members.iter_mut().enumerate() {
+            if !m.running {
+                continue;
+            }
+            let state = body_state(&self.world.bodies[m.body]);
+            m.sim.shared_body().expect("fleet runs are shared").state = state;
+            if m.sim.end_shared_step(sinks.sink(i))? != StepStatus::Running {
+                m.running = false;
+            }
+        }
+        Ok(())
+    }
+
+    /// One physics step of every run still going, unrecorded (allocates nothing).
+    pub fn step(&mut self) -> Result<(), SimError> {
+        self.step_into(&mut NullSink)
+    }
+
+    /// Flies every run to its end, recording run `i` into `sinks[i]`, and finishes the sinks;
+    /// returns each run's summary (wall time: the fleet's, shared).
+    pub fn run_recorded(
+        &mut self,
+        sinks: &mut [&mut dyn LogSink],
+    ) -> Result<Vec<RunSummary>, SimError> {
+        assert_eq!(sinks.len(), self.members.len(), "one sink per run");
+        let started = std::time::Instant::now();
+        let result = (|| {
+            while self.running() {
+                self.step_into(sinks)?;
+            }
+            Ok::<(), SimError>(())
+        })();
+        for s in sinks.iter_mut() {
+            s.finish()?;
+        }
+        result?;
+        let wall = started.elapsed().as_secs_f64();
+        Ok(self.members.iter().map(|m| m.sim.summary(wall)).collect())
+    }
+
+    /// Flies every run to its end, unrecorded.
+    pub fn run(&mut self) -> Result<Vec<RunSummary>, SimError> {
+        let started = std::time::Instant::now();
+        while self.running() {
+            self.step()?;
+        }
+        let wall = started.elapsed().as_secs_f64();
+        Ok(self.members.iter().map(|m| m.sim.summary(wall)).collect())
+    }
+}
+
+/// Where run `i` of a fleet records a step.
+trait Sinks {
+    fn sink(&mut self, i: usize) -> &mut dyn LogSink;
+}
+
+impl Sinks for [&mut dyn LogSink] {
+    fn sink(&mut self, i: usize) -> &mut dyn LogSink {
+        &mut *self[i]
+    }
+}
+
+impl Sinks for NullSink {
+    fn sink(&mut self, _: usize) -> &mut dyn LogSink {
+        self
+    }
+}

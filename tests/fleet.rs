@@ -1,0 +1,152 @@
+//! Many runs in one rapier world (`Fleet`): each vehicle flies bit for bit as in a world of its
+//! own, ended runs leave the others going, obstacles still end a run, and runs that cannot share
+//! a world are refused.
+
+mod common;
+
+use quadsim::sim::{BackendKind, Fleet, Outcome, SimError};
+use quadsim::world::Scenario;
+
+fn world(name: &str) -> Scenario {
+    Scenario::load(common::repo().join("worlds").join(name)).unwrap()
+}
+
+/// `paper_case1` cut to `duration_s`, started from `offset` m away from the paper's start.
+fn case1(duration_s: f64, offset: [f64; 3]) -> Scenario {
+    let mut s = world("paper_case1.toml");
+    s.config.duration_s = duration_s;
+    for (i, o) in offset.iter().enumerate() {
+        s.config.initial_state.position_world[i] += o;
+    }
+    s
+}
+
+fn bits(o: &[f64; 3]) -> [u64; 3] {
+    o.map(f64::to_bits)
+}
+
+#[test]
+fn each_vehicle_of_a_fleet_flies_exactly_as_alone() {
+    let offsets: Vec<[f64; 3]> = (0..12)
+        .map(|k| {
+            let k = k as f64;
+            [
+                0.3 * (k * 1.7).sin(),
+                0.3 * (k * 2.3).cos(),
+                0.2 * (k * 0.9).sin(),
+            ]
+        })
+        .collect();
+    let scenarios: Vec<Scenario> = offsets.iter().map(|o| case1(12.0, *o)).collect();
+    let alone: Vec<_> = scenarios
+        .iter()
+        .map(|s| {
+            s.simulation()
+                .unwrap()
+                .run(&mut quadsim::core::NullSink)
+                .unwrap()
+        })
+        .collect();
+    let mut fleet = Fleet::new(
+        scenarios
+            .iter()
+            .map(|s| s.shared_simulation().unwrap())
+            .collect(),
+    )
+    .unwrap();
+    assert_eq!(fleet.len(), 12);
+    let together = fleet.run().unwrap();
+    for (i, (a, t)) in alone.iter().zip(&together).enumerate() {
+        assert_eq!(a.outcome, t.outcome, "run {i}");
+        assert!(a.outcome.is_completed(), "run {i}: {}", a.outcome);
+        assert_eq!(a.steps, t.steps, "run {i}");
+        assert_eq!(
+            bits(&a.final_position_world),
+            bits(&t.final_position_world),
+            "run {i}: alone {:?}, in the fleet {:?}",
+            a.final_position_world,
+            t.final_position_world
+        );
+        assert_eq!(
+            a.max_position_error_m.to_bits(),
+            t.max_position_error_m.to_bits(),
+            "run {i}"
+        );
+    }
+}
+
+#[test]
+fn a_run_that_ends_early_leaves_the_others_flying() {
+    // One run of 2 s among runs of 5 s, and a crash among them.
+    let mut crash = world("crash.toml");
+    crash.set_backend(BackendKind::Rapier);
+    let runs = vec![
+        case1(5.0, [0.0; 3]).shared_simulation().unwrap(),
+        case1(2.0, [0.1, 0.0, 0.0]).shared_simulation().unwrap(),
+        crash.shared_simulation().unwrap(),
+        case1(5.0, [0.0, 0.1, 0.0]).shared_simulation().unwrap(),
+    ];
+    let mut fleet = Fleet::new(runs).unwrap();
+    let s = fleet.run().unwrap();
+    assert_eq!(s[0].steps, 5000);
+    assert_eq!(s[1].steps, 2000);
+    assert_eq!(s[3].steps, 5000);
+    assert!(s[0].outcome.is_completed() && s[1].outcome.is_completed());
+    match &s[2].outcome {
+        Outcome::Collision {
+            obstacle, time_s, ..
+        } => {
+            assert_eq!(obstacle, "wall");
+            // Alone on rapier the crash is at 1.517 s (analytic 1.5167 s).
+            assert!((time_s - 1.517).abs() < 0.003, "{time_s}");
+        }
+        other => panic!("crash world in a fleet: {other}"),
+    }
+    // The crash does not disturb the others: run 3 flies as alone.
+    let alone = case1(5.0, [0.0, 0.1, 0.0])
+        .simulation()
+        .unwrap()
+        .run(&mut quadsim::core::NullSink)
+        .unwrap();
+    assert_eq!(
+        bits(&alone.final_position_world),
+        bits(&s[3].final_position_world)
+    );
+}
+
+#[test]
+fn runs_that_cannot_share_a_world_are_refused() {
+    let mut model = case1(1.0, [0.0; 3]);
+    model.set_backend(BackendKind::Model);
+    let e = model.shared_simulation().unwrap_err().to_string();
+    assert!(
+        e.contains("backend model") && e.contains("allowed: rapier"),
+        "{e}"
+    );
+
+    let mut cont = world("gates.toml");
+    cont.config.environment = std::sync::Arc::new(quadsim::sim::Environment {
+        on_collision: quadsim::sim::CollisionPolicy::Continue,
+        ..(*cont.config.environment).clone()
+    });
+    let e = cont.shared_simulation().unwrap_err().to_string();
+    assert!(e.contains("on_collision"), "{e}");
+
+    let own = case1(1.0, [0.0; 3]).simulation().unwrap();
+    match Fleet::new(vec![own]) {
+        Err(SimError::NotShareable { reason }) => {
+            assert!(reason.contains("new_shared"), "{reason}")
+        }
+        other => panic!("{other:?}"),
+    }
+    let mut fast = case1(1.0, [0.0; 3]);
+    fast.config.physics_rate_hz = 2000.0;
+    fast.config.control_rate_hz = 1000.0;
+    let e = Fleet::new(vec![
+        case1(1.0, [0.0; 3]).shared_simulation().unwrap(),
+        fast.shared_simulation().unwrap(),
+    ])
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("physics rate"), "{e}");
+}
