@@ -374,16 +374,7 @@ impl Scenario {
         self.build_simulation(Simulation::new_shared)
     }
 
-    fn build_simulation(
-        &self,
-        new: fn(
-            Arc<quadsim_model::VehicleModel>,
-            quadsim_sim::SimulationConfig,
-            Box<dyn Controller>,
-            Box<dyn quadsim_core::Trajectory>,
-            Vec<Box<dyn quadsim_core::Disturbance>>,
-        ) -> Result<Simulation, SimError>,
-    ) -> Result<Simulation, WorldError> {
+    fn build_simulation(&self, new: NewSimulation) -> Result<Simulation, WorldError> {
         new(
             self.model.clone(),
             self.config.clone(),
@@ -399,6 +390,15 @@ impl Scenario {
         })
     }
 }
+
+/// [`Simulation::new`] or [`Simulation::new_shared`].
+type NewSimulation = fn(
+    Arc<quadsim_model::VehicleModel>,
+    quadsim_sim::SimulationConfig,
+    Box<dyn Controller>,
+    Box<dyn quadsim_core::Trajectory>,
+    Vec<Box<dyn quadsim_core::Disturbance>>,
+) -> Result<Simulation, SimError>;
 
 fn sim_error(path: &Path, file: &WorldFile, e: SimError) -> WorldError {
     let (field, value) = match &e {
