@@ -46,33 +46,7 @@ pub(crate) fn wrap_angle(a: f64) -> f64 {
 
 /// `Ψ̇(Θ, Θ̇)`: the time derivative of the body-rate-to-Euler-rate matrix.
 pub(crate) fn psi_dot(rpy: &Vector3<f64>, rpy_dot: &Vector3<f64>) -> Matrix3<f64> {
-    let (sphi, cphi) = rpy.x.sin_cos();
-    let (sth, cth) = rpy.y.sin_cos();
-    let tth = sth / cth;
-    let sec2 = 1.0 / (cth * cth);
-    let d_phi = Matrix3::new(
-        0.0,
-        tth * cphi,
-        -tth * sphi,
-        0.0,
-        -sphi,
-        -cphi,
-        0.0,
-        cphi / cth,
-        -sphi / cth,
-    );
-    let d_theta = Matrix3::new(
-        0.0,
-        sphi * sec2,
-        cphi * sec2,
-        0.0,
-        0.0,
-        0.0,
-        0.0,
-        sphi * sth * sec2,
-        cphi * sth * sec2,
-    );
-    d_phi * rpy_dot.x + d_theta * rpy_dot.y
+    quadsim_core::euler::EulerTrig::new(rpy).body_rates_to_euler_rates_dot(rpy_dot)
 }
 
 /// What both model-based controllers report, under the same names (the metrics, the MCAP sink and

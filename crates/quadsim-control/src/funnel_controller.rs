@@ -8,7 +8,7 @@ use quadsim_core::{
 use serde::{Deserialize, Serialize};
 
 use crate::DirtyDerivative;
-use crate::attitude_reference::{CommonTelemetry, psi_dot, thrust_and_attitude, wrap_angle};
+use crate::attitude_reference::{CommonTelemetry, thrust_and_attitude, wrap_angle};
 use crate::funnel::{FunnelBoundary, FunnelError, funnel_variable};
 use crate::observer::{ObserverLevel, UnknownInputObserver};
 
@@ -384,15 +384,18 @@ impl Controller for FunnelController {
         e2.z = wrap_angle(e2.z);
         let k3 = Vector3::from(p.k3);
         let alpha3 = -k3.component_mul(&e2) + r_theta_dot;
-        let psi = euler::body_rates_to_euler_rates(&rpy);
+        // One sin/cos of roll and pitch for Ψ, Ψ⁻¹ and Ψ̇.
+        let trig = euler::EulerTrig::new(&rpy);
+        let psi = trig.body_rates_to_euler_rates();
         let rpy_dot = psi * s.rates_body;
         let eta2 = rpy_dot - alpha3;
         let alpha3_dot = self.d_alpha3.update(dt, alpha3);
         let k4 = Vector3::from(p.k4);
-        let psi_inv = euler::euler_rates_to_body_rates(&rpy);
+        let psi_inv = trig.euler_rates_to_body_rates();
         let torque_body = inertia
             * (psi_inv
-                * (-k4.component_mul(&eta2) + alpha3_dot - psi_dot(&rpy, &rpy_dot) * s.rates_body))
+                * (-k4.component_mul(&eta2) + alpha3_dot
+                    - trig.body_rates_to_euler_rates_dot(&rpy_dot) * s.rates_body))
             - inertia * d_hat_a;
 
         self.out.d_hat_p = d_hat_p;
@@ -442,7 +445,8 @@ mod tests {
         let fd = (euler::body_rates_to_euler_rates(&(rpy + rate * h))
             - euler::body_rates_to_euler_rates(&(rpy - rate * h)))
             / (2.0 * h);
-        assert!((fd - psi_dot(&rpy, &rate)).norm() < 1e-8);
+        let exact = euler::EulerTrig::new(&rpy).body_rates_to_euler_rates_dot(&rate);
+        assert!((fd - exact).norm() < 1e-8);
     }
 
     #[test]

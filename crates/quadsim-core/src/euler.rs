@@ -17,54 +17,182 @@ pub fn quaternion_from_rpy(rpy: &Vector3<f64>) -> UnitQuaternion<f64> {
 
 /// `Ψ(Θ)`: maps body rates (rad/s) to Euler-angle rates `Θ̇` (rad/s). Singular at `θ = ±π/2`.
 pub fn body_rates_to_euler_rates(rpy: &Vector3<f64>) -> Matrix3<f64> {
-    let (sphi, cphi) = rpy.x.sin_cos();
-    let (sth, cth) = rpy.y.sin_cos();
-    let tth = sth / cth;
-    Matrix3::new(
-        1.0,
-        tth * sphi,
-        tth * cphi,
-        0.0,
-        cphi,
-        -sphi,
-        0.0,
-        sphi / cth,
-        cphi / cth,
-    )
+    EulerTrig::new(rpy).body_rates_to_euler_rates()
 }
 
 /// `Ψ(Θ)⁻¹`: maps Euler-angle rates to body rates. Defined for every attitude.
 pub fn euler_rates_to_body_rates(rpy: &Vector3<f64>) -> Matrix3<f64> {
-    let (sphi, cphi) = rpy.x.sin_cos();
-    let (sth, cth) = rpy.y.sin_cos();
-    Matrix3::new(
-        1.0,
-        0.0,
-        -sth,
-        0.0,
-        cphi,
-        sphi * cth,
-        0.0,
-        -sphi,
-        cphi * cth,
-    )
+    EulerTrig::new(rpy).euler_rates_to_body_rates()
 }
 
 /// `Φ(Θ)`: the body z axis expressed in the world frame (the thrust direction of model (1)).
 pub fn thrust_direction_world(rpy: &Vector3<f64>) -> Vector3<f64> {
-    let (sphi, cphi) = rpy.x.sin_cos();
-    let (sth, cth) = rpy.y.sin_cos();
-    let (spsi, cpsi) = rpy.z.sin_cos();
-    Vector3::new(
-        cpsi * sth * cphi + spsi * sphi,
-        spsi * sth * cphi - cpsi * sphi,
-        cth * cphi,
-    )
+    EulerTrig::new(rpy).thrust_direction_world()
+}
+
+/// The sines and cosines of `Θ = [φ, θ, ψ]`, computed once for the several matrices of model (1)
+/// that one attitude needs (its integrator evaluates them four times per step).
+#[derive(Debug, Clone, Copy)]
+pub struct EulerTrig {
+    sphi: f64,
+    cphi: f64,
+    sth: f64,
+    cth: f64,
+    spsi: f64,
+    cpsi: f64,
+}
+
+impl EulerTrig {
+    /// The sines and cosines of roll, pitch, yaw (rad).
+    pub fn new(rpy: &Vector3<f64>) -> Self {
+        let (sphi, cphi) = rpy.x.sin_cos();
+        let (sth, cth) = rpy.y.sin_cos();
+        let (spsi, cpsi) = rpy.z.sin_cos();
+        Self {
+            sphi,
+            cphi,
+            sth,
+            cth,
+            spsi,
+            cpsi,
+        }
+    }
+
+    /// `Φ(Θ)`, the body z axis in the world frame.
+    pub fn thrust_direction_world(&self) -> Vector3<f64> {
+        let Self {
+            sphi,
+            cphi,
+            sth,
+            cth,
+            spsi,
+            cpsi,
+        } = *self;
+        Vector3::new(
+            cpsi * sth * cphi + spsi * sphi,
+            spsi * sth * cphi - cpsi * sphi,
+            cth * cphi,
+        )
+    }
+
+    /// `Ψ(Θ)`, body rates to Euler-angle rates.
+    pub fn body_rates_to_euler_rates(&self) -> Matrix3<f64> {
+        let Self {
+            sphi,
+            cphi,
+            sth,
+            cth,
+            ..
+        } = *self;
+        let tth = sth / cth;
+        Matrix3::new(
+            1.0,
+            tth * sphi,
+            tth * cphi,
+            0.0,
+            cphi,
+            -sphi,
+            0.0,
+            sphi / cth,
+            cphi / cth,
+        )
+    }
+
+    /// `Ψ(Θ)⁻¹`, Euler-angle rates to body rates.
+    pub fn euler_rates_to_body_rates(&self) -> Matrix3<f64> {
+        let Self {
+            sphi,
+            cphi,
+            sth,
+            cth,
+            ..
+        } = *self;
+        Matrix3::new(
+            1.0,
+            0.0,
+            -sth,
+            0.0,
+            cphi,
+            sphi * cth,
+            0.0,
+            -sphi,
+            cphi * cth,
+        )
+    }
+
+    /// `Ψ̇(Θ, Θ̇)`: the time derivative of `Ψ(Θ)` along the Euler-angle rates `rpy_dot`.
+    pub fn body_rates_to_euler_rates_dot(&self, rpy_dot: &Vector3<f64>) -> Matrix3<f64> {
+        let Self {
+            sphi,
+            cphi,
+            sth,
+            cth,
+            ..
+        } = *self;
+        let tth = sth / cth;
+        let sec2 = 1.0 / (cth * cth);
+        let d_phi = Matrix3::new(
+            0.0,
+            tth * cphi,
+            -tth * sphi,
+            0.0,
+            -sphi,
+            -cphi,
+            0.0,
+            cphi / cth,
+            -sphi / cth,
+        );
+        let d_theta = Matrix3::new(
+            0.0,
+            sphi * sec2,
+            cphi * sec2,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            sphi * sth * sec2,
+            cphi * sth * sec2,
+        );
+        d_phi * rpy_dot.x + d_theta * rpy_dot.y
+    }
+
+    /// The body-to-world rotation matrix `R = Rz(ψ) Ry(θ) Rx(φ)` (its third column is `Φ`).
+    pub fn rotation_world_from_body(&self) -> Matrix3<f64> {
+        let Self {
+            sphi,
+            cphi,
+            sth,
+            cth,
+            spsi,
+            cpsi,
+        } = *self;
+        Matrix3::new(
+            cpsi * cth,
+            cpsi * sth * sphi - spsi * cphi,
+            cpsi * sth * cphi + spsi * sphi,
+            spsi * cth,
+            spsi * sth * sphi + cpsi * cphi,
+            spsi * sth * cphi - cpsi * sphi,
+            -sth,
+            cth * sphi,
+            cth * cphi,
+        )
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_trig_rotation_is_the_quaternion_of_the_same_angles() {
+        let rpy = Vector3::new(0.4, -0.3, 2.2);
+        let trig = EulerTrig::new(&rpy);
+        let r = trig.rotation_world_from_body();
+        let q = quaternion_from_rpy(&rpy).to_rotation_matrix().into_inner();
+        assert!((r - q).norm() < 1e-15, "{r} vs {q}");
+        assert!((r.column(2) - trig.thrust_direction_world()).norm() < 1e-15);
+    }
 
     #[test]
     fn rpy_round_trips() {

@@ -35,6 +35,17 @@ impl Drag {
         attitude * (-mass_kg * self.linear_per_s.component_mul(&airspeed_body))
     }
 
+    /// [`Drag::force_world`] with the attitude as its body-to-world rotation matrix `R`.
+    pub fn force_world_rotated(
+        &self,
+        mass_kg: f64,
+        rotation_world_from_body: &Matrix3<f64>,
+        airspeed_world: &Vector3<f64>,
+    ) -> Vector3<f64> {
+        let airspeed_body = rotation_world_from_body.tr_mul(airspeed_world);
+        rotation_world_from_body * (-mass_kg * self.linear_per_s.component_mul(&airspeed_body))
+    }
+
     /// Drag torque in the body frame, N·m.
     pub fn torque_body(
         &self,

@@ -88,10 +88,15 @@ impl ModelBackend {
         torque_body: &Vector3<f64>,
         forces: &ExternalForces,
     ) -> Derivative {
-        let attitude = euler::quaternion_from_rpy(rpy);
+        // One sin/cos of each angle for the rotation, Φ and Ψ of this evaluation.
+        let trig = euler::EulerTrig::new(rpy);
+        let rotation = trig.rotation_world_from_body();
         let airspeed = v - forces.wind_world;
-        let drag_force = self.drag.force_world(self.mass_kg, &attitude, &airspeed);
-        let acceleration = euler::thrust_direction_world(rpy) * (thrust_n / self.mass_kg)
+        let drag_force = self
+            .drag
+            .force_world_rotated(self.mass_kg, &rotation, &airspeed);
+        let thrust_direction = rotation.column(2).into_owned();
+        let acceleration = thrust_direction * (thrust_n / self.mass_kg)
             - Vector3::new(0.0, 0.0, self.gravity)
             + (drag_force + forces.disturbance.force_world) / self.mass_kg;
         let mut torque = torque_body
@@ -103,7 +108,7 @@ impl ModelBackend {
         Derivative {
             p: *v,
             v: acceleration,
-            rpy: euler::body_rates_to_euler_rates(rpy) * omega,
+            rpy: trig.body_rates_to_euler_rates() * omega,
             omega: self.inertia_inv * torque,
         }
     }
