@@ -1,7 +1,7 @@
 //! One update of each controller (`FunnelController` with both UIO updates, the geometric baseline,
 //! the sliding-mode controller with both sliding-mode observers) and of each observer (UIO position
-//! and attitude, SMO, RBFNN), on inputs of the paper's Case 1; and one closed-loop physics step of
-//! Case 1 on both backends.
+//! and attitude, SMO, RBFNN), on inputs of the paper's Case 1. (Whole physics steps: the
+//! `physics_step` bench.)
 
 use std::hint::black_box;
 
@@ -16,9 +16,7 @@ use quadsim::core::Observer;
 use quadsim::core::{
     AppliedInput, ControlInput, Controller, Measurement, RotorVec, Trajectory, VehicleState, euler,
 };
-use quadsim::sim::BackendKind;
 use quadsim::trajectory::PaperReference;
-use quadsim::world::Scenario;
 
 fn controller_update(c: &mut Criterion) {
     let params = quadsim::core::VehicleParams::rigid_body(
@@ -84,28 +82,6 @@ fn controller_update(c: &mut Criterion) {
         });
     }
     group.finish();
-
-    let mut s = Scenario::load(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/worlds/paper_case1.toml"
-    ))
-    .unwrap();
-    s.set_backend(BackendKind::Model);
-    s.config.duration_s = 1.0e5;
-    let mut sim = s.simulation().unwrap();
-    c.bench_function("physics_step/paper_case1/closed_loop_model", |b| {
-        b.iter(|| black_box(sim.step()))
-    });
-    let mut s = Scenario::load(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/worlds/paper_case1.toml"
-    ))
-    .unwrap();
-    s.config.duration_s = 1.0e5;
-    let mut sim = s.simulation().unwrap();
-    c.bench_function("physics_step/paper_case1/closed_loop_rapier", |b| {
-        b.iter(|| black_box(sim.step()))
-    });
 }
 
 criterion_group!(benches, controller_update);
