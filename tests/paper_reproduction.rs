@@ -112,6 +112,55 @@ fn the_uio_estimates_the_lumped_disturbance_within_5_percent() {
     }
 }
 
+/// Why `attitude_psi` misses 5 % on the model backend: not the implementation. Theorem 1's error
+/// dynamics `D̃̇ = −D̃/τ₂ + Ḋ` are those of an ideal first-order lag of the truth; applied to the
+/// recorded true `D_a` it gives the error any UIO with `τ₂ = 0.01 s` must have on this flight.
+/// quadsim's discrete UIO sits between that ideal lag and the same lag one sample later (a sampled
+/// observer sees `D` only through the step that just ended), and for ψ the ideal lag alone is over
+/// 5 %: the yaw-rate spike at t = 9 s (ω_z ≈ 38 rad/s within 25 ms, from the Euler-rate coupling of
+/// the −87° roll the ideal actuators fly) is faster than τ₂.
+#[test]
+fn the_attitude_uio_is_at_theorem_1s_limit_on_the_model_backend() {
+    let s = scenario("paper_case1.toml", BackendKind::Model);
+    let (_, _, rec) = fly(&s);
+    let dt = 1.0 / s.config.physics_rate_hz;
+    let tau = 0.01;
+    let a = (-dt / tau).exp();
+    let after_1s: Vec<usize> = (0..rec.len()).filter(|&k| rec.time_s[k] >= 1.0).collect();
+    let rms = |v: &dyn Fn(usize) -> f64| {
+        (after_1s.iter().map(|&k| v(k).powi(2)).sum::<f64>() / after_1s.len() as f64).sqrt()
+    };
+    for (axis, name) in ["d_hat_a_x", "d_hat_a_y", "d_hat_a_z"].iter().enumerate() {
+        let truth: Vec<f64> = rec
+            .lumped_angular_acceleration_body
+            .iter()
+            .map(|d| d[axis])
+            .collect();
+        let estimate = rec.telemetry(name).unwrap();
+        let mut lag = vec![0.0; truth.len()];
+        for k in 1..truth.len() {
+            lag[k] = a * lag[k - 1] + (1.0 - a) * truth[k];
+        }
+        let true_rms = rms(&|k| truth[k]);
+        let actual = rms(&|k| estimate[k] - truth[k]) / true_rms;
+        let ideal = rms(&|k| lag[k] - truth[k]) / true_rms;
+        let ideal_one_sample_late = rms(&|k| lag[k - 1] - truth[k]) / true_rms;
+        println!(
+            "axis {axis}: UIO {:.2} %, ideal first-order lag {:.2} %, one sample late {:.2} %",
+            100.0 * actual,
+            100.0 * ideal,
+            100.0 * ideal_one_sample_late
+        );
+        assert!(
+            actual <= ideal_one_sample_late && actual >= 0.95 * ideal,
+            "axis {axis}: {actual} against [{ideal}, {ideal_one_sample_late}]"
+        );
+        if axis == 2 {
+            assert!(ideal > 0.05, "the ψ bound is {ideal}");
+        }
+    }
+}
+
 #[test]
 fn fig5_every_start_converges_within_the_appointed_time() {
     let base = scenario("paper_fig5.toml", BackendKind::Rapier);

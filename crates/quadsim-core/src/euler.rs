@@ -58,20 +58,14 @@ impl EulerTrig {
         }
     }
 
-    /// `Φ(Θ)`, the body z axis in the world frame.
+    /// `Φ(Θ)`, the body z axis in the world frame (the third column of
+    /// [`Self::rotation_world_from_body`]).
     pub fn thrust_direction_world(&self) -> Vector3<f64> {
-        let Self {
-            sphi,
-            cphi,
-            sth,
-            cth,
-            spsi,
-            cpsi,
-        } = *self;
+        let t = self;
         Vector3::new(
-            cpsi * sth * cphi + spsi * sphi,
-            spsi * sth * cphi - cpsi * sphi,
-            cth * cphi,
+            t.cpsi * t.sth * t.cphi + t.spsi * t.sphi,
+            t.spsi * t.sth * t.cphi - t.cpsi * t.sphi,
+            t.cth * t.cphi,
         )
     }
 
@@ -158,24 +152,18 @@ impl EulerTrig {
 
     /// The body-to-world rotation matrix `R = Rz(ψ) Ry(θ) Rx(φ)` (its third column is `Φ`).
     pub fn rotation_world_from_body(&self) -> Matrix3<f64> {
-        let Self {
-            sphi,
-            cphi,
-            sth,
-            cth,
-            spsi,
-            cpsi,
-        } = *self;
+        let t = self;
+        let phi = self.thrust_direction_world();
         Matrix3::new(
-            cpsi * cth,
-            cpsi * sth * sphi - spsi * cphi,
-            cpsi * sth * cphi + spsi * sphi,
-            spsi * cth,
-            spsi * sth * sphi + cpsi * cphi,
-            spsi * sth * cphi - cpsi * sphi,
-            -sth,
-            cth * sphi,
-            cth * cphi,
+            t.cpsi * t.cth,
+            t.cpsi * t.sth * t.sphi - t.spsi * t.cphi,
+            phi.x,
+            t.spsi * t.cth,
+            t.spsi * t.sth * t.sphi + t.cpsi * t.cphi,
+            phi.y,
+            -t.sth,
+            t.cth * t.sphi,
+            phi.z,
         )
     }
 }

@@ -31,8 +31,11 @@ impl Drag {
         attitude: &UnitQuaternion<f64>,
         airspeed_world: &Vector3<f64>,
     ) -> Vector3<f64> {
-        let airspeed_body = attitude.inverse_transform_vector(airspeed_world);
-        attitude * (-mass_kg * self.linear_per_s.component_mul(&airspeed_body))
+        self.force_world_rotated(
+            mass_kg,
+            attitude.to_rotation_matrix().matrix(),
+            airspeed_world,
+        )
     }
 
     /// [`Drag::force_world`] with the attitude as its body-to-world rotation matrix `R`.
