@@ -8,10 +8,10 @@ use std::time::Instant;
 use anyhow::Context;
 use clap::Args;
 use nalgebra::Vector3;
-use quadsim_core::{LogSink, NullSink};
+use quadsim_core::{LogSink, NullSink, Wrench};
 use quadsim_log::Recording;
 use quadsim_mcap::{McapOptions, McapSink, RunInfo};
-use quadsim_sim::{BackendKind, RapierBackend, StepStatus};
+use quadsim_sim::{BackendKind, ExternalForces, RapierBackend, StepStatus};
 use quadsim_world::Scenario;
 use serde::Serialize;
 
@@ -61,6 +61,50 @@ fn time_run(
     Ok((n, start.elapsed().as_secs_f64()))
 }
 
+/// Flies `steps` closed-loop steps on rapier into a recording, then times rapier stepping a fresh
+/// body with the recorded forces alone. Fails if the replay leaves the recorded path.
+fn replay_closed_loop(base: &Scenario, steps: u64) -> Result<(u64, f64), Failure> {
+    let mut scenario = base.clone();
+    scenario.set_backend(BackendKind::Rapier);
+    let mut rec = Recording::with_capacity(steps as usize + 1);
+    time_run(&scenario, steps, &mut rec)?;
+    // Record k holds the state at the start of step k and the forces of step k.
+    let replayed = rec.len().saturating_sub(1);
+    let forces: Vec<ExternalForces> = (0..replayed)
+        .map(|k| ExternalForces {
+            rotor_thrusts_n: rec.rotor_thrusts_n[k],
+            disturbance: Wrench {
+                force_world: rec.disturbance_force_world[k],
+                torque_body: rec.disturbance_torque_body[k],
+            },
+            wind_world: scenario.config.wind_world,
+        })
+        .collect();
+    let dt = 1.0 / scenario.config.physics_rate_hz;
+    let mut replay = RapierBackend::new(&scenario.model, &scenario.config.initial_state, dt);
+    replay
+        .add_obstacles(scenario.obstacles())
+        .map_err(|(o, m)| Failure::bad_input(anyhow::anyhow!("obstacle {o}: {m}")))?;
+    let start = Instant::now();
+    for f in &forces {
+        replay.step(f);
+    }
+    let secs = start.elapsed().as_secs_f64();
+    let end = replay.state().position_world;
+    let recorded = rec.position_world[replayed];
+    if end
+        .iter()
+        .zip(recorded.iter())
+        .any(|(a, b)| a.to_bits() != b.to_bits())
+    {
+        return Err(Failure::from(anyhow::anyhow!(
+            "{}: the replayed rapier step left the closed loop's path ({end:?} against {recorded:?})",
+            scenario.name
+        )));
+    }
+    Ok((replayed as u64, secs))
+}
+
 pub(crate) fn bench(args: &BenchArgs) -> Result<(), Failure> {
     let mut rows = Vec::new();
     for path in &args.worlds {
@@ -94,6 +138,18 @@ pub(crate) fn bench(args: &BenchArgs) -> Result<(), Failure> {
             "bare rapier step",
             steps,
             start.elapsed().as_secs_f64(),
+        );
+        // The rapier step along the closed loop's own path: the external forces the closed loop
+        // applied, replayed step by step on a fresh body with nothing else (no controller, no
+        // observers, no sensing, no contact checks). A moving body costs rapier more than a
+        // hovering one (broad phase, pairs near obstacles), so this is the fair "bare" figure for
+        // the closed loop's motion; the replay must retrace the recorded path bit for bit.
+        let (n, secs) = replay_closed_loop(&base, steps)?;
+        push(
+            "rapier",
+            "rapier step + forces, replaying the closed loop",
+            n,
+            secs,
         );
         for backend in [BackendKind::Rapier, BackendKind::Model] {
             let mut s = base.clone();
@@ -133,12 +189,12 @@ pub(crate) fn bench(args: &BenchArgs) -> Result<(), Failure> {
         return Ok(());
     }
     println!(
-        "{:<18} {:<8} {:<40} {:>8} {:>10} {:>10}",
+        "{:<18} {:<8} {:<50} {:>8} {:>10} {:>10}",
         "world", "backend", "what", "steps", "µs/step", "× real"
     );
     for r in &rows {
         println!(
-            "{:<18} {:<8} {:<40} {:>8} {:>10.3} {:>10.0}",
+            "{:<18} {:<8} {:<50} {:>8} {:>10.3} {:>10.0}",
             r.world, r.backend, r.what, r.steps, r.us_per_step, r.real_time_factor
         );
     }

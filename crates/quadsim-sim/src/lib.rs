@@ -27,6 +27,7 @@ mod obstacle;
 mod obstacle_world;
 mod outcome;
 mod rapier_backend;
+mod ray_cylinder;
 mod simulation;
 mod surroundings;
 

@@ -3,18 +3,30 @@
 
 use nalgebra::Vector3;
 use rapier3d_f64::parry::bounding_volume::Aabb;
-use rapier3d_f64::parry::query::{self, Ray, RayCast};
+use rapier3d_f64::parry::partitioning::{Bvh, BvhBuildStrategy};
+use rapier3d_f64::parry::query::{self, Ray};
 use rapier3d_f64::prelude::{Pose, SharedShape};
 
 use crate::Obstacle;
 use crate::convert::{from_glam, to_glam};
+use crate::ray_cylinder::cast_local_ray_on_cylinder;
 
 /// Obstacles as parry shapes in world poses.
 #[derive(Clone)]
 pub struct ObstacleWorld {
     entries: Vec<(SharedShape, Pose)>,
     aabbs: Vec<Aabb>,
+    /// The bounded obstacles' boxes in a tree, for the range finder's rays (leaf `k` is entry
+    /// `bounded[k]`).
+    bvh: Bvh,
+    bounded: Vec<usize>,
+    /// Obstacles without a finite box (the ground's half-space): cast one by one.
+    unbounded: Vec<usize>,
 }
+
+/// Boxes wider than this (m) are left out of the ray tree: a half-space's box spans ±10³⁰⁰, which
+/// would swamp the tree's surface-area heuristic.
+const UNBOUNDED_EXTENT_M: f64 = 1.0e9;
 
 impl std::fmt::Debug for ObstacleWorld {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -31,8 +43,20 @@ impl ObstacleWorld {
             .iter()
             .map(|o| o.parry_shape().map_err(|e| (o.name.clone(), e)))
             .collect::<Result<Vec<_>, _>>()?;
-        let aabbs = entries.iter().map(|(s, p)| s.compute_aabb(p)).collect();
-        Ok(Self { entries, aabbs })
+        let aabbs: Vec<Aabb> = entries.iter().map(|(s, p)| s.compute_aabb(p)).collect();
+        let (bounded, unbounded): (Vec<usize>, Vec<usize>) = (0..aabbs.len()).partition(|&i| {
+            let extents = aabbs[i].extents();
+            extents.is_finite() && extents.max_element() < UNBOUNDED_EXTENT_M
+        });
+        let leaves: Vec<Aabb> = bounded.iter().map(|&i| aabbs[i]).collect();
+        let bvh = Bvh::from_leaves(BvhBuildStrategy::Binned, &leaves);
+        Ok(Self {
+            entries,
+            aabbs,
+            bvh,
+            bounded,
+            unbounded,
+        })
     }
 
     /// Number of obstacles.
@@ -91,7 +115,8 @@ impl ObstacleWorld {
     }
 
     /// Length along the ray from `origin_world` in `direction_world` (unit) to the nearest
-    /// obstacle, capped at `max_range_m`.
+    /// obstacle, capped at `max_range_m`. Cylinders are cast in closed form
+    /// ([`crate::ray_cylinder`]), the other shapes by parry.
     pub fn cast_ray(
         &self,
         origin_world: &Vector3<f64>,
@@ -100,16 +125,100 @@ impl ObstacleWorld {
     ) -> f64 {
         let ray = Ray::new(to_glam(origin_world), to_glam(direction_world));
         let mut best = max_range_m;
-        for ((s, p), aabb) in self.entries.iter().zip(&self.aabbs) {
-            // Broad phase: a ray that misses the box (or meets it beyond the best hit so far)
-            // cannot hit the shape any nearer.
-            if aabb.cast_local_ray(&ray, best, true).is_none() {
-                continue;
-            }
-            if let Some(toi) = s.cast_ray(p, &ray, best, true) {
+        for &i in &self.unbounded {
+            if let Some(toi) = self.cast_ray_on(i, &ray, best) {
                 best = best.min(toi);
             }
         }
+        // The tree visits boxes nearest first and skips those beyond the best hit so far.
+        if let Some((_, toi)) = self.bvh.cast_ray(&ray, best, |leaf, best_so_far| {
+            self.cast_ray_on(self.bounded[leaf as usize], &ray, best_so_far)
+        }) {
+            best = best.min(toi);
+        }
         best
+    }
+
+    /// Time of impact of `ray` on obstacle `i` within `max_toi` (solid: 0 from inside).
+    fn cast_ray_on(&self, i: usize, ray: &Ray, max_toi: f64) -> Option<f64> {
+        let (s, p) = &self.entries[i];
+        match s.as_cylinder() {
+            Some(cylinder) => {
+                let local = Ray::new(
+                    p.inverse_transform_point(ray.origin),
+                    p.inverse_transform_vector(ray.dir),
+                );
+                cast_local_ray_on_cylinder(cylinder, &local, max_toi)
+            }
+            None => s.cast_ray(p, ray, max_toi, true),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ObstacleShape;
+    use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+    use proptest::prelude::*;
+
+    /// The ground and a grid of tilted cylinders, boxes and capsules.
+    fn course() -> Vec<Obstacle> {
+        let mut obstacles = vec![Obstacle {
+            name: "ground".into(),
+            pose_world: Isometry3::identity(),
+            shape: ObstacleShape::Ground,
+            friction: 0.5,
+            restitution: 0.0,
+        }];
+        for k in 0..40 {
+            let (x, y) = ((k % 8) as f64 * 2.0 - 7.0, (k / 8) as f64 * 2.5 - 5.0);
+            let shape = match k % 4 {
+                0 | 1 => ObstacleShape::Cylinder {
+                    radius: 0.2 + 0.05 * (k % 3) as f64,
+                    half_length: 1.0 + 0.5 * (k % 5) as f64,
+                },
+                2 => ObstacleShape::Box {
+                    half_extents: [0.3, 0.4, 0.8],
+                },
+                _ => ObstacleShape::Capsule {
+                    radius: 0.3,
+                    half_length: 0.6,
+                },
+            };
+            let tilt = UnitQuaternion::from_euler_angles(0.1 * (k % 3) as f64, 0.2, 0.3 * k as f64);
+            obstacles.push(Obstacle {
+                name: format!("o{k}"),
+                pose_world: Isometry3::from_parts(Translation3::new(x, y, 1.5), tilt),
+                shape,
+                friction: 0.5,
+                restitution: 0.0,
+            });
+        }
+        obstacles
+    }
+
+    proptest! {
+        /// The tree and the closed-form cylinders give the nearest hit of a brute-force parry cast
+        /// over every obstacle.
+        #[test]
+        fn rays_match_a_brute_force_cast(
+            o in prop::array::uniform3(-9.0..9.0f64),
+            d in prop::array::uniform3(-1.0..1.0f64),
+        ) {
+            let direction = Vector3::from(d);
+            prop_assume!(direction.norm() > 1e-3);
+            let direction = direction.normalize();
+            let origin = Vector3::new(o[0], o[1], o[2].abs() * 0.4 + 0.05);
+            let world = ObstacleWorld::new(&course()).unwrap();
+            let ours = world.cast_ray(&origin, &direction, 15.0);
+            let ray = Ray::new(to_glam(&origin), to_glam(&direction));
+            let brute = world
+                .entries
+                .iter()
+                .filter_map(|(s, p)| s.cast_ray(p, &ray, 15.0, true))
+                .fold(15.0, f64::min);
+            prop_assert!((ours - brute).abs() < 1e-6, "{ours} vs {brute}");
+        }
     }
 }

@@ -3,7 +3,7 @@ use quadsim_core::{AppliedInput, Measurement, Observer, VehicleParams};
 
 use super::known_input::position_known_acceleration;
 
-use crate::filter::{lag_held_input, lag_linear_input};
+use crate::filter::FirstOrderLag;
 
 /// Which part of the dynamics an [`UnknownInputObserver`] watches.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -38,6 +38,8 @@ pub enum ObserverLevel {
 pub struct UnknownInputObserver {
     level: ObserverLevel,
     tau_s: f64,
+    /// The coefficients of both filters (the same `τ`).
+    lag: FirstOrderLag,
     mass_kg: f64,
     gravity: f64,
     inertia_inv: Matrix3<f64>,
@@ -58,6 +60,7 @@ impl UnknownInputObserver {
         Self {
             level,
             tau_s,
+            lag: FirstOrderLag::new(tau_s),
             mass_kg: 1.0,
             gravity: quadsim_core::STANDARD_GRAVITY_M_S2,
             inertia_inv: Matrix3::identity(),
@@ -128,14 +131,10 @@ impl Observer for UnknownInputObserver {
     ) -> Vector3<f64> {
         let x = self.signal(measurement);
         let u = self.known_acceleration(measurement, applied);
-        self.signal_filtered = lag_linear_input(
-            self.signal_filtered,
-            self.previous_signal,
-            x,
-            dt_s,
-            self.tau_s,
-        );
-        self.input_filtered = lag_held_input(self.input_filtered, u, dt_s, self.tau_s);
+        self.signal_filtered =
+            self.lag
+                .linear_input(self.signal_filtered, self.previous_signal, x, dt_s);
+        self.input_filtered = self.lag.held_input(self.input_filtered, u, dt_s);
         self.previous_signal = x;
         self.estimate = (x - self.signal_filtered) / self.tau_s - self.input_filtered;
         self.estimate
