@@ -1,9 +1,9 @@
 //! One physics step, bare rapier step against the closed loop, in three worlds: hover (geometric
 //! controller), the paper's Case 1 (funnel controller, both UIOs, the Table 1 disturbances) and
 //! the forest (61 obstacles, a four-beam range finder). The bare step is rapier's step of the same
-//! world with the body held up by a constant force (among the world's obstacles); the closed loop
-//! is everything: controller, mixer, motors, forces, disturbances, contacts, range finder, rapier
-//! step; and the closed loop on the model backend.
+//! world with the body held up by a constant force set anew every step (among the world's
+//! obstacles); the closed loop is everything: controller, mixer, motors, forces, disturbances,
+//! contacts, range finder, rapier step; and the closed loop on the model backend.
 
 use std::hint::black_box;
 
@@ -31,9 +31,13 @@ fn physics_step(c: &mut Criterion) {
         bare.add_obstacles(s.obstacles())
             .expect("the world's obstacles build");
         let weight = nalgebra::Vector3::new(0.0, 0.0, s.model.mass_kg() * s.model.gravity_m_s2);
-        bare.hold_force_world(&weight);
+        // The force is set anew every step, as the closed loop does: a body whose forces change
+        // is a modified body to rapier (about 0.4 µs more per step than one left alone).
         group.bench_function("bare_rapier_step", |b| {
-            b.iter(|| black_box(&mut bare).step_bare())
+            b.iter(|| {
+                bare.hold_force_world(&weight);
+                black_box(&mut bare).step_bare()
+            })
         });
 
         for backend in [BackendKind::Rapier, BackendKind::Model] {
