@@ -133,13 +133,18 @@ impl Fleet {
             }
         }
         for m in &mut self.members {
-            let rb = &mut self.world.bodies[m.body];
             if m.running {
                 let shared = m.sim.shared_body().expect("fleet runs are shared");
+                // Forces only: see `RapierBackend::step`.
+                let rb = self
+                    .world
+                    .bodies
+                    .get_mut_forces_untracked(m.body)
+                    .expect("a fleet's bodies stay in its world");
                 m.forces.apply(rb, &shared.forces);
-            } else if rb.is_enabled() {
+            } else if self.world.bodies[m.body].is_enabled() {
                 // An ended run's vehicle leaves the world's work.
-                rb.set_enabled(false);
+                self.world.bodies[m.body].set_enabled(false);
             }
         }
         self.world.step();
