@@ -69,15 +69,14 @@ impl EulerTrig {
         )
     }
 
+    /// `(sin φ, cos φ, sin θ, cos θ)`: all that `Ψ`, `Ψ⁻¹` and `Ψ̇` need.
+    fn roll_pitch(&self) -> (f64, f64, f64, f64) {
+        (self.sphi, self.cphi, self.sth, self.cth)
+    }
+
     /// `Ψ(Θ)`, body rates to Euler-angle rates.
     pub fn body_rates_to_euler_rates(&self) -> Matrix3<f64> {
-        let Self {
-            sphi,
-            cphi,
-            sth,
-            cth,
-            ..
-        } = *self;
+        let (sphi, cphi, sth, cth) = self.roll_pitch();
         let tth = sth / cth;
         Matrix3::new(
             1.0,
@@ -94,13 +93,7 @@ impl EulerTrig {
 
     /// `Ψ(Θ)⁻¹`, Euler-angle rates to body rates.
     pub fn euler_rates_to_body_rates(&self) -> Matrix3<f64> {
-        let Self {
-            sphi,
-            cphi,
-            sth,
-            cth,
-            ..
-        } = *self;
+        let (sphi, cphi, sth, cth) = self.roll_pitch();
         Matrix3::new(
             1.0,
             0.0,
@@ -116,13 +109,7 @@ impl EulerTrig {
 
     /// `Ψ̇(Θ, Θ̇)`: the time derivative of `Ψ(Θ)` along the Euler-angle rates `rpy_dot`.
     pub fn body_rates_to_euler_rates_dot(&self, rpy_dot: &Vector3<f64>) -> Matrix3<f64> {
-        let Self {
-            sphi,
-            cphi,
-            sth,
-            cth,
-            ..
-        } = *self;
+        let (sphi, cphi, sth, cth) = self.roll_pitch();
         let tth = sth / cth;
         let sec2 = 1.0 / (cth * cth);
         let d_phi = Matrix3::new(
