@@ -18,7 +18,7 @@ fn rows(label: &str, values: &[f64; 3], published: Option<[f64; 3]>) {
 pub(crate) enum PaperColumn {
     /// The proposed method (the funnel controller).
     Proposed,
-    /// The continuous sliding-mode controller of ref. [43].
+    /// The continuous sliding-mode controller of ref. \[43\].
     Csmc,
 }
 

@@ -79,7 +79,7 @@ struct Outputs {
     torque_body: Vector3<f64>,
 }
 
-/// The paper's Case 2 comparator (ref. [43]): a continuous terminal sliding-mode controller with
+/// The paper's Case 2 comparator (ref. \[43\]): a continuous terminal sliding-mode controller with
 /// sliding-mode disturbance observers, per axis (spec §6, with the §8 surface):
 ///
 /// ```text

@@ -116,7 +116,7 @@ impl ObstacleWorld {
 
     /// Length along the ray from `origin_world` in `direction_world` (unit) to the nearest
     /// obstacle, capped at `max_range_m`. Cylinders are cast in closed form
-    /// ([`crate::ray_cylinder`]), the other shapes by parry.
+    /// (`ray_cylinder.rs`), the other shapes by parry.
     pub fn cast_ray(
         &self,
         origin_world: &Vector3<f64>,

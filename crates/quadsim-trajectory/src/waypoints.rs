@@ -266,7 +266,7 @@ impl Waypoints {
     }
 
     /// Largest speed along the trajectory, m/s: each segment's speed sampled at
-    /// [`PEAK_SAMPLES`] points, then the best sample refined by golden-section search on its
+    /// 256 points (`PEAK_SAMPLES`), then the best sample refined by golden-section search on its
     /// bracket (the speed of a quintic is smooth and has few maxima per segment). The cost does
     /// not grow with the duration: a waypoint a kilometre away is as cheap as one a metre away.
     pub fn peak_speed(&self) -> f64 {

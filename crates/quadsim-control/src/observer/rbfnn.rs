@@ -36,7 +36,7 @@ impl Default for RbfnnParams {
 }
 
 /// An adaptive radial-basis-function network estimator of the position-level lumped disturbance,
-/// the paper's Case 3 comparator (ref. [44]; its design is not in the extracted text, so this is the
+/// the paper's Case 3 comparator (ref. \[44\]; its design is not in the extracted text, so this is the
 /// standard one the spec's §6 names):
 ///
 /// ```text

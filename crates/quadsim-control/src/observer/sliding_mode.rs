@@ -21,7 +21,7 @@ impl Default for SmoGains {
     }
 }
 
-/// The sliding-mode observer (51)–(52) of the paper's Case 2 (ref. [43]), position level, per axis
+/// The sliding-mode observer (51)–(52) of the paper's Case 2 (ref. \[43\]), position level, per axis
 /// on the position error `p̃ = p − p̂` (spec §6):
 ///
 /// ```text
