@@ -1,4 +1,4 @@
-//! `quadsim run` end to end: the binary, its JSON, its exit codes.
+//! The `quadsim` binary end to end (`run`, `check`, `bench`): its JSON, its exit codes.
 
 mod common;
 
@@ -292,4 +292,54 @@ fn an_output_folder_that_cannot_be_made_is_refused_before_flying() {
         "{stderr}"
     );
     assert!(!stdout.contains("outcome"), "nothing was flown: {stdout}");
+}
+
+/// `quadsim bench --json`: one row per world, backend and measurement, every figure positive and
+/// finite, and the replay of the closed loop's forces (which the command checks bit for bit
+/// against the recorded path, failing otherwise) present for a free flight and for one that ends
+/// in a collision. No timing is asserted.
+#[test]
+fn bench_reports_every_measurement_as_json() {
+    let (code, stdout, stderr) = quadsim(&[
+        "bench",
+        "worlds/paper_case1.toml",
+        "worlds/crash.toml",
+        "--steps",
+        "2000",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let rows: Vec<serde_json::Value> = serde_json::from_str(&stdout).expect("a JSON array");
+    let expected = [
+        ("rapier", "bare rapier step"),
+        ("rapier", "rapier step + forces, replaying the closed loop"),
+        ("rapier", "closed loop, no logging"),
+        ("rapier", "closed loop, in-memory recording"),
+        ("rapier", "closed loop, MCAP (control rate, zstd)"),
+        ("model", "closed loop, no logging"),
+        ("model", "closed loop, in-memory recording"),
+        ("model", "closed loop, MCAP (control rate, zstd)"),
+    ];
+    for world in ["paper_case1", "crash"] {
+        for (backend, what) in expected {
+            let row = rows
+                .iter()
+                .find(|r| r["world"] == world && r["backend"] == backend && r["what"] == what)
+                .unwrap_or_else(|| panic!("no row {world} / {backend} / {what}: {stdout}"));
+            let us = row["us_per_step"].as_f64().unwrap();
+            let rtf = row["real_time_factor"].as_f64().unwrap();
+            assert!(
+                us.is_finite() && us > 0.0 && rtf.is_finite() && rtf > 0.0,
+                "{row}"
+            );
+            assert!(row["steps"].as_u64().unwrap() > 0, "{row}");
+        }
+    }
+    assert_eq!(rows.len(), 2 * expected.len());
+    // The crash world's run ends at the wall, before 2000 steps: the replay covers what was flown.
+    let replay = rows
+        .iter()
+        .find(|r| r["world"] == "crash" && r["what"].as_str().unwrap().contains("replaying"))
+        .unwrap();
+    assert!(replay["steps"].as_u64().unwrap() < 2000, "{replay}");
 }
