@@ -29,6 +29,11 @@ impl FirstOrderLag {
         }
     }
 
+    /// The time constant, s.
+    pub(crate) fn tau_s(&self) -> f64 {
+        self.tau_s
+    }
+
     fn at(&mut self, dt_s: f64) -> &Self {
         if dt_s != self.dt_s {
             let h = dt_s / self.tau_s;
@@ -72,7 +77,6 @@ impl FirstOrderLag {
 /// the first sample.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DirtyDerivative {
-    tau_s: f64,
     lag: FirstOrderLag,
     filtered: Vector3<f64>,
     previous: Vector3<f64>,
@@ -83,7 +87,6 @@ impl DirtyDerivative {
     /// A differentiator with time constant `tau_s` (s, > 0).
     pub fn new(tau_s: f64) -> Self {
         Self {
-            tau_s,
             lag: FirstOrderLag::new(tau_s),
             filtered: Vector3::zeros(),
             previous: Vector3::zeros(),
@@ -93,7 +96,7 @@ impl DirtyDerivative {
 
     /// The time constant, s.
     pub fn tau_s(&self) -> f64 {
-        self.tau_s
+        self.lag.tau_s()
     }
 
     /// Forgets the signal: the next sample starts it again.
@@ -111,7 +114,7 @@ impl DirtyDerivative {
         }
         self.filtered = self.lag.linear_input(self.filtered, self.previous, x, dt_s);
         self.previous = x;
-        (x - self.filtered) / self.tau_s
+        (x - self.filtered) / self.lag.tau_s()
     }
 }
 

@@ -3,7 +3,9 @@
 use quadsim_core::{LogSink, NullSink};
 use rapier3d_f64::prelude::*;
 
-use crate::rapier_backend::{BodyForces, body_state, vehicle_body, vehicle_colliders};
+use crate::rapier_backend::{
+    BodyForces, body_for_forces, body_state, vehicle_body, vehicle_colliders,
+};
 use crate::{RunSummary, SimError, Simulation, StepStatus};
 
 /// Runs that share one rapier world: each vehicle is a rigid body of the same world, stepped by
@@ -135,13 +137,10 @@ impl Fleet {
         for m in &mut self.members {
             if m.running {
                 let shared = m.sim.shared_body().expect("fleet runs are shared");
-                // Forces only: see `RapierBackend::step`.
-                let rb = self
-                    .world
-                    .bodies
-                    .get_mut_forces_untracked(m.body)
-                    .expect("a fleet's bodies stay in its world");
-                m.forces.apply(rb, &shared.forces);
+                m.forces.apply(
+                    body_for_forces(&mut self.world.bodies, m.body),
+                    &shared.forces,
+                );
             } else if self.world.bodies[m.body].is_enabled() {
                 // An ended run's vehicle leaves the world's work.
                 self.world.bodies[m.body].set_enabled(false);

@@ -79,6 +79,18 @@ impl BodyForces {
     }
 }
 
+/// A vehicle's body, for replacing its forces only: without marking it modified (quadsim's rapier
+/// patch, `RigidBodySet::get_mut_forces_untracked`), since a vehicle body never sleeps
+/// (`can_sleep(false)`) and rapier reads every awake body's forces at every step.
+pub(crate) fn body_for_forces(
+    bodies: &mut RigidBodySet,
+    handle: RigidBodyHandle,
+) -> &mut RigidBody {
+    bodies
+        .get_mut_forces_untracked(handle)
+        .expect("a vehicle's body stays in its world")
+}
+
 /// The state of a vehicle's body (position and velocity of the centre of mass).
 pub(crate) fn body_state(rb: &RigidBody) -> VehicleState {
     let attitude = rotation_from_glam(*rb.rotation());
@@ -199,21 +211,9 @@ impl RapierBackend {
     /// step anyway, and a body marked modified makes rapier rebuild its solver's layouts, about
     /// 0.4 µs a step for nothing.
     pub fn step(&mut self, forces: &ExternalForces) {
-        let rb = self
-            .world
-            .bodies
-            .get_mut_forces_untracked(self.body)
-            .expect("the vehicle's body stays in its world");
-        self.forces.apply(rb, forces);
+        self.forces
+            .apply(body_for_forces(&mut self.world.bodies, self.body), forces);
         self.world.step();
-    }
-
-    /// The body, for replacing its forces only (never asleep: `can_sleep(false)`).
-    fn body_for_forces(&mut self) -> &mut RigidBody {
-        self.world
-            .bodies
-            .get_mut_forces_untracked(self.body)
-            .expect("the vehicle's body stays in its world")
     }
 
     /// One rapier step and nothing else: no quadsim forces are computed, and whatever user force
@@ -226,7 +226,7 @@ impl RapierBackend {
     /// Replaces the body's user force by `force_world` (N), which rapier then applies at every
     /// step until the next reset (for benchmarks of the bare step, e.g. with `m g` upwards).
     pub fn hold_force_world(&mut self, force_world: &Vector3<f64>) {
-        let rb = self.body_for_forces();
+        let rb = body_for_forces(&mut self.world.bodies, self.body);
         rb.reset_forces(false);
         rb.reset_torques(false);
         rb.add_force(to_glam(force_world), false);
@@ -246,11 +246,6 @@ impl RapierBackend {
             self.world.insert_collider(collider, None);
         }
         self.world.detect_collisions(&(), &());
-        // rapier's collision pipeline takes the body's insertion off the modified list without
-        // placing the body in an island (it has no island manager to hand it to). `step` applies
-        // forces without marking the body modified, so mark it here: the first step then puts it
-        // in the awake island, as it would have without this query.
-        let _ = self.world.bodies.get_mut(self.body);
         Ok(())
     }
 

@@ -37,8 +37,7 @@ pub enum ObserverLevel {
 #[derive(Debug, Clone)]
 pub struct UnknownInputObserver {
     level: ObserverLevel,
-    tau_s: f64,
-    /// The coefficients of both filters (the same `τ`).
+    /// Both filters' `τ` and their coefficients.
     lag: FirstOrderLag,
     mass_kg: f64,
     gravity: f64,
@@ -59,7 +58,6 @@ impl UnknownInputObserver {
         );
         Self {
             level,
-            tau_s,
             lag: FirstOrderLag::new(tau_s),
             mass_kg: 1.0,
             gravity: quadsim_core::STANDARD_GRAVITY_M_S2,
@@ -78,7 +76,7 @@ impl UnknownInputObserver {
 
     /// The filter constant, s.
     pub fn tau_s(&self) -> f64 {
-        self.tau_s
+        self.lag.tau_s()
     }
 
     fn signal(&self, m: &Measurement) -> Vector3<f64> {
@@ -136,7 +134,7 @@ impl Observer for UnknownInputObserver {
                 .linear_input(self.signal_filtered, self.previous_signal, x, dt_s);
         self.input_filtered = self.lag.held_input(self.input_filtered, u, dt_s);
         self.previous_signal = x;
-        self.estimate = (x - self.signal_filtered) / self.tau_s - self.input_filtered;
+        self.estimate = (x - self.signal_filtered) / self.lag.tau_s() - self.input_filtered;
         self.estimate
     }
 
