@@ -61,6 +61,17 @@ fn time_run(
     Ok((n, start.elapsed().as_secs_f64()))
 }
 
+/// The world's vehicle body alone in a rapier world with the world's obstacles, at the initial
+/// state: what the bare and the replayed steps are timed on.
+fn bare_rapier(scenario: &Scenario) -> Result<RapierBackend, Failure> {
+    let dt = 1.0 / scenario.config.physics_rate_hz;
+    let mut backend = RapierBackend::new(&scenario.model, &scenario.config.initial_state, dt);
+    backend
+        .add_obstacles(scenario.obstacles())
+        .map_err(|(o, m)| Failure::bad_input(anyhow::anyhow!("obstacle {o}: {m}")))?;
+    Ok(backend)
+}
+
 /// Flies `steps` closed-loop steps on rapier into a recording, then times rapier stepping a fresh
 /// body with the recorded forces alone. Fails if the replay leaves the recorded path.
 fn replay_closed_loop(base: &Scenario, steps: u64) -> Result<(u64, f64), Failure> {
@@ -80,11 +91,7 @@ fn replay_closed_loop(base: &Scenario, steps: u64) -> Result<(u64, f64), Failure
             wind_world: scenario.config.wind_world,
         })
         .collect();
-    let dt = 1.0 / scenario.config.physics_rate_hz;
-    let mut replay = RapierBackend::new(&scenario.model, &scenario.config.initial_state, dt);
-    replay
-        .add_obstacles(scenario.obstacles())
-        .map_err(|(o, m)| Failure::bad_input(anyhow::anyhow!("obstacle {o}: {m}")))?;
+    let mut replay = bare_rapier(&scenario)?;
     let start = Instant::now();
     for f in &forces {
         replay.step(f);
@@ -124,9 +131,7 @@ pub(crate) fn bench(args: &BenchArgs) -> Result<(), Failure> {
         };
         // The bare rapier step: the vehicle body held up by a constant force, among the world's
         // obstacles, nothing else.
-        let mut bare = RapierBackend::new(&base.model, &base.config.initial_state, dt);
-        bare.add_obstacles(base.obstacles())
-            .map_err(|(o, m)| Failure::bad_input(anyhow::anyhow!("obstacle {o}: {m}")))?;
+        let mut bare = bare_rapier(&base)?;
         let hold = Vector3::new(0.0, 0.0, base.model.mass_kg() * base.model.gravity_m_s2);
         let start = Instant::now();
         for _ in 0..steps {
