@@ -11,11 +11,13 @@ use quadsim::world::Scenario;
 
 fn paper_world() -> Scenario {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/paper_case1.toml");
-    let mut s = Scenario::load(path).expect("worlds/paper_case1.toml loads");
-    // Past the t = 9 s transient (whose ideal-actuator spins would dominate) criterion measures
-    // the steady flight; long enough that criterion never reaches the end of the run.
-    s.config.duration_s = 1.0e5;
-    s
+    Scenario::load(path).expect("worlds/paper_case1.toml loads")
+}
+
+/// A paper run long enough that criterion never reaches its end (past the t = 9 s transient,
+/// whose ideal-actuator spins would dominate, it measures the steady flight).
+fn long_run(s: &Scenario) -> quadsim::sim::SimulationBuilder {
+    s.builder().duration_s(1.0e5)
 }
 
 fn fleet(c: &mut Criterion) {
@@ -23,12 +25,16 @@ fn fleet(c: &mut Criterion) {
     for n in [1usize, 10, 100] {
         let mut group = c.benchmark_group(format!("fleet/paper_case1/{n}_vehicles"));
         group.throughput(Throughput::Elements(n as u64));
-        let mut shared =
-            Fleet::new((0..n).map(|_| s.shared_simulation().unwrap()).collect()).unwrap();
+        let mut shared = Fleet::new(
+            (0..n)
+                .map(|_| long_run(&s).shared().build().unwrap())
+                .collect(),
+        )
+        .unwrap();
         group.bench_function("shared_world", |b| {
             b.iter(|| black_box(&mut shared).step().unwrap())
         });
-        let mut separate: Vec<_> = (0..n).map(|_| s.simulation().unwrap()).collect();
+        let mut separate: Vec<_> = (0..n).map(|_| long_run(&s).build().unwrap()).collect();
         group.bench_function("separate_worlds", |b| {
             b.iter(|| {
                 for sim in &mut separate {

@@ -15,12 +15,12 @@ fn logging(c: &mut Criterion) {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/paper_case1.toml");
     let scenario = Scenario::load(path).expect("worlds/paper_case1.toml loads");
     let info = RunInfo {
-        world_name: scenario.name.clone(),
-        world_text: scenario.text.clone(),
-        physics_rate_hz: scenario.config.physics_rate_hz,
-        control_rate_hz: scenario.config.control_rate_hz,
-        duration_s: scenario.config.duration_s,
-        vehicle_radius_m: scenario.model.bounding_radius_m(),
+        world_name: scenario.name().to_string(),
+        world_text: scenario.text().to_string(),
+        physics_rate_hz: scenario.config().physics_rate_hz,
+        control_rate_hz: scenario.config().control_rate_hz,
+        duration_s: scenario.config().duration_s,
+        vehicle_radius_m: scenario.model().bounding_radius_m(),
         ..RunInfo::default()
     };
     let out = std::env::temp_dir().join("quadsim-bench-logging.mcap");

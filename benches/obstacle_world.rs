@@ -14,10 +14,17 @@ fn path(name: &str) -> String {
     format!("{}/worlds/{name}", env!("CARGO_MANIFEST_DIR"))
 }
 
-/// Times `iters` steps of fresh runs of `scenario`, rebuilding the run (untimed) when one ends,
-/// so every step measured is a step along the course.
-fn time_steps(scenario: &Scenario, iters: u64) -> Duration {
-    let mut sim = scenario.simulation().expect("the world builds");
+/// Times `iters` steps of fresh runs of `scenario` among `environment`, rebuilding the run
+/// (untimed) when one ends, so every step measured is a step along the course.
+fn time_steps(scenario: &Scenario, environment: &Arc<Environment>, iters: u64) -> Duration {
+    let build = || {
+        scenario
+            .builder()
+            .environment(environment.clone())
+            .build()
+            .expect("the world builds")
+    };
+    let mut sim = build();
     let mut total = Duration::ZERO;
     let mut done = 0;
     while done < iters {
@@ -33,7 +40,7 @@ fn time_steps(scenario: &Scenario, iters: u64) -> Duration {
         total += start.elapsed();
         done += batch;
         if status != StepStatus::Running {
-            sim = scenario.simulation().expect("the world builds");
+            sim = build();
         }
     }
     total
@@ -41,29 +48,27 @@ fn time_steps(scenario: &Scenario, iters: u64) -> Duration {
 
 fn obstacle_world(c: &mut Criterion) {
     let forest = Scenario::load(path("forest.toml")).expect("worlds/forest.toml loads");
-    let mut bare = forest.clone();
-    let mut env = (*bare.config.environment).clone();
-    env.obstacles.clear();
-    bare.config.environment = Arc::new(env);
-    let mut blind = forest.clone();
-    let mut env = (*blind.config.environment).clone();
-    env.range_finder = None;
-    blind.config.environment = Arc::new(env);
-    let mut nothing = forest.clone();
-    nothing.config.environment = Arc::new(Environment::default());
+    let all = forest.config().environment.clone();
+    let mut bare = (*all).clone();
+    bare.obstacles.clear();
+    let bare = Arc::new(bare);
+    let mut blind = (*all).clone();
+    blind.range_finder = None;
+    let blind = Arc::new(blind);
+    let nothing = Arc::new(Environment::default());
 
     let mut group = c.benchmark_group("physics_step/forest");
     group.bench_function("61_obstacles_4_beams", |b| {
-        b.iter_custom(|iters| time_steps(&forest, iters))
+        b.iter_custom(|iters| time_steps(&forest, &all, iters))
     });
     group.bench_function("61_obstacles_no_beams", |b| {
-        b.iter_custom(|iters| time_steps(&blind, iters))
+        b.iter_custom(|iters| time_steps(&forest, &blind, iters))
     });
     group.bench_function("no_obstacles_4_beams", |b| {
-        b.iter_custom(|iters| time_steps(&bare, iters))
+        b.iter_custom(|iters| time_steps(&forest, &bare, iters))
     });
     group.bench_function("no_obstacles_no_beams", |b| {
-        b.iter_custom(|iters| time_steps(&nothing, iters))
+        b.iter_custom(|iters| time_steps(&forest, &nothing, iters))
     });
     group.finish();
 

@@ -24,13 +24,13 @@ fn physics_step(c: &mut Criterion) {
 
         let s = scenario(world, BackendKind::Rapier);
         let mut bare = RapierBackend::new(
-            &s.model,
-            &s.config.initial_state,
-            1.0 / s.config.physics_rate_hz,
+            s.model(),
+            &s.config().initial_state,
+            1.0 / s.config().physics_rate_hz,
         );
         bare.add_obstacles(s.obstacles())
             .expect("the world's obstacles build");
-        let weight = nalgebra::Vector3::new(0.0, 0.0, s.model.mass_kg() * s.model.gravity_m_s2);
+        let weight = nalgebra::Vector3::new(0.0, 0.0, s.model().mass_kg() * s.model().gravity_m_s2);
         // The force is set anew every step, as the closed loop does: a body whose forces change
         // is a modified body to rapier (about 0.4 µs more per step than one left alone).
         group.bench_function("bare_rapier_step", |b| {

@@ -18,7 +18,7 @@ corpus="$here/corpus/$target"
 mkdir -p "$corpus"
 case "$target" in
   world_file)
-    # The fuzzed file pretends to live in worlds/ (quadsim::fuzzing::fuzz_world_path).
+    # The fuzzed file pretends to live in worlds/ (fuzz/harness.rs, fuzz_world_path).
     cp "$repo"/worlds/*.toml "$corpus"/
     for f in "$repo"/tests/data/bad/world/*.toml; do
       sed 's|\.\./\.\./\.\./\.\./models/|../models/|' "$f" > "$corpus/bad_$(basename "$f")"

@@ -37,5 +37,3 @@ pub use quadsim_plot as plot;
 pub use quadsim_sim as sim;
 pub use quadsim_trajectory as trajectory;
 pub use quadsim_world as world;
-
-pub mod fuzzing;

@@ -5,8 +5,7 @@ mod common;
 use nalgebra::Vector3;
 use quadsim::control::FnController;
 use quadsim::core::{Command, NullSink, VehicleState};
-use quadsim::sim::{BackendKind, Simulation, SimulationConfig};
-use quadsim::trajectory::Hover;
+use quadsim::sim::{BackendKind, Simulation};
 
 /// 5 s of thrust within ±10 % of hover and small torques (rates stay below 0.1 rad/s).
 fn input(t: f64) -> Command {
@@ -24,23 +23,17 @@ fn input(t: f64) -> Command {
 fn fly(backend: BackendKind, gyroscopic: bool) -> VehicleState {
     let model = common::paper_quad();
     let start = Vector3::new(0.0, 0.0, 5.0);
-    let mut config = SimulationConfig::new(VehicleState::at_rest(start), 5.0);
-    config.backend = backend;
-    config.model_gyroscopic = gyroscopic;
     let c = FnController::new("open_loop", |i: &quadsim::core::ControlInput<'_>| {
         input(i.measurement.time_s)
     });
-    let mut sim = Simulation::new(
-        model,
-        config,
-        Box::new(c),
-        Box::new(Hover {
-            position_world: start,
-            yaw_rad: 0.0,
-        }),
-        vec![],
-    )
-    .unwrap();
+    let mut sim = Simulation::builder(model)
+        .initial_state(VehicleState::at_rest(start))
+        .duration_s(5.0)
+        .backend(backend)
+        .model_gyroscopic(gyroscopic)
+        .controller(c)
+        .build()
+        .unwrap();
     let summary = sim.run(&mut NullSink).unwrap();
     assert_eq!(summary.outcome.kind(), "completed");
     *sim.state()

@@ -8,27 +8,24 @@ use nalgebra::Vector3;
 use quadsim::control::{GeometricController, GeometricGains};
 use quadsim::core::{VehicleState, euler};
 use quadsim::model::VehicleModel;
-use quadsim::sim::{BackendKind, Simulation, SimulationConfig};
+use quadsim::sim::{BackendKind, Simulation};
 use quadsim::trajectory::{Hover, PaperReference};
 
 use common::ErrorAfter;
 
 fn hover_from_rest(model: Arc<VehicleModel>, backend: BackendKind) -> (ErrorAfter, String) {
     let target = Vector3::new(0.0, 0.0, 1.0);
-    let mut config =
-        SimulationConfig::new(VehicleState::at_rest(Vector3::new(0.3, -0.2, 0.7)), 10.0);
-    config.backend = backend;
-    let mut sim = Simulation::new(
-        model,
-        config,
-        Box::new(GeometricController::new(GeometricGains::default())),
-        Box::new(Hover {
+    let mut sim = Simulation::builder(model)
+        .initial_state(VehicleState::at_rest(Vector3::new(0.3, -0.2, 0.7)))
+        .duration_s(10.0)
+        .backend(backend)
+        .controller(GeometricController::new(GeometricGains::default()))
+        .trajectory(Hover {
             position_world: target,
             yaw_rad: 0.0,
-        }),
-        vec![],
-    )
-    .unwrap();
+        })
+        .build()
+        .unwrap();
     let mut sink = ErrorAfter::new(5.0);
     let summary = sim.run(&mut sink).unwrap();
     (sink, summary.outcome.kind().to_string())
@@ -77,16 +74,14 @@ fn paper_reference(backend: BackendKind, ideal: bool) -> f64 {
         attitude: euler::quaternion_from_rpy(&Vector3::new(0.4, 0.3, 0.2)),
         rates_body: Vector3::zeros(),
     };
-    let mut config = SimulationConfig::new(initial, 40.0);
-    config.backend = backend;
-    let mut sim = Simulation::new(
-        model,
-        config,
-        Box::new(GeometricController::new(GeometricGains::default())),
-        Box::new(PaperReference::printed()),
-        vec![],
-    )
-    .unwrap();
+    let mut sim = Simulation::builder(model)
+        .initial_state(initial)
+        .duration_s(40.0)
+        .backend(backend)
+        .controller(GeometricController::new(GeometricGains::default()))
+        .trajectory(PaperReference::printed())
+        .build()
+        .unwrap();
     let mut sink = ErrorAfter::new(12.0);
     let summary = sim.run(&mut sink).unwrap();
     assert_eq!(summary.outcome.kind(), "completed");

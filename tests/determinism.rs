@@ -28,7 +28,7 @@ fn every_world_flies_bit_identically_twice() {
         }
         let fly = || {
             let s = Scenario::load(&path).unwrap();
-            let mut rec = Recording::with_capacity(s.config.total_steps() as usize + 1);
+            let mut rec = Recording::with_capacity(s.config().total_steps() as usize + 1);
             let summary = s.simulation().unwrap().run(&mut rec).unwrap();
             (summary.outcome, summary.steps, bits(&rec))
         };

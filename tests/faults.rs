@@ -47,7 +47,7 @@ type = "ground"
 fn fly(text: &str) -> (Outcome, Recording, Scenario) {
     let path = common::repo().join("worlds/faults_test.toml");
     let s = Scenario::parse(text, &path).unwrap_or_else(|e| panic!("{e}"));
-    let mut rec = Recording::with_capacity(s.config.total_steps() as usize + 1);
+    let mut rec = Recording::with_capacity(s.config().total_steps() as usize + 1);
     let summary = s.simulation().unwrap().run(&mut rec).unwrap();
     (summary.outcome, rec, s)
 }

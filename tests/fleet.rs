@@ -4,7 +4,7 @@
 
 mod common;
 
-use quadsim::sim::{BackendKind, Fleet, Outcome, SimError};
+use quadsim::sim::{BackendKind, Fleet, Outcome, SimError, SimulationBuilder};
 use quadsim::world::Scenario;
 
 fn world(name: &str) -> Scenario {
@@ -12,13 +12,13 @@ fn world(name: &str) -> Scenario {
 }
 
 /// `paper_case1` cut to `duration_s`, started from `offset` m away from the paper's start.
-fn case1(duration_s: f64, offset: [f64; 3]) -> Scenario {
-    let mut s = world("paper_case1.toml");
-    s.config.duration_s = duration_s;
+fn case1(duration_s: f64, offset: [f64; 3]) -> SimulationBuilder {
+    let s = world("paper_case1.toml");
+    let mut initial = s.config().initial_state;
     for (i, o) in offset.iter().enumerate() {
-        s.config.initial_state.position_world[i] += o;
+        initial.position_world[i] += o;
     }
-    s
+    s.builder().duration_s(duration_s).initial_state(initial)
 }
 
 fn bits(o: &[f64; 3]) -> [u64; 3] {
@@ -37,20 +37,20 @@ fn each_vehicle_of_a_fleet_flies_exactly_as_alone() {
             ]
         })
         .collect();
-    let scenarios: Vec<Scenario> = offsets.iter().map(|o| case1(12.0, *o)).collect();
-    let alone: Vec<_> = scenarios
+    let alone: Vec<_> = offsets
         .iter()
-        .map(|s| {
-            s.simulation()
+        .map(|o| {
+            case1(12.0, *o)
+                .build()
                 .unwrap()
                 .run(&mut quadsim::core::NullSink)
                 .unwrap()
         })
         .collect();
     let mut fleet = Fleet::new(
-        scenarios
+        offsets
             .iter()
-            .map(|s| s.shared_simulation().unwrap())
+            .map(|o| case1(12.0, *o).shared().build().unwrap())
             .collect(),
     )
     .unwrap();
@@ -81,10 +81,10 @@ fn a_run_that_ends_early_leaves_the_others_flying() {
     let mut crash = world("crash.toml");
     crash.set_backend(BackendKind::Rapier);
     let runs = vec![
-        case1(5.0, [0.0; 3]).shared_simulation().unwrap(),
-        case1(2.0, [0.1, 0.0, 0.0]).shared_simulation().unwrap(),
-        crash.shared_simulation().unwrap(),
-        case1(5.0, [0.0, 0.1, 0.0]).shared_simulation().unwrap(),
+        case1(5.0, [0.0; 3]).shared().build().unwrap(),
+        case1(2.0, [0.1, 0.0, 0.0]).shared().build().unwrap(),
+        crash.builder().shared().build().unwrap(),
+        case1(5.0, [0.0, 0.1, 0.0]).shared().build().unwrap(),
     ];
     let mut fleet = Fleet::new(runs).unwrap();
     let s = fleet.run().unwrap();
@@ -104,7 +104,7 @@ fn a_run_that_ends_early_leaves_the_others_flying() {
     }
     // The crash does not disturb the others: run 3 flies as alone.
     let alone = case1(5.0, [0.0, 0.1, 0.0])
-        .simulation()
+        .build()
         .unwrap()
         .run(&mut quadsim::core::NullSink)
         .unwrap();
@@ -116,35 +116,39 @@ fn a_run_that_ends_early_leaves_the_others_flying() {
 
 #[test]
 fn runs_that_cannot_share_a_world_are_refused() {
-    let mut model = case1(1.0, [0.0; 3]);
-    model.set_backend(BackendKind::Model);
-    let e = model.shared_simulation().unwrap_err().to_string();
+    let e = case1(1.0, [0.0; 3])
+        .backend(BackendKind::Model)
+        .shared()
+        .build()
+        .unwrap_err()
+        .to_string();
     assert!(
         e.contains("backend model") && e.contains("allowed: rapier"),
         "{e}"
     );
 
-    let mut cont = world("gates.toml");
-    cont.config.environment = std::sync::Arc::new(quadsim::sim::Environment {
-        on_collision: quadsim::sim::CollisionPolicy::Continue,
-        ..(*cont.config.environment).clone()
-    });
-    let e = cont.shared_simulation().unwrap_err().to_string();
+    let e = world("gates.toml")
+        .builder()
+        .on_collision(quadsim::sim::CollisionPolicy::Continue)
+        .shared()
+        .build()
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("on_collision"), "{e}");
 
-    let own = case1(1.0, [0.0; 3]).simulation().unwrap();
+    let own = case1(1.0, [0.0; 3]).build().unwrap();
     match Fleet::new(vec![own]) {
         Err(SimError::NotShareable { reason }) => {
-            assert!(reason.contains("new_shared"), "{reason}")
+            assert!(reason.contains("SimulationBuilder::shared"), "{reason}")
         }
         other => panic!("{other:?}"),
     }
-    let mut fast = case1(1.0, [0.0; 3]);
-    fast.config.physics_rate_hz = 2000.0;
-    fast.config.control_rate_hz = 1000.0;
+    let fast = case1(1.0, [0.0; 3])
+        .physics_rate_hz(2000.0)
+        .control_rate_hz(1000.0);
     let e = Fleet::new(vec![
-        case1(1.0, [0.0; 3]).shared_simulation().unwrap(),
-        fast.shared_simulation().unwrap(),
+        case1(1.0, [0.0; 3]).shared().build().unwrap(),
+        fast.shared().build().unwrap(),
     ])
     .unwrap_err()
     .to_string();

@@ -1,9 +1,11 @@
 //! Replays the inputs the fuzzers (`fuzz/`, see its `run.sh`) found crashes or hangs with, through
-//! the very functions the fuzz targets call (`quadsim::fuzzing`), and the repository's own world
+//! the very functions the fuzz targets call (`fuzz/harness.rs`, included here), and the repository's own world
 //! and vehicle files, which seed the fuzzers. Each must be handled (accepted or refused with an
 //! error) without a panic, within a few seconds.
 
 mod common;
+#[path = "../fuzz/harness.rs"]
+mod harness;
 
 use std::path::Path;
 use std::time::{Duration, Instant};
@@ -12,7 +14,7 @@ use std::time::{Duration, Instant};
 /// many seconds.
 const PER_INPUT: Duration = Duration::from_secs(5);
 
-fn replay(dir: &Path, exercise: fn(&[u8])) -> usize {
+fn replay(dir: &Path, exercise: fn(&[u8], &Path)) -> usize {
     let mut entries: Vec<_> = std::fs::read_dir(dir)
         .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
         .map(|e| e.unwrap().path())
@@ -22,7 +24,7 @@ fn replay(dir: &Path, exercise: fn(&[u8])) -> usize {
     for path in &entries {
         let bytes = std::fs::read(path).unwrap();
         let started = Instant::now();
-        exercise(&bytes);
+        exercise(&bytes, &common::repo());
         let took = started.elapsed();
         assert!(took < PER_INPUT, "{}: {took:?}", path.display());
     }
@@ -33,17 +35,14 @@ fn replay(dir: &Path, exercise: fn(&[u8])) -> usize {
 fn world_file_crash_inputs_are_handled() {
     let n = replay(
         &common::repo().join("tests/data/fuzz/world_file"),
-        quadsim::fuzzing::world_file,
+        harness::world_file,
     );
     assert!(n >= 1);
 }
 
 #[test]
 fn urdf_crash_inputs_are_handled() {
-    let n = replay(
-        &common::repo().join("tests/data/fuzz/urdf"),
-        quadsim::fuzzing::urdf,
-    );
+    let n = replay(&common::repo().join("tests/data/fuzz/urdf"), harness::urdf);
     assert!(n >= 1);
 }
 
@@ -51,23 +50,18 @@ fn urdf_crash_inputs_are_handled() {
 fn the_fuzzers_seed_files_are_handled() {
     let repo = common::repo();
     assert!(
-        replay(&repo.join("worlds"), |b| {
+        replay(&repo.join("worlds"), |b, repo| {
             if std::str::from_utf8(b).is_ok_and(|t| t.contains("[vehicle]")) {
-                quadsim::fuzzing::world_file(b)
+                harness::world_file(b, repo)
             }
         }) >= 10
     );
+    assert!(replay(&repo.join("tests/data/bad/world"), harness::world_file) >= 20);
+    assert!(replay(&repo.join("tests/data/bad/urdf"), harness::urdf) >= 15);
     assert!(
-        replay(
-            &repo.join("tests/data/bad/world"),
-            quadsim::fuzzing::world_file
-        ) >= 20
-    );
-    assert!(replay(&repo.join("tests/data/bad/urdf"), quadsim::fuzzing::urdf) >= 15);
-    assert!(
-        replay(&repo.join("models/gym-pybullet-drones"), |b| {
+        replay(&repo.join("models/gym-pybullet-drones"), |b, repo| {
             if std::str::from_utf8(b).is_ok_and(|t| t.contains("<robot")) {
-                quadsim::fuzzing::urdf(b)
+                harness::urdf(b, repo)
             }
         }) >= 3
     );

@@ -18,8 +18,7 @@ use quadsim::mcap::{
     ControlMsg, DisturbanceMsg, McapLog, McapOptions, McapSink, ReferenceMsg, RunInfo, StateMsg,
     TelemetryMsg, TrackingErrorMsg, channels,
 };
-use quadsim::sim::{BackendKind, Simulation, SimulationConfig};
-use quadsim::trajectory::Hover;
+use quadsim::sim::{BackendKind, Simulation};
 
 fn quadsim(args: &[&str]) -> (i32, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_quadsim"))
@@ -232,15 +231,12 @@ fn a_non_finite_command_leaves_a_finished_log_ending_with_the_outcome() {
     let dir = scratch("nan");
     let path = dir.join("run.mcap");
     let model = common::paper_quad();
-    let config = SimulationConfig::new(
-        quadsim::core::VehicleState::at_rest(Vector3::new(0.0, 0.0, 1.0)),
-        3.0,
-    );
-    assert_eq!(config.backend, BackendKind::Rapier);
-    let mut sim = Simulation::new(
-        model.clone(),
-        config.clone(),
-        Box::new(FnController::new("nan_at_1s", |i: &ControlInput<'_>| {
+    let mut sim = Simulation::builder(model.clone())
+        .initial_state(quadsim::core::VehicleState::at_rest(Vector3::new(
+            0.0, 0.0, 1.0,
+        )))
+        .duration_s(3.0)
+        .controller(FnController::new("nan_at_1s", |i: &ControlInput<'_>| {
             Cmd::ThrustTorque {
                 thrust_n: if i.measurement.time_s < 1.0 {
                     2.0 * 9.81
@@ -249,14 +245,11 @@ fn a_non_finite_command_leaves_a_finished_log_ending_with_the_outcome() {
                 },
                 torque_body: Vector3::zeros(),
             }
-        })),
-        Box::new(Hover {
-            position_world: Vector3::new(0.0, 0.0, 1.0),
-            yaw_rad: 0.0,
-        }),
-        vec![],
-    )
-    .unwrap();
+        }))
+        .build()
+        .unwrap();
+    let config = sim.config().clone();
+    assert_eq!(config.backend, BackendKind::Rapier);
     let info = RunInfo {
         world_name: "nan".into(),
         physics_rate_hz: config.physics_rate_hz,

@@ -1,20 +1,23 @@
-//! Nothing allocates per physics step: counted with a global allocator over 10 000 closed-loop
-//! steps after a warm-up of 500, on both backends, in the paper world (funnel controller and both
-//! UIOs), a hover world (geometric controller) and among the 61 obstacles and four range-finder
-//! beams of `worlds/forest.toml`; and a fleet of ten paper runs in one shared rapier world.
+//! quadsim adds no allocation per physics step: counted with a global allocator over 10 000
+//! closed-loop steps after a warm-up of 500, on both backends, in the paper world (funnel
+//! controller and both UIOs), a hover world (geometric controller) and among the 61 obstacles and
+//! four range-finder beams of `worlds/forest.toml`; and a fleet of ten paper runs in one shared
+//! rapier world.
 //!
-//! On rapier this holds because quadsim builds rapier 0.36.1 with a two-line patch
-//! (`vendor/rapier3d-f64/QUADSIM-PATCH.md`): unpatched, rapier's own step allocates twice (its
-//! island solver's `StageSync::new`, and the list of modified bodies that every force application
-//! pushes into, dropped after each step). The one thing left is rapier's narrow phase meeting a
-//! new collider pair, which allocates the pair's contact manifold once: in the forest that is one
-//! allocation in thousands of steps, as the vehicle passes new trees.
+//! rapier's own allocations are counted apart, on a bare rapier world of the same bodies whose
+//! forces are set every step as quadsim sets them: stock rapier 0.36.1 allocates in every step
+//! (its island solver's `StageSync::new`, and the list of modified bodies that every force
+//! application pushes into, dropped after each step; `docs/rapier-upstream-proposal.md` proposes
+//! the fix). On rapier the closed loop must allocate exactly as often as that bare world; on the
+//! model backend, never. Among obstacles, rapier's narrow phase meeting a new collider pair
+//! allocates the pair's contact manifold once: one allocation in thousands of steps.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use quadsim::sim::{BackendKind, RapierBackend};
+use quadsim::sim::{BackendKind, RapierBackend, SimulationBuilder};
 use quadsim::world::Scenario;
+use rapier3d_f64::prelude::*;
 
 struct Counting;
 
@@ -50,51 +53,64 @@ fn allocations_per_call(mut step: impl FnMut()) -> f64 {
     (ALLOCATIONS.load(Ordering::Relaxed) - before) as f64 / calls as f64
 }
 
+fn world(name: &str) -> Scenario {
+    Scenario::load(format!("{}/worlds/{name}", env!("CARGO_MANIFEST_DIR"))).unwrap()
+}
+
 /// The hover world, made long enough that the counted steps are all inside the flight (its end
 /// allocates the outcome's message, once).
-fn hover_world() -> Scenario {
-    let mut s = Scenario::load(concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/hover.toml")).unwrap();
-    s.config.duration_s = 60.0;
-    s
+fn hover_world() -> SimulationBuilder {
+    world("hover.toml").builder().duration_s(60.0)
 }
 
-fn forest_world() -> Scenario {
-    Scenario::load(concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/forest.toml")).unwrap()
-}
-
-fn allocations_per_step_in(mut scenario: Scenario, backend: BackendKind) -> f64 {
-    scenario.set_backend(backend);
-    let mut sim = scenario.simulation().unwrap();
+fn allocations_per_step_in(builder: SimulationBuilder, backend: BackendKind) -> f64 {
+    let mut sim = builder.backend(backend).build().unwrap();
     allocations_per_call(|| {
         sim.step();
     })
 }
 
-fn allocations_per_step(backend: BackendKind) -> f64 {
-    let mut scenario = hover_world();
-    scenario.set_backend(backend);
-    let mut sim = scenario.simulation().unwrap();
-    allocations_per_call(|| {
-        sim.step();
-    })
-}
-
-fn allocations_per_bare_rapier_step() -> f64 {
-    let scenario = hover_world();
-    let mut bare = RapierBackend::new(&scenario.model, &scenario.config.initial_state, 1e-3);
+/// rapier's own allocations per step in a world of `bodies` vehicles (`hover.toml`'s), each with
+/// its force replaced every step as quadsim replaces it.
+fn allocations_per_bare_rapier_step(bodies: usize) -> f64 {
+    let scenario = world("hover.toml");
     let hover = nalgebra::Vector3::new(0.0, 0.0, 2.0 * 9.81);
+    if bodies == 1 {
+        let mut bare = RapierBackend::new(scenario.model(), &scenario.config().initial_state, 1e-3);
+        return allocations_per_call(|| {
+            bare.hold_force_world(&hover);
+            bare.step_bare()
+        });
+    }
+    let mut w = PhysicsWorld::new();
+    w.gravity = Vector::new(0.0, 0.0, -9.81);
+    w.integration_parameters.dt = 1e-3;
+    let handles: Vec<_> = (0..bodies)
+        .map(|_| {
+            w.insert_body(
+                RigidBodyBuilder::dynamic()
+                    .additional_mass(2.0)
+                    .can_sleep(false)
+                    .build(),
+            )
+        })
+        .collect();
     allocations_per_call(|| {
-        bare.hold_force_world(&hover);
-        bare.step_bare()
+        for &h in &handles {
+            let rb = &mut w.bodies[h];
+            rb.reset_forces(false);
+            rb.add_force(Vector::new(hover.x, hover.y, hover.z), false);
+        }
+        w.step();
     })
 }
 
-fn paper_world() -> Scenario {
-    Scenario::load(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/worlds/paper_case1.toml"
-    ))
-    .unwrap()
+fn paper_world() -> SimulationBuilder {
+    world("paper_case1.toml").builder()
+}
+
+fn forest_world() -> SimulationBuilder {
+    world("forest.toml").builder()
 }
 
 #[test]
@@ -102,37 +118,47 @@ fn the_simulation_loop_does_not_allocate_per_step() {
     // One test function, so no other test thread allocates while counting.
     let paper_model = allocations_per_step_in(paper_world(), BackendKind::Model);
     let paper_rapier = allocations_per_step_in(paper_world(), BackendKind::Rapier);
-    let model = allocations_per_step(BackendKind::Model);
-    let rapier = allocations_per_step(BackendKind::Rapier);
-    let bare = allocations_per_bare_rapier_step();
+    let model = allocations_per_step_in(hover_world(), BackendKind::Model);
+    let rapier = allocations_per_step_in(hover_world(), BackendKind::Rapier);
+    let bare = allocations_per_bare_rapier_step(1);
+    let bare_10 = allocations_per_bare_rapier_step(10);
     let forest_model = allocations_per_step_in(forest_world(), BackendKind::Model);
     let forest_rapier = allocations_per_step_in(forest_world(), BackendKind::Rapier);
     let mut fleet = quadsim::sim::Fleet::new(
         (0..10)
-            .map(|_| paper_world().shared_simulation().unwrap())
+            .map(|_| paper_world().shared().build().unwrap())
             .collect(),
     )
     .unwrap();
     let fleet_step = allocations_per_call(|| fleet.step().unwrap());
+    println!("rapier's own, per step: one body {bare}, ten bodies {bare_10}");
     println!("fleet of 10 paper_case1 runs in one rapier world: {fleet_step} per fleet step");
     println!("paper_case1 (funnel + UIOs): model backend {paper_model}, rapier {paper_rapier}");
-    println!("hover (geometric): model backend {model}, rapier {rapier}, bare rapier step {bare}");
+    println!("hover (geometric): model backend {model}, rapier {rapier}");
     println!("forest: model backend {forest_model}, rapier {forest_rapier}");
     for (what, n) in [
         ("paper_case1 on the model backend", paper_model),
-        ("paper_case1 on rapier", paper_rapier),
         ("hover on the model backend", model),
-        ("hover on rapier", rapier),
-        ("a bare rapier step with its force set", bare),
         ("forest on the model backend", forest_model),
-        ("a fleet of 10 paper_case1 runs", fleet_step),
     ] {
         assert_eq!(n, 0.0, "{what} allocates {n} times per step");
     }
-    // Contact queries and four beams every step among 61 obstacles: on rapier, only its narrow
-    // phase's new pairs allocate (a few in 10 000 steps).
+    // On rapier, quadsim's part is what the closed loop allocates beyond rapier's own.
+    for (what, n, own) in [
+        ("paper_case1 on rapier", paper_rapier, bare),
+        ("hover on rapier", rapier, bare),
+        ("a fleet of 10 paper_case1 runs", fleet_step, bare_10),
+    ] {
+        assert_eq!(
+            n - own,
+            0.0,
+            "{what}: {n} allocations per step, rapier's own {own}"
+        );
+    }
+    // Contact queries and four beams every step among 61 obstacles: beyond rapier's own, only its
+    // narrow phase's new pairs allocate (a few in 10 000 steps).
     assert!(
-        forest_rapier < 0.001,
-        "rapier among obstacles allocates {forest_rapier} times per step"
+        forest_rapier - bare < 0.001,
+        "rapier among obstacles allocates {forest_rapier} times per step, {bare} in free flight"
     );
 }

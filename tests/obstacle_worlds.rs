@@ -22,8 +22,10 @@ fn load(name: &str) -> Scenario {
 
 /// Flies a scenario, returning the recording and the outcome.
 fn fly(s: &Scenario) -> (Recording, Outcome, Vec<quadsim::sim::Contact>) {
-    let mut sim = s.simulation().unwrap_or_else(|e| panic!("{}: {e}", s.name));
-    let mut rec = Recording::with_capacity(s.config.total_steps() as usize + 1);
+    let mut sim = s
+        .simulation()
+        .unwrap_or_else(|e| panic!("{}: {e}", s.name()));
+    let mut rec = Recording::with_capacity(s.config().total_steps() as usize + 1);
     let summary = sim.run(&mut rec).expect("in-memory recording cannot fail");
     (rec, summary.outcome, sim.contacts().to_vec())
 }
@@ -77,7 +79,7 @@ fn crash_ends_in_a_collision_with_the_wall_at_the_analytic_time() {
     };
     let face_x = wall.pose_world.translation.x - half_extents[0];
     let radius = s
-        .model
+        .model()
         .collision
         .iter()
         .map(|c| match c.geometry {
@@ -85,10 +87,10 @@ fn crash_ends_in_a_collision_with_the_wall_at_the_analytic_time() {
             _ => panic!("the paper quad's collision shape is its rotor disc"),
         })
         .fold(0.0, f64::max);
-    let start = s.config.initial_state.position_world.x;
-    let speed = s.config.initial_state.velocity_world.x;
+    let start = s.config().initial_state.position_world.x;
+    let speed = s.config().initial_state.velocity_world.x;
     let analytic_s = (face_x - radius - start) / speed;
-    let control_period_s = 1.0 / s.config.control_rate_hz;
+    let control_period_s = 1.0 / s.config().control_rate_hz;
     for backend in [BackendKind::Rapier, BackendKind::Model] {
         let mut s = s.clone();
         s.set_backend(backend);
@@ -206,8 +208,7 @@ fn gates_are_flown_through_their_openings() {
     assert_eq!(outcome, Outcome::Completed);
     assert!(worst_funnel_ratio(&s, &rec) < 1.0);
     let gates: Vec<_> = s
-        .file
-        .obstacles
+        .obstacle_configs()
         .iter()
         .filter_map(|o| match o {
             quadsim::world::ObstacleConfig::Gate {
@@ -262,7 +263,7 @@ fn paper_obstacles_is_certified_and_its_run_never_collides() {
     let report = s.clearance(0.01).unwrap();
     assert!(report.certified(), "{:?}", report.first_contact);
     // Every obstacle is more than 6.5 m from the start.
-    let start = s.config.initial_state.position_world;
+    let start = s.config().initial_state.position_world;
     for o in s.obstacles() {
         let d = o.min_distance_to_points_m(&[start]).unwrap();
         assert!(d > 6.5, "{} is {d} m from the start", o.name);
@@ -310,7 +311,7 @@ fn the_certificate_is_conservative_for_the_flown_run() {
     let s = load("gates.toml");
     let report = s.clearance(0.01).unwrap();
     let (rec, _, _) = fly(&s);
-    let radius = s.model.bounding_radius_m();
+    let radius = s.model().bounding_radius_m();
     for (o, c) in s.obstacles().iter().zip(&report.obstacles) {
         let d = o.min_distance_to_points_m(&rec.position_world).unwrap() - radius;
         assert!(

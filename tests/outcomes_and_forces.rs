@@ -9,31 +9,24 @@ use quadsim::control::FnController;
 use quadsim::core::disturbance::ConstantWrench;
 use quadsim::core::{Command, ControlInput, NullSink, RotorVec, VehicleState, Wrench};
 use quadsim::model::{Drag, VehicleModel};
-use quadsim::sim::{BackendKind, Bounds, Outcome, Simulation, SimulationConfig};
-use quadsim::trajectory::Hover;
+use quadsim::sim::{BackendKind, Bounds, Outcome, Simulation, SimulationBuilder};
 
 use common::ErrorAfter;
 
 const BACKENDS: [BackendKind; 2] = [BackendKind::Rapier, BackendKind::Model];
 
-fn sim_with(
+/// A run of `model` from rest at height `z_m`, for `duration_s`, flown by `command` (hovering
+/// reference at the start).
+fn from_rest(
     model: Arc<VehicleModel>,
-    config: SimulationConfig,
+    z_m: f64,
+    duration_s: f64,
     command: impl FnMut(&ControlInput<'_>) -> Command + Send + 'static,
-    disturbances: Vec<Box<dyn quadsim::core::Disturbance>>,
-) -> Simulation {
-    let hover = Hover {
-        position_world: config.initial_state.position_world,
-        yaw_rad: 0.0,
-    };
-    Simulation::new(
-        model,
-        config,
-        Box::new(FnController::new("test", command)),
-        Box::new(hover),
-        disturbances,
-    )
-    .unwrap()
+) -> SimulationBuilder {
+    Simulation::builder(model)
+        .initial_state(VehicleState::at_rest(Vector3::new(0.0, 0.0, z_m)))
+        .duration_s(duration_s)
+        .controller(FnController::new("test", command))
 }
 
 fn hover_thrust() -> Command {
@@ -46,24 +39,19 @@ fn hover_thrust() -> Command {
 #[test]
 fn a_controller_that_returns_nan_ends_the_run_with_non_finite_and_a_finished_log() {
     for backend in BACKENDS {
-        let mut config =
-            SimulationConfig::new(VehicleState::at_rest(Vector3::new(0.0, 0.0, 1.0)), 5.0);
-        config.backend = backend;
-        let mut sim = sim_with(
-            common::paper_quad(),
-            config,
-            |i: &ControlInput<'_>| {
-                if i.measurement.time_s < 1.0 {
-                    hover_thrust()
-                } else {
-                    Command::ThrustTorque {
-                        thrust_n: f64::NAN,
-                        torque_body: Vector3::zeros(),
-                    }
+        let mut sim = from_rest(common::paper_quad(), 1.0, 5.0, |i: &ControlInput<'_>| {
+            if i.measurement.time_s < 1.0 {
+                hover_thrust()
+            } else {
+                Command::ThrustTorque {
+                    thrust_n: f64::NAN,
+                    torque_body: Vector3::zeros(),
                 }
-            },
-            vec![],
-        );
+            }
+        })
+        .backend(backend)
+        .build()
+        .unwrap();
         let mut sink = ErrorAfter::new(0.0);
         let summary = sim.run(&mut sink).unwrap();
         match summary.outcome {
@@ -85,20 +73,17 @@ fn a_controller_that_returns_nan_ends_the_run_with_non_finite_and_a_finished_log
 #[test]
 fn leaving_the_bounds_ends_the_run_with_fly_away() {
     for backend in BACKENDS {
-        let mut config =
-            SimulationConfig::new(VehicleState::at_rest(Vector3::new(0.0, 0.0, 1.0)), 20.0);
-        config.backend = backend;
-        config.bounds = Some(Bounds {
+        let full = RotorVec::splat(4, 12.0);
+        let mut sim = from_rest(common::paper_quad(), 1.0, 20.0, move |_: &_| {
+            Command::RotorThrusts(full)
+        })
+        .backend(backend)
+        .bounds(Some(Bounds {
             min_world: Vector3::new(-5.0, -5.0, 0.0),
             max_world: Vector3::new(5.0, 5.0, 5.0),
-        });
-        let full = RotorVec::splat(4, 12.0);
-        let mut sim = sim_with(
-            common::paper_quad(),
-            config,
-            move |_: &_| Command::RotorThrusts(full),
-            vec![],
-        );
+        }))
+        .build()
+        .unwrap();
         let summary = sim.run(&mut NullSink).unwrap();
         match summary.outcome {
             Outcome::FlyAway {
@@ -118,21 +103,17 @@ fn leaving_the_bounds_ends_the_run_with_fly_away() {
 fn a_constant_disturbance_force_accelerates_the_vehicle_by_force_over_mass() {
     let model = Arc::new(common::model("paper_quad.urdf").with_drag(Drag::none()));
     for backend in BACKENDS {
-        let mut config =
-            SimulationConfig::new(VehicleState::at_rest(Vector3::new(0.0, 0.0, 10.0)), 1.0);
-        config.backend = backend;
         let push = ConstantWrench {
             wrench: Wrench {
                 force_world: Vector3::new(1.0, -0.5, 0.0),
                 torque_body: Vector3::zeros(),
             },
         };
-        let mut sim = sim_with(
-            model.clone(),
-            config,
-            |_: &_| hover_thrust(),
-            vec![Box::new(push)],
-        );
+        let mut sim = from_rest(model.clone(), 10.0, 1.0, |_: &_| hover_thrust())
+            .backend(backend)
+            .disturbance(push)
+            .build()
+            .unwrap();
         sim.run(&mut NullSink).unwrap();
         let v = sim.state().velocity_world;
         assert!(
@@ -145,11 +126,11 @@ fn a_constant_disturbance_force_accelerates_the_vehicle_by_force_over_mass() {
 #[test]
 fn drag_acts_on_airspeed_so_wind_pushes_a_hovering_vehicle_downwind() {
     for backend in BACKENDS {
-        let mut config =
-            SimulationConfig::new(VehicleState::at_rest(Vector3::new(0.0, 0.0, 10.0)), 0.01);
-        config.backend = backend;
-        config.wind_world = Vector3::new(5.0, 0.0, 0.0);
-        let mut sim = sim_with(common::paper_quad(), config, |_: &_| hover_thrust(), vec![]);
+        let mut sim = from_rest(common::paper_quad(), 10.0, 0.01, |_: &_| hover_thrust())
+            .backend(backend)
+            .wind_world(Vector3::new(5.0, 0.0, 0.0))
+            .build()
+            .unwrap();
         sim.run(&mut NullSink).unwrap();
         // k_p = 0.01 1/s: acceleration 0.05 m/s² towards +x at the start.
         let ax = sim.state().velocity_world.x / 0.01;
@@ -171,16 +152,13 @@ fn motor_lag_follows_a_first_order_step_response() {
         model.collision.clone(),
     )
     .unwrap();
-    let mut config =
-        SimulationConfig::new(VehicleState::at_rest(Vector3::new(0.0, 0.0, 10.0)), 0.05);
-    config.rotors_start_at_hover = false;
     let step = RotorVec::splat(4, 6.0);
-    let mut sim = sim_with(
-        Arc::new(model),
-        config,
-        move |_: &_| Command::RotorThrusts(step),
-        vec![],
-    );
+    let mut sim = from_rest(Arc::new(model), 10.0, 0.05, move |_: &_| {
+        Command::RotorThrusts(step)
+    })
+    .rotors_start_at_hover(false)
+    .build()
+    .unwrap();
     sim.run(&mut NullSink).unwrap();
     // After one time constant: 1 − e⁻¹ of the step.
     let expected = 6.0 * (1.0 - (-1.0f64).exp());
@@ -190,16 +168,13 @@ fn motor_lag_follows_a_first_order_step_response() {
 
 #[test]
 fn rotor_commands_outside_the_limits_are_clamped() {
-    let mut config =
-        SimulationConfig::new(VehicleState::at_rest(Vector3::new(0.0, 0.0, 10.0)), 0.01);
-    config.backend = BackendKind::Model;
     let wild = RotorVec::from_slice(&[-3.0, 20.0, 5.0, 12.5]);
-    let mut sim = sim_with(
-        common::paper_quad(),
-        config,
-        move |_: &_| Command::RotorThrusts(wild),
-        vec![],
-    );
+    let mut sim = from_rest(common::paper_quad(), 10.0, 0.01, move |_: &_| {
+        Command::RotorThrusts(wild)
+    })
+    .backend(BackendKind::Model)
+    .build()
+    .unwrap();
     let summary = sim.run(&mut NullSink).unwrap();
     assert_eq!(
         sim.applied().rotor_thrusts_n.as_slice(),

@@ -6,7 +6,7 @@ mod common;
 use quadsim::log::Recording;
 use quadsim::metrics::{MetricsDefinition, PaperMetrics, table3};
 use quadsim::sim::{BackendKind, RunSummary};
-use quadsim::world::Scenario;
+use quadsim::world::{Scenario, Variation};
 
 const BACKENDS: [BackendKind; 2] = [BackendKind::Rapier, BackendKind::Model];
 
@@ -17,12 +17,12 @@ fn scenario(world: &str, backend: BackendKind) -> Scenario {
 }
 
 fn fly(s: &Scenario) -> (RunSummary, PaperMetrics, Recording) {
-    let mut rec = Recording::with_capacity(s.config.total_steps() as usize + 1);
+    let mut rec = Recording::with_capacity(s.config().total_steps() as usize + 1);
     let summary = s.simulation().unwrap().run(&mut rec).unwrap();
     let m = PaperMetrics::compute(
         &rec,
-        s.model.mass_kg(),
-        s.model.gravity_m_s2,
+        s.model().mass_kg(),
+        s.model().gravity_m_s2,
         s.funnels().as_ref(),
         &MetricsDefinition::default(),
     );
@@ -123,7 +123,7 @@ fn the_uio_estimates_the_lumped_disturbance_within_5_percent() {
 fn the_attitude_uio_is_at_theorem_1s_limit_on_the_model_backend() {
     let s = scenario("paper_case1.toml", BackendKind::Model);
     let (_, _, rec) = fly(&s);
-    let dt = 1.0 / s.config.physics_rate_hz;
+    let dt = 1.0 / s.config().physics_rate_hz;
     let tau = 0.01;
     let a = (-dt / tau).exp();
     let after_1s: Vec<usize> = (0..rec.len()).filter(|&k| rec.time_s[k] >= 1.0).collect();
@@ -168,17 +168,17 @@ fn fig5_every_start_converges_within_the_appointed_time() {
     assert!(variants.len() >= 5);
     for v in &variants {
         let (_, m, _) = fly(v);
-        let p = v.config.initial_state.position_world;
+        let p = v.config().initial_state.position_world;
         println!(
             "start ({:.1}, {:.1}, {:.1}): t_conv {:?} s",
             p.x, p.y, p.z, m.convergence_time_s
         );
-        assert_eq!(m.funnel_violations.count, 0, "{}", v.name);
+        assert_eq!(m.funnel_violations.count, 0, "{}", v.name());
         for i in 0..3 {
             assert!(
                 m.convergence_time_s[i] < 2.0,
                 "{} axis {i}: {}",
-                v.name,
+                v.name(),
                 m.convergence_time_s[i]
             );
         }
@@ -247,8 +247,9 @@ fn failure_worlds_report_the_violation_near_9_s_and_stay_finite() {
 
 #[test]
 fn an_initial_error_outside_the_funnel_is_refused_naming_the_axis() {
-    let mut s = scenario("paper_case1.toml", BackendKind::Model);
-    s.config.initial_state.position_world.y = 6.5;
+    let s = scenario("paper_case1.toml", BackendKind::Model)
+        .varied(Variation::InitialPositionY, 6.5)
+        .unwrap();
     let err = s.simulation().unwrap_err().to_string();
     assert!(
         err.contains("funnel y") && err.contains("6.5") && err.contains("phi_0 = 6"),

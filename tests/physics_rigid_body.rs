@@ -7,15 +7,16 @@ use std::sync::Arc;
 use nalgebra::Vector3;
 use quadsim::control::FnController;
 use quadsim::core::{Command, RotorVec, VehicleState};
-use quadsim::model::Drag;
-use quadsim::sim::{BackendKind, Simulation, SimulationConfig};
-use quadsim::trajectory::Hover;
+use quadsim::model::{Drag, VehicleModel};
+use quadsim::sim::{BackendKind, Simulation, SimulationBuilder};
 
-fn config(initial: VehicleState, duration_s: f64) -> SimulationConfig {
-    let mut c = SimulationConfig::new(initial, duration_s);
-    c.backend = BackendKind::Rapier;
-    c.rotors_start_at_hover = false;
-    c
+/// A run on rapier from rest at `start`, rotors starting at 0.
+fn builder(model: Arc<VehicleModel>, start: Vector3<f64>, duration_s: f64) -> SimulationBuilder {
+    Simulation::builder(model)
+        .initial_state(VehicleState::at_rest(start))
+        .duration_s(duration_s)
+        .backend(BackendKind::Rapier)
+        .rotors_start_at_hover(false)
 }
 
 #[test]
@@ -23,17 +24,7 @@ fn free_fall_for_one_second_matches_g_t_squared_over_two() {
     let model = Arc::new(common::model("paper_quad.urdf").with_drag(Drag::none()));
     let start = Vector3::new(0.0, 0.0, 100.0);
     let off = FnController::new("off", |_: &_| Command::RotorThrusts(RotorVec::zeros(4)));
-    let mut sim = Simulation::new(
-        model,
-        config(VehicleState::at_rest(start), 1.0),
-        Box::new(off),
-        Box::new(Hover {
-            position_world: start,
-            yaw_rad: 0.0,
-        }),
-        vec![],
-    )
-    .unwrap();
+    let mut sim = builder(model, start, 1.0).controller(off).build().unwrap();
     let summary = sim.run(&mut quadsim::core::NullSink).unwrap();
     assert_eq!(summary.steps, 1000);
     let fallen = start.z - sim.state().position_world.z;
@@ -63,17 +54,10 @@ fn a_constant_body_torque_spins_the_body_up_at_torque_over_inertia() {
             torque_body,
         });
         let start = Vector3::new(0.0, 0.0, 100.0);
-        let mut sim = Simulation::new(
-            model.clone(),
-            config(VehicleState::at_rest(start), 1.0),
-            Box::new(c),
-            Box::new(Hover {
-                position_world: start,
-                yaw_rad: 0.0,
-            }),
-            vec![],
-        )
-        .unwrap();
+        let mut sim = builder(model.clone(), start, 1.0)
+            .controller(c)
+            .build()
+            .unwrap();
         sim.run(&mut quadsim::core::NullSink).unwrap();
         let expected = torque / model.inertia_body()[(axis, axis)] * 1.0;
         let got = sim.state().rates_body[axis];

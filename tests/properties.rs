@@ -92,10 +92,11 @@ fn every_world_file_serialises_and_parses_back_equal() {
             continue;
         }
         let s = Scenario::load(&path).unwrap();
-        let text = toml::to_string(&s.file).unwrap();
+        let file: WorldFile = toml::from_str(s.text()).unwrap();
+        let text = toml::to_string(&file).unwrap();
         let back: WorldFile =
             toml::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}\n{text}", path.display()));
-        assert_eq!(back, s.file, "{}", path.display());
+        assert_eq!(back, file, "{}", path.display());
         // And the re-serialised world loads to the same obstacles.
         let again = Scenario::parse(&text, &path).unwrap();
         assert_eq!(again.obstacles(), s.obstacles(), "{}", path.display());

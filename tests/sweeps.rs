@@ -118,7 +118,7 @@ fn bad_sweep_keys_are_refused_with_the_allowed_ones() {
     assert_eq!(out.status.code(), Some(2));
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(
-        stderr.contains("unknown KEY") && stderr.contains("mass_scale"),
+        stderr.contains("unknown key") && stderr.contains("mass_scale"),
         "{stderr}"
     );
 }

@@ -1,6 +1,12 @@
-//! URDF vehicle loader: `quadsim::fuzzing::urdf` on arbitrary bytes.
+//! URDF vehicle loader: `harness::urdf` (`fuzz/harness.rs`) on arbitrary bytes.
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
 
-fuzz_target!(|data: &[u8]| quadsim::fuzzing::urdf(data));
+#[path = "../harness.rs"]
+mod harness;
+
+fuzz_target!(|data: &[u8]| harness::urdf(
+    data,
+    std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
+));

@@ -1,6 +1,12 @@
-//! World-file parser and validator: `quadsim::fuzzing::world_file` on arbitrary bytes.
+//! World-file parser and validator: `harness::world_file` (`fuzz/harness.rs`) on arbitrary bytes.
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
 
-fuzz_target!(|data: &[u8]| quadsim::fuzzing::world_file(data));
+#[path = "../harness.rs"]
+mod harness;
+
+fuzz_target!(|data: &[u8]| harness::world_file(
+    data,
+    std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
+));

@@ -64,8 +64,8 @@ fn time_run(
 /// The world's vehicle body alone in a rapier world with the world's obstacles, at the initial
 /// state: what the bare and the replayed steps are timed on.
 fn bare_rapier(scenario: &Scenario) -> Result<RapierBackend, Failure> {
-    let dt = 1.0 / scenario.config.physics_rate_hz;
-    let mut backend = RapierBackend::new(&scenario.model, &scenario.config.initial_state, dt);
+    let dt = 1.0 / scenario.config().physics_rate_hz;
+    let mut backend = RapierBackend::new(scenario.model(), &scenario.config().initial_state, dt);
     backend
         .add_obstacles(scenario.obstacles())
         .map_err(|(o, m)| Failure::bad_input(anyhow::anyhow!("obstacle {o}: {m}")))?;
@@ -88,7 +88,7 @@ fn replay_closed_loop(base: &Scenario, steps: u64) -> Result<(u64, f64), Failure
                 force_world: rec.disturbance_force_world[k],
                 torque_body: rec.disturbance_torque_body[k],
             },
-            wind_world: scenario.config.wind_world,
+            wind_world: scenario.config().wind_world,
         })
         .collect();
     let mut replay = bare_rapier(&scenario)?;
@@ -106,7 +106,7 @@ fn replay_closed_loop(base: &Scenario, steps: u64) -> Result<(u64, f64), Failure
     {
         return Err(Failure::from(anyhow::anyhow!(
             "{}: the replayed rapier step left the closed loop's path ({end:?} against {recorded:?})",
-            scenario.name
+            scenario.name()
         )));
     }
     Ok((replayed as u64, secs))
@@ -116,12 +116,12 @@ pub(crate) fn bench(args: &BenchArgs) -> Result<(), Failure> {
     let mut rows = Vec::new();
     for path in &args.worlds {
         let base = Scenario::load(path).map_err(Failure::bad_input)?;
-        let dt = 1.0 / base.config.physics_rate_hz;
-        let steps = args.steps.min(base.config.total_steps()).max(1);
+        let dt = 1.0 / base.config().physics_rate_hz;
+        let steps = args.steps.min(base.config().total_steps()).max(1);
         let mut push = |backend: &str, what: &'static str, n: u64, secs: f64| {
             let us = secs * 1e6 / n.max(1) as f64;
             rows.push(Row {
-                world: base.name.clone(),
+                world: base.name().to_string(),
                 backend: backend.to_string(),
                 what,
                 steps: n,
@@ -132,7 +132,7 @@ pub(crate) fn bench(args: &BenchArgs) -> Result<(), Failure> {
         // The bare rapier step: the vehicle body held up by a constant force, among the world's
         // obstacles, nothing else.
         let mut bare = bare_rapier(&base)?;
-        let hold = Vector3::new(0.0, 0.0, base.model.mass_kg() * base.model.gravity_m_s2);
+        let hold = Vector3::new(0.0, 0.0, base.model().mass_kg() * base.model().gravity_m_s2);
         let start = Instant::now();
         for _ in 0..steps {
             bare.hold_force_world(&hold);
@@ -168,14 +168,14 @@ pub(crate) fn bench(args: &BenchArgs) -> Result<(), Failure> {
             let file = std::env::temp_dir().join(format!(
                 "quadsim-bench-{}-{}.mcap",
                 std::process::id(),
-                s.name
+                s.name()
             ));
             let info = RunInfo {
-                world_name: s.name.clone(),
-                physics_rate_hz: s.config.physics_rate_hz,
-                control_rate_hz: s.config.control_rate_hz,
-                duration_s: s.config.duration_s,
-                has_range_finder: s.config.environment.range_finder.is_some(),
+                world_name: s.name().to_string(),
+                physics_rate_hz: s.config().physics_rate_hz,
+                control_rate_hz: s.config().control_rate_hz,
+                duration_s: s.config().duration_s,
+                has_range_finder: s.config().environment.range_finder.is_some(),
                 ..RunInfo::default()
             };
             let mut mcap = McapSink::create(&file, &info, McapOptions::default())

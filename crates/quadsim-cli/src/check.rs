@@ -60,14 +60,18 @@ pub(crate) fn check(args: &CheckArgs) -> Result<(), Failure> {
         println!(
             "{}",
             serde_json::to_string_pretty(&serde_json::json!({
-                "world": scenario.name,
+                "world": scenario.name(),
                 "certified": report.certified(),
                 "report": report,
             }))
             .context("encoding the report")?
         );
     } else {
-        println!("world      {} ({})", scenario.name, scenario.path.display());
+        println!(
+            "world      {} ({})",
+            scenario.name(),
+            scenario.path().display()
+        );
         println!("tube       {}", tube_description(&scenario, &report));
         println!("obstacles  {}", report.obstacles.len());
         println!("{}", verdict(&report));
@@ -98,7 +102,7 @@ pub(crate) fn check(args: &CheckArgs) -> Result<(), Failure> {
             code: 1,
             error: anyhow!(
                 "{}: not certified: the tube touches obstacle `{}` at t = {:.2} s",
-                scenario.path.display(),
+                scenario.path().display(),
                 c.obstacle,
                 c.time_s
             ),

@@ -62,7 +62,7 @@ struct Output<'a> {
 }
 
 fn config_for(name: &str, scenario: &Scenario) -> Result<ControllerConfig, Failure> {
-    let own = &scenario.file.controller;
+    let own = scenario.controller_config();
     Ok(match (name, own) {
         ("funnel", ControllerConfig::Funnel(_))
         | ("smc", ControllerConfig::Smc(_))
@@ -89,12 +89,12 @@ pub(crate) fn compare(args: &CompareArgs) -> Result<(), Failure> {
         let s = scenario
             .with_controller(config_for(name, &scenario)?)
             .map_err(Failure::bad_input)?;
-        let mut rec = Recording::with_capacity(s.config.total_steps() as usize + 1);
+        let mut rec = Recording::with_capacity(s.config().total_steps() as usize + 1);
         let summary = s
             .simulation()
             .map_err(Failure::bad_input)?
             .run(&mut rec)
-            .with_context(|| format!("flying {} with {name}", s.path.display()))?;
+            .with_context(|| format!("flying {} with {name}", s.path().display()))?;
         let m = crate::run::paper_metrics(&s, &rec);
         if args.plots.is_some() {
             series.push(quadsim_plot::FlightSeries::from_recording(name, &rec, &[]));
@@ -121,8 +121,8 @@ pub(crate) fn compare(args: &CompareArgs) -> Result<(), Failure> {
         }
     }
     let out = Output {
-        world: &scenario.name,
-        backend: scenario.config.backend,
+        world: scenario.name(),
+        backend: scenario.config().backend,
         paper_world: scenario.is_paper_world(),
         controllers: entries,
     };

@@ -47,7 +47,7 @@ pub(crate) fn compare_observers(args: &CompareObserversArgs) -> Result<(), Failu
     if let Some(b) = args.backend {
         scenario.set_backend(b);
     }
-    let tau = match &scenario.file.controller {
+    let tau = match scenario.controller_config() {
         ControllerConfig::Funnel(p) => p.tau_position_s,
         ControllerConfig::Geometric(_) | ControllerConfig::Smc(_) => 0.02,
     };
@@ -57,23 +57,23 @@ pub(crate) fn compare_observers(args: &CompareObserversArgs) -> Result<(), Failu
         Box::new(RbfnnObserver::new(RbfnnParams::default())),
     ];
     let every = scenario
-        .config
+        .config()
         .control_divider()
         .map_err(Failure::bad_input)?;
     let mut trial = ObserverTrial::new(
         observers,
-        scenario.model.params(),
+        scenario.model().params(),
         every,
-        1.0 / scenario.config.control_rate_hz,
+        1.0 / scenario.config().control_rate_hz,
         args.warm_up,
     );
     let mut sim = scenario.simulation().map_err(Failure::bad_input)?;
     let summary = sim
         .run(&mut trial)
-        .with_context(|| format!("running {}", scenario.path.display()))?;
+        .with_context(|| format!("running {}", scenario.path().display()))?;
     let out = Output {
-        world: &scenario.name,
-        backend: scenario.config.backend,
+        world: scenario.name(),
+        backend: scenario.config().backend,
         controller: scenario.controller().name().to_string(),
         outcome: summary.outcome.to_string(),
         warm_up_s: args.warm_up,

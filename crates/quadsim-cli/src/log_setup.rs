@@ -9,8 +9,7 @@ const PATH_POINTS: usize = 2000;
 /// The log's description of `scenario`: metadata, obstacles, reference path, vehicle geometry.
 pub(crate) fn run_info(scenario: &Scenario) -> RunInfo {
     let seeds: Vec<String> = scenario
-        .file
-        .obstacles
+        .obstacle_configs()
         .iter()
         .filter_map(|o| match o {
             ObstacleConfig::Scatter { name, seed, .. } => Some(format!("{name}={seed}")),
@@ -18,7 +17,7 @@ pub(crate) fn run_info(scenario: &Scenario) -> RunInfo {
         })
         .collect();
     let trajectory = scenario.trajectory();
-    let duration = scenario.config.duration_s;
+    let duration = scenario.config().duration_s;
     let reference_path_world = (0..=PATH_POINTS)
         .map(|k| {
             let p = trajectory
@@ -27,27 +26,27 @@ pub(crate) fn run_info(scenario: &Scenario) -> RunInfo {
             [p.x, p.y, p.z]
         })
         .collect();
-    let com = scenario.model.mass.com_body;
+    let com = scenario.model().mass.com_body;
     RunInfo {
-        world_name: scenario.name.clone(),
-        world_path: scenario.path.display().to_string(),
-        world_text: scenario.text.clone(),
+        world_name: scenario.name().to_string(),
+        world_path: scenario.path().display().to_string(),
+        world_text: scenario.text().to_string(),
         seed: if seeds.is_empty() {
             "none".into()
         } else {
             seeds.join(",")
         },
-        backend: scenario.config.backend.to_string(),
+        backend: scenario.config().backend.to_string(),
         controller: scenario.controller().name().to_string(),
-        vehicle: scenario.model.name.clone(),
-        physics_rate_hz: scenario.config.physics_rate_hz,
-        control_rate_hz: scenario.config.control_rate_hz,
+        vehicle: scenario.model().name.clone(),
+        physics_rate_hz: scenario.config().physics_rate_hz,
+        control_rate_hz: scenario.config().control_rate_hz,
         duration_s: duration,
         obstacles: scenario.obstacles().to_vec(),
         reference_path_world,
-        vehicle_radius_m: scenario.model.bounding_radius_m(),
+        vehicle_radius_m: scenario.model().bounding_radius_m(),
         rotor_positions_body: scenario
-            .model
+            .model()
             .rotors
             .iter()
             .map(|r| {
@@ -55,6 +54,6 @@ pub(crate) fn run_info(scenario: &Scenario) -> RunInfo {
                 [p.x, p.y, p.z]
             })
             .collect(),
-        has_range_finder: scenario.config.environment.range_finder.is_some(),
+        has_range_finder: scenario.config().environment.range_finder.is_some(),
     }
 }

@@ -167,8 +167,8 @@ impl From<&PaperMetrics> for JsonMetrics {
 pub(crate) fn paper_metrics(scenario: &Scenario, recording: &Recording) -> PaperMetrics {
     PaperMetrics::compute(
         recording,
-        scenario.model.mass_kg(),
-        scenario.model.gravity_m_s2,
+        scenario.model().mass_kg(),
+        scenario.model().gravity_m_s2,
         scenario.funnels().as_ref(),
         &MetricsDefinition::default(),
     )
@@ -191,7 +191,7 @@ fn fly(
     quiet: bool,
 ) -> Result<Flight, Failure> {
     let mut sim = scenario.simulation().map_err(Failure::bad_input)?;
-    let mut recording = Recording::with_capacity(scenario.config.total_steps() as usize + 1);
+    let mut recording = Recording::with_capacity(scenario.config().total_steps() as usize + 1);
     let mcap = match log {
         Some((path, options)) => Some({
             // An output folder that cannot be written is bad input, refused before flying.
@@ -222,7 +222,7 @@ fn fly(
                 message: w,
             })?;
         }
-        let mut progress = Progress::new(&scenario.name, scenario.config.duration_s, quiet);
+        let mut progress = Progress::new(scenario.name(), scenario.config().duration_s, quiet);
         let mut step = 0u64;
         loop {
             if crate::interrupt::requested() {
@@ -244,7 +244,7 @@ fn fly(
         // keeps every complete chunk written before, and `quadsim inspect` reads it back.
         let stopped = format!(
             "running {}: the run stopped at t = {:.3} s",
-            scenario.path.display(),
+            scenario.path().display(),
             sim.time_s()
         );
         let context = match log {
@@ -256,7 +256,7 @@ fn fly(
         };
         return Err(anyhow::Error::new(e).context(context).into());
     }
-    finished.with_context(|| format!("finishing the log of {}", scenario.path.display()))?;
+    finished.with_context(|| format!("finishing the log of {}", scenario.path().display()))?;
     let summary = sim.summary(started.elapsed().as_secs_f64());
     let metrics = paper_metrics(scenario, &recording);
     Ok(Flight {
@@ -281,9 +281,9 @@ fn variant_rows(variants: &[(Scenario, Flight)]) -> Vec<JsonVariant> {
     variants
         .iter()
         .map(|(s, f)| {
-            let p = s.config.initial_state.position_world;
+            let p = s.config().initial_state.position_world;
             JsonVariant {
-                name: s.name.clone(),
+                name: s.name().to_string(),
                 initial_position: [p.x, p.y, p.z],
                 outcome: f.summary.outcome.kind(),
                 convergence_time_s: f.metrics.convergence_time_s,
@@ -299,7 +299,7 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
     if let Some(b) = args.backend {
         scenario.set_backend(b);
     }
-    let mut warnings: Vec<String> = scenario.warnings.iter().map(|w| w.to_string()).collect();
+    let mut warnings: Vec<String> = scenario.warnings().iter().map(|w| w.to_string()).collect();
     warnings.extend(scenario.controller_warnings());
     let clearance = if scenario.obstacles().is_empty() {
         None
@@ -308,7 +308,7 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
         if !report.certified() {
             warnings.push(format!(
                 "{}: warning: {} (flying anyway; see `quadsim check`)",
-                scenario.path.display(),
+                scenario.path().display(),
                 crate::check::verdict(&report)
             ));
         }
@@ -319,7 +319,7 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
     }
     let options = args.mcap_options()?;
     let folder =
-        (!args.no_log).then(|| crate::output::run_folder(&scenario.name, args.out.as_deref()));
+        (!args.no_log).then(|| crate::output::run_folder(scenario.name(), args.out.as_deref()));
     let variants = scenario.variants().map_err(Failure::bad_input)?;
     let log_path = folder.as_ref().map(|d| d.join("run.mcap"));
     let controller = scenario.controller().name().to_string();
@@ -341,7 +341,7 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
         for v in variants {
             let path = folder
                 .as_ref()
-                .map(|d| d.join(format!("variant-{}.mcap", v.name)));
+                .map(|d| d.join(format!("variant-{}.mcap", v.name())));
             let flight = fly(
                 &v,
                 path.as_deref().map(|p| (p, options)),
@@ -354,10 +354,10 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
     let funnels = scenario.funnels();
     let rtf = summary.sim_time_s / summary.wall_time_s.max(1e-9);
     let out = JsonSummary {
-        world: &scenario.name,
-        vehicle: &scenario.model.name,
+        world: scenario.name(),
+        vehicle: &scenario.model().name,
         controller: controller.clone(),
-        backend: scenario.config.backend,
+        backend: scenario.config().backend,
         outcome: summary.outcome.kind(),
         outcome_detail: &summary.outcome,
         outcome_message: summary.outcome.to_string(),
@@ -388,13 +388,13 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
     let plot_dir = args.plots.clone().or_else(|| folder.clone());
     if let Some(dir) = plot_dir.filter(|_| !args.no_plots && !recording.is_empty()) {
         let main = quadsim_plot::FlightSeries::from_recording(
-            &scenario.name,
+            scenario.name(),
             &recording,
             scenario.obstacles(),
         );
         let others: Vec<_> = flown_variants
             .iter()
-            .map(|(v, f)| quadsim_plot::FlightSeries::from_recording(&v.name, &f.recording, &[]))
+            .map(|(v, f)| quadsim_plot::FlightSeries::from_recording(v.name(), &f.recording, &[]))
             .collect();
         files.extend(
             quadsim_plot::write_figures(&dir, &main, &others)
@@ -405,13 +405,17 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
         println!("{json}");
         return interrupted_failure(interrupted, &summary);
     }
-    println!("world      {} ({})", scenario.name, scenario.path.display());
+    println!(
+        "world      {} ({})",
+        scenario.name(),
+        scenario.path().display()
+    );
     println!(
         "vehicle    {} ({:.3} kg, {} rotors, {} actuators)",
-        scenario.model.name,
-        scenario.model.mass_kg(),
-        scenario.model.rotors.len(),
-        if scenario.model.has_limited_actuators() {
+        scenario.model().name,
+        scenario.model().mass_kg(),
+        scenario.model().rotors.len(),
+        if scenario.model().has_limited_actuators() {
             "limited"
         } else {
             "ideal"
@@ -419,7 +423,7 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
     );
     println!(
         "controller {controller}   backend {}",
-        scenario.config.backend
+        scenario.config().backend
     );
     println!("outcome    {}", summary.outcome);
     if let Some(certified) = clearance {
@@ -475,7 +479,7 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
     }
     let column = scenario
         .is_paper_world()
-        .then_some(match scenario.file.controller {
+        .then_some(match scenario.controller_config() {
             quadsim_world::ControllerConfig::Smc(_) => crate::table3::PaperColumn::Csmc,
             _ => crate::table3::PaperColumn::Proposed,
         });

@@ -6,15 +6,15 @@
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 
 use anyhow::{Context, anyhow};
 use clap::{Args, Subcommand};
-use quadsim_control::FunnelParams;
 use quadsim_core::LogSink;
 use quadsim_log::Recording;
 use quadsim_sim::RunSummary;
-use quadsim_world::{ControllerConfig, DisturbanceConfig, Scenario, SplitMix64, WorldError};
+use quadsim_world::{
+    ControllerConfig, Scenario, SplitMix64, UnknownVariation, Variation, WorldError,
+};
 use rayon::prelude::*;
 
 use crate::Failure;
@@ -73,35 +73,22 @@ struct SweepRun {
     fleet: Option<usize>,
 }
 
+/// One `--vary KEY=LO..HI`: a quantity of the world drawn uniformly in `[lo, hi]`.
 #[derive(Debug, Clone)]
-struct Variation {
-    key: String,
+struct Range {
+    quantity: Variation,
     lo: f64,
     hi: f64,
 }
 
-const KEYS: [&str; 11] = [
-    "initial.position.x",
-    "initial.position.y",
-    "initial.position.z",
-    "wind.x",
-    "wind.y",
-    "wind.z",
-    "mass_scale",
-    "inertia_scale",
-    "disturbance_scale",
-    "controller.tau_position_s",
-    "controller.appointed_time_s",
-];
-
-fn parse_variation(s: &str) -> Result<Variation, Failure> {
+fn parse_variation(s: &str) -> Result<Range, Failure> {
     let bad = |why: &str| Failure::bad_input(anyhow!("--vary {s:?}: {why}"));
     let (key, range) = s
         .split_once('=')
         .ok_or_else(|| bad("expected KEY=LO..HI"))?;
-    if !KEYS.contains(&key) {
-        return Err(bad(&format!("unknown KEY; allowed: {}", KEYS.join(", "))));
-    }
+    let quantity: Variation = key
+        .parse()
+        .map_err(|e: UnknownVariation| bad(&e.to_string()))?;
     let (lo, hi) = range
         .split_once("..")
         .ok_or_else(|| bad("expected LO..HI"))?;
@@ -110,11 +97,7 @@ fn parse_variation(s: &str) -> Result<Variation, Failure> {
     if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
         return Err(bad("allowed: finite LO <= HI"));
     }
-    Ok(Variation {
-        key: key.to_string(),
-        lo,
-        hi,
-    })
+    Ok(Range { quantity, lo, hi })
 }
 
 fn parse_shard(s: &str) -> Result<(u64, u64), Failure> {
@@ -149,71 +132,22 @@ const METRIC_NAMES: [&str; 8] = [
     "q_theta",
 ];
 
-fn apply(base: &Scenario, v: &Variation, x: f64) -> Result<Scenario, Failure> {
-    let mut s = base.clone();
-    let p = &mut s.config.initial_state.position_world;
-    match v.key.as_str() {
-        "initial.position.x" => p.x = x,
-        "initial.position.y" => p.y = x,
-        "initial.position.z" => p.z = x,
-        "wind.x" => s.config.wind_world.x = x,
-        "wind.y" => s.config.wind_world.y = x,
-        "wind.z" => s.config.wind_world.z = x,
-        "mass_scale" | "inertia_scale" => {
-            let mut model = (*s.model).clone();
-            if v.key == "mass_scale" {
-                model.mass.mass_kg *= x;
-            } else {
-                model.mass.inertia_body *= x;
-            }
-            s.model = Arc::new(model);
-        }
-        "disturbance_scale" => {
-            for d in &mut s.file.disturbances {
-                if let DisturbanceConfig::PaperTable1 { scale } = d {
-                    *scale *= x;
-                }
-            }
-        }
-        "controller.tau_position_s" | "controller.appointed_time_s" => {
-            let ControllerConfig::Funnel(params) = &s.file.controller else {
-                return Err(Failure::bad_input(anyhow!(
-                    "--vary {}: the world's controller is not the funnel controller",
-                    v.key
-                )));
-            };
-            let mut params: FunnelParams = *params;
-            if v.key == "controller.tau_position_s" {
-                params.tau_position_s = x;
-            } else {
-                params.appointed_time_s = [x; 3];
-            }
-            s = s
-                .with_controller(ControllerConfig::Funnel(params))
-                .map_err(Failure::bad_input)?;
-        }
-        _ => unreachable!("keys are checked when parsed"),
-    }
-    Ok(s)
-}
-
 /// The scenario of sample `index` and the values drawn for it: one generator per sample, from the
 /// seed and the index alone.
+/// A value the world refuses (a scale of 0, say) makes the sample a refused one.
 fn draw(
     base: &Scenario,
-    vary: &[Variation],
+    vary: &[Range],
     seed: u64,
     index: u64,
-) -> Result<(Scenario, Vec<f64>), Failure> {
+) -> (Vec<f64>, Result<Scenario, WorldError>) {
     let mut rng = SplitMix64::new(seed ^ index.wrapping_mul(0x9e37_79b9_7f4a_7c15));
-    let mut s = base.clone();
-    let mut values = Vec::with_capacity(vary.len());
-    for v in vary {
-        let x = rng.uniform(v.lo, v.hi);
-        values.push(x);
-        s = apply(&s, v, x)?;
+    let values: Vec<f64> = vary.iter().map(|v| rng.uniform(v.lo, v.hi)).collect();
+    let mut s = Ok(base.clone());
+    for (v, &x) in vary.iter().zip(&values) {
+        s = s.and_then(|s| s.varied(v.quantity, x));
     }
-    Ok((s, values))
+    (values, s)
 }
 
 /// A draw the world refuses (a start outside the funnel, say): a failed sample.
@@ -259,12 +193,16 @@ fn flown(
 
 fn run_sample(
     base: &Scenario,
-    vary: &[Variation],
+    vary: &[Range],
     seed: u64,
     index: u64,
 ) -> Result<SampleResult, Failure> {
-    let (s, values) = draw(base, vary, seed, index)?;
-    let mut rec = Recording::with_capacity(s.config.total_steps() as usize + 1);
+    let (values, s) = draw(base, vary, seed, index);
+    let s = match s {
+        Ok(s) => s,
+        Err(e) => return Ok(refused(index, values, &e)),
+    };
+    let mut rec = Recording::with_capacity(s.config().total_steps() as usize + 1);
     let summary = match s.simulation() {
         Ok(mut sim) => sim
             .run(&mut rec)
@@ -276,9 +214,9 @@ fn run_sample(
 
 /// `--fleet` needs a world whose runs can share one rapier world (the draws cannot change that).
 fn check_shareable(base: &Scenario) -> Result<(), Failure> {
-    let env = &base.config.environment;
-    let reason = if base.config.backend != quadsim_sim::BackendKind::Rapier {
-        format!("run.backend = \"{}\"", base.config.backend)
+    let env = &base.config().environment;
+    let reason = if base.config().backend != quadsim_sim::BackendKind::Rapier {
+        format!("run.backend = \"{}\"", base.config().backend)
     } else if !env.obstacles.is_empty() && env.on_collision != quadsim_sim::CollisionPolicy::Stop {
         "run.on_collision = \"continue\" among obstacles".to_string()
     } else {
@@ -287,7 +225,7 @@ fn check_shareable(base: &Scenario) -> Result<(), Failure> {
     Err(Failure::bad_input(anyhow!(
         "--fleet: {}: {reason}; allowed: the rapier backend, with on_collision = \"stop\" among \
          obstacles (or leave out --fleet)",
-        base.path.display()
+        base.path().display()
     )))
 }
 
@@ -295,7 +233,7 @@ fn check_shareable(base: &Scenario) -> Result<(), Failure> {
 /// as [`run_sample`] gives one by one (each vehicle flies bit for bit as alone).
 fn run_fleet(
     base: &Scenario,
-    vary: &[Variation],
+    vary: &[Range],
     seed: u64,
     indices: &[u64],
 ) -> Result<Vec<SampleResult>, Failure> {
@@ -303,8 +241,15 @@ fn run_fleet(
     let mut members = Vec::new();
     let mut runs = Vec::new();
     for &index in indices {
-        let (s, values) = draw(base, vary, seed, index)?;
-        match s.shared_simulation() {
+        let (values, s) = draw(base, vary, seed, index);
+        let s = match s {
+            Ok(s) => s,
+            Err(e) => {
+                results.push(Some(refused(index, values, &e)));
+                continue;
+            }
+        };
+        match s.located(s.builder().shared().build()) {
             Ok(sim) => {
                 runs.push(sim);
                 members.push((results.len(), index, values, s));
@@ -315,7 +260,7 @@ fn run_fleet(
     }
     let mut recordings: Vec<Recording> = members
         .iter()
-        .map(|(.., s)| Recording::with_capacity(s.config.total_steps() as usize + 1))
+        .map(|(.., s)| Recording::with_capacity(s.config().total_steps() as usize + 1))
         .collect();
     let mut fleet =
         quadsim_sim::Fleet::new(runs).map_err(|e| Failure::from(anyhow!("--fleet: {e}")))?;
@@ -334,10 +279,10 @@ fn run_fleet(
     Ok(results.into_iter().flatten().collect())
 }
 
-fn csv_text(vary: &[Variation], results: &[SampleResult]) -> String {
+fn csv_text(vary: &[Range], results: &[SampleResult]) -> String {
     let mut out = String::new();
     let mut header = vec!["sample".to_string()];
-    header.extend(vary.iter().map(|v| v.key.clone()));
+    header.extend(vary.iter().map(|v| v.quantity.key().to_string()));
     header.extend(
         ["outcome", "collision", "funnel_violation_steps"]
             .iter()
@@ -431,6 +376,20 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(), Failure> {
         .iter()
         .map(|s| parse_variation(s))
         .collect::<Result<Vec<_>, _>>()?;
+    for v in &vary {
+        // A funnel time constant without the funnel controller would refuse every sample:
+        // refuse the sweep instead.
+        let funnel_key = matches!(
+            v.quantity,
+            Variation::ControllerTauPositionS | Variation::ControllerAppointedTimeS
+        );
+        if funnel_key && !matches!(base.controller_config(), ControllerConfig::Funnel(_)) {
+            return Err(Failure::bad_input(anyhow!(
+                "--vary {}: the world's controller is not the funnel controller",
+                v.quantity
+            )));
+        }
+    }
     let (k, n) = match &run.shard {
         Some(s) => parse_shard(s)?,
         None => (1, 1),
@@ -490,7 +449,7 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(), Failure> {
     let count = |f: &dyn Fn(&SampleResult) -> bool| results.iter().filter(|r| f(r)).count() as f64;
     println!(
         "world {}   samples {} (shard {k}/{n})   seed {}   {:.2} s wall, {} threads",
-        base.name,
+        base.name(),
         results.len(),
         run.seed,
         wall,

@@ -66,3 +66,11 @@ pub struct StartRefused {
     /// Why.
     pub reason: String,
 }
+
+/// Any controller, boxed: what [`Controller`]-taking builders accept (`.controller(MyPd::new())`
+/// as well as an already boxed one).
+impl<C: Controller + 'static> From<C> for Box<dyn Controller> {
+    fn from(controller: C) -> Self {
+        Box::new(controller)
+    }
+}

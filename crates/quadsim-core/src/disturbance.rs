@@ -20,3 +20,10 @@ pub trait Disturbance: Send {
     /// disturbances scale by its mass and inertia).
     fn wrench(&mut self, t_s: f64, state: &VehicleState, vehicle: &VehicleParams) -> Wrench;
 }
+
+/// Any disturbance, boxed (see the `From` impl of `Box<dyn Controller>`).
+impl<D: Disturbance + 'static> From<D> for Box<dyn Disturbance> {
+    fn from(disturbance: D) -> Self {
+        Box::new(disturbance)
+    }
+}

@@ -8,3 +8,10 @@ pub trait Trajectory: Send + Sync {
     /// The reference at time `t_s` (s, from the start of the run).
     fn sample(&self, t_s: f64) -> FlatOutput;
 }
+
+/// Any trajectory, boxed (see the `From` impl of `Box<dyn Controller>`).
+impl<T: Trajectory + 'static> From<T> for Box<dyn Trajectory> {
+    fn from(trajectory: T) -> Self {
+        Box::new(trajectory)
+    }
+}

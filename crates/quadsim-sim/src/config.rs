@@ -23,7 +23,8 @@ impl Bounds {
     }
 }
 
-/// How to run: rates, duration, backend, initial state, world limits and wind.
+/// How to run: rates, duration, backend, initial state, world limits and wind (set through
+/// [`crate::SimulationBuilder`], read back with [`crate::Simulation::config`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimulationConfig {
     /// Physics rate, Hz.
@@ -52,23 +53,6 @@ pub struct SimulationConfig {
 }
 
 impl SimulationConfig {
-    /// 1 kHz physics and control on rapier, hovering from `initial_state` for `duration_s`.
-    pub fn new(initial_state: VehicleState, duration_s: f64) -> Self {
-        Self {
-            physics_rate_hz: 1000.0,
-            control_rate_hz: 1000.0,
-            duration_s,
-            backend: BackendKind::Rapier,
-            initial_state,
-            bounds: None,
-            wind_world: Vector3::zeros(),
-            rotors_start_at_hover: true,
-            model_gyroscopic: false,
-            environment: Arc::new(Environment::default()),
-            faults: Faults::default(),
-        }
-    }
-
     /// Physics steps per control update; an error unless the control rate divides the physics
     /// rate exactly.
     pub fn control_divider(&self) -> Result<u64, SimError> {

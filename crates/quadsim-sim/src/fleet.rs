@@ -18,7 +18,7 @@ use crate::{RunSummary, SimError, Simulation, StepStatus};
 /// pairs overlapping colliders before groups filter them, and the runs of a sweep start at the
 /// same place — 100 co-located vehicles with collision groups cost 3.6 µs per vehicle-step, more
 /// than 100 separate worlds). Obstacles are met through quadsim's own obstacle world, as on the
-/// model backend: contacts are detected and end a run (see [`Simulation::new_shared`]).
+/// model backend: contacts are detected and end a run (see [`crate::SimulationBuilder::shared`]).
 ///
 /// Each vehicle's body is integrated exactly as in a world of its own (tested bit for bit), so a
 /// sweep gives the same rows in a fleet or one world per sample.
@@ -27,7 +27,7 @@ use crate::{RunSummary, SimError, Simulation, StepStatus};
 /// # fn runs() -> Vec<quadsim_sim::Simulation> { unimplemented!() }
 /// use quadsim_sim::Fleet;
 ///
-/// let mut fleet = Fleet::new(runs())?; // built with `Simulation::new_shared`
+/// let mut fleet = Fleet::new(runs())?; // built with `SimulationBuilder::shared`
 /// let summaries = fleet.run()?;
 /// # Ok::<(), quadsim_sim::SimError>(())
 /// ```
@@ -52,7 +52,7 @@ impl std::fmt::Debug for Fleet {
 }
 
 impl Fleet {
-    /// A fleet of `runs`, each built with [`Simulation::new_shared`], all with the same physics
+    /// A fleet of `runs`, each built with [`crate::SimulationBuilder::shared`], all with the same physics
     /// rate and gravity.
     pub fn new(runs: Vec<Simulation>) -> Result<Self, SimError> {
         let mut world = PhysicsWorld::new();
@@ -80,7 +80,7 @@ impl Fleet {
             }
             let Some(shared) = sim.shared_body() else {
                 return Err(SimError::NotShareable {
-                    reason: format!("run {i} was not built with Simulation::new_shared"),
+                    reason: format!("run {i} was not built with SimulationBuilder::shared"),
                 });
             };
             let body = world.insert_body(vehicle_body(&model, &shared.state));

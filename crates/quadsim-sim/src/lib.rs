@@ -13,6 +13,7 @@
 
 mod actuators;
 mod backend;
+mod builder;
 mod clearance;
 mod config;
 mod convert;
@@ -33,6 +34,7 @@ mod surroundings;
 
 pub use actuators::Actuators;
 pub use backend::BackendKind;
+pub use builder::SimulationBuilder;
 pub use clearance::{ClearanceReport, ObstacleClearance, TubeContact, sweep_clearance};
 pub use config::{Bounds, SimulationConfig};
 pub use environment::{CollisionPolicy, Contact, Environment, RangeFinder};

@@ -79,16 +79,15 @@ impl BodyForces {
     }
 }
 
-/// A vehicle's body, for replacing its forces only: without marking it modified (quadsim's rapier
-/// patch, `RigidBodySet::get_mut_forces_untracked`), since a vehicle body never sleeps
-/// (`can_sleep(false)`) and rapier reads every awake body's forces at every step.
+/// A vehicle's body, for replacing its forces. rapier marks it modified (every mutable access
+/// does), which makes its next step re-register the body with the island manager and rebuild
+/// the solver's layouts: measured in `quadsim bench`, and the upstream change that would spare
+/// it is proposed in `docs/rapier-upstream-proposal.md`.
 pub(crate) fn body_for_forces(
     bodies: &mut RigidBodySet,
     handle: RigidBodyHandle,
 ) -> &mut RigidBody {
-    bodies
-        .get_mut_forces_untracked(handle)
-        .expect("a vehicle's body stays in its world")
+    &mut bodies[handle]
 }
 
 /// The state of a vehicle's body (position and velocity of the centre of mass).
@@ -205,11 +204,6 @@ impl RapierBackend {
     }
 
     /// Applies `forces` (and drag from the current state) and advances the world by one step.
-    ///
-    /// The forces are replaced without marking the body modified (quadsim's rapier patch,
-    /// `RigidBodySet::get_mut_forces_untracked`): rapier reads every awake body's forces at every
-    /// step anyway, and a body marked modified makes rapier rebuild its solver's layouts, about
-    /// 0.4 µs a step for nothing.
     pub fn step(&mut self, forces: &ExternalForces) {
         self.forces
             .apply(body_for_forces(&mut self.world.bodies, self.body), forces);

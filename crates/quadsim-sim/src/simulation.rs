@@ -94,47 +94,8 @@ impl std::fmt::Debug for Simulation {
 }
 
 impl Simulation {
-    /// Builds a run. Validates `config` and resets the controller.
-    pub fn new(
-        model: Arc<VehicleModel>,
-        config: SimulationConfig,
-        controller: Box<dyn Controller>,
-        trajectory: Box<dyn Trajectory>,
-        disturbances: Vec<Box<dyn Disturbance>>,
-    ) -> Result<Self, SimError> {
-        Self::build(model, config, controller, trajectory, disturbances, false)
-    }
-
-    /// Builds a run to be flown in a [`crate::Fleet`], whose one rapier world steps many such runs
-    /// together. Its vehicle's rapier colliders are disabled there (vehicles never touch each other):
-    /// obstacles are met through quadsim's own obstacle world, as on the model backend, so a
-    /// contact is detected and ends the run, but has no physical response. Hence `config` must
-    /// use the rapier backend and, where there are obstacles, `on_collision = "stop"`.
-    pub fn new_shared(
-        model: Arc<VehicleModel>,
-        config: SimulationConfig,
-        controller: Box<dyn Controller>,
-        trajectory: Box<dyn Trajectory>,
-        disturbances: Vec<Box<dyn Disturbance>>,
-    ) -> Result<Self, SimError> {
-        if config.backend != BackendKind::Rapier {
-            return Err(SimError::NotShareable {
-                reason: format!("backend {}; allowed: rapier", config.backend),
-            });
-        }
-        if !config.environment.obstacles.is_empty()
-            && config.environment.on_collision != crate::CollisionPolicy::Stop
-        {
-            return Err(SimError::NotShareable {
-                reason: "run.on_collision = \"continue\" among obstacles (a shared world has no \
-                         contact response); allowed: \"stop\""
-                    .into(),
-            });
-        }
-        Self::build(model, config, controller, trajectory, disturbances, true)
-    }
-
-    fn build(
+    /// Builds a run (through [`Simulation::builder`]): validates `config`, resets the controller.
+    pub(crate) fn from_parts(
         model: Arc<VehicleModel>,
         config: SimulationConfig,
         mut controller: Box<dyn Controller>,

@@ -12,6 +12,7 @@ mod mesh_file;
 mod obstacle_config;
 mod obstacle_layout;
 mod scenario;
+mod variation;
 
 pub use error::WorldError;
 pub use file::{
@@ -23,3 +24,4 @@ pub use obstacle_config::{ObstacleConfig, PrimitiveConfig, RangeFinderConfig};
 pub use obstacle_layout::MAX_OBSTACLES_PER_ENTRY;
 pub use quadsim_core::SplitMix64;
 pub use scenario::Scenario;
+pub use variation::{UnknownVariation, Variation};

@@ -10,7 +10,7 @@ use quadsim_core::{Controller, Disturbance, Trajectory, VehicleState, Wrench, eu
 use quadsim_model::{ModelWarning, VehicleModel};
 use quadsim_sim::{
     BackendKind, Bounds, ClearanceReport, Environment, Obstacle, RangeFinder, SimError, Simulation,
-    SimulationConfig,
+    SimulationBuilder, SimulationConfig,
 };
 use quadsim_trajectory::{Circle, Hover, Lemniscate, Line, PaperReference, Timing, Waypoints};
 
@@ -19,23 +19,35 @@ use crate::obstacle_layout::{LayoutContext, build_obstacles};
 use crate::{WorldError, WorldFile};
 
 /// A validated world: the vehicle loaded, every number checked. Build runs from it with
-/// [`Scenario::simulation`]; each is identical (same inputs, same bits).
+/// [`Scenario::simulation`], [`Scenario::simulation_with`] your own controller, or
+/// [`Scenario::builder`] to replace any part; each run is identical (same inputs, same bits).
+///
+/// ```
+/// use quadsim_world::Scenario;
+/// use quadsim_core::NullSink;
+///
+/// let world = concat!(env!("CARGO_MANIFEST_DIR"), "/../../worlds/hover.toml");
+/// let scenario = Scenario::load(world)?;
+/// // The world as written, but one second long and on the paper's model (1):
+/// let mut sim = scenario
+///     .builder()
+///     .duration_s(1.0)
+///     .backend(quadsim_sim::BackendKind::Model)
+///     .build()?;
+/// let summary = sim.run(&mut NullSink)?;
+/// assert!(summary.outcome.is_completed());
+/// assert_eq!(summary.steps, 1000);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 #[derive(Debug, Clone)]
 pub struct Scenario {
-    /// The world's name.
-    pub name: String,
-    /// The world file.
-    pub path: PathBuf,
-    /// The world file's text, as read (for logs' metadata).
-    pub text: String,
-    /// The parsed file.
-    pub file: WorldFile,
-    /// The vehicle, with the actuators the world asks for.
-    pub model: Arc<VehicleModel>,
-    /// What the vehicle loader warned about.
-    pub warnings: Vec<ModelWarning>,
-    /// Run settings.
-    pub config: SimulationConfig,
+    name: String,
+    path: PathBuf,
+    text: String,
+    file: WorldFile,
+    model: Arc<VehicleModel>,
+    warnings: Vec<ModelWarning>,
+    config: SimulationConfig,
 }
 
 fn line_column(text: &str, offset: usize) -> (usize, usize) {
@@ -50,6 +62,48 @@ fn vector(a: &[f64; 3]) -> Vector3<f64> {
 }
 
 impl Scenario {
+    /// The world's name (its `name`, else the file's stem).
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The world file's path.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// The world file's text, as read (for logs' metadata).
+    pub fn text(&self) -> &str {
+        &self.text
+    }
+
+    /// The vehicle, with the actuators the world asks for.
+    pub fn model(&self) -> &Arc<VehicleModel> {
+        &self.model
+    }
+
+    /// What the vehicle loader warned about.
+    pub fn warnings(&self) -> &[ModelWarning] {
+        &self.warnings
+    }
+
+    /// The run settings: rates, duration, backend, initial state, bounds, wind, environment,
+    /// faults.
+    pub fn config(&self) -> &SimulationConfig {
+        &self.config
+    }
+
+    /// The controller as the world configures it.
+    pub fn controller_config(&self) -> &ControllerConfig {
+        &self.file.controller
+    }
+
+    /// The world's obstacle entries as written (before gates, grids and scatters are expanded
+    /// into [`Self::obstacles`]).
+    pub fn obstacle_configs(&self) -> &[crate::ObstacleConfig] {
+        &self.file.obstacles
+    }
+
     /// Reads, parses and validates a world file.
     pub fn load(path: impl AsRef<Path>) -> Result<Self, WorldError> {
         let path = path.as_ref();
@@ -200,6 +254,18 @@ impl Scenario {
             out.push(s);
         }
         Ok(out)
+    }
+
+    pub(crate) fn config_mut(&mut self) -> &mut SimulationConfig {
+        &mut self.config
+    }
+
+    pub(crate) fn set_model(&mut self, model: Arc<VehicleModel>) {
+        self.model = model;
+    }
+
+    pub(crate) fn disturbance_configs_mut(&mut self) -> &mut [DisturbanceConfig] {
+        &mut self.file.disturbances
     }
 
     /// Switches the dynamics backend (the CLI's `--backend`).
@@ -363,26 +429,47 @@ impl Scenario {
             .collect()
     }
 
+    /// A builder pre-filled with everything of this world (vehicle, controller, trajectory,
+    /// disturbances, rates, duration, backend, initial state, bounds, wind, obstacles, sensors,
+    /// faults): replace any part, then build.
+    pub fn builder(&self) -> SimulationBuilder {
+        let c = &self.config;
+        let mut builder = Simulation::builder(self.model.clone())
+            .controller(self.controller())
+            .trajectory(self.trajectory())
+            .initial_state(c.initial_state)
+            .duration_s(c.duration_s)
+            .physics_rate_hz(c.physics_rate_hz)
+            .control_rate_hz(c.control_rate_hz)
+            .backend(c.backend)
+            .environment(c.environment.clone())
+            .bounds(c.bounds)
+            .wind_world(c.wind_world)
+            .faults(c.faults.clone())
+            .rotors_start_at_hover(c.rotors_start_at_hover)
+            .model_gyroscopic(c.model_gyroscopic);
+        for d in self.disturbances() {
+            builder = builder.disturbance(d);
+        }
+        builder
+    }
+
     /// A ready run of this world.
     pub fn simulation(&self) -> Result<Simulation, WorldError> {
-        self.build_simulation(Simulation::new)
+        self.located(self.builder().build())
     }
 
-    /// A ready run of this world for a [`quadsim_sim::Fleet`] (many runs in one rapier world;
-    /// see [`Simulation::new_shared`]).
-    pub fn shared_simulation(&self) -> Result<Simulation, WorldError> {
-        self.build_simulation(Simulation::new_shared)
+    /// A ready run of this world flown by `controller` instead of the world's own.
+    pub fn simulation_with(
+        &self,
+        controller: impl Into<Box<dyn Controller>>,
+    ) -> Result<Simulation, WorldError> {
+        self.located(self.builder().controller(controller).build())
     }
 
-    fn build_simulation(&self, new: NewSimulation) -> Result<Simulation, WorldError> {
-        new(
-            self.model.clone(),
-            self.config.clone(),
-            self.controller(),
-            self.trajectory(),
-            self.disturbances(),
-        )
-        .map_err(|e| {
+    /// A built run, or its error as one of this world file's (the field named, its line found).
+    pub fn located(&self, built: Result<Simulation, SimError>) -> Result<Simulation, WorldError> {
+        built.map_err(|e| {
             let mut file = self.file.clone();
             let p = self.config.initial_state.position_world;
             file.initial.position = [p.x, p.y, p.z];
@@ -390,15 +477,6 @@ impl Scenario {
         })
     }
 }
-
-/// [`Simulation::new`] or [`Simulation::new_shared`].
-type NewSimulation = fn(
-    Arc<quadsim_model::VehicleModel>,
-    quadsim_sim::SimulationConfig,
-    Box<dyn Controller>,
-    Box<dyn quadsim_core::Trajectory>,
-    Vec<Box<dyn quadsim_core::Disturbance>>,
-) -> Result<Simulation, SimError>;
 
 fn sim_error(path: &Path, file: &WorldFile, e: SimError) -> WorldError {
     let (field, value) = match &e {

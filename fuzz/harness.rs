@@ -1,6 +1,7 @@
 //! What the fuzz targets in `fuzz/` exercise, shared with their regression tests
-//! (`tests/fuzz_regressions.rs`), so that a crash input kept in `tests/data/fuzz/` replays exactly
-//! the code the fuzzer ran.
+//! (`tests/fuzz_regressions.rs`, which include this file with `#[path]`), so that a crash input
+//! kept in `tests/data/fuzz/` replays exactly the code the fuzzer ran. Not part of any published
+//! crate: it reads files of this repository (`repo` is its root).
 //!
 //! Each function takes arbitrary bytes and must return without panicking, whatever they are: a
 //! bad input is an `Err` whose message is rendered (formatting is part of the error path), a good
@@ -8,15 +9,15 @@
 
 use std::path::Path;
 
-use crate::core::{Measurement, NullSink, RotorVec, VehicleState, Wrench};
-use crate::model::parse_urdf;
-use crate::sim::{BackendKind, ExternalForces, ModelBackend, RapierBackend, StepStatus};
-use crate::world::Scenario;
+use quadsim::core::{Measurement, NullSink, RotorVec, VehicleState, Wrench};
+use quadsim::model::parse_urdf;
+use quadsim::sim::{BackendKind, ExternalForces, ModelBackend, RapierBackend, StepStatus};
+use quadsim::world::Scenario;
 
-/// Where a fuzzed world file pretends to live: `worlds/` of this repository, so that its
+/// Where a fuzzed world file pretends to live: `worlds/` of the repository at `repo`, so that its
 /// `vehicle.urdf = "../models/…"` and mesh paths resolve as in a real world file.
-pub fn fuzz_world_path() -> &'static Path {
-    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/fuzzed.toml"))
+pub fn fuzz_world_path(repo: &Path) -> std::path::PathBuf {
+    repo.join("worlds/fuzzed.toml")
 }
 
 /// Steps a fuzzed world or vehicle is flown for once it has been accepted.
@@ -29,11 +30,11 @@ const CLEARANCE_MAX_DURATION_S: f64 = 60.0;
 
 /// Parses and validates `bytes` as a world file, as `quadsim run` and `quadsim check` do: the
 /// world, its variants, the clearance check, and a few steps of the simulation on both backends.
-pub fn world_file(bytes: &[u8]) {
+pub fn world_file(bytes: &[u8], repo: &Path) {
     let Ok(text) = std::str::from_utf8(bytes) else {
         return;
     };
-    let scenario = match Scenario::parse(text, fuzz_world_path()) {
+    let scenario = match Scenario::parse(text, &fuzz_world_path(repo)) {
         Ok(s) => s,
         Err(e) => {
             let _ = e.to_string();
@@ -51,13 +52,13 @@ pub fn world_file(bytes: &[u8]) {
             let _ = e.to_string();
         }
     }
-    if scenario.config.duration_s <= CLEARANCE_MAX_DURATION_S
+    if scenario.config().duration_s <= CLEARANCE_MAX_DURATION_S
         && let Err(e) = scenario.clearance(0.01)
     {
         let _ = e.to_string();
     }
     let mut other = scenario.clone();
-    other.set_backend(match scenario.config.backend {
+    other.set_backend(match scenario.config().backend {
         BackendKind::Rapier => BackendKind::Model,
         BackendKind::Model => BackendKind::Rapier,
     });
@@ -90,12 +91,12 @@ fn fly(scenario: &Scenario) {
 
 /// Parses `bytes` as a URDF vehicle, as a world file's `vehicle.urdf` is loaded, and, when it is
 /// accepted, puts the vehicle into rapier and into model (1) and steps both at hover thrust.
-pub fn urdf(bytes: &[u8]) {
+pub fn urdf(bytes: &[u8], repo: &Path) {
     let Ok(text) = std::str::from_utf8(bytes) else {
         return;
     };
-    let path = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/models/fuzzed.urdf"));
-    let loaded = match parse_urdf(text, path) {
+    let path = repo.join("models/fuzzed.urdf");
+    let loaded = match parse_urdf(text, &path) {
         Ok(l) => l,
         Err(e) => {
             let _ = e.to_string();

@@ -1,0 +1,264 @@
+//! The one way to build a [`Simulation`].
+
+use std::sync::Arc;
+
+use nalgebra::Vector3;
+use quadsim_control::{GeometricController, GeometricGains};
+use quadsim_core::{Controller, Disturbance, Trajectory, VehicleState};
+use quadsim_model::VehicleModel;
+use quadsim_trajectory::Hover;
+
+use crate::{
+    BackendKind, Bounds, CollisionPolicy, Environment, Faults, Obstacle, RangeFinder, SimError,
+    Simulation, SimulationConfig,
+};
+
+/// Builds a [`Simulation`]: start from [`Simulation::builder`], replace what the run needs,
+/// then [`SimulationBuilder::build`].
+///
+/// Defaults fly: a [`GeometricController`] with its default gains, hovering at the initial
+/// position (and yaw), from rest at the origin, for 10 s, physics and control at 1 kHz, on
+/// rapier, rotors spinning at hover thrust, no obstacles, no wind, no disturbance, no faults, no
+/// bounds.
+///
+/// ```
+/// use quadsim_sim::{BackendKind, Simulation};
+/// use quadsim_core::{NullSink, VehicleState};
+/// use nalgebra::Vector3;
+///
+/// let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/paper_quad.urdf");
+/// let model = quadsim_model::load_urdf(urdf)?.model;
+/// let mut sim = Simulation::builder(model)
+///     .initial_state(VehicleState::at_rest(Vector3::new(0.0, 0.0, 1.0)))
+///     .duration_s(2.0)
+///     .backend(BackendKind::Model)
+///     .build()?;
+/// let summary = sim.run(&mut NullSink)?;
+/// assert!(summary.outcome.is_completed());
+/// assert!(summary.max_position_error_m < 1e-3, "{summary:?}");
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub struct SimulationBuilder {
+    model: Arc<VehicleModel>,
+    config: SimulationConfig,
+    controller: Option<Box<dyn Controller>>,
+    trajectory: Option<Box<dyn Trajectory>>,
+    disturbances: Vec<Box<dyn Disturbance>>,
+    shared: bool,
+}
+
+impl std::fmt::Debug for SimulationBuilder {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SimulationBuilder")
+            .field("vehicle", &self.model.name)
+            .field("config", &self.config)
+            .field("controller", &self.controller.as_ref().map(|c| c.name()))
+            .field("trajectory", &self.trajectory.as_ref().map(|t| t.name()))
+            .field("disturbances", &self.disturbances.len())
+            .field("shared", &self.shared)
+            .finish()
+    }
+}
+
+impl Simulation {
+    /// A builder for a run of `model` (see [`SimulationBuilder`] for the defaults).
+    pub fn builder(model: impl Into<Arc<VehicleModel>>) -> SimulationBuilder {
+        SimulationBuilder {
+            model: model.into(),
+            config: SimulationConfig {
+                physics_rate_hz: 1000.0,
+                control_rate_hz: 1000.0,
+                duration_s: 10.0,
+                backend: BackendKind::Rapier,
+                initial_state: VehicleState::at_rest(Vector3::zeros()),
+                bounds: None,
+                wind_world: Vector3::zeros(),
+                rotors_start_at_hover: true,
+                model_gyroscopic: false,
+                environment: Arc::new(Environment::default()),
+                faults: Faults::default(),
+            },
+            controller: None,
+            trajectory: None,
+            disturbances: Vec::new(),
+            shared: false,
+        }
+    }
+}
+
+impl SimulationBuilder {
+    /// The controller (default: [`GeometricController`] with [`GeometricGains::default`]).
+    pub fn controller(mut self, controller: impl Into<Box<dyn Controller>>) -> Self {
+        self.controller = Some(controller.into());
+        self
+    }
+
+    /// The reference (default: [`Hover`] at the initial position and yaw).
+    pub fn trajectory(mut self, trajectory: impl Into<Box<dyn Trajectory>>) -> Self {
+        self.trajectory = Some(trajectory.into());
+        self
+    }
+
+    /// Adds a disturbance (they add up; default: none).
+    pub fn disturbance(mut self, disturbance: impl Into<Box<dyn Disturbance>>) -> Self {
+        self.disturbances.push(disturbance.into());
+        self
+    }
+
+    /// Removes every disturbance added so far (e.g. those of a world file).
+    pub fn no_disturbances(mut self) -> Self {
+        self.disturbances.clear();
+        self
+    }
+
+    /// The true state at `t = 0` (default: at rest at the origin).
+    pub fn initial_state(mut self, state: VehicleState) -> Self {
+        self.config.initial_state = state;
+        self
+    }
+
+    /// Simulated duration, s (default 10).
+    pub fn duration_s(mut self, duration_s: f64) -> Self {
+        self.config.duration_s = duration_s;
+        self
+    }
+
+    /// Physics rate, Hz (default 1000).
+    pub fn physics_rate_hz(mut self, rate_hz: f64) -> Self {
+        self.config.physics_rate_hz = rate_hz;
+        self
+    }
+
+    /// Controller rate, Hz; must divide the physics rate (default 1000).
+    pub fn control_rate_hz(mut self, rate_hz: f64) -> Self {
+        self.config.control_rate_hz = rate_hz;
+        self
+    }
+
+    /// Dynamics backend (default [`BackendKind::Rapier`]).
+    pub fn backend(mut self, backend: BackendKind) -> Self {
+        self.config.backend = backend;
+        self
+    }
+
+    /// Fixed obstacles, replacing any given before (default: none).
+    pub fn obstacles(mut self, obstacles: impl IntoIterator<Item = Obstacle>) -> Self {
+        Arc::make_mut(&mut self.config.environment).obstacles = obstacles.into_iter().collect();
+        self
+    }
+
+    /// What a contact with an obstacle does (default [`CollisionPolicy::Stop`]).
+    pub fn on_collision(mut self, policy: CollisionPolicy) -> Self {
+        Arc::make_mut(&mut self.config.environment).on_collision = policy;
+        self
+    }
+
+    /// A range finder on the vehicle (default: none).
+    pub fn range_finder(mut self, range_finder: RangeFinder) -> Self {
+        Arc::make_mut(&mut self.config.environment).range_finder = Some(range_finder);
+        self
+    }
+
+    /// Obstacles, collision policy and range finder at once, shared with other runs (what
+    /// [`Self::obstacles`], [`Self::on_collision`] and [`Self::range_finder`] set one by one).
+    pub fn environment(mut self, environment: Arc<Environment>) -> Self {
+        self.config.environment = environment;
+        self
+    }
+
+    /// A box the vehicle must stay inside, else the run ends with [`crate::Outcome::FlyAway`]
+    /// (default: none).
+    pub fn bounds(mut self, bounds: Option<Bounds>) -> Self {
+        self.config.bounds = bounds;
+        self
+    }
+
+    /// Constant wind, world frame, m/s (default zero).
+    pub fn wind_world(mut self, wind_world: Vector3<f64>) -> Self {
+        self.config.wind_world = wind_world;
+        self
+    }
+
+    /// Injected faults (default: none).
+    pub fn faults(mut self, faults: Faults) -> Self {
+        self.config.faults = faults;
+        self
+    }
+
+    /// Whether the rotors start at the hover thrust, as on a vehicle already flying (default), or
+    /// at 0.
+    pub fn rotors_start_at_hover(mut self, at_hover: bool) -> Self {
+        self.config.rotors_start_at_hover = at_hover;
+        self
+    }
+
+    /// Adds the gyroscopic term to the model backend (model (1) omits it; rapier always has it;
+    /// default: off).
+    pub fn model_gyroscopic(mut self, on: bool) -> Self {
+        self.config.model_gyroscopic = on;
+        self
+    }
+
+    /// Builds the run for a [`crate::Fleet`], whose one rapier world steps many runs together.
+    /// Its vehicle's rapier colliders are disabled there (vehicles never touch each other):
+    /// obstacles are met through quadsim's own obstacle world, as on the model backend, so a
+    /// contact is detected and ends the run, but has no physical response. Hence the run must use
+    /// the rapier backend and, among obstacles, [`CollisionPolicy::Stop`].
+    pub fn shared(mut self) -> Self {
+        self.shared = true;
+        self
+    }
+
+    /// The settings so far.
+    pub fn config(&self) -> &SimulationConfig {
+        &self.config
+    }
+
+    /// The vehicle.
+    pub fn model(&self) -> &Arc<VehicleModel> {
+        &self.model
+    }
+
+    /// Validates the settings, resets the controller and returns the ready run.
+    pub fn build(self) -> Result<Simulation, SimError> {
+        let initial = self.config.initial_state;
+        let trajectory = self.trajectory.unwrap_or_else(|| {
+            Box::new(Hover {
+                position_world: initial.position_world,
+                yaw_rad: initial.euler_rpy().z,
+            })
+        });
+        let controller = self
+            .controller
+            .unwrap_or_else(|| Box::new(GeometricController::new(GeometricGains::default())));
+        if self.shared {
+            check_shareable(&self.config)?;
+        }
+        Simulation::from_parts(
+            self.model,
+            self.config,
+            controller,
+            trajectory,
+            self.disturbances,
+            self.shared,
+        )
+    }
+}
+
+fn check_shareable(config: &SimulationConfig) -> Result<(), SimError> {
+    if config.backend != BackendKind::Rapier {
+        return Err(SimError::NotShareable {
+            reason: format!("backend {}; allowed: rapier", config.backend),
+        });
+    }
+    if !config.environment.obstacles.is_empty()
+        && config.environment.on_collision != CollisionPolicy::Stop
+    {
+        return Err(SimError::NotShareable {
+            reason: "run.on_collision = \"continue\" among obstacles (a shared world has no \
+                     contact response); allowed: \"stop\""
+                .into(),
+        });
+    }
+    Ok(())
+}
