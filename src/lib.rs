@@ -9,21 +9,35 @@
 //! | [`model`] | `quadsim-model` | URDF vehicles, mixer, drag |
 //! | [`control`] | `quadsim-control` | controllers and observers |
 //! | [`trajectory`] | `quadsim-trajectory` | references |
-//! | [`sim`] | `quadsim-sim` | rapier and model backends, the simulation loop |
+//! | [`sim`] | `quadsim-sim` | rapier and model backends, the simulation loop and its builder |
 //! | [`mcap`] | `quadsim-mcap` | MCAP logs for Foxglove: sink, reader, CSV export |
 //! | [`plot`] | `quadsim-plot` | the paper's figures as SVG and PNG |
 //! | [`world`] | `quadsim-world` | world files |
 //! | [`log`] | `quadsim-log` | sinks: in-memory recording |
 //! | [`metrics`] | `quadsim-metrics` | the paper's Table 3 metrics |
 //!
-//! ```no_run
-//! use quadsim::core::NullSink;
-//! use quadsim::world::Scenario;
+//! [`prelude`] has what a physics test needs, and [`Error`] is the one error type such a test
+//! can `?` through.
 //!
-//! let scenario = Scenario::load("worlds/hover.toml")?;
-//! let summary = scenario.simulation()?.run(&mut NullSink)?;
-//! println!("{} after {} s", summary.outcome, summary.sim_time_s);
-//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! From a URDF to an assertion: the paper's quadrotor, built and flown by the default controller
+//! (the geometric one) to hover one metre up, and the recording checked.
+//!
+//! ```
+//! use quadsim::prelude::*;
+//!
+//! let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/models/paper_quad.urdf");
+//! let vehicle = quadsim::model::load_urdf(urdf)?.model;
+//! let mut sim = Simulation::builder(vehicle)
+//!     .initial_state(VehicleState::at_rest(Vector3::new(0.3, -0.2, 0.7)))
+//!     .trajectory(Hover { position_world: Vector3::new(0.0, 0.0, 1.0), yaw_rad: 0.0 })
+//!     .duration_s(5.0)
+//!     .build()?;
+//! let mut recording = Recording::new();
+//! let summary = sim.run(&mut recording)?;
+//! assert_eq!(summary.outcome, Outcome::Completed);
+//! assert!(summary.final_position_error_m < 0.01, "{summary:?}");
+//! assert_eq!(recording.len(), 5001); // the initial state and 5 000 steps at 1 kHz
+//! # Ok::<(), quadsim::Error>(())
 //! ```
 #![warn(missing_docs)]
 
@@ -37,3 +51,30 @@ pub use quadsim_plot as plot;
 pub use quadsim_sim as sim;
 pub use quadsim_trajectory as trajectory;
 pub use quadsim_world as world;
+
+mod error;
+
+pub use error::Error;
+
+/// What a physics test needs, for a glob import: the builder, world files, the controller trait
+/// and its inputs and commands, the state, outcomes, sinks, a few references and nalgebra's
+/// vector and rotation types.
+pub mod prelude {
+    pub use crate::Error;
+    pub use nalgebra::{UnitQuaternion, Vector3};
+    pub use quadsim_control::{FnController, GeometricController, GeometricGains};
+    pub use quadsim_core::{
+        AppliedInput, Command, ControlInput, Controller, FlatOutput, Measurement, NullSink,
+        RotorVec, Telemetry, VehicleParams, VehicleState,
+    };
+    pub use quadsim_log::Recording;
+    pub use quadsim_model::VehicleModel;
+    pub use quadsim_sim::{BackendKind, Outcome, RunSummary, Simulation, SimulationBuilder};
+    pub use quadsim_trajectory::{Circle, Hover};
+    pub use quadsim_world::Scenario;
+}
+
+/// The README's Rust examples, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

@@ -297,7 +297,8 @@ fn an_output_folder_that_cannot_be_made_is_refused_before_flying() {
 /// `quadsim bench --json`: one row per world, backend and measurement, every figure positive and
 /// finite, and the replay of the closed loop's forces (which the command checks bit for bit
 /// against the recorded path, failing otherwise) present for a free flight and for one that ends
-/// in a collision. No timing is asserted.
+/// in a collision; allocations per step counted, none of them quadsim's on the model backend, and
+/// on rapier exactly rapier's own. No timing is asserted.
 #[test]
 fn bench_reports_every_measurement_as_json() {
     let (code, stdout, stderr) = quadsim(&[
@@ -306,11 +307,16 @@ fn bench_reports_every_measurement_as_json() {
         "worlds/crash.toml",
         "--steps",
         "2000",
+        "--repeat",
+        "2",
         "--json",
     ]);
     assert_eq!(code, 0, "{stderr}");
-    let rows: Vec<serde_json::Value> = serde_json::from_str(&stdout).expect("a JSON array");
+    let report: serde_json::Value = serde_json::from_str(&stdout).expect("a JSON object");
+    assert_eq!(report["repeat"], 2);
+    let rows = report["rows"].as_array().expect("rows");
     let expected = [
+        ("rapier", "bare rapier step, force left untouched"),
         ("rapier", "bare rapier step"),
         ("rapier", "rapier step + forces, replaying the closed loop"),
         ("rapier", "closed loop, no logging"),
@@ -332,7 +338,45 @@ fn bench_reports_every_measurement_as_json() {
                 us.is_finite() && us > 0.0 && rtf.is_finite() && rtf > 0.0,
                 "{row}"
             );
+            assert!((rtf * us - 1000.0).abs() < 1e-6, "1 kHz worlds: {row}");
             assert!(row["steps"].as_u64().unwrap() > 0, "{row}");
+            assert!(row["allocations_per_step"].as_f64().is_some(), "{row}");
+        }
+        let ratios = report["ratios"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|r| r["world"] == world)
+            .unwrap_or_else(|| panic!("no ratios for {world}: {stdout}"));
+        let row_us = |what: &str| {
+            rows.iter()
+                .find(|r| r["world"] == world && r["backend"] == "rapier" && r["what"] == what)
+                .unwrap()["us_per_step"]
+                .as_f64()
+                .unwrap()
+        };
+        let over_bare = ratios["closed_loop_over_bare_step"].as_f64().unwrap();
+        let expected_ratio = row_us("closed loop, no logging") / row_us("bare rapier step");
+        assert!((over_bare - expected_ratio).abs() < 1e-12, "{ratios}");
+        // rapier 0.36.1 allocates in every step; quadsim adds nothing to it, but once at the
+        // end of a run (the outcome's and the contact's messages: the crash ends at 1.517 s).
+        // Without a warm-up, rapier's own count moves by a few over a run's first steps
+        // (`tests/no_allocation_per_step.rs` counts exactly, after one).
+        assert!(
+            ratios["rapier_allocations_per_step"].as_f64().unwrap() >= 1.0,
+            "{ratios}"
+        );
+        let on_model = ratios["quadsim_allocations_per_step_model"]
+            .as_f64()
+            .unwrap();
+        let on_rapier = ratios["quadsim_allocations_per_step_rapier"]
+            .as_f64()
+            .unwrap();
+        if world == "paper_case1" {
+            assert_eq!(on_model, 0.0, "{ratios}");
+            assert!(on_rapier.abs() < 0.005, "{ratios}");
+        } else {
+            assert!(on_model < 0.02 && on_rapier.abs() < 0.02, "{ratios}");
         }
     }
     assert_eq!(rows.len(), 2 * expected.len());

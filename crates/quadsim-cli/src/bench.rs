@@ -1,6 +1,8 @@
-//! `quadsim bench <world>…`: throughput — µs per physics step and real-time factor for the bare
-//! rapier step of each world, and the closed loop without logging, with the in-memory recording
-//! and with the MCAP sink, on both backends.
+//! `quadsim bench <world>…`: throughput — µs per physics step, real-time factor and allocations
+//! per step for the bare rapier step of each world, rapier replaying the closed loop's forces,
+//! and the closed loop without logging, with the in-memory recording and with the MCAP sink, on
+//! both backends. Every measurement is repeated (interleaved) and the fastest kept; the ratios
+//! compare figures of the same run.
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -26,39 +28,90 @@ pub struct BenchArgs {
     /// Physics steps timed per measurement (at most the run's own).
     #[arg(long, default_value_t = 20_000)]
     steps: u64,
+    /// Times each measurement is taken (interleaved); the fastest is reported.
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u64).range(1..=100))]
+    repeat: u64,
     /// Print one JSON object.
     #[arg(long)]
     json: bool,
 }
 
+/// One measurement of one world.
 #[derive(Serialize)]
 struct Row {
     world: String,
     backend: String,
     what: &'static str,
     steps: u64,
+    /// The fastest of the repeats, µs.
     us_per_step: f64,
     real_time_factor: f64,
+    /// Heap allocations per step (all of them, rapier's included); `null` when the allocator
+    /// does not count (a library build of the command).
+    allocations_per_step: Option<f64>,
 }
 
-fn time_run(
-    scenario: &Scenario,
-    steps: u64,
-    sink: &mut dyn LogSink,
-) -> Result<(u64, f64), Failure> {
-    let mut sim = scenario.simulation().map_err(Failure::bad_input)?;
+/// The figures of one world that compare measurements of the same run.
+#[derive(Serialize)]
+struct Ratios {
+    world: String,
+    /// Closed loop on rapier (no logging) over the bare rapier step with its force set.
+    closed_loop_over_bare_step: f64,
+    /// Closed loop on rapier over rapier replaying the closed loop's forces.
+    closed_loop_over_replay: f64,
+    /// What rapier charges for a body whose forces are set (marked modified) every step: bare
+    /// step with its force set, minus the same step with the force left untouched, µs.
+    modified_body_cost_us: f64,
+    /// rapier's own allocations per step (the bare step with its force set).
+    rapier_allocations_per_step: Option<f64>,
+    /// quadsim's allocations per step on rapier: the closed loop's beyond rapier's own.
+    quadsim_allocations_per_step_rapier: Option<f64>,
+    /// quadsim's allocations per step on the model backend.
+    quadsim_allocations_per_step_model: Option<f64>,
+}
+
+#[derive(Serialize)]
+struct Report {
+    repeat: u64,
+    rows: Vec<Row>,
+    ratios: Vec<Ratios>,
+}
+
+/// Steps timed, seconds, allocations.
+type Timed = (u64, f64, Option<u64>);
+
+/// Times `steps` physics steps of `f` (which says whether the run goes on), counting
+/// allocations.
+fn timed(mut f: impl FnMut() -> Result<bool, Failure>, steps: u64) -> Result<Timed, Failure> {
+    let allocations = crate::allocations::count();
     let start = Instant::now();
     let mut n = 0;
     while n < steps {
         n += 1;
-        if let StepStatus::Finished(_) =
-            sim.step_recorded(sink).context("stepping the simulation")?
-        {
+        if !f()? {
             break;
         }
     }
+    let secs = start.elapsed().as_secs_f64();
+    let allocations = allocations
+        .zip(crate::allocations::count())
+        .map(|(before, after)| after.saturating_sub(before + 1));
+    Ok((n, secs, allocations))
+}
+
+fn time_run(scenario: &Scenario, steps: u64, sink: &mut dyn LogSink) -> Result<Timed, Failure> {
+    let mut sim = scenario.simulation().map_err(Failure::bad_input)?;
+    let timed = timed(
+        || {
+            Ok(!matches!(
+                sim.step_recorded(sink).context("stepping the simulation")?,
+                StepStatus::Finished(_)
+            ))
+        },
+        steps,
+    )?;
     let _ = sink.finish();
-    Ok((n, start.elapsed().as_secs_f64()))
+    Ok(timed)
 }
 
 /// The world's vehicle body alone in a rapier world with the world's obstacles, at the initial
@@ -72,16 +125,21 @@ fn bare_rapier(scenario: &Scenario) -> Result<RapierBackend, Failure> {
     Ok(backend)
 }
 
-/// Flies `steps` closed-loop steps on rapier into a recording, then times rapier stepping a fresh
-/// body with the recorded forces alone. Fails if the replay leaves the recorded path.
-fn replay_closed_loop(base: &Scenario, steps: u64) -> Result<(u64, f64), Failure> {
+/// The closed loop's forces on rapier, step by step, and the state they lead to: flown into a
+/// recording, for [`replay_closed_loop`].
+struct ClosedLoopForces {
+    forces: Vec<ExternalForces>,
+    end_position_world: Vector3<f64>,
+}
+
+fn record_closed_loop(base: &Scenario, steps: u64) -> Result<ClosedLoopForces, Failure> {
     let mut scenario = base.clone();
     scenario.set_backend(BackendKind::Rapier);
     let mut rec = Recording::with_capacity(steps as usize + 1);
     time_run(&scenario, steps, &mut rec)?;
     // Record k holds the state at the start of step k and the forces of step k.
     let replayed = rec.len().saturating_sub(1);
-    let forces: Vec<ExternalForces> = (0..replayed)
+    let forces = (0..replayed)
         .map(|k| ExternalForces {
             rotor_thrusts_n: rec.rotor_thrusts_n[k],
             disturbance: Wrench {
@@ -91,117 +149,224 @@ fn replay_closed_loop(base: &Scenario, steps: u64) -> Result<(u64, f64), Failure
             wind_world: scenario.config().wind_world,
         })
         .collect();
-    let mut replay = bare_rapier(&scenario)?;
-    let start = Instant::now();
-    for f in &forces {
-        replay.step(f);
-    }
-    let secs = start.elapsed().as_secs_f64();
+    Ok(ClosedLoopForces {
+        forces,
+        end_position_world: rec.position_world[replayed],
+    })
+}
+
+/// Times rapier stepping a fresh body with the closed loop's recorded forces alone. Fails if
+/// the replay leaves the recorded path.
+fn replay_closed_loop(scenario: &Scenario, recorded: &ClosedLoopForces) -> Result<Timed, Failure> {
+    let mut replay = bare_rapier(scenario)?;
+    let mut forces = recorded.forces.iter();
+    let timed = timed(
+        || {
+            if let Some(f) = forces.next() {
+                replay.step(f);
+            }
+            Ok(true)
+        },
+        recorded.forces.len() as u64,
+    )?;
     let end = replay.state().position_world;
-    let recorded = rec.position_world[replayed];
+    let expected = recorded.end_position_world;
     if end
         .iter()
-        .zip(recorded.iter())
+        .zip(expected.iter())
         .any(|(a, b)| a.to_bits() != b.to_bits())
     {
         return Err(Failure::from(anyhow::anyhow!(
-            "{}: the replayed rapier step left the closed loop's path ({end:?} against {recorded:?})",
+            "{}: the replayed rapier step left the closed loop's path ({end:?} against {expected:?})",
             scenario.name()
         )));
     }
-    Ok((replayed as u64, secs))
+    Ok(timed)
+}
+
+const BARE_UNTOUCHED: &str = "bare rapier step, force left untouched";
+const BARE: &str = "bare rapier step";
+const REPLAY: &str = "rapier step + forces, replaying the closed loop";
+const CLOSED_LOOP: &str = "closed loop, no logging";
+const RECORDING: &str = "closed loop, in-memory recording";
+const MCAP: &str = "closed loop, MCAP (control rate, zstd)";
+
+/// Every measurement of one world, once: `(backend, what, timed)`.
+fn measure_world(
+    base: &Scenario,
+    steps: u64,
+    recorded: &ClosedLoopForces,
+) -> Result<Vec<(BackendKind, &'static str, Timed)>, Failure> {
+    let mut out = Vec::new();
+    // The bare rapier step: the vehicle body held up by a constant force, among the world's
+    // obstacles, nothing else. Once with the force set anew every step, as the closed loop sets
+    // its forces (rapier then marks the body modified), once with it left as set.
+    let hold = Vector3::new(0.0, 0.0, base.model().mass_kg() * base.model().gravity_m_s2);
+    let mut bare = bare_rapier(base)?;
+    bare.hold_force_world(&hold);
+    let t = timed(
+        || {
+            bare.step_bare();
+            Ok(true)
+        },
+        steps,
+    )?;
+    out.push((BackendKind::Rapier, BARE_UNTOUCHED, t));
+    let mut bare = bare_rapier(base)?;
+    let t = timed(
+        || {
+            bare.hold_force_world(&hold);
+            bare.step_bare();
+            Ok(true)
+        },
+        steps,
+    )?;
+    out.push((BackendKind::Rapier, BARE, t));
+    // The rapier step along the closed loop's own path: the external forces the closed loop
+    // applied, replayed step by step on a fresh body with nothing else (no controller, no
+    // observers, no sensing, no contact checks). A moving body costs rapier more than a
+    // hovering one (broad phase, pairs near obstacles), so this is the fair "bare" figure for
+    // the closed loop's motion; the replay must retrace the recorded path bit for bit.
+    out.push((
+        BackendKind::Rapier,
+        REPLAY,
+        replay_closed_loop(base, recorded)?,
+    ));
+    for backend in [BackendKind::Rapier, BackendKind::Model] {
+        let mut s = base.clone();
+        s.set_backend(backend);
+        out.push((backend, CLOSED_LOOP, time_run(&s, steps, &mut NullSink)?));
+        let mut rec = Recording::with_capacity(steps as usize + 1);
+        out.push((backend, RECORDING, time_run(&s, steps, &mut rec)?));
+        let file = std::env::temp_dir().join(format!(
+            "quadsim-bench-{}-{}.mcap",
+            std::process::id(),
+            s.name()
+        ));
+        let info = RunInfo {
+            world_name: s.name().to_string(),
+            physics_rate_hz: s.config().physics_rate_hz,
+            control_rate_hz: s.config().control_rate_hz,
+            duration_s: s.config().duration_s,
+            has_range_finder: s.config().environment.range_finder.is_some(),
+            ..RunInfo::default()
+        };
+        let mut mcap = McapSink::create(&file, &info, McapOptions::default())
+            .with_context(|| format!("creating {}", file.display()))?;
+        let t = time_run(&s, steps, &mut mcap);
+        drop(mcap);
+        let _ = std::fs::remove_file(&file);
+        out.push((backend, MCAP, t?));
+    }
+    Ok(out)
+}
+
+fn ratios(world: &str, rows: &[Row]) -> Ratios {
+    let row = |backend: &str, what: &str| {
+        rows.iter()
+            .find(|r| r.world == world && r.backend == backend && r.what == what)
+            .expect("every measurement is taken")
+    };
+    let closed = row("rapier", CLOSED_LOOP);
+    let bare = row("rapier", BARE);
+    Ratios {
+        world: world.to_string(),
+        closed_loop_over_bare_step: closed.us_per_step / bare.us_per_step,
+        closed_loop_over_replay: closed.us_per_step / row("rapier", REPLAY).us_per_step,
+        modified_body_cost_us: bare.us_per_step - row("rapier", BARE_UNTOUCHED).us_per_step,
+        rapier_allocations_per_step: bare.allocations_per_step,
+        quadsim_allocations_per_step_rapier: closed
+            .allocations_per_step
+            .zip(bare.allocations_per_step)
+            .map(|(c, b)| c - b),
+        quadsim_allocations_per_step_model: row("model", CLOSED_LOOP).allocations_per_step,
+    }
 }
 
 pub(crate) fn bench(args: &BenchArgs) -> Result<(), Failure> {
-    let mut rows = Vec::new();
+    let mut rows: Vec<Row> = Vec::new();
+    let mut all_ratios = Vec::new();
     for path in &args.worlds {
         let base = Scenario::load(path).map_err(Failure::bad_input)?;
-        let dt = 1.0 / base.config().physics_rate_hz;
+        let dt_us = 1e6 / base.config().physics_rate_hz;
         let steps = args.steps.min(base.config().total_steps()).max(1);
-        let mut push = |backend: &str, what: &'static str, n: u64, secs: f64| {
-            let us = secs * 1e6 / n.max(1) as f64;
-            rows.push(Row {
-                world: base.name().to_string(),
-                backend: backend.to_string(),
-                what,
-                steps: n,
-                us_per_step: us,
-                real_time_factor: dt * 1e6 / us,
-            });
-        };
-        // The bare rapier step: the vehicle body held up by a constant force, among the world's
-        // obstacles, nothing else.
-        let mut bare = bare_rapier(&base)?;
-        let hold = Vector3::new(0.0, 0.0, base.model().mass_kg() * base.model().gravity_m_s2);
-        let start = Instant::now();
-        for _ in 0..steps {
-            bare.hold_force_world(&hold);
-            bare.step_bare();
+        let recorded = record_closed_loop(&base, steps)?;
+        let first = rows.len();
+        for _ in 0..args.repeat {
+            for (i, (backend, what, (n, secs, allocations))) in
+                measure_world(&base, steps, &recorded)?
+                    .into_iter()
+                    .enumerate()
+            {
+                let us = secs * 1e6 / n.max(1) as f64;
+                let allocations_per_step = allocations.map(|a| a as f64 / n.max(1) as f64);
+                match rows.get_mut(first + i) {
+                    Some(row) if row.us_per_step <= us => {}
+                    Some(row) => {
+                        row.us_per_step = us;
+                        row.real_time_factor = dt_us / us;
+                    }
+                    None => rows.push(Row {
+                        world: base.name().to_string(),
+                        backend: backend.to_string(),
+                        what,
+                        steps: n,
+                        us_per_step: us,
+                        real_time_factor: dt_us / us,
+                        allocations_per_step,
+                    }),
+                }
+            }
         }
-        push(
-            "rapier",
-            "bare rapier step",
-            steps,
-            start.elapsed().as_secs_f64(),
-        );
-        // The rapier step along the closed loop's own path: the external forces the closed loop
-        // applied, replayed step by step on a fresh body with nothing else (no controller, no
-        // observers, no sensing, no contact checks). A moving body costs rapier more than a
-        // hovering one (broad phase, pairs near obstacles), so this is the fair "bare" figure for
-        // the closed loop's motion; the replay must retrace the recorded path bit for bit.
-        let (n, secs) = replay_closed_loop(&base, steps)?;
-        push(
-            "rapier",
-            "rapier step + forces, replaying the closed loop",
-            n,
-            secs,
-        );
-        for backend in [BackendKind::Rapier, BackendKind::Model] {
-            let mut s = base.clone();
-            s.set_backend(backend);
-            let name = backend.to_string();
-            let (n, secs) = time_run(&s, steps, &mut NullSink)?;
-            push(&name, "closed loop, no logging", n, secs);
-            let mut rec = Recording::with_capacity(steps as usize + 1);
-            let (n, secs) = time_run(&s, steps, &mut rec)?;
-            push(&name, "closed loop, in-memory recording", n, secs);
-            let file = std::env::temp_dir().join(format!(
-                "quadsim-bench-{}-{}.mcap",
-                std::process::id(),
-                s.name()
-            ));
-            let info = RunInfo {
-                world_name: s.name().to_string(),
-                physics_rate_hz: s.config().physics_rate_hz,
-                control_rate_hz: s.config().control_rate_hz,
-                duration_s: s.config().duration_s,
-                has_range_finder: s.config().environment.range_finder.is_some(),
-                ..RunInfo::default()
-            };
-            let mut mcap = McapSink::create(&file, &info, McapOptions::default())
-                .with_context(|| format!("creating {}", file.display()))?;
-            let (n, secs) = time_run(&s, steps, &mut mcap)?;
-            drop(mcap);
-            let _ = std::fs::remove_file(&file);
-            push(&name, "closed loop, MCAP (control rate, zstd)", n, secs);
-        }
+        all_ratios.push(ratios(base.name(), &rows));
     }
+    let report = Report {
+        repeat: args.repeat,
+        rows,
+        ratios: all_ratios,
+    };
     if args.json {
         println!(
             "{}",
-            serde_json::to_string_pretty(&rows).context("encoding the report")?
+            serde_json::to_string_pretty(&report).context("encoding the report")?
         );
         return Ok(());
     }
+    print_text(&report);
+    Ok(())
+}
+
+fn print_text(report: &Report) {
+    println!("fastest of {} interleaved repeats", report.repeat);
     println!(
-        "{:<18} {:<8} {:<50} {:>8} {:>10} {:>10}",
-        "world", "backend", "what", "steps", "µs/step", "× real"
+        "{:<18} {:<8} {:<50} {:>8} {:>10} {:>8} {:>12}",
+        "world", "backend", "what", "steps", "µs/step", "× real", "allocs/step"
     );
-    for r in &rows {
+    let allocations = |a: Option<f64>| a.map_or("-".to_string(), |a| format!("{a:.4}"));
+    for r in &report.rows {
         println!(
-            "{:<18} {:<8} {:<50} {:>8} {:>10.3} {:>10.0}",
-            r.world, r.backend, r.what, r.steps, r.us_per_step, r.real_time_factor
+            "{:<18} {:<8} {:<50} {:>8} {:>10.3} {:>8.0} {:>12}",
+            r.world,
+            r.backend,
+            r.what,
+            r.steps,
+            r.us_per_step,
+            r.real_time_factor,
+            allocations(r.allocations_per_step)
         );
     }
-    Ok(())
+    for r in &report.ratios {
+        println!(
+            "{}: closed loop on rapier = {:.2}× the bare step, {:.2}× the replay; rapier charges \
+             {:.3} µs a step for a body whose forces are set; allocations per step: rapier's own \
+             {}, quadsim's {} on rapier and {} on the model backend",
+            r.world,
+            r.closed_loop_over_bare_step,
+            r.closed_loop_over_replay,
+            r.modified_body_cost_us,
+            allocations(r.rapier_allocations_per_step),
+            allocations(r.quadsim_allocations_per_step_rapier),
+            allocations(r.quadsim_allocations_per_step_model),
+        );
+    }
 }

@@ -8,6 +8,7 @@
 //! (its log and summary are written).
 #![warn(missing_docs)]
 
+mod allocations;
 mod bench;
 mod check;
 mod compare;
@@ -26,6 +27,8 @@ mod table3;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
+
+pub use allocations::CountingAllocator;
 
 /// Command-line arguments.
 #[derive(Debug, Parser)]
