@@ -57,11 +57,11 @@ mod error;
 pub use error::Error;
 
 /// What a physics test needs, for a glob import: the builder, world files, the controller trait
-/// and its inputs and commands, the state, outcomes, sinks, a few references and nalgebra's
-/// vector and rotation types.
+/// and its inputs and commands, the state, outcomes, sinks, obstacles, fleets, a few references
+/// and nalgebra's vector and rotation types.
 pub mod prelude {
     pub use crate::Error;
-    pub use nalgebra::{UnitQuaternion, Vector3};
+    pub use nalgebra::{Matrix3, UnitQuaternion, Vector3};
     pub use quadsim_control::{FnController, GeometricController, GeometricGains};
     pub use quadsim_core::{
         AppliedInput, Command, ControlInput, Controller, FlatOutput, Measurement, NullSink,
@@ -69,8 +69,11 @@ pub mod prelude {
     };
     pub use quadsim_log::Recording;
     pub use quadsim_model::VehicleModel;
-    pub use quadsim_sim::{BackendKind, Outcome, RunSummary, Simulation, SimulationBuilder};
-    pub use quadsim_trajectory::{Circle, Hover};
+    pub use quadsim_sim::{
+        BackendKind, CollisionPolicy, Fleet, Obstacle, ObstacleShape, Outcome, RunSummary,
+        Simulation, SimulationBuilder,
+    };
+    pub use quadsim_trajectory::{Circle, Hover, Line};
     pub use quadsim_world::Scenario;
 }
 

@@ -169,3 +169,14 @@ fn a_missing_file_names_the_file() {
         "{e}"
     );
 }
+
+#[test]
+fn the_built_in_paper_quadrotor_is_models_paper_quad_urdf() {
+    let file = std::fs::read_to_string(common::repo().join("models/paper_quad.urdf")).unwrap();
+    assert_eq!(quadsim::model::PAPER_QUAD_URDF, file);
+    let mut built_in = quadsim::model::paper_quadrotor();
+    let mut loaded = (*common::paper_quad()).clone();
+    built_in.source = None;
+    loaded.source = None;
+    assert_eq!(built_in, loaded);
+}

@@ -9,6 +9,7 @@
 //! `<properties>` convention (see `models/README.md`).
 #![warn(missing_docs)]
 
+mod builtin;
 mod collision;
 mod drag;
 mod error;
@@ -18,6 +19,7 @@ mod rotor;
 pub mod urdf;
 mod vehicle_model;
 
+pub use builtin::{PAPER_QUAD_URDF, paper_quadrotor};
 pub use collision::{CollisionGeometry, CollisionShape};
 pub use drag::Drag;
 pub use error::ModelError;

@@ -26,9 +26,7 @@ use crate::{
 /// use quadsim_core::{NullSink, VehicleState};
 /// use nalgebra::Vector3;
 ///
-/// let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/paper_quad.urdf");
-/// let model = quadsim_model::load_urdf(urdf)?.model;
-/// let mut sim = Simulation::builder(model)
+/// let mut sim = Simulation::builder(quadsim_model::paper_quadrotor())
 ///     .initial_state(VehicleState::at_rest(Vector3::new(0.0, 0.0, 1.0)))
 ///     .duration_s(2.0)
 ///     .backend(BackendKind::Model)

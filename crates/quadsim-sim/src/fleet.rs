@@ -23,12 +23,20 @@ use crate::{RunSummary, SimError, Simulation, StepStatus};
 /// Each vehicle's body is integrated exactly as in a world of its own (tested bit for bit), so a
 /// sweep gives the same rows in a fleet or one world per sample.
 ///
-/// ```no_run
-/// # fn runs() -> Vec<quadsim_sim::Simulation> { unimplemented!() }
-/// use quadsim_sim::Fleet;
+/// ```
+/// use quadsim_sim::{Fleet, Simulation};
 ///
-/// let mut fleet = Fleet::new(runs())?; // built with `SimulationBuilder::shared`
+/// let runs = (0..3)
+///     .map(|k| {
+///         Simulation::builder(quadsim_model::paper_quadrotor())
+///             .duration_s(0.5 + k as f64)
+///             .shared()
+///             .build()
+///     })
+///     .collect::<Result<Vec<_>, _>>()?;
+/// let mut fleet = Fleet::new(runs)?;
 /// let summaries = fleet.run()?;
+/// assert_eq!(summaries[2].steps, 2500);
 /// # Ok::<(), quadsim_sim::SimError>(())
 /// ```
 pub struct Fleet {

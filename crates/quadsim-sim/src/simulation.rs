@@ -50,7 +50,29 @@ impl ErrorStats {
 /// disturbances are evaluated; the backend applies all forces and steps. The run stops early with
 /// [`Outcome::NonFinite`] or [`Outcome::FlyAway`].
 ///
-/// Nothing is allocated per step.
+/// quadsim allocates nothing per step (rapier 0.36 does, twice: see the README).
+///
+/// Built with [`Simulation::builder`]; flown to its end with [`Simulation::run`], or step by
+/// step:
+///
+/// ```
+/// use nalgebra::Vector3;
+/// use quadsim_core::VehicleState;
+/// use quadsim_sim::{Simulation, StepStatus};
+///
+/// let mut sim = Simulation::builder(quadsim_model::paper_quadrotor())
+///     .initial_state(VehicleState::at_rest(Vector3::new(0.0, 0.0, 1.0)))
+///     .duration_s(0.1)
+///     .build()?;
+/// let mut steps = 0;
+/// while sim.step() == StepStatus::Running {
+///     steps += 1;
+/// }
+/// assert_eq!(steps + 1, 100);
+/// assert!((sim.time_s() - 0.1).abs() < 1e-12);
+/// assert!(sim.outcome().unwrap().is_completed());
+/// # Ok::<(), quadsim_sim::SimError>(())
+/// ```
 pub struct Simulation {
     model: Arc<VehicleModel>,
     params: VehicleParams,

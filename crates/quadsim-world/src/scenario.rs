@@ -23,11 +23,31 @@ use crate::{WorldError, WorldFile};
 /// [`Scenario::builder`] to replace any part; each run is identical (same inputs, same bits).
 ///
 /// ```
-/// use quadsim_world::Scenario;
 /// use quadsim_core::NullSink;
+/// use quadsim_world::Scenario;
 ///
-/// let world = concat!(env!("CARGO_MANIFEST_DIR"), "/../../worlds/hover.toml");
-/// let scenario = Scenario::load(world)?;
+/// # let dir = std::env::temp_dir().join(format!("quadsim-doc-{}", std::process::id()));
+/// # std::fs::create_dir_all(&dir)?;
+/// # std::fs::write(dir.join("paper_quad.urdf"), quadsim_model::PAPER_QUAD_URDF)?;
+/// // A world file beside the vehicle's URDF (every key: the repository's worlds/README.md).
+/// let world = r#"
+///     [vehicle]
+///     urdf = "paper_quad.urdf"
+///
+///     [initial]
+///     position = [0.5, -0.3, 0.6]
+///
+///     [run]
+///     duration_s = 10.0
+///
+///     [trajectory]
+///     type = "hover"
+///     position = [0.0, 0.0, 1.0]
+///
+///     [controller]
+///     type = "geometric"
+/// "#;
+/// let scenario = Scenario::parse(world, &dir.join("hover.toml"))?;
 /// // The world as written, but one second long and on the paper's model (1):
 /// let mut sim = scenario
 ///     .builder()
