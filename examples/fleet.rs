@@ -23,7 +23,10 @@ fn main() -> Result<(), quadsim::Error> {
     let started = std::time::Instant::now();
     let summaries = fleet.run()?;
     let wall_s = started.elapsed().as_secs_f64();
-    let completed = summaries.iter().filter(|s| s.outcome.is_completed()).count();
+    let completed = summaries
+        .iter()
+        .filter(|s| s.outcome.is_completed())
+        .count();
     let worst_final_m = summaries
         .iter()
         .map(|s| s.final_position_error_m)
@@ -41,6 +44,8 @@ fn main() -> Result<(), quadsim::Error> {
         alone.final_position_world.map(f64::to_bits),
         summaries[7].final_position_world.map(f64::to_bits)
     );
-    println!("checked: all completed, worst final error < 5 cm, run 7 alone = run 7 in the fleet, bit for bit");
+    println!(
+        "checked: all completed, worst final error < 5 cm, run 7 alone = run 7 in the fleet, bit for bit"
+    );
     Ok(())
 }

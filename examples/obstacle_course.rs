@@ -60,11 +60,11 @@ fn main() -> Result<(), quadsim::Error> {
                 point_world[0]
             );
             assert_eq!(obstacle, "wall");
-            assert!((point_world[0] - (wall_x_m - 0.1)).abs() < 0.01, "{point_world:?}");
             assert!(
-                (*time_s - expected_s).abs() < 0.05,
-                "{time_s}"
+                (point_world[0] - (wall_x_m - 0.1)).abs() < 0.01,
+                "{point_world:?}"
             );
+            assert!((*time_s - expected_s).abs() < 0.05, "{time_s}");
         }
         other => panic!("expected a collision with the wall, got {other}"),
     }
