@@ -1,27 +1,54 @@
 //! One error type for everything a user of quadsim can `?` through.
 
 /// Any error of quadsim's libraries: a world file, a vehicle file, building or flying a run, a
-/// log. Each variant wraps its crate's own error, whose message names the file, the field and
-/// the allowed range.
+/// log, a figure. Each variant holds its crate's own error (boxed, so that a `Result` stays
+/// small), whose message names the file, the field and the allowed range.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
     /// A world file could not be loaded or a run of it built ([`crate::world::WorldError`]).
     #[error(transparent)]
-    World(#[from] quadsim_world::WorldError),
+    World(Box<quadsim_world::WorldError>),
     /// A vehicle (URDF) could not be loaded ([`crate::model::ModelError`]).
     #[error(transparent)]
-    Model(#[from] quadsim_model::ModelError),
+    Model(Box<quadsim_model::ModelError>),
     /// A run could not be built or flown ([`crate::sim::SimError`]).
     #[error(transparent)]
-    Sim(#[from] quadsim_sim::SimError),
+    Sim(Box<quadsim_sim::SimError>),
     /// A log sink failed ([`crate::core::LogError`]).
     #[error(transparent)]
-    Log(#[from] quadsim_core::LogError),
+    Log(Box<quadsim_core::LogError>),
     /// An MCAP log could not be read ([`crate::mcap::ReadError`]).
     #[error(transparent)]
-    Read(#[from] quadsim_mcap::ReadError),
+    Read(Box<quadsim_mcap::ReadError>),
     /// A figure could not be drawn ([`crate::plot::PlotError`]).
     #[error(transparent)]
-    Plot(#[from] quadsim_plot::PlotError),
+    Plot(Box<quadsim_plot::PlotError>),
+}
+
+macro_rules! from_boxed {
+    ($($variant:ident($error:ty)),* $(,)?) => {$(
+        impl From<$error> for Error {
+            fn from(error: $error) -> Self {
+                Self::$variant(Box::new(error))
+            }
+        }
+    )*};
+}
+
+from_boxed!(
+    World(quadsim_world::WorldError),
+    Model(quadsim_model::ModelError),
+    Sim(quadsim_sim::SimError),
+    Log(quadsim_core::LogError),
+    Read(quadsim_mcap::ReadError),
+    Plot(quadsim_plot::PlotError),
+);
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn a_result_of_quadsims_error_is_two_words() {
+        assert!(std::mem::size_of::<Result<(), super::Error>>() <= 16);
+    }
 }
