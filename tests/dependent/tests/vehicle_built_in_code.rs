@@ -8,22 +8,27 @@ use quadsim::prelude::*;
 /// An X quadrotor of 1 kg with 0.15 m arms and rotors of up to 6 N each.
 fn x_quad() -> VehicleModel {
     let arm_m = 0.15;
-    let rotors = [(1.0, Spin::Ccw), (3.0, Spin::Cw), (5.0, Spin::Ccw), (7.0, Spin::Cw)]
-        .iter()
-        .enumerate()
-        .map(|(i, &(k, spin))| {
-            let angle = k * FRAC_PI_4;
-            Rotor {
-                name: format!("rotor{i}"),
-                position_body: Vector3::new(arm_m * angle.cos(), arm_m * angle.sin(), 0.0),
-                spin,
-                torque_per_thrust_m: 0.016,
-                min_thrust_n: 0.0,
-                max_thrust_n: 6.0,
-                time_constant_s: 0.02,
-            }
-        })
-        .collect();
+    let rotors = [
+        (1.0, Spin::Ccw),
+        (3.0, Spin::Cw),
+        (5.0, Spin::Ccw),
+        (7.0, Spin::Cw),
+    ]
+    .iter()
+    .enumerate()
+    .map(|(i, &(k, spin))| {
+        let angle = k * FRAC_PI_4;
+        Rotor {
+            name: format!("rotor{i}"),
+            position_body: Vector3::new(arm_m * angle.cos(), arm_m * angle.sin(), 0.0),
+            spin,
+            torque_per_thrust_m: 0.016,
+            min_thrust_n: 0.0,
+            max_thrust_n: 6.0,
+            time_constant_s: 0.02,
+        }
+    })
+    .collect();
     let mass = MassProperties {
         mass_kg: 1.0,
         com_body: Vector3::zeros(),

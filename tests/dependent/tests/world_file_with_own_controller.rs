@@ -28,8 +28,11 @@ impl Controller for RateDamper {
 }
 
 fn hover_world() -> Scenario {
-    Scenario::load(concat!(env!("CARGO_MANIFEST_DIR"), "/../../worlds/hover.toml"))
-        .expect("quadsim's worlds/hover.toml loads")
+    Scenario::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../worlds/hover.toml"
+    ))
+    .expect("quadsim's worlds/hover.toml loads")
 }
 
 #[test]
