@@ -1,8 +1,9 @@
 //! `quadsim sweep <world> --samples N --vary KEY=LO..HI …`: seeded Monte Carlo batches in
 //! parallel (rayon), with deterministic shards (`--shard K/N`) and `quadsim sweep merge`.
 //!
-//! Sample `i` draws its values from SplitMix64 seeded with `seed` and `i` alone, so a sample is the
-//! same whatever the thread count, the shard, or the machine: the merged shards equal one run.
+//! Sample `i` draws its values from its own generator, keyed by `seed` and `i` alone
+//! (`quadsim_world::sample_values`), so a sample is the same whatever the thread count, the shard,
+//! or the machine (the merged shards equal one run), and samples are independent.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -13,7 +14,7 @@ use quadsim_core::LogSink;
 use quadsim_log::Recording;
 use quadsim_sim::RunSummary;
 use quadsim_world::{
-    ControllerConfig, Scenario, SplitMix64, UnknownVariation, Variation, WorldError,
+    BadVariationRange, ControllerConfig, Scenario, Variation, VariationRange, WorldError,
 };
 use rayon::prelude::*;
 
@@ -73,31 +74,9 @@ struct SweepRun {
     fleet: Option<usize>,
 }
 
-/// One `--vary KEY=LO..HI`: a quantity of the world drawn uniformly in `[lo, hi]`.
-#[derive(Debug, Clone)]
-struct Range {
-    quantity: Variation,
-    lo: f64,
-    hi: f64,
-}
-
-fn parse_variation(s: &str) -> Result<Range, Failure> {
-    let bad = |why: &str| Failure::bad_input(anyhow!("--vary {s:?}: {why}"));
-    let (key, range) = s
-        .split_once('=')
-        .ok_or_else(|| bad("expected KEY=LO..HI"))?;
-    let quantity: Variation = key
-        .parse()
-        .map_err(|e: UnknownVariation| bad(&e.to_string()))?;
-    let (lo, hi) = range
-        .split_once("..")
-        .ok_or_else(|| bad("expected LO..HI"))?;
-    let lo: f64 = lo.trim().parse().map_err(|_| bad("LO is not a number"))?;
-    let hi: f64 = hi.trim().parse().map_err(|_| bad("HI is not a number"))?;
-    if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
-        return Err(bad("allowed: finite LO <= HI"));
-    }
-    Ok(Range { quantity, lo, hi })
+fn parse_variation(s: &str) -> Result<VariationRange, Failure> {
+    s.parse()
+        .map_err(|e: BadVariationRange| Failure::bad_input(anyhow!("--vary {e}")))
 }
 
 fn parse_shard(s: &str) -> Result<(u64, u64), Failure> {
@@ -131,24 +110,6 @@ const METRIC_NAMES: [&str; 8] = [
     "q_phi",
     "q_theta",
 ];
-
-/// The scenario of sample `index` and the values drawn for it: one generator per sample, from the
-/// seed and the index alone.
-/// A value the world refuses (a scale of 0, say) makes the sample a refused one.
-fn draw(
-    base: &Scenario,
-    vary: &[Range],
-    seed: u64,
-    index: u64,
-) -> (Vec<f64>, Result<Scenario, WorldError>) {
-    let mut rng = SplitMix64::new(seed ^ index.wrapping_mul(0x9e37_79b9_7f4a_7c15));
-    let values: Vec<f64> = vary.iter().map(|v| rng.uniform(v.lo, v.hi)).collect();
-    let mut s = Ok(base.clone());
-    for (v, &x) in vary.iter().zip(&values) {
-        s = s.and_then(|s| s.varied(v.quantity, x));
-    }
-    (values, s)
-}
 
 /// A draw the world refuses (a start outside the funnel, say): a failed sample.
 fn refused(index: u64, values: Vec<f64>, e: &WorldError) -> SampleResult {
@@ -193,11 +154,11 @@ fn flown(
 
 fn run_sample(
     base: &Scenario,
-    vary: &[Range],
+    vary: &[VariationRange],
     seed: u64,
     index: u64,
 ) -> Result<SampleResult, Failure> {
-    let (values, s) = draw(base, vary, seed, index);
+    let (values, s) = base.sample(vary, seed, index);
     let s = match s {
         Ok(s) => s,
         Err(e) => return Ok(refused(index, values, &e)),
@@ -233,7 +194,7 @@ fn check_shareable(base: &Scenario) -> Result<(), Failure> {
 /// as [`run_sample`] gives one by one (each vehicle flies bit for bit as alone).
 fn run_fleet(
     base: &Scenario,
-    vary: &[Range],
+    vary: &[VariationRange],
     seed: u64,
     indices: &[u64],
 ) -> Result<Vec<SampleResult>, Failure> {
@@ -241,7 +202,7 @@ fn run_fleet(
     let mut members = Vec::new();
     let mut runs = Vec::new();
     for &index in indices {
-        let (values, s) = draw(base, vary, seed, index);
+        let (values, s) = base.sample(vary, seed, index);
         let s = match s {
             Ok(s) => s,
             Err(e) => {
@@ -279,10 +240,10 @@ fn run_fleet(
     Ok(results.into_iter().flatten().collect())
 }
 
-fn csv_text(vary: &[Range], results: &[SampleResult]) -> String {
+fn csv_text(vary: &[VariationRange], results: &[SampleResult]) -> String {
     let mut out = String::new();
     let mut header = vec!["sample".to_string()];
-    header.extend(vary.iter().map(|v| v.quantity.key().to_string()));
+    header.extend(vary.iter().map(|v| v.variation.key().to_string()));
     header.extend(
         ["outcome", "collision", "funnel_violation_steps"]
             .iter()
@@ -380,13 +341,13 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(), Failure> {
         // A funnel time constant without the funnel controller would refuse every sample:
         // refuse the sweep instead.
         let funnel_key = matches!(
-            v.quantity,
+            v.variation,
             Variation::ControllerTauPositionS | Variation::ControllerAppointedTimeS
         );
         if funnel_key && !matches!(base.controller_config(), ControllerConfig::Funnel(_)) {
             return Err(Failure::bad_input(anyhow!(
                 "--vary {}: the world's controller is not the funnel controller",
-                v.quantity
+                v.variation
             )));
         }
     }

@@ -12,13 +12,22 @@ impl SplitMix64 {
         Self { state: seed }
     }
 
+    /// The generator of stream `index` of `seed` (sample `index` of a seeded sweep, say): its
+    /// state is a hash of both, `mix(mix(seed) + index · K)` with `mix` SplitMix64's bijective
+    /// finaliser and `K` odd, so distinct indices of one seed start at distinct, scattered places
+    /// of SplitMix64's one cycle of 2⁶⁴ states. Two streams of `n` draws then overlap only if
+    /// their starts fall within `n` of each other: for 10⁶ samples of 100 draws, a chance of
+    /// about 10⁻⁵. (Seeding with `seed ^ index · γ`, SplitMix64's own increment `γ`, instead
+    /// made every stream a shifted copy of another: sample 1's first draw was sample 0's second.)
+    pub fn stream(seed: u64, index: u64) -> Self {
+        let key = mix(seed).wrapping_add(index.wrapping_mul(0xd6e8_feb8_6659_fd93));
+        Self { state: mix(key) }
+    }
+
     /// The next 64 random bits.
     pub fn next_u64(&mut self) -> u64 {
         self.state = self.state.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
+        mix(self.state)
     }
 
     /// A uniform number in `[0, 1)` (53 random bits).
@@ -37,6 +46,13 @@ impl SplitMix64 {
         let u2 = self.next_unit();
         (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
     }
+}
+
+/// SplitMix64's output function (Stafford's "Mix13"): a bijection of `u64` that scatters bits.
+fn mix(mut z: u64) -> u64 {
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
 }
 
 #[cfg(test)]

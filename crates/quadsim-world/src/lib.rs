@@ -24,4 +24,6 @@ pub use obstacle_config::{ObstacleConfig, PrimitiveConfig, RangeFinderConfig};
 pub use obstacle_layout::MAX_OBSTACLES_PER_ENTRY;
 pub use quadsim_core::SplitMix64;
 pub use scenario::Scenario;
-pub use variation::{UnknownVariation, Variation};
+pub use variation::{
+    BadVariationRange, UnknownVariation, Variation, VariationRange, sample_values,
+};

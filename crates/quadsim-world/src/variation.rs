@@ -2,6 +2,8 @@
 
 use std::sync::Arc;
 
+use quadsim_core::SplitMix64;
+
 use crate::{ControllerConfig, DisturbanceConfig, Scenario, WorldError};
 
 /// A quantity of a world that a sweep (`quadsim sweep --vary KEY=LO..HI`) draws a value for.
@@ -92,7 +94,88 @@ impl std::str::FromStr for Variation {
     }
 }
 
+/// A variation drawn uniformly in `[lo, hi]`: the `KEY=LO..HI` of `quadsim sweep --vary`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VariationRange {
+    /// What is varied.
+    pub variation: Variation,
+    /// Lower end.
+    pub lo: f64,
+    /// Upper end (`>= lo`).
+    pub hi: f64,
+}
+
+/// A `KEY=LO..HI` that cannot be used, with why.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum BadVariationRange {
+    /// No `=`, or no `..`.
+    #[error("{text:?}: expected KEY=LO..HI")]
+    Shape {
+        /// The text as given.
+        text: String,
+    },
+    /// The key names no variation.
+    #[error("{text:?}: {source}")]
+    Key {
+        /// The text as given.
+        text: String,
+        /// The unknown key.
+        source: UnknownVariation,
+    },
+    /// LO or HI is not a finite number, or LO > HI.
+    #[error("{text:?}: allowed: finite numbers LO <= HI")]
+    Range {
+        /// The text as given.
+        text: String,
+    },
+}
+
+impl std::str::FromStr for VariationRange {
+    type Err = BadVariationRange;
+
+    fn from_str(text: &str) -> Result<Self, Self::Err> {
+        let shape = || BadVariationRange::Shape { text: text.into() };
+        let (key, range) = text.split_once('=').ok_or_else(shape)?;
+        let variation = key.parse().map_err(|source| BadVariationRange::Key {
+            text: text.into(),
+            source,
+        })?;
+        let (lo, hi) = range.split_once("..").ok_or_else(shape)?;
+        let bad_range = || BadVariationRange::Range { text: text.into() };
+        let lo: f64 = lo.trim().parse().map_err(|_| bad_range())?;
+        let hi: f64 = hi.trim().parse().map_err(|_| bad_range())?;
+        if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
+            return Err(bad_range());
+        }
+        Ok(Self { variation, lo, hi })
+    }
+}
+
+/// The values drawn for sample `index` of a sweep seeded with `seed`, one per range in order:
+/// from the sample's own generator ([`SplitMix64::stream`]), so a sample's values depend on the
+/// seed and its index alone (not on threads, shards or fleets), and samples are independent.
+pub fn sample_values(ranges: &[VariationRange], seed: u64, index: u64) -> Vec<f64> {
+    let mut rng = SplitMix64::stream(seed, index);
+    ranges.iter().map(|r| rng.uniform(r.lo, r.hi)).collect()
+}
+
 impl Scenario {
+    /// Sample `index` of a sweep of this world: its drawn values ([`sample_values`]) and the
+    /// world with them applied, or why the world refuses them.
+    pub fn sample(
+        &self,
+        ranges: &[VariationRange],
+        seed: u64,
+        index: u64,
+    ) -> (Vec<f64>, Result<Scenario, WorldError>) {
+        let values = sample_values(ranges, seed, index);
+        let mut s = Ok(self.clone());
+        for (r, &x) in ranges.iter().zip(&values) {
+            s = s.and_then(|s| s.varied(r.variation, x));
+        }
+        (values, s)
+    }
+
     /// The same world with `variation` set to `value`, checked as the world itself is (a
     /// controller time constant of the funnel controller needs that controller; a start must
     /// stay inside the bounds).
@@ -158,6 +241,121 @@ impl Scenario {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_range_parses_and_bad_ones_say_why() {
+        let r: VariationRange = "wind.x=-1..2.5".parse().unwrap();
+        assert_eq!(
+            r,
+            VariationRange {
+                variation: Variation::WindX,
+                lo: -1.0,
+                hi: 2.5
+            }
+        );
+        for (text, says) in [
+            ("wind.x", "expected KEY=LO..HI"),
+            ("wind.x=1", "expected KEY=LO..HI"),
+            ("wind.w=0..1", "unknown key `wind.w`"),
+            ("wind.x=2..1", "LO <= HI"),
+            ("wind.x=a..1", "LO <= HI"),
+            ("wind.x=0..inf", "LO <= HI"),
+        ] {
+            let e = text.parse::<VariationRange>().unwrap_err().to_string();
+            assert!(e.contains(says), "{text}: {e}");
+        }
+    }
+
+    /// What is wrong with the draws of `draw(seed, index, keys)` as independent uniform samples
+    /// on [0, 1), if anything: for seeds 0, 1 and 42 and 3 to 5 keys, over 4 096 samples, a value
+    /// drawn in two samples, a mean off by more than 4.5 standard errors, or a correlation
+    /// between two keys, or between one key in consecutive samples, above 4.5 / √n.
+    fn independence_violation(draw: impl Fn(u64, u64, usize) -> Vec<f64>) -> Option<String> {
+        let n = 4096usize;
+        let limit = 4.5 / (n as f64).sqrt();
+        let correlation = |a: &[f64], b: &[f64]| {
+            let (ma, mb) = (mean(a), mean(b));
+            let cov: f64 = a.iter().zip(b).map(|(x, y)| (x - ma) * (y - mb)).sum();
+            let va: f64 = a.iter().map(|x| (x - ma).powi(2)).sum();
+            let vb: f64 = b.iter().map(|y| (y - mb).powi(2)).sum();
+            cov / (va * vb).sqrt()
+        };
+        for seed in [0, 1, 42] {
+            for keys in 3..=5 {
+                let samples: Vec<Vec<f64>> = (0..n as u64).map(|i| draw(seed, i, keys)).collect();
+                let mut seen = std::collections::HashMap::new();
+                for (i, values) in samples.iter().enumerate() {
+                    for v in values {
+                        if let Some(j) = seen.insert(v.to_bits(), i)
+                            && j != i
+                        {
+                            return Some(format!(
+                                "seed {seed}, {keys} keys: samples {j} and {i} both drew {v}"
+                            ));
+                        }
+                    }
+                }
+                let column = |k: usize| samples.iter().map(|s| s[k]).collect::<Vec<_>>();
+                for k in 0..keys {
+                    let c = column(k);
+                    let m = mean(&c);
+                    if (m - 0.5).abs() > 4.5 * (1.0 / 12.0 / n as f64).sqrt() {
+                        return Some(format!("seed {seed}, {keys} keys: key {k} has mean {m}"));
+                    }
+                    let lag = correlation(&c[..n - 1], &c[1..]);
+                    if lag.abs() > limit {
+                        return Some(format!(
+                            "seed {seed}, {keys} keys: key {k} correlates {lag} with itself one sample on"
+                        ));
+                    }
+                    for l in k + 1..keys {
+                        let r = correlation(&c, &column(l));
+                        if r.abs() > limit {
+                            return Some(format!(
+                                "seed {seed}, {keys} keys: keys {k} and {l} correlate {r}"
+                            ));
+                        }
+                    }
+                }
+            }
+        }
+        None
+    }
+
+    fn mean(x: &[f64]) -> f64 {
+        x.iter().sum::<f64>() / x.len() as f64
+    }
+
+    fn unit_ranges(keys: usize) -> Vec<VariationRange> {
+        Variation::ALL[..keys]
+            .iter()
+            .map(|&variation| VariationRange {
+                variation,
+                lo: 0.0,
+                hi: 1.0,
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_samples_of_a_sweep_are_independent() {
+        let violation =
+            independence_violation(|seed, i, keys| sample_values(&unit_ranges(keys), seed, i));
+        assert_eq!(violation, None);
+    }
+
+    /// The check above can fail: the seeding quadsim used before (`seed ^ i·γ`, with γ
+    /// SplitMix64's own increment) made sample 1's first draw sample 0's second.
+    #[test]
+    fn the_independence_check_catches_streams_that_are_shifted_copies() {
+        let old = |seed: u64, i: u64, keys: usize| {
+            let mut rng = SplitMix64::new(seed ^ i.wrapping_mul(0x9e37_79b9_7f4a_7c15));
+            (0..keys).map(|_| rng.uniform(0.0, 1.0)).collect()
+        };
+        let violation = independence_violation(old).expect("the old seeding is caught");
+        println!("the old seeding: {violation}");
+        assert!(violation.contains("both drew"), "{violation}");
+    }
 
     #[test]
     fn every_key_parses_back_to_its_variation() {
