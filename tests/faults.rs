@@ -215,3 +215,88 @@ fn bad_faults_are_refused_with_the_key() {
         assert!(e.contains(key) && e.contains("allowed"), "{e}");
     }
 }
+
+/// A run that diverges never ends `completed`: `paper_realistic.toml` with 1 mm of position
+/// noise loses its funnel within two seconds and, with no `[bounds]` in the file, leaves the
+/// default fly-away box (the reference's extent and the start, grown by 10 m) on its way to
+/// kilometres of error.
+#[test]
+fn a_diverging_run_without_bounds_ends_fly_away() {
+    let path = common::repo().join("worlds/paper_realistic.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(
+        !text.contains("[bounds]"),
+        "the world relies on the default rule"
+    );
+    let noisy =
+        format!("{text}\n[[faults]]\ntype = \"sensor_noise\"\nposition_std_m = 0.001\nseed = 1\n");
+    let s = Scenario::parse(&noisy, &path).unwrap();
+    let b = s.config().bounds.expect("every world has a fly-away rule");
+    let margin = quadsim::world::DEFAULT_FLY_AWAY_MARGIN_M;
+    assert!(b.max_world.x - b.min_world.x > 2.0 * margin);
+    let mut rec = Recording::new();
+    let summary = s.simulation().unwrap().run(&mut rec).unwrap();
+    match summary.outcome {
+        Outcome::FlyAway {
+            time_s,
+            position_world,
+        } => {
+            println!("fly_away at t = {time_s:.3} s at {position_world:?}; box {b:?}");
+            assert!(time_s > 1.0 && time_s < 40.0, "{time_s}");
+            let p = nalgebra::Vector3::from(position_world);
+            assert!(!b.contains(&p), "{p} is inside {b:?}");
+            // Just outside: the step before was inside.
+            let before = rec.position_world[rec.len() - 2];
+            assert!(b.contains(&before), "{before}");
+        }
+        other => panic!("expected fly_away, got {other}"),
+    }
+    // The same world without the noise flies to the end.
+    let clean = Scenario::parse(&text, &path).unwrap();
+    let summary = clean
+        .simulation()
+        .unwrap()
+        .run(&mut quadsim::core::NullSink)
+        .unwrap();
+    assert_eq!(summary.outcome, Outcome::Completed);
+}
+
+#[test]
+fn the_fly_away_rule_can_be_widened_or_turned_off() {
+    let path = common::repo().join("worlds/faults_test.toml");
+    let box_of = |extra: &str| {
+        Scenario::parse(&world("geometric", extra), &path)
+            .unwrap_or_else(|e| panic!("{extra}: {e}"))
+            .config()
+            .bounds
+    };
+    // The hover at (0, 0, 2) m from (0, 0, 2) m: a 20 m cube by default.
+    let default = box_of("").unwrap();
+    assert_eq!(
+        default.min_world,
+        nalgebra::Vector3::new(-10.0, -10.0, -8.0)
+    );
+    assert_eq!(default.max_world, nalgebra::Vector3::new(10.0, 10.0, 12.0));
+    let wide = box_of("[bounds]\nmargin_m = 100.0").unwrap();
+    assert_eq!(wide.max_world.z, 102.0);
+    assert_eq!(box_of("[bounds]\nfly_away = false"), None);
+    let explicit = box_of("[bounds]\nmin = [-1.0, -1.0, 0.0]\nmax = [1.0, 1.0, 3.0]").unwrap();
+    assert_eq!(explicit.max_world.z, 3.0);
+    for (extra, key) in [
+        ("[bounds]\nmin = [-1.0, -1.0, 0.0]", "bounds.max"),
+        (
+            "[bounds]\nfly_away = false\nmargin_m = 3.0",
+            "bounds.fly_away",
+        ),
+        ("[bounds]\nmargin_m = -3.0", "bounds.margin_m"),
+        (
+            "[bounds]\nmin = [-1.0, -1.0, 0.0]\nmax = [1.0, 1.0, 3.0]\nmargin_m = 2.0",
+            "bounds.margin_m",
+        ),
+    ] {
+        let e = Scenario::parse(&world("geometric", extra), &path)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(key) && e.contains("allowed"), "{extra}: {e}");
+    }
+}

@@ -198,14 +198,26 @@ fn default_true() -> bool {
     true
 }
 
-/// `[bounds]`: leaving the box ends the run with `fly_away`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// `[bounds]`: the fly-away rule. Leaving the box ends the run with `fly_away`. Without
+/// `[bounds]` (or with only `margin_m`), the box is the reference's extent over the run and the
+/// start, grown by `margin_m` on every side (default
+/// [`crate::DEFAULT_FLY_AWAY_MARGIN_M`]); `min` and `max` give the box instead;
+/// `fly_away = false` turns the rule off.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 pub struct BoundsConfig {
-    /// Lower corner, world frame, m.
-    pub min: [f64; 3],
-    /// Upper corner, world frame, m.
-    pub max: [f64; 3],
+    /// Lower corner, world frame, m (with `max`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min: Option<[f64; 3]>,
+    /// Upper corner, world frame, m (with `min`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max: Option<[f64; 3]>,
+    /// Margin of the default box around the reference and the start, m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub margin_m: Option<f64>,
+    /// `false`: no fly-away rule at all (default `true`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fly_away: Option<bool>,
 }
 
 /// `[wind]`.

@@ -7,6 +7,7 @@
 
 mod error;
 mod file;
+mod fly_away;
 mod locate;
 mod mesh_file;
 mod obstacle_config;
@@ -19,6 +20,7 @@ pub use file::{
     ActuatorsConfig, BoundsConfig, ControllerConfig, DisturbanceConfig, FaultConfig, InitialConfig,
     RunConfig, TrajectoryConfig, VariantConfig, VehicleConfig, WindConfig, WorldFile,
 };
+pub use fly_away::DEFAULT_FLY_AWAY_MARGIN_M;
 pub use mesh_file::{MeshData, read_mesh};
 pub use obstacle_config::{ObstacleConfig, PrimitiveConfig, RangeFinderConfig};
 pub use obstacle_layout::MAX_OBSTACLES_PER_ENTRY;

@@ -9,7 +9,7 @@ use quadsim_core::disturbance::{ConstantWrench, PaperSinusoids, StepGust};
 use quadsim_core::{Controller, Disturbance, Trajectory, VehicleState, Wrench, euler};
 use quadsim_model::{ModelWarning, VehicleModel};
 use quadsim_sim::{
-    BackendKind, Bounds, ClearanceReport, Environment, Obstacle, RangeFinder, SimError, Simulation,
+    BackendKind, ClearanceReport, Environment, Obstacle, RangeFinder, SimError, Simulation,
     SimulationBuilder, SimulationConfig,
 };
 use quadsim_trajectory::{Circle, Hover, Lemniscate, Line, PaperReference, Timing, Waypoints};
@@ -192,20 +192,27 @@ impl Scenario {
             duration_s: file.run.duration_s,
             backend: file.run.backend,
             initial_state: initial,
-            bounds: file.bounds.as_ref().map(|b| Bounds {
-                min_world: vector(&b.min),
-                max_world: vector(&b.max),
-            }),
+            bounds: None,
             wind_world: vector(&file.wind.velocity_world),
             rotors_start_at_hover: file.run.rotors_start_at_hover,
             model_gyroscopic: file.run.model_gyroscopic,
             environment: Arc::new(Environment::default()),
             faults: build_faults(&file, model.rotors.len(), &invalid)?,
         };
+        // The rates and the duration first: the fly-away box samples the reference over the run.
         config.validate().map_err(|e| sim_error(path, &file, e))?;
         let trajectory = build_trajectory(&file.trajectory)
             .map_err(|reason| invalid("trajectory", format!("{:?}", file.trajectory), &reason))?;
-        check_inside_bounds(&file, trajectory.as_ref(), &invalid)?;
+        let mut config = config;
+        config.bounds = crate::fly_away::fly_away_bounds(
+            file.bounds.as_ref(),
+            trajectory.as_ref(),
+            &trajectory_type(&file.trajectory),
+            file.run.duration_s,
+            &initial.position_world,
+            &invalid,
+        )?;
+        config.validate().map_err(|e| sim_error(path, &file, e))?;
         let obstacles = build_obstacles(
             &file.obstacles,
             &LayoutContext {
@@ -219,7 +226,6 @@ impl Scenario {
             None => None,
             Some(r) => Some(range_finder(r, &invalid)?),
         };
-        let mut config = config;
         config.environment = Arc::new(Environment {
             obstacles,
             on_collision: file.run.on_collision,
@@ -723,35 +729,6 @@ fn build_trajectory(config: &TrajectoryConfig) -> Result<Box<dyn Trajectory>, St
     })
 }
 
-/// Rejects a reference that leaves `[bounds]` during the run (sampled every 10 ms).
-fn check_inside_bounds(
-    file: &WorldFile,
-    trajectory: &dyn Trajectory,
-    invalid: &Invalid,
-) -> Result<(), WorldError> {
-    let Some(b) = &file.bounds else {
-        return Ok(());
-    };
-    let step = 0.01;
-    let n = (file.run.duration_s / step).ceil() as usize;
-    for k in 0..=n {
-        let t = (k as f64 * step).min(file.run.duration_s);
-        let p = trajectory.sample(t).position_world;
-        if (0..3).any(|i| !(p[i] >= b.min[i] && p[i] <= b.max[i])) {
-            return Err(invalid(
-                "trajectory",
-                trajectory_type(&file.trajectory),
-                &format!(
-                    "the reference leaves the world bounds at t = {t:.2} s, at ({:.3}, {:.3}, {:.3}) m; \
-                     allowed: inside bounds.min = {:?} .. bounds.max = {:?} for the whole run",
-                    p.x, p.y, p.z, b.min, b.max
-                ),
-            ));
-        }
-    }
-    Ok(())
-}
-
 fn range_finder(
     r: &crate::obstacle_config::RangeFinderConfig,
     invalid: &Invalid,
@@ -869,13 +846,15 @@ fn validate_numbers(file: &WorldFile, invalid: &Invalid) -> Result<(), WorldErro
     finite3("initial.rpy", &file.initial.rpy, invalid)?;
     finite3("initial.rates_body", &file.initial.rates_body, invalid)?;
     finite3("wind.velocity_world", &file.wind.velocity_world, invalid)?;
-    if let Some(b) = &file.bounds {
-        finite3("bounds.min", &b.min, invalid)?;
-        finite3("bounds.max", &b.max, invalid)?;
-        if (0..3).any(|i| b.min[i] >= b.max[i]) {
+    if let Some(b) = &file.bounds
+        && let (Some(min), Some(max)) = (&b.min, &b.max)
+    {
+        finite3("bounds.min", min, invalid)?;
+        finite3("bounds.max", max, invalid)?;
+        if (0..3).any(|i| min[i] >= max[i]) {
             return Err(invalid(
                 "bounds.max",
-                format!("{:?}", b.max),
+                format!("{max:?}"),
                 "allowed: each component greater than bounds.min's",
             ));
         }
