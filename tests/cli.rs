@@ -151,12 +151,38 @@ fn run_paper_case1_reports_table3_metrics_in_json_and_text() {
         );
     }
 
-    let (code, stdout, _) = quadsim(&["run", "worlds/paper_case1.toml"]);
+    // The convergence times quadsim computes agree with the paper's Table 3 (1.701, 1.675,
+    // 1.412 s) within the README's "Reproducing the paper" tolerance: 0.05 s on x and y, 0.2 s
+    // on z.
+    let convergence: Vec<f64> = m["convergence_time_s"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    for (i, (paper, tolerance)) in [(1.701, 0.05), (1.675, 0.05), (1.412, 0.2)]
+        .into_iter()
+        .enumerate()
+    {
+        assert!(
+            (convergence[i] - paper).abs() <= tolerance,
+            "axis {i}: {} s against the paper's {paper} s",
+            convergence[i]
+        );
+    }
+
+    // The text table shows what was computed (the JSON's numbers), beside the paper's.
+    let (code, stdout, _) = quadsim(&["run", "worlds/paper_case1.toml", "--backend", "model"]);
     assert_eq!(code, 0);
     assert!(stdout.contains("funnel     held"), "{stdout}");
+    let row = stdout
+        .lines()
+        .find(|l| l.starts_with("convergence time (s)"))
+        .unwrap_or_else(|| panic!("no convergence row: {stdout}"));
+    let computed = format!("{:.4}", convergence[0]);
     assert!(
-        stdout.contains("convergence time (s)") && stdout.contains("1.7010"),
-        "{stdout}"
+        row.contains(&computed) && row.contains("1.7010"),
+        "{row} (computed {computed})"
     );
     assert!(stdout.contains("[1] last time before 9 s"), "{stdout}");
 }

@@ -94,18 +94,36 @@ fn a_weakened_rotor_is_absorbed_by_the_baseline_and_breaks_the_tight_funnel() {
     // The funnel controller with a 0.2 m funnel on limited rotors: the yaw-last mixer gives up
     // yaw to keep thrust and roll/pitch, and the funnel is violated (reported, no NaN).
     let (outcome, rec, s) = fly(&world("funnel", weak));
-    assert!(
-        rec.position_world
-            .iter()
-            .all(|p| p.iter().all(|x| x.is_finite()))
-    );
     let funnels = s.funnels().unwrap();
-    let violated = rec
+    let first_violation = rec
         .position_error_world()
         .zip(&rec.time_s)
-        .any(|(e, t)| (0..3).any(|i| e[i].abs() >= funnels[i].value(*t)));
-    println!("funnel controller with a weakened rotor: {outcome:?}, funnel violated: {violated}");
-    assert!(violated || outcome == Outcome::Completed);
+        .find_map(|(e, t)| {
+            (0..3)
+                .find(|&i| e[i].abs() >= funnels[i].value(*t))
+                .map(|i| (*t, i))
+        });
+    println!(
+        "funnel controller with a weakened rotor: {outcome:?}, first violation {first_violation:?}"
+    );
+    // The run goes on to the end (a violation is reported, not a crash)...
+    assert_eq!(outcome, Outcome::Completed);
+    // ... and the funnel is broken after the fault, in altitude: with rotor 1 at 80 % on
+    // rotors limited to [0, 12] N the mixer keeps roll and pitch first, and what it gives up of
+    // the collective thrust lets the height sag out of the 0.2 m funnel (at 4.549 s when this
+    // test was written).
+    let (t, axis) = first_violation.expect("the tight funnel is violated");
+    assert!(t > 4.0 && t < 5.0, "first violation at {t} s");
+    assert_eq!(axis, 2, "first violation on axis {axis}");
+    // The controller sees it too, at its next update (500 Hz).
+    let steps = rec.telemetry("funnel_violation_steps").unwrap();
+    assert!(*steps.last().unwrap() > 0.0);
+    let seen = rec.time_s[steps.iter().position(|&n| n > 0.0).unwrap()];
+    let period = 1.0 / s.config().control_rate_hz;
+    assert!(
+        seen >= t && seen - t <= period + 1e-9,
+        "controller {seen} s, truth {t} s"
+    );
 }
 
 #[test]

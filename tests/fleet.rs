@@ -97,8 +97,9 @@ fn a_run_that_ends_early_leaves_the_others_flying() {
             obstacle, time_s, ..
         } => {
             assert_eq!(obstacle, "wall");
-            // Alone on rapier the crash is at 1.517 s (analytic 1.5167 s).
-            assert!((time_s - 1.517).abs() < 0.003, "{time_s}");
+            // At the analytic contact time, as alone.
+            let contact = common::crash_contact();
+            assert!(contact.matches(*time_s), "{time_s}, {contact:?}");
         }
         other => panic!("crash world in a fleet: {other}"),
     }

@@ -219,9 +219,10 @@ fn a_collision_leaves_a_finished_log_ending_with_the_outcome() {
     assert_eq!(last.level, 4);
     assert_eq!(last.name, "quadsim.outcome");
     assert!(log.outcome().unwrap().starts_with("collision"));
+    let contact = common::crash_contact();
     assert!(
-        (log.duration_s() - 1.517).abs() < 0.003,
-        "{}",
+        contact.matches(log.duration_s()),
+        "{}, {contact:?}",
         log.duration_s()
     );
 }

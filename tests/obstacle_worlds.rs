@@ -8,7 +8,6 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::Vector3;
 use quadsim::log::Recording;
-use quadsim::model::CollisionGeometry;
 use quadsim::sim::{BackendKind, ObstacleShape, Outcome};
 use quadsim::world::Scenario;
 
@@ -70,27 +69,7 @@ fn every_world_in_the_worlds_folder_parses() {
 #[test]
 fn crash_ends_in_a_collision_with_the_wall_at_the_analytic_time() {
     let s = load("crash.toml");
-    // The analytic first contact: the vehicle flies level along +x at the reference speed, so its
-    // rotor disc (a cylinder about the body z axis) reaches the wall's face when
-    // x(t) + radius = face.
-    let wall = s.obstacles().iter().find(|o| o.name == "wall").unwrap();
-    let ObstacleShape::Box { half_extents } = wall.shape else {
-        panic!("the wall is a box")
-    };
-    let face_x = wall.pose_world.translation.x - half_extents[0];
-    let radius = s
-        .model()
-        .collision
-        .iter()
-        .map(|c| match c.geometry {
-            CollisionGeometry::Cylinder { radius, .. } => c.pose_body.translation.x + radius,
-            _ => panic!("the paper quad's collision shape is its rotor disc"),
-        })
-        .fold(0.0, f64::max);
-    let start = s.config().initial_state.position_world.x;
-    let speed = s.config().initial_state.velocity_world.x;
-    let analytic_s = (face_x - radius - start) / speed;
-    let control_period_s = 1.0 / s.config().control_rate_hz;
+    let contact = common::crash_contact();
     for backend in [BackendKind::Rapier, BackendKind::Model] {
         let mut s = s.clone();
         s.set_backend(backend);
@@ -105,12 +84,12 @@ fn crash_ends_in_a_collision_with_the_wall_at_the_analytic_time() {
         };
         assert_eq!(obstacle, "wall", "{backend}");
         assert!(
-            (time_s - analytic_s).abs() <= control_period_s,
-            "{backend}: contact at {time_s} s, analytic {analytic_s:.4} s (± {control_period_s} s)"
+            contact.matches(time_s),
+            "{backend}: contact at {time_s} s, analytic {contact:?}"
         );
         assert!(
-            (point_world[0] - face_x).abs() < 2e-3,
-            "{backend}: contact point {point_world:?} not on the face x = {face_x}"
+            (point_world[0] - contact.face_x_m).abs() < 2e-3,
+            "{backend}: contact point {point_world:?} not on the face {contact:?}"
         );
     }
 }
@@ -130,7 +109,8 @@ fn with_on_collision_continue_contacts_are_recorded_and_the_run_goes_on() {
     assert!(rec.time_s.last().unwrap() > &2.0, "the run went on");
     let first = contacts.first().expect("the wall contact is recorded");
     assert_eq!(first.obstacle, "wall");
-    assert!((first.time_s - 1.517).abs() < 0.003, "{first:?}");
+    let contact = common::crash_contact();
+    assert!(contact.matches(first.time_s), "{first:?}, {contact:?}");
     // The wall is physical: the vehicle does not pass through it.
     let max_x = rec
         .position_world

@@ -3,6 +3,8 @@
 
 mod common;
 
+use quadsim::world::{Scenario, VariationRange};
+
 use std::path::PathBuf;
 use std::process::Command;
 
@@ -53,10 +55,43 @@ fn a_seeded_sweep_is_identical_on_1_and_2_threads_and_across_shards() {
     let dir = scratch("sweep");
     let one = dir.join("one.csv");
     let two = dir.join("two.csv");
-    let summary = sweep(&one, &["--threads", "1"]);
+    sweep(&one, &["--threads", "1"]);
     sweep(&two, &["--threads", "2"]);
-    assert!(summary.contains("success"), "{summary}");
     let a = std::fs::read_to_string(&one).unwrap();
+    // Row 3 is what sample 3 of seed 42 is: its values drawn by the library, the world flown with
+    // them here, its outcome and largest error the CSV's to the last bit.
+    let ranges: Vec<VariationRange> = [
+        "initial.position.x=-1..1",
+        "mass_scale=0.8..1.2",
+        "wind.y=-2..2",
+    ]
+    .iter()
+    .map(|r| r.parse().unwrap())
+    .collect();
+    let base = Scenario::load(common::repo().join("worlds/hover.toml")).unwrap();
+    let (values, sample) = base.sample(&ranges, 42, 3);
+    let summary = sample
+        .unwrap()
+        .simulation()
+        .unwrap()
+        .run(&mut quadsim::core::NullSink)
+        .unwrap();
+    let row: Vec<&str> = a.lines().nth(4).unwrap().split(',').collect();
+    assert_eq!(row[0], "3");
+    for (k, v) in values.iter().enumerate() {
+        assert_eq!(
+            row[1 + k].parse::<f64>().unwrap().to_bits(),
+            v.to_bits(),
+            "{row:?}"
+        );
+    }
+    assert_eq!(row[4], summary.outcome.kind(), "{row:?}");
+    let max_error: f64 = row.last().unwrap().parse().unwrap();
+    assert_eq!(
+        max_error.to_bits(),
+        summary.max_position_error_m.to_bits(),
+        "{row:?}"
+    );
     assert_eq!(a, std::fs::read_to_string(&two).unwrap());
     // Flown four at a time in shared rapier worlds: the same rows.
     let fleet = dir.join("fleet.csv");

@@ -62,3 +62,51 @@ impl LogSink for ErrorAfter {
         Ok(())
     }
 }
+
+/// Where and when `worlds/crash.toml` first touches its wall, from the geometry alone: the
+/// vehicle flies level along +x at its initial speed, so its rotor disc (a cylinder about the
+/// body z axis) reaches the wall's face when `x(t) + radius = face`.
+#[derive(Debug, Clone, Copy)]
+pub struct CrashContact {
+    /// The analytic time of the first contact, s.
+    pub time_s: f64,
+    /// The wall's near face, world x, m.
+    pub face_x_m: f64,
+    /// The world's control period, s: a contact is detected within one of it.
+    pub control_period_s: f64,
+}
+
+impl CrashContact {
+    /// Whether `time_s` is the analytic contact time, within one control period.
+    pub fn matches(&self, time_s: f64) -> bool {
+        (time_s - self.time_s).abs() <= self.control_period_s
+    }
+}
+
+/// [`CrashContact`] of `worlds/crash.toml`.
+pub fn crash_contact() -> CrashContact {
+    use quadsim::model::CollisionGeometry;
+    use quadsim::sim::ObstacleShape;
+    let s = quadsim::world::Scenario::load(repo().join("worlds/crash.toml")).unwrap();
+    let wall = s.obstacles().iter().find(|o| o.name == "wall").unwrap();
+    let ObstacleShape::Box { half_extents } = wall.shape else {
+        panic!("the wall is a box")
+    };
+    let face_x_m = wall.pose_world.translation.x - half_extents[0];
+    let radius = s
+        .model()
+        .collision
+        .iter()
+        .map(|c| match c.geometry {
+            CollisionGeometry::Cylinder { radius, .. } => c.pose_body.translation.x + radius,
+            _ => panic!("the paper quad's collision shape is its rotor disc"),
+        })
+        .fold(0.0, f64::max);
+    let start = s.config().initial_state.position_world.x;
+    let speed = s.config().initial_state.velocity_world.x;
+    CrashContact {
+        time_s: (face_x_m - radius - start) / speed,
+        face_x_m,
+        control_period_s: 1.0 / s.config().control_rate_hz,
+    }
+}
