@@ -5,7 +5,6 @@
 //! (`quadsim_world::sample_values`), so a sample is the same whatever the thread count, the shard,
 //! or the machine (the merged shards equal one run), and samples are independent.
 
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, anyhow};
@@ -116,7 +115,7 @@ fn refused(index: u64, values: Vec<f64>, e: &WorldError) -> SampleResult {
     SampleResult {
         index,
         values,
-        outcome: format!("refused: {e}").replace(',', ";"),
+        outcome: format!("refused: {e}"),
         collision: false,
         funnel_violation_steps: 0,
         metrics: [f64::NAN; 8],
@@ -240,8 +239,9 @@ fn run_fleet(
     Ok(results.into_iter().flatten().collect())
 }
 
+/// The sweep's CSV: a header, then one row per sample (fields quoted where they need it, so an
+/// outcome message with commas, quotes or line breaks stays one field).
 fn csv_text(vary: &[VariationRange], results: &[SampleResult]) -> String {
-    let mut out = String::new();
     let mut header = vec!["sample".to_string()];
     header.extend(vary.iter().map(|v| v.variation.key().to_string()));
     header.extend(
@@ -251,7 +251,8 @@ fn csv_text(vary: &[VariationRange], results: &[SampleResult]) -> String {
     );
     header.extend(METRIC_NAMES.iter().map(|s| s.to_string()));
     header.push("max_position_error_m".into());
-    let _ = writeln!(out, "{}", header.join(","));
+    let mut out = csv::Writer::from_writer(Vec::new());
+    out.write_record(&header).expect("writing to memory");
     for r in results {
         let mut row = vec![r.index.to_string()];
         row.extend(r.values.iter().map(|x| format!("{x:?}")));
@@ -260,9 +261,9 @@ fn csv_text(vary: &[VariationRange], results: &[SampleResult]) -> String {
         row.push(r.funnel_violation_steps.to_string());
         row.extend(r.metrics.iter().map(|x| format!("{x:?}")));
         row.push(format!("{:?}", r.max_error_m));
-        let _ = writeln!(out, "{}", row.join(","));
+        out.write_record(&row).expect("writing to memory");
     }
-    out
+    String::from_utf8(out.into_inner().expect("writing to memory")).expect("UTF-8 fields")
 }
 
 fn quantile(sorted: &[f64], q: f64) -> f64 {
@@ -274,34 +275,34 @@ fn quantile(sorted: &[f64], q: f64) -> f64 {
 }
 
 fn merge(inputs: &[PathBuf], output: &Path) -> Result<(), Failure> {
-    let mut header: Option<String> = None;
-    let mut rows: Vec<(u64, String)> = Vec::new();
+    let mut header: Option<csv::StringRecord> = None;
+    let mut rows: Vec<(u64, csv::StringRecord)> = Vec::new();
     for path in inputs {
-        let text = std::fs::read_to_string(path)
+        let bad = |what: String| Failure::bad_input(anyhow!("{}: {what}", path.display()));
+        let mut reader = csv::Reader::from_path(path)
             .with_context(|| format!("reading {}", path.display()))
             .map_err(Failure::bad_input)?;
-        let mut lines = text.lines();
-        let h = lines.next().unwrap_or("").to_string();
+        let h = reader
+            .headers()
+            .map_err(|e| bad(format!("not a sweep CSV: {e}")))?
+            .clone();
         match &header {
             None => header = Some(h),
             Some(first) if *first != h => {
-                return Err(Failure::bad_input(anyhow!(
-                    "{}: its header differs from {}'s: not shards of one sweep",
-                    path.display(),
+                return Err(bad(format!(
+                    "its header differs from {}'s: not shards of one sweep",
                     inputs[0].display()
                 )));
             }
             Some(_) => {}
         }
-        for line in lines.filter(|l| !l.is_empty()) {
-            let index: u64 = line
-                .split(',')
-                .next()
+        for record in reader.records() {
+            let record = record.map_err(|e| bad(format!("not a sweep CSV: {e}")))?;
+            let index: u64 = record
+                .get(0)
                 .and_then(|s| s.parse().ok())
-                .ok_or_else(|| {
-                    Failure::bad_input(anyhow!("{}: a row without a sample index", path.display()))
-                })?;
-            rows.push((index, line.to_string()));
+                .ok_or_else(|| bad("a row without a sample index".into()))?;
+            rows.push((index, record));
         }
     }
     rows.sort_by_key(|(i, _)| *i);
@@ -311,13 +312,18 @@ fn merge(inputs: &[PathBuf], output: &Path) -> Result<(), Failure> {
             w[0].0
         )));
     }
-    let mut out = header.unwrap_or_default();
-    out.push('\n');
-    for (_, r) in rows {
-        out.push_str(&r);
-        out.push('\n');
-    }
-    std::fs::write(output, out).with_context(|| format!("writing {}", output.display()))?;
+    let write = || -> Result<(), csv::Error> {
+        let mut out = csv::Writer::from_path(output)?;
+        if let Some(h) = &header {
+            out.write_record(h)?;
+        }
+        for (_, r) in &rows {
+            out.write_record(r)?;
+        }
+        out.flush()?;
+        Ok(())
+    };
+    write().with_context(|| format!("writing {}", output.display()))?;
     println!("{}", output.display());
     Ok(())
 }
@@ -451,4 +457,39 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(), Failure> {
         });
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_outcome_with_commas_quotes_and_line_breaks_round_trips_through_the_csv_and_a_merge() {
+        let vary: Vec<VariationRange> = vec!["wind.x=0..1".parse().unwrap()];
+        let message = "refused: initial.position = [1, 2, 3]: \"funnel y\"\nsecond line";
+        let result = |index: u64, outcome: &str| SampleResult {
+            index,
+            values: vec![0.25],
+            outcome: outcome.into(),
+            collision: false,
+            funnel_violation_steps: 0,
+            metrics: [f64::NAN; 8],
+            max_error_m: 1.5,
+        };
+        let text = csv_text(&vary, &[result(0, message), result(1, "completed")]);
+        let mut reader = csv::Reader::from_reader(text.as_bytes());
+        let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
+        assert_eq!(rows.len(), 2);
+        assert_eq!(&rows[0][2], message);
+        assert_eq!(rows[0].len(), reader.headers().unwrap().len());
+        // Shards merged back: the same text, message included.
+        let dir = std::env::temp_dir().join(format!("quadsim-csv-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let (a, b, merged) = (dir.join("a.csv"), dir.join("b.csv"), dir.join("m.csv"));
+        std::fs::write(&a, csv_text(&vary, &[result(1, "completed")])).unwrap();
+        std::fs::write(&b, csv_text(&vary, &[result(0, message)])).unwrap();
+        merge(&[a, b], &merged).unwrap();
+        assert_eq!(std::fs::read_to_string(&merged).unwrap(), text);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }

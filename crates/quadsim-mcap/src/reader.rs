@@ -1,7 +1,6 @@
 //! Reading a quadsim MCAP log back: channels, counts, metadata, typed messages, CSV export.
 
 use std::collections::BTreeMap;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use serde::de::DeserializeOwned;
@@ -283,24 +282,26 @@ impl McapLog {
                 path: file.clone(),
                 source,
             };
-            let mut out = std::io::BufWriter::new(std::fs::File::create(&file).map_err(io)?);
-            let header: Vec<String> = std::iter::once("log_time_s".to_string())
-                .chain(columns.iter().map(|c| csv_field(c)))
-                .collect();
-            writeln!(out, "{}", header.join(",")).map_err(io)?;
+            let csv_io = |e: csv::Error| io(std::io::Error::from(e));
+            let mut out = csv::Writer::from_writer(std::fs::File::create(&file).map_err(io)?);
+            out.write_record(
+                std::iter::once("log_time_s").chain(columns.iter().map(String::as_str)),
+            )
+            .map_err(csv_io)?;
+            let mut record = Vec::with_capacity(columns.len() + 1);
             for (t, fields) in &rows {
                 let map: BTreeMap<&str, &str> = fields
                     .iter()
                     .map(|(k, v)| (k.as_str(), v.as_str()))
                     .collect();
-                let mut line = format!("{}", *t as f64 * 1e-9);
-                for c in &columns {
-                    line.push(',');
-                    if let Some(v) = map.get(c.as_str()) {
-                        line.push_str(&csv_field(v));
-                    }
-                }
-                writeln!(out, "{line}").map_err(io)?;
+                record.clear();
+                record.push(format!("{}", *t as f64 * 1e-9));
+                record.extend(
+                    columns
+                        .iter()
+                        .map(|c| map.get(c.as_str()).copied().unwrap_or("").to_string()),
+                );
+                out.write_record(&record).map_err(csv_io)?;
             }
             out.flush().map_err(io)?;
             written.push(file);
@@ -320,14 +321,6 @@ fn channel_info(c: &mcap::Channel<'_>) -> ChannelInfo {
             .unwrap_or_default(),
         message_encoding: c.message_encoding.clone(),
         message_count: 0,
-    }
-}
-
-fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
     }
 }
 
