@@ -70,8 +70,8 @@ pub mod prelude {
     pub use quadsim_log::Recording;
     pub use quadsim_model::VehicleModel;
     pub use quadsim_sim::{
-        BackendKind, CollisionPolicy, Fleet, Obstacle, ObstacleShape, Outcome, RunSummary,
-        Simulation, SimulationBuilder,
+        BackendKind, CollisionPolicy, Fleet, Obstacle, ObstacleGeometry, ObstacleShape, Outcome,
+        RunSummary, Simulation, SimulationBuilder,
     };
     pub use quadsim_trajectory::{Circle, Hover, Line};
     pub use quadsim_world::Scenario;

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::Vector3;
 use quadsim::log::Recording;
-use quadsim::sim::{BackendKind, ObstacleShape, Outcome};
+use quadsim::sim::{BackendKind, ObstacleGeometry, ObstacleShape, Outcome};
 use quadsim::world::Scenario;
 
 fn world(name: &str) -> PathBuf {

@@ -121,7 +121,7 @@ fn bare_rapier(scenario: &Scenario) -> Result<RapierBackend, Failure> {
     let mut backend = RapierBackend::new(scenario.model(), &scenario.config().initial_state, dt);
     backend
         .add_obstacles(scenario.obstacles())
-        .map_err(|(o, m)| Failure::bad_input(anyhow::anyhow!("obstacle {o}: {m}")))?;
+        .map_err(Failure::bad_input)?;
     Ok(backend)
 }
 

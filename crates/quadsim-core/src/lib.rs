@@ -20,6 +20,7 @@ mod log_sink;
 mod lumped;
 mod measurement;
 mod observer;
+mod obstacle;
 mod rotor_vec;
 mod split_mix;
 mod state;
@@ -37,6 +38,7 @@ pub use log_sink::{EventLevel, LogError, LogEvent, LogSink, NullSink, StepRecord
 pub use lumped::LumpedDisturbance;
 pub use measurement::Measurement;
 pub use observer::Observer;
+pub use obstacle::{Obstacle, ObstacleShape};
 pub use rotor_vec::{FixedVec, MAX_RANGES, MAX_ROTORS, RangeVec, RotorVec};
 pub use split_mix::SplitMix64;
 pub use state::VehicleState;

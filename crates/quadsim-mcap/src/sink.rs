@@ -7,7 +7,7 @@ use std::io::{BufWriter, Seek, Write};
 use std::path::{Path, PathBuf};
 
 use quadsim_core::{EventLevel, LogError, LogEvent, LogSink, StepRecord};
-use quadsim_sim::{Obstacle, ObstacleShape};
+use quadsim_core::{Obstacle, ObstacleShape};
 
 use crate::channels::{self, ChannelSpec};
 use crate::foxglove::{

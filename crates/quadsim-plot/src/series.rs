@@ -2,12 +2,12 @@
 //! in-memory [`Recording`] or read back from an MCAP log.
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use quadsim_core::{Obstacle, ObstacleShape};
 use quadsim_log::Recording;
 use quadsim_mcap::{
     ControlMsg, DisturbanceMsg, McapLog, ReadError, ReferenceMsg, StateMsg, TrackingErrorMsg,
     channels, foxglove,
 };
-use quadsim_sim::{Obstacle, ObstacleShape};
 
 /// The shape of an obstacle as drawn: a box, an ellipsoid or an upright cylinder of these half
 /// extents in its pose.

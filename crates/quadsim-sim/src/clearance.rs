@@ -102,8 +102,7 @@ pub fn sweep_clearance(
             allowed: "a finite number > 0".into(),
         });
     }
-    let world = ObstacleWorld::new(obstacles)
-        .map_err(|(obstacle, message)| SimError::BadObstacle { obstacle, message })?;
+    let world = ObstacleWorld::new(obstacles)?;
     let mut report = ClearanceReport {
         obstacles: obstacles
             .iter()

@@ -1,66 +1,26 @@
-use std::sync::Arc;
+//! Obstacles as parry shapes: the conversion of [`Obstacle`] data (from `quadsim-core`) for
+//! rapier and quadsim's own obstacle world.
 
-use nalgebra::{Isometry3, Vector3};
+use nalgebra::Vector3;
+use quadsim_core::{Obstacle, ObstacleShape};
 use rapier3d_f64::prelude::{Pose, Rotation, SharedShape, Vector};
 
+use crate::SimError;
 use crate::convert::{pose_to_glam, to_glam};
 
-/// The geometry of an obstacle, in its own frame.
-#[derive(Debug, Clone, PartialEq)]
-pub enum ObstacleShape {
-    /// The half-space below the plane `z = 0` of the obstacle's frame (the ground).
-    Ground,
-    /// A box with these half extents, m.
-    Box {
-        /// Half extents along x, y, z, m.
-        half_extents: [f64; 3],
-    },
-    /// A sphere.
-    Sphere {
-        /// Radius, m.
-        radius: f64,
-    },
-    /// A cylinder along the obstacle's z axis.
-    Cylinder {
-        /// Radius, m.
-        radius: f64,
-        /// Half the length, m.
-        half_length: f64,
-    },
-    /// A capsule along the obstacle's z axis.
-    Capsule {
-        /// Radius, m.
-        radius: f64,
-        /// Half the distance between the cap centres, m.
-        half_length: f64,
-    },
-    /// A triangle mesh.
-    TriMesh {
-        /// Vertices in the obstacle frame, m.
-        vertices: Arc<Vec<[f64; 3]>>,
-        /// Triangles as vertex indices.
-        triangles: Arc<Vec<[u32; 3]>>,
-    },
+/// An obstacle's parry geometry.
+pub trait ObstacleGeometry {
+    /// The parry shape and its world pose (cylinders and capsules turned to run along z); an
+    /// error names an obstacle whose mesh parry rejects.
+    fn parry_shape(&self) -> Result<(SharedShape, Pose), SimError>;
+
+    /// The smallest distance from any of `points_world` to the obstacle's surface, m (0 inside
+    /// it; infinite without points).
+    fn min_distance_to_points_m(&self, points_world: &[Vector3<f64>]) -> Result<f64, SimError>;
 }
 
-/// A fixed obstacle of a world.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Obstacle {
-    /// Unique name (reported on collision).
-    pub name: String,
-    /// Pose of the obstacle frame in the world.
-    pub pose_world: Isometry3<f64>,
-    /// Geometry.
-    pub shape: ObstacleShape,
-    /// Friction coefficient (rapier's default 0.5).
-    pub friction: f64,
-    /// Restitution coefficient (rapier's default 0).
-    pub restitution: f64,
-}
-
-impl Obstacle {
-    /// The parry shape and its world pose (cylinders and capsules turned to run along z).
-    pub fn parry_shape(&self) -> Result<(SharedShape, Pose), String> {
+impl ObstacleGeometry for Obstacle {
+    fn parry_shape(&self) -> Result<(SharedShape, Pose), SimError> {
         let pose = pose_to_glam(&self.pose_world);
         let along_z = Pose::from_rotation(Rotation::from_rotation_x(std::f64::consts::FRAC_PI_2));
         Ok(match &self.shape {
@@ -83,18 +43,18 @@ impl Obstacle {
                     .iter()
                     .map(|p| to_glam(&Vector3::new(p[0], p[1], p[2])))
                     .collect();
-                let shape = SharedShape::trimesh(v, triangles.as_ref().clone())
-                    .map_err(|e| format!("{e:?}"))?;
+                let shape = SharedShape::trimesh(v, triangles.as_ref().clone()).map_err(|e| {
+                    SimError::BadObstacle {
+                        obstacle: self.name.clone(),
+                        message: format!("{e:?}"),
+                    }
+                })?;
                 (shape, pose)
             }
         })
     }
-}
 
-impl Obstacle {
-    /// The smallest distance from any of `points_world` to the obstacle's surface, m (0 inside
-    /// it; infinite without points).
-    pub fn min_distance_to_points_m(&self, points_world: &[Vector3<f64>]) -> Result<f64, String> {
+    fn min_distance_to_points_m(&self, points_world: &[Vector3<f64>]) -> Result<f64, SimError> {
         let (shape, pose) = self.parry_shape()?;
         Ok(points_world
             .iter()

@@ -10,6 +10,7 @@ use rapier3d_f64::prelude::{Pose, SharedShape};
 use crate::Obstacle;
 use crate::convert::{from_glam, to_glam};
 use crate::ray_cylinder::cast_local_ray_on_cylinder;
+use crate::{ObstacleGeometry, SimError};
 
 /// Obstacles as parry shapes in world poses.
 #[derive(Clone)]
@@ -38,10 +39,10 @@ impl std::fmt::Debug for ObstacleWorld {
 
 impl ObstacleWorld {
     /// Builds the shapes; an error names the obstacle whose mesh parry rejects.
-    pub fn new(obstacles: &[Obstacle]) -> Result<Self, (String, String)> {
+    pub fn new(obstacles: &[Obstacle]) -> Result<Self, SimError> {
         let entries = obstacles
             .iter()
-            .map(|o| o.parry_shape().map_err(|e| (o.name.clone(), e)))
+            .map(ObstacleGeometry::parry_shape)
             .collect::<Result<Vec<_>, _>>()?;
         let aabbs: Vec<Aabb> = entries.iter().map(|(s, p)| s.compute_aabb(p)).collect();
         let (bounded, unbounded): (Vec<usize>, Vec<usize>) = (0..aabbs.len()).partition(|&i| {

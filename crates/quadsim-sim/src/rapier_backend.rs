@@ -5,7 +5,7 @@ use rapier3d_f64::parry::query;
 use rapier3d_f64::prelude::*;
 
 use crate::convert::{from_glam, pose_to_glam, rotation_from_glam, rotation_to_glam, to_glam};
-use crate::{ExternalForces, Obstacle};
+use crate::{ExternalForces, Obstacle, ObstacleGeometry, SimError};
 
 /// The vehicle as a rapier rigid body in a rapier world.
 ///
@@ -228,9 +228,9 @@ impl RapierBackend {
 
     /// Adds fixed obstacles (collider user data: the obstacle's index + 1) and detects the
     /// contacts of the initial state. An error names an obstacle whose mesh parry rejects.
-    pub fn add_obstacles(&mut self, obstacles: &[Obstacle]) -> Result<(), (String, String)> {
+    pub fn add_obstacles(&mut self, obstacles: &[Obstacle]) -> Result<(), SimError> {
         for (i, o) in obstacles.iter().enumerate() {
-            let (shape, pose) = o.parry_shape().map_err(|e| (o.name.clone(), e))?;
+            let (shape, pose) = o.parry_shape()?;
             let collider = ColliderBuilder::new(shape)
                 .position(pose)
                 .friction(o.friction)

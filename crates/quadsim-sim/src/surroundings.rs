@@ -74,24 +74,21 @@ impl Surroundings {
         model: &VehicleModel,
         dynamics: &mut Dynamics,
     ) -> Result<Self, SimError> {
-        let mesh_error =
-            |(obstacle, message): (String, String)| SimError::BadObstacle { obstacle, message };
         let geometric = match dynamics {
             Dynamics::Rapier(b) => {
-                b.add_obstacles(&env.obstacles).map_err(mesh_error)?;
+                b.add_obstacles(&env.obstacles)?;
                 None
             }
             Dynamics::Model(_) | Dynamics::Shared(_) if env.obstacles.is_empty() => None,
-            Dynamics::Model(_) | Dynamics::Shared(_) => Some((
-                ObstacleWorld::new(&env.obstacles).map_err(mesh_error)?,
-                vehicle_parts(model),
-            )),
+            Dynamics::Model(_) | Dynamics::Shared(_) => {
+                Some((ObstacleWorld::new(&env.obstacles)?, vehicle_parts(model)))
+            }
         };
         let rays = match (&geometric, &env.range_finder) {
             (_, None) => None,
             (Some((world, _)), Some(_)) => Some(world.clone()),
             (None, Some(_)) if env.obstacles.is_empty() => None,
-            (None, Some(_)) => Some(ObstacleWorld::new(&env.obstacles).map_err(mesh_error)?),
+            (None, Some(_)) => Some(ObstacleWorld::new(&env.obstacles)?),
         };
         let (directions_body, max_range_m) = match &env.range_finder {
             Some(r) => (

@@ -21,7 +21,7 @@ pub use file::{
     RunConfig, TrajectoryConfig, VariantConfig, VehicleConfig, WindConfig, WorldFile,
 };
 pub use fly_away::DEFAULT_FLY_AWAY_MARGIN_M;
-pub use mesh_file::{MeshData, read_mesh};
+pub use mesh_file::{MeshData, MeshError, read_mesh};
 pub use obstacle_config::{ObstacleConfig, PrimitiveConfig, RangeFinderConfig};
 pub use obstacle_layout::MAX_OBSTACLES_PER_ENTRY;
 pub use quadsim_core::SplitMix64;

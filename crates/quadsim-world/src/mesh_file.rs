@@ -11,10 +11,44 @@ pub struct MeshData {
     pub triangles: Vec<[u32; 3]>,
 }
 
+/// Why a mesh file cannot be used.
+#[derive(Debug, thiserror::Error)]
+pub enum MeshError {
+    /// The file cannot be read.
+    #[error("cannot read the mesh file: {0}")]
+    Io(#[from] std::io::Error),
+    /// Neither `.obj` nor `.stl`.
+    #[error("unknown mesh format `.{extension}`; allowed: `.obj`, `.stl`")]
+    UnknownFormat {
+        /// The file's extension, lower case.
+        extension: String,
+    },
+    /// The OBJ or STL parser's complaint.
+    #[error("{0}")]
+    Parse(String),
+    /// No triangle at all.
+    #[error("the mesh has no triangles; allowed: at least one")]
+    NoTriangles,
+    /// A vertex with a NaN or an infinity.
+    #[error("vertex {vertex:?} is not finite; allowed: finite numbers")]
+    NonFiniteVertex {
+        /// The vertex, m.
+        vertex: [f64; 3],
+    },
+    /// A triangle naming a vertex the file does not have.
+    #[error("triangle {triangle:?} names a vertex beyond the {vertices} the file has")]
+    BadIndex {
+        /// The triangle's vertex indices.
+        triangle: [u32; 3],
+        /// How many vertices the file has.
+        vertices: u32,
+    },
+}
+
 /// Reads an `.obj` or `.stl` file (by extension, case-insensitive). The error says what is wrong
 /// and, for an unknown extension, which are allowed.
-pub fn read_mesh(path: &Path) -> Result<MeshData, String> {
-    std::fs::metadata(path).map_err(|e| format!("cannot read the mesh file: {e}"))?;
+pub fn read_mesh(path: &Path) -> Result<MeshData, MeshError> {
+    std::fs::metadata(path)?;
     let extension = path
         .extension()
         .map(|e| e.to_string_lossy().to_ascii_lowercase())
@@ -23,39 +57,39 @@ pub fn read_mesh(path: &Path) -> Result<MeshData, String> {
         "obj" => read_obj(path)?,
         "stl" => read_stl(path)?,
         other => {
-            return Err(format!(
-                "unknown mesh format `.{other}`; allowed: `.obj`, `.stl`"
-            ));
+            return Err(MeshError::UnknownFormat {
+                extension: other.to_string(),
+            });
         }
     };
     if mesh.triangles.is_empty() {
-        return Err("the mesh has no triangles; allowed: at least one".into());
+        return Err(MeshError::NoTriangles);
     }
     if let Some(v) = mesh
         .vertices
         .iter()
         .find(|v| v.iter().any(|x| !x.is_finite()))
     {
-        return Err(format!(
-            "vertex {v:?} is not finite; allowed: finite numbers"
-        ));
+        return Err(MeshError::NonFiniteVertex { vertex: *v });
     }
     let n = mesh.vertices.len() as u32;
     if let Some(t) = mesh.triangles.iter().find(|t| t.iter().any(|&i| i >= n)) {
-        return Err(format!(
-            "triangle {t:?} names a vertex beyond the {n} the file has"
-        ));
+        return Err(MeshError::BadIndex {
+            triangle: *t,
+            vertices: n,
+        });
     }
     Ok(mesh)
 }
 
-fn read_obj(path: &Path) -> Result<MeshData, String> {
+fn read_obj(path: &Path) -> Result<MeshData, MeshError> {
     let options = tobj::LoadOptions {
         triangulate: true,
         single_index: true,
         ..tobj::LoadOptions::default()
     };
-    let (models, _materials) = tobj::load_obj(path, &options).map_err(|e| e.to_string())?;
+    let (models, _materials) =
+        tobj::load_obj(path, &options).map_err(|e| MeshError::Parse(e.to_string()))?;
     let mut mesh = MeshData {
         vertices: Vec::new(),
         triangles: Vec::new(),
@@ -80,9 +114,9 @@ fn read_obj(path: &Path) -> Result<MeshData, String> {
     Ok(mesh)
 }
 
-fn read_stl(path: &Path) -> Result<MeshData, String> {
-    let mut file = std::fs::File::open(path).map_err(|e| e.to_string())?;
-    let stl = stl_io::read_stl(&mut file).map_err(|e| e.to_string())?;
+fn read_stl(path: &Path) -> Result<MeshData, MeshError> {
+    let mut file = std::fs::File::open(path)?;
+    let stl = stl_io::read_stl(&mut file).map_err(|e| MeshError::Parse(e.to_string()))?;
     Ok(MeshData {
         vertices: stl
             .vertices

@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use nalgebra::{Isometry3, Translation3, Vector3};
 use quadsim_core::{Trajectory, euler};
-use quadsim_sim::{Obstacle, ObstacleShape};
+use quadsim_sim::{Obstacle, ObstacleGeometry, ObstacleShape};
 
 use crate::mesh_file::read_mesh;
 use crate::obstacle_config::{ObstacleConfig, PrimitiveConfig};
@@ -322,7 +322,7 @@ fn expand(
                 (check.invalid)(
                     &check.field("file"),
                     format!("{:?}", mesh_path.display().to_string()),
-                    &e,
+                    &e.to_string(),
                 )
             })?;
             let vertices = mesh

@@ -1,0 +1,59 @@
+//! Fixed obstacles of a world as data: shapes, poses, names (no physics engine; `quadsim-sim`
+//! turns them into parry shapes).
+
+use std::sync::Arc;
+
+use nalgebra::Isometry3;
+
+/// The geometry of an obstacle, in its own frame.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ObstacleShape {
+    /// The half-space below the plane `z = 0` of the obstacle's frame (the ground).
+    Ground,
+    /// A box with these half extents, m.
+    Box {
+        /// Half extents along x, y, z, m.
+        half_extents: [f64; 3],
+    },
+    /// A sphere.
+    Sphere {
+        /// Radius, m.
+        radius: f64,
+    },
+    /// A cylinder along the obstacle's z axis.
+    Cylinder {
+        /// Radius, m.
+        radius: f64,
+        /// Half the length, m.
+        half_length: f64,
+    },
+    /// A capsule along the obstacle's z axis.
+    Capsule {
+        /// Radius, m.
+        radius: f64,
+        /// Half the distance between the cap centres, m.
+        half_length: f64,
+    },
+    /// A triangle mesh.
+    TriMesh {
+        /// Vertices in the obstacle frame, m.
+        vertices: Arc<Vec<[f64; 3]>>,
+        /// Triangles as vertex indices.
+        triangles: Arc<Vec<[u32; 3]>>,
+    },
+}
+
+/// A fixed obstacle of a world.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Obstacle {
+    /// Unique name (reported on collision).
+    pub name: String,
+    /// Pose of the obstacle frame in the world.
+    pub pose_world: Isometry3<f64>,
+    /// Geometry.
+    pub shape: ObstacleShape,
+    /// Friction coefficient (rapier's default 0.5).
+    pub friction: f64,
+    /// Restitution coefficient (rapier's default 0).
+    pub restitution: f64,
+}
