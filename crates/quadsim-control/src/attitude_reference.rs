@@ -63,19 +63,16 @@ pub(crate) struct CommonTelemetry {
 
 impl CommonTelemetry {
     pub(crate) fn push(&self, out: &mut quadsim_core::Telemetry) {
-        const E: [&str; 3] = ["error_x_m", "error_y_m", "error_z_m"];
-        const DP: [&str; 3] = ["d_hat_p_x", "d_hat_p_y", "d_hat_p_z"];
-        const DA: [&str; 3] = ["d_hat_a_x", "d_hat_a_y", "d_hat_a_z"];
-        const RT: [&str; 3] = ["r_phi_rad", "r_theta_rad", "r_psi_rad"];
+        use quadsim_core::telemetry_keys as key;
         for i in 0..3 {
-            out.push(E[i], self.error_m[i]);
-            out.push(DP[i], self.d_hat_p[i]);
-            out.push(DA[i], self.d_hat_a[i]);
-            out.push(RT[i], self.r_theta[i]);
+            out.push(key::POSITION_ERROR_M[i], self.error_m[i]);
+            out.push(key::POSITION_DISTURBANCE_ESTIMATE[i], self.d_hat_p[i]);
+            out.push(key::ATTITUDE_DISTURBANCE_ESTIMATE[i], self.d_hat_a[i]);
+            out.push(key::ATTITUDE_REFERENCE_RAD[i], self.r_theta[i]);
         }
-        out.push("u_thrust_n", self.thrust_n);
-        out.push("u_phi_nm", self.torque_body.x);
-        out.push("u_theta_nm", self.torque_body.y);
-        out.push("u_psi_nm", self.torque_body.z);
+        out.push(key::THRUST_COMMAND_N, self.thrust_n);
+        for i in 0..3 {
+            out.push(key::TORQUE_COMMAND_NM[i], self.torque_body[i]);
+        }
     }
 }

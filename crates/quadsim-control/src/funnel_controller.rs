@@ -411,13 +411,11 @@ impl Controller for FunnelController {
 
     fn telemetry(&self, out: &mut Telemetry) {
         let o = &self.out;
-        const B: [&str; 3] = ["funnel_bound_x_m", "funnel_bound_y_m", "funnel_bound_z_m"];
-        const Z: [&str; 3] = ["z_x", "z_y", "z_z"];
-        const ZD: [&str; 3] = ["z_dot_x", "z_dot_y", "z_dot_z"];
+        use quadsim_core::telemetry_keys as key;
         for i in 0..3 {
-            out.push(B[i], o.bound_m[i]);
-            out.push(Z[i], o.z[i]);
-            out.push(ZD[i], o.z_dot[i]);
+            out.push(key::FUNNEL_BOUND_M[i], o.bound_m[i]);
+            out.push(key::FUNNEL_VARIABLE[i], o.z[i]);
+            out.push(key::FUNNEL_VARIABLE_RATE[i], o.z_dot[i]);
         }
         CommonTelemetry {
             error_m: o.error_m.into(),
@@ -428,8 +426,8 @@ impl Controller for FunnelController {
             torque_body: o.torque_body,
         }
         .push(out);
-        out.push("funnel_violation_steps", self.violation_steps as f64);
-        out.push("guard_clamps", self.guard_clamps as f64);
+        out.push(key::FUNNEL_VIOLATION_STEPS, self.violation_steps as f64);
+        out.push(key::GUARD_CLAMPS, self.guard_clamps as f64);
     }
 }
 

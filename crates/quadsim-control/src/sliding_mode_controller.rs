@@ -253,6 +253,9 @@ impl Controller for SlidingModeController {
             out.push(S1[i], o.s1[i]);
             out.push(S2[i], o.s2[i]);
         }
-        out.push("guard_clamps", self.guard_clamps as f64);
+        out.push(
+            quadsim_core::telemetry_keys::GUARD_CLAMPS,
+            self.guard_clamps as f64,
+        );
     }
 }

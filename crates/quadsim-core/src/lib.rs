@@ -25,6 +25,7 @@ mod rotor_vec;
 mod split_mix;
 mod state;
 mod telemetry;
+pub mod telemetry_keys;
 mod trajectory;
 mod vehicle_params;
 mod wrench;

@@ -6,6 +6,7 @@ use std::fs::File;
 use std::io::{BufWriter, Seek, Write};
 use std::path::{Path, PathBuf};
 
+use quadsim_core::telemetry_keys as key;
 use quadsim_core::{EventLevel, LogError, LogEvent, LogSink, StepRecord};
 use quadsim_core::{Obstacle, ObstacleShape};
 
@@ -616,10 +617,7 @@ impl<W: Write + Seek> LogSink for McapSink<W> {
         self.tally.last_time_s = r.time_s;
         let error = r.state.position_world - r.reference.position_world;
         self.tally.max_error_m = self.tally.max_error_m.max(error.norm());
-        let bound = telemetry3(
-            r,
-            ["funnel_bound_x_m", "funnel_bound_y_m", "funnel_bound_z_m"],
-        );
+        let bound = telemetry3(r, quadsim_core::telemetry_keys::FUNNEL_BOUND_M);
         let error = Vector3::from(error);
         if let Some(b) = &bound {
             self.check_funnel(r, &error, b)?;
@@ -677,8 +675,8 @@ impl<W: Write + Seek> LogSink for McapSink<W> {
                 acceleration_world: r.reference.acceleration_world.into(),
                 yaw_rad: r.reference.yaw_rad,
                 attitude_reference_rad: match (
-                    r.telemetry.get("r_phi_rad"),
-                    r.telemetry.get("r_theta_rad"),
+                    r.telemetry.get(key::ATTITUDE_REFERENCE_RAD[0]),
+                    r.telemetry.get(key::ATTITUDE_REFERENCE_RAD[1]),
                 ) {
                     (Some(x), Some(y)) => Some(Vector3 {
                         x,
@@ -696,7 +694,7 @@ impl<W: Write + Seek> LogSink for McapSink<W> {
                 timestamp: ts,
                 error_m: error,
                 bound_m: bound,
-                funnel_variable_rate: telemetry3(r, ["z_dot_x", "z_dot_y", "z_dot_z"]),
+                funnel_variable_rate: telemetry3(r, key::FUNNEL_VARIABLE_RATE),
             },
         )?;
         self.write_json(
@@ -718,11 +716,11 @@ impl<W: Write + Seek> LogSink for McapSink<W> {
                 torque_body: r.disturbance.torque_body.into(),
                 position: TrueVsEstimated {
                     truth: r.lumped.acceleration_world.into(),
-                    estimate: telemetry3(r, ["d_hat_p_x", "d_hat_p_y", "d_hat_p_z"]),
+                    estimate: telemetry3(r, key::POSITION_DISTURBANCE_ESTIMATE),
                 },
                 attitude: TrueVsEstimated {
                     truth: r.lumped.angular_acceleration_body.into(),
-                    estimate: telemetry3(r, ["d_hat_a_x", "d_hat_a_y", "d_hat_a_z"]),
+                    estimate: telemetry3(r, key::ATTITUDE_DISTURBANCE_ESTIMATE),
                 },
             },
         )?;

@@ -1,4 +1,5 @@
 use quadsim_control::FunnelBoundary;
+use quadsim_core::telemetry_keys as key;
 use quadsim_log::Recording;
 use serde::Serialize;
 
@@ -191,12 +192,27 @@ impl PaperMetrics {
 
         let mut estimation = Vec::new();
         let channels = [
-            ("position_x", "d_hat_p_x", 0, true),
-            ("position_y", "d_hat_p_y", 1, true),
-            ("position_z", "d_hat_p_z", 2, true),
-            ("attitude_phi", "d_hat_a_x", 0, false),
-            ("attitude_theta", "d_hat_a_y", 1, false),
-            ("attitude_psi", "d_hat_a_z", 2, false),
+            ("position_x", key::POSITION_DISTURBANCE_ESTIMATE[0], 0, true),
+            ("position_y", key::POSITION_DISTURBANCE_ESTIMATE[1], 1, true),
+            ("position_z", key::POSITION_DISTURBANCE_ESTIMATE[2], 2, true),
+            (
+                "attitude_phi",
+                key::ATTITUDE_DISTURBANCE_ESTIMATE[0],
+                0,
+                false,
+            ),
+            (
+                "attitude_theta",
+                key::ATTITUDE_DISTURBANCE_ESTIMATE[1],
+                1,
+                false,
+            ),
+            (
+                "attitude_psi",
+                key::ATTITUDE_DISTURBANCE_ESTIMATE[2],
+                2,
+                false,
+            ),
         ];
         for (channel, name, i, position) in channels {
             let Some(estimate) = rec.telemetry(name) else {

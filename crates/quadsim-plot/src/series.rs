@@ -2,6 +2,7 @@
 //! in-memory [`Recording`] or read back from an MCAP log.
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use quadsim_core::telemetry_keys as key;
 use quadsim_core::{Obstacle, ObstacleShape};
 use quadsim_log::Recording;
 use quadsim_mcap::{
@@ -156,7 +157,10 @@ impl FlightSeries {
                 [r, p, y]
             })
             .collect();
-        let rpy_reference = match (rec.telemetry("r_phi_rad"), rec.telemetry("r_theta_rad")) {
+        let rpy_reference = match (
+            rec.telemetry(key::ATTITUDE_REFERENCE_RAD[0]),
+            rec.telemetry(key::ATTITUDE_REFERENCE_RAD[1]),
+        ) {
             (Some(phi), Some(theta)) => Some(
                 phi.iter()
                     .zip(&theta)
@@ -174,19 +178,16 @@ impl FlightSeries {
             rpy,
             rpy_reference,
             error: rec.position_error_world().map(|e| arr(&e)).collect(),
-            bound: telemetry3(
-                rec,
-                ["funnel_bound_x_m", "funnel_bound_y_m", "funnel_bound_z_m"],
-            ),
-            funnel_rate: telemetry3(rec, ["z_dot_x", "z_dot_y", "z_dot_z"]),
+            bound: telemetry3(rec, key::FUNNEL_BOUND_M),
+            funnel_rate: telemetry3(rec, key::FUNNEL_VARIABLE_RATE),
             d_position: rec.lumped_acceleration_world.iter().map(arr).collect(),
-            d_position_estimate: telemetry3(rec, ["d_hat_p_x", "d_hat_p_y", "d_hat_p_z"]),
+            d_position_estimate: telemetry3(rec, key::POSITION_DISTURBANCE_ESTIMATE),
             d_attitude: rec
                 .lumped_angular_acceleration_body
                 .iter()
                 .map(arr)
                 .collect(),
-            d_attitude_estimate: telemetry3(rec, ["d_hat_a_x", "d_hat_a_y", "d_hat_a_z"]),
+            d_attitude_estimate: telemetry3(rec, key::ATTITUDE_DISTURBANCE_ESTIMATE),
             thrust_n: rec.thrust_n.clone(),
             torque_nm: rec.torque_body.iter().map(arr).collect(),
             obstacles: Vec::new(),
