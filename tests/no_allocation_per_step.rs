@@ -12,45 +12,25 @@
 //! model backend, never. Among obstacles, rapier's narrow phase meeting a new collider pair
 //! allocates the pair's contact manifold once: one allocation in thousands of steps.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
 use quadsim::sim::{BackendKind, RapierBackend, SimulationBuilder};
 use quadsim::world::Scenario;
+use quadsim_cli::CountingAllocator;
 use rapier3d_f64::prelude::*;
 
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 /// Allocations per call of `step`, over 10 000 calls after 500 of warm-up.
 fn allocations_per_call(mut step: impl FnMut()) -> f64 {
     for _ in 0..500 {
         step();
     }
-    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    let before = CountingAllocator::allocations();
     let calls = 10_000;
     for _ in 0..calls {
         step();
     }
-    (ALLOCATIONS.load(Ordering::Relaxed) - before) as f64 / calls as f64
+    (CountingAllocator::allocations() - before) as f64 / calls as f64
 }
 
 fn world(name: &str) -> Scenario {

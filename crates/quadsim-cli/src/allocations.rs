@@ -36,11 +36,18 @@ unsafe impl GlobalAlloc for CountingAllocator {
     }
 }
 
+impl CountingAllocator {
+    /// Allocations and reallocations counted so far (0 unless it is the global allocator).
+    pub fn allocations() -> u64 {
+        ALLOCATIONS.load(Ordering::Relaxed)
+    }
+}
+
 /// Allocations so far, when [`CountingAllocator`] is the global allocator (`None` otherwise:
 /// the count did not move across a test allocation).
 pub(crate) fn count() -> Option<u64> {
-    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    let before = CountingAllocator::allocations();
     drop(std::hint::black_box(Box::new(0u64)));
-    let after = ALLOCATIONS.load(Ordering::Relaxed);
+    let after = CountingAllocator::allocations();
     (after > before).then_some(after)
 }
