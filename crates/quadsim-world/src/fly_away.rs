@@ -6,7 +6,7 @@ use quadsim_sim::Bounds;
 
 use crate::WorldError;
 use crate::file::BoundsConfig;
-use crate::scenario::Invalid;
+use crate::validation::Invalid;
 
 /// The margin, m, by which a world's default fly-away box extends beyond the reference's extent
 /// over the run and the start, on every side: generous (a controller that tracks at all stays

@@ -5,7 +5,9 @@
 //! [`quadsim_sim::Simulation`]s are built.
 #![warn(missing_docs)]
 
+mod building;
 mod error;
+mod error_mapping;
 mod file;
 mod fly_away;
 mod locate;
@@ -13,6 +15,7 @@ mod mesh_file;
 mod obstacle_config;
 mod obstacle_layout;
 mod scenario;
+mod validation;
 mod variation;
 
 pub use error::WorldError;

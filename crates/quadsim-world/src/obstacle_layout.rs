@@ -10,7 +10,7 @@ use quadsim_sim::{Obstacle, ObstacleGeometry, ObstacleShape};
 
 use crate::mesh_file::read_mesh;
 use crate::obstacle_config::{ObstacleConfig, PrimitiveConfig};
-use crate::{WorldError, scenario::Invalid};
+use crate::{WorldError, validation::Invalid};
 use quadsim_core::SplitMix64;
 
 /// Most obstacles one entry may make.

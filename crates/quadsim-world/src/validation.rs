@@ -1,0 +1,255 @@
+//! Checking a world file's numbers before anything is built from them: every field finite and
+//! in its range, with the field named.
+
+use quadsim_control::{FunnelController, GeometricGains};
+
+use crate::file::{ControllerConfig, DisturbanceConfig, TrajectoryConfig};
+use crate::{WorldError, WorldFile};
+
+/// Builds a [`WorldError::Invalid`] for the world file at hand: `(field, value, reason)`.
+pub(crate) type Invalid<'a> = dyn Fn(&str, String, &str) -> WorldError + 'a;
+
+pub(crate) fn finite3(field: &str, a: &[f64; 3], invalid: &Invalid) -> Result<(), WorldError> {
+    if a.iter().all(|x| x.is_finite()) {
+        Ok(())
+    } else {
+        Err(invalid(field, format!("{a:?}"), "allowed: finite numbers"))
+    }
+}
+
+pub(crate) fn positive(field: &str, x: f64, invalid: &Invalid) -> Result<(), WorldError> {
+    if x.is_finite() && x > 0.0 {
+        Ok(())
+    } else {
+        Err(invalid(
+            field,
+            x.to_string(),
+            "allowed: a finite number > 0",
+        ))
+    }
+}
+
+pub(crate) fn validate_trajectory(
+    t: &TrajectoryConfig,
+    invalid: &Invalid,
+) -> Result<(), WorldError> {
+    let yaw = |yaw: &f64| {
+        if yaw.is_finite() {
+            Ok(())
+        } else {
+            Err(invalid(
+                "trajectory.yaw",
+                yaw.to_string(),
+                "allowed: a finite number (rad)",
+            ))
+        }
+    };
+    match t {
+        TrajectoryConfig::Hover { position, yaw: y } => {
+            finite3("trajectory.position", position, invalid)?;
+            yaw(y)
+        }
+        TrajectoryConfig::PaperReference { smoothing_s } => match smoothing_s {
+            Some(s) => positive("trajectory.smoothing_s", *s, invalid),
+            None => Ok(()),
+        },
+        TrajectoryConfig::Line {
+            start,
+            velocity,
+            yaw: y,
+        } => {
+            finite3("trajectory.start", start, invalid)?;
+            finite3("trajectory.velocity", velocity, invalid)?;
+            yaw(y)
+        }
+        TrajectoryConfig::Circle {
+            centre,
+            radius_m,
+            period_s,
+            yaw: y,
+        } => {
+            finite3("trajectory.centre", centre, invalid)?;
+            positive("trajectory.radius_m", *radius_m, invalid)?;
+            positive("trajectory.period_s", *period_s, invalid)?;
+            yaw(y)
+        }
+        TrajectoryConfig::Lemniscate {
+            centre,
+            amplitude_m,
+            period_s,
+            yaw: y,
+        } => {
+            finite3("trajectory.centre", centre, invalid)?;
+            positive("trajectory.amplitude_m", *amplitude_m, invalid)?;
+            positive("trajectory.period_s", *period_s, invalid)?;
+            yaw(y)
+        }
+        TrajectoryConfig::Waypoints { points, yaw: y, .. } => {
+            for (i, p) in points.iter().enumerate() {
+                finite3(&format!("trajectory.points[{i}]"), p, invalid)?;
+            }
+            yaw(y)
+        }
+    }
+}
+
+pub(crate) fn validate_numbers(file: &WorldFile, invalid: &Invalid) -> Result<(), WorldError> {
+    finite3("initial.position", &file.initial.position, invalid)?;
+    finite3("initial.velocity", &file.initial.velocity, invalid)?;
+    finite3("initial.rpy", &file.initial.rpy, invalid)?;
+    finite3("initial.rates_body", &file.initial.rates_body, invalid)?;
+    finite3("wind.velocity_world", &file.wind.velocity_world, invalid)?;
+    if let Some(b) = &file.bounds
+        && let (Some(min), Some(max)) = (&b.min, &b.max)
+    {
+        finite3("bounds.min", min, invalid)?;
+        finite3("bounds.max", max, invalid)?;
+        if (0..3).any(|i| min[i] >= max[i]) {
+            return Err(invalid(
+                "bounds.max",
+                format!("{max:?}"),
+                "allowed: each component greater than bounds.min's",
+            ));
+        }
+    }
+    validate_trajectory(&file.trajectory, invalid)?;
+    match &file.controller {
+        ControllerConfig::Geometric(g) => validate_geometric(g, invalid)?,
+        ControllerConfig::Smc(p) => validate_smc(p, invalid)?,
+        ControllerConfig::Funnel(params) => {
+            if let Err(e) = FunnelController::new(*params) {
+                let (field, value) = match &e {
+                    quadsim_control::FunnelError::OutOfRange { field, value, .. } => {
+                        // The funnel's own names for what the world file calls these keys.
+                        let key = match *field {
+                            "T" => "appointed_time_s",
+                            "phi_0" => "phi0_m",
+                            "phi_inf" => "phi_inf_m",
+                            other => other,
+                        };
+                        (format!("controller.{key}"), value.to_string())
+                    }
+                    quadsim_control::FunnelError::StartsOutside { error_m, .. } => {
+                        ("controller.phi0_m".to_string(), error_m.to_string())
+                    }
+                };
+                return Err(invalid(&field, value, &e.to_string()));
+            }
+        }
+    }
+    for (i, d) in file.disturbances.iter().enumerate() {
+        let at = |k: &str| format!("disturbances[{i}].{k}");
+        match d {
+            DisturbanceConfig::PaperTable1 { scale } => {
+                if !scale.is_finite() {
+                    return Err(invalid(
+                        &at("scale"),
+                        scale.to_string(),
+                        "allowed: a finite number",
+                    ));
+                }
+            }
+            DisturbanceConfig::Constant {
+                force_world,
+                torque_body,
+            } => {
+                finite3(&at("force_world"), force_world, invalid)?;
+                finite3(&at("torque_body"), torque_body, invalid)?;
+            }
+            DisturbanceConfig::StepGust {
+                force_world,
+                torque_body,
+                start_s,
+                end_s,
+            } => {
+                finite3(&at("force_world"), force_world, invalid)?;
+                finite3(&at("torque_body"), torque_body, invalid)?;
+                if !(start_s.is_finite() && *start_s >= 0.0) {
+                    return Err(invalid(
+                        &at("start_s"),
+                        start_s.to_string(),
+                        "allowed: a finite number >= 0 (s)",
+                    ));
+                }
+                if let Some(end) = end_s
+                    && !(end.is_finite() && end > start_s)
+                {
+                    return Err(invalid(
+                        &at("end_s"),
+                        end.to_string(),
+                        "allowed: a finite number > start_s (s)",
+                    ));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+pub(crate) fn validate_smc(
+    p: &quadsim_control::SmcParams,
+    invalid: &Invalid,
+) -> Result<(), WorldError> {
+    for (name, gains) in [
+        ("ks1", p.ks1),
+        ("ks2", p.ks2),
+        ("ks3", p.ks3),
+        ("ks4", p.ks4),
+        ("ks5", p.ks5),
+        ("ks6", p.ks6),
+        ("observer_position.lambda", p.observer_position.lambda),
+        ("observer_attitude.lambda", p.observer_attitude.lambda),
+    ] {
+        if !gains.iter().all(|g| g.is_finite() && *g > 0.0) {
+            return Err(invalid(
+                &format!("controller.{name}"),
+                format!("{gains:?}"),
+                "allowed: finite numbers > 0",
+            ));
+        }
+    }
+    if !(p.exponent > 1.0 && p.exponent < 2.0) {
+        return Err(invalid(
+            "controller.exponent",
+            p.exponent.to_string(),
+            "allowed: (1, 2) (a nonsingular terminal surface)",
+        ));
+    }
+    positive(
+        "controller.differentiator_tau_s",
+        p.differentiator_tau_s,
+        invalid,
+    )
+}
+
+pub(crate) fn validate_geometric(g: &GeometricGains, invalid: &Invalid) -> Result<(), WorldError> {
+    for (name, value) in [
+        ("position", g.position),
+        ("velocity", g.velocity),
+        ("attitude", g.attitude),
+        ("rate", g.rate),
+        ("max_tilt_rad", g.max_tilt_rad),
+    ] {
+        positive(&format!("controller.{name}"), value, invalid)?;
+    }
+    for (name, value) in [
+        ("integral", g.integral),
+        ("integral_limit", g.integral_limit),
+    ] {
+        if !(value.is_finite() && value >= 0.0) {
+            return Err(invalid(
+                &format!("controller.{name}"),
+                value.to_string(),
+                "allowed: a finite number >= 0",
+            ));
+        }
+    }
+    if g.max_tilt_rad >= std::f64::consts::FRAC_PI_2 {
+        return Err(invalid(
+            "controller.max_tilt_rad",
+            g.max_tilt_rad.to_string(),
+            "allowed: (0, π/2) rad",
+        ));
+    }
+    Ok(())
+}
