@@ -1,5 +1,6 @@
 use std::path::PathBuf;
 
+use crate::Outcome;
 use crate::{
     AppliedInput, FlatOutput, LumpedDisturbance, RangeVec, Telemetry, VehicleState, Wrench,
 };
@@ -84,6 +85,12 @@ pub trait LogSink {
         let _ = event;
         Ok(())
     }
+    /// Takes the run's outcome, once, when the run ends (just before its `"outcome"` event).
+    /// Sinks that do not keep it ignore it (the default).
+    fn outcome(&mut self, outcome: &Outcome) -> Result<(), LogError> {
+        let _ = outcome;
+        Ok(())
+    }
     /// Completes the output (indexes, footers). Called once, whatever the outcome of the run.
     fn finish(&mut self) -> Result<(), LogError>;
 }
@@ -115,6 +122,10 @@ impl<A: LogSink, B: LogSink> LogSink for Tee<A, B> {
         self.0.event(event)?;
         self.1.event(event)
     }
+    fn outcome(&mut self, outcome: &Outcome) -> Result<(), LogError> {
+        self.0.outcome(outcome)?;
+        self.1.outcome(outcome)
+    }
     fn finish(&mut self) -> Result<(), LogError> {
         let a = self.0.finish();
         let b = self.1.finish();
@@ -129,6 +140,9 @@ impl<S: LogSink + ?Sized> LogSink for &mut S {
     fn event(&mut self, event: &LogEvent<'_>) -> Result<(), LogError> {
         (**self).event(event)
     }
+    fn outcome(&mut self, outcome: &Outcome) -> Result<(), LogError> {
+        (**self).outcome(outcome)
+    }
     fn finish(&mut self) -> Result<(), LogError> {
         (**self).finish()
     }
@@ -140,6 +154,9 @@ impl<S: LogSink> LogSink for Option<S> {
     }
     fn event(&mut self, event: &LogEvent<'_>) -> Result<(), LogError> {
         self.as_mut().map_or(Ok(()), |s| s.event(event))
+    }
+    fn outcome(&mut self, outcome: &Outcome) -> Result<(), LogError> {
+        self.as_mut().map_or(Ok(()), |s| s.outcome(outcome))
     }
     fn finish(&mut self) -> Result<(), LogError> {
         self.as_mut().map_or(Ok(()), |s| s.finish())

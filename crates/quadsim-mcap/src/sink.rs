@@ -738,11 +738,12 @@ impl<W: Write + Seek> LogSink for McapSink<W> {
     }
 
     fn event(&mut self, event: &LogEvent<'_>) -> Result<(), LogError> {
-        if event.kind == "outcome" {
-            let m = event.message;
-            self.tally.outcome = Some(m.strip_prefix("outcome: ").unwrap_or(m).to_string());
-        }
         self.log(event.time_s, event.level, event.kind, event.message)
+    }
+
+    fn outcome(&mut self, outcome: &quadsim_core::Outcome) -> Result<(), LogError> {
+        self.tally.outcome = Some(outcome.to_string());
+        Ok(())
     }
 
     fn finish(&mut self) -> Result<(), LogError> {

@@ -368,6 +368,7 @@ impl Simulation {
         }
         self.contacts_reported = contacts.len();
         if let Some(outcome) = &self.outcome {
+            sink.outcome(outcome)?;
             let message = format!("outcome: {outcome}");
             sink.event(&LogEvent {
                 time_s: self.time_s(),

@@ -1,0 +1,88 @@
+//! How a run ended, as a typed value: the simulator's verdict, which sinks receive too.
+
+use serde::Serialize;
+
+/// How a run ended. A controller that diverges is an outcome, not an error.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "type", rename_all = "snake_case")]
+pub enum Outcome {
+    /// The whole duration was flown.
+    Completed,
+    /// A NaN or an infinity appeared.
+    NonFinite {
+        /// When, s.
+        time_s: f64,
+        /// Where it was seen: `"controller command"` or `"vehicle state"`.
+        what: &'static str,
+    },
+    /// The vehicle touched an obstacle (with `on_collision = "stop"`).
+    Collision {
+        /// When, s.
+        time_s: f64,
+        /// The obstacle's name.
+        obstacle: String,
+        /// A contact point, world frame, m.
+        point_world: [f64; 3],
+    },
+    /// The run was stopped from outside (Ctrl-C) before its end.
+    Interrupted {
+        /// When, s.
+        time_s: f64,
+    },
+    /// The vehicle left the world bounds.
+    FlyAway {
+        /// When, s.
+        time_s: f64,
+        /// Where it was, world frame, m.
+        position_world: [f64; 3],
+    },
+}
+
+impl Outcome {
+    /// The outcome's name, as in JSON.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Outcome::Completed => "completed",
+            Outcome::NonFinite { .. } => "non_finite",
+            Outcome::FlyAway { .. } => "fly_away",
+            Outcome::Collision { .. } => "collision",
+            Outcome::Interrupted { .. } => "interrupted",
+        }
+    }
+
+    /// True for [`Outcome::Completed`].
+    pub fn is_completed(&self) -> bool {
+        matches!(self, Outcome::Completed)
+    }
+}
+
+impl std::fmt::Display for Outcome {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Outcome::Completed => write!(f, "completed"),
+            Outcome::NonFinite { time_s, what } => {
+                write!(f, "non_finite: {what} not finite at t = {time_s:.3} s")
+            }
+            Outcome::Collision {
+                time_s,
+                obstacle,
+                point_world: p,
+            } => write!(
+                f,
+                "collision: hit {obstacle} at t = {time_s:.3} s at ({:.2}, {:.2}, {:.2}) m",
+                p[0], p[1], p[2]
+            ),
+            Outcome::Interrupted { time_s } => {
+                write!(f, "interrupted: stopped at t = {time_s:.3} s")
+            }
+            Outcome::FlyAway {
+                time_s,
+                position_world: p,
+            } => write!(
+                f,
+                "fly_away: left the world bounds at t = {time_s:.3} s at ({:.2}, {:.2}, {:.2}) m",
+                p[0], p[1], p[2]
+            ),
+        }
+    }
+}
