@@ -172,23 +172,6 @@ fn run_sample(
     Ok(flown(index, values, &s, &summary, &rec))
 }
 
-/// `--fleet` needs a world whose runs can share one rapier world (the draws cannot change that).
-fn check_shareable(base: &Scenario) -> Result<(), Failure> {
-    let env = &base.config().environment;
-    let reason = if base.config().backend != quadsim_sim::BackendKind::Rapier {
-        format!("run.backend = \"{}\"", base.config().backend)
-    } else if !env.obstacles.is_empty() && env.on_collision != quadsim_sim::CollisionPolicy::Stop {
-        "run.on_collision = \"continue\" among obstacles".to_string()
-    } else {
-        return Ok(());
-    };
-    Err(Failure::bad_input(anyhow!(
-        "--fleet: {}: {reason}; allowed: the rapier backend, with on_collision = \"stop\" among \
-         obstacles (or leave out --fleet)",
-        base.path().display()
-    )))
-}
-
 /// Samples `indices` flown together in one rapier world ([`quadsim_sim::Fleet`]); the same rows
 /// as [`run_sample`] gives one by one (each vehicle flies bit for bit as alone).
 fn run_fleet(
@@ -363,7 +346,13 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(), Failure> {
     };
     let indices: Vec<u64> = (0..run.samples).filter(|i| i % n == k - 1).collect();
     if run.fleet.is_some() {
-        check_shareable(&base)?;
+        // The draws cannot change what makes a world shareable: check it once.
+        base.config().check_shareable().map_err(|e| {
+            Failure::bad_input(anyhow!(
+                "--fleet: {}: {e} (or leave out --fleet)",
+                base.path().display()
+            ))
+        })?;
     }
     let mut builder = rayon::ThreadPoolBuilder::new();
     if let Some(t) = run.threads {

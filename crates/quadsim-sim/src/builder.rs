@@ -230,7 +230,7 @@ impl SimulationBuilder {
             .controller
             .unwrap_or_else(|| Box::new(GeometricController::new(GeometricGains::default())));
         if self.shared {
-            check_shareable(&self.config)?;
+            self.config.check_shareable()?;
         }
         Simulation::from_parts(
             self.model,
@@ -241,22 +241,4 @@ impl SimulationBuilder {
             self.shared,
         )
     }
-}
-
-fn check_shareable(config: &SimulationConfig) -> Result<(), SimError> {
-    if config.backend != BackendKind::Rapier {
-        return Err(SimError::NotShareable {
-            reason: format!("backend {}; allowed: rapier", config.backend),
-        });
-    }
-    if !config.environment.obstacles.is_empty()
-        && config.environment.on_collision != CollisionPolicy::Stop
-    {
-        return Err(SimError::NotShareable {
-            reason: "run.on_collision = \"continue\" among obstacles (a shared world has no \
-                     contact response); allowed: \"stop\""
-                .into(),
-        });
-    }
-    Ok(())
 }

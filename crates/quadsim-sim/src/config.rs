@@ -72,6 +72,27 @@ impl SimulationConfig {
         (self.duration_s * self.physics_rate_hz).round() as u64
     }
 
+    /// Whether a run of these settings can share a rapier world with others (a [`crate::Fleet`]):
+    /// the rapier backend and, among obstacles, `on_collision = "stop"` (a shared world has no
+    /// contact response).
+    pub fn check_shareable(&self) -> Result<(), SimError> {
+        if self.backend != BackendKind::Rapier {
+            return Err(SimError::NotShareable {
+                reason: format!("backend {}; allowed: rapier", self.backend),
+            });
+        }
+        if !self.environment.obstacles.is_empty()
+            && self.environment.on_collision != crate::CollisionPolicy::Stop
+        {
+            return Err(SimError::NotShareable {
+                reason: "run.on_collision = \"continue\" among obstacles (a shared world has no \
+                         contact response); allowed: \"stop\""
+                    .into(),
+            });
+        }
+        Ok(())
+    }
+
     /// Checks every number; see [`SimError`] for what is rejected.
     pub fn validate(&self) -> Result<(), SimError> {
         let positive = |field: &'static str, value: f64, max: f64| {
