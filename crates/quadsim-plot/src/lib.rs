@@ -10,8 +10,14 @@
 //! PNG text uses DejaVu Sans, embedded (Bitstream Vera licence, `fonts/LICENSE-DejaVu`).
 #![warn(missing_docs)]
 
-mod figures;
+mod comparison;
+mod fig3;
+mod paper_figures;
+mod plot_error;
 mod series;
+mod toolkit;
 
-pub use figures::{PlotError, write_comparison_figures, write_figures};
+pub use comparison::write_comparison_figures;
+pub use paper_figures::write_figures;
+pub use plot_error::PlotError;
 pub use series::{FlightSeries, Outline, OutlineKind, outlines};
