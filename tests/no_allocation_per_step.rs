@@ -1,4 +1,5 @@
-//! quadsim adds no allocation per physics step: counted with a global allocator over 10 000
+//! quadsim adds no allocation per physics step: counted with a global allocator, on the
+//! simulating thread (the test harness's own threads may allocate meanwhile), over 10 000
 //! closed-loop steps after a warm-up of 500, on both backends, in the paper world (funnel
 //! controller and both UIOs), a hover world (geometric controller) and among the 61 obstacles and
 //! four range-finder beams of `worlds/forest.toml`; and a fleet of ten paper runs in one shared
@@ -25,12 +26,12 @@ fn allocations_per_call(mut step: impl FnMut()) -> f64 {
     for _ in 0..500 {
         step();
     }
-    let before = CountingAllocator::allocations();
+    let before = CountingAllocator::allocations_on_this_thread();
     let calls = 10_000;
     for _ in 0..calls {
         step();
     }
-    (CountingAllocator::allocations() - before) as f64 / calls as f64
+    (CountingAllocator::allocations_on_this_thread() - before) as f64 / calls as f64
 }
 
 fn world(name: &str) -> Scenario {

@@ -348,7 +348,7 @@ impl Controller for FunnelController {
             let b = self.funnels[i].value(t);
             let b_dot = self.funnels[i].derivative(t);
             let fv = funnel_variable(e[i], b, b_dot, p.clamp_delta);
-            if e[i].abs() >= b {
+            if quadsim_core::outside_funnel(e[i], b) {
                 violated = true;
                 if self.first_violation.is_none() {
                     self.first_violation = Some(FunnelViolation {

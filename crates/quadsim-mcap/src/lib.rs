@@ -14,13 +14,18 @@
 
 pub mod channels;
 pub mod foxglove;
+mod mapping;
 mod messages;
+mod options;
 mod reader;
+mod scene;
 mod sink;
+mod ticker;
 
 pub use messages::{
     ControlMsg, DisturbanceMsg, RangesMsg, ReferenceMsg, StateMsg, TelemetryMsg, TrackingErrorMsg,
     TrueVsEstimated,
 };
+pub use options::{LogCompression, McapOptions, RunInfo};
 pub use reader::{ChannelInfo, McapLog, ReadError};
-pub use sink::{LogCompression, McapOptions, McapSink, RunInfo};
+pub use sink::McapSink;

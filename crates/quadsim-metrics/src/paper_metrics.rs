@@ -175,7 +175,7 @@ impl PaperMetrics {
             for (e, time) in errors.iter().zip(t) {
                 let mut any = false;
                 for (i, axis) in ['x', 'y', 'z'].into_iter().enumerate() {
-                    if e[i].abs() >= funnels[i].value(*time) {
+                    if quadsim_core::outside_funnel(e[i], funnels[i].value(*time)) {
                         any = true;
                         if violations.first_time_s.is_none() {
                             violations.first_time_s = Some(*time);

@@ -1,0 +1,81 @@
+//! How a run is logged ([`McapOptions`], [`LogCompression`]) and what the log says about it
+//! besides its steps ([`RunInfo`]).
+
+use quadsim_core::Obstacle;
+
+/// Chunk compression of the MCAP file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LogCompression {
+    /// None: the fastest to write, the largest file.
+    None,
+    /// LZ4.
+    Lz4,
+    /// Zstandard at level 1 (the default): small files, compressed on the simulating thread
+    /// unless [`McapOptions::compression_threads`] asks for workers.
+    #[default]
+    Zstd,
+}
+
+/// How a run is logged.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct McapOptions {
+    /// Rate of the data channels, Hz (`None`: the control rate). Rounded to a whole number of
+    /// physics steps.
+    pub data_rate_hz: Option<f64>,
+    /// Rate of `/scene/vehicle`, Hz (30 by default).
+    pub scene_rate_hz: f64,
+    /// Rate of `/controller/telemetry`, Hz (30 by default).
+    pub telemetry_rate_hz: f64,
+    /// Chunk compression.
+    pub compression: LogCompression,
+    /// Zstandard worker threads (0, the default: none; compression runs inside the simulation
+    /// loop's thread).
+    pub compression_threads: u32,
+}
+
+impl Default for McapOptions {
+    fn default() -> Self {
+        Self {
+            data_rate_hz: None,
+            scene_rate_hz: 30.0,
+            telemetry_rate_hz: 30.0,
+            compression: LogCompression::Zstd,
+            compression_threads: 0,
+        }
+    }
+}
+
+/// What the log says about the run besides its steps: the metadata record and the static scene.
+#[derive(Debug, Clone, Default)]
+pub struct RunInfo {
+    /// The world's name.
+    pub world_name: String,
+    /// The world file's path, as given.
+    pub world_path: String,
+    /// The world file's text, verbatim.
+    pub world_text: String,
+    /// Seeds of the world's random layouts (`name=seed`, comma-separated; `none`).
+    pub seed: String,
+    /// `rapier` or `model`.
+    pub backend: String,
+    /// The controller's name.
+    pub controller: String,
+    /// The vehicle's name.
+    pub vehicle: String,
+    /// Physics rate, Hz.
+    pub physics_rate_hz: f64,
+    /// Control rate, Hz.
+    pub control_rate_hz: f64,
+    /// The run's duration, s.
+    pub duration_s: f64,
+    /// The obstacles, drawn in `/scene/world`.
+    pub obstacles: Vec<Obstacle>,
+    /// The reference path, sampled, world frame, m (drawn in `/scene/world`).
+    pub reference_path_world: Vec<[f64; 3]>,
+    /// The vehicle's bounding radius, m (its drawn disc).
+    pub vehicle_radius_m: f64,
+    /// Rotor hubs relative to the centre of mass, body frame, m.
+    pub rotor_positions_body: Vec<[f64; 3]>,
+    /// Whether the world has a range finder (then `/ranges` exists).
+    pub has_range_finder: bool,
+}
