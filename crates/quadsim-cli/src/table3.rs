@@ -14,7 +14,8 @@ fn rows(label: &str, values: &[f64; 3], published: Option<[f64; 3]>) {
 }
 
 /// Which column of the paper's Table 3 a run compares with.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
 pub(crate) enum PaperColumn {
     /// The proposed method (the funnel controller).
     Proposed,

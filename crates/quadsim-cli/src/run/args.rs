@@ -1,0 +1,101 @@
+//! The command line of `quadsim run`.
+
+use std::path::PathBuf;
+
+use clap::{Args, ValueEnum};
+use quadsim_mcap::{LogCompression, McapOptions};
+use quadsim_sim::BackendKind;
+
+use crate::Failure;
+
+/// MCAP chunk compression, on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum CompressionArg {
+    /// No compression.
+    None,
+    /// LZ4.
+    Lz4,
+    /// Zstandard.
+    Zstd,
+}
+
+/// `quadsim run <world>`.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// The world file.
+    pub(super) world: PathBuf,
+    /// Print one JSON object instead of the human summary.
+    #[arg(long)]
+    pub(super) json: bool,
+    /// Override the world's dynamics backend.
+    #[arg(long, value_parser = parse_backend)]
+    pub(super) backend: Option<BackendKind>,
+    /// Write the run's files (run.mcap, summary.json, plots) into DIR instead of
+    /// runs/<world>-<UTC time>/.
+    #[arg(long, value_name = "DIR")]
+    pub(super) out: Option<PathBuf>,
+    /// Write no files at all.
+    #[arg(long)]
+    pub(super) no_log: bool,
+    /// Write the paper's figures into DIR (default: the run's folder).
+    #[arg(long, value_name = "DIR")]
+    pub(super) plots: Option<PathBuf>,
+    /// Draw no figures.
+    #[arg(long)]
+    pub(super) no_plots: bool,
+    /// No progress bar.
+    #[arg(long, short)]
+    pub(super) quiet: bool,
+    /// Rate of the MCAP data channels, Hz (default: the control rate).
+    #[arg(long, value_name = "HZ")]
+    data_rate: Option<f64>,
+    /// Rate of the MCAP scene channel, Hz.
+    #[arg(long, value_name = "HZ", default_value_t = 30.0)]
+    scene_rate: f64,
+    /// Rate of the MCAP controller-telemetry channel, Hz.
+    #[arg(long, value_name = "HZ", default_value_t = 30.0)]
+    telemetry_rate: f64,
+    /// MCAP chunk compression.
+    #[arg(long, value_enum, default_value_t = CompressionArg::Zstd)]
+    compression: CompressionArg,
+    /// Zstandard worker threads (0: compress on the simulating thread).
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    log_threads: u32,
+}
+
+impl RunArgs {
+    pub(super) fn mcap_options(&self) -> Result<McapOptions, Failure> {
+        if let Some(r) = self.data_rate
+            && !(r.is_finite() && r > 0.0)
+        {
+            return Err(Failure::bad_input(anyhow::anyhow!(
+                "--data-rate {r}: allowed: a finite number > 0 (Hz)"
+            )));
+        }
+        for (flag, rate) in [
+            ("--scene-rate", self.scene_rate),
+            ("--telemetry-rate", self.telemetry_rate),
+        ] {
+            if !(rate.is_finite() && rate > 0.0) {
+                return Err(Failure::bad_input(anyhow::anyhow!(
+                    "{flag} {rate}: allowed: a finite number > 0 (Hz)"
+                )));
+            }
+        }
+        Ok(McapOptions {
+            data_rate_hz: self.data_rate,
+            scene_rate_hz: self.scene_rate,
+            telemetry_rate_hz: self.telemetry_rate,
+            compression: match self.compression {
+                CompressionArg::None => LogCompression::None,
+                CompressionArg::Lz4 => LogCompression::Lz4,
+                CompressionArg::Zstd => LogCompression::Zstd,
+            },
+            compression_threads: self.log_threads,
+        })
+    }
+}
+
+fn parse_backend(s: &str) -> Result<BackendKind, String> {
+    s.parse()
+}
