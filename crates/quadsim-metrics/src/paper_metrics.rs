@@ -121,18 +121,12 @@ impl PaperMetrics {
     ) -> Self {
         let errors: Vec<_> = rec.position_error_world().collect();
         let t = &rec.time_s;
-        let mut convergence_time_s = [0.0; 3];
+        let convergence_time_s = convergence_times(&errors, t, def);
         let mut tracking_std_m = [f64::NAN; 3];
         let mut tracking_std_no_transient_m = [f64::NAN; 3];
-        if let Some(e0) = errors.first() {
+        if !errors.is_empty() {
+            let [w0, w1] = def.transient_window_s;
             for i in 0..3 {
-                let band = (def.settle_fraction * e0[i].abs()).max(def.settle_floor_m);
-                convergence_time_s[i] = errors
-                    .iter()
-                    .zip(t)
-                    .filter(|(e, time)| **time < def.settle_before_s && e[i].abs() > band)
-                    .map(|(_, time)| *time)
-                    .fold(0.0, f64::max);
                 let after = || {
                     errors
                         .iter()
@@ -140,7 +134,6 @@ impl PaperMetrics {
                         .filter(|(_, time)| **time >= convergence_time_s[i])
                 };
                 tracking_std_m[i] = std_dev(after().map(|(e, _)| e[i]));
-                let [w0, w1] = def.transient_window_s;
                 tracking_std_no_transient_m[i] = std_dev(
                     after()
                         .filter(|(_, time)| **time < w0 || **time > w1)
@@ -148,121 +141,178 @@ impl PaperMetrics {
                 );
             }
         }
-
-        // Rectangle rule: record k's input acts over [t_k, t_k+1].
-        let mut effort = ControlEffort {
-            q_phi: 0.0,
-            q_theta: 0.0,
-            q_psi: 0.0,
-            q_thrust: 0.0,
-        };
-        for k in 0..rec.len().saturating_sub(1) {
-            let dt = t[k + 1] - t[k];
-            let tau = rec.torque_body[k];
-            effort.q_phi += tau.x.abs() * dt;
-            effort.q_theta += tau.y.abs() * dt;
-            effort.q_psi += tau.z.abs() * dt;
-            effort.q_thrust += (rec.thrust_n[k] - mass_kg * gravity_m_s2).abs() * dt;
-        }
-
-        let mut violations = FunnelViolations {
-            count: 0,
-            first_time_s: None,
-            first_axis: None,
-            axes: Vec::new(),
-        };
-        if let Some(funnels) = funnels {
-            for (e, time) in errors.iter().zip(t) {
-                let mut any = false;
-                for (i, axis) in ['x', 'y', 'z'].into_iter().enumerate() {
-                    if quadsim_core::outside_funnel(e[i], funnels[i].value(*time)) {
-                        any = true;
-                        if violations.first_time_s.is_none() {
-                            violations.first_time_s = Some(*time);
-                            violations.first_axis = Some(axis);
-                        }
-                        if !violations.axes.contains(&axis) {
-                            violations.axes.push(axis);
-                        }
-                    }
-                }
-                violations.count += u64::from(any);
-            }
-        }
-
-        let mut estimation = Vec::new();
-        let channels = [
-            ("position_x", key::POSITION_DISTURBANCE_ESTIMATE[0], 0, true),
-            ("position_y", key::POSITION_DISTURBANCE_ESTIMATE[1], 1, true),
-            ("position_z", key::POSITION_DISTURBANCE_ESTIMATE[2], 2, true),
-            (
-                "attitude_phi",
-                key::ATTITUDE_DISTURBANCE_ESTIMATE[0],
-                0,
-                false,
-            ),
-            (
-                "attitude_theta",
-                key::ATTITUDE_DISTURBANCE_ESTIMATE[1],
-                1,
-                false,
-            ),
-            (
-                "attitude_psi",
-                key::ATTITUDE_DISTURBANCE_ESTIMATE[2],
-                2,
-                false,
-            ),
-        ];
-        for (channel, name, i, position) in channels {
-            let Some(estimate) = rec.telemetry(name) else {
-                continue;
-            };
-            let truth = if position {
-                &rec.lumped_acceleration_world
-            } else {
-                &rec.lumped_angular_acceleration_body
-            };
-            let (mut n, mut sq, mut max, mut true_sq) = (0.0, 0.0, 0.0f64, 0.0);
-            let (mut n_q, mut sq_q, mut true_sq_q) = (0.0f64, 0.0, 0.0);
-            let [w0, w1] = def.transient_window_s;
-            for k in 0..rec.len() {
-                if t[k] < def.estimation_after_s {
-                    continue;
-                }
-                let err = estimate[k] - truth[k][i];
-                let truth_sq = truth[k][i] * truth[k][i];
-                n += 1.0;
-                sq += err * err;
-                max = max.max(err.abs());
-                true_sq += truth_sq;
-                if t[k] < w0 || t[k] > w1 {
-                    n_q += 1.0;
-                    sq_q += err * err;
-                    true_sq_q += truth_sq;
-                }
-            }
-            if n > 0.0 {
-                estimation.push(EstimationError {
-                    channel: channel.to_string(),
-                    rms: (sq / n).sqrt(),
-                    max,
-                    true_rms: (true_sq / n).sqrt(),
-                    rms_no_transient: (sq_q / n_q.max(1.0)).sqrt(),
-                    true_rms_no_transient: (true_sq_q / n_q.max(1.0)).sqrt(),
-                });
-            }
-        }
-
         Self {
             convergence_time_s,
             tracking_std_m,
             tracking_std_no_transient_m,
-            control_effort: effort,
-            funnel_violations: violations,
-            estimation,
+            control_effort: control_effort(rec, mass_kg * gravity_m_s2),
+            funnel_violations: funnels
+                .map_or_else(FunnelViolations::none, |f| funnel_violations(&errors, t, f)),
+            estimation: estimation_errors(rec, def),
         }
     }
+}
+
+/// Per axis, the last time before `settle_before_s` with the error outside its settling band
+/// (0 if never).
+fn convergence_times(
+    errors: &[nalgebra::Vector3<f64>],
+    t: &[f64],
+    def: &MetricsDefinition,
+) -> [f64; 3] {
+    let mut times = [0.0; 3];
+    let Some(e0) = errors.first() else {
+        return times;
+    };
+    for (i, time_i) in times.iter_mut().enumerate() {
+        let band = (def.settle_fraction * e0[i].abs()).max(def.settle_floor_m);
+        *time_i = errors
+            .iter()
+            .zip(t)
+            .filter(|(e, time)| **time < def.settle_before_s && e[i].abs() > band)
+            .map(|(_, time)| *time)
+            .fold(0.0, f64::max);
+    }
+    times
+}
+
+/// `∫|u| dt` by the rectangle rule: record k's input acts over `[t_k, t_k+1]`.
+fn control_effort(rec: &Recording, weight_n: f64) -> ControlEffort {
+    let t = &rec.time_s;
+    let mut effort = ControlEffort {
+        q_phi: 0.0,
+        q_theta: 0.0,
+        q_psi: 0.0,
+        q_thrust: 0.0,
+    };
+    for k in 0..rec.len().saturating_sub(1) {
+        let dt = t[k + 1] - t[k];
+        let tau = rec.torque_body[k];
+        effort.q_phi += tau.x.abs() * dt;
+        effort.q_theta += tau.y.abs() * dt;
+        effort.q_psi += tau.z.abs() * dt;
+        effort.q_thrust += (rec.thrust_n[k] - weight_n).abs() * dt;
+    }
+    effort
+}
+
+impl FunnelViolations {
+    fn none() -> Self {
+        Self {
+            count: 0,
+            first_time_s: None,
+            first_axis: None,
+            axes: Vec::new(),
+        }
+    }
+}
+
+/// Records with an axis outside its funnel ([`quadsim_core::outside_funnel`]).
+fn funnel_violations(
+    errors: &[nalgebra::Vector3<f64>],
+    t: &[f64],
+    funnels: &[FunnelBoundary; 3],
+) -> FunnelViolations {
+    let mut violations = FunnelViolations::none();
+    for (e, time) in errors.iter().zip(t) {
+        let mut any = false;
+        for (i, axis) in ['x', 'y', 'z'].into_iter().enumerate() {
+            if quadsim_core::outside_funnel(e[i], funnels[i].value(*time)) {
+                any = true;
+                if violations.first_time_s.is_none() {
+                    violations.first_time_s = Some(*time);
+                    violations.first_axis = Some(axis);
+                }
+                if !violations.axes.contains(&axis) {
+                    violations.axes.push(axis);
+                }
+            }
+        }
+        violations.count += u64::from(any);
+    }
+    violations
+}
+
+/// The observer channels the controller reported, each against the true lumped disturbance.
+fn estimation_errors(rec: &Recording, def: &MetricsDefinition) -> Vec<EstimationError> {
+    let channels = [
+        ("position_x", key::POSITION_DISTURBANCE_ESTIMATE[0], 0, true),
+        ("position_y", key::POSITION_DISTURBANCE_ESTIMATE[1], 1, true),
+        ("position_z", key::POSITION_DISTURBANCE_ESTIMATE[2], 2, true),
+        (
+            "attitude_phi",
+            key::ATTITUDE_DISTURBANCE_ESTIMATE[0],
+            0,
+            false,
+        ),
+        (
+            "attitude_theta",
+            key::ATTITUDE_DISTURBANCE_ESTIMATE[1],
+            1,
+            false,
+        ),
+        (
+            "attitude_psi",
+            key::ATTITUDE_DISTURBANCE_ESTIMATE[2],
+            2,
+            false,
+        ),
+    ];
+    let mut estimation = Vec::new();
+    for (channel, name, i, position) in channels {
+        let Some(estimate) = rec.telemetry(name) else {
+            continue;
+        };
+        let truth: Vec<f64> = if position {
+            rec.lumped_acceleration_world.iter().map(|v| v[i]).collect()
+        } else {
+            rec.lumped_angular_acceleration_body
+                .iter()
+                .map(|v| v[i])
+                .collect()
+        };
+        if let Some(e) = estimation_error(channel, &rec.time_s, &estimate, &truth, def) {
+            estimation.push(e);
+        }
+    }
+    estimation
+}
+
+/// One channel's estimation error after `estimation_after_s` (`None`: no sample that late).
+fn estimation_error(
+    channel: &str,
+    t: &[f64],
+    estimate: &[f64],
+    truth: &[f64],
+    def: &MetricsDefinition,
+) -> Option<EstimationError> {
+    let (mut n, mut sq, mut max, mut true_sq) = (0.0, 0.0, 0.0f64, 0.0);
+    let (mut n_q, mut sq_q, mut true_sq_q) = (0.0f64, 0.0, 0.0);
+    let [w0, w1] = def.transient_window_s;
+    for k in 0..t.len() {
+        if t[k] < def.estimation_after_s {
+            continue;
+        }
+        let err = estimate[k] - truth[k];
+        let truth_sq = truth[k] * truth[k];
+        n += 1.0;
+        sq += err * err;
+        max = max.max(err.abs());
+        true_sq += truth_sq;
+        if t[k] < w0 || t[k] > w1 {
+            n_q += 1.0;
+            sq_q += err * err;
+            true_sq_q += truth_sq;
+        }
+    }
+    (n > 0.0).then(|| EstimationError {
+        channel: channel.to_string(),
+        rms: (sq / n).sqrt(),
+        max,
+        true_rms: (true_sq / n).sqrt(),
+        rms_no_transient: (sq_q / n_q.max(1.0)).sqrt(),
+        true_rms_no_transient: (true_sq_q / n_q.max(1.0)).sqrt(),
+    })
 }
 
 #[cfg(test)]
