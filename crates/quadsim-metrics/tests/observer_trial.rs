@@ -49,7 +49,7 @@ impl Observer for Scripted {
     fn update(&mut self, dt_s: f64, m: &Measurement, _applied: &AppliedInput) -> Vector3<f64> {
         self.updates += 1;
         self.seen_dt_s = dt_s;
-        let sign = if self.chatter && self.updates % 2 == 0 {
+        let sign = if self.chatter && self.updates.is_multiple_of(2) {
             -1.0
         } else {
             1.0
