@@ -8,9 +8,8 @@ use std::hint::black_box;
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::Vector3;
 use quadsim::control::{
-    FunnelController, FunnelParams, GeometricController, GeometricGains, ObserverLevel,
-    RbfnnObserver, RbfnnParams, SlidingModeController, SlidingModeObserver, SmcParams, SmoGains,
-    UnknownInputObserver,
+    FunnelController, FunnelParams, GeometricController, ObserverLevel, RbfnnObserver, RbfnnParams,
+    SlidingModeController, SlidingModeObserver, SmoGains, UnknownInputObserver,
 };
 use quadsim::core::Observer;
 use quadsim::core::{
@@ -38,8 +37,8 @@ fn controller_update(c: &mut Criterion) {
     let mut group = c.benchmark_group("controller_update");
     let mut controllers: Vec<Box<dyn Controller>> = vec![
         Box::new(FunnelController::new(FunnelParams::default()).unwrap()),
-        Box::new(GeometricController::new(GeometricGains::default())),
-        Box::new(SlidingModeController::new(SmcParams::default())),
+        Box::new(GeometricController::default()),
+        Box::new(SlidingModeController::default()),
     ];
     for controller in &mut controllers {
         let initial = Measurement::new(0.0, state);

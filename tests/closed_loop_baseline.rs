@@ -5,7 +5,7 @@ mod common;
 use std::sync::Arc;
 
 use nalgebra::Vector3;
-use quadsim::control::{GeometricController, GeometricGains};
+use quadsim::control::GeometricController;
 use quadsim::core::{VehicleState, euler};
 use quadsim::model::VehicleModel;
 use quadsim::sim::{BackendKind, Simulation};
@@ -19,7 +19,7 @@ fn hover_from_rest(model: Arc<VehicleModel>, backend: BackendKind) -> (ErrorAfte
         .initial_state(VehicleState::at_rest(Vector3::new(0.3, -0.2, 0.7)))
         .duration_s(10.0)
         .backend(backend)
-        .controller(GeometricController::new(GeometricGains::default()))
+        .controller(GeometricController::default())
         .trajectory(Hover {
             position_world: target,
             yaw_rad: 0.0,
@@ -78,7 +78,7 @@ fn paper_reference(backend: BackendKind, ideal: bool) -> f64 {
         .initial_state(initial)
         .duration_s(40.0)
         .backend(backend)
-        .controller(GeometricController::new(GeometricGains::default()))
+        .controller(GeometricController::default())
         .trajectory(PaperReference::printed())
         .build()
         .unwrap();

@@ -7,8 +7,7 @@ mod common;
 
 use nalgebra::Vector3;
 use quadsim::control::{
-    FnController, FunnelController, FunnelParams, GeometricController, GeometricGains,
-    SlidingModeController, SmcParams,
+    FnController, FunnelController, FunnelParams, GeometricController, SlidingModeController,
 };
 use quadsim::core::{
     AppliedInput, Command, ControlInput, Controller, FlatOutput, Measurement, RotorVec,
@@ -19,8 +18,8 @@ use quadsim::prelude::{Hover, NullSink, Outcome, Simulation};
 fn controllers() -> Vec<Box<dyn Controller>> {
     vec![
         Box::new(FunnelController::new(FunnelParams::default()).unwrap()),
-        Box::new(SlidingModeController::new(SmcParams::default())),
-        Box::new(GeometricController::new(GeometricGains::default())),
+        Box::new(SlidingModeController::default()),
+        Box::new(GeometricController::default()),
         Box::new(FnController::new("closure_pd", |i: &ControlInput<'_>| {
             let s = &i.measurement.state;
             let e = i.reference.position_world - s.position_world;

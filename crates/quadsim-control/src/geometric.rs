@@ -2,6 +2,8 @@ use nalgebra::{Matrix3, Rotation3, Vector3};
 use quadsim_core::{Command, ControlInput, Controller, Measurement, Telemetry, VehicleParams};
 use serde::{Deserialize, Serialize};
 
+use crate::gain_error::{GainError, non_negative, positive};
+
 /// Gains of [`GeometricController`], normalised by mass and inertia so that one set flies vehicles
 /// of any size: position and velocity gains are accelerations per metre and per m/s, attitude
 /// gains angular accelerations per radian and per rad/s.
@@ -62,10 +64,45 @@ pub struct GeometricController {
     last_thrust_n: f64,
 }
 
+impl GeometricGains {
+    /// Checks every gain against its allowed range.
+    pub fn validate(&self) -> Result<(), GainError> {
+        for (name, value) in [
+            ("position", self.position),
+            ("velocity", self.velocity),
+            ("attitude", self.attitude),
+            ("rate", self.rate),
+            ("max_tilt_rad", self.max_tilt_rad),
+        ] {
+            positive(name, value)?;
+        }
+        non_negative("integral", self.integral)?;
+        non_negative("integral_limit", self.integral_limit)?;
+        if self.max_tilt_rad >= std::f64::consts::FRAC_PI_2 {
+            return Err(GainError::new(
+                "max_tilt_rad",
+                self.max_tilt_rad,
+                "(0, π/2) rad",
+            ));
+        }
+        Ok(())
+    }
+}
+
+impl Default for GeometricController {
+    /// The controller with [`GeometricGains::default`].
+    fn default() -> Self {
+        Self::new(GeometricGains::default()).expect("the default gains are in range")
+    }
+}
+
 impl GeometricController {
-    /// A controller with `gains`; vehicle parameters arrive with [`Controller::reset`].
-    pub fn new(gains: GeometricGains) -> Self {
-        Self {
+    /// A controller with `gains`, refused unless every gain is finite and > 0 (`integral` and
+    /// `integral_limit` ≥ 0) and `max_tilt_rad` < π/2; vehicle parameters arrive with
+    /// [`Controller::reset`].
+    pub fn new(gains: GeometricGains) -> Result<Self, GainError> {
+        gains.validate()?;
+        Ok(Self {
             gains,
             mass_kg: 1.0,
             inertia: Matrix3::identity(),
@@ -74,7 +111,7 @@ impl GeometricController {
             integral: Vector3::zeros(),
             last_error_m: Vector3::zeros(),
             last_thrust_n: 0.0,
-        }
+        })
     }
 
     /// The gains.

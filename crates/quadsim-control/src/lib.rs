@@ -9,6 +9,7 @@ mod filter;
 mod fn_controller;
 pub mod funnel;
 mod funnel_controller;
+mod gain_error;
 mod geometric;
 pub mod observer;
 mod sliding_mode_controller;
@@ -17,6 +18,7 @@ pub use filter::DirtyDerivative;
 pub use fn_controller::FnController;
 pub use funnel::{FunnelBoundary, FunnelError, FunnelVariable, funnel_variable};
 pub use funnel_controller::{FunnelController, FunnelParams, FunnelViolation, GainCondition};
+pub use gain_error::GainError;
 pub use geometric::{GeometricController, GeometricGains};
 pub use observer::{
     ObserverLevel, RBF_NODES, RbfnnObserver, RbfnnParams, SlidingModeObserver, SmoGains,

@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::DirtyDerivative;
 use crate::attitude_reference::{CommonTelemetry, psi_dot, thrust_and_attitude, wrap_angle};
+use crate::gain_error::{GainError, positive};
 use crate::observer::levant::{Levant3, signed_power};
 use crate::observer::{SlidingModeObserver, SmoGains};
 
@@ -108,10 +109,47 @@ pub struct SlidingModeController {
     out: Outputs,
 }
 
+impl SmcParams {
+    /// Checks every gain against its allowed range.
+    pub fn validate(&self) -> Result<(), GainError> {
+        for (name, gains) in [
+            ("ks1", self.ks1),
+            ("ks2", self.ks2),
+            ("ks3", self.ks3),
+            ("ks4", self.ks4),
+            ("ks5", self.ks5),
+            ("ks6", self.ks6),
+            ("observer_position.lambda", self.observer_position.lambda),
+            ("observer_attitude.lambda", self.observer_attitude.lambda),
+        ] {
+            if !gains.iter().all(|g| g.is_finite() && *g > 0.0) {
+                return Err(GainError::new(name, gains, "finite numbers > 0"));
+            }
+        }
+        if !(self.exponent > 1.0 && self.exponent < 2.0) {
+            return Err(GainError::new(
+                "exponent",
+                self.exponent,
+                "(1, 2) (a nonsingular terminal surface)",
+            ));
+        }
+        positive("differentiator_tau_s", self.differentiator_tau_s)
+    }
+}
+
+impl Default for SlidingModeController {
+    /// The controller with [`SmcParams::default`].
+    fn default() -> Self {
+        Self::new(SmcParams::default()).expect("the default gains are in range")
+    }
+}
+
 impl SlidingModeController {
-    /// A controller with `params`.
-    pub fn new(params: SmcParams) -> Self {
-        Self {
+    /// A controller with `params`, refused unless every gain is finite and > 0 and the
+    /// exponent is in (1, 2).
+    pub fn new(params: SmcParams) -> Result<Self, GainError> {
+        params.validate()?;
+        Ok(Self {
             params,
             vehicle: VehicleParams::rigid_body(1.0, Matrix3::identity()),
             position_smo: SlidingModeObserver::new(params.observer_position),
@@ -123,7 +161,7 @@ impl SlidingModeController {
             first_update: true,
             guard_clamps: 0,
             out: Outputs::default(),
-        }
+        })
     }
 
     /// The parameters.

@@ -3,7 +3,7 @@
 use std::sync::Arc;
 
 use nalgebra::Vector3;
-use quadsim_control::{GeometricController, GeometricGains};
+use quadsim_control::GeometricController;
 use quadsim_core::{Controller, Disturbance, Trajectory, VehicleState};
 use quadsim_model::VehicleModel;
 use quadsim_trajectory::Hover;
@@ -85,7 +85,7 @@ impl Simulation {
 }
 
 impl SimulationBuilder {
-    /// The controller (default: [`GeometricController`] with [`GeometricGains::default`]).
+    /// The controller (default: [`GeometricController`] with `GeometricGains::default()`).
     pub fn controller(mut self, controller: impl Into<Box<dyn Controller>>) -> Self {
         self.controller = Some(controller.into());
         self
@@ -228,7 +228,7 @@ impl SimulationBuilder {
         });
         let controller = self
             .controller
-            .unwrap_or_else(|| Box::new(GeometricController::new(GeometricGains::default())));
+            .unwrap_or_else(|| Box::new(GeometricController::default()));
         if self.shared {
             self.config.check_shareable()?;
         }

@@ -248,12 +248,18 @@ impl Scenario {
     /// A fresh controller as the world configures it.
     pub fn controller(&self) -> Box<dyn Controller> {
         match &self.file.controller {
-            ControllerConfig::Geometric(gains) => Box::new(GeometricController::new(*gains)),
+            ControllerConfig::Geometric(gains) => Box::new(
+                GeometricController::new(*gains)
+                    .expect("geometric gains were validated by Scenario::parse"),
+            ),
             ControllerConfig::Funnel(params) => Box::new(
                 FunnelController::new(*params)
                     .expect("funnel parameters were validated by Scenario::parse"),
             ),
-            ControllerConfig::Smc(params) => Box::new(SlidingModeController::new(*params)),
+            ControllerConfig::Smc(params) => Box::new(
+                SlidingModeController::new(*params)
+                    .expect("sliding-mode gains were validated by Scenario::parse"),
+            ),
         }
     }
 

@@ -1,7 +1,7 @@
 //! Checking a world file's numbers before anything is built from them: every field finite and
 //! in its range, with the field named.
 
-use quadsim_control::{FunnelController, GeometricGains};
+use quadsim_control::FunnelController;
 
 use crate::file::{ControllerConfig, DisturbanceConfig, TrajectoryConfig};
 use crate::{WorldError, WorldFile};
@@ -114,8 +114,8 @@ pub(crate) fn validate_numbers(file: &WorldFile, invalid: &Invalid) -> Result<()
     }
     validate_trajectory(&file.trajectory, invalid)?;
     match &file.controller {
-        ControllerConfig::Geometric(g) => validate_geometric(g, invalid)?,
-        ControllerConfig::Smc(p) => validate_smc(p, invalid)?,
+        ControllerConfig::Geometric(g) => g.validate().map_err(|e| gain_refused(e, invalid))?,
+        ControllerConfig::Smc(p) => p.validate().map_err(|e| gain_refused(e, invalid))?,
         ControllerConfig::Funnel(params) => {
             if let Err(e) = FunnelController::new(*params) {
                 let (field, value) = match &e {
@@ -186,70 +186,8 @@ pub(crate) fn validate_numbers(file: &WorldFile, invalid: &Invalid) -> Result<()
     Ok(())
 }
 
-pub(crate) fn validate_smc(
-    p: &quadsim_control::SmcParams,
-    invalid: &Invalid,
-) -> Result<(), WorldError> {
-    for (name, gains) in [
-        ("ks1", p.ks1),
-        ("ks2", p.ks2),
-        ("ks3", p.ks3),
-        ("ks4", p.ks4),
-        ("ks5", p.ks5),
-        ("ks6", p.ks6),
-        ("observer_position.lambda", p.observer_position.lambda),
-        ("observer_attitude.lambda", p.observer_attitude.lambda),
-    ] {
-        if !gains.iter().all(|g| g.is_finite() && *g > 0.0) {
-            return Err(invalid(
-                &format!("controller.{name}"),
-                format!("{gains:?}"),
-                "allowed: finite numbers > 0",
-            ));
-        }
-    }
-    if !(p.exponent > 1.0 && p.exponent < 2.0) {
-        return Err(invalid(
-            "controller.exponent",
-            p.exponent.to_string(),
-            "allowed: (1, 2) (a nonsingular terminal surface)",
-        ));
-    }
-    positive(
-        "controller.differentiator_tau_s",
-        p.differentiator_tau_s,
-        invalid,
-    )
-}
-
-pub(crate) fn validate_geometric(g: &GeometricGains, invalid: &Invalid) -> Result<(), WorldError> {
-    for (name, value) in [
-        ("position", g.position),
-        ("velocity", g.velocity),
-        ("attitude", g.attitude),
-        ("rate", g.rate),
-        ("max_tilt_rad", g.max_tilt_rad),
-    ] {
-        positive(&format!("controller.{name}"), value, invalid)?;
-    }
-    for (name, value) in [
-        ("integral", g.integral),
-        ("integral_limit", g.integral_limit),
-    ] {
-        if !(value.is_finite() && value >= 0.0) {
-            return Err(invalid(
-                &format!("controller.{name}"),
-                value.to_string(),
-                "allowed: a finite number >= 0",
-            ));
-        }
-    }
-    if g.max_tilt_rad >= std::f64::consts::FRAC_PI_2 {
-        return Err(invalid(
-            "controller.max_tilt_rad",
-            g.max_tilt_rad.to_string(),
-            "allowed: (0, π/2) rad",
-        ));
-    }
-    Ok(())
+/// A controller's refusal of its gains, located at its key of the `[controller]` table.
+fn gain_refused(e: quadsim_control::GainError, invalid: &Invalid) -> WorldError {
+    let allowed = format!("allowed: {}", e.allowed);
+    invalid(&format!("controller.{}", e.field), e.value, &allowed)
 }
