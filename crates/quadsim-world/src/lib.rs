@@ -12,8 +12,10 @@ mod file;
 mod fly_away;
 mod locate;
 mod mesh_file;
+mod obstacle_check;
 mod obstacle_config;
 mod obstacle_layout;
+mod obstacle_patterns;
 mod scenario;
 mod validation;
 mod variation;
@@ -26,7 +28,7 @@ pub use file::{
 pub use fly_away::DEFAULT_FLY_AWAY_MARGIN_M;
 pub use mesh_file::{MeshData, MeshError, read_mesh};
 pub use obstacle_config::{ObstacleConfig, PrimitiveConfig, RangeFinderConfig};
-pub use obstacle_layout::MAX_OBSTACLES_PER_ENTRY;
+pub use obstacle_patterns::MAX_OBSTACLES_PER_ENTRY;
 pub use quadsim_core::SplitMix64;
 pub use scenario::Scenario;
 pub use variation::{
