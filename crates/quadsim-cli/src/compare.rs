@@ -13,6 +13,7 @@ use quadsim_world::{ControllerConfig, Scenario};
 use serde::Serialize;
 
 use crate::Failure;
+use crate::text_table::TextTable;
 
 /// `quadsim compare <world>`.
 #[derive(Debug, Args)]
@@ -137,8 +138,26 @@ pub(crate) fn compare(args: &CompareArgs) -> Result<(), Failure> {
     Ok(())
 }
 
-#[allow(clippy::needless_range_loop)]
 fn print_table(out: &Output<'_>, markdown: bool) {
+    println!(
+        "world {}   backend {}   (definitions: `quadsim run --help` and the README)",
+        out.world, out.backend
+    );
+    for e in &out.controllers {
+        println!("{:<10} {}", e.controller, e.outcome);
+    }
+    println!();
+    let table = metrics_table(out);
+    if markdown {
+        print!("{}", table.markdown());
+    } else {
+        print!("{}", table.aligned());
+    }
+}
+
+/// One row per metric and axis, one column per controller, and the paper's two columns on a
+/// paper world.
+fn metrics_table(out: &Output<'_>) -> TextTable {
     let mut header = vec!["metric".to_string(), "axis".to_string()];
     header.extend(out.controllers.iter().map(|e| e.controller.clone()));
     if out.paper_world {
@@ -146,7 +165,6 @@ fn print_table(out: &Output<'_>, markdown: bool) {
         header.push("paper: CSMC [43]".into());
     }
     let mut rows: Vec<Vec<String>> = Vec::new();
-    let axes = ["e_x", "e_y", "e_z"];
     let mut add = |metric: &str,
                    axis: &str,
                    value: &dyn Fn(&Entry) -> f64,
@@ -159,51 +177,42 @@ fn print_table(out: &Output<'_>, markdown: bool) {
                 .map(|e| format!("{:.digits$}", value(e))),
         );
         if out.paper_world {
-            match paper {
-                Some((a, b)) => {
-                    row.push(format!("{a}"));
-                    row.push(format!("{b}"));
-                }
-                None => {
-                    row.push("—".into());
-                    row.push("—".into());
-                }
-            }
+            let (a, b) = paper.map_or(("—".into(), "—".into()), |(a, b)| {
+                (format!("{a}"), format!("{b}"))
+            });
+            row.extend([a, b]);
         }
         rows.push(row);
     };
-    for i in 0..3 {
+    for (i, axis) in ["e_x", "e_y", "e_z"].into_iter().enumerate() {
+        let paper = (
+            table3::PROPOSED_CONVERGENCE_TIME_S[i],
+            table3::CSMC_CONVERGENCE_TIME_S[i],
+        );
         add(
             "convergence time (s)",
-            axes[i],
+            axis,
             &|e| e.convergence_time_s[i],
-            Some((
-                table3::PROPOSED_CONVERGENCE_TIME_S[i],
-                table3::CSMC_CONVERGENCE_TIME_S[i],
-            )),
+            Some(paper),
             3,
         );
     }
-    for i in 0..3 {
+    for (i, axis) in ["e_x", "e_y", "e_z"].into_iter().enumerate() {
+        let paper = (
+            table3::PROPOSED_TRACKING_STD_M[i],
+            table3::CSMC_TRACKING_STD_M[i],
+        );
         add(
             "tracking std (m)",
-            axes[i],
+            axis,
             &|e| e.tracking_std_m[i],
-            Some((
-                table3::PROPOSED_TRACKING_STD_M[i],
-                table3::CSMC_TRACKING_STD_M[i],
-            )),
+            Some(paper),
             4,
         );
     }
-    for i in 0..3 {
-        add(
-            "tracking std w/o [8.9, 12] s (m)",
-            axes[i],
-            &|e| e.tracking_std_no_transient_m[i],
-            None,
-            4,
-        );
+    for (i, axis) in ["e_x", "e_y", "e_z"].into_iter().enumerate() {
+        let metric = "tracking std w/o [8.9, 12] s (m)";
+        add(metric, axis, &|e| e.tracking_std_no_transient_m[i], None, 4);
     }
     let q = |i: usize| {
         (
@@ -215,55 +224,11 @@ fn print_table(out: &Output<'_>, markdown: bool) {
     add("∫|u| dt", "Q_theta", &|e| e.q_theta, Some(q(1)), 2);
     add("∫|u| dt", "Q_psi", &|e| e.q_psi, Some(q(2)), 2);
     add("∫|u_T − mg| dt", "Q_T", &|e| e.q_thrust, None, 2);
-    add(
-        "funnel violations (steps)",
-        "",
-        &|e| e.funnel_violations as f64,
-        None,
-        0,
-    );
-    println!(
-        "world {}   backend {}   (definitions: `quadsim run --help` and the README)",
-        out.world, out.backend
-    );
-    for e in &out.controllers {
-        println!("{:<10} {}", e.controller, e.outcome);
-    }
-    println!();
-    if markdown {
-        println!("| {} |", header.join(" | "));
-        println!("|{}", "---|".repeat(header.len()));
-        for r in &rows {
-            println!("| {} |", r.join(" | "));
-        }
-    } else {
-        let widths: Vec<usize> = (0..header.len())
-            .map(|c| {
-                rows.iter()
-                    .map(|r| r[c].chars().count())
-                    .chain(std::iter::once(header[c].chars().count()))
-                    .max()
-                    .unwrap_or(0)
-            })
-            .collect();
-        let line = |cells: &[String]| {
-            cells
-                .iter()
-                .zip(&widths)
-                .enumerate()
-                .map(|(i, (c, w))| {
-                    if i < 2 {
-                        format!("{c:<w$}")
-                    } else {
-                        format!("{c:>w$}")
-                    }
-                })
-                .collect::<Vec<_>>()
-                .join("  ")
-        };
-        println!("{}", line(&header));
-        for r in &rows {
-            println!("{}", line(r));
-        }
+    let violations = |e: &Entry| e.funnel_violations as f64;
+    add("funnel violations (steps)", "", &violations, None, 0);
+    TextTable {
+        header,
+        rows,
+        label_columns: 2,
     }
 }

@@ -23,6 +23,7 @@ mod progress;
 mod run;
 mod sweep;
 mod table3;
+mod text_table;
 
 use std::process::ExitCode;
 
