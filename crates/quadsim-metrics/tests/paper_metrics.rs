@@ -43,14 +43,18 @@ fn time(k: u64) -> f64 {
 }
 
 fn flight() -> Recording {
+    flight_of((0..=STEPS).map(time), error)
+}
+
+/// A flight sampled at `times` with position error `error(t)`, the estimate and truth above.
+fn flight_of(times: impl Iterator<Item = f64>, error: impl Fn(f64) -> Vector3<f64>) -> Recording {
     let mut rec = Recording::new();
     let reference = FlatOutput::stationary(Vector3::new(1.0, 2.0, 3.0), 0.0);
     let mut applied = AppliedInput::zero(4);
     applied.torque_body = Vector3::new(1.0, -2.0, 3.0);
     applied.thrust_n = MASS_KG * GRAVITY + 0.5;
     let mut telemetry = Telemetry::new();
-    for k in 0..=STEPS {
-        let t = time(k);
+    for (k, t) in times.enumerate() {
         let state = VehicleState::at_rest(reference.position_world + error(t));
         let lumped = LumpedDisturbance {
             acceleration_world: Vector3::new(truth(t), 0.0, 0.0),
@@ -59,7 +63,7 @@ fn flight() -> Recording {
         telemetry.clear();
         telemetry.push(key::POSITION_DISTURBANCE_ESTIMATE[0], estimate(t));
         rec.record(&StepRecord {
-            step: k,
+            step: k as u64,
             time_s: t,
             state: &state,
             reference: &reference,
@@ -194,4 +198,34 @@ fn an_empty_recording_has_no_spread_and_no_effort() {
     assert_eq!(m.control_effort.q_phi, 0.0);
     assert_eq!(m.funnel_violations.count, 0);
     assert!(m.estimation.is_empty());
+}
+
+#[test]
+fn an_error_on_the_band_is_settled_and_nine_seconds_is_not_before_nine_seconds() {
+    // x starts at 2 m (band 25 %: 0.5 m, exact in binary after the reference is added and taken
+    // away again) and sits exactly on the band from 2 s; it is out of the band at exactly 9 s and
+    // 9.5 s, which the definition ("before 9 s") leaves out.
+    let times = [0.0, 1.0, 2.0, 3.0, 9.0, 9.5];
+    let rec = flight_of(times.into_iter(), |t| {
+        let x = match t {
+            0.0 => 2.0,
+            1.0 | 9.0 | 9.5 => 1.0,
+            _ => 0.5,
+        };
+        Vector3::new(x, 0.0, 0.0)
+    });
+    let def = MetricsDefinition {
+        settle_fraction: 0.25,
+        ..MetricsDefinition::default()
+    };
+    let m = PaperMetrics::compute(&rec, MASS_KG, GRAVITY, None, &def);
+    assert_eq!(m.convergence_time_s[0], 1.0, "{m:?}");
+}
+
+#[test]
+fn a_flight_shorter_than_the_observer_warm_up_has_no_estimation_figures() {
+    // Telemetry reported, but every sample is before estimation_after_s = 1 s.
+    let rec = flight_of((0..50).map(time), error);
+    let m = PaperMetrics::compute(&rec, MASS_KG, GRAVITY, None, &MetricsDefinition::default());
+    assert!(m.estimation.is_empty(), "{:?}", m.estimation);
 }
