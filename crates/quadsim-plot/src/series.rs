@@ -216,68 +216,11 @@ impl FlightSeries {
             .iter()
             .map(|r| r.attitude_reference_rad.as_ref().map(fox))
             .collect();
-        let mut obstacles = Vec::new();
-        for update in &scenes {
-            for e in update.entities.iter() {
-                let pose = |p: &foxglove::Pose| {
-                    Isometry3::from_parts(
-                        Translation3::new(p.position.x, p.position.y, p.position.z),
-                        UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
-                            p.orientation.w,
-                            p.orientation.x,
-                            p.orientation.y,
-                            p.orientation.z,
-                        )),
-                    )
-                };
-                let half = |s: &foxglove::Vector3| Vector3::new(s.x, s.y, s.z) / 2.0;
-                let name = e.id.to_string();
-                if name == "reference_path" || name == "ground" {
-                    continue;
-                }
-                for c in e.cubes.iter().filter(|c| c.size.x < 100.0) {
-                    obstacles.push(Outline {
-                        name: name.clone(),
-                        pose_world: pose(&c.pose),
-                        half_extents: half(&c.size),
-                        kind: OutlineKind::Box,
-                    });
-                }
-                if e.cylinders.is_empty() {
-                    for s in e.spheres.iter() {
-                        obstacles.push(Outline {
-                            name: name.clone(),
-                            pose_world: pose(&s.pose),
-                            half_extents: half(&s.size),
-                            kind: OutlineKind::Ellipsoid,
-                        });
-                    }
-                }
-                for c in e.cylinders.iter() {
-                    obstacles.push(Outline {
-                        name: name.clone(),
-                        pose_world: pose(&c.pose),
-                        half_extents: half(&c.size),
-                        kind: OutlineKind::Cylinder,
-                    });
-                }
-                for t in e.triangles.iter() {
-                    let mut lo = Vector3::repeat(f64::INFINITY);
-                    let mut hi = Vector3::repeat(f64::NEG_INFINITY);
-                    for p in t.points.iter() {
-                        let v = Vector3::new(p.x, p.y, p.z);
-                        lo = lo.inf(&v);
-                        hi = hi.sup(&v);
-                    }
-                    obstacles.push(Outline {
-                        name: name.clone(),
-                        pose_world: pose(&t.pose) * Translation3::from((lo + hi) / 2.0),
-                        half_extents: (hi - lo) / 2.0,
-                        kind: OutlineKind::Box,
-                    });
-                }
-            }
-        }
+        let obstacles = scenes
+            .iter()
+            .flat_map(|update| update.entities.iter())
+            .flat_map(entity_outlines)
+            .collect();
         let bounds: Vec<Option<foxglove::Vector3>> = errors.iter().map(|e| e.bound_m).collect();
         let rates: Vec<Option<foxglove::Vector3>> =
             errors.iter().map(|e| e.funnel_variable_rate).collect();
@@ -310,4 +253,62 @@ impl FlightSeries {
             obstacles,
         })
     }
+}
+
+/// A Foxglove pose as an isometry.
+fn isometry(p: &foxglove::Pose) -> Isometry3<f64> {
+    Isometry3::from_parts(
+        Translation3::new(p.position.x, p.position.y, p.position.z),
+        UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+            p.orientation.w,
+            p.orientation.x,
+            p.orientation.y,
+            p.orientation.z,
+        )),
+    )
+}
+
+/// The outlines of one entity of `/scene/world`: its boxes, cylinders, spheres (not a capsule's
+/// end caps) and meshes (as their bounding boxes); none for the reference path and the ground.
+fn entity_outlines(e: &foxglove::SceneEntity<'_>) -> Vec<Outline> {
+    let name = e.id.to_string();
+    if name == "reference_path" || name == "ground" {
+        return Vec::new();
+    }
+    let half = |s: &foxglove::Vector3| Vector3::new(s.x, s.y, s.z) / 2.0;
+    let outline = |pose: &foxglove::Pose, size: &foxglove::Vector3, kind| Outline {
+        name: name.clone(),
+        pose_world: isometry(pose),
+        half_extents: half(size),
+        kind,
+    };
+    let mut out = Vec::new();
+    // The ground plane is drawn as a 200 m slab: not an obstacle outline.
+    for c in e.cubes.iter().filter(|c| c.size.x < 100.0) {
+        out.push(outline(&c.pose, &c.size, OutlineKind::Box));
+    }
+    if e.cylinders.is_empty() {
+        for s in e.spheres.iter() {
+            out.push(outline(&s.pose, &s.size, OutlineKind::Ellipsoid));
+        }
+    }
+    for c in e.cylinders.iter() {
+        out.push(outline(&c.pose, &c.size, OutlineKind::Cylinder));
+    }
+    for t in e.triangles.iter() {
+        let mut lo = Vector3::repeat(f64::INFINITY);
+        let mut hi = Vector3::repeat(f64::NEG_INFINITY);
+        for p in t.points.iter() {
+            let v = Vector3::new(p.x, p.y, p.z);
+            lo = lo.inf(&v);
+            hi = hi.sup(&v);
+        }
+        out.push(Outline {
+            name: name.clone(),
+            pose_world: isometry(&t.pose) * Translation3::from((lo + hi) / 2.0),
+            half_extents: (hi - lo) / 2.0,
+            kind: OutlineKind::Box,
+        });
+    }
+    out
 }
