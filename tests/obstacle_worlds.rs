@@ -191,14 +191,9 @@ fn gates_are_flown_through_their_openings() {
         .obstacle_configs()
         .iter()
         .filter_map(|o| match o {
-            quadsim::world::ObstacleConfig::Gate {
-                name,
-                xyz,
-                rpy,
-                width,
-                height,
-                ..
-            } => Some((name.clone(), *xyz, *rpy, *width, *height)),
+            quadsim::world::ObstacleConfig::Gate(g) => {
+                Some((g.name.clone(), g.xyz, g.rpy, g.width, g.height))
+            }
             _ => None,
         })
         .collect();

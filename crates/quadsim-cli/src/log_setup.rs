@@ -12,7 +12,7 @@ pub(crate) fn run_info(scenario: &Scenario) -> RunInfo {
         .obstacle_configs()
         .iter()
         .filter_map(|o| match o {
-            ObstacleConfig::Scatter { name, seed, .. } => Some(format!("{name}={seed}")),
+            ObstacleConfig::Scatter(s) => Some(format!("{}={}", s.name, s.seed)),
             _ => None,
         })
         .collect();

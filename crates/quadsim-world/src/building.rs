@@ -75,19 +75,19 @@ pub(crate) fn build_faults(
 ) -> Result<quadsim_sim::Faults, WorldError> {
     use crate::file::FaultConfig;
     let mut faults = quadsim_sim::Faults::default();
-    let time = |field: String, t: f64| {
-        if t.is_finite() && t >= 0.0 {
-            Ok(())
-        } else {
-            Err(invalid(
-                &field,
-                t.to_string(),
-                "allowed: a finite number >= 0 (s)",
-            ))
-        }
-    };
     for (i, f) in file.faults.iter().enumerate() {
         let at = |k: &str| format!("faults[{i}].{k}");
+        let time = |k: &str, t: f64| {
+            if t.is_finite() && t >= 0.0 {
+                Ok(())
+            } else {
+                Err(invalid(
+                    &at(k),
+                    t.to_string(),
+                    "allowed: a finite number >= 0 (s)",
+                ))
+            }
+        };
         match f {
             FaultConfig::RotorFailure {
                 rotor,
@@ -101,7 +101,7 @@ pub(crate) fn build_faults(
                         &format!("allowed: 0 to {} (the vehicle's rotors)", rotor_count - 1),
                     ));
                 }
-                time(at("time_s"), *time_s)?;
+                time("time_s", *time_s)?;
                 if !(0.0..=1.0).contains(efficiency) {
                     return Err(invalid(
                         &at("efficiency"),
@@ -123,32 +123,19 @@ pub(crate) fn build_faults(
                 rates_bias_walk_rad_s,
                 seed,
             } => {
-                for (k, v) in [
-                    ("position_std_m", position_std_m),
-                    ("velocity_std_m_s", velocity_std_m_s),
-                    ("attitude_std_rad", attitude_std_rad),
-                    ("rates_std_rad_s", rates_std_rad_s),
-                    ("rates_bias_walk_rad_s", rates_bias_walk_rad_s),
-                ] {
-                    if !(v.is_finite() && *v >= 0.0) {
-                        return Err(invalid(
-                            &at(k),
-                            v.to_string(),
-                            "allowed: a finite number >= 0",
-                        ));
-                    }
-                }
-                faults.noise = Some(quadsim_sim::SensorNoise {
+                let noise = quadsim_sim::SensorNoise {
                     position_std_m: *position_std_m,
                     velocity_std_m_s: *velocity_std_m_s,
                     attitude_std_rad: *attitude_std_rad,
                     rates_std_rad_s: *rates_std_rad_s,
                     rates_bias_walk_rad_s: *rates_bias_walk_rad_s,
                     seed: *seed,
-                });
+                };
+                check_noise(&noise, &at, invalid)?;
+                faults.noise = Some(noise);
             }
             FaultConfig::Dropout { start_s, end_s } => {
-                time(at("start_s"), *start_s)?;
+                time("start_s", *start_s)?;
                 if !(end_s.is_finite() && end_s > start_s) {
                     return Err(invalid(
                         &at("end_s"),
@@ -162,12 +149,36 @@ pub(crate) fn build_faults(
                 });
             }
             FaultConfig::ControllerNan { time_s } => {
-                time(at("time_s"), *time_s)?;
+                time("time_s", *time_s)?;
                 faults.controller_nan_at_s = Some(*time_s);
             }
         }
     }
     Ok(faults)
+}
+
+/// A `sensor_noise` fault's standard deviations: each finite and ≥ 0.
+fn check_noise(
+    noise: &quadsim_sim::SensorNoise,
+    at: &dyn Fn(&str) -> String,
+    invalid: &Invalid,
+) -> Result<(), WorldError> {
+    for (k, v) in [
+        ("position_std_m", noise.position_std_m),
+        ("velocity_std_m_s", noise.velocity_std_m_s),
+        ("attitude_std_rad", noise.attitude_std_rad),
+        ("rates_std_rad_s", noise.rates_std_rad_s),
+        ("rates_bias_walk_rad_s", noise.rates_bias_walk_rad_s),
+    ] {
+        if !(v.is_finite() && v >= 0.0) {
+            return Err(invalid(
+                &at(k),
+                v.to_string(),
+                "allowed: a finite number >= 0",
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// `{ type = "…" }` of a trajectory, for messages.

@@ -10,8 +10,8 @@ use quadsim_sim::{Obstacle, ObstacleGeometry, ObstacleShape};
 
 use crate::mesh_file::read_mesh;
 use crate::obstacle_check::{Checker, pose};
-use crate::obstacle_config::{ObstacleConfig, PrimitiveConfig};
-use crate::obstacle_patterns::{Gate, Grid, Scatter, obstacle, sample_path};
+use crate::obstacle_config::{MeshConfig, ObstacleConfig, PrimitiveConfig};
+use crate::obstacle_patterns::{obstacle, sample_path};
 use crate::{WorldError, validation::Invalid};
 
 /// Everything [`build_obstacles`] needs besides the entries.
@@ -70,168 +70,68 @@ fn expand(
         return Err(check.refuse("name", "\"\"".into(), "allowed: a non-empty name"));
     }
     let name = entry.name().to_string();
-    let primitive = |xyz, rpy, shape, friction, restitution| {
-        place(
-            check,
-            name.clone(),
-            (xyz, rpy),
-            shape,
-            (friction, restitution),
-        )
-    };
+    let (friction, restitution) = entry.surface();
+    let surface = (friction, restitution);
     let made = match entry {
-        ObstacleConfig::Ground {
-            height_m,
-            friction,
-            restitution,
-            ..
-        } => {
-            if !height_m.is_finite() {
-                return Err(check.refuse(
-                    "height_m",
-                    height_m.to_string(),
-                    "allowed: a finite number (m)",
-                ));
-            }
-            let surface = check.surface(*friction, *restitution)?;
-            let ground = pose(&[0.0, 0.0, *height_m], &[0.0; 3]);
-            obstacle(name, ground, ObstacleShape::Ground, surface)
+        ObstacleConfig::Ground(g) => ground(check, name, g.height_m, surface)?,
+        ObstacleConfig::Box(b) => {
+            let shape = PrimitiveConfig::Box { size: b.size };
+            place(check, name, (&b.xyz, &b.rpy), shape, surface)?
         }
-        ObstacleConfig::Box {
-            xyz,
-            rpy,
-            size,
-            friction,
-            restitution,
-            ..
-        } => primitive(
-            xyz,
-            rpy,
-            PrimitiveConfig::Box { size: *size },
-            *friction,
-            *restitution,
-        )?,
-        ObstacleConfig::Sphere {
-            xyz,
-            radius,
-            friction,
-            restitution,
-            ..
-        } => {
-            let shape = PrimitiveConfig::Sphere { radius: *radius };
-            primitive(xyz, &[0.0; 3], shape, *friction, *restitution)?
+        ObstacleConfig::Sphere(b) => {
+            let shape = PrimitiveConfig::Sphere { radius: b.radius };
+            place(check, name, (&b.xyz, &[0.0; 3]), shape, surface)?
         }
-        ObstacleConfig::Cylinder {
-            xyz,
-            rpy,
-            radius,
-            length,
-            friction,
-            restitution,
-            ..
-        } => {
-            let (radius, length) = (*radius, *length);
-            let shape = PrimitiveConfig::Cylinder { radius, length };
-            primitive(xyz, rpy, shape, *friction, *restitution)?
-        }
-        ObstacleConfig::Capsule {
-            xyz,
-            rpy,
-            radius,
-            length,
-            friction,
-            restitution,
-            ..
-        } => {
-            let (radius, length) = (*radius, *length);
-            let shape = PrimitiveConfig::Capsule { radius, length };
-            primitive(xyz, rpy, shape, *friction, *restitution)?
-        }
-        ObstacleConfig::Mesh {
-            file,
-            xyz,
-            rpy,
-            scale,
-            friction,
-            restitution,
-            ..
-        } => mesh(
-            check,
-            cx,
-            name,
-            file,
-            (xyz, rpy),
-            *scale,
-            (*friction, *restitution),
-        )?,
-        ObstacleConfig::Gate {
-            xyz,
-            rpy,
-            width,
-            height,
-            bar,
-            friction,
-            restitution,
-            ..
-        } => {
-            let surface = check.surface(*friction, *restitution)?;
-            let gate = Gate {
-                xyz,
-                rpy,
-                width: *width,
-                height: *height,
-                bar: *bar,
+        ObstacleConfig::Cylinder(c) => {
+            let shape = PrimitiveConfig::Cylinder {
+                radius: c.radius,
+                length: c.length,
             };
-            return gate.expand(check, &name, surface, out);
+            place(check, name, (&c.xyz, &c.rpy), shape, surface)?
         }
-        ObstacleConfig::Grid {
-            shape,
-            origin,
-            count,
-            spacing,
-            rpy,
-            friction,
-            restitution,
-            ..
-        } => {
-            let surface = check.surface(*friction, *restitution)?;
-            let grid = Grid {
-                shape,
-                origin,
-                count,
-                spacing,
-                rpy,
+        ObstacleConfig::Capsule(c) => {
+            let shape = PrimitiveConfig::Capsule {
+                radius: c.radius,
+                length: c.length,
             };
-            return grid.expand(check, &name, surface, out);
+            place(check, name, (&c.xyz, &c.rpy), shape, surface)?
         }
-        ObstacleConfig::Scatter {
-            shape,
-            region_min,
-            region_max,
-            count,
-            seed,
-            min_spacing_m,
-            keep_clear_m,
-            friction,
-            restitution,
-            ..
-        } => {
-            let surface = check.surface(*friction, *restitution)?;
-            let scatter = Scatter {
-                shape,
-                region_min,
-                region_max,
-                count: *count,
-                seed: *seed,
-                min_spacing_m: *min_spacing_m,
-                keep_clear_m: *keep_clear_m,
-            };
+        ObstacleConfig::Mesh(m) => mesh(check, cx, name, m)?,
+        ObstacleConfig::Gate(g) => {
+            let surface = check.surface(friction, restitution)?;
+            return g.expand(check, &name, surface, out);
+        }
+        ObstacleConfig::Grid(g) => {
+            let surface = check.surface(friction, restitution)?;
+            return g.expand(check, &name, surface, out);
+        }
+        ObstacleConfig::Scatter(sc) => {
+            let surface = check.surface(friction, restitution)?;
             let path = path.get_or_insert_with(|| sample_path(cx.trajectory, cx.duration_s));
-            return scatter.expand(check, &name, surface, path, out);
+            return sc.expand(check, &name, surface, path, out);
         }
     };
     out.push(made);
     Ok(())
+}
+
+/// The ground plane at `height_m`.
+fn ground(
+    check: &Checker,
+    name: String,
+    height_m: f64,
+    (friction, restitution): (Option<f64>, Option<f64>),
+) -> Result<Obstacle, WorldError> {
+    if !height_m.is_finite() {
+        return Err(check.refuse(
+            "height_m",
+            height_m.to_string(),
+            "allowed: a finite number (m)",
+        ));
+    }
+    let surface = check.surface(friction, restitution)?;
+    let plane = pose(&[0.0, 0.0, height_m], &[0.0; 3]);
+    Ok(obstacle(name, plane, ObstacleShape::Ground, surface))
 }
 
 /// Checks one primitive obstacle at `(xyz, rpy)`.
@@ -254,15 +154,13 @@ fn mesh(
     check: &Checker,
     cx: &LayoutContext,
     name: String,
-    file: &Path,
-    (xyz, rpy): (&[f64; 3], &[f64; 3]),
-    scale: f64,
-    (friction, restitution): (Option<f64>, Option<f64>),
+    m: &MeshConfig,
 ) -> Result<Obstacle, WorldError> {
+    let (xyz, rpy, scale) = (&m.xyz, &m.rpy, m.scale);
     check.finite3("xyz", xyz)?;
     check.finite3("rpy", rpy)?;
     check.positive("scale", scale)?;
-    let mesh_path = cx.dir.join(file);
+    let mesh_path = cx.dir.join(&m.file);
     let shown = format!("{:?}", mesh_path.display().to_string());
     let mesh =
         read_mesh(&mesh_path).map_err(|e| check.refuse("file", shown.clone(), &e.to_string()))?;
@@ -271,7 +169,7 @@ fn mesh(
         .iter()
         .map(|v| [v[0] * scale, v[1] * scale, v[2] * scale])
         .collect();
-    let surface = check.surface(friction, restitution)?;
+    let surface = check.surface(m.friction, m.restitution)?;
     let shape = ObstacleShape::TriMesh {
         vertices: Arc::new(vertices),
         triangles: Arc::new(mesh.triangles),

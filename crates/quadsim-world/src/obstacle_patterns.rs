@@ -7,7 +7,7 @@ use quadsim_sim::{Obstacle, ObstacleGeometry, ObstacleShape};
 
 use crate::WorldError;
 use crate::obstacle_check::{Checker, pose, vector};
-use crate::obstacle_config::PrimitiveConfig;
+use crate::obstacle_config::{GateConfig, GridConfig, ScatterConfig};
 
 /// Most obstacles one entry may make.
 pub const MAX_OBSTACLES_PER_ENTRY: u64 = 10_000;
@@ -18,16 +18,7 @@ const SCATTER_ATTEMPTS: usize = 2_000;
 /// Reference samples a scatter keeps clear of (every this many seconds).
 const PATH_SAMPLE_S: f64 = 0.05;
 
-/// A gate: four box bars framing a `width` × `height` opening (m) in its local y–z plane.
-pub(crate) struct Gate<'a> {
-    pub xyz: &'a [f64; 3],
-    pub rpy: &'a [f64; 3],
-    pub width: f64,
-    pub height: f64,
-    pub bar: f64,
-}
-
-impl Gate<'_> {
+impl GateConfig {
     /// Checks the gate and pushes its bars, `name.top|bottom|left|right`.
     pub(crate) fn expand(
         &self,
@@ -36,12 +27,12 @@ impl Gate<'_> {
         surface: (f64, f64),
         out: &mut Vec<Obstacle>,
     ) -> Result<(), WorldError> {
-        check.finite3("xyz", self.xyz)?;
-        check.finite3("rpy", self.rpy)?;
+        check.finite3("xyz", &self.xyz)?;
+        check.finite3("rpy", &self.rpy)?;
         check.positive("width", self.width)?;
         check.positive("height", self.height)?;
         check.positive("bar", self.bar)?;
-        let gate = pose(self.xyz, self.rpy);
+        let gate = pose(&self.xyz, &self.rpy);
         let (w, h, b) = (self.width, self.height, self.bar);
         let bars = [
             ("top", [0.0, 0.0, (h + b) / 2.0], [b, w + 2.0 * b, b]),
@@ -63,16 +54,7 @@ impl Gate<'_> {
     }
 }
 
-/// A grid: `count` copies of one shape, `spacing` apart from `origin` (world frame, m).
-pub(crate) struct Grid<'a> {
-    pub shape: &'a PrimitiveConfig,
-    pub origin: &'a [f64; 3],
-    pub count: &'a [u32; 3],
-    pub spacing: &'a [f64; 3],
-    pub rpy: &'a [f64; 3],
-}
-
-impl Grid<'_> {
+impl GridConfig {
     /// Checks the grid and pushes its obstacles, `name[i,j,k]`.
     pub(crate) fn expand(
         &self,
@@ -81,10 +63,10 @@ impl Grid<'_> {
         surface: (f64, f64),
         out: &mut Vec<Obstacle>,
     ) -> Result<(), WorldError> {
-        check.finite3("origin", self.origin)?;
-        check.finite3("spacing", self.spacing)?;
-        check.finite3("rpy", self.rpy)?;
-        let count = self.count;
+        check.finite3("origin", &self.origin)?;
+        check.finite3("spacing", &self.spacing)?;
+        check.finite3("rpy", &self.rpy)?;
+        let count = &self.count;
         let total: u64 = count.iter().map(|&c| u64::from(c)).product();
         if count.contains(&0) || total > MAX_OBSTACLES_PER_ENTRY {
             return Err(check.refuse(
@@ -93,8 +75,8 @@ impl Grid<'_> {
                 &format!("allowed: each at least 1, at most {MAX_OBSTACLES_PER_ENTRY} in all"),
             ));
         }
-        let shape = check.primitive("shape.", self.shape)?;
-        let (origin, spacing) = (self.origin, self.spacing);
+        let shape = check.primitive("shape.", &self.shape)?;
+        let (origin, spacing) = (&self.origin, &self.spacing);
         for i in 0..count[0] {
             for j in 0..count[1] {
                 for k in 0..count[2] {
@@ -105,7 +87,7 @@ impl Grid<'_> {
                     ];
                     out.push(obstacle(
                         format!("{name}[{i},{j},{k}]"),
-                        pose(&centre, self.rpy),
+                        pose(&centre, &self.rpy),
                         shape.clone(),
                         surface,
                     ));
@@ -116,22 +98,10 @@ impl Grid<'_> {
     }
 }
 
-/// A scatter: `count` copies of one shape at seeded uniform positions in a region, at least
-/// `min_spacing_m` apart and `keep_clear_m` from the reference.
-pub(crate) struct Scatter<'a> {
-    pub shape: &'a PrimitiveConfig,
-    pub region_min: &'a [f64; 3],
-    pub region_max: &'a [f64; 3],
-    pub count: u32,
-    pub seed: u64,
-    pub min_spacing_m: f64,
-    pub keep_clear_m: f64,
-}
-
-impl Scatter<'_> {
+impl ScatterConfig {
     fn check(&self, check: &Checker) -> Result<ObstacleShape, WorldError> {
-        check.finite3("region_min", self.region_min)?;
-        check.finite3("region_max", self.region_max)?;
+        check.finite3("region_min", &self.region_min)?;
+        check.finite3("region_max", &self.region_max)?;
         if (0..3).any(|i| self.region_max[i] < self.region_min[i]) {
             return Err(check.refuse(
                 "region_max",
@@ -148,7 +118,7 @@ impl Scatter<'_> {
         }
         check.non_negative("min_spacing_m", self.min_spacing_m)?;
         check.non_negative("keep_clear_m", self.keep_clear_m)?;
-        check.primitive("shape.", self.shape)
+        check.primitive("shape.", &self.shape)
     }
 
     /// Checks the scatter and pushes its obstacles, `name[k]`; `path` is the reference, sampled.
@@ -161,7 +131,7 @@ impl Scatter<'_> {
         out: &mut Vec<Obstacle>,
     ) -> Result<(), WorldError> {
         let shape = self.check(check)?;
-        let (lo, hi) = (self.region_min, self.region_max);
+        let (lo, hi) = (&self.region_min, &self.region_max);
         let mut rng = SplitMix64::new(self.seed);
         let mut centres: Vec<Vector3<f64>> = Vec::with_capacity(self.count as usize);
         for k in 0..self.count {
