@@ -93,51 +93,12 @@ pub(crate) fn validate_trajectory(
     }
 }
 
-pub(crate) fn validate_numbers(file: &WorldFile, invalid: &Invalid) -> Result<(), WorldError> {
-    finite3("initial.position", &file.initial.position, invalid)?;
-    finite3("initial.velocity", &file.initial.velocity, invalid)?;
-    finite3("initial.rpy", &file.initial.rpy, invalid)?;
-    finite3("initial.rates_body", &file.initial.rates_body, invalid)?;
-    finite3("wind.velocity_world", &file.wind.velocity_world, invalid)?;
-    if let Some(b) = &file.bounds
-        && let (Some(min), Some(max)) = (&b.min, &b.max)
-    {
-        finite3("bounds.min", min, invalid)?;
-        finite3("bounds.max", max, invalid)?;
-        if (0..3).any(|i| min[i] >= max[i]) {
-            return Err(invalid(
-                "bounds.max",
-                format!("{max:?}"),
-                "allowed: each component greater than bounds.min's",
-            ));
-        }
-    }
-    validate_trajectory(&file.trajectory, invalid)?;
-    match &file.controller {
-        ControllerConfig::Geometric(g) => g.validate().map_err(|e| gain_refused(e, invalid))?,
-        ControllerConfig::Smc(p) => p.validate().map_err(|e| gain_refused(e, invalid))?,
-        ControllerConfig::Funnel(params) => {
-            if let Err(e) = FunnelController::new(*params) {
-                let (field, value) = match &e {
-                    quadsim_control::FunnelError::OutOfRange { field, value, .. } => {
-                        // The funnel's own names for what the world file calls these keys.
-                        let key = match *field {
-                            "T" => "appointed_time_s",
-                            "phi_0" => "phi0_m",
-                            "phi_inf" => "phi_inf_m",
-                            other => other,
-                        };
-                        (format!("controller.{key}"), value.to_string())
-                    }
-                    quadsim_control::FunnelError::StartsOutside { error_m, .. } => {
-                        ("controller.phi0_m".to_string(), error_m.to_string())
-                    }
-                };
-                return Err(invalid(&field, value, &e.to_string()));
-            }
-        }
-    }
-    for (i, d) in file.disturbances.iter().enumerate() {
+/// Every `[[disturbances]]` entry: finite wrenches, a start ≥ 0 and an end after it.
+fn validate_disturbances(
+    disturbances: &[DisturbanceConfig],
+    invalid: &Invalid,
+) -> Result<(), WorldError> {
+    for (i, d) in disturbances.iter().enumerate() {
         let at = |k: &str| format!("disturbances[{i}].{k}");
         match d {
             DisturbanceConfig::PaperTable1 { scale } => {
@@ -184,6 +145,53 @@ pub(crate) fn validate_numbers(file: &WorldFile, invalid: &Invalid) -> Result<()
         }
     }
     Ok(())
+}
+
+pub(crate) fn validate_numbers(file: &WorldFile, invalid: &Invalid) -> Result<(), WorldError> {
+    finite3("initial.position", &file.initial.position, invalid)?;
+    finite3("initial.velocity", &file.initial.velocity, invalid)?;
+    finite3("initial.rpy", &file.initial.rpy, invalid)?;
+    finite3("initial.rates_body", &file.initial.rates_body, invalid)?;
+    finite3("wind.velocity_world", &file.wind.velocity_world, invalid)?;
+    if let Some(b) = &file.bounds
+        && let (Some(min), Some(max)) = (&b.min, &b.max)
+    {
+        finite3("bounds.min", min, invalid)?;
+        finite3("bounds.max", max, invalid)?;
+        if (0..3).any(|i| min[i] >= max[i]) {
+            return Err(invalid(
+                "bounds.max",
+                format!("{max:?}"),
+                "allowed: each component greater than bounds.min's",
+            ));
+        }
+    }
+    validate_trajectory(&file.trajectory, invalid)?;
+    match &file.controller {
+        ControllerConfig::Geometric(g) => g.validate().map_err(|e| gain_refused(e, invalid))?,
+        ControllerConfig::Smc(p) => p.validate().map_err(|e| gain_refused(e, invalid))?,
+        ControllerConfig::Funnel(params) => {
+            if let Err(e) = FunnelController::new(*params) {
+                let (field, value) = match &e {
+                    quadsim_control::FunnelError::OutOfRange { field, value, .. } => {
+                        // The funnel's own names for what the world file calls these keys.
+                        let key = match *field {
+                            "T" => "appointed_time_s",
+                            "phi_0" => "phi0_m",
+                            "phi_inf" => "phi_inf_m",
+                            other => other,
+                        };
+                        (format!("controller.{key}"), value.to_string())
+                    }
+                    quadsim_control::FunnelError::StartsOutside { error_m, .. } => {
+                        ("controller.phi0_m".to_string(), error_m.to_string())
+                    }
+                };
+                return Err(invalid(&field, value, &e.to_string()));
+            }
+        }
+    }
+    validate_disturbances(&file.disturbances, invalid)
 }
 
 /// A controller's refusal of its gains, located at its key of the `[controller]` table.
