@@ -5,98 +5,14 @@ use quadsim_core::{
     Command, ControlInput, Controller, FlatOutput, Measurement, Observer, StartRefused, Telemetry,
     VehicleParams, euler,
 };
-use serde::{Deserialize, Serialize};
 
 use crate::DirtyDerivative;
 use crate::attitude_reference::{CommonTelemetry, thrust_and_attitude, wrap_angle};
 use crate::funnel::{FunnelBoundary, FunnelError, funnel_variable};
+use crate::funnel_params::{FunnelParams, FunnelViolation, GainCondition};
 use crate::observer::{ObserverLevel, UnknownInputObserver};
 
 const AXES: [char; 3] = ['x', 'y', 'z'];
-
-/// Parameters of [`FunnelController`]; the defaults are the paper's Table 2 with the funnel sizes
-/// and differentiator of the spec's §8.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct FunnelParams {
-    /// `k_1` (position, 1/s), per axis x, y, z.
-    pub k1: [f64; 3],
-    /// `k_2` (velocity, 1/s).
-    pub k2: [f64; 3],
-    /// `k_3` (attitude, 1/s), per φ, θ, ψ.
-    pub k3: [f64; 3],
-    /// `k_4` (Euler rate, 1/s).
-    pub k4: [f64; 3],
-    /// `τ_1`: position UIO filter constant, s.
-    pub tau_position_s: f64,
-    /// `τ_2`: attitude UIO filter constant, s.
-    pub tau_attitude_s: f64,
-    /// Funnel start width `ϕ_0` per axis, m.
-    pub phi0_m: [f64; 3],
-    /// Funnel final width `ϕ_∞` per axis, m.
-    pub phi_inf_m: [f64; 3],
-    /// Appointed time `T` per axis, s.
-    pub appointed_time_s: [f64; 3],
-    /// Funnel shape `ε` per axis, in (0, 1).
-    pub epsilon: [f64; 3],
-    /// Time constant `τ_c` of the dirty derivatives `s/(τ_c s + 1)` for `α̇_1`, `ṙ_Θ`, `α̇_3`, s.
-    pub differentiator_tau_s: f64,
-    /// Where `|e| ≥ (1 − δ)B` the error is clamped to `(1 − δ)B` in (20)–(23).
-    pub clamp_delta: f64,
-    /// Use the UIO estimates (false: `D̂ = 0`, to see what the observers buy).
-    pub use_observers: bool,
-}
-
-impl Default for FunnelParams {
-    fn default() -> Self {
-        Self {
-            k1: [1.2, 1.2, 1.1],
-            k2: [4.0, 4.0, 4.0],
-            k3: [6.0, 6.0, 6.0],
-            k4: [10.0, 10.0, 10.0],
-            tau_position_s: 0.02,
-            tau_attitude_s: 0.01,
-            phi0_m: [5.0, 6.0, 4.0],
-            phi_inf_m: [0.5, 0.5, 0.5],
-            appointed_time_s: [2.0, 2.0, 2.0],
-            epsilon: [0.5, 0.5, 0.5],
-            differentiator_tau_s: 0.01,
-            clamp_delta: 1e-3,
-            use_observers: true,
-        }
-    }
-}
-
-/// One of the sufficient gain conditions (33) of the paper, evaluated.
-#[derive(Debug, Clone, PartialEq)]
-pub struct GainCondition {
-    /// `κ_p`, `κ_v`, `κ_e` or `κ_ω`.
-    pub name: &'static str,
-    /// The expression, in words.
-    pub expression: &'static str,
-    /// Its value.
-    pub value: f64,
-}
-
-impl GainCondition {
-    /// True when the condition holds (`value > 0`).
-    pub fn holds(&self) -> bool {
-        self.value > 0.0
-    }
-}
-
-/// A funnel violation: the first time an axis's error reached its boundary.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FunnelViolation {
-    /// When, s.
-    pub time_s: f64,
-    /// `x`, `y` or `z`.
-    pub axis: char,
-    /// `|e|` then, m.
-    pub error_m: f64,
-    /// `B` then, m.
-    pub bound_m: f64,
-}
 
 /// The unknown-input-observer based appointed-time funnel controller (Zhang, Shao et al., AST 126,
 /// 2022), as the spec resolves it:
@@ -275,6 +191,97 @@ impl FunnelController {
     }
 }
 
+impl FunnelController {
+    /// The UIOs' estimates `(D̂_p, D̂_a)`: zero at the first update (no period behind it) and
+    /// when the observers are off.
+    fn observe(&mut self, input: &ControlInput<'_>) -> (Vector3<f64>, Vector3<f64>) {
+        let m = input.measurement;
+        let (d_hat_p, d_hat_a) = if self.first_update {
+            (Vector3::zeros(), Vector3::zeros())
+        } else {
+            (
+                self.position_uio.update(input.dt_s, m, input.applied),
+                self.attitude_uio.update(input.dt_s, m, input.applied),
+            )
+        };
+        self.first_update = false;
+        if self.params.use_observers {
+            (d_hat_p, d_hat_a)
+        } else {
+            (Vector3::zeros(), Vector3::zeros())
+        }
+    }
+
+    /// The funnel's virtual velocity `α₁` per axis, counting the funnel's violations.
+    fn virtual_velocity(&mut self, input: &ControlInput<'_>) -> Vector3<f64> {
+        let p = &self.params;
+        let s = &input.measurement.state;
+        let r = input.reference;
+        let t = input.measurement.time_s;
+        let e = s.position_world - r.position_world;
+        let e_dot = s.velocity_world - r.velocity_world;
+        let mut alpha1 = Vector3::zeros();
+        let mut violated = false;
+        for i in 0..3 {
+            let b = self.funnels[i].value(t);
+            let b_dot = self.funnels[i].derivative(t);
+            let fv = funnel_variable(e[i], b, b_dot, p.clamp_delta);
+            if quadsim_core::outside_funnel(e[i], b) {
+                violated = true;
+                if self.first_violation.is_none() {
+                    self.first_violation = Some(FunnelViolation {
+                        time_s: t,
+                        axis: AXES[i],
+                        error_m: e[i].abs(),
+                        bound_m: b,
+                    });
+                }
+            }
+            alpha1[i] = -p.k1[i] * fv.z / fv.gamma + r.velocity_world[i] - fv.zeta;
+            self.out.bound_m[i] = b;
+            self.out.error_m[i] = e[i];
+            self.out.z[i] = fv.z;
+            self.out.z_dot[i] = fv.gamma * (e_dot[i] + fv.zeta);
+        }
+        if violated {
+            self.violation_steps += 1;
+        }
+        alpha1
+    }
+
+    /// The attitude loop: the body torque tracking the attitude reference `r_Θ`, with the
+    /// attitude UIO's estimate `D̂_a` compensated.
+    fn attitude_torque(
+        &mut self,
+        dt: f64,
+        s: &quadsim_core::VehicleState,
+        r_theta: Vector3<f64>,
+        d_hat_a: Vector3<f64>,
+    ) -> Vector3<f64> {
+        let p = &self.params;
+        let inertia = self.vehicle.inertia_body;
+        let r_theta_dot = self.d_r_theta.update(dt, r_theta);
+        let rpy = s.euler_rpy();
+        let mut e2 = rpy - r_theta;
+        e2.z = wrap_angle(e2.z);
+        let k3 = Vector3::from(p.k3);
+        let alpha3 = -k3.component_mul(&e2) + r_theta_dot;
+        // One sin/cos of roll and pitch for Ψ, Ψ⁻¹ and Ψ̇.
+        let trig = euler::EulerTrig::new(&rpy);
+        let psi = trig.body_rates_to_euler_rates();
+        let rpy_dot = psi * s.rates_body;
+        let eta2 = rpy_dot - alpha3;
+        let alpha3_dot = self.d_alpha3.update(dt, alpha3);
+        let k4 = Vector3::from(p.k4);
+        let psi_inv = trig.euler_rates_to_body_rates();
+        inertia
+            * (psi_inv
+                * (-k4.component_mul(&eta2) + alpha3_dot
+                    - trig.body_rates_to_euler_rates_dot(&rpy_dot) * s.rates_body))
+            - inertia * d_hat_a
+    }
+}
+
 impl Controller for FunnelController {
     fn name(&self) -> &str {
         "funnel"
@@ -313,90 +320,27 @@ impl Controller for FunnelController {
     }
 
     fn update(&mut self, input: &ControlInput<'_>) -> Command {
-        let p = &self.params;
         let dt = input.dt_s;
-        let m = input.measurement;
-        let s = &m.state;
+        let s = &input.measurement.state;
         let r = input.reference;
-        let t = m.time_s;
-        let g = self.vehicle.gravity_m_s2;
-        let mass = self.vehicle.mass_kg;
-        let inertia = self.vehicle.inertia_body;
+        let (d_hat_p, d_hat_a) = self.observe(input);
 
-        // Observers: the first update has no period behind it.
-        let (d_hat_p, d_hat_a) = if self.first_update {
-            (Vector3::zeros(), Vector3::zeros())
-        } else {
-            (
-                self.position_uio.update(dt, m, input.applied),
-                self.attitude_uio.update(dt, m, input.applied),
-            )
-        };
-        self.first_update = false;
-        let (d_hat_p, d_hat_a) = if p.use_observers {
-            (d_hat_p, d_hat_a)
-        } else {
-            (Vector3::zeros(), Vector3::zeros())
-        };
-
-        // Position loop, per axis.
-        let e = s.position_world - r.position_world;
-        let e_dot = s.velocity_world - r.velocity_world;
-        let mut alpha1 = Vector3::zeros();
-        let mut violated = false;
-        for i in 0..3 {
-            let b = self.funnels[i].value(t);
-            let b_dot = self.funnels[i].derivative(t);
-            let fv = funnel_variable(e[i], b, b_dot, p.clamp_delta);
-            if quadsim_core::outside_funnel(e[i], b) {
-                violated = true;
-                if self.first_violation.is_none() {
-                    self.first_violation = Some(FunnelViolation {
-                        time_s: t,
-                        axis: AXES[i],
-                        error_m: e[i].abs(),
-                        bound_m: b,
-                    });
-                }
-            }
-            alpha1[i] = -p.k1[i] * fv.z / fv.gamma + r.velocity_world[i] - fv.zeta;
-            self.out.bound_m[i] = b;
-            self.out.error_m[i] = e[i];
-            self.out.z[i] = fv.z;
-            self.out.z_dot[i] = fv.gamma * (e_dot[i] + fv.zeta);
-        }
-        if violated {
-            self.violation_steps += 1;
-        }
+        // Position loop: the funnel's virtual velocity α₁, then the acceleration α₂ (26).
+        let alpha1 = self.virtual_velocity(input);
         let alpha1_dot = self.d_alpha1.update(dt, alpha1);
         let eta1 = s.velocity_world - alpha1;
-        let k2 = Vector3::from(p.k2);
+        let k2 = Vector3::from(self.params.k2);
         let alpha2 = -k2.component_mul(&eta1) + alpha1_dot - d_hat_p;
 
         // Thrust and attitude references (inverse of (25)).
-        let (thrust_n, r_theta, clamps) = thrust_and_attitude(&alpha2, r.yaw_rad, mass, g);
+        let (thrust_n, r_theta, clamps) = thrust_and_attitude(
+            &alpha2,
+            r.yaw_rad,
+            self.vehicle.mass_kg,
+            self.vehicle.gravity_m_s2,
+        );
         self.guard_clamps += clamps;
-        let r_theta_dot = self.d_r_theta.update(dt, r_theta);
-
-        // Attitude loop.
-        let rpy = s.euler_rpy();
-        let mut e2 = rpy - r_theta;
-        e2.z = wrap_angle(e2.z);
-        let k3 = Vector3::from(p.k3);
-        let alpha3 = -k3.component_mul(&e2) + r_theta_dot;
-        // One sin/cos of roll and pitch for Ψ, Ψ⁻¹ and Ψ̇.
-        let trig = euler::EulerTrig::new(&rpy);
-        let psi = trig.body_rates_to_euler_rates();
-        let rpy_dot = psi * s.rates_body;
-        let eta2 = rpy_dot - alpha3;
-        let alpha3_dot = self.d_alpha3.update(dt, alpha3);
-        let k4 = Vector3::from(p.k4);
-        let psi_inv = trig.euler_rates_to_body_rates();
-        let torque_body = inertia
-            * (psi_inv
-                * (-k4.component_mul(&eta2) + alpha3_dot
-                    - trig.body_rates_to_euler_rates_dot(&rpy_dot) * s.rates_body))
-            - inertia * d_hat_a;
+        let torque_body = self.attitude_torque(dt, s, r_theta, d_hat_a);
 
         self.out.d_hat_p = d_hat_p;
         self.out.d_hat_a = d_hat_a;

@@ -9,6 +9,7 @@ mod filter;
 mod fn_controller;
 pub mod funnel;
 mod funnel_controller;
+mod funnel_params;
 mod gain_error;
 mod geometric;
 pub mod observer;
@@ -17,7 +18,8 @@ mod sliding_mode_controller;
 pub use filter::DirtyDerivative;
 pub use fn_controller::FnController;
 pub use funnel::{FunnelBoundary, FunnelError, FunnelVariable, funnel_variable};
-pub use funnel_controller::{FunnelController, FunnelParams, FunnelViolation, GainCondition};
+pub use funnel_controller::FunnelController;
+pub use funnel_params::{FunnelParams, FunnelViolation, GainCondition};
 pub use gain_error::GainError;
 pub use geometric::{GeometricController, GeometricGains};
 pub use observer::{
