@@ -76,6 +76,26 @@ pub(crate) fn nanos(time_s: f64) -> u64 {
     (time_s.max(0.0) * 1e9).round() as u64
 }
 
+/// The `quadsim` metadata record: the world, its file verbatim, seeds, backend, rates, version.
+fn run_metadata(info: &RunInfo) -> BTreeMap<String, String> {
+    [
+        ("world", info.world_name.clone()),
+        ("world_path", info.world_path.clone()),
+        ("world_file", info.world_text.clone()),
+        ("seed", info.seed.clone()),
+        ("backend", info.backend.clone()),
+        ("controller", info.controller.clone()),
+        ("vehicle", info.vehicle.clone()),
+        ("physics_rate_hz", info.physics_rate_hz.to_string()),
+        ("control_rate_hz", info.control_rate_hz.to_string()),
+        ("duration_s", info.duration_s.to_string()),
+        ("quadsim_version", env!("CARGO_PKG_VERSION").to_string()),
+    ]
+    .into_iter()
+    .map(|(k, v)| (k.to_string(), v))
+    .collect()
+}
+
 /// An error of the MCAP writer on `path`: an I/O error (a full disk, a file size limit) names the
 /// file and keeps the operating system's error; anything else is an encoding error.
 fn write_error(path: &Path, e: mcap::McapError) -> LogError {
@@ -156,25 +176,9 @@ impl<W: Write + Seek> McapSink<W> {
             },
             telemetry: channel(&mut w, &channels::TELEMETRY)?,
         };
-        let metadata: BTreeMap<String, String> = [
-            ("world", info.world_name.clone()),
-            ("world_path", info.world_path.clone()),
-            ("world_file", info.world_text.clone()),
-            ("seed", info.seed.clone()),
-            ("backend", info.backend.clone()),
-            ("controller", info.controller.clone()),
-            ("vehicle", info.vehicle.clone()),
-            ("physics_rate_hz", info.physics_rate_hz.to_string()),
-            ("control_rate_hz", info.control_rate_hz.to_string()),
-            ("duration_s", info.duration_s.to_string()),
-            ("quadsim_version", env!("CARGO_PKG_VERSION").to_string()),
-        ]
-        .into_iter()
-        .map(|(k, v)| (k.to_string(), v))
-        .collect();
         w.write_metadata(&mcap::records::Metadata {
             name: "quadsim".into(),
-            metadata,
+            metadata: run_metadata(info),
         })
         .map_err(io)?;
         let data_rate = options.data_rate_hz.unwrap_or(info.control_rate_hz);
