@@ -127,31 +127,7 @@ impl Simulation {
     ) -> Result<Self, SimError> {
         config.validate()?;
         let dt_s = 1.0 / config.physics_rate_hz;
-        let initial = config.initial_state;
-        let mut dynamics = match config.backend {
-            BackendKind::Rapier if shared => Dynamics::Shared(Box::new(SharedBody {
-                state: initial,
-                forces: ExternalForces {
-                    rotor_thrusts_n: RotorVec::zeros(model.rotors.len()),
-                    disturbance: Wrench::zero(),
-                    wind_world: config.wind_world,
-                },
-            })),
-            BackendKind::Rapier => {
-                Dynamics::Rapier(Box::new(RapierBackend::new(&model, &initial, dt_s)))
-            }
-            BackendKind::Model => {
-                if initial.euler_rpy().y.abs() >= std::f64::consts::FRAC_PI_2 - 1e-9 {
-                    return Err(SimError::SingularInitialAttitude);
-                }
-                Dynamics::Model(Box::new(ModelBackend::new(
-                    &model,
-                    &initial,
-                    dt_s,
-                    config.model_gyroscopic,
-                )))
-            }
-        };
+        let mut dynamics = Self::dynamics(&model, &config, dt_s, shared)?;
         let state = dynamics.state();
         let surroundings = Surroundings::new(&config.environment, &model, &mut dynamics)?;
         let faults = crate::faults::FaultState::new(&config.faults);
@@ -213,6 +189,41 @@ impl Simulation {
         };
         sim.evaluate_disturbances();
         Ok(sim)
+    }
+
+    /// The dynamics `config` asks for: rapier (its own world, or a body of a shared one) or the
+    /// rigid-body model (refused at a pitch of ±90°, where its Euler angles are singular).
+    fn dynamics(
+        model: &VehicleModel,
+        config: &SimulationConfig,
+        dt_s: f64,
+        shared: bool,
+    ) -> Result<Dynamics, SimError> {
+        let initial = config.initial_state;
+        Ok(match config.backend {
+            BackendKind::Rapier if shared => Dynamics::Shared(Box::new(SharedBody {
+                state: initial,
+                forces: ExternalForces {
+                    rotor_thrusts_n: RotorVec::zeros(model.rotors.len()),
+                    disturbance: Wrench::zero(),
+                    wind_world: config.wind_world,
+                },
+            })),
+            BackendKind::Rapier => {
+                Dynamics::Rapier(Box::new(RapierBackend::new(model, &initial, dt_s)))
+            }
+            BackendKind::Model => {
+                if initial.euler_rpy().y.abs() >= std::f64::consts::FRAC_PI_2 - 1e-9 {
+                    return Err(SimError::SingularInitialAttitude);
+                }
+                Dynamics::Model(Box::new(ModelBackend::new(
+                    model,
+                    &initial,
+                    dt_s,
+                    config.model_gyroscopic,
+                )))
+            }
+        })
     }
 
     /// Evaluates the disturbances at the current time and state (they then act over the next
