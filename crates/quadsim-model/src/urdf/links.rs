@@ -31,35 +31,41 @@ fn urdf_error(ctx: &Context, message: String) -> ModelError {
     }
 }
 
-pub(crate) fn weld(
+/// The tree's one root link (the one that is no joint's child).
+fn root_link<'r>(
     ctx: &Context,
-    robot: &urdf_rs::Robot,
-    warnings: &mut Vec<ModelWarning>,
-) -> Result<WeldedBody, ModelError> {
+    robot: &'r urdf_rs::Robot,
+) -> Result<&'r urdf_rs::Link, ModelError> {
     let children: Vec<&str> = robot.joints.iter().map(|j| j.child.link.as_str()).collect();
     let roots: Vec<&urdf_rs::Link> = robot
         .links
         .iter()
         .filter(|l| !children.contains(&l.name.as_str()))
         .collect();
-    let root = match roots.as_slice() {
-        [root] => *root,
-        [] => {
-            return Err(urdf_error(
-                ctx,
-                "no root <link> (every link is a joint's child)".into(),
-            ));
-        }
+    match roots.as_slice() {
+        [root] => Ok(*root),
+        [] => Err(urdf_error(
+            ctx,
+            "no root <link> (every link is a joint's child)".into(),
+        )),
         many => {
             let names: Vec<&str> = many.iter().map(|l| l.name.as_str()).collect();
-            return Err(urdf_error(
+            Err(urdf_error(
                 ctx,
                 format!("several root links {names:?}; allowed: one tree with one root link"),
-            ));
+            ))
         }
-    };
+    }
+}
 
-    // Link poses in the root frame, walking the joint tree.
+/// Every link's pose in the root link's frame, walking the joint tree; a joint that is not
+/// fixed is welded, with a warning.
+fn link_poses(
+    ctx: &Context,
+    robot: &urdf_rs::Robot,
+    root: &urdf_rs::Link,
+    warnings: &mut Vec<ModelWarning>,
+) -> HashMap<String, Isometry3<f64>> {
     let mut link_poses = HashMap::new();
     link_poses.insert(root.name.clone(), Isometry3::identity());
     let mut frontier = vec![root.name.clone()];
@@ -86,6 +92,16 @@ pub(crate) fn weld(
             }
         }
     }
+    link_poses
+}
+
+pub(crate) fn weld(
+    ctx: &Context,
+    robot: &urdf_rs::Robot,
+    warnings: &mut Vec<ModelWarning>,
+) -> Result<WeldedBody, ModelError> {
+    let root = root_link(ctx, robot)?;
+    let link_poses = link_poses(ctx, robot, root, warnings);
 
     let mut mass = MassProperties::zero();
     let mut collision = Vec::new();
