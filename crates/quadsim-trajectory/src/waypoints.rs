@@ -154,84 +154,20 @@ impl Waypoints {
     fn solve(points: &[Vector3<f64>], times: &[f64], yaw_rad: f64) -> Self {
         let n = points.len();
         let segments_count = n - 1;
-        let interior = n - 2;
         let durations: Vec<f64> = (0..segments_count)
             .map(|i| times[i + 1] - times[i])
             .collect();
         let mut coefficients = vec![[Vector3::zeros(); 6]; segments_count];
         for axis in 0..3 {
+            let x: Vec<f64> = points.iter().map(|p| p[axis]).collect();
             // Unknowns z = [v_1, a_1, …, v_{n-2}, a_{n-2}] at the interior waypoints.
-            let m = 2 * interior;
-            let cost = |z: &DVector<f64>| -> f64 {
-                let va = |k: usize| {
-                    if k == 0 || k == n - 1 {
-                        (0.0, 0.0)
-                    } else {
-                        (z[2 * (k - 1)], z[2 * (k - 1) + 1])
-                    }
-                };
-                (0..segments_count)
-                    .map(|i| {
-                        let (v0, a0) = va(i);
-                        let (v1, a1) = va(i + 1);
-                        let c = quintic(
-                            points[i][axis],
-                            v0,
-                            a0,
-                            points[i + 1][axis],
-                            v1,
-                            a1,
-                            durations[i],
-                        );
-                        jerk_cost(&c, durations[i])
-                    })
+            let z = minimize_quadratic(2 * (n - 2), |z| {
+                axis_quintics(&x, &durations, z)
+                    .zip(&durations)
+                    .map(|(c, &d)| jerk_cost(&c, d))
                     .sum()
-            };
-            let z = if m == 0 {
-                DVector::zeros(0)
-            } else {
-                // The cost is exactly quadratic: read its Hessian and gradient off unit vectors.
-                let zero = DVector::zeros(m);
-                let j0 = cost(&zero);
-                let unit = |i: usize| {
-                    let mut e = DVector::zeros(m);
-                    e[i] = 1.0;
-                    e
-                };
-                let ji: Vec<f64> = (0..m).map(|i| cost(&unit(i))).collect();
-                let mut h = DMatrix::zeros(m, m);
-                for i in 0..m {
-                    for j in i..m {
-                        let hij = cost(&(unit(i) + unit(j))) - ji[i] - ji[j] + j0;
-                        h[(i, j)] = hij;
-                        h[(j, i)] = hij;
-                    }
-                }
-                let g = DVector::from_iterator(m, (0..m).map(|i| ji[i] - j0 - 0.5 * h[(i, i)]));
-                h.clone()
-                    .cholesky()
-                    .map(|c| c.solve(&(-&g)))
-                    .unwrap_or_else(|| h.lu().solve(&(-g)).unwrap_or_else(|| DVector::zeros(m)))
-            };
-            let va = |k: usize| {
-                if k == 0 || k == n - 1 {
-                    (0.0, 0.0)
-                } else {
-                    (z[2 * (k - 1)], z[2 * (k - 1) + 1])
-                }
-            };
-            for i in 0..segments_count {
-                let (v0, a0) = va(i);
-                let (v1, a1) = va(i + 1);
-                let c = quintic(
-                    points[i][axis],
-                    v0,
-                    a0,
-                    points[i + 1][axis],
-                    v1,
-                    a1,
-                    durations[i],
-                );
+            });
+            for (i, c) in axis_quintics(&x, &durations, &z).enumerate() {
                 for k in 0..6 {
                     coefficients[i][k][axis] = c[k];
                 }
@@ -341,6 +277,57 @@ impl Trajectory for Waypoints {
             yaw_rate_rad_s: 0.0,
         }
     }
+}
+
+/// The quintic of each segment of one axis through the waypoints `x` with the interior
+/// velocities and accelerations `z = [v_1, a_1, …]` (zero at both ends).
+fn axis_quintics<'a>(
+    x: &'a [f64],
+    durations: &'a [f64],
+    z: &'a DVector<f64>,
+) -> impl Iterator<Item = [f64; 6]> + 'a {
+    let n = x.len();
+    let va = move |k: usize| {
+        if k == 0 || k == n - 1 {
+            (0.0, 0.0)
+        } else {
+            (z[2 * (k - 1)], z[2 * (k - 1) + 1])
+        }
+    };
+    (0..n - 1).map(move |i| {
+        let (v0, a0) = va(i);
+        let (v1, a1) = va(i + 1);
+        quintic(x[i], v0, a0, x[i + 1], v1, a1, durations[i])
+    })
+}
+
+/// The minimiser of a cost that is exactly quadratic in `m` unknowns: its Hessian and gradient
+/// read off unit vectors, then a Cholesky solve (LU if the Hessian is not positive definite).
+fn minimize_quadratic(m: usize, cost: impl Fn(&DVector<f64>) -> f64) -> DVector<f64> {
+    if m == 0 {
+        return DVector::zeros(0);
+    }
+    let zero = DVector::zeros(m);
+    let j0 = cost(&zero);
+    let unit = |i: usize| {
+        let mut e = DVector::zeros(m);
+        e[i] = 1.0;
+        e
+    };
+    let ji: Vec<f64> = (0..m).map(|i| cost(&unit(i))).collect();
+    let mut h = DMatrix::zeros(m, m);
+    for i in 0..m {
+        for j in i..m {
+            let hij = cost(&(unit(i) + unit(j))) - ji[i] - ji[j] + j0;
+            h[(i, j)] = hij;
+            h[(j, i)] = hij;
+        }
+    }
+    let g = DVector::from_iterator(m, (0..m).map(|i| ji[i] - j0 - 0.5 * h[(i, i)]));
+    h.clone()
+        .cholesky()
+        .map(|c| c.solve(&(-&g)))
+        .unwrap_or_else(|| h.lu().solve(&(-g)).unwrap_or_else(|| DVector::zeros(m)))
 }
 
 #[cfg(test)]
