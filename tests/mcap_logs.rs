@@ -3,6 +3,10 @@
 //! Foxglove JSON Schemas; the metadata reproduces the world file; runs ended by NaN, collision
 //! and Ctrl-C leave a readable log whose last `foxglove.Log` is the outcome; CSV export and the
 //! figures.
+//!
+//! Longer than the ~450 lines a source file should be, on purpose: every file under `tests/` is
+//! a binary of its own that links all of quadsim and rapier, so one concern, the logs, stays one
+//! binary. (The log format is rewritten by the Foxglove SDK work, and this file with it.)
 
 mod common;
 

@@ -1,6 +1,10 @@
 //! Obstacle worlds: the example worlds fly to their documented outcomes, collisions are found at
 //! the right time with the right name, the clearance certificate holds and fails where it must,
 //! range finders read true, and bad obstacle input is refused with file, line and key.
+//!
+//! Longer than the ~450 lines a source file should be, on purpose: every file under `tests/` is
+//! a binary of its own that links all of quadsim and rapier (seconds of CI each), so one concern,
+//! the obstacle worlds, stays one binary.
 
 mod common;
 
