@@ -84,6 +84,19 @@ pub(crate) fn print(m: &PaperMetrics, column: Option<PaperColumn>) {
         };
         println!("{label:<38} {name:>8} {value:>10.3} {published}");
     }
+    print_estimation(m);
+    println!();
+    println!("[1] last time before 9 s at which |e_i| > max(5 % of |e_i(0)|, 1 cm)");
+    println!("[2] standard deviation of e_i over [t_conv,i, end]");
+    println!("[3] the same without the t = 9 s velocity-step transient, [8.9, 12] s");
+    println!(
+        "[4] ∫|u_j| dt of the applied torques (N·m·s) and Q_T = ∫|u_T − mg| dt (N·s); the paper's \
+         Q_psi ≈ 101 matches Q_T, not a yaw torque (spec §8)"
+    );
+}
+
+/// The observers' estimation errors, when the controller reports any.
+fn print_estimation(m: &PaperMetrics) {
     if !m.estimation.is_empty() {
         println!();
         println!(
@@ -102,12 +115,4 @@ pub(crate) fn print(m: &PaperMetrics, column: Option<PaperColumn>) {
             );
         }
     }
-    println!();
-    println!("[1] last time before 9 s at which |e_i| > max(5 % of |e_i(0)|, 1 cm)");
-    println!("[2] standard deviation of e_i over [t_conv,i, end]");
-    println!("[3] the same without the t = 9 s velocity-step transient, [8.9, 12] s");
-    println!(
-        "[4] ∫|u_j| dt of the applied torques (N·m·s) and Q_T = ∫|u_T − mg| dt (N·s); the paper's \
-         Q_psi ≈ 101 matches Q_T, not a yaw torque (spec §8)"
-    );
 }
