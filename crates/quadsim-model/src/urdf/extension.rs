@@ -54,86 +54,94 @@ pub(crate) fn parse(ctx: &Context, ext: Node) -> Result<Extension, ModelError> {
         return Err(ctx.out_of_range(ext, "version", version, "1"));
     }
     let drag = match ext.children().find(|n| n.has_tag_name("drag")) {
-        Some(d) => {
-            let linear = ctx.vector3(d, "linear")?.unwrap_or_else(Vector3::zeros);
-            let angular = ctx.vector3(d, "angular")?.unwrap_or_else(Vector3::zeros);
-            if linear.iter().any(|x| *x < 0.0) {
-                let text = d.attribute("linear").unwrap_or_default();
-                return Err(ctx.out_of_range(d, "linear", text, "three numbers >= 0 (1/s)"));
-            }
-            if angular.iter().any(|x| *x < 0.0) {
-                let text = d.attribute("angular").unwrap_or_default();
-                return Err(ctx.out_of_range(d, "angular", text, "three numbers >= 0 (1/s)"));
-            }
-            Drag {
-                linear_per_s: linear,
-                angular_per_s: angular,
-            }
-        }
+        Some(d) => parse_drag(ctx, d)?,
         None => Drag::none(),
     };
     let mut rotors = Vec::new();
     for node in ext.descendants().filter(|n| n.has_tag_name("rotor")) {
-        let name = node
-            .attribute("name")
-            .map(str::to_string)
-            .unwrap_or_else(|| format!("rotor{}", rotors.len()));
-        let position_body = ctx.vector3(node, "xyz")?.ok_or_else(|| {
-            ctx.missing(node, "xyz=\"x y z\" (rotor hub in the base link frame, m)")
-        })?;
-        let spin = match node.attribute("spin") {
-            Some("ccw") => Spin::Ccw,
-            Some("cw") => Spin::Cw,
-            Some(other) => {
-                return Err(ctx.out_of_range(
-                    node,
-                    "spin",
-                    other,
-                    "\"ccw\" or \"cw\" (seen from above)",
-                ));
-            }
-            None => return Err(ctx.missing(node, "spin=\"ccw\" or spin=\"cw\" (seen from above)")),
-        };
-        let inf = f64::INFINITY;
-        let torque_per_thrust_m =
-            inherited(ctx, node, "torque_per_thrust", 0.0, inf, ">= 0 m", None)?;
-        let max_thrust_n = inherited(
-            ctx,
-            node,
-            "max_thrust",
-            f64::MIN_POSITIVE,
-            inf,
-            "> 0 N",
-            None,
-        )?;
-        let min_thrust_n = inherited(
-            ctx,
-            node,
-            "min_thrust",
-            -inf,
-            inf,
-            "< max_thrust N",
-            Some(0.0),
-        )?;
-        if min_thrust_n >= max_thrust_n {
-            let text = format!("{min_thrust_n}");
-            return Err(ctx.out_of_range(
-                node,
-                "min_thrust",
-                &text,
-                &format!("< max_thrust = {max_thrust_n} N"),
-            ));
-        }
-        let time_constant_s = inherited(ctx, node, "time_constant", 0.0, inf, ">= 0 s", Some(0.0))?;
-        rotors.push(Rotor {
-            name,
-            position_body,
-            spin,
-            torque_per_thrust_m,
-            min_thrust_n,
-            max_thrust_n,
-            time_constant_s,
-        });
+        let default_name = format!("rotor{}", rotors.len());
+        rotors.push(parse_rotor(ctx, node, default_name)?);
     }
     Ok(Extension { rotors, drag })
+}
+
+/// `<drag linear="…" angular="…"/>`: each coefficient ≥ 0 (1/s).
+fn parse_drag(ctx: &Context, d: Node) -> Result<Drag, ModelError> {
+    let linear = ctx.vector3(d, "linear")?.unwrap_or_else(Vector3::zeros);
+    let angular = ctx.vector3(d, "angular")?.unwrap_or_else(Vector3::zeros);
+    if linear.iter().any(|x| *x < 0.0) {
+        let text = d.attribute("linear").unwrap_or_default();
+        return Err(ctx.out_of_range(d, "linear", text, "three numbers >= 0 (1/s)"));
+    }
+    if angular.iter().any(|x| *x < 0.0) {
+        let text = d.attribute("angular").unwrap_or_default();
+        return Err(ctx.out_of_range(d, "angular", text, "three numbers >= 0 (1/s)"));
+    }
+    Ok(Drag {
+        linear_per_s: linear,
+        angular_per_s: angular,
+    })
+}
+
+/// One `<rotor>`: its hub, spin and limits (inherited from `<rotors>` where it leaves them out).
+fn parse_rotor(ctx: &Context, node: Node, default_name: String) -> Result<Rotor, ModelError> {
+    let name = node
+        .attribute("name")
+        .map(str::to_string)
+        .unwrap_or(default_name);
+    let position_body = ctx
+        .vector3(node, "xyz")?
+        .ok_or_else(|| ctx.missing(node, "xyz=\"x y z\" (rotor hub in the base link frame, m)"))?;
+    let spin = match node.attribute("spin") {
+        Some("ccw") => Spin::Ccw,
+        Some("cw") => Spin::Cw,
+        Some(other) => {
+            return Err(ctx.out_of_range(
+                node,
+                "spin",
+                other,
+                "\"ccw\" or \"cw\" (seen from above)",
+            ));
+        }
+        None => return Err(ctx.missing(node, "spin=\"ccw\" or spin=\"cw\" (seen from above)")),
+    };
+    let inf = f64::INFINITY;
+    let torque_per_thrust_m = inherited(ctx, node, "torque_per_thrust", 0.0, inf, ">= 0 m", None)?;
+    let max_thrust_n = inherited(
+        ctx,
+        node,
+        "max_thrust",
+        f64::MIN_POSITIVE,
+        inf,
+        "> 0 N",
+        None,
+    )?;
+    let min_thrust_n = inherited(
+        ctx,
+        node,
+        "min_thrust",
+        -inf,
+        inf,
+        "< max_thrust N",
+        Some(0.0),
+    )?;
+    if min_thrust_n >= max_thrust_n {
+        let text = format!("{min_thrust_n}");
+        return Err(ctx.out_of_range(
+            node,
+            "min_thrust",
+            &text,
+            &format!("< max_thrust = {max_thrust_n} N"),
+        ));
+    }
+    let time_constant_s = inherited(ctx, node, "time_constant", 0.0, inf, ">= 0 s", Some(0.0))?;
+    Ok(Rotor {
+        name,
+        position_body,
+        spin,
+        torque_per_thrust_m,
+        min_thrust_n,
+        max_thrust_n,
+        time_constant_s,
+    })
 }
