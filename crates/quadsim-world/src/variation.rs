@@ -241,6 +241,7 @@ impl Scenario {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::Vector3;
 
     #[test]
     fn a_range_parses_and_bad_ones_say_why() {
@@ -372,5 +373,101 @@ mod tests {
         for v in Variation::ALL {
             assert!(message.contains(v.key()), "{message}");
         }
+    }
+
+    /// A funnel-controller world with a Table 1 disturbance, written beside the paper's URDF.
+    fn funnel_world() -> Scenario {
+        let dir = std::env::temp_dir().join(format!("quadsim-varied-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join("paper_quad.urdf"), quadsim_model::PAPER_QUAD_URDF).unwrap();
+        let world = r#"
+            [vehicle]
+            urdf = "paper_quad.urdf"
+            [initial]
+            position = [0.5, -0.3, 0.6]
+            [run]
+            duration_s = 5.0
+            [trajectory]
+            type = "hover"
+            position = [0.0, 0.0, 1.0]
+            [controller]
+            type = "funnel"
+            [[disturbances]]
+            type = "paper_table1"
+            scale = 2.0
+        "#;
+        Scenario::parse(world, &dir.join("w.toml")).unwrap()
+    }
+
+    #[test]
+    fn every_variation_changes_what_it_names_and_nothing_else() {
+        let base = funnel_world();
+        let v = |variation, value| base.varied(variation, value).unwrap();
+        let p = |s: &Scenario| s.config().initial_state.position_world;
+        let w = |s: &Scenario| s.config().wind_world;
+        let p0 = p(&base);
+        assert_eq!(
+            p(&v(Variation::InitialPositionX, 0.7)),
+            Vector3::new(0.7, p0.y, p0.z)
+        );
+        assert_eq!(
+            p(&v(Variation::InitialPositionY, 0.7)),
+            Vector3::new(p0.x, 0.7, p0.z)
+        );
+        assert_eq!(
+            p(&v(Variation::InitialPositionZ, 0.7)),
+            Vector3::new(p0.x, p0.y, 0.7)
+        );
+        assert_eq!(w(&v(Variation::WindX, 3.0)), Vector3::new(3.0, 0.0, 0.0));
+        assert_eq!(w(&v(Variation::WindY, 3.0)), Vector3::new(0.0, 3.0, 0.0));
+        assert_eq!(w(&v(Variation::WindZ, 3.0)), Vector3::new(0.0, 0.0, 3.0));
+        let m0 = base.model().mass.clone();
+        let heavy = v(Variation::MassScale, 1.5);
+        assert_eq!(heavy.model().mass.mass_kg, m0.mass_kg * 1.5);
+        assert_eq!(heavy.model().mass.inertia_body, m0.inertia_body);
+        let stiff = v(Variation::InertiaScale, 1.5);
+        assert_eq!(stiff.model().mass.mass_kg, m0.mass_kg);
+        assert_eq!(stiff.model().mass.inertia_body, m0.inertia_body * 1.5);
+        let mut gusty = v(Variation::DisturbanceScale, 3.0);
+        assert!(matches!(
+            &*gusty.disturbance_configs_mut(),
+            [DisturbanceConfig::PaperTable1 { scale }] if *scale == 6.0
+        ));
+        let funnel = |s: &Scenario| match s.controller_config() {
+            ControllerConfig::Funnel(f) => *f,
+            other => panic!("{other:?}"),
+        };
+        let tau = v(Variation::ControllerTauPositionS, 0.05);
+        assert_eq!(funnel(&tau).tau_position_s, 0.05);
+        assert_eq!(
+            funnel(&tau).appointed_time_s,
+            funnel(&base).appointed_time_s
+        );
+        let late = v(Variation::ControllerAppointedTimeS, 3.0);
+        assert_eq!(funnel(&late).appointed_time_s, [3.0; 3]);
+        assert_eq!(funnel(&late).tau_position_s, funnel(&base).tau_position_s);
+        assert_eq!(late.funnels().unwrap()[1].appointed_time_s(), 3.0);
+    }
+
+    #[test]
+    fn a_variation_out_of_range_is_refused_naming_its_key() {
+        let base = funnel_world();
+        for (variation, value) in [
+            (Variation::MassScale, 0.0),
+            (Variation::InertiaScale, -1.0),
+            (Variation::WindX, f64::NAN),
+            (Variation::ControllerAppointedTimeS, -1.0),
+        ] {
+            match base.varied(variation, value) {
+                Err(WorldError::Invalid { field, .. }) => {
+                    assert!(
+                        field.contains(variation.key()) || field.starts_with("controller."),
+                        "{field}"
+                    )
+                }
+                other => panic!("{variation} = {value}: {other:?}"),
+            }
+        }
+        assert_eq!(Variation::MassScale.to_string(), "mass_scale");
     }
 }
