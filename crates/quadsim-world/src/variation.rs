@@ -421,7 +421,7 @@ mod tests {
         assert_eq!(w(&v(Variation::WindX, 3.0)), Vector3::new(3.0, 0.0, 0.0));
         assert_eq!(w(&v(Variation::WindY, 3.0)), Vector3::new(0.0, 3.0, 0.0));
         assert_eq!(w(&v(Variation::WindZ, 3.0)), Vector3::new(0.0, 0.0, 3.0));
-        let m0 = base.model().mass.clone();
+        let m0 = base.model().mass;
         let heavy = v(Variation::MassScale, 1.5);
         assert_eq!(heavy.model().mass.mass_kg, m0.mass_kg * 1.5);
         assert_eq!(heavy.model().mass.inertia_body, m0.inertia_body);
