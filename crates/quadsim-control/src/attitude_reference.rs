@@ -76,3 +76,90 @@ impl CommonTelemetry {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use quadsim_core::euler::thrust_direction_world;
+
+    #[test]
+    fn thrust_and_attitude_invert_the_translational_dynamics() {
+        let (mass, g) = (2.0, 9.81);
+        for (alpha2, yaw) in [
+            (Vector3::new(1.0, -2.0, 0.5), 0.3),
+            (Vector3::new(-3.0, 0.5, -4.0), -2.0),
+            (Vector3::new(0.0, 0.0, 0.0), 1.0),
+            (Vector3::new(0.2, 4.0, 3.0), 3.0),
+        ] {
+            let (thrust_n, r, clamps) = thrust_and_attitude(&alpha2, yaw, mass, g);
+            assert_eq!(clamps, 0);
+            assert_eq!(r.z, yaw);
+            // (25): the thrust along the body z axis at attitude r, minus gravity, is α₂.
+            let acc = thrust_direction_world(&r) * thrust_n / mass - Vector3::new(0.0, 0.0, g);
+            assert!((acc - alpha2).norm() < 1e-12, "{acc:?} vs {alpha2:?}");
+        }
+    }
+
+    #[test]
+    fn the_guards_clamp_a_falling_command_and_count_it() {
+        let (mass, g) = (2.0, 9.81);
+        // α_z2 + g < 0.1 g: held at 0.1 g.
+        let (thrust_n, r, clamps) =
+            thrust_and_attitude(&Vector3::new(0.0, 0.0, -20.0), 0.0, mass, g);
+        assert_eq!(clamps, 1);
+        assert!((thrust_n - mass * 0.1 * g).abs() < 1e-12);
+        assert_eq!((r.x, r.y), (0.0, 0.0));
+        // Just above 0.1 g: not clamped.
+        let (_, _, clamps) = thrust_and_attitude(&Vector3::new(0.0, 0.0, -0.89 * g), 0.0, mass, g);
+        assert_eq!(clamps, 0);
+    }
+
+    #[test]
+    fn angles_wrap_into_minus_pi_to_pi() {
+        use std::f64::consts::PI;
+        for (a, w) in [
+            (0.0, 0.0),
+            (PI, PI),
+            (-PI, PI),
+            (3.0 * PI, PI),
+            (PI + 0.5, -PI + 0.5),
+            (-PI - 0.5, PI - 0.5),
+            (7.0, 7.0 - 2.0 * PI),
+        ] {
+            assert!(
+                (wrap_angle(a) - w).abs() < 1e-12,
+                "{a}: {} vs {w}",
+                wrap_angle(a)
+            );
+        }
+    }
+
+    #[test]
+    fn common_telemetry_reports_under_the_shared_names() {
+        use quadsim_core::telemetry_keys as key;
+        let c = CommonTelemetry {
+            error_m: Vector3::new(1.0, 2.0, 3.0),
+            d_hat_p: Vector3::new(4.0, 5.0, 6.0),
+            d_hat_a: Vector3::new(7.0, 8.0, 9.0),
+            r_theta: Vector3::new(0.1, 0.2, 0.3),
+            thrust_n: 19.6,
+            torque_body: Vector3::new(-1.0, -2.0, -3.0),
+        };
+        let mut t = quadsim_core::Telemetry::new();
+        c.push(&mut t);
+        for i in 0..3 {
+            assert_eq!(t.get(key::POSITION_ERROR_M[i]), Some(c.error_m[i]));
+            assert_eq!(
+                t.get(key::POSITION_DISTURBANCE_ESTIMATE[i]),
+                Some(c.d_hat_p[i])
+            );
+            assert_eq!(
+                t.get(key::ATTITUDE_DISTURBANCE_ESTIMATE[i]),
+                Some(c.d_hat_a[i])
+            );
+            assert_eq!(t.get(key::ATTITUDE_REFERENCE_RAD[i]), Some(c.r_theta[i]));
+            assert_eq!(t.get(key::TORQUE_COMMAND_NM[i]), Some(c.torque_body[i]));
+        }
+        assert_eq!(t.get(key::THRUST_COMMAND_N), Some(19.6));
+    }
+}
