@@ -173,4 +173,16 @@ mod tests {
         // Amplitude and phase error of s/(τs+1) at 1 rad/s: about τ·ω = 0.01.
         assert!(worst < 0.011, "{worst}");
     }
+
+    #[test]
+    fn reset_starts_the_signal_afresh() {
+        let mut d = DirtyDerivative::new(0.02);
+        assert_eq!(d.tau_s(), 0.02);
+        d.update(1e-3, Vector3::new(1.0, 1.0, 1.0));
+        assert!(d.update(1e-3, Vector3::new(2.0, 2.0, 2.0)).x > 0.0);
+        d.reset();
+        // A jump across the reset reads 0: the first sample after it starts the signal again.
+        assert_eq!(d.update(1e-3, Vector3::new(50.0, 0.0, 0.0)), Vector3::zeros());
+        assert!(d.update(1e-3, Vector3::new(50.0, 0.0, 0.0)).norm() < 1e-12);
+    }
 }

@@ -62,6 +62,7 @@ pub struct GeometricController {
     integral: Vector3<f64>,
     last_error_m: Vector3<f64>,
     last_thrust_n: f64,
+    last_torque_body: Vector3<f64>,
 }
 
 impl GeometricGains {
@@ -111,6 +112,7 @@ impl GeometricController {
             integral: Vector3::zeros(),
             last_error_m: Vector3::zeros(),
             last_thrust_n: 0.0,
+            last_torque_body: Vector3::zeros(),
         })
     }
 
@@ -137,6 +139,7 @@ impl Controller for GeometricController {
         self.integral = Vector3::zeros();
         self.last_error_m = Vector3::zeros();
         self.last_thrust_n = 0.0;
+        self.last_torque_body = Vector3::zeros();
     }
 
     fn update(&mut self, input: &ControlInput<'_>) -> Command {
@@ -181,6 +184,7 @@ impl Controller for GeometricController {
         let w = s.rates_body;
         let torque_body =
             self.inertia * (-g.attitude * e_r - g.rate * e_w) + w.cross(&(self.inertia * w));
+        self.last_torque_body = torque_body;
         Command::ThrustTorque {
             thrust_n,
             torque_body,
@@ -188,9 +192,13 @@ impl Controller for GeometricController {
     }
 
     fn telemetry(&self, out: &mut Telemetry) {
-        out.push("position_error_x_m", self.last_error_m.x);
-        out.push("position_error_y_m", self.last_error_m.y);
-        out.push("position_error_z_m", self.last_error_m.z);
-        out.push("thrust_command_n", self.last_thrust_n);
+        use quadsim_core::telemetry_keys as key;
+        for i in 0..3 {
+            out.push(key::POSITION_ERROR_M[i], self.last_error_m[i]);
+        }
+        out.push(key::THRUST_COMMAND_N, self.last_thrust_n);
+        for i in 0..3 {
+            out.push(key::TORQUE_COMMAND_NM[i], self.last_torque_body[i]);
+        }
     }
 }
