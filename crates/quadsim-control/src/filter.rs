@@ -182,7 +182,10 @@ mod tests {
         assert!(d.update(1e-3, Vector3::new(2.0, 2.0, 2.0)).x > 0.0);
         d.reset();
         // A jump across the reset reads 0: the first sample after it starts the signal again.
-        assert_eq!(d.update(1e-3, Vector3::new(50.0, 0.0, 0.0)), Vector3::zeros());
+        assert_eq!(
+            d.update(1e-3, Vector3::new(50.0, 0.0, 0.0)),
+            Vector3::zeros()
+        );
         assert!(d.update(1e-3, Vector3::new(50.0, 0.0, 0.0)).norm() < 1e-12);
     }
 }

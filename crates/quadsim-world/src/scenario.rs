@@ -240,6 +240,11 @@ impl Scenario {
         &mut self.file.disturbances
     }
 
+    /// Changes the run's duration, s (checked when a simulation is built).
+    pub fn set_duration_s(&mut self, duration_s: f64) {
+        self.config.duration_s = duration_s;
+    }
+
     /// Switches the dynamics backend (the CLI's `--backend`).
     pub fn set_backend(&mut self, backend: BackendKind) {
         self.config.backend = backend;

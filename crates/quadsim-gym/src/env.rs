@@ -1,0 +1,291 @@
+//! [`Env`]: one world as an episodic environment.
+
+use std::sync::{Arc, Mutex};
+
+use nalgebra::Vector3;
+use quadsim_control::FunnelBoundary;
+use quadsim_core::{Outcome, SplitMix64};
+use quadsim_sim::{BackendKind, Simulation, StepStatus};
+use quadsim_world::Scenario;
+
+use crate::gym_controller::{ActionSlot, GymController};
+use crate::{ActionKind, ActionMap, EnvError, ObservationLayout, RewardWeights};
+
+/// How an environment is made from a world.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EnvOptions {
+    /// What an action is.
+    pub action: ActionKind,
+    /// The dynamics (`None`: the world's).
+    pub backend: Option<BackendKind>,
+    /// Each reset moves the world's initial position by a uniform draw in ±this per axis, m
+    /// (default 0.1).
+    pub initial_spread_m: f64,
+    /// A residual action's share of the thrust–torque ranges (default 0.25).
+    pub residual_scale: f64,
+    /// The reward.
+    pub reward: RewardWeights,
+}
+
+impl Default for EnvOptions {
+    fn default() -> Self {
+        Self {
+            action: ActionKind::ThrustTorque,
+            backend: None,
+            initial_spread_m: 0.1,
+            residual_scale: 0.25,
+            reward: RewardWeights::default(),
+        }
+    }
+}
+
+/// What one step did besides the observation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StepResult {
+    /// The step's reward ([`RewardWeights`]).
+    pub reward: f64,
+    /// The episode ended in a collision, a non-finite value or a fly-away.
+    pub terminated: bool,
+    /// The episode reached the world's duration.
+    pub truncated: bool,
+    /// 1 when the true position error is outside the funnel on some axis at the step's end (the
+    /// safety-gymnasium convention for constrained RL), else 0; always 0 without a funnel.
+    pub cost: f64,
+    /// `B_i(t) − |e_i(t)|` per axis at the step's end, m (∞ without a funnel).
+    pub funnel_margin_m: [f64; 3],
+    /// How the episode ended, on its last step.
+    pub outcome: Option<Outcome>,
+}
+
+/// One world as an environment: [`Env::reset`] starts an episode, [`Env::step`] flies one
+/// control period with an action.
+pub struct Env {
+    scenario: Arc<Scenario>,
+    options: EnvOptions,
+    map: ActionMap,
+    layout: ObservationLayout,
+    funnels: Option<[FunnelBoundary; 3]>,
+    slot: ActionSlot,
+    sim: Simulation,
+    rng: SplitMix64,
+    control_divider: u64,
+    ended: Option<Outcome>,
+}
+
+impl std::fmt::Debug for Env {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Env")
+            .field("world", &self.scenario.name())
+            .field("action", &self.options.action)
+            .finish()
+    }
+}
+
+impl Env {
+    /// An environment of `scenario`, reset with seed 0.
+    pub fn new(scenario: Arc<Scenario>, options: EnvOptions) -> Result<Self, EnvError> {
+        if !(options.initial_spread_m.is_finite() && options.initial_spread_m >= 0.0) {
+            return Err(EnvError::Option {
+                option: "initial_spread_m",
+                value: options.initial_spread_m.to_string(),
+                allowed: "a finite number >= 0 (m)",
+            });
+        }
+        if !(options.residual_scale.is_finite() && options.residual_scale > 0.0) {
+            return Err(EnvError::Option {
+                option: "residual_scale",
+                value: options.residual_scale.to_string(),
+                allowed: "a finite number > 0",
+            });
+        }
+        let map = ActionMap::new(options.action, scenario.model(), options.residual_scale);
+        let layout = ObservationLayout {
+            beams: scenario
+                .config()
+                .environment
+                .range_finder
+                .as_ref()
+                .map_or(0, |r| r.directions_body.len()),
+        };
+        let slot: ActionSlot = Arc::new(Mutex::new(vec![0.0; map.len()]));
+        let mut rng = SplitMix64::stream(0, 0);
+        let sim = Self::episode(&scenario, &options, &map, &slot, &mut rng)?;
+        let control_divider = sim.config().control_divider()?;
+        Ok(Self {
+            funnels: scenario.funnels(),
+            scenario,
+            options,
+            map,
+            layout,
+            slot,
+            sim,
+            rng,
+            control_divider,
+            ended: None,
+        })
+    }
+
+    /// A new run of the world from its initial state moved by the next draw of `rng`.
+    fn episode(
+        scenario: &Scenario,
+        options: &EnvOptions,
+        map: &ActionMap,
+        slot: &ActionSlot,
+        rng: &mut SplitMix64,
+    ) -> Result<Simulation, EnvError> {
+        let spread = options.initial_spread_m;
+        let offset = Vector3::new(
+            rng.uniform(-spread, spread),
+            rng.uniform(-spread, spread),
+            rng.uniform(-spread, spread),
+        );
+        let mut initial = scenario.config().initial_state;
+        initial.position_world += offset;
+        slot.lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .iter_mut()
+            .for_each(|a| *a = 0.0);
+        let controller = GymController {
+            map: map.clone(),
+            slot: Arc::clone(slot),
+            inner: (map.kind() == ActionKind::Residual).then(|| scenario.controller()),
+        };
+        let mut builder = scenario
+            .builder()
+            .initial_state(initial)
+            .controller(controller);
+        if let Some(backend) = options.backend {
+            builder = builder.backend(backend);
+        }
+        Ok(scenario.located(builder.build())?)
+    }
+
+    /// Starts an episode and writes its first observation into `obs`. With a seed, the draws of
+    /// the initial position start afresh from it; without, they continue.
+    pub fn reset(&mut self, seed: Option<u64>, obs: &mut [f64]) -> Result<(), EnvError> {
+        if let Some(seed) = seed {
+            self.rng = SplitMix64::stream(seed, 0);
+        }
+        self.sim = Self::episode(
+            &self.scenario,
+            &self.options,
+            &self.map,
+            &self.slot,
+            &mut self.rng,
+        )?;
+        self.ended = None;
+        self.observe(obs);
+        Ok(())
+    }
+
+    /// Flies one control period with `action` and writes the observation at its end into `obs`.
+    pub fn step(&mut self, action: &[f64], obs: &mut [f64]) -> Result<StepResult, EnvError> {
+        if let Some(outcome) = &self.ended {
+            return Err(EnvError::Ended(outcome.kind().to_string()));
+        }
+        self.map.check(action)?;
+        self.slot
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .copy_from_slice(action);
+        let mut outcome = None;
+        for _ in 0..self.control_divider {
+            if let StepStatus::Finished(o) = self.sim.step() {
+                outcome = Some(o);
+                break;
+            }
+        }
+        self.observe(obs);
+        let state = self.sim.state();
+        let reference = self.sim.reference();
+        let e_p = state.position_world - reference.position_world;
+        let e_v = state.velocity_world - reference.velocity_world;
+        let (terminated, truncated) = match &outcome {
+            None => (false, false),
+            Some(Outcome::Completed) | Some(Outcome::Interrupted { .. }) => (false, true),
+            Some(_) => (true, false),
+        };
+        let reward = self
+            .options
+            .reward
+            .reward(e_p.norm(), e_v.norm(), action, terminated);
+        let mut funnel_margin_m = [f64::INFINITY; 3];
+        let mut cost = 0.0;
+        if let Some(funnels) = &self.funnels {
+            let t = self.sim.time_s();
+            for i in 0..3 {
+                let b = funnels[i].value(t);
+                funnel_margin_m[i] = b - e_p[i].abs();
+                if quadsim_core::outside_funnel(e_p[i], b) {
+                    cost = 1.0;
+                }
+            }
+        }
+        self.ended = outcome.clone();
+        Ok(StepResult {
+            reward,
+            terminated,
+            truncated,
+            cost,
+            funnel_margin_m,
+            outcome,
+        })
+    }
+
+    fn observe(&self, obs: &mut [f64]) {
+        self.layout.fill(
+            self.sim.state(),
+            self.sim.reference(),
+            self.sim.ranges_m().as_slice(),
+            obs,
+        );
+    }
+
+    /// Numbers in an observation.
+    pub fn observation_len(&self) -> usize {
+        self.layout.len()
+    }
+
+    /// Numbers in an action.
+    pub fn action_len(&self) -> usize {
+        self.map.len()
+    }
+
+    /// The action map (the vehicle's ranges).
+    pub fn action_map(&self) -> &ActionMap {
+        &self.map
+    }
+
+    /// The simulation of the current episode.
+    pub fn simulation(&self) -> &Simulation {
+        &self.sim
+    }
+
+    /// The world.
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    /// How the episode ended, once it has.
+    pub fn ended(&self) -> Option<&Outcome> {
+        self.ended.as_ref()
+    }
+
+    /// The range finder's longest range, m (`None` without one).
+    pub fn max_range_m(&self) -> Option<f64> {
+        self.scenario
+            .config()
+            .environment
+            .range_finder
+            .as_ref()
+            .map(|r| r.max_range_m)
+    }
+
+    /// Control periods in a whole episode.
+    pub fn max_episode_steps(&self) -> u64 {
+        self.scenario
+            .config()
+            .total_steps()
+            .div_ceil(self.control_divider)
+    }
+}

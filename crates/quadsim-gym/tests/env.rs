@@ -1,0 +1,159 @@
+//! Environments of the repository's worlds: determinism under seeds, a vector of N equal to N
+//! single environments bit for bit (autoreset included), and a zero residual flying the world's
+//! own controller exactly.
+
+use std::sync::Arc;
+
+use quadsim_core::NullSink;
+use quadsim_gym::{ActionKind, Env, EnvOptions, StepResult, VecEnv};
+use quadsim_world::Scenario;
+
+fn world(name: &str) -> Arc<Scenario> {
+    let path = format!("{}/../../worlds/{name}", env!("CARGO_MANIFEST_DIR"));
+    Arc::new(Scenario::load(path).unwrap())
+}
+
+fn short(name: &str, duration_s: f64) -> Arc<Scenario> {
+    let mut s = (*world(name)).clone();
+    s.set_duration_s(duration_s);
+    Arc::new(s)
+}
+
+/// Observations of `steps` steps with a fixed action pattern, from a reset with `seed`.
+fn rollout(env: &mut Env, seed: u64, steps: usize) -> Vec<f64> {
+    let mut obs = vec![0.0; env.observation_len()];
+    env.reset(Some(seed), &mut obs).unwrap();
+    let mut all = obs.clone();
+    for k in 0..steps {
+        let action: Vec<f64> = (0..env.action_len())
+            .map(|i| 0.05 * ((k + i) as f64).sin())
+            .collect();
+        let r = env.step(&action, &mut obs).unwrap();
+        all.extend_from_slice(&obs);
+        all.push(r.reward);
+        if r.terminated || r.truncated {
+            break;
+        }
+    }
+    all
+}
+
+#[test]
+fn the_same_seed_gives_the_same_episode_and_another_seed_another_start() {
+    let s = world("hover.toml");
+    let mut env = Env::new(s, EnvOptions::default()).unwrap();
+    let a = rollout(&mut env, 7, 50);
+    let b = rollout(&mut env, 7, 50);
+    assert_eq!(a, b);
+    let c = rollout(&mut env, 8, 50);
+    assert_ne!(a[..3], c[..3], "another seed, another initial offset");
+    // Offsets from the world's own start stay within the spread.
+    let still = EnvOptions {
+        initial_spread_m: 0.0,
+        ..EnvOptions::default()
+    };
+    let mut exact = Env::new(world("hover.toml"), still).unwrap();
+    let origin = rollout(&mut exact, 7, 0);
+    assert!((0..3).all(|i| (a[i] - origin[i]).abs() <= 0.1 + 1e-12));
+    assert!((0..3).any(|i| (a[i] - origin[i]).abs() > 1e-6));
+}
+
+#[test]
+fn a_vector_of_n_equals_n_single_environments_bit_for_bit_through_autoreset() {
+    // Short episodes, so that every environment is reset by autoreset within the rollout.
+    let s = short("hover.toml", 0.05);
+    let options = EnvOptions {
+        action: ActionKind::RotorThrusts,
+        ..EnvOptions::default()
+    };
+    let n = 5;
+    let mut vec_env = VecEnv::new(
+        (0..n)
+            .map(|_| Env::new(Arc::clone(&s), options).unwrap())
+            .collect(),
+    );
+    let obs_len = vec_env.envs()[0].observation_len();
+    let act_len = vec_env.envs()[0].action_len();
+    let mut obs = vec![0.0; n * obs_len];
+    vec_env.reset(Some(100), &mut obs).unwrap();
+    let mut singles: Vec<Env> = (0..n)
+        .map(|_| Env::new(Arc::clone(&s), options).unwrap())
+        .collect();
+    let mut single_obs = vec![vec![0.0; obs_len]; n];
+    for (i, env) in singles.iter_mut().enumerate() {
+        env.reset(Some(100 + i as u64), &mut single_obs[i]).unwrap();
+        assert_eq!(&obs[i * obs_len..(i + 1) * obs_len], &single_obs[i][..]);
+    }
+    let mut results = vec![
+        StepResult {
+            reward: 0.0,
+            terminated: false,
+            truncated: false,
+            cost: 0.0,
+            funnel_margin_m: [0.0; 3],
+            outcome: None,
+        };
+        n
+    ];
+    let mut ended = vec![false; n];
+    let mut resets = 0;
+    for k in 0..120 {
+        let actions: Vec<f64> = (0..n * act_len)
+            .map(|j| 0.3 * ((k * 7 + j) as f64).cos())
+            .collect();
+        vec_env.step(&actions, &mut obs, &mut results).unwrap();
+        for i in 0..n {
+            let row = &obs[i * obs_len..(i + 1) * obs_len];
+            if ended[i] {
+                // Autoreset: the single environment is reset, its draws continuing.
+                singles[i].reset(None, &mut single_obs[i]).unwrap();
+                assert_eq!(results[i].reward, 0.0);
+                resets += 1;
+                ended[i] = false;
+            } else {
+                let action = &actions[i * act_len..(i + 1) * act_len];
+                let r = singles[i].step(action, &mut single_obs[i]).unwrap();
+                assert_eq!(r, results[i], "env {i} step {k}");
+                ended[i] = r.terminated || r.truncated;
+            }
+            assert_eq!(row, &single_obs[i][..], "env {i} step {k}");
+        }
+    }
+    assert!(resets >= n, "every environment was autoreset ({resets})");
+}
+
+#[test]
+fn a_zero_residual_flies_the_worlds_controller_exactly() {
+    let s = short("paper_case1.toml", 2.0);
+    let options = EnvOptions {
+        action: ActionKind::Residual,
+        initial_spread_m: 0.0,
+        ..EnvOptions::default()
+    };
+    let mut env = Env::new(Arc::clone(&s), options).unwrap();
+    let mut obs = vec![0.0; env.observation_len()];
+    env.reset(Some(0), &mut obs).unwrap();
+    let mut last = StepResult {
+        reward: 0.0,
+        terminated: false,
+        truncated: false,
+        cost: 0.0,
+        funnel_margin_m: [0.0; 3],
+        outcome: None,
+    };
+    let mut steps = 0;
+    while !(last.terminated || last.truncated) {
+        last = env.step(&[0.0; 4], &mut obs).unwrap();
+        steps += 1;
+        assert_eq!(last.cost, 0.0, "the funnel controller keeps the funnel");
+        assert!(last.funnel_margin_m.iter().all(|m| *m > 0.0));
+    }
+    assert_eq!(steps, 2000);
+    let mut sim = s.simulation().unwrap();
+    sim.run(&mut NullSink).unwrap();
+    assert_eq!(env.simulation().state(), sim.state(), "bit for bit");
+    assert!(matches!(
+        env.step(&[0.0; 4], &mut obs),
+        Err(quadsim_gym::EnvError::Ended(_))
+    ));
+}
