@@ -89,4 +89,21 @@ mod tests {
             assert!((0.0..1.0).contains(&u));
         }
     }
+
+    #[test]
+    fn uniform_draws_fill_their_interval_and_only_it() {
+        let mut unit = SplitMix64::new(9);
+        let mut scaled = SplitMix64::new(9);
+        let (mut lo_seen, mut hi_seen) = (f64::INFINITY, f64::NEG_INFINITY);
+        for _ in 0..10_000 {
+            let u = unit.next_unit();
+            let x = scaled.uniform(-2.0, 6.0);
+            assert_eq!(x, -2.0 + 8.0 * u, "an affine map of the unit draw");
+            assert!((-2.0..6.0).contains(&x));
+            lo_seen = lo_seen.min(x);
+            hi_seen = hi_seen.max(x);
+        }
+        assert!(lo_seen < -1.99 && hi_seen > 5.99, "{lo_seen} {hi_seen}");
+        assert_eq!(SplitMix64::new(1).uniform(3.0, 3.0), 3.0);
+    }
 }
