@@ -9,6 +9,7 @@
 #![warn(missing_docs)]
 
 mod allocations;
+pub mod api;
 mod bench;
 mod check;
 mod compare;

@@ -44,14 +44,23 @@ impl VecEnv {
     /// Resets every environment (`seed + i` for environment `i`, or continuing each one's
     /// draws) and writes the observations, one row per environment, into `obs`.
     pub fn reset(&mut self, seed: Option<u64>, obs: &mut [f64]) -> Result<(), EnvError> {
+        let seeds: Option<Vec<u64>> = seed.map(|s| {
+            (0..self.envs.len() as u64)
+                .map(|i| s.wrapping_add(i))
+                .collect()
+        });
+        self.reset_each(seeds.as_deref(), obs)
+    }
+
+    /// Resets every environment, environment `i` with `seeds[i]` (or each continuing its
+    /// draws), and writes the observations into `obs`.
+    pub fn reset_each(&mut self, seeds: Option<&[u64]>, obs: &mut [f64]) -> Result<(), EnvError> {
         let len = self.envs[0].observation_len();
         self.envs
             .par_iter_mut()
             .zip(obs.par_chunks_mut(len))
             .enumerate()
-            .try_for_each(|(i, (env, row))| {
-                env.reset(seed.map(|s| s.wrapping_add(i as u64)), row)
-            })?;
+            .try_for_each(|(i, (env, row))| env.reset(seeds.map(|s| s[i]), row))?;
         self.needs_reset.iter_mut().for_each(|r| *r = false);
         Ok(())
     }

@@ -27,6 +27,8 @@ pub(crate) fn paper_metrics(scenario: &Scenario, recording: &Recording) -> Paper
 
 /// One flown scenario: its summary, metrics, recording and contacts.
 pub(crate) struct Flight {
+    /// The controller's name.
+    pub(crate) controller: String,
     /// The simulation's summary.
     pub(crate) summary: quadsim_sim::RunSummary,
     /// The paper's metrics.
@@ -45,7 +47,23 @@ pub(crate) fn fly(
     warnings: &[String],
     quiet: bool,
 ) -> Result<Flight, Failure> {
-    let mut sim = scenario.simulation().map_err(Failure::bad_input)?;
+    fly_with(scenario, None, log, warnings, quiet)
+}
+
+/// [`fly`] with `controller` instead of the world's own (when given).
+pub(crate) fn fly_with(
+    scenario: &Scenario,
+    controller: Option<Box<dyn quadsim_core::Controller>>,
+    log: Option<(&Path, McapOptions)>,
+    warnings: &[String],
+    quiet: bool,
+) -> Result<Flight, Failure> {
+    let mut sim = match controller {
+        Some(c) => scenario.simulation_with(c),
+        None => scenario.simulation(),
+    }
+    .map_err(Failure::bad_input)?;
+    let controller_name = sim.controller_name().to_string();
     let mut recording = Recording::with_capacity(scenario.config().total_steps() as usize + 1);
     let mcap = match log {
         Some((path, options)) => Some(open_log(scenario, path, options)?),
@@ -100,6 +118,7 @@ pub(crate) fn fly(
     let summary = sim.summary(started.elapsed().as_secs_f64());
     let metrics = paper_metrics(scenario, &recording);
     Ok(Flight {
+        controller: controller_name,
         summary,
         metrics,
         contacts: sim.contacts().to_vec(),

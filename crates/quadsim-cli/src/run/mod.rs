@@ -81,6 +81,41 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
     Ok(())
 }
 
+/// What `quadsim run --json` prints for `scenario` (without figures; the log `run.mcap` in
+/// `log_dir` when given), and the main run's recording.
+pub(crate) fn report_json(
+    scenario: &Scenario,
+    log_dir: Option<&Path>,
+    controller: Option<Box<dyn quadsim_core::Controller>>,
+) -> Result<(String, quadsim_log::Recording), Failure> {
+    let (warnings, certified) = preflight(scenario)?;
+    let log_path = log_dir.map(|d| d.join("run.mcap"));
+    let options = quadsim_mcap::McapOptions::default();
+    // The world's variants fly the world's controller: not with a controller of the caller's.
+    let variants = match controller {
+        None => scenario.variants().map_err(Failure::bad_input)?,
+        Some(_) => Vec::new(),
+    };
+    let main = flight::fly_with(
+        scenario,
+        controller,
+        log_path.as_deref().map(|p| (p, options)),
+        &warnings,
+        true,
+    )?;
+    let mut flown_variants = Vec::new();
+    for v in variants {
+        let path = log_dir.map(|d| d.join(format!("variant-{}.mcap", v.name())));
+        let flight = fly(&v, path.as_deref().map(|p| (p, options)), &[], true)?;
+        flown_variants.push((v, flight));
+    }
+    let files: Vec<PathBuf> = log_path.iter().cloned().collect();
+    let recording = main.recording.clone();
+    let report = RunReport::new(scenario, main, &flown_variants, certified, log_path, files);
+    let json = serde_json::to_string(&report).context("encoding the summary")?;
+    Ok((json, recording))
+}
+
 /// The world's warnings (printed now, and logged), and whether its obstacles are certified
 /// clear of the reference (`None` without obstacles).
 fn preflight(scenario: &Scenario) -> Result<(Vec<String>, Option<bool>), Failure> {

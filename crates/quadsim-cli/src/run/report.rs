@@ -143,7 +143,7 @@ impl RunReport {
             } else {
                 "ideal"
             },
-            controller: scenario.controller().name().to_string(),
+            controller: flight.controller.clone(),
             backend: scenario.config().backend,
             outcome: summary.outcome.kind(),
             outcome_message: summary.outcome.to_string(),

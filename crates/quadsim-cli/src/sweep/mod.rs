@@ -90,6 +90,50 @@ pub(crate) fn sweep(args: &SweepArgs) -> Result<(), Failure> {
     Ok(())
 }
 
+/// The CSV `quadsim sweep <world> --samples … --seed … --vary … --shard K/N --csv` writes: one
+/// row per sample of shard `(k, n)`, flown on `threads` workers (default: all cores).
+pub(crate) fn sweep_csv(
+    world: &std::path::Path,
+    samples: u64,
+    seed: u64,
+    vary: &[String],
+    (k, n): (u64, u64),
+    threads: Option<usize>,
+) -> Result<String, Failure> {
+    if k == 0 || n == 0 || k > n {
+        return Err(Failure::bad_input(anyhow!(
+            "shard {k}/{n}: allowed: K/N with 1 <= K <= N"
+        )));
+    }
+    let base = Scenario::load(world).map_err(Failure::bad_input)?;
+    let vary = vary
+        .iter()
+        .map(|s| parse_variation(s))
+        .collect::<Result<Vec<_>, _>>()?;
+    check_keys_fit(&base, &vary)?;
+    let indices: Vec<u64> = (0..samples).filter(|i| i % n == k - 1).collect();
+    let run = SweepRun {
+        world: world.to_path_buf(),
+        samples,
+        seed,
+        vary: Vec::new(),
+        threads,
+        shard: None,
+        csv: None,
+        fleet: None,
+    };
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(t) = threads {
+        builder = builder.num_threads(t.max(1));
+    }
+    let pool = builder
+        .build()
+        .map_err(|e| Failure::from(anyhow!("starting the thread pool: {e}")))?;
+    let results = pool.install(|| fly_all(&base, &vary, &run, &indices))?;
+    let results: Vec<SampleResult> = results.into_iter().flatten().collect();
+    Ok(csv_table::csv_text(&vary, &results))
+}
+
 /// A funnel time constant without the funnel controller would refuse every sample: refuse the
 /// sweep instead.
 fn check_keys_fit(base: &Scenario, vary: &[VariationRange]) -> Result<(), Failure> {

@@ -60,6 +60,11 @@ impl Simulation {
         &self.ranges_m
     }
 
+    /// The controller's name.
+    pub fn controller_name(&self) -> &str {
+        self.controller.name()
+    }
+
     /// The controller's latest telemetry.
     pub fn telemetry(&self) -> &Telemetry {
         &self.telemetry

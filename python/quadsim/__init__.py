@@ -1,0 +1,138 @@
+"""quadsim: quadrotors on the rapier physics engine, from Python.
+
+>>> import quadsim
+>>> scenario = quadsim.Scenario.load(quadsim.world_path("hover"))
+>>> run = scenario.run(backend="model")
+>>> run.summary["outcome"]
+'completed'
+
+* :class:`Scenario` -- a world file, loaded and checked; :meth:`Scenario.run` flies it (the
+  summary of ``quadsim run --json`` and the recording as numpy arrays),
+  :meth:`Scenario.simulation` gives a run to step, with a Python controller if you like.
+* :mod:`quadsim.gym` -- gymnasium environments (registered: ``quadsim/Hover-v0``,
+  ``quadsim/PaperCase1-v0``, ``quadsim/Forest-v0``) and a vector environment.
+* :mod:`quadsim.ray` -- Monte Carlo sweeps as Ray tasks, row for row those of ``quadsim sweep``.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from typing import Any, Dict, Optional, Union
+
+import numpy as np
+
+from . import _quadsim
+from .errors import QuadsimError, WorldError
+
+__version__ = _quadsim.__version__
+
+__all__ = [
+    "Scenario",
+    "Run",
+    "Simulation",
+    "WorldError",
+    "QuadsimError",
+    "world_path",
+    "WORLDS",
+]
+
+_HERE = os.path.dirname(os.path.abspath(__file__))
+
+#: The worlds shipped with the package (copies of the repository's ``worlds/``).
+WORLDS = ("hover", "paper_case1", "forest")
+
+
+def world_path(name: str) -> str:
+    """The path of a world shipped with the package: ``hover``, ``paper_case1`` or ``forest``."""
+    if name not in WORLDS:
+        raise ValueError(f"world {name!r}: allowed: {', '.join(WORLDS)}")
+    return os.path.join(_HERE, "worlds", f"{name}.toml")
+
+
+@dataclass(frozen=True)
+class Run:
+    """A flown world.
+
+    ``summary`` is the dict ``quadsim run --json`` prints (outcome, errors, the paper's metrics,
+    ...); ``recording`` maps ``t``, ``position_world``, ``velocity_world``, ``attitude_quat``
+    (w, x, y, z), ``rates_body``, ``reference_position``, ``error``, ``command`` (thrust N,
+    torque N·m), ``rotor_thrusts``, ``disturbance_true``, ``disturbance_estimate`` and
+    ``funnel_bound`` to numpy arrays, one row per physics step.
+    """
+
+    summary: Dict[str, Any]
+    recording: Dict[str, np.ndarray]
+
+
+Simulation = _quadsim.Simulation
+
+
+class Scenario:
+    """A world file, loaded and checked (a :class:`WorldError` names the file, line and key of
+    what is wrong)."""
+
+    def __init__(self, inner: "_quadsim.Scenario") -> None:
+        self._inner = inner
+
+    @classmethod
+    def load(cls, path: Union[str, "os.PathLike[str]"]) -> "Scenario":
+        """Loads the world file at ``path``."""
+        return cls(_quadsim.Scenario.load(os.fspath(path)))
+
+    @property
+    def name(self) -> str:
+        return self._inner.name
+
+    @property
+    def path(self) -> str:
+        return str(self._inner.path)
+
+    @property
+    def duration_s(self) -> float:
+        return self._inner.duration_s
+
+    @property
+    def physics_rate_hz(self) -> float:
+        return self._inner.physics_rate_hz
+
+    @property
+    def control_rate_hz(self) -> float:
+        return self._inner.control_rate_hz
+
+    @property
+    def backend(self) -> str:
+        return self._inner.backend
+
+    @property
+    def controller(self) -> str:
+        """The name of the world's own controller."""
+        return self._inner.controller
+
+    def run(
+        self,
+        backend: Optional[str] = None,
+        log_dir: Optional[Union[str, "os.PathLike[str]"]] = None,
+        controller: Any = None,
+    ) -> Run:
+        """Flies the world (and its variants) to the end on ``backend`` (``"rapier"`` or
+        ``"model"``; default: the world's). With ``log_dir``, the MCAP log ``run.mcap`` is written
+        there. With ``controller`` (an object with ``update(observation) -> command``), that
+        controller flies instead of the world's; an exception it raises ends the run (its log
+        finished) and is raised here."""
+        summary, recording = self._inner.run(
+            backend, None if log_dir is None else os.fspath(log_dir), controller
+        )
+        return Run(summary=summary, recording=recording)
+
+    def simulation(self, controller: Any = None, backend: Optional[str] = None) -> "Simulation":
+        """A run to step one control period at a time (:class:`Simulation`)."""
+        return self._inner.simulation(controller, backend)
+
+    def __repr__(self) -> str:
+        return f"Scenario({self.path!r})"
+
+
+from . import gym as _gym  # noqa: E402  (registers the environments)
+
+_gym.register_environments()

@@ -1,0 +1,358 @@
+//! The reinforcement-learning environments' engines: `Env` (one world) and `VecEnv` (N of
+//! them stepped in one call with the GIL released), wrapped by `quadsim.gym`.
+
+use std::sync::{Arc, Mutex};
+
+use numpy::{
+    PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods,
+};
+use pyo3::prelude::*;
+use quadsim_gym::{ActionKind, Env, EnvOptions, RewardWeights, StepResult, VecEnv};
+
+use crate::errors;
+use crate::scenario::{PyScenario, backend};
+
+fn options(
+    py: Python<'_>,
+    action: &str,
+    backend_name: Option<&str>,
+    initial_spread_m: f64,
+    residual_scale: f64,
+    reward: (f64, f64, f64, f64),
+) -> PyResult<EnvOptions> {
+    Ok(EnvOptions {
+        action: ActionKind::from_name(action).map_err(|e| errors::env_error(py, e))?,
+        backend: backend(py, backend_name)?,
+        initial_spread_m,
+        residual_scale,
+        reward: RewardWeights {
+            tracking: reward.0,
+            velocity: reward.1,
+            effort: reward.2,
+            crash: reward.3,
+        },
+    })
+}
+
+fn empty_result() -> StepResult {
+    StepResult {
+        reward: 0.0,
+        terminated: false,
+        truncated: false,
+        cost: 0.0,
+        funnel_margin_m: [f64::INFINITY; 3],
+        outcome: None,
+    }
+}
+
+/// One world as an environment.
+#[pyclass(name = "Env", module = "quadsim._quadsim")]
+pub struct PyEnv {
+    env: Mutex<Env>,
+    obs: Mutex<Vec<f64>>,
+}
+
+#[pymethods]
+impl PyEnv {
+    #[new]
+    #[pyo3(signature = (scenario, action="thrust_torque", backend=None, initial_spread_m=0.1, residual_scale=0.25, reward=(1.0, 0.1, 0.01, 100.0)))]
+    fn new(
+        py: Python<'_>,
+        scenario: &PyScenario,
+        action: &str,
+        backend: Option<&str>,
+        initial_spread_m: f64,
+        residual_scale: f64,
+        reward: (f64, f64, f64, f64),
+    ) -> PyResult<Self> {
+        let options = options(
+            py,
+            action,
+            backend,
+            initial_spread_m,
+            residual_scale,
+            reward,
+        )?;
+        let env =
+            Env::new(Arc::clone(&scenario.inner), options).map_err(|e| errors::env_error(py, e))?;
+        let obs = vec![0.0; env.observation_len()];
+        Ok(Self {
+            env: Mutex::new(env),
+            obs: Mutex::new(obs),
+        })
+    }
+
+    /// Starts an episode; returns the first observation.
+    #[pyo3(signature = (seed=None))]
+    fn reset<'py>(
+        &self,
+        py: Python<'py>,
+        seed: Option<u64>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let mut env = self.env.lock().unwrap_or_else(|p| p.into_inner());
+        let mut obs = self.obs.lock().unwrap_or_else(|p| p.into_inner());
+        env.reset(seed, &mut obs)
+            .map_err(|e| errors::env_error(py, e))?;
+        Ok(PyArray1::from_slice(py, &obs))
+    }
+
+    /// One control period: `(observation, reward, terminated, truncated, cost, funnel_margin,
+    /// outcome)`.
+    #[allow(clippy::type_complexity)]
+    fn step<'py>(
+        &self,
+        py: Python<'py>,
+        action: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<(
+        Bound<'py, PyArray1<f64>>,
+        f64,
+        bool,
+        bool,
+        f64,
+        (f64, f64, f64),
+        Option<&'static str>,
+    )> {
+        let mut env = self.env.lock().unwrap_or_else(|p| p.into_inner());
+        let mut obs = self.obs.lock().unwrap_or_else(|p| p.into_inner());
+        let action = action.as_slice()?;
+        let r = env
+            .step(action, &mut obs)
+            .map_err(|e| errors::env_error(py, e))?;
+        let m = r.funnel_margin_m;
+        Ok((
+            PyArray1::from_slice(py, &obs),
+            r.reward,
+            r.terminated,
+            r.truncated,
+            r.cost,
+            (m[0], m[1], m[2]),
+            r.outcome.as_ref().map(|o| o.kind()),
+        ))
+    }
+
+    /// Numbers in an observation.
+    #[getter]
+    fn observation_len(&self) -> usize {
+        self.env
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .observation_len()
+    }
+
+    /// Numbers in an action.
+    #[getter]
+    fn action_len(&self) -> usize {
+        self.env
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .action_len()
+    }
+
+    /// Range-finder beams in an observation.
+    #[getter]
+    fn beams(&self) -> usize {
+        let env = self.env.lock().unwrap_or_else(|p| p.into_inner());
+        env.observation_len() - quadsim_gym::ObservationLayout::STATE_LEN
+    }
+
+    /// The range finder's longest range, m.
+    #[getter]
+    fn max_range_m(&self) -> Option<f64> {
+        self.env
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .max_range_m()
+    }
+
+    /// Control periods in a whole episode.
+    #[getter]
+    fn max_episode_steps(&self) -> u64 {
+        self.env
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .max_episode_steps()
+    }
+
+    /// The vehicle's and reference's positions now (world frame, m), and the obstacles' as
+    /// `(x, y, radius)` circles seen from above, for drawing.
+    #[allow(clippy::type_complexity)]
+    fn scene(&self) -> ([f64; 3], [f64; 3], Vec<(f64, f64, f64)>) {
+        let env = self.env.lock().unwrap_or_else(|p| p.into_inner());
+        let sim = env.simulation();
+        let p = sim.state().position_world;
+        let r = sim.reference().position_world;
+        let circles = env
+            .scenario()
+            .obstacles()
+            .iter()
+            .filter_map(|o| {
+                let c = o.pose_world.translation.vector;
+                let radius = match &o.shape {
+                    quadsim_core::ObstacleShape::Sphere { radius }
+                    | quadsim_core::ObstacleShape::Cylinder { radius, .. }
+                    | quadsim_core::ObstacleShape::Capsule { radius, .. } => *radius,
+                    quadsim_core::ObstacleShape::Box { half_extents } => {
+                        half_extents[0].max(half_extents[1])
+                    }
+                    _ => return None,
+                };
+                Some((c.x, c.y, radius))
+            })
+            .collect();
+        ([p.x, p.y, p.z], [r.x, r.y, r.z], circles)
+    }
+}
+
+/// `num_envs` environments of one world, stepped together with the GIL released.
+#[pyclass(name = "VecEnv", module = "quadsim._quadsim")]
+pub struct PyVecEnv {
+    inner: Mutex<VecState>,
+}
+
+struct VecState {
+    envs: VecEnv,
+    obs: Vec<f64>,
+    results: Vec<StepResult>,
+    obs_len: usize,
+    act_len: usize,
+}
+
+#[pymethods]
+impl PyVecEnv {
+    #[new]
+    #[pyo3(signature = (scenario, num_envs, action="thrust_torque", backend=None, initial_spread_m=0.1, residual_scale=0.25, reward=(1.0, 0.1, 0.01, 100.0)))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        py: Python<'_>,
+        scenario: &PyScenario,
+        num_envs: usize,
+        action: &str,
+        backend: Option<&str>,
+        initial_spread_m: f64,
+        residual_scale: f64,
+        reward: (f64, f64, f64, f64),
+    ) -> PyResult<Self> {
+        if num_envs == 0 {
+            return Err(errors::quadsim_error(
+                py,
+                "num_envs = 0: allowed: at least 1".into(),
+            ));
+        }
+        let options = options(
+            py,
+            action,
+            backend,
+            initial_spread_m,
+            residual_scale,
+            reward,
+        )?;
+        let s = Arc::clone(&scenario.inner);
+        let envs = py
+            .detach(|| {
+                (0..num_envs)
+                    .map(|_| Env::new(Arc::clone(&s), options))
+                    .collect::<Result<Vec<_>, _>>()
+            })
+            .map_err(|e| errors::env_error(py, e))?;
+        let (obs_len, act_len) = (envs[0].observation_len(), envs[0].action_len());
+        Ok(Self {
+            inner: Mutex::new(VecState {
+                envs: VecEnv::new(envs),
+                obs: vec![0.0; num_envs * obs_len],
+                results: vec![empty_result(); num_envs],
+                obs_len,
+                act_len,
+            }),
+        })
+    }
+
+    /// Resets every environment (environment `i` with `seeds[i]`, or each continuing its
+    /// draws); returns the observations.
+    #[pyo3(signature = (seeds=None))]
+    fn reset<'py>(
+        &self,
+        py: Python<'py>,
+        seeds: Option<Vec<u64>>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let mut guard = self.inner.lock().unwrap_or_else(|p| p.into_inner());
+        let st = &mut *guard;
+        let n = st.envs.len();
+        if let Some(s) = &seeds
+            && s.len() != n
+        {
+            return Err(errors::quadsim_error(
+                py,
+                format!("{} seeds; allowed: one per environment ({n})", s.len()),
+            ));
+        }
+        py.detach(|| st.envs.reset_each(seeds.as_deref(), &mut st.obs))
+            .map_err(|e| errors::env_error(py, e))?;
+        let n = st.envs.len();
+        PyArray1::from_slice(py, &st.obs).reshape([n, st.obs_len])
+    }
+
+    /// Steps every environment with its row of `actions` (N × action_len): `(observations,
+    /// rewards, terminated, truncated, cost, funnel_margin)`.
+    #[allow(clippy::type_complexity)]
+    fn step<'py>(
+        &self,
+        py: Python<'py>,
+        actions: PyReadonlyArray2<'py, f64>,
+    ) -> PyResult<(
+        Bound<'py, PyArray2<f64>>,
+        Bound<'py, PyArray1<f64>>,
+        Bound<'py, PyArray1<bool>>,
+        Bound<'py, PyArray1<bool>>,
+        Bound<'py, PyArray1<f64>>,
+        Bound<'py, PyArray2<f64>>,
+    )> {
+        let mut guard = self.inner.lock().unwrap_or_else(|p| p.into_inner());
+        let st = &mut *guard;
+        let n = st.envs.len();
+        let shape = actions.shape();
+        if shape != [n, st.act_len] {
+            return Err(errors::quadsim_error(
+                py,
+                format!("actions of shape {shape:?}; allowed: ({n}, {})", st.act_len),
+            ));
+        }
+        let actions = actions.as_slice()?;
+        py.detach(|| st.envs.step(actions, &mut st.obs, &mut st.results))
+            .map_err(|e| errors::env_error(py, e))?;
+        let rewards: Vec<f64> = st.results.iter().map(|r| r.reward).collect();
+        let terminated: Vec<bool> = st.results.iter().map(|r| r.terminated).collect();
+        let truncated: Vec<bool> = st.results.iter().map(|r| r.truncated).collect();
+        let cost: Vec<f64> = st.results.iter().map(|r| r.cost).collect();
+        let margin: Vec<f64> = st.results.iter().flat_map(|r| r.funnel_margin_m).collect();
+        Ok((
+            PyArray1::from_slice(py, &st.obs).reshape([n, st.obs_len])?,
+            PyArray1::from_vec(py, rewards),
+            PyArray1::from_vec(py, terminated),
+            PyArray1::from_vec(py, truncated),
+            PyArray1::from_vec(py, cost),
+            PyArray1::from_vec(py, margin).reshape([n, 3])?,
+        ))
+    }
+
+    /// Environments in the vector.
+    #[getter]
+    fn num_envs(&self) -> usize {
+        self.inner
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .envs
+            .len()
+    }
+
+    /// Numbers in an observation.
+    #[getter]
+    fn observation_len(&self) -> usize {
+        self.inner.lock().unwrap_or_else(|p| p.into_inner()).obs_len
+    }
+
+    /// Numbers in an action.
+    #[getter]
+    fn action_len(&self) -> usize {
+        self.inner.lock().unwrap_or_else(|p| p.into_inner()).act_len
+    }
+}
