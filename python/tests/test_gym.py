@@ -1,0 +1,116 @@
+"""The gymnasium environments: gymnasium's own checker, determinism, the vector environment."""
+
+from __future__ import annotations
+
+import gymnasium
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import quadsim
+from quadsim.gym import QuadsimEnv, QuadsimVectorEnv
+
+
+@pytest.mark.parametrize("world", ["hover", "paper_case1", "forest"])
+@pytest.mark.parametrize("action", ["rotor_thrusts", "thrust_torque", "residual"])
+def test_check_env_passes(world, action):
+    env = QuadsimEnv(world, action=action, backend="model")
+    check_env(env, skip_render_check=True)
+
+
+@pytest.mark.parametrize("env_id", sorted(quadsim.gym.ENV_IDS))
+def test_check_env_passes_on_the_registered_ids(env_id):
+    check_env(gymnasium.make(env_id).unwrapped, skip_render_check=True)
+
+
+def rollout(env, seed, steps=60):
+    obs, _ = env.reset(seed=seed)
+    out = [obs]
+    rng = np.random.default_rng(1)
+    for _ in range(steps):
+        obs, reward, terminated, truncated, info = env.step(
+            rng.uniform(-0.2, 0.2, env.action_space.shape)
+        )
+        out.append(obs)
+        out.append(np.array([reward, info["cost"]]))
+        if terminated or truncated:
+            break
+    return np.concatenate(out)
+
+
+def test_the_same_seed_gives_bit_identical_observations():
+    env = QuadsimEnv("paper_case1", backend="model")
+    a = rollout(env, 3)
+    b = rollout(QuadsimEnv("paper_case1", backend="model"), 3)
+    np.testing.assert_array_equal(a, b)
+    c = rollout(env, 4)
+    assert not np.array_equal(a[:3], c[:3])
+
+
+def test_the_funnel_cost_and_margin_on_the_paper_world():
+    # A zero residual: the world's funnel controller alone, which keeps the funnel.
+    env = QuadsimEnv("paper_case1", action="residual", backend="model")
+    env.reset(seed=0)
+    for _ in range(300):
+        _, _, _, _, info = env.step(np.zeros(4))
+        assert info["cost"] == 0.0 and np.all(info["funnel_margin"] > 0)
+    # Raw thrust and torques, rolling hard: the error leaves the funnel (cost 1, margin < 0).
+    env = QuadsimEnv("paper_case1", action="thrust_torque", backend="model")
+    env.reset(seed=0)
+    costs, margins = [], []
+    for _ in range(3000):
+        _, _, terminated, truncated, info = env.step(np.array([0.0, 0.3, 0.0, 0.0]))
+        costs.append(info["cost"])
+        margins.append(info["funnel_margin"].min())
+        if terminated or truncated:
+            break
+    assert max(costs) == 1.0
+    first = costs.index(1.0)
+    assert margins[first] <= 0.0 < margins[0]
+
+
+def test_render_gives_an_rgb_array():
+    env = QuadsimEnv("forest", render_mode="rgb_array", backend="model")
+    env.reset(seed=0)
+    env.step(np.zeros(4))
+    image = env.render()
+    assert image.shape == (400, 400, 3) and image.dtype == np.uint8
+    assert len(np.unique(image.reshape(-1, 3), axis=0)) >= 3, "obstacles, vehicle, background"
+
+
+@pytest.mark.parametrize("backend", ["model", "rapier"])
+def test_a_vector_env_equals_n_single_envs_bit_for_bit(short_world, backend):
+    path = short_world("hover", 0.03)
+    n = 4
+    vec = QuadsimVectorEnv(str(path), num_envs=n, action="rotor_thrusts", backend=backend)
+    assert vec.observation_space.shape == (n, 18)
+    assert vec.action_space.shape == (n, 4)
+    singles = [QuadsimEnv(str(path), action="rotor_thrusts", backend=backend) for _ in range(n)]
+    obs, _ = vec.reset(seed=10)
+    single_obs = [env.reset(seed=10 + i)[0] for i, env in enumerate(singles)]
+    np.testing.assert_array_equal(obs, np.stack(single_obs))
+    ended = [False] * n
+    autoresets = 0
+    rng = np.random.default_rng(0)
+    for _ in range(100):
+        actions = rng.uniform(-0.5, 0.5, (n, 4))
+        obs, rewards, terminated, truncated, info = vec.step(actions)
+        assert info["cost"].shape == (n,) and info["funnel_margin"].shape == (n, 3)
+        for i, env in enumerate(singles):
+            if ended[i]:
+                expected, _ = env.reset()
+                assert rewards[i] == 0.0 and not terminated[i] and not truncated[i]
+                autoresets += 1
+                ended[i] = False
+            else:
+                expected, r, term, trunc, _ = env.step(actions[i])
+                assert (r, term, trunc) == (rewards[i], terminated[i], truncated[i])
+                ended[i] = term or trunc
+            np.testing.assert_array_equal(obs[i], expected)
+    assert autoresets >= n
+
+
+def test_gymnasium_make_vec_uses_the_vector_env():
+    vec = gymnasium.make_vec("quadsim/Hover-v0", num_envs=3, vectorization_mode="vector_entry_point")
+    obs, _ = vec.reset(seed=0)
+    assert obs.shape == (3, 18)

@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Every test: the Rust workspace's, then the Python package's (built from python/ and installed
+# into a virtual environment of its own, target/python-venv, with its test dependencies).
+#   QUADSIM_TEST_RAY=0 bash tests/run.sh   skips installing Ray and its sweep test.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+echo "== Rust: cargo test --workspace"
+# The Python extension module is a cdylib built by maturin below, not a test target.
+cargo test --workspace --exclude quadsim-python
+cargo build --bin quadsim
+
+echo "== Python: the package in target/python-venv, pytest python/tests"
+venv=target/python-venv
+if [ ! -x "$venv/bin/python" ]; then
+  python3 -m venv "$venv"
+fi
+py="$venv/bin/python"
+"$py" -m pip install --quiet --upgrade pip
+deps=(numpy gymnasium pytest)
+if [ "${QUADSIM_TEST_RAY:-1}" != "0" ]; then
+  deps+=(ray)
+fi
+"$py" -m pip install --quiet "${deps[@]}"
+# The test build's profile, whose dependencies cargo test has just built (a plain
+# `pip install ./python` builds the optimised release wheel instead).
+MATURIN_PEP517_ARGS="--profile dev" "$py" -m pip install --quiet --no-deps --force-reinstall ./python
+QUADSIM_BIN=target/debug/quadsim "$py" -m pytest -q python/tests
