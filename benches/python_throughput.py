@@ -1,0 +1,126 @@
+"""Throughput of the Python face, printed as JSON (a benchmark, not a test).
+
+    python benches/python_throughput.py [--quick]
+
+* ``single_env``: one ``QuadsimEnv.step`` (Python, gymnasium's API) against the Rust
+  environment's own step (``_quadsim.Env.step``, the same world, the same action), both per
+  control period; the difference is the Python layer's cost.
+* ``vector_env``: ``QuadsimVectorEnv.step`` at N = 1, 100, 1000 on the model and rapier backends:
+  environment steps/s and physics steps/s (one control period of the world is
+  physics_rate/control_rate physics steps).
+* ``crazyflow``: the same figures for crazyflow (JAX, CPU) when it is installed, in the same run.
+
+Measure a release build (``pip install ./python``); a test build (``--profile dev``) is slower.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import time
+
+import numpy as np
+
+import quadsim
+from quadsim import _quadsim
+from quadsim.gym import QuadsimEnv, QuadsimVectorEnv
+
+
+def best_of(repeat, f):
+    times = []
+    for _ in range(repeat):
+        times.append(f())
+    return min(times)
+
+
+def per_call(f, calls):
+    start = time.perf_counter()
+    for _ in range(calls):
+        f()
+    return (time.perf_counter() - start) / calls
+
+
+def single_env(world, calls, repeat):
+    env = QuadsimEnv(world, backend="model", initial_spread_m=0.0)
+    env.reset(seed=0)
+    action = np.zeros(env.action_space.shape)
+    steps = [0]
+
+    def python_step():
+        steps[0] += 1
+        _, _, terminated, truncated, _ = env.step(action)
+        if terminated or truncated:
+            env.reset()
+
+    raw = env._env
+
+    def rust_step():
+        r = raw.step(action)
+        if r[2] or r[3]:
+            raw.reset(None)
+
+    python_s = best_of(repeat, lambda: per_call(python_step, calls))
+    rust_s = best_of(repeat, lambda: per_call(rust_step, calls))
+    return {
+        "world": world,
+        "python_step_us": python_s * 1e6,
+        "rust_env_step_us": rust_s * 1e6,
+        "python_overhead_us": (python_s - rust_s) * 1e6,
+    }
+
+
+def vector_env(world, backend, n, calls, repeat):
+    s = quadsim.Scenario.load(quadsim.world_path(world))
+    physics_per_step = round(s.physics_rate_hz / s.control_rate_hz)
+    env = QuadsimVectorEnv(world, num_envs=n, backend=backend)
+    env.reset(seed=0)
+    actions = np.zeros(env.action_space.shape)
+    seconds = best_of(repeat, lambda: per_call(lambda: env.step(actions), calls))
+    return {
+        "world": world,
+        "backend": backend,
+        "num_envs": n,
+        "env_steps_per_s": n / seconds,
+        "physics_steps_per_s": n * physics_per_step / seconds,
+        "us_per_world_step": seconds / (n * physics_per_step) * 1e6,
+    }
+
+
+def crazyflow(n, calls, repeat):
+    try:
+        import crazyflow  # noqa: F401
+        from crazyflow.sim import Sim
+    except ImportError:
+        return None
+    sim = Sim(n_worlds=n, device="cpu")
+    sim.reset()
+    sim.step(1)
+    seconds = best_of(repeat, lambda: per_call(lambda: sim.step(1), calls))
+    return {"num_envs": n, "us_per_world_step": seconds / n * 1e6}
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--quick", action="store_true", help="fewer calls (a smoke run)")
+    args = parser.parse_args()
+    scale = 10 if args.quick else 1
+    out = {
+        "cores": os.cpu_count(),
+        "single_env": single_env("hover", 20000 // scale, 5),
+        "vector_env": [],
+        "crazyflow": [],
+    }
+    for backend in ("model", "rapier"):
+        for n in (1, 100, 1000):
+            calls = max(5, (20000 // n) // scale)
+            out["vector_env"].append(vector_env("hover", backend, n, calls, 3))
+    for n in (1, 100, 1000):
+        c = crazyflow(n, max(5, (2000 // n) // scale), 3)
+        if c is not None:
+            out["crazyflow"].append(c)
+    print(json.dumps(out, indent=2))
+
+
+if __name__ == "__main__":
+    main()
