@@ -188,9 +188,26 @@ fn the_command_is_the_papers_law_over_several_updates() {
             (got_torque - torque).norm() < 1e-6 * torque.norm().max(1.0),
             "update {k}: torque {got_torque:?} vs {torque:?}"
         );
-        // The reported error and funnel are those of the law.
+        // The reported error, funnel and ż = γ(ė + ζ) are those of the law.
         let e = state(k).position_world - r.position_world;
         assert_eq!(telemetry3(&t, key::POSITION_ERROR_M), e);
+        let e_dot = state(k).velocity_world - r.velocity_world;
+        let z_dot = telemetry3(&t, key::FUNNEL_VARIABLE_RATE);
+        let bound = telemetry3(&t, key::FUNNEL_BOUND_M);
+        for i in 0..3 {
+            let funnel = quadsim_control::FunnelBoundary::new(
+                'x',
+                p.phi0_m[i],
+                p.phi_inf_m[i],
+                p.appointed_time_s[i],
+                p.epsilon[i],
+            )
+            .unwrap();
+            let tk = k as f64 * DT_S;
+            assert_eq!(bound[i], funnel.value(tk));
+            let fv = funnel_variable(e[i], funnel.value(tk), funnel.derivative(tk), p.clamp_delta);
+            assert!((z_dot[i] - fv.gamma * (e_dot[i] + fv.zeta)).abs() < 1e-12);
+        }
         assert_eq!(t.get(key::FUNNEL_VIOLATION_STEPS), Some(0.0));
     }
 }

@@ -191,4 +191,20 @@ mod tests {
             .to_string();
         assert!(e.contains("funnel y") && e.contains("5.5"), "{e}");
     }
+
+    #[test]
+    fn the_parameters_read_back_and_the_start_must_be_strictly_inside() {
+        let f = FunnelBoundary::new('y', 6.0, 0.5, 2.0, 0.4).unwrap();
+        assert_eq!(
+            (f.phi0_m(), f.phi_inf_m(), f.appointed_time_s(), f.epsilon()),
+            (6.0, 0.5, 2.0, 0.4)
+        );
+        assert_eq!(f.value(0.0), 6.0);
+        assert_eq!(f.value(2.0), 0.5);
+        assert!(f.check_initial_error('y', 5.999).is_ok());
+        assert!(
+            f.check_initial_error('y', -6.0).is_err(),
+            "on the boundary is outside"
+        );
+    }
 }
