@@ -89,15 +89,31 @@ def vector_env(world, backend, n, calls, repeat):
 
 def crazyflow(n, calls, repeat):
     try:
-        import crazyflow  # noqa: F401
+        import crazyflow
         from crazyflow.sim import Sim
     except ImportError:
         return None
+    import jax
+
     sim = Sim(n_worlds=n, device="cpu")
     sim.reset()
-    sim.step(1)
-    seconds = best_of(repeat, lambda: per_call(lambda: sim.step(1), calls))
-    return {"num_envs": n, "us_per_world_step": seconds / n * 1e6}
+    sim.step(1)  # compiles
+    jax.block_until_ready(sim.data)
+
+    def timed():
+        start = time.perf_counter()
+        for _ in range(calls):
+            sim.step(1)
+        jax.block_until_ready(sim.data)
+        return (time.perf_counter() - start) / calls
+
+    seconds = best_of(repeat, timed)
+    return {
+        "version": crazyflow.__version__ if hasattr(crazyflow, "__version__") else "0.4.0",
+        "num_envs": n,
+        "physics_steps_per_s": n / seconds,
+        "us_per_world_step": seconds / n * 1e6,
+    }
 
 
 def main():
