@@ -34,22 +34,17 @@ fn options(
     })
 }
 
-fn empty_result() -> StepResult {
-    StepResult {
-        reward: 0.0,
-        terminated: false,
-        truncated: false,
-        cost: 0.0,
-        funnel_margin_m: [f64::INFINITY; 3],
-        outcome: None,
-    }
-}
-
 /// One world as an environment.
 #[pyclass(name = "Env", module = "quadsim._quadsim")]
 pub struct PyEnv {
     env: Mutex<Env>,
     obs: Mutex<Vec<f64>>,
+}
+
+impl PyEnv {
+    fn env(&self) -> std::sync::MutexGuard<'_, Env> {
+        self.env.lock().unwrap_or_else(|p| p.into_inner())
+    }
 }
 
 #[pymethods]
@@ -89,7 +84,7 @@ impl PyEnv {
         py: Python<'py>,
         seed: Option<u64>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let mut env = self.env.lock().unwrap_or_else(|p| p.into_inner());
+        let mut env = self.env();
         let mut obs = self.obs.lock().unwrap_or_else(|p| p.into_inner());
         env.reset(seed, &mut obs)
             .map_err(|e| errors::env_error(py, e))?;
@@ -112,7 +107,7 @@ impl PyEnv {
         (f64, f64, f64),
         Option<&'static str>,
     )> {
-        let mut env = self.env.lock().unwrap_or_else(|p| p.into_inner());
+        let mut env = self.env();
         let mut obs = self.obs.lock().unwrap_or_else(|p| p.into_inner());
         let action = action.as_slice()?;
         let r = env
@@ -133,51 +128,39 @@ impl PyEnv {
     /// Numbers in an observation.
     #[getter]
     fn observation_len(&self) -> usize {
-        self.env
-            .lock()
-            .unwrap_or_else(|p| p.into_inner())
-            .observation_len()
+        self.env().observation_len()
     }
 
     /// Numbers in an action.
     #[getter]
     fn action_len(&self) -> usize {
-        self.env
-            .lock()
-            .unwrap_or_else(|p| p.into_inner())
-            .action_len()
+        self.env().action_len()
     }
 
     /// Range-finder beams in an observation.
     #[getter]
     fn beams(&self) -> usize {
-        let env = self.env.lock().unwrap_or_else(|p| p.into_inner());
+        let env = self.env();
         env.observation_len() - quadsim_gym::ObservationLayout::STATE_LEN
     }
 
     /// The range finder's longest range, m.
     #[getter]
     fn max_range_m(&self) -> Option<f64> {
-        self.env
-            .lock()
-            .unwrap_or_else(|p| p.into_inner())
-            .max_range_m()
+        self.env().max_range_m()
     }
 
     /// Control periods in a whole episode.
     #[getter]
     fn max_episode_steps(&self) -> u64 {
-        self.env
-            .lock()
-            .unwrap_or_else(|p| p.into_inner())
-            .max_episode_steps()
+        self.env().max_episode_steps()
     }
 
     /// The vehicle's and reference's positions now (world frame, m), and the obstacles' as
     /// `(x, y, radius)` circles seen from above, for drawing.
     #[allow(clippy::type_complexity)]
     fn scene(&self) -> ([f64; 3], [f64; 3], Vec<(f64, f64, f64)>) {
-        let env = self.env.lock().unwrap_or_else(|p| p.into_inner());
+        let env = self.env();
         let sim = env.simulation();
         let p = sim.state().position_world;
         let r = sim.reference().position_world;
@@ -259,7 +242,7 @@ impl PyVecEnv {
             inner: Mutex::new(VecState {
                 envs: VecEnv::new(envs),
                 obs: vec![0.0; num_envs * obs_len],
-                results: vec![empty_result(); num_envs],
+                results: vec![StepResult::after_reset(); num_envs],
                 obs_len,
                 act_len,
             }),

@@ -49,18 +49,23 @@ impl PyController {
     }
 }
 
-fn vector<'py>(py: Python<'py>, v: &nalgebra::Vector3<f64>) -> Bound<'py, PyArray1<f64>> {
+pub(crate) fn vector<'py>(
+    py: Python<'py>,
+    v: &nalgebra::Vector3<f64>,
+) -> Bound<'py, PyArray1<f64>> {
     PyArray1::from_slice(py, v.as_slice())
 }
 
-/// The observation a Python controller's `update` receives: a dict of floats and numpy arrays.
-fn observation<'py>(py: Python<'py>, input: &ControlInput<'_>) -> PyResult<Bound<'py, PyDict>> {
-    let m = input.measurement;
-    let s = &m.state;
-    let r = input.reference;
+/// A state and its reference as a dict: `time_s`, `position_world`, `velocity_world`,
+/// `attitude_quat` (w, x, y, z), `rates_body` and `reference_position`.
+pub(crate) fn state_dict<'py>(
+    py: Python<'py>,
+    time_s: f64,
+    s: &quadsim_core::VehicleState,
+    reference: &quadsim_core::FlatOutput,
+) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    d.set_item("time_s", m.time_s)?;
-    d.set_item("dt_s", input.dt_s)?;
+    d.set_item("time_s", time_s)?;
     d.set_item("position_world", vector(py, &s.position_world))?;
     d.set_item("velocity_world", vector(py, &s.velocity_world))?;
     let q = s.attitude;
@@ -69,7 +74,16 @@ fn observation<'py>(py: Python<'py>, input: &ControlInput<'_>) -> PyResult<Bound
         PyArray1::from_slice(py, &[q.w, q.i, q.j, q.k]),
     )?;
     d.set_item("rates_body", vector(py, &s.rates_body))?;
-    d.set_item("reference_position", vector(py, &r.position_world))?;
+    d.set_item("reference_position", vector(py, &reference.position_world))?;
+    Ok(d)
+}
+
+/// The observation a Python controller's `update` receives: a dict of floats and numpy arrays.
+fn observation<'py>(py: Python<'py>, input: &ControlInput<'_>) -> PyResult<Bound<'py, PyDict>> {
+    let m = input.measurement;
+    let r = input.reference;
+    let d = state_dict(py, m.time_s, &m.state, r)?;
+    d.set_item("dt_s", input.dt_s)?;
     d.set_item("reference_velocity", vector(py, &r.velocity_world))?;
     d.set_item("reference_acceleration", vector(py, &r.acceleration_world))?;
     d.set_item("reference_yaw_rad", r.yaw_rad)?;

@@ -2,7 +2,6 @@
 
 use std::sync::{Arc, Mutex};
 
-use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use quadsim_core::Command;
@@ -61,10 +60,6 @@ fn build(
         .map_err(|e| errors::world_error(py, &e))?;
     raise_kept(error)?;
     Ok(sim)
-}
-
-fn vector<'py>(py: Python<'py>, v: &nalgebra::Vector3<f64>) -> Bound<'py, PyArray1<f64>> {
-    PyArray1::from_slice(py, v.as_slice())
 }
 
 impl PySimulation {
@@ -154,22 +149,7 @@ impl PySimulation {
     #[getter]
     fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let run = self.lock();
-        let s = run.sim.state();
-        let d = PyDict::new(py);
-        d.set_item("time_s", run.sim.time_s())?;
-        d.set_item("position_world", vector(py, &s.position_world))?;
-        d.set_item("velocity_world", vector(py, &s.velocity_world))?;
-        let q = s.attitude;
-        d.set_item(
-            "attitude_quat",
-            PyArray1::from_slice(py, &[q.w, q.i, q.j, q.k]),
-        )?;
-        d.set_item("rates_body", vector(py, &s.rates_body))?;
-        d.set_item(
-            "reference_position",
-            vector(py, &run.sim.reference().position_world),
-        )?;
-        Ok(d)
+        py_controller::state_dict(py, run.sim.time_s(), run.sim.state(), run.sim.reference())
     }
 
     /// How the run ended (a dict with `type` and details), or `None` while it goes on.

@@ -59,6 +59,18 @@ fn reference(k: usize) -> FlatOutput {
     }
 }
 
+/// The funnel of axis `i` of `p`.
+fn boundary(p: &FunnelParams, i: usize) -> quadsim_control::FunnelBoundary {
+    quadsim_control::FunnelBoundary::new(
+        ['x', 'y', 'z'][i],
+        p.phi0_m[i],
+        p.phi_inf_m[i],
+        p.appointed_time_s[i],
+        p.epsilon[i],
+    )
+    .unwrap()
+}
+
 /// The law's own differentiators, fed the independently computed signals.
 struct Derivatives {
     alpha1: DirtyDerivative,
@@ -80,14 +92,7 @@ fn expected(
     let e = s.position_world - r.position_world;
     let mut alpha1 = Vector3::zeros();
     for i in 0..3 {
-        let funnel = quadsim_control::FunnelBoundary::new(
-            'x',
-            p.phi0_m[i],
-            p.phi_inf_m[i],
-            p.appointed_time_s[i],
-            p.epsilon[i],
-        )
-        .unwrap();
+        let funnel = boundary(p, i);
         let (b, b_dot) = (funnel.value(t), funnel.derivative(t));
         let fv = funnel_variable(e[i], b, b_dot, p.clamp_delta);
         // (23): α₁ = −k₁ γ⁻¹ z + ṙ − ζ, with z = e/√(B² − e²), γ = B²/(B² − e²)^{3/2}, ζ = −e Ḃ/B.
@@ -195,14 +200,7 @@ fn the_command_is_the_papers_law_over_several_updates() {
         let z_dot = telemetry3(&t, key::FUNNEL_VARIABLE_RATE);
         let bound = telemetry3(&t, key::FUNNEL_BOUND_M);
         for i in 0..3 {
-            let funnel = quadsim_control::FunnelBoundary::new(
-                'x',
-                p.phi0_m[i],
-                p.phi_inf_m[i],
-                p.appointed_time_s[i],
-                p.epsilon[i],
-            )
-            .unwrap();
+            let funnel = boundary(&p, i);
             let tk = k as f64 * DT_S;
             assert_eq!(bound[i], funnel.value(tk));
             let fv = funnel_variable(e[i], funnel.value(tk), funnel.derivative(tk), p.clamp_delta);

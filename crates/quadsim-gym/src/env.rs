@@ -57,6 +57,21 @@ pub struct StepResult {
     pub outcome: Option<Outcome>,
 }
 
+impl StepResult {
+    /// What the step that resets an environment reports (gymnasium's autoreset): reward 0, no
+    /// end, no cost, no margin known.
+    pub fn after_reset() -> Self {
+        Self {
+            reward: 0.0,
+            terminated: false,
+            truncated: false,
+            cost: 0.0,
+            funnel_margin_m: [f64::INFINITY; 3],
+            outcome: None,
+        }
+    }
+}
+
 /// One world as an environment: [`Env::reset`] starts an episode, [`Env::step`] flies one
 /// control period with an action.
 pub struct Env {

@@ -85,14 +85,7 @@ impl VecEnv {
                 if *needs_reset {
                     env.reset(None, row)?;
                     *needs_reset = false;
-                    *result = StepResult {
-                        reward: 0.0,
-                        terminated: false,
-                        truncated: false,
-                        cost: 0.0,
-                        funnel_margin_m: [f64::INFINITY; 3],
-                        outcome: None,
-                    };
+                    *result = StepResult::after_reset();
                     return Ok(());
                 }
                 *result = env.step(action, row)?;

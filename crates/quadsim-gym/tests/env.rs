@@ -84,17 +84,7 @@ fn a_vector_of_n_equals_n_single_environments_bit_for_bit_through_autoreset() {
         env.reset(Some(100 + i as u64), &mut single_obs[i]).unwrap();
         assert_eq!(&obs[i * obs_len..(i + 1) * obs_len], &single_obs[i][..]);
     }
-    let mut results = vec![
-        StepResult {
-            reward: 0.0,
-            terminated: false,
-            truncated: false,
-            cost: 0.0,
-            funnel_margin_m: [0.0; 3],
-            outcome: None,
-        };
-        n
-    ];
+    let mut results = vec![StepResult::after_reset(); n];
     let mut ended = vec![false; n];
     let mut resets = 0;
     for k in 0..120 {
@@ -133,14 +123,7 @@ fn a_zero_residual_flies_the_worlds_controller_exactly() {
     let mut env = Env::new(Arc::clone(&s), options).unwrap();
     let mut obs = vec![0.0; env.observation_len()];
     env.reset(Some(0), &mut obs).unwrap();
-    let mut last = StepResult {
-        reward: 0.0,
-        terminated: false,
-        truncated: false,
-        cost: 0.0,
-        funnel_margin_m: [0.0; 3],
-        outcome: None,
-    };
+    let mut last = StepResult::after_reset();
     let mut steps = 0;
     while !(last.terminated || last.truncated) {
         last = env.step(&[0.0; 4], &mut obs).unwrap();
