@@ -231,16 +231,12 @@ impl PyVecEnv {
         )?;
         let s = Arc::clone(&scenario.inner);
         let envs = py
-            .detach(|| {
-                (0..num_envs)
-                    .map(|_| Env::new(Arc::clone(&s), options))
-                    .collect::<Result<Vec<_>, _>>()
-            })
+            .detach(|| VecEnv::new(s, options, num_envs))
             .map_err(|e| errors::env_error(py, e))?;
-        let (obs_len, act_len) = (envs[0].observation_len(), envs[0].action_len());
+        let (obs_len, act_len) = (envs.observation_len(), envs.action_len());
         Ok(Self {
             inner: Mutex::new(VecState {
-                envs: VecEnv::new(envs),
+                envs,
                 obs: vec![0.0; num_envs * obs_len],
                 results: vec![StepResult::after_reset(); num_envs],
                 obs_len,

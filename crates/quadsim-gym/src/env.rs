@@ -72,33 +72,22 @@ impl StepResult {
     }
 }
 
-/// One world as an environment: [`Env::reset`] starts an episode, [`Env::step`] flies one
-/// control period with an action.
-pub struct Env {
+/// Everything of an environment but its simulation: the world, the action map, the
+/// observation layout, the funnel, the action slot its controller reads, the draws.
+pub(crate) struct EnvCore {
     scenario: Arc<Scenario>,
     options: EnvOptions,
     map: ActionMap,
     layout: ObservationLayout,
     funnels: Option<[FunnelBoundary; 3]>,
     slot: ActionSlot,
-    sim: Simulation,
     rng: SplitMix64,
     control_divider: u64,
     ended: Option<Outcome>,
 }
 
-impl std::fmt::Debug for Env {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Env")
-            .field("world", &self.scenario.name())
-            .field("action", &self.options.action)
-            .finish()
-    }
-}
-
-impl Env {
-    /// An environment of `scenario`, reset with seed 0.
-    pub fn new(scenario: Arc<Scenario>, options: EnvOptions) -> Result<Self, EnvError> {
+impl EnvCore {
+    pub(crate) fn new(scenario: Arc<Scenario>, options: EnvOptions) -> Result<Self, EnvError> {
         if !(options.initial_spread_m.is_finite() && options.initial_spread_m >= 0.0) {
             return Err(EnvError::Option {
                 option: "initial_spread_m",
@@ -123,78 +112,64 @@ impl Env {
                 .map_or(0, |r| r.directions_body.len()),
         };
         let slot: ActionSlot = Arc::new(Mutex::new(vec![0.0; map.len()]));
-        let mut rng = SplitMix64::stream(0, 0);
-        let sim = Self::episode(&scenario, &options, &map, &slot, &mut rng)?;
-        let control_divider = sim.config().control_divider()?;
         Ok(Self {
             funnels: scenario.funnels(),
+            control_divider: scenario.config().control_divider()?,
             scenario,
             options,
             map,
             layout,
             slot,
-            sim,
-            rng,
-            control_divider,
+            rng: SplitMix64::stream(0, 0),
             ended: None,
         })
     }
 
-    /// A new run of the world from its initial state moved by the next draw of `rng`.
-    fn episode(
-        scenario: &Scenario,
-        options: &EnvOptions,
-        map: &ActionMap,
-        slot: &ActionSlot,
-        rng: &mut SplitMix64,
+    /// A new episode's run (built to share a rapier world with `shared`): the draws start
+    /// afresh from `seed` when given, and the initial position moves by the next draw.
+    pub(crate) fn episode(
+        &mut self,
+        seed: Option<u64>,
+        shared: bool,
     ) -> Result<Simulation, EnvError> {
-        let spread = options.initial_spread_m;
+        if let Some(seed) = seed {
+            self.rng = SplitMix64::stream(seed, 0);
+        }
+        let spread = self.options.initial_spread_m;
         let offset = Vector3::new(
-            rng.uniform(-spread, spread),
-            rng.uniform(-spread, spread),
-            rng.uniform(-spread, spread),
+            self.rng.uniform(-spread, spread),
+            self.rng.uniform(-spread, spread),
+            self.rng.uniform(-spread, spread),
         );
+        let scenario = &self.scenario;
         let mut initial = scenario.config().initial_state;
         initial.position_world += offset;
-        slot.lock()
+        self.slot
+            .lock()
             .unwrap_or_else(|e| e.into_inner())
             .iter_mut()
             .for_each(|a| *a = 0.0);
         let controller = GymController {
-            map: map.clone(),
-            slot: Arc::clone(slot),
-            inner: (map.kind() == ActionKind::Residual).then(|| scenario.controller()),
+            map: self.map.clone(),
+            slot: Arc::clone(&self.slot),
+            inner: (self.map.kind() == ActionKind::Residual).then(|| scenario.controller()),
         };
         let mut builder = scenario
             .builder()
             .initial_state(initial)
             .controller(controller);
-        if let Some(backend) = options.backend {
+        if let Some(backend) = self.options.backend {
             builder = builder.backend(backend);
         }
+        if shared {
+            builder = builder.shared();
+        }
+        self.ended = None;
         Ok(scenario.located(builder.build())?)
     }
 
-    /// Starts an episode and writes its first observation into `obs`. With a seed, the draws of
-    /// the initial position start afresh from it; without, they continue.
-    pub fn reset(&mut self, seed: Option<u64>, obs: &mut [f64]) -> Result<(), EnvError> {
-        if let Some(seed) = seed {
-            self.rng = SplitMix64::stream(seed, 0);
-        }
-        self.sim = Self::episode(
-            &self.scenario,
-            &self.options,
-            &self.map,
-            &self.slot,
-            &mut self.rng,
-        )?;
-        self.ended = None;
-        self.observe(obs);
-        Ok(())
-    }
-
-    /// Flies one control period with `action` and writes the observation at its end into `obs`.
-    pub fn step(&mut self, action: &[f64], obs: &mut [f64]) -> Result<StepResult, EnvError> {
+    /// Hands `action` to the controller for the next control period.
+    pub(crate) fn set_action(&self, action: &[f64]) -> Result<(), EnvError> {
         if let Some(outcome) = &self.ended {
             return Err(EnvError::Ended(outcome.kind().to_string()));
         }
@@ -203,16 +178,27 @@ impl Env {
             .lock()
             .unwrap_or_else(|e| e.into_inner())
             .copy_from_slice(action);
-        let mut outcome = None;
-        for _ in 0..self.control_divider {
-            if let StepStatus::Finished(o) = self.sim.step() {
-                outcome = Some(o);
-                break;
-            }
-        }
-        self.observe(obs);
-        let state = self.sim.state();
-        let reference = self.sim.reference();
+        Ok(())
+    }
+
+    /// The observation of `sim` into `obs`.
+    pub(crate) fn observe(&self, sim: &Simulation, obs: &mut [f64]) {
+        self.layout
+            .fill(sim.state(), sim.reference(), sim.ranges_m().as_slice(), obs);
+    }
+
+    /// What a control period with `action` that ended with `outcome` (if the run ended) did;
+    /// the observation at its end into `obs`.
+    pub(crate) fn result(
+        &mut self,
+        sim: &Simulation,
+        action: &[f64],
+        outcome: Option<Outcome>,
+        obs: &mut [f64],
+    ) -> StepResult {
+        self.observe(sim, obs);
+        let state = sim.state();
+        let reference = sim.reference();
         let e_p = state.position_world - reference.position_world;
         let e_v = state.velocity_world - reference.velocity_world;
         let (terminated, truncated) = match &outcome {
@@ -227,7 +213,7 @@ impl Env {
         let mut funnel_margin_m = [f64::INFINITY; 3];
         let mut cost = 0.0;
         if let Some(funnels) = &self.funnels {
-            let t = self.sim.time_s();
+            let t = sim.time_s();
             for i in 0..3 {
                 let b = funnels[i].value(t);
                 funnel_margin_m[i] = b - e_p[i].abs();
@@ -237,38 +223,87 @@ impl Env {
             }
         }
         self.ended = outcome.clone();
-        Ok(StepResult {
+        StepResult {
             reward,
             terminated,
             truncated,
             cost,
             funnel_margin_m,
             outcome,
-        })
+        }
     }
 
-    fn observe(&self, obs: &mut [f64]) {
-        self.layout.fill(
-            self.sim.state(),
-            self.sim.reference(),
-            self.sim.ranges_m().as_slice(),
-            obs,
-        );
+    pub(crate) fn control_divider(&self) -> u64 {
+        self.control_divider
+    }
+
+    pub(crate) fn observation_len(&self) -> usize {
+        self.layout.len()
+    }
+
+    pub(crate) fn action_len(&self) -> usize {
+        self.map.len()
+    }
+}
+
+/// One world as an environment: [`Env::reset`] starts an episode, [`Env::step`] flies one
+/// control period with an action.
+pub struct Env {
+    core: EnvCore,
+    sim: Simulation,
+}
+
+impl std::fmt::Debug for Env {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Env")
+            .field("world", &self.core.scenario.name())
+            .field("action", &self.core.options.action)
+            .finish()
+    }
+}
+
+impl Env {
+    /// An environment of `scenario`, reset with seed 0.
+    pub fn new(scenario: Arc<Scenario>, options: EnvOptions) -> Result<Self, EnvError> {
+        let mut core = EnvCore::new(scenario, options)?;
+        let sim = core.episode(Some(0), false)?;
+        Ok(Self { core, sim })
+    }
+
+    /// Starts an episode and writes its first observation into `obs`. With a seed, the draws of
+    /// the initial position start afresh from it; without, they continue.
+    pub fn reset(&mut self, seed: Option<u64>, obs: &mut [f64]) -> Result<(), EnvError> {
+        self.sim = self.core.episode(seed, false)?;
+        self.core.observe(&self.sim, obs);
+        Ok(())
+    }
+
+    /// Flies one control period with `action` and writes the observation at its end into `obs`.
+    pub fn step(&mut self, action: &[f64], obs: &mut [f64]) -> Result<StepResult, EnvError> {
+        self.core.set_action(action)?;
+        let mut outcome = None;
+        for _ in 0..self.core.control_divider {
+            if let StepStatus::Finished(o) = self.sim.step() {
+                outcome = Some(o);
+                break;
+            }
+        }
+        Ok(self.core.result(&self.sim, action, outcome, obs))
     }
 
     /// Numbers in an observation.
     pub fn observation_len(&self) -> usize {
-        self.layout.len()
+        self.core.observation_len()
     }
 
     /// Numbers in an action.
     pub fn action_len(&self) -> usize {
-        self.map.len()
+        self.core.action_len()
     }
 
     /// The action map (the vehicle's ranges).
     pub fn action_map(&self) -> &ActionMap {
-        &self.map
+        &self.core.map
     }
 
     /// The simulation of the current episode.
@@ -278,17 +313,18 @@ impl Env {
 
     /// The world.
     pub fn scenario(&self) -> &Scenario {
-        &self.scenario
+        &self.core.scenario
     }
 
     /// How the episode ended, once it has.
     pub fn ended(&self) -> Option<&Outcome> {
-        self.ended.as_ref()
+        self.core.ended.as_ref()
     }
 
     /// The range finder's longest range, m (`None` without one).
     pub fn max_range_m(&self) -> Option<f64> {
-        self.scenario
+        self.core
+            .scenario
             .config()
             .environment
             .range_finder
@@ -298,9 +334,10 @@ impl Env {
 
     /// Control periods in a whole episode.
     pub fn max_episode_steps(&self) -> u64 {
-        self.scenario
+        self.core
+            .scenario
             .config()
             .total_steps()
-            .div_ceil(self.control_divider)
+            .div_ceil(self.core.control_divider)
     }
 }

@@ -1,66 +1,163 @@
 //! [`VecEnv`]: many environments stepped together, in parallel.
 
+use std::sync::Arc;
+
+use quadsim_sim::{BackendKind, Fleet};
+use quadsim_world::Scenario;
 use rayon::prelude::*;
 
-use crate::{Env, EnvError, StepResult};
+use crate::env::EnvCore;
+use crate::{Env, EnvError, EnvOptions, StepResult};
 
 /// `N` environments of one world stepped in one call, across the machine's cores (rayon), with
 /// gymnasium 1.x's "next-step" autoreset: the step after an episode ends resets that
 /// environment (ignoring its action) and reports the reset observation with reward 0 and no end.
 ///
+/// On the model backend each environment is a [`Env`] of its own; on rapier the environments are
+/// split into one batch per worker thread, each batch one shared rapier world (a [`Fleet`]:
+/// rapier's fixed cost per step paid once per batch), each vehicle flying bit for bit as alone.
+///
 /// Environment `i` of a vector reset with `seed` is seeded `seed + i`: it flies bit for bit as a
 /// single [`Env`] reset with that seed.
-#[derive(Debug)]
 pub struct VecEnv {
-    envs: Vec<Env>,
+    engine: Engine,
     needs_reset: Vec<bool>,
+    obs_len: usize,
+    act_len: usize,
+}
+
+enum Engine {
+    Separate(Vec<Env>),
+    Shared(Vec<Batch>),
+}
+
+/// Environments sharing one rapier world.
+struct Batch {
+    cores: Vec<EnvCore>,
+    fleet: Option<Fleet>,
+}
+
+impl std::fmt::Debug for VecEnv {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("VecEnv")
+            .field("num_envs", &self.needs_reset.len())
+            .field(
+                "shared_worlds",
+                &match &self.engine {
+                    Engine::Separate(_) => 0,
+                    Engine::Shared(b) => b.len(),
+                },
+            )
+            .finish()
+    }
 }
 
 impl VecEnv {
-    /// The vector of `envs` (at least one, all of one world).
-    pub fn new(envs: Vec<Env>) -> Self {
-        let n = envs.len();
-        Self {
-            envs,
-            needs_reset: vec![false; n],
+    /// `num_envs` environments of `scenario` (at least one), reset with seeds `0..num_envs`.
+    pub fn new(
+        scenario: Arc<Scenario>,
+        options: EnvOptions,
+        num_envs: usize,
+    ) -> Result<Self, EnvError> {
+        let num_envs = num_envs.max(1);
+        let mut config = scenario.config().clone();
+        if let Some(b) = options.backend {
+            config.backend = b;
         }
+        let shared = config.backend == BackendKind::Rapier && config.check_shareable().is_ok();
+        let engine = if shared {
+            let batches = rayon::current_num_threads().clamp(1, num_envs);
+            let per = num_envs.div_ceil(batches);
+            let cores = (0..num_envs)
+                .map(|_| EnvCore::new(Arc::clone(&scenario), options))
+                .collect::<Result<Vec<_>, _>>()?;
+            let mut batches_out = Vec::new();
+            let mut cores = cores.into_iter().peekable();
+            while cores.peek().is_some() {
+                batches_out.push(Batch {
+                    cores: cores.by_ref().take(per).collect(),
+                    fleet: None,
+                });
+            }
+            Engine::Shared(batches_out)
+        } else {
+            Engine::Separate(
+                (0..num_envs)
+                    .into_par_iter()
+                    .map(|_| Env::new(Arc::clone(&scenario), options))
+                    .collect::<Result<Vec<_>, _>>()?,
+            )
+        };
+        let probe = EnvCore::new(scenario, options)?;
+        let mut v = Self {
+            engine,
+            needs_reset: vec![false; num_envs],
+            obs_len: probe.observation_len(),
+            act_len: probe.action_len(),
+        };
+        let mut obs = vec![0.0; num_envs * v.obs_len];
+        v.reset(Some(0), &mut obs)?;
+        Ok(v)
     }
 
     /// Environments in the vector.
     pub fn len(&self) -> usize {
-        self.envs.len()
+        self.needs_reset.len()
     }
 
-    /// Whether the vector is empty.
+    /// Whether the vector is empty (never).
     pub fn is_empty(&self) -> bool {
-        self.envs.is_empty()
+        self.needs_reset.is_empty()
     }
 
-    /// The environments.
-    pub fn envs(&self) -> &[Env] {
-        &self.envs
+    /// Numbers in an observation.
+    pub fn observation_len(&self) -> usize {
+        self.obs_len
+    }
+
+    /// Numbers in an action.
+    pub fn action_len(&self) -> usize {
+        self.act_len
+    }
+
+    /// Whether the environments share rapier worlds (one per batch).
+    pub fn shares_worlds(&self) -> bool {
+        matches!(self.engine, Engine::Shared(_))
     }
 
     /// Resets every environment (`seed + i` for environment `i`, or continuing each one's
     /// draws) and writes the observations, one row per environment, into `obs`.
     pub fn reset(&mut self, seed: Option<u64>, obs: &mut [f64]) -> Result<(), EnvError> {
-        let seeds: Option<Vec<u64>> = seed.map(|s| {
-            (0..self.envs.len() as u64)
-                .map(|i| s.wrapping_add(i))
-                .collect()
-        });
+        let seeds: Option<Vec<u64>> =
+            seed.map(|s| (0..self.len() as u64).map(|i| s.wrapping_add(i)).collect());
         self.reset_each(seeds.as_deref(), obs)
     }
 
     /// Resets every environment, environment `i` with `seeds[i]` (or each continuing its
     /// draws), and writes the observations into `obs`.
     pub fn reset_each(&mut self, seeds: Option<&[u64]>, obs: &mut [f64]) -> Result<(), EnvError> {
-        let len = self.envs[0].observation_len();
-        self.envs
-            .par_iter_mut()
-            .zip(obs.par_chunks_mut(len))
-            .enumerate()
-            .try_for_each(|(i, (env, row))| env.reset(seeds.map(|s| s[i]), row))?;
+        let len = self.obs_len;
+        match &mut self.engine {
+            Engine::Separate(envs) => envs
+                .par_iter_mut()
+                .zip(obs.par_chunks_mut(len))
+                .enumerate()
+                .try_for_each(|(i, (env, row))| env.reset(seeds.map(|s| s[i]), row))?,
+            Engine::Shared(batches) => {
+                let mut start = 0;
+                let mut jobs = Vec::new();
+                let mut rest = &mut obs[..];
+                for batch in batches.iter_mut() {
+                    let n = batch.cores.len();
+                    let (rows, tail) = rest.split_at_mut(n * len);
+                    rest = tail;
+                    jobs.push((batch, rows, start));
+                    start += n;
+                }
+                jobs.into_par_iter()
+                    .try_for_each(|(batch, rows, start)| batch.reset(seeds, start, rows, len))?;
+            }
+        }
         self.needs_reset.iter_mut().for_each(|r| *r = false);
         Ok(())
     }
@@ -73,24 +170,111 @@ impl VecEnv {
         obs: &mut [f64],
         results: &mut [StepResult],
     ) -> Result<(), EnvError> {
-        let obs_len = self.envs[0].observation_len();
-        let act_len = self.envs[0].action_len();
-        self.envs
-            .par_iter_mut()
-            .zip(self.needs_reset.par_iter_mut())
-            .zip(obs.par_chunks_mut(obs_len))
-            .zip(actions.par_chunks(act_len))
-            .zip(results.par_iter_mut())
-            .try_for_each(|((((env, needs_reset), row), action), result)| {
-                if *needs_reset {
-                    env.reset(None, row)?;
-                    *needs_reset = false;
-                    *result = StepResult::after_reset();
-                    return Ok(());
+        let (obs_len, act_len) = (self.obs_len, self.act_len);
+        match &mut self.engine {
+            Engine::Separate(envs) => envs
+                .par_iter_mut()
+                .zip(self.needs_reset.par_iter_mut())
+                .zip(obs.par_chunks_mut(obs_len))
+                .zip(actions.par_chunks(act_len))
+                .zip(results.par_iter_mut())
+                .try_for_each(|((((env, needs_reset), row), action), result)| {
+                    if *needs_reset {
+                        env.reset(None, row)?;
+                        *needs_reset = false;
+                        *result = StepResult::after_reset();
+                        return Ok(());
+                    }
+                    *result = env.step(action, row)?;
+                    *needs_reset = result.terminated || result.truncated;
+                    Ok(())
+                }),
+            Engine::Shared(batches) => {
+                let mut jobs = Vec::new();
+                let (mut obs, mut actions, mut results, mut resets) = (
+                    &mut obs[..],
+                    actions,
+                    &mut results[..],
+                    &mut self.needs_reset[..],
+                );
+                for batch in batches.iter_mut() {
+                    let n = batch.cores.len();
+                    let (o, o_tail) = obs.split_at_mut(n * obs_len);
+                    let (a, a_tail) = actions.split_at(n * act_len);
+                    let (r, r_tail) = results.split_at_mut(n);
+                    let (z, z_tail) = resets.split_at_mut(n);
+                    (obs, actions, results, resets) = (o_tail, a_tail, r_tail, z_tail);
+                    jobs.push((batch, o, a, r, z));
                 }
-                *result = env.step(action, row)?;
-                *needs_reset = result.terminated || result.truncated;
-                Ok(())
-            })
+                jobs.into_par_iter()
+                    .try_for_each(|(batch, o, a, r, z)| batch.step(a, o, r, z, obs_len, act_len))
+            }
+        }
+    }
+}
+
+impl Batch {
+    fn reset(
+        &mut self,
+        seeds: Option<&[u64]>,
+        start: usize,
+        rows: &mut [f64],
+        len: usize,
+    ) -> Result<(), EnvError> {
+        let sims = self
+            .cores
+            .iter_mut()
+            .enumerate()
+            .map(|(j, core)| core.episode(seeds.map(|s| s[start + j]), true))
+            .collect::<Result<Vec<_>, _>>()?;
+        let fleet = Fleet::new(sims)?;
+        for (j, (core, row)) in self.cores.iter().zip(rows.chunks_mut(len)).enumerate() {
+            core.observe(fleet.run_at(j), row);
+        }
+        self.fleet = Some(fleet);
+        Ok(())
+    }
+
+    fn step(
+        &mut self,
+        actions: &[f64],
+        obs: &mut [f64],
+        results: &mut [StepResult],
+        needs_reset: &mut [bool],
+        obs_len: usize,
+        act_len: usize,
+    ) -> Result<(), EnvError> {
+        let fleet = self
+            .fleet
+            .as_mut()
+            .expect("a vector env is reset when made");
+        for (j, core) in self.cores.iter().enumerate() {
+            if !needs_reset[j] {
+                core.set_action(&actions[j * act_len..(j + 1) * act_len])?;
+            }
+        }
+        let divider = self.cores[0].control_divider();
+        for _ in 0..divider {
+            if !fleet.running() {
+                break;
+            }
+            fleet.step()?;
+        }
+        for (j, core) in self.cores.iter_mut().enumerate() {
+            let row = &mut obs[j * obs_len..(j + 1) * obs_len];
+            if needs_reset[j] {
+                let sim = core.episode(None, true)?;
+                fleet.replace(j, sim)?;
+                core.observe(fleet.run_at(j), row);
+                results[j] = StepResult::after_reset();
+                needs_reset[j] = false;
+            } else {
+                let action = &actions[j * act_len..(j + 1) * act_len];
+                let outcome = fleet.run_at(j).outcome().cloned();
+                results[j] = core.result(fleet.run_at(j), action, outcome, row);
+                needs_reset[j] = results[j].terminated || results[j].truncated;
+            }
+        }
+        Ok(())
     }
 }

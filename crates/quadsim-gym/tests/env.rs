@@ -6,6 +6,7 @@ use std::sync::Arc;
 
 use quadsim_core::NullSink;
 use quadsim_gym::{ActionKind, Env, EnvOptions, StepResult, VecEnv};
+use quadsim_sim::BackendKind;
 use quadsim_world::Scenario;
 
 fn world(name: &str) -> Arc<Scenario> {
@@ -60,20 +61,24 @@ fn the_same_seed_gives_the_same_episode_and_another_seed_another_start() {
 
 #[test]
 fn a_vector_of_n_equals_n_single_environments_bit_for_bit_through_autoreset() {
+    for backend in [BackendKind::Rapier, BackendKind::Model] {
+        vector_equals_singles(backend);
+    }
+}
+
+fn vector_equals_singles(backend: BackendKind) {
     // Short episodes, so that every environment is reset by autoreset within the rollout.
     let s = short("hover.toml", 0.05);
     let options = EnvOptions {
         action: ActionKind::RotorThrusts,
+        backend: Some(backend),
         ..EnvOptions::default()
     };
     let n = 5;
-    let mut vec_env = VecEnv::new(
-        (0..n)
-            .map(|_| Env::new(Arc::clone(&s), options).unwrap())
-            .collect(),
-    );
-    let obs_len = vec_env.envs()[0].observation_len();
-    let act_len = vec_env.envs()[0].action_len();
+    let mut vec_env = VecEnv::new(Arc::clone(&s), options, n).unwrap();
+    assert_eq!(vec_env.shares_worlds(), backend == BackendKind::Rapier);
+    let obs_len = vec_env.observation_len();
+    let act_len = vec_env.action_len();
     let mut obs = vec![0.0; n * obs_len];
     vec_env.reset(Some(100), &mut obs).unwrap();
     let mut singles: Vec<Env> = (0..n)
@@ -103,10 +108,10 @@ fn a_vector_of_n_equals_n_single_environments_bit_for_bit_through_autoreset() {
             } else {
                 let action = &actions[i * act_len..(i + 1) * act_len];
                 let r = singles[i].step(action, &mut single_obs[i]).unwrap();
-                assert_eq!(r, results[i], "env {i} step {k}");
+                assert_eq!(r, results[i], "{backend} env {i} step {k}");
                 ended[i] = r.terminated || r.truncated;
             }
-            assert_eq!(row, &single_obs[i][..], "env {i} step {k}");
+            assert_eq!(row, &single_obs[i][..], "{backend} env {i} step {k}");
         }
     }
     assert!(resets >= n, "every environment was autoreset ({resets})");

@@ -66,7 +66,7 @@ impl Fleet {
         let mut world = PhysicsWorld::new();
         let mut members = Vec::with_capacity(runs.len());
         let mut rate: Option<(f64, f64)> = None;
-        for (i, mut sim) in runs.into_iter().enumerate() {
+        for (i, sim) in runs.into_iter().enumerate() {
             let model = sim.model().clone();
             let this = (sim.config().physics_rate_hz, model.gravity_m_s2);
             match rate {
@@ -86,27 +86,68 @@ impl Fleet {
                 }
                 Some(_) => {}
             }
-            let Some(shared) = sim.shared_body() else {
-                return Err(SimError::NotShareable {
-                    reason: format!("run {i} was not built with SimulationBuilder::shared"),
-                });
-            };
-            let body = world.insert_body(vehicle_body(&model, &shared.state));
-            // The vehicle's colliders, disabled: rapier's broad phase never sees them, but the
-            // body keeps the collider extent a body of its own world has, which rapier's
-            // integration reads; with them, a vehicle flies bit for bit as alone.
-            for mut c in vehicle_colliders(&model) {
-                c.set_enabled(false);
-                world.insert_collider(c, Some(body));
-            }
-            members.push(Member {
-                sim,
-                body,
-                forces: BodyForces::new(&model),
-                running: true,
-            });
+            members.push(Self::member(&mut world, i, sim)?);
         }
         Ok(Self { world, members })
+    }
+
+    /// Run `sim`'s vehicle as a new body of `world`.
+    fn member(world: &mut PhysicsWorld, i: usize, mut sim: Simulation) -> Result<Member, SimError> {
+        let model = sim.model().clone();
+        let Some(shared) = sim.shared_body() else {
+            return Err(SimError::NotShareable {
+                reason: format!("run {i} was not built with SimulationBuilder::shared"),
+            });
+        };
+        let body = world.insert_body(vehicle_body(&model, &shared.state));
+        // The vehicle's colliders, disabled: rapier's broad phase never sees them, but the
+        // body keeps the collider extent a body of its own world has, which rapier's
+        // integration reads; with them, a vehicle flies bit for bit as alone.
+        for mut c in vehicle_colliders(&model) {
+            c.set_enabled(false);
+            world.insert_collider(c, Some(body));
+        }
+        Ok(Member {
+            sim,
+            body,
+            forces: BodyForces::new(&model),
+            running: true,
+        })
+    }
+
+    /// Replaces run `i` by `sim` (built with [`crate::SimulationBuilder::shared`], at the fleet's
+    /// physics rate and gravity): its vehicle leaves the world and the new one enters it, fresh,
+    /// flying bit for bit as alone (a reset of one environment of a batch). Returns the old run.
+    pub fn replace(&mut self, i: usize, sim: Simulation) -> Result<Simulation, SimError> {
+        let first = self.members[0].sim.config().physics_rate_hz;
+        let gravity = self.members[0].sim.model().gravity_m_s2;
+        let this = (sim.config().physics_rate_hz, sim.model().gravity_m_s2);
+        if this != (first, gravity) {
+            return Err(SimError::NotShareable {
+                reason: format!(
+                    "the new run has physics rate {} Hz and gravity {} m/s², the fleet {} Hz and {} \
+                     m/s²; allowed: the same",
+                    this.0, this.1, first, gravity
+                ),
+            });
+        }
+        let member = Self::member(&mut self.world, i, sim)?;
+        let old = std::mem::replace(&mut self.members[i], member);
+        self.world.remove_body(old.body);
+        Ok(old.sim)
+    }
+
+    /// Holds run `i` out of the next steps (`false`; its vehicle leaves the world's work) or lets
+    /// it go on (`true`, unless it has ended).
+    pub fn set_running(&mut self, i: usize, running: bool) {
+        let m = &mut self.members[i];
+        m.running = running && m.sim.outcome().is_none();
+        self.world.bodies[m.body].set_enabled(m.running);
+    }
+
+    /// Run `i`.
+    pub fn run_at(&self, i: usize) -> &Simulation {
+        &self.members[i].sim
     }
 
     /// Vehicles in the fleet.
