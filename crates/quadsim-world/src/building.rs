@@ -94,26 +94,9 @@ pub(crate) fn build_faults(
                 time_s,
                 efficiency,
             } => {
-                if *rotor >= rotor_count {
-                    return Err(invalid(
-                        &at("rotor"),
-                        rotor.to_string(),
-                        &format!("allowed: 0 to {} (the vehicle's rotors)", rotor_count - 1),
-                    ));
-                }
                 time("time_s", *time_s)?;
-                if !(0.0..=1.0).contains(efficiency) {
-                    return Err(invalid(
-                        &at("efficiency"),
-                        efficiency.to_string(),
-                        "allowed: 0 to 1",
-                    ));
-                }
-                faults.rotors.push(quadsim_sim::RotorFault {
-                    rotor: *rotor,
-                    start_s: *time_s,
-                    efficiency: *efficiency,
-                });
+                let fault = rotor_fault(*rotor, *time_s, *efficiency, rotor_count, &at, invalid)?;
+                faults.rotors.push(fault);
             }
             FaultConfig::SensorNoise {
                 position_std_m,
@@ -155,6 +138,36 @@ pub(crate) fn build_faults(
         }
     }
     Ok(faults)
+}
+
+/// A `rotor_failure` fault: a rotor of the vehicle, an efficiency in [0, 1].
+fn rotor_fault(
+    rotor: usize,
+    start_s: f64,
+    efficiency: f64,
+    rotor_count: usize,
+    at: &dyn Fn(&str) -> String,
+    invalid: &Invalid,
+) -> Result<quadsim_sim::RotorFault, WorldError> {
+    if rotor >= rotor_count {
+        return Err(invalid(
+            &at("rotor"),
+            rotor.to_string(),
+            &format!("allowed: 0 to {} (the vehicle's rotors)", rotor_count - 1),
+        ));
+    }
+    if !(0.0..=1.0).contains(&efficiency) {
+        return Err(invalid(
+            &at("efficiency"),
+            efficiency.to_string(),
+            "allowed: 0 to 1",
+        ));
+    }
+    Ok(quadsim_sim::RotorFault {
+        rotor,
+        start_s,
+        efficiency,
+    })
 }
 
 /// A `sensor_noise` fault's standard deviations: each finite and ≥ 0.
