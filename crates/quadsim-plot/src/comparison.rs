@@ -74,14 +74,7 @@ pub fn write_comparison_figures(
     dir: &Path,
     runs: &[FlightSeries],
 ) -> Result<Vec<PathBuf>, PlotError> {
-    if runs.iter().all(|r| r.time_s.is_empty()) {
-        return Err(PlotError::Empty);
-    }
-    register_font();
-    std::fs::create_dir_all(dir).map_err(|source| PlotError::Io {
-        path: dir.to_path_buf(),
-        source,
-    })?;
+    prepare_folder(dir, runs.iter().all(|r| r.time_s.is_empty()))?;
     let refs: Vec<&FlightSeries> = runs.iter().collect();
     let mut files = fig9(dir, &refs)?;
     files.extend(fig10(dir, &refs)?);

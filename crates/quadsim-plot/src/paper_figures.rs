@@ -213,14 +213,7 @@ pub fn write_figures(
     main: &FlightSeries,
     others: &[FlightSeries],
 ) -> Result<Vec<PathBuf>, PlotError> {
-    if main.time_s.is_empty() {
-        return Err(PlotError::Empty);
-    }
-    register_font();
-    std::fs::create_dir_all(dir).map_err(|source| PlotError::Io {
-        path: dir.to_path_buf(),
-        source,
-    })?;
+    prepare_folder(dir, main.time_s.is_empty())?;
     let mut files = write_both(
         dir,
         "fig3_trajectory_3d",

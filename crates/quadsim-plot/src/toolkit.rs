@@ -253,3 +253,15 @@ pub(crate) fn grid_figure(
 
 pub(crate) const AXES: [&str; 3] = ["x", "y", "z"];
 pub(crate) const ANGLES: [&str; 3] = ["φ", "θ", "ψ"];
+
+/// Before drawing into `dir`: refuses an `empty` flight, registers the font, makes the folder.
+pub(crate) fn prepare_folder(dir: &Path, empty: bool) -> Result<(), PlotError> {
+    if empty {
+        return Err(PlotError::Empty);
+    }
+    register_font();
+    std::fs::create_dir_all(dir).map_err(|source| PlotError::Io {
+        path: dir.to_path_buf(),
+        source,
+    })
+}
