@@ -5,12 +5,16 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-echo "== Rust: cargo test --workspace"
+echo "== Rust: cargo test --workspace ($(date +%T))"
 # The Python extension module is a cdylib built by maturin below, not a test target.
 cargo test --workspace --exclude quadsim-python
-cargo build --bin quadsim
+# The Python tests compare with the command-line tool: the binary the integration tests built
+# (a separate `cargo build` would resolve the dependencies' features without the dev-dependencies
+# and rebuild them).
+bin=target/debug/quadsim
+[ -x "$bin" ] || { echo "cargo test left no $bin" >&2; exit 1; }
 
-echo "== Python: the package in target/python-venv, pytest python/tests"
+echo "== Python: the package in target/python-venv, pytest python/tests ($(date +%T))"
 venv=target/python-venv
 if [ ! -x "$venv/bin/python" ]; then
   python3 -m venv "$venv"
@@ -24,5 +28,7 @@ fi
 "$py" -m pip install --quiet "${deps[@]}"
 # The test build's profile, whose dependencies cargo test has just built (a plain
 # `pip install ./python` builds the optimised release wheel instead).
+echo "-- the wheel ($(date +%T))"
 MATURIN_PEP517_ARGS="--profile dev" "$py" -m pip install --quiet --no-deps --force-reinstall ./python
-QUADSIM_BIN=target/debug/quadsim "$py" -m pytest -q python/tests
+echo "-- pytest ($(date +%T))"
+QUADSIM_BIN="$bin" "$py" -m pytest -q python/tests
