@@ -518,3 +518,61 @@ fn the_run_folder_holds_the_log_the_summary_and_the_figures() {
         serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["outcome"], "completed");
 }
+
+/// What a crash or a full disk leaves: the log of a run cut at 1 %, 5 %, 20 % and 90 % of its
+/// length. Every reader reads it for what it holds or refuses it with an error: no panic (a
+/// panicking command exits 101).
+#[test]
+fn a_log_cut_short_anywhere_is_read_for_what_it_holds_never_a_panic() {
+    let dir = scratch("cut");
+    run_to(
+        "worlds/paper_case1.toml",
+        &dir,
+        &["--no-plots", "--backend", "model"],
+    );
+    let whole = std::fs::read(dir.join("run.mcap")).unwrap();
+    let mut plotted = 0;
+    for percent in [1usize, 5, 20, 90] {
+        let cut = dir.join(format!("cut{percent}.mcap"));
+        std::fs::write(&cut, &whole[..whole.len() * percent / 100]).unwrap();
+        let path = cut.to_str().unwrap();
+        let figures = dir.join(format!("figures{percent}"));
+        let csv = dir.join(format!("cut{percent}.csv"));
+        for args in [
+            vec!["inspect", path],
+            vec!["export", path, "--csv", csv.to_str().unwrap()],
+            vec!["plot", path, "--out", figures.to_str().unwrap()],
+        ] {
+            let (code, stdout, stderr) = quadsim(&args);
+            assert!(
+                code == 0 || code == 1 || code == 2,
+                "{args:?} at {percent} %: exit {code}\n{stdout}\n{stderr}"
+            );
+            assert!(
+                !stderr.contains("panicked"),
+                "{args:?} at {percent} %: {stderr}"
+            );
+            if args[0] == "plot" && code == 0 {
+                plotted += 1;
+            }
+        }
+        // What the library reads of it is consistent: every series as long as the time.
+        if let Ok(log) = McapLog::open(&cut)
+            && let Ok(series) = quadsim::plot::FlightSeries::from_mcap("cut", &log)
+        {
+            let n = series.time_s.len();
+            assert!(n < 40_001, "a cut log holds less than the run");
+            for len in [
+                series.position.len(),
+                series.error.len(),
+                series.thrust_n.len(),
+                series.torque_nm.len(),
+                series.d_position.len(),
+            ] {
+                assert_eq!(len, n, "at {percent} %");
+            }
+            assert!(series.bound.as_ref().is_none_or(|b| b.len() == n));
+        }
+    }
+    assert!(plotted >= 2, "the longer cuts are plotted ({plotted})");
+}

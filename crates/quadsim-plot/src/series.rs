@@ -200,6 +200,59 @@ impl FlightSeries {
         self
     }
 
+    /// Every series cut to the shortest one's length: a log cut short (a crash, a full disk)
+    /// ends its channels at different records, and the figures index them together.
+    fn cut_to_common_length(mut self) -> Self {
+        let optional = [
+            &self.rpy_reference,
+            &self.bound,
+            &self.funnel_rate,
+            &self.d_position_estimate,
+            &self.d_attitude_estimate,
+        ];
+        let n = [
+            self.time_s.len(),
+            self.position.len(),
+            self.reference.len(),
+            self.rpy.len(),
+            self.error.len(),
+            self.d_position.len(),
+            self.d_attitude.len(),
+            self.thrust_n.len(),
+            self.torque_nm.len(),
+        ]
+        .into_iter()
+        .chain(optional.iter().filter_map(|v| v.as_ref().map(Vec::len)))
+        .min()
+        .unwrap_or(0);
+        self.time_s.truncate(n);
+        for v in [
+            &mut self.position,
+            &mut self.reference,
+            &mut self.rpy,
+            &mut self.error,
+            &mut self.d_position,
+            &mut self.d_attitude,
+            &mut self.torque_nm,
+        ] {
+            v.truncate(n);
+        }
+        self.thrust_n.truncate(n);
+        for v in [
+            &mut self.rpy_reference,
+            &mut self.bound,
+            &mut self.funnel_rate,
+            &mut self.d_position_estimate,
+            &mut self.d_attitude_estimate,
+        ]
+        .into_iter()
+        .flatten()
+        {
+            v.truncate(n);
+        }
+        self
+    }
+
     /// Read back from a quadsim MCAP log (its data channels and `/scene/world`).
     pub fn from_mcap(name: &str, log: &McapLog) -> Result<Self, ReadError> {
         let states: Vec<StateMsg> = log.decode(channels::STATE.topic)?;
@@ -251,7 +304,8 @@ impl FlightSeries {
             thrust_n: controls.iter().map(|c| c.thrust_n).collect(),
             torque_nm: controls.iter().map(|c| fox(&c.torque_body)).collect(),
             obstacles,
-        })
+        }
+        .cut_to_common_length())
     }
 }
 
