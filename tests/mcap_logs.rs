@@ -576,3 +576,21 @@ fn a_log_cut_short_anywhere_is_read_for_what_it_holds_never_a_panic() {
     }
     assert!(plotted >= 2, "the longer cuts are plotted ({plotted})");
 }
+
+/// A log as quadsim 0.1.0 writes it (JSON messages with JSON Schemas; 0.2 s of `hover.toml` on
+/// the model backend, data at 50 Hz), kept so that readers of later formats are checked against
+/// it: `tests/data/logs/hover_json_0.1.0.mcap`.
+#[test]
+fn a_log_of_the_0_1_0_json_format_reads_back() {
+    let path = common::repo().join("tests/data/logs/hover_json_0.1.0.mcap");
+    let log = McapLog::open(&path).unwrap();
+    let states: Vec<StateMsg> = log.decode(channels::STATE.topic).unwrap();
+    assert_eq!(states.len(), 11);
+    assert!((states[10].timestamp.as_secs_f64() - 0.2).abs() < 1e-9);
+    assert_eq!(last_log(&log).message, "outcome: completed");
+    let series = quadsim::plot::FlightSeries::from_mcap("old", &log).unwrap();
+    assert_eq!(series.time_s.len(), 11);
+    let (code, stdout, stderr) = quadsim(&["inspect", path.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("outcome = completed"), "{stdout}");
+}
