@@ -159,6 +159,10 @@ def test_stepping_with_commands_and_reset(short_world):
     sim.reset()
     assert sim.time_s == 0.0
     np.testing.assert_array_equal(sim.state["position_world"], start)
-    assert "error_x_m" in sim.telemetry or sim.telemetry == {}
+    # The world's controller reports the error it saw at its update, under the shared key.
+    before = sim.state
+    sim.step()
+    e_x = before["position_world"][0] - before["reference_position"][0]
+    assert e_x != 0.0 and sim.telemetry["error_x_m"] == e_x
     with pytest.raises(ValueError):
         sim.step([1.0, 2.0])
