@@ -136,7 +136,14 @@ fn an_unknown_key_is_refused_with_the_list_of_keys() {
 
 /// A funnel-controller world with a Table 1 disturbance, written beside the paper's URDF.
 fn funnel_world() -> Scenario {
-    let dir = std::env::temp_dir().join(format!("quadsim-varied-{}", std::process::id()));
+    // One folder per call: the tests run in parallel threads of one process, and a second
+    // writer truncating the URDF while the first parses it made the parse fail (seen in CI).
+    static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let call = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let dir = std::env::temp_dir().join(format!(
+        "quadsim-varied-{}-{call}",
+        std::process::id()
+    ));
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::write(dir.join("paper_quad.urdf"), quadsim_model::PAPER_QUAD_URDF).unwrap();
     let world = r#"
