@@ -5,7 +5,7 @@ mod common;
 
 use quadsim::log::Recording;
 use quadsim::mcap::McapLog;
-use quadsim::mcap::foxglove::Log;
+use quadsim::mcap::views::LogView;
 use quadsim::sim::Outcome;
 use quadsim::world::Scenario;
 
@@ -192,7 +192,7 @@ fn a_controller_that_returns_nan_ends_non_finite_with_a_finished_log() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["outcome"], "non_finite");
     let log = McapLog::open(dir.join("run.mcap")).unwrap();
-    let logs: Vec<Log<'static>> = log.decode("/log").unwrap();
+    let logs: Vec<LogView> = log.decode("/log").unwrap();
     assert!(
         logs.last()
             .unwrap()

@@ -1,12 +1,13 @@
 //! MCAP logs: a run read back has every channel with the counts its rates give, monotonic
-//! times, JSON that decodes into quadsim's message types and validates against the official
-//! Foxglove JSON Schemas; the metadata reproduces the world file; runs ended by NaN, collision
-//! and Ctrl-C leave a readable log whose last `foxglove.Log` is the outcome; CSV export and the
-//! figures.
+//! times, protobuf messages that decode into quadsim's message types and, with the schemas the
+//! file carries, into their declared types (Foxglove's exactly for the standard channels); REP 105
+//! frames; the metadata reproduces the world file; runs ended by NaN, collision and Ctrl-C leave
+//! a readable log whose last `foxglove.Log` is the outcome; CSV export and the figures; logs cut
+//! short and logs of the 0.1.0 JSON format.
 //!
 //! Longer than the ~450 lines a source file should be, on purpose: every file under `tests/` is
 //! a binary of its own that links all of quadsim and rapier, so one concern, the logs, stays one
-//! binary. (The log format is rewritten by the Foxglove SDK work, and this file with it.)
+//! binary.
 
 mod common;
 
@@ -17,7 +18,7 @@ use std::time::{Duration, Instant};
 use nalgebra::Vector3;
 use quadsim::control::FnController;
 use quadsim::core::{Command as Cmd, ControlInput};
-use quadsim::mcap::foxglove::{FrameTransform, Log, SceneUpdate};
+use quadsim::mcap::views::{LogView, SceneUpdateView, TransformsView};
 use quadsim::mcap::{
     ControlMsg, DisturbanceMsg, McapLog, McapOptions, McapSink, ReferenceMsg, RunInfo, StateMsg,
     TelemetryMsg, TrackingErrorMsg, channels,
@@ -54,8 +55,8 @@ fn run_to(world: &str, dir: &Path, extra: &[&str]) -> McapLog {
     McapLog::open(dir.join("run.mcap")).unwrap()
 }
 
-fn last_log(log: &McapLog) -> Log<'static> {
-    let logs: Vec<Log<'static>> = log.decode(channels::LOG.topic).unwrap();
+fn last_log(log: &McapLog) -> LogView {
+    let logs: Vec<LogView> = log.decode(channels::LOG.topic).unwrap();
     logs.last().expect("at least the outcome").clone()
 }
 
@@ -86,8 +87,8 @@ fn a_run_reads_back_with_every_channel_its_counts_monotonic_times_and_the_world_
             .get(*topic)
             .unwrap_or_else(|| panic!("{topic} missing"));
         assert_eq!(c.message_count, *count, "{topic}");
-        assert_eq!(c.message_encoding, "json");
-        assert_eq!(c.schema_encoding, "jsonschema");
+        assert_eq!(c.message_encoding, "protobuf");
+        assert_eq!(c.schema_encoding, "protobuf");
     }
     assert_eq!(log.channels.len(), expected.len());
     // Monotonic log times, per channel.
@@ -100,18 +101,47 @@ fn a_run_reads_back_with_every_channel_its_counts_monotonic_times_and_the_world_
     let states: Vec<StateMsg> = log.decode("/vehicle/state").unwrap();
     let _: Vec<ReferenceMsg> = log.decode("/reference").unwrap();
     let errors: Vec<TrackingErrorMsg> = log.decode("/tracking_error").unwrap();
-    let _: Vec<ControlMsg<'static>> = log.decode("/control").unwrap();
+    let _: Vec<ControlMsg> = log.decode("/control").unwrap();
     let _: Vec<DisturbanceMsg> = log.decode("/disturbance").unwrap();
-    let _: Vec<TelemetryMsg> = log.decode("/controller/telemetry").unwrap();
-    let _: Vec<FrameTransform<'static>> = log.decode("/tf").unwrap();
-    let world: Vec<SceneUpdate<'static>> = log.decode("/scene/world").unwrap();
+    let telemetry: Vec<TelemetryMsg> = log.decode("/controller/telemetry").unwrap();
+    assert!(
+        telemetry[0]
+            .values
+            .iter()
+            .any(|v| v.name == "funnel_bound_x_m" && v.value > 0.0),
+        "{:?}",
+        telemetry[0]
+    );
+    let tf: Vec<(u64, TransformsView)> = log.decode_timed("/tf").unwrap();
+    let world: Vec<SceneUpdateView> = log.decode("/scene/world").unwrap();
     assert_eq!(
         world[0].entities.len(),
         61 + 1,
         "61 obstacles and the reference path"
     );
-    assert!((states[0].position_world.z - 1.5).abs() < 1e-12);
-    assert!((states.last().unwrap().timestamp.as_secs_f64() - 25.0).abs() < 1e-9);
+    assert!((states[0].position_world.z - 1.5).abs() < 1e-6);
+    // The vehicle's pose (double precision) is the state's, at the record's time.
+    let (t_end, last_tf) = tf.last().unwrap();
+    assert_eq!(*t_end, 25_000_000_000);
+    let body = &last_tf.transforms[0];
+    assert_eq!(
+        (body.parent_frame_id.as_str(), body.child_frame_id.as_str()),
+        ("world", "base_link")
+    );
+    assert!((body.timestamp.as_secs_f64() - 25.0).abs() < 1e-9);
+    let last_state = states.last().unwrap();
+    assert!((body.translation.x as f32 - last_state.position_world.x).abs() < 1e-6);
+    // The rotor frames hang under base_link, at the hubs (first message, then at 30 Hz).
+    let rotors: Vec<_> = tf[0].1.transforms[1..].iter().collect();
+    assert_eq!(rotors.len(), 4);
+    for (i, r) in rotors.iter().enumerate() {
+        assert_eq!(r.parent_frame_id, "base_link");
+        assert_eq!(r.child_frame_id, format!("rotor_{i}"));
+        let arm = (r.translation.x.powi(2) + r.translation.y.powi(2)).sqrt();
+        assert!(arm > 0.05 && arm < 1.0, "{arm}");
+    }
+    let with_rotors = tf.iter().filter(|(_, m)| m.transforms.len() > 1).count() as u64;
+    assert_eq!(with_rotors, scene, "at every scene tick (the first at t = 0)");
     assert!(
         errors.iter().all(|e| e.bound_m.is_some()),
         "the funnel is logged"
@@ -127,86 +157,78 @@ fn a_run_reads_back_with_every_channel_its_counts_monotonic_times_and_the_world_
     assert_eq!(last_log(&log).message, "outcome: completed");
 }
 
-/// Compiles one of the official Foxglove schemas copied into `tests/data/foxglove-schemas`.
-fn compile(name: &str) -> (boon::Schemas, boon::SchemaIndex, String) {
-    let path = common::repo()
-        .join("tests/data/foxglove-schemas")
-        .join(format!("{name}.json"));
-    let text = std::fs::read_to_string(&path).unwrap();
-    let mut schemas = boon::Schemas::new();
-    let mut compiler = boon::Compiler::new();
-    let url = format!("file:///foxglove/{name}.json");
-    compiler
-        .add_resource(&url, serde_json::from_str(&text).unwrap())
-        .unwrap();
-    let index = compiler.compile(&url, &mut schemas).unwrap();
-    (schemas, index, text)
+/// The message type a channel's schema record declares, from the file's own descriptors.
+fn declared(log: &McapLog, topic: &str) -> prost_reflect::MessageDescriptor {
+    let c = &log.channels[topic];
+    let pool = prost_reflect::DescriptorPool::decode(&*c.schema).unwrap();
+    pool.get_message_by_name(&c.schema_name)
+        .unwrap_or_else(|| panic!("{topic}: {} not in its schema", c.schema_name))
+}
+
+/// Decodes `data` as `d`, refusing anything the type does not declare.
+fn decode_strictly(d: &prost_reflect::MessageDescriptor, data: &[u8]) -> Result<(), String> {
+    use prost_reflect::ReflectMessage;
+    let m = prost_reflect::DynamicMessage::decode(d.clone(), data).map_err(|e| e.to_string())?;
+    fn unknown(m: &prost_reflect::DynamicMessage) -> usize {
+        m.unknown_fields().count()
+            + m.fields()
+                .map(|(_, v)| match v {
+                    prost_reflect::Value::Message(n) => unknown(n),
+                    prost_reflect::Value::List(items) => items
+                        .iter()
+                        .map(|i| i.as_message().map_or(0, unknown))
+                        .sum(),
+                    _ => 0,
+                })
+                .sum::<usize>()
+    }
+    match unknown(&m) {
+        0 => {
+            let _ = m.descriptor();
+            Ok(())
+        }
+        n => Err(format!("{n} fields the type does not declare")),
+    }
 }
 
 #[test]
-fn every_foxglove_message_validates_against_the_official_schema() {
+fn every_message_decodes_into_its_declared_schema_and_the_standard_ones_are_foxgloves() {
+    use foxglove::Encode;
     let dir = scratch("schemas");
     let log = run_to(
         "worlds/gates.toml",
         &dir,
         &["--no-plots", "--data-rate", "50"],
     );
-    for (topic, name) in [
-        ("/tf", "FrameTransform"),
-        ("/scene/world", "SceneUpdate"),
-        ("/scene/vehicle", "SceneUpdate"),
-        ("/log", "Log"),
-    ] {
-        let (schemas, index, text) = compile(name);
-        let c = &log.channels[topic];
-        assert_eq!(c.schema_name, format!("foxglove.{name}"), "{topic}");
-        assert_eq!(
-            c.schema, text,
-            "{topic}: the schema record holds the exact schema text"
-        );
+    let official = |name: &str| match name {
+        "foxglove.FrameTransforms" => foxglove::messages::FrameTransforms::get_schema(),
+        "foxglove.SceneUpdate" => foxglove::messages::SceneUpdate::get_schema(),
+        "foxglove.Log" => foxglove::messages::Log::get_schema(),
+        _ => None,
+    };
+    for (topic, c) in &log.channels {
+        let d = declared(&log, topic);
+        if topic == "/tf" || topic == "/log" || topic.starts_with("/scene/") {
+            assert!(c.schema_name.starts_with("foxglove."), "{topic}");
+            let schema = official(&c.schema_name).expect("a standard schema");
+            assert_eq!(*schema.data, *c.schema, "{topic}: Foxglove's own descriptors");
+        } else {
+            assert!(c.schema_name.starts_with("quadsim."), "{topic}");
+        }
         let messages = log.raw(topic).unwrap();
         assert!(!messages.is_empty(), "{topic}");
         for (i, (_, data)) in messages.iter().enumerate() {
-            let value: serde_json::Value = serde_json::from_slice(data).unwrap();
-            if let Err(e) = schemas.validate(&value, index) {
-                panic!("{topic} message {i} does not validate: {e}");
+            if let Err(e) = decode_strictly(&d, data) {
+                panic!("{topic} message {i} does not decode as {}: {e}", c.schema_name);
             }
-        }
-        // The validator does reject what breaks the schema: a message without its timestamp
-        // (SceneUpdate: an entity without one).
-        let mut broken: serde_json::Value = serde_json::from_slice(&messages[0].1).unwrap();
-        match broken.get_mut("entities") {
-            Some(entities) => {
-                entities[0].as_object_mut().unwrap().remove("timestamp");
-            }
-            None => {
-                broken.as_object_mut().unwrap().remove("timestamp");
-            }
-        }
-        assert!(
-            schemas.validate(&broken, index).is_err(),
-            "{topic}: {broken}"
-        );
-    }
-    // quadsim's own channels validate against their own embedded schemas.
-    for topic in [
-        "/vehicle/state",
-        "/tracking_error",
-        "/disturbance",
-        "/control",
-    ] {
-        let c = &log.channels[topic];
-        let mut schemas = boon::Schemas::new();
-        let mut compiler = boon::Compiler::new();
-        compiler
-            .add_resource("file:///own.json", serde_json::from_str(&c.schema).unwrap())
-            .unwrap();
-        let index = compiler.compile("file:///own.json", &mut schemas).unwrap();
-        for (_, data) in log.raw(topic).unwrap() {
-            let value: serde_json::Value = serde_json::from_slice(&data).unwrap();
-            assert!(schemas.validate(&value, index).is_ok(), "{topic}: {value}");
         }
     }
+    // The check does reject a message of another type: a state is no control, a log line no
+    // frame transform.
+    let state = &log.raw("/vehicle/state").unwrap()[0].1;
+    assert!(decode_strictly(&declared(&log, "/control"), state).is_err());
+    let line = &log.raw("/log").unwrap()[0].1;
+    assert!(decode_strictly(&declared(&log, "/tf"), line).is_err());
 }
 
 #[test]
@@ -367,9 +389,9 @@ fn a_full_disk_mid_run_names_the_file_and_leaves_what_was_written_readable() {
         log.metadata.contains_key("quadsim"),
         "the run's metadata survives"
     );
-    let states: Vec<StateMsg> = log.decode(channels::STATE.topic).unwrap();
+    let states: Vec<(u64, StateMsg)> = log.decode_timed(channels::STATE.topic).unwrap();
     assert!(states.len() > 100, "{} states recovered", states.len());
-    let times: Vec<f64> = states.iter().map(|s| s.timestamp.as_secs_f64()).collect();
+    let times: Vec<u64> = states.iter().map(|(t, _)| *t).collect();
     assert!(times.windows(2).all(|w| w[1] > w[0]));
     assert_eq!(
         log.channels[channels::STATE.topic].message_count,
@@ -432,7 +454,7 @@ fn csv_export_writes_a_header_and_one_parsable_row_per_message() {
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     assert_eq!(header[0], "log_time_s");
-    assert!(header.contains(&"position_world.x") && header.contains(&"rpy_rad.z"));
+    assert!(header.contains(&"position_world.x") && header.contains(&"attitude.w"));
     let rows: Vec<&str> = lines.collect();
     assert_eq!(
         rows.len() as u64,
@@ -584,12 +606,22 @@ fn a_log_cut_short_anywhere_is_read_for_what_it_holds_never_a_panic() {
 fn a_log_of_the_0_1_0_json_format_reads_back() {
     let path = common::repo().join("tests/data/logs/hover_json_0.1.0.mcap");
     let log = McapLog::open(&path).unwrap();
-    let states: Vec<StateMsg> = log.decode(channels::STATE.topic).unwrap();
+    assert_eq!(log.channels[channels::STATE.topic].message_encoding, "json");
+    let states: Vec<(u64, StateMsg)> = log.decode_timed(channels::STATE.topic).unwrap();
     assert_eq!(states.len(), 11);
-    assert!((states[10].timestamp.as_secs_f64() - 0.2).abs() < 1e-9);
+    assert_eq!(states[10].0, 200_000_000);
+    // hover.toml starts at rest at (0.5, -0.3, 0.6).
+    assert_eq!(states[0].1.position_world.to_array()[2], 0.6f32 as f64);
+    assert_eq!(states[0].1.position_world.x, 0.5);
     assert_eq!(last_log(&log).message, "outcome: completed");
+    assert_eq!(last_log(&log).level, 2);
+    let tf: Vec<TransformsView> = log.decode(channels::TF.topic).unwrap();
+    assert_eq!(tf[0].transforms[0].child_frame_id, "vehicle");
+    let world: Vec<SceneUpdateView> = log.decode(channels::SCENE_WORLD.topic).unwrap();
+    assert!(world[0].entities.iter().any(|e| e.id == "reference_path"));
     let series = quadsim::plot::FlightSeries::from_mcap("old", &log).unwrap();
     assert_eq!(series.time_s.len(), 11);
+    assert!((series.time_s[10] - 0.2).abs() < 1e-12);
     let (code, stdout, stderr) = quadsim(&["inspect", path.to_str().unwrap()]);
     assert_eq!(code, 0, "{stderr}");
     assert!(stdout.contains("outcome = completed"), "{stdout}");

@@ -1,4 +1,29 @@
-//! The channels of a quadsim MCAP log: topic, schema name and the exact schema text.
+//! The channels of a quadsim MCAP log (and of the live view): topic, schema and cadence.
+//!
+//! Every channel is protobuf-encoded; its schema (a `FileDescriptorSet`) is carried in the file,
+//! so any MCAP reader with a protobuf decoder reads it. The standard channels carry Foxglove's
+//! schemas (`foxglove.*`) from the Foxglove SDK; quadsim's own (`quadsim.*`) are derived from the
+//! structs of [`crate::messages`].
+//!
+//! Frames follow ROS REP 103 (the world frame x-east, y-north, z-up; the body frame x-forward,
+//! y-left, z-up) and REP 105's names: `world` → `base_link` (the vehicle's centre of mass),
+//! `base_link` → `rotor_<i>` (each rotor hub, fixed).
+
+use foxglove::Encode;
+
+use crate::messages::{
+    ControlMsg, DisturbanceMsg, RangesMsg, ReferenceMsg, StateMsg, TelemetryMsg, TrackingErrorMsg,
+};
+
+/// The world frame (REP 105's `world`; z up).
+pub const WORLD_FRAME: &str = "world";
+/// The vehicle's body frame at its centre of mass (REP 105's `base_link`).
+pub const BODY_FRAME: &str = "base_link";
+
+/// The frame of rotor `i` (`rotor_0`, `rotor_1`, …), a child of [`BODY_FRAME`].
+pub fn rotor_frame(i: usize) -> String {
+    format!("rotor_{i}")
+}
 
 /// How often a channel is written.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -16,107 +41,131 @@ pub enum Cadence {
 }
 
 /// One channel.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy)]
 pub struct ChannelSpec {
     /// The topic.
     pub topic: &'static str,
     /// The schema's name (Foxglove's exactly, or `quadsim.*`).
     pub schema_name: &'static str,
-    /// The JSON Schema text, embedded in the file's schema record.
-    pub schema: &'static str,
     /// How often it is written.
     pub cadence: Cadence,
+    schema: fn() -> foxglove::Schema,
 }
 
-macro_rules! schema {
-    ($dir:literal, $file:literal) => {
-        include_str!(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/schemas/",
-            $dir,
-            "/",
-            $file
-        ))
-    };
+impl PartialEq for ChannelSpec {
+    fn eq(&self, other: &Self) -> bool {
+        self.topic == other.topic
+    }
 }
 
-/// `foxglove.FrameTransform`: world → vehicle.
+impl ChannelSpec {
+    /// The schema: name, encoding (`protobuf`) and the `FileDescriptorSet`.
+    pub fn schema(&self) -> foxglove::Schema {
+        (self.schema)()
+    }
+}
+
+fn standard<T: Encode>() -> foxglove::Schema {
+    T::get_schema().expect("Foxglove's standard messages have schemas")
+}
+
+/// The schema the derive gives `T` (package and name from the struct: `statemsg.StateMsg`),
+/// renamed `quadsim.<name>`: the main file's package becomes `quadsim` and its message `name`.
+/// Nested messages are referenced relative to it, and the files it depends on (Foxglove's,
+/// Google's) keep their names.
+fn quadsim_schema<T: Encode>(name: &str) -> foxglove::Schema {
+    use prost::Message;
+    let derived = T::get_schema().expect("derived messages have schemas");
+    let mut set = foxglove::prost_types::FileDescriptorSet::decode(&*derived.data)
+        .expect("the derive writes a valid FileDescriptorSet");
+    let main = set.file.last_mut().expect("the derive writes the message's own file last");
+    main.package = Some("quadsim".into());
+    main.name = Some(format!("quadsim/{name}.proto"));
+    main.message_type[0].name = Some(name.into());
+    foxglove::Schema::new(
+        format!("quadsim.{name}"),
+        "protobuf",
+        set.encode_to_vec(),
+    )
+}
+
+/// `foxglove.FrameTransforms`: `world` → `base_link` at the data rate; `base_link` → `rotor_<i>`
+/// in the first message and at the scene rate.
 pub const TF: ChannelSpec = ChannelSpec {
     topic: "/tf",
-    schema_name: "foxglove.FrameTransform",
-    schema: schema!("foxglove", "FrameTransform.json"),
+    schema_name: "foxglove.FrameTransforms",
     cadence: Cadence::Data,
+    schema: standard::<foxglove::messages::FrameTransforms>,
 };
 /// `foxglove.SceneUpdate`: obstacles and the reference path, once.
 pub const SCENE_WORLD: ChannelSpec = ChannelSpec {
     topic: "/scene/world",
     schema_name: "foxglove.SceneUpdate",
-    schema: schema!("foxglove", "SceneUpdate.json"),
     cadence: Cadence::Once,
+    schema: standard::<foxglove::messages::SceneUpdate>,
 };
 /// `foxglove.SceneUpdate`: the vehicle and the funnel tube around the reference.
 pub const SCENE_VEHICLE: ChannelSpec = ChannelSpec {
     topic: "/scene/vehicle",
     schema_name: "foxglove.SceneUpdate",
-    schema: schema!("foxglove", "SceneUpdate.json"),
     cadence: Cadence::Scene,
+    schema: standard::<foxglove::messages::SceneUpdate>,
 };
 /// `foxglove.Log`: outcome, contacts, funnel violations, warnings.
 pub const LOG: ChannelSpec = ChannelSpec {
     topic: "/log",
     schema_name: "foxglove.Log",
-    schema: schema!("foxglove", "Log.json"),
     cadence: Cadence::Events,
+    schema: standard::<foxglove::messages::Log>,
 };
 /// `quadsim.State`.
 pub const STATE: ChannelSpec = ChannelSpec {
     topic: "/vehicle/state",
     schema_name: "quadsim.State",
-    schema: schema!("quadsim", "State.json"),
     cadence: Cadence::Data,
+    schema: || quadsim_schema::<StateMsg>("State"),
 };
 /// `quadsim.Reference`.
 pub const REFERENCE: ChannelSpec = ChannelSpec {
     topic: "/reference",
     schema_name: "quadsim.Reference",
-    schema: schema!("quadsim", "Reference.json"),
     cadence: Cadence::Data,
+    schema: || quadsim_schema::<ReferenceMsg>("Reference"),
 };
 /// `quadsim.TrackingError`.
 pub const TRACKING_ERROR: ChannelSpec = ChannelSpec {
     topic: "/tracking_error",
     schema_name: "quadsim.TrackingError",
-    schema: schema!("quadsim", "TrackingError.json"),
     cadence: Cadence::Data,
+    schema: || quadsim_schema::<TrackingErrorMsg>("TrackingError"),
 };
 /// `quadsim.Control`.
 pub const CONTROL: ChannelSpec = ChannelSpec {
     topic: "/control",
     schema_name: "quadsim.Control",
-    schema: schema!("quadsim", "Control.json"),
     cadence: Cadence::Data,
+    schema: || quadsim_schema::<ControlMsg>("Control"),
 };
 /// `quadsim.Disturbance`.
 pub const DISTURBANCE: ChannelSpec = ChannelSpec {
     topic: "/disturbance",
     schema_name: "quadsim.Disturbance",
-    schema: schema!("quadsim", "Disturbance.json"),
     cadence: Cadence::Data,
+    schema: || quadsim_schema::<DisturbanceMsg>("Disturbance"),
 };
 /// `quadsim.Ranges` (only in worlds with a range finder).
 pub const RANGES: ChannelSpec = ChannelSpec {
     topic: "/ranges",
     schema_name: "quadsim.Ranges",
-    schema: schema!("quadsim", "Ranges.json"),
     cadence: Cadence::Data,
+    schema: || quadsim_schema::<RangesMsg>("Ranges"),
 };
-/// `quadsim.Telemetry`: everything the controller reports, at the telemetry rate (the values
-/// the figures need are in the data channels at the data rate).
+/// `quadsim.Telemetry`: everything the controller reports, at the telemetry rate.
 pub const TELEMETRY: ChannelSpec = ChannelSpec {
     topic: "/controller/telemetry",
     schema_name: "quadsim.Telemetry",
-    schema: schema!("quadsim", "Telemetry.json"),
     cadence: Cadence::Telemetry,
+    schema: || quadsim_schema::<TelemetryMsg>("Telemetry"),
 };
 
 /// Every channel, in the order the sink registers them (`/ranges` only with a range finder).
@@ -133,3 +182,23 @@ pub const ALL: [ChannelSpec; 11] = [
     RANGES,
     TELEMETRY,
 ];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_schema_is_named_as_its_channel_says_and_resolves() {
+        for spec in ALL {
+            let schema = spec.schema();
+            assert_eq!(schema.name, spec.schema_name);
+            assert_eq!(schema.encoding, "protobuf");
+            let pool = prost_reflect::DescriptorPool::decode(&*schema.data).unwrap();
+            assert!(
+                pool.get_message_by_name(spec.schema_name).is_some(),
+                "{}",
+                spec.schema_name
+            );
+        }
+    }
+}

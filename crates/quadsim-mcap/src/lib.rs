@@ -1,26 +1,34 @@
 //! # quadsim-mcap
 //!
-//! Runs as MCAP files that open in [Foxglove](https://foxglove.dev): [`McapSink`] writes them
-//! behind [`quadsim_core::LogSink`], [`McapLog`] reads them back (channels, counts, metadata, typed
-//! messages, CSV export).
+//! Runs as MCAP files that open in [Foxglove](https://foxglove.dev), and live: [`McapSink`]
+//! writes them behind [`quadsim_core::LogSink`] (and hands every message to a [`MessageTee`],
+//! such as the live view of the `live` feature), [`McapLog`] reads them back (channels, counts,
+//! metadata, typed messages, CSV export).
 //!
-//! Channels (JSON messages, JSON Schema schemas embedded verbatim): Foxglove's
-//! `foxglove.FrameTransform` (`/tf`, world → vehicle), `foxglove.SceneUpdate` (`/scene/world`:
-//! obstacles and the reference path, once; `/scene/vehicle`: the vehicle and the funnel tube, at
-//! 30 Hz) and `foxglove.Log` (`/log`: outcome, contacts, funnel violations, warnings), and quadsim's
-//! own `quadsim.State`, `Reference`, `TrackingError` (with `±B(t)`), `Control`, `Disturbance` (true
-//! against estimated, per observer), `Ranges` and `Telemetry`.
+//! Every channel is protobuf, with its schema in the file, encoded with the
+//! [Foxglove SDK](https://docs.rs/foxglove): Foxglove's `foxglove.FrameTransforms` (`/tf`:
+//! `world` → `base_link` → `rotor_<i>`, ROS REP 103/105), `foxglove.SceneUpdate`
+//! (`/scene/world`: obstacles and the reference path, once; `/scene/vehicle`: the vehicle and the
+//! funnel tube, at 30 Hz) and `foxglove.Log` (`/log`: outcome, contacts, funnel violations,
+//! warnings), and quadsim's own `quadsim.State`, `Reference`, `TrackingError` (with `±B(t)`),
+//! `Control`, `Disturbance` (true against estimated, per observer), `Ranges` and `Telemetry`
+//! ([`messages`]). Logs of quadsim 0.1.0 (JSON) still read back.
 #![warn(missing_docs)]
 
 pub mod channels;
-pub mod foxglove;
+mod decode;
+#[cfg(feature = "live")]
+pub mod live;
 mod mapping;
-mod messages;
+pub mod messages;
 mod options;
+mod output;
 mod reader;
 mod scene;
 mod sink;
+mod tee;
 mod ticker;
+pub mod views;
 
 pub use messages::{
     ControlMsg, DisturbanceMsg, RangesMsg, ReferenceMsg, StateMsg, TelemetryMsg, TrackingErrorMsg,
@@ -29,3 +37,4 @@ pub use messages::{
 pub use options::{LogCompression, McapOptions, RunInfo};
 pub use reader::{ChannelInfo, McapLog, ReadError};
 pub use sink::McapSink;
+pub use tee::MessageTee;

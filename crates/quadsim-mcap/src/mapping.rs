@@ -1,24 +1,29 @@
-//! One simulation step ([`StepRecord`]) mapped to the messages of the data channels.
+//! One simulation step ([`StepRecord`]) mapped to the messages of the data channels, written
+//! into messages the sink keeps (nothing is allocated per step).
 
-use std::borrow::Cow;
-
+use foxglove::messages::{FrameTransform, FrameTransforms, Quaternion};
 use quadsim_core::StepRecord;
 use quadsim_core::telemetry_keys as key;
 
-use crate::foxglove::{FrameTransform, Time, Vector3};
+use crate::channels::{BODY_FRAME, WORLD_FRAME, rotor_frame};
 use crate::messages::{
     ControlMsg, DisturbanceMsg, RangesMsg, ReferenceMsg, StateMsg, TrackingErrorMsg,
-    TrueVsEstimated,
+    TrueVsEstimated, Vec3,
 };
+use crate::scene::{timestamp, vector3};
 
-/// Three telemetry signals as a vector, if the controller reports all three.
-pub(crate) fn telemetry3(r: &StepRecord<'_>, names: [&str; 3]) -> Option<Vector3> {
+/// Three telemetry signals, if the controller reports all three.
+pub(crate) fn telemetry3(r: &StepRecord<'_>, names: [&str; 3]) -> Option<[f64; 3]> {
     let t = r.telemetry;
-    Some(Vector3 {
-        x: t.get(names[0])?,
-        y: t.get(names[1])?,
-        z: t.get(names[2])?,
-    })
+    Some([t.get(names[0])?, t.get(names[1])?, t.get(names[2])?])
+}
+
+fn vec3(v: [f64; 3]) -> Vec3 {
+    Vec3 {
+        x: v[0] as f32,
+        y: v[1] as f32,
+        z: v[2] as f32,
+    }
 }
 
 /// The true position error `p - p_r`, world frame, m.
@@ -26,98 +31,129 @@ pub(crate) fn position_error(r: &StepRecord<'_>) -> nalgebra::Vector3<f64> {
     r.state.position_world - r.reference.position_world
 }
 
-/// `/tf`: world → vehicle.
-pub(crate) fn transform(r: &StepRecord<'_>, ts: Time) -> FrameTransform<'static> {
+/// The messages of the data channels, kept by the sink and rewritten at every record.
+#[derive(Debug, Default)]
+pub(crate) struct DataMessages {
+    /// `/tf` with `world` → `base_link` only.
+    pub tf_body: FrameTransforms,
+    /// `/tf` with the rotor frames too.
+    pub tf_all: FrameTransforms,
+    pub state: StateMsg,
+    pub reference: ReferenceMsg,
+    pub tracking_error: TrackingErrorMsg,
+    pub control: ControlMsg,
+    pub disturbance: DisturbanceMsg,
+    pub ranges: RangesMsg,
+}
+
+fn transform(parent: &str, child: &str) -> FrameTransform {
     FrameTransform {
-        timestamp: ts,
-        parent_frame_id: Cow::Borrowed("world"),
-        child_frame_id: Cow::Borrowed("vehicle"),
-        translation: r.state.position_world.into(),
-        rotation: r.state.attitude.into(),
-    }
-}
-
-/// `/vehicle/state`.
-pub(crate) fn state(r: &StepRecord<'_>, ts: Time) -> StateMsg {
-    let s = r.state;
-    StateMsg {
-        timestamp: ts,
-        position_world: s.position_world.into(),
-        velocity_world: s.velocity_world.into(),
-        attitude: s.attitude.into(),
-        rpy_rad: s.euler_rpy().into(),
-        rates_body: s.rates_body.into(),
-    }
-}
-
-/// `/reference`, with the attitude reference when the controller reports one.
-pub(crate) fn reference(r: &StepRecord<'_>, ts: Time) -> ReferenceMsg {
-    let attitude = match (
-        r.telemetry.get(key::ATTITUDE_REFERENCE_RAD[0]),
-        r.telemetry.get(key::ATTITUDE_REFERENCE_RAD[1]),
-    ) {
-        (Some(x), Some(y)) => Some(Vector3 {
-            x,
-            y,
-            z: r.reference.yaw_rad,
+        timestamp: Some(timestamp(0.0)),
+        parent_frame_id: parent.into(),
+        child_frame_id: child.into(),
+        translation: Some(vector3([0.0; 3])),
+        rotation: Some(Quaternion {
+            w: 1.0,
+            ..Quaternion::default()
         }),
-        _ => None,
-    };
-    ReferenceMsg {
-        timestamp: ts,
-        position_world: r.reference.position_world.into(),
-        velocity_world: r.reference.velocity_world.into(),
-        acceleration_world: r.reference.acceleration_world.into(),
-        yaw_rad: r.reference.yaw_rad,
-        attitude_reference_rad: attitude,
     }
 }
 
-/// `/tracking_error`: the true error against the funnel's bound.
-pub(crate) fn tracking_error(
-    r: &StepRecord<'_>,
-    ts: Time,
-    bound: Option<Vector3>,
-) -> TrackingErrorMsg {
-    TrackingErrorMsg {
-        timestamp: ts,
-        error_m: position_error(r).into(),
-        bound_m: bound,
-        funnel_variable_rate: telemetry3(r, key::FUNNEL_VARIABLE_RATE),
+impl DataMessages {
+    /// The messages of a vehicle with rotor hubs at `rotors_body` (body frame, m).
+    pub(crate) fn new(rotors_body: &[[f64; 3]]) -> Self {
+        let body = transform(WORLD_FRAME, BODY_FRAME);
+        let mut all = vec![body.clone()];
+        for (i, p) in rotors_body.iter().enumerate() {
+            let mut rotor = transform(BODY_FRAME, &rotor_frame(i));
+            rotor.translation = Some(vector3(*p));
+            all.push(rotor);
+        }
+        Self {
+            tf_body: FrameTransforms {
+                transforms: vec![body],
+            },
+            tf_all: FrameTransforms { transforms: all },
+            control: ControlMsg {
+                rotor_thrusts_n: Vec::with_capacity(quadsim_core::MAX_ROTORS),
+                ..ControlMsg::default()
+            },
+            ..Self::default()
+        }
     }
-}
 
-/// `/control`: what the rotors applied.
-pub(crate) fn control<'a>(r: &'a StepRecord<'_>, ts: Time) -> ControlMsg<'a> {
-    ControlMsg {
-        timestamp: ts,
-        thrust_n: r.applied.thrust_n,
-        torque_body: r.applied.torque_body.into(),
-        rotor_thrusts_n: Cow::Borrowed(r.applied.rotor_thrusts_n.as_slice()),
+    /// `/tf` at `r`: the body's pose, and with `rotors` the rotor frames (their timestamps).
+    pub(crate) fn tf(&mut self, r: &StepRecord<'_>, rotors: bool) -> &FrameTransforms {
+        let t = timestamp(r.time_s);
+        let q = r.state.attitude;
+        let tf = if rotors {
+            &mut self.tf_all
+        } else {
+            &mut self.tf_body
+        };
+        for transform in &mut tf.transforms {
+            transform.timestamp = Some(t);
+        }
+        let body = &mut tf.transforms[0];
+        body.translation = Some(vector3(r.state.position_world.into()));
+        body.rotation = Some(Quaternion {
+            x: q.i,
+            y: q.j,
+            z: q.k,
+            w: q.w,
+        });
+        tf
     }
-}
 
-/// `/disturbance`: the applied disturbance, and the lumped one against the observers' estimates.
-pub(crate) fn disturbance(r: &StepRecord<'_>, ts: Time) -> DisturbanceMsg {
-    DisturbanceMsg {
-        timestamp: ts,
-        force_world: r.disturbance.force_world.into(),
-        torque_body: r.disturbance.torque_body.into(),
-        position: TrueVsEstimated {
-            truth: r.lumped.acceleration_world.into(),
-            estimate: telemetry3(r, key::POSITION_DISTURBANCE_ESTIMATE),
-        },
-        attitude: TrueVsEstimated {
-            truth: r.lumped.angular_acceleration_body.into(),
-            estimate: telemetry3(r, key::ATTITUDE_DISTURBANCE_ESTIMATE),
-        },
-    }
-}
-
-/// `/ranges`: the range finder's beams.
-pub(crate) fn ranges<'a>(r: &'a StepRecord<'_>, ts: Time) -> RangesMsg<'a> {
-    RangesMsg {
-        timestamp: ts,
-        ranges_m: Cow::Borrowed(r.ranges_m.as_slice()),
+    /// The data channels' messages at `r`, with the funnel's `bound`.
+    pub(crate) fn fill(&mut self, r: &StepRecord<'_>, bound: Option<[f64; 3]>) {
+        let s = r.state;
+        self.state = StateMsg {
+            position_world: s.position_world.into(),
+            velocity_world: s.velocity_world.into(),
+            attitude: s.attitude.into(),
+            rates_body: s.rates_body.into(),
+        };
+        let attitude_reference = match (
+            r.telemetry.get(key::ATTITUDE_REFERENCE_RAD[0]),
+            r.telemetry.get(key::ATTITUDE_REFERENCE_RAD[1]),
+        ) {
+            (Some(x), Some(y)) => Some(vec3([x, y, r.reference.yaw_rad])),
+            _ => None,
+        };
+        self.reference = ReferenceMsg {
+            position_world: r.reference.position_world.into(),
+            velocity_world: r.reference.velocity_world.into(),
+            acceleration_world: r.reference.acceleration_world.into(),
+            yaw_rad: r.reference.yaw_rad as f32,
+            attitude_reference_rad: attitude_reference,
+        };
+        self.tracking_error = TrackingErrorMsg {
+            error_m: position_error(r).into(),
+            bound_m: bound.map(vec3),
+            funnel_variable_rate: telemetry3(r, key::FUNNEL_VARIABLE_RATE).map(vec3),
+        };
+        self.control.thrust_n = r.applied.thrust_n as f32;
+        self.control.torque_body = r.applied.torque_body.into();
+        self.control.rotor_thrusts_n.clear();
+        self.control
+            .rotor_thrusts_n
+            .extend(r.applied.rotor_thrusts_n.iter().map(|&f| f as f32));
+        self.disturbance = DisturbanceMsg {
+            force_world: r.disturbance.force_world.into(),
+            torque_body: r.disturbance.torque_body.into(),
+            position: TrueVsEstimated {
+                truth: r.lumped.acceleration_world.into(),
+                estimate: telemetry3(r, key::POSITION_DISTURBANCE_ESTIMATE).map(vec3),
+            },
+            attitude: TrueVsEstimated {
+                truth: r.lumped.angular_acceleration_body.into(),
+                estimate: telemetry3(r, key::ATTITUDE_DISTURBANCE_ESTIMATE).map(vec3),
+            },
+        };
+        self.ranges.ranges_m.clear();
+        self.ranges
+            .ranges_m
+            .extend(r.ranges_m.iter().map(|&d| d as f32));
     }
 }

@@ -1,140 +1,250 @@
-//! quadsim's own channels: JSON messages with the schemas in `schemas/quadsim/`.
+//! quadsim's own channels: protobuf messages derived with the Foxglove SDK's
+//! [`Encode`](foxglove::Encode), their schemas (protobuf `FileDescriptorSet`s) carried in the
+//! file under `quadsim.*` names.
+//!
+//! Values are single precision (`float`, 7 significant digits: 0.1 µm on a 1 m position), which
+//! keeps a step of the data channels near 350 bytes; the vehicle's pose in `/tf` and the scene
+//! are double precision (Foxglove's schemas). A message carries no timestamp of its own: its
+//! time is the MCAP record's log time (the simulation time), which Foxglove's plots use.
+//!
+//! The same structs read back both this format and the JSON of quadsim 0.1.0 (`{x, y, z}`
+//! objects, a `timestamp` field, ignored): see [`crate::McapLog::decode`].
 
-use std::borrow::Cow;
-use std::collections::BTreeMap;
+use serde::Deserialize;
 
-use serde::ser::SerializeMap;
-use serde::{Deserialize, Serialize};
+/// A number read back: a JSON number, or `null` (how 0.1.0 wrote a NaN) or `"NaN"`, `"inf"`,
+/// `"-inf"` (how the reader renders a non-finite protobuf value).
+pub(crate) fn number<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f32, D::Error> {
+    number64(d).map(|v| v as f32)
+}
 
-use crate::foxglove::{Quaternion, Time, Vector3};
+/// [`number`] in double precision.
+pub(crate) fn number64<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    #[derive(Deserialize)]
+    #[serde(untagged)]
+    enum Number {
+        Finite(f64),
+        Text(String),
+        Null(()),
+    }
+    Ok(match Option::<Number>::deserialize(d)? {
+        Some(Number::Finite(v)) => v,
+        Some(Number::Text(t)) => t.parse().unwrap_or(f64::NAN),
+        Some(Number::Null(())) | None => f64::NAN,
+    })
+}
+
+/// A vector of three single-precision components (`x`, `y`, `z`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, foxglove::Encode, Deserialize)]
+pub struct Vec3 {
+    /// x.
+    #[serde(deserialize_with = "number")]
+    pub x: f32,
+    /// y.
+    #[serde(deserialize_with = "number")]
+    pub y: f32,
+    /// z.
+    #[serde(deserialize_with = "number")]
+    pub z: f32,
+}
+
+impl Vec3 {
+    /// As double-precision components.
+    pub fn to_array(self) -> [f64; 3] {
+        [f64::from(self.x), f64::from(self.y), f64::from(self.z)]
+    }
+}
+
+impl From<nalgebra::Vector3<f64>> for Vec3 {
+    fn from(v: nalgebra::Vector3<f64>) -> Self {
+        Self {
+            x: v.x as f32,
+            y: v.y as f32,
+            z: v.z as f32,
+        }
+    }
+}
+
+/// A unit quaternion, single precision (`x`, `y`, `z`, `w`).
+#[derive(Debug, Clone, Copy, PartialEq, foxglove::Encode, Deserialize)]
+pub struct Quat {
+    /// x.
+    #[serde(deserialize_with = "number")]
+    pub x: f32,
+    /// y.
+    #[serde(deserialize_with = "number")]
+    pub y: f32,
+    /// z.
+    #[serde(deserialize_with = "number")]
+    pub z: f32,
+    /// w.
+    #[serde(deserialize_with = "number")]
+    pub w: f32,
+}
+
+impl Default for Quat {
+    fn default() -> Self {
+        Self {
+            x: 0.0,
+            y: 0.0,
+            z: 0.0,
+            w: 1.0,
+        }
+    }
+}
+
+impl From<nalgebra::UnitQuaternion<f64>> for Quat {
+    fn from(q: nalgebra::UnitQuaternion<f64>) -> Self {
+        Self {
+            x: q.i as f32,
+            y: q.j as f32,
+            z: q.k as f32,
+            w: q.w as f32,
+        }
+    }
+}
+
+impl Quat {
+    /// Roll, pitch, yaw (ZYX), rad.
+    pub fn rpy_rad(&self) -> [f64; 3] {
+        let q = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+            f64::from(self.w),
+            f64::from(self.x),
+            f64::from(self.y),
+            f64::from(self.z),
+        ));
+        let (r, p, y) = q.euler_angles();
+        [r, p, y]
+    }
+}
 
 /// `quadsim.State` on `/vehicle/state`: the true state.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, foxglove::Encode, Deserialize)]
 pub struct StateMsg {
-    /// Time.
-    pub timestamp: Time,
     /// Position, world frame, m.
-    pub position_world: Vector3,
+    pub position_world: Vec3,
     /// Velocity, world frame, m/s.
-    pub velocity_world: Vector3,
+    pub velocity_world: Vec3,
     /// Body-to-world attitude.
-    pub attitude: Quaternion,
-    /// Roll, pitch, yaw (ZYX), rad.
-    pub rpy_rad: Vector3,
+    pub attitude: Quat,
     /// Body rates, rad/s.
-    pub rates_body: Vector3,
+    pub rates_body: Vec3,
 }
 
 /// `quadsim.Reference` on `/reference`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, foxglove::Encode, Deserialize)]
 pub struct ReferenceMsg {
-    /// Time.
-    pub timestamp: Time,
     /// Position, world frame, m.
-    pub position_world: Vector3,
+    pub position_world: Vec3,
     /// Velocity, world frame, m/s.
-    pub velocity_world: Vector3,
+    pub velocity_world: Vec3,
     /// Acceleration, world frame, m/s².
-    pub acceleration_world: Vector3,
+    pub acceleration_world: Vec3,
     /// Yaw, rad.
-    pub yaw_rad: f64,
-    /// Attitude reference (roll, pitch from the controller's `r_Θ`, yaw from the reference), rad;
-    /// null when the controller reports none.
-    pub attitude_reference_rad: Option<Vector3>,
+    #[serde(deserialize_with = "number")]
+    pub yaw_rad: f32,
+    /// Attitude reference (roll, pitch from the controller's `r_Θ`, yaw from the reference),
+    /// rad; absent when the controller reports none.
+    #[serde(default)]
+    pub attitude_reference_rad: Option<Vec3>,
 }
 
 /// `quadsim.TrackingError` on `/tracking_error`: `e = p − r` with the funnel `±B(t)`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, foxglove::Encode, Deserialize)]
 pub struct TrackingErrorMsg {
-    /// Time.
-    pub timestamp: Time,
     /// `p − r`, world frame, m.
-    pub error_m: Vector3,
-    /// The funnel `B(t)` per axis, m (null without a funnel controller).
-    pub bound_m: Option<Vector3>,
-    /// The funnel variables' derivatives `ż` (null without a funnel controller).
-    pub funnel_variable_rate: Option<Vector3>,
+    pub error_m: Vec3,
+    /// The funnel `B(t)` per axis, m (absent without a funnel controller).
+    #[serde(default)]
+    pub bound_m: Option<Vec3>,
+    /// The funnel variables' derivatives `ż` (absent without a funnel controller).
+    #[serde(default)]
+    pub funnel_variable_rate: Option<Vec3>,
 }
 
 /// `quadsim.Control` on `/control`: what the actuators produced.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct ControlMsg<'a> {
-    /// Time.
-    pub timestamp: Time,
+#[derive(Debug, Clone, Default, PartialEq, foxglove::Encode, Deserialize)]
+pub struct ControlMsg {
     /// Collective thrust `u_T`, N.
-    pub thrust_n: f64,
+    #[serde(deserialize_with = "number")]
+    pub thrust_n: f32,
     /// Torques `u_φ, u_θ, u_ψ`, body frame, N·m.
-    pub torque_body: Vector3,
+    pub torque_body: Vec3,
     /// Rotor thrusts, N.
-    pub rotor_thrusts_n: Cow<'a, [f64]>,
+    #[serde(default)]
+    pub rotor_thrusts_n: Vec<f32>,
 }
 
 /// One observer channel: the true lumped disturbance and its estimate.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, foxglove::Encode, Deserialize)]
 pub struct TrueVsEstimated {
     /// The true value.
-    pub truth: Vector3,
-    /// The observer's estimate (null when the controller has no such observer).
-    pub estimate: Option<Vector3>,
+    pub truth: Vec3,
+    /// The observer's estimate (absent when the controller has no such observer).
+    #[serde(default)]
+    pub estimate: Option<Vec3>,
 }
 
 /// `quadsim.Disturbance` on `/disturbance`: external wrench and, per observer, true lumped
 /// disturbance against its estimate.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, foxglove::Encode, Deserialize)]
 pub struct DisturbanceMsg {
-    /// Time.
-    pub timestamp: Time,
     /// External force, world frame, N.
-    pub force_world: Vector3,
+    pub force_world: Vec3,
     /// External torque, body frame, N·m.
-    pub torque_body: Vector3,
+    pub torque_body: Vec3,
     /// Position level `D_p`, world frame, m/s².
     pub position: TrueVsEstimated,
     /// Attitude level `D_a`, rad/s².
     pub attitude: TrueVsEstimated,
 }
 
-/// `quadsim.Ranges` on `/ranges`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct RangesMsg<'a> {
-    /// Time.
-    pub timestamp: Time,
+/// `quadsim.Ranges` on `/ranges`: the range finder's beams.
+#[derive(Debug, Clone, Default, PartialEq, foxglove::Encode, Deserialize)]
+pub struct RangesMsg {
     /// One reading per beam, m.
-    pub ranges_m: Cow<'a, [f64]>,
+    #[serde(default)]
+    pub ranges_m: Vec<f32>,
 }
 
-/// `quadsim.Telemetry` on `/controller/telemetry`: whatever the controller reports, by name
-/// (null for a value that is not finite).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// One named value of `quadsim.Telemetry`.
+#[derive(Debug, Clone, Default, PartialEq, foxglove::Encode, Deserialize)]
+pub struct NamedValue {
+    /// The name (a key of `quadsim_core::telemetry_keys` or the controller's own).
+    pub name: String,
+    /// The value, double precision (NaN stays NaN).
+    #[serde(deserialize_with = "number64")]
+    pub value: f64,
+}
+
+/// `quadsim.Telemetry` on `/controller/telemetry`: whatever the controller reports, by name,
+/// at the telemetry rate (the values the figures need are in the data channels).
+#[derive(Debug, Clone, Default, PartialEq, foxglove::Encode, Deserialize)]
 pub struct TelemetryMsg {
-    /// Time.
-    pub timestamp: Time,
-    /// Values by name.
-    pub values: BTreeMap<String, Option<f64>>,
+    /// Values in the controller's order.
+    pub values: Vec<NamedValue>,
 }
 
-/// Writes a `quadsim.Telemetry` from the controller's telemetry without allocating.
-pub(crate) struct TelemetryOut<'a> {
-    pub timestamp: Time,
-    pub values: &'a quadsim_core::Telemetry,
-}
-
-impl Serialize for TelemetryOut<'_> {
-    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        struct Values<'b>(&'b quadsim_core::Telemetry);
-        impl Serialize for Values<'_> {
-            fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-                let entries = self.0.entries();
-                let mut m = s.serialize_map(Some(entries.len()))?;
-                for (k, v) in entries {
-                    m.serialize_entry(k, &v.is_finite().then_some(*v))?;
+impl TelemetryMsg {
+    /// Rewrites the values from the controller's telemetry, reusing the names already held
+    /// (a controller reports the same names every update: nothing is allocated then).
+    pub fn fill_from(&mut self, telemetry: &quadsim_core::Telemetry) {
+        let entries = telemetry.entries();
+        self.values.truncate(entries.len());
+        for (i, (name, value)) in entries.iter().enumerate() {
+            match self.values.get_mut(i) {
+                Some(v) => {
+                    if v.name != *name {
+                        v.name.clear();
+                        v.name.push_str(name);
+                    }
+                    v.value = *value;
                 }
-                m.end()
+                None => self.values.push(NamedValue {
+                    name: (*name).to_string(),
+                    value: *value,
+                }),
             }
         }
-        let mut m = s.serialize_map(Some(2))?;
-        m.serialize_entry("timestamp", &self.timestamp)?;
-        m.serialize_entry("values", &Values(self.values))?;
-        m.end()
     }
 }

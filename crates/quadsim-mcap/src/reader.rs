@@ -45,11 +45,11 @@ pub struct ChannelInfo {
     pub topic: String,
     /// Schema name.
     pub schema_name: String,
-    /// Schema encoding (`jsonschema`).
+    /// Schema encoding (`protobuf`; `jsonschema` in logs of quadsim 0.1.0).
     pub schema_encoding: String,
-    /// The schema text.
-    pub schema: String,
-    /// Message encoding (`json`).
+    /// The schema record's data (a protobuf `FileDescriptorSet`, or a JSON Schema's text).
+    pub schema: Vec<u8>,
+    /// Message encoding (`protobuf`; `json` in logs of quadsim 0.1.0).
     pub message_encoding: String,
     /// Messages in the file.
     pub message_count: u64,
@@ -66,6 +66,8 @@ pub struct McapLog {
     pub metadata: BTreeMap<String, BTreeMap<String, String>>,
     /// First and last message times, ns.
     pub time_range_ns: (u64, u64),
+    /// The protobuf message type of each protobuf channel, by topic.
+    decoders: BTreeMap<String, prost_reflect::MessageDescriptor>,
     /// `Some(why)` for a log that was never finished (the writer was killed, the disk filled
     /// up): it has no summary section, and what it holds was recovered by reading its records
     /// in order up to the first incomplete one.
@@ -104,11 +106,13 @@ impl McapLog {
             let m = mcap::read::metadata(&bytes, index).map_err(|e| bad(e.to_string()))?;
             metadata.insert(m.name, m.metadata);
         }
+        let decoders = decoders(&path, &channels)?;
         Ok(Self {
             path,
             bytes,
             channels,
             metadata,
+            decoders,
             time_range_ns: (stats.message_start_time, stats.message_end_time),
             unfinished: None,
         })
@@ -163,11 +167,13 @@ impl McapLog {
             Some(at) => format!("{why}; records read up to: {at}"),
             None => why,
         };
+        let decoders = decoders(&path, &channels)?;
         Ok(Self {
             path,
             bytes,
             channels,
             metadata,
+            decoders,
             time_range_ns,
             unfinished: Some(why),
         })
@@ -216,20 +222,60 @@ impl McapLog {
         Ok(out)
     }
 
-    /// Every message of `topic`, decoded as `T`.
-    pub fn decode<T: DeserializeOwned>(&self, topic: &str) -> Result<Vec<T>, ReadError> {
+    /// Every message of `topic` in file order as JSON, whatever the log's encoding: protobuf
+    /// messages are decoded with the schema the file carries (see [`crate::McapLog`]'s readers
+    /// for the form), JSON ones are parsed.
+    pub fn json(&self, topic: &str) -> Result<Vec<(u64, serde_json::Value)>, ReadError> {
+        let decoder = self.decoders.get(topic);
         self.raw(topic)?
             .iter()
             .enumerate()
-            .map(|(index, (_, data))| {
-                serde_json::from_slice(data).map_err(|e| ReadError::Decode {
-                    path: self.path.clone(),
-                    topic: topic.to_string(),
-                    index,
-                    message: e.to_string(),
-                })
+            .map(|(index, (t, data))| {
+                let value = match decoder {
+                    Some(d) => crate::decode::to_json(d, data),
+                    None => serde_json::from_slice(data).map_err(|e| e.to_string()),
+                };
+                value
+                    .map(|v| (*t, v))
+                    .map_err(|message| ReadError::Decode {
+                        path: self.path.clone(),
+                        topic: topic.to_string(),
+                        index,
+                        message,
+                    })
             })
             .collect()
+    }
+
+    /// Every message of `topic` with its log time (ns), decoded as `T` (quadsim's messages, or
+    /// the views of Foxglove's in [`crate::views`]), from either format.
+    pub fn decode_timed<T: DeserializeOwned>(
+        &self,
+        topic: &str,
+    ) -> Result<Vec<(u64, T)>, ReadError> {
+        self.json(topic)?
+            .into_iter()
+            .enumerate()
+            .map(|(index, (t, value))| {
+                T::deserialize(value)
+                    .map(|m| (t, m))
+                    .map_err(|e| ReadError::Decode {
+                        path: self.path.clone(),
+                        topic: topic.to_string(),
+                        index,
+                        message: e.to_string(),
+                    })
+            })
+            .collect()
+    }
+
+    /// Every message of `topic`, decoded as `T` (see [`McapLog::decode_timed`]).
+    pub fn decode<T: DeserializeOwned>(&self, topic: &str) -> Result<Vec<T>, ReadError> {
+        Ok(self
+            .decode_timed(topic)?
+            .into_iter()
+            .map(|(_, m)| m)
+            .collect())
     }
 
     /// The `quadsim.summary` metadata's outcome, if the log has one.
@@ -251,22 +297,14 @@ impl McapLog {
         let mut written = Vec::new();
         for topic in self.channels.keys() {
             let rows: Vec<(u64, Vec<(String, String)>)> = self
-                .raw(topic)?
+                .json(topic)?
                 .into_iter()
-                .enumerate()
-                .map(|(index, (t, data))| {
-                    let value: serde_json::Value =
-                        serde_json::from_slice(&data).map_err(|e| ReadError::Decode {
-                            path: self.path.clone(),
-                            topic: topic.clone(),
-                            index,
-                            message: e.to_string(),
-                        })?;
+                .map(|(t, value)| {
                     let mut fields = Vec::new();
                     flatten("", &value, &mut fields);
-                    Ok((t, fields))
+                    (t, fields)
                 })
-                .collect::<Result<_, ReadError>>()?;
+                .collect();
             let mut columns: Vec<String> = Vec::new();
             let mut seen = std::collections::HashSet::new();
             for (_, fields) in &rows {
@@ -316,9 +354,7 @@ fn channel_info(c: &mcap::Channel<'_>) -> ChannelInfo {
         topic: c.topic.clone(),
         schema_name: schema.map(|s| s.name.clone()).unwrap_or_default(),
         schema_encoding: schema.map(|s| s.encoding.clone()).unwrap_or_default(),
-        schema: schema
-            .map(|s| String::from_utf8_lossy(&s.data).into_owned())
-            .unwrap_or_default(),
+        schema: schema.map(|s| s.data.to_vec()).unwrap_or_default(),
         message_encoding: c.message_encoding.clone(),
         message_count: 0,
     }
@@ -347,4 +383,23 @@ fn flatten(prefix: &str, v: &serde_json::Value, out: &mut Vec<(String, String)>)
         serde_json::Value::String(s) => out.push((prefix.to_string(), s.clone())),
         other => out.push((prefix.to_string(), other.to_string())),
     }
+}
+
+/// The message types of the protobuf channels, from the schemas the file carries.
+fn decoders(
+    path: &Path,
+    channels: &BTreeMap<String, ChannelInfo>,
+) -> Result<BTreeMap<String, prost_reflect::MessageDescriptor>, ReadError> {
+    channels
+        .values()
+        .filter(|c| c.message_encoding == "protobuf")
+        .map(|c| {
+            crate::decode::descriptor(&c.schema_name, &c.schema)
+                .map(|d| (c.topic.clone(), d))
+                .map_err(|message| ReadError::Mcap {
+                    path: path.to_path_buf(),
+                    message,
+                })
+        })
+        .collect()
 }

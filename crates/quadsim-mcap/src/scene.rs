@@ -2,203 +2,224 @@
 //! (the vehicle's disc and rotor hubs, and the funnel's tube around the reference; at its rate),
 //! as Foxglove `SceneUpdate`s.
 
-use std::borrow::Cow;
-
+use foxglove::messages::{
+    Color, CubePrimitive, CylinderPrimitive, KeyValuePair, LinePrimitive, Point3, Pose,
+    Quaternion, SceneEntity, SceneUpdate, SpherePrimitive, Timestamp, TriangleListPrimitive,
+    Vector3,
+};
 use quadsim_core::{Obstacle, ObstacleShape};
 
-use crate::foxglove::{
-    Color, CubePrimitive, CylinderPrimitive, KeyValuePair, LinePrimitive, Pose, SceneEntity,
-    SceneUpdate, SpherePrimitive, Time, TriangleListPrimitive, Vector3,
-};
+use crate::channels::{BODY_FRAME, WORLD_FRAME};
 use crate::options::RunInfo;
 
-const OBSTACLE_COLOR: Color = Color {
-    r: 0.55,
-    g: 0.55,
-    b: 0.58,
-    a: 0.9,
-};
-const GROUND_COLOR: Color = Color {
-    r: 0.35,
-    g: 0.4,
-    b: 0.35,
-    a: 0.6,
-};
-const REFERENCE_COLOR: Color = Color {
-    r: 0.2,
-    g: 0.8,
-    b: 0.3,
-    a: 1.0,
-};
-const VEHICLE_COLOR: Color = Color {
-    r: 0.1,
-    g: 0.3,
-    b: 0.9,
-    a: 0.5,
-};
-const HUB_COLOR: Color = Color {
-    r: 0.9,
-    g: 0.4,
-    b: 0.1,
-    a: 1.0,
-};
-const FUNNEL_COLOR: Color = Color {
-    r: 1.0,
-    g: 0.8,
-    b: 0.0,
-    a: 0.25,
-};
+const fn rgba(r: f64, g: f64, b: f64, a: f64) -> Color {
+    Color { r, g, b, a }
+}
+const OBSTACLE_COLOR: Color = rgba(0.55, 0.55, 0.58, 0.9);
+const GROUND_COLOR: Color = rgba(0.35, 0.4, 0.35, 0.6);
+const REFERENCE_COLOR: Color = rgba(0.2, 0.8, 0.3, 1.0);
+const VEHICLE_COLOR: Color = rgba(0.1, 0.3, 0.9, 0.5);
+const HUB_COLOR: Color = rgba(0.9, 0.4, 0.1, 1.0);
+const FUNNEL_COLOR: Color = rgba(1.0, 0.8, 0.0, 0.25);
 
-/// The static scene: every obstacle and the reference path, in the `world` frame.
-pub(crate) fn static_scene(info: &RunInfo) -> SceneUpdate<'static> {
-    let t = Time::default();
-    let mut entities: Vec<SceneEntity<'static>> = Vec::with_capacity(info.obstacles.len() + 1);
-    entities.extend(info.obstacles.iter().map(|o| obstacle_entity(o, t)));
-    let points: Vec<Vector3> = info
-        .reference_path_world
-        .iter()
-        .map(|p| Vector3::from(*p))
-        .collect();
-    let line = LinePrimitive {
-        line_type: 0,
-        pose: Pose::default(),
-        thickness: 0.03,
-        scale_invariant: false,
-        points: Cow::Owned(points),
-        color: REFERENCE_COLOR,
-        colors: Cow::Borrowed(&[]),
-        indices: Cow::Borrowed(&[]),
-    };
-    let mut reference = SceneEntity::empty(t, "world", "reference_path");
-    reference.lines = Cow::Owned(vec![line]);
-    entities.push(reference);
-    SceneUpdate {
-        deletions: Cow::Borrowed(&[]),
-        entities: Cow::Owned(entities),
+/// A Foxglove timestamp of a simulation time, s.
+pub(crate) fn timestamp(time_s: f64) -> Timestamp {
+    let ns = crate::output::nanos(time_s);
+    Timestamp::new((ns / 1_000_000_000) as u32, (ns % 1_000_000_000) as u32)
+}
+
+pub(crate) fn vector3(v: [f64; 3]) -> Vector3 {
+    Vector3 {
+        x: v[0],
+        y: v[1],
+        z: v[2],
     }
 }
 
-/// What `/scene/vehicle` draws at one instant.
-pub(crate) struct VehicleScene<'a> {
-    /// The record's time, s.
-    pub time_s: f64,
-    /// Rotor hubs relative to the centre of mass, body frame, m.
-    pub rotors_body: &'a [[f64; 3]],
-    /// The vehicle's bounding radius, m.
-    pub radius_m: f64,
-    /// The reference position, world frame, m (the funnel tube's centre).
-    pub reference_world: Vector3,
-    /// The funnel's half-widths, m, if the controller has a funnel.
-    pub funnel_bound_m: Option<Vector3>,
+fn pose(p: &nalgebra::Isometry3<f64>) -> Pose {
+    let q = p.rotation;
+    Pose {
+        position: Some(vector3(p.translation.vector.into())),
+        orientation: Some(Quaternion {
+            x: q.i,
+            y: q.j,
+            z: q.k,
+            w: q.w,
+        }),
+    }
 }
 
-/// Builds the vehicle's `SceneUpdate` on the stack (no allocation) and hands it to `write`.
-pub(crate) fn with_vehicle_scene<R>(
-    scene: &VehicleScene<'_>,
-    write: impl FnOnce(&SceneUpdate<'_>) -> R,
-) -> R {
-    let t = Time::from_nanos(crate::sink::nanos(scene.time_s));
-    let body = [CylinderPrimitive {
-        pose: Pose::default(),
-        size: Vector3 {
-            x: 2.0 * scene.radius_m,
-            y: 2.0 * scene.radius_m,
-            z: 0.04,
-        },
-        bottom_scale: 1.0,
-        top_scale: 1.0,
-        color: VEHICLE_COLOR,
-    }];
-    let mut hubs = [SpherePrimitive {
-        pose: Pose::default(),
-        size: Vector3::from([0.1; 3]),
-        color: HUB_COLOR,
-    }; quadsim_core::MAX_ROTORS];
-    let n = scene.rotors_body.len().min(quadsim_core::MAX_ROTORS);
-    for (hub, p) in hubs.iter_mut().zip(scene.rotors_body) {
-        hub.pose.position = Vector3::from(*p);
-    }
-    let mut vehicle = SceneEntity::empty(t, "vehicle", "vehicle");
-    vehicle.frame_locked = true;
-    vehicle.cylinders = Cow::Borrowed(&body);
-    vehicle.spheres = Cow::Borrowed(&hubs[..n]);
-    let tube = scene.funnel_bound_m.map(|b| CubePrimitive {
-        pose: Pose {
-            position: scene.reference_world,
-            ..Pose::default()
-        },
-        size: Vector3 {
-            x: 2.0 * b.x,
-            y: 2.0 * b.y,
-            z: 2.0 * b.z,
-        },
-        color: FUNNEL_COLOR,
-    });
-    let mut funnel = SceneEntity::empty(t, "world", "funnel");
-    funnel.cubes = Cow::Borrowed(tube.as_slice());
-    let entities = [vehicle, funnel];
-    write(&SceneUpdate {
-        deletions: Cow::Borrowed(&[]),
-        entities: Cow::Borrowed(&entities),
+fn at(position: [f64; 3]) -> Option<Pose> {
+    Some(Pose {
+        position: Some(vector3(position)),
+        orientation: Some(Quaternion {
+            w: 1.0,
+            ..Quaternion::default()
+        }),
     })
 }
 
+fn entity(frame_id: &str, id: &str) -> SceneEntity {
+    SceneEntity {
+        timestamp: Some(Timestamp::new(0, 0)),
+        frame_id: frame_id.into(),
+        id: id.into(),
+        ..SceneEntity::default()
+    }
+}
+
+/// The static scene: every obstacle and the reference path, in the `world` frame.
+pub(crate) fn static_scene(info: &RunInfo) -> SceneUpdate {
+    let mut entities: Vec<SceneEntity> = info.obstacles.iter().map(obstacle_entity).collect();
+    let points = info
+        .reference_path_world
+        .iter()
+        .map(|p| Point3 {
+            x: p[0],
+            y: p[1],
+            z: p[2],
+        })
+        .collect();
+    let mut reference = entity(WORLD_FRAME, "reference_path");
+    reference.lines = vec![LinePrimitive {
+        r#type: foxglove::messages::line_primitive::Type::LineStrip as i32,
+        pose: at([0.0; 3]),
+        thickness: 0.03,
+        points,
+        color: Some(REFERENCE_COLOR),
+        ..LinePrimitive::default()
+    }];
+    entities.push(reference);
+    SceneUpdate {
+        deletions: Vec::new(),
+        entities,
+    }
+}
+
+/// `/scene/vehicle`, built once and updated in place at every scene tick (nothing allocated
+/// after the first): the vehicle's disc and hubs locked to `base_link`, and the funnel's box
+/// of half-widths `B(t)` around the reference.
+pub(crate) struct VehicleScene {
+    update: SceneUpdate,
+}
+
+impl VehicleScene {
+    /// The vehicle of `radius_m` with hubs at `rotors_body` (body frame, m).
+    pub(crate) fn new(radius_m: f64, rotors_body: &[[f64; 3]]) -> Self {
+        let mut vehicle = entity(BODY_FRAME, "vehicle");
+        vehicle.frame_locked = true;
+        vehicle.cylinders = vec![CylinderPrimitive {
+            pose: at([0.0; 3]),
+            size: Some(vector3([2.0 * radius_m, 2.0 * radius_m, 0.04])),
+            bottom_scale: 1.0,
+            top_scale: 1.0,
+            color: Some(VEHICLE_COLOR),
+        }];
+        vehicle.spheres = rotors_body
+            .iter()
+            .map(|p| SpherePrimitive {
+                pose: at(*p),
+                size: Some(vector3([0.1; 3])),
+                color: Some(HUB_COLOR),
+            })
+            .collect();
+        let mut funnel = entity(WORLD_FRAME, "funnel");
+        funnel.cubes = Vec::with_capacity(1);
+        Self {
+            update: SceneUpdate {
+                deletions: Vec::new(),
+                entities: vec![vehicle, funnel],
+            },
+        }
+    }
+
+    /// The update at `time_s`, with the funnel's box around `reference_world` when there is a
+    /// funnel.
+    pub(crate) fn at(
+        &mut self,
+        time_s: f64,
+        reference_world: [f64; 3],
+        funnel_bound_m: Option<[f64; 3]>,
+    ) -> &SceneUpdate {
+        let t = timestamp(time_s);
+        for e in &mut self.update.entities {
+            e.timestamp = Some(t);
+        }
+        let cubes = &mut self.update.entities[1].cubes;
+        match funnel_bound_m {
+            Some(b) => {
+                let cube = CubePrimitive {
+                    pose: at(reference_world),
+                    size: Some(vector3([2.0 * b[0], 2.0 * b[1], 2.0 * b[2]])),
+                    color: Some(FUNNEL_COLOR),
+                };
+                match cubes.first_mut() {
+                    Some(c) => *c = cube,
+                    None => cubes.push(cube),
+                }
+            }
+            None => cubes.clear(),
+        }
+        &self.update
+    }
+}
+
 /// One obstacle as a scene entity named after it, in the `world` frame.
-pub(crate) fn obstacle_entity(o: &Obstacle, t: Time) -> SceneEntity<'static> {
-    let mut e = SceneEntity::empty(t, "world", "");
-    e.id = Cow::Owned(o.name.clone());
-    e.metadata = Cow::Owned(vec![KeyValuePair {
-        key: Cow::Borrowed("obstacle"),
-        value: Cow::Owned(o.name.clone()),
-    }]);
-    let pose = Pose::from(o.pose_world);
-    let color = OBSTACLE_COLOR;
+pub(crate) fn obstacle_entity(o: &Obstacle) -> SceneEntity {
+    let mut e = entity(WORLD_FRAME, &o.name);
+    e.metadata = vec![KeyValuePair {
+        key: "obstacle".into(),
+        value: o.name.clone(),
+    }];
+    let p = Some(pose(&o.pose_world));
+    let color = Some(OBSTACLE_COLOR);
     let cylinder = |radius: f64, half_length: f64| CylinderPrimitive {
-        pose,
-        size: Vector3::from([2.0 * radius, 2.0 * radius, 2.0 * half_length]),
+        pose: p,
+        size: Some(vector3([2.0 * radius, 2.0 * radius, 2.0 * half_length])),
         bottom_scale: 1.0,
         top_scale: 1.0,
         color,
     };
     match &o.shape {
         ObstacleShape::Ground => {
-            let mut p = pose;
-            p.position.z -= 0.01;
-            e.cubes = Cow::Owned(vec![CubePrimitive {
-                pose: p,
-                size: Vector3::from([200.0, 200.0, 0.02]),
-                color: GROUND_COLOR,
-            }]);
+            let ground = nalgebra::Translation3::new(0.0, 0.0, -0.01) * o.pose_world;
+            e.cubes = vec![CubePrimitive {
+                pose: Some(pose(&ground)),
+                size: Some(vector3([200.0, 200.0, 0.02])),
+                color: Some(GROUND_COLOR),
+            }];
         }
         ObstacleShape::Box { half_extents: h } => {
-            e.cubes = Cow::Owned(vec![CubePrimitive {
-                pose,
-                size: Vector3::from([2.0 * h[0], 2.0 * h[1], 2.0 * h[2]]),
+            e.cubes = vec![CubePrimitive {
+                pose: p,
+                size: Some(vector3([2.0 * h[0], 2.0 * h[1], 2.0 * h[2]])),
                 color,
-            }]);
+            }];
         }
         ObstacleShape::Sphere { radius } => {
-            e.spheres = Cow::Owned(vec![SpherePrimitive {
-                pose,
-                size: Vector3::from([2.0 * radius; 3]),
+            e.spheres = vec![SpherePrimitive {
+                pose: p,
+                size: Some(vector3([2.0 * radius; 3])),
                 color,
-            }]);
+            }];
         }
         ObstacleShape::Cylinder {
             radius,
             half_length,
-        } => e.cylinders = Cow::Owned(vec![cylinder(*radius, *half_length)]),
+        } => e.cylinders = vec![cylinder(*radius, *half_length)],
         ObstacleShape::Capsule {
             radius,
             half_length,
         } => {
             let cap = |z: f64| SpherePrimitive {
-                pose: Pose::from(o.pose_world * nalgebra::Translation3::new(0.0, 0.0, z)),
-                size: Vector3::from([2.0 * radius; 3]),
+                pose: Some(pose(
+                    &(o.pose_world * nalgebra::Translation3::new(0.0, 0.0, z)),
+                )),
+                size: Some(vector3([2.0 * radius; 3])),
                 color,
             };
-            e.cylinders = Cow::Owned(vec![cylinder(*radius, *half_length)]);
-            e.spheres = Cow::Owned(vec![cap(*half_length), cap(-half_length)]);
+            e.cylinders = vec![cylinder(*radius, *half_length)];
+            e.spheres = vec![cap(*half_length), cap(-half_length)];
         }
         ObstacleShape::TriMesh {
             vertices,
@@ -206,15 +227,23 @@ pub(crate) fn obstacle_entity(o: &Obstacle, t: Time) -> SceneEntity<'static> {
         } => {
             let points = triangles
                 .iter()
-                .flat_map(|t| t.iter().map(|&i| Vector3::from(vertices[i as usize])))
+                .flat_map(|t| {
+                    t.iter().map(|&i| {
+                        let v = vertices[i as usize];
+                        Point3 {
+                            x: v[0],
+                            y: v[1],
+                            z: v[2],
+                        }
+                    })
+                })
                 .collect();
-            e.triangles = Cow::Owned(vec![TriangleListPrimitive {
-                pose,
-                points: Cow::Owned(points),
+            e.triangles = vec![TriangleListPrimitive {
+                pose: p,
+                points,
                 color,
-                colors: Cow::Borrowed(&[]),
-                indices: Cow::Borrowed(&[]),
-            }]);
+                ..TriangleListPrimitive::default()
+            }];
         }
     }
     e

@@ -1,34 +1,35 @@
 //! [`McapSink`]: a run written as an MCAP file that Foxglove opens.
 
-use std::borrow::Cow;
 use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::{BufWriter, Seek, Write};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
+use foxglove::messages::Log;
 use quadsim_core::telemetry_keys as key;
 use quadsim_core::{EventLevel, FunnelWatch, LogError, LogEvent, LogSink, StepRecord};
 
 use crate::channels::{self, ChannelSpec};
-use crate::foxglove::{Log, Time, Vector3};
-use crate::mapping::{self, telemetry3};
-use crate::messages::TelemetryOut;
+use crate::mapping::{self, DataMessages, telemetry3};
+use crate::messages::TelemetryMsg;
 use crate::options::{LogCompression, McapOptions, RunInfo};
+use crate::output::{Channel, Output, write_error};
 use crate::scene::{self, VehicleScene};
+use crate::tee::MessageTee;
 use crate::ticker::Ticker;
 
 struct Ids {
-    tf: u16,
-    scene_world: u16,
-    scene_vehicle: u16,
-    log: u16,
-    state: u16,
-    reference: u16,
-    tracking_error: u16,
-    control: u16,
-    disturbance: u16,
-    ranges: Option<u16>,
-    telemetry: u16,
+    tf: Channel,
+    scene_world: Channel,
+    scene_vehicle: Channel,
+    log: Channel,
+    state: Channel,
+    reference: Channel,
+    tracking_error: Channel,
+    control: Channel,
+    disturbance: Channel,
+    ranges: Option<Channel>,
+    telemetry: Channel,
 }
 
 /// Running figures for the summary metadata written at the end.
@@ -41,24 +42,26 @@ struct Tally {
     events: u64,
 }
 
-/// A [`LogSink`] writing an MCAP file: Foxglove's `FrameTransform`, `SceneUpdate` and `Log`
-/// channels and quadsim's own (see [`crate::channels`]), JSON-encoded with their JSON Schemas
+/// A [`LogSink`] writing an MCAP file: Foxglove's `FrameTransforms`, `SceneUpdate` and `Log`
+/// channels and quadsim's own (see [`crate::channels`]), protobuf-encoded with their schemas
 /// embedded, plus a `quadsim` metadata record (world file, seed, backend, version) and, when
-/// finished, a `quadsim.summary` one.
+/// finished, a `quadsim.summary` one. With a [`MessageTee`] (the live view), every message
+/// written is handed to it too, encoded once.
 ///
 /// [`LogSink::finish`] writes the index and footer: the file is valid whatever the outcome.
-/// Dropping an unfinished sink finishes it too.
+/// Dropping an unfinished sink finishes it too. Per record nothing is allocated: the messages
+/// are kept and rewritten in place, and encoded into one buffer.
 pub struct McapSink<W: Write + Seek> {
-    writer: Option<mcap::Writer<W>>,
-    path: PathBuf,
+    out: Output<W>,
     ids: Ids,
-    buf: Vec<u8>,
+    specs: Vec<ChannelSpec>,
     data_every: u64,
     scene: Ticker,
     telemetry: Ticker,
-    sequence: u32,
-    rotors_body: Vec<[f64; 3]>,
-    vehicle_radius_m: f64,
+    messages: DataMessages,
+    vehicle_scene: VehicleScene,
+    telemetry_msg: TelemetryMsg,
+    rotor_frames_due: bool,
     funnel: FunnelWatch,
     tally: Tally,
 }
@@ -66,14 +69,10 @@ pub struct McapSink<W: Write + Seek> {
 impl<W: Write + Seek> std::fmt::Debug for McapSink<W> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("McapSink")
-            .field("path", &self.path)
+            .field("path", &self.out.path)
             .field("records", &self.tally.records)
             .finish()
     }
-}
-
-pub(crate) fn nanos(time_s: f64) -> u64 {
-    (time_s.max(0.0) * 1e9).round() as u64
 }
 
 /// The `quadsim` metadata record: the world, its file verbatim, seeds, backend, rates, version.
@@ -90,25 +89,11 @@ fn run_metadata(info: &RunInfo) -> BTreeMap<String, String> {
         ("control_rate_hz", info.control_rate_hz.to_string()),
         ("duration_s", info.duration_s.to_string()),
         ("quadsim_version", env!("CARGO_PKG_VERSION").to_string()),
+        ("message_encoding", "protobuf".to_string()),
     ]
     .into_iter()
     .map(|(k, v)| (k.to_string(), v))
     .collect()
-}
-
-/// An error of the MCAP writer on `path`: an I/O error (a full disk, a file size limit) names the
-/// file and keeps the operating system's error; anything else is an encoding error.
-fn write_error(path: &Path, e: mcap::McapError) -> LogError {
-    match e {
-        mcap::McapError::Io(source) => LogError::Io {
-            path: path.to_path_buf(),
-            source,
-        },
-        other => LogError::Encode {
-            channel: path.display().to_string(),
-            message: other.to_string(),
-        },
-    }
 }
 
 impl McapSink<BufWriter<File>> {
@@ -120,6 +105,56 @@ impl McapSink<BufWriter<File>> {
         })?;
         Self::new(BufWriter::with_capacity(1 << 20, file), path, info, options)
     }
+}
+
+/// Registers every channel of `info`'s run (schemas shared by name).
+fn register<W: Write + Seek>(
+    w: &mut mcap::Writer<W>,
+    path: &Path,
+    info: &RunInfo,
+) -> Result<(Ids, Vec<ChannelSpec>), LogError> {
+    let io = |e: mcap::McapError| write_error(path, e);
+    let mut schema_ids: BTreeMap<&str, u16> = BTreeMap::new();
+    let mut specs = Vec::new();
+    let mut channel = |w: &mut mcap::Writer<W>, spec: ChannelSpec| -> Result<Channel, LogError> {
+        let schema = match schema_ids.get(spec.schema_name) {
+            Some(&id) => id,
+            None => {
+                let schema = spec.schema();
+                let id = w
+                    .add_schema(&schema.name, &schema.encoding, &schema.data)
+                    .map_err(io)?;
+                schema_ids.insert(spec.schema_name, id);
+                id
+            }
+        };
+        let id = w
+            .add_channel(schema, spec.topic, "protobuf", &BTreeMap::new())
+            .map_err(io)?;
+        specs.push(spec);
+        Ok(Channel {
+            id,
+            topic: spec.topic,
+        })
+    };
+    let ids = Ids {
+        tf: channel(w, channels::TF)?,
+        scene_world: channel(w, channels::SCENE_WORLD)?,
+        scene_vehicle: channel(w, channels::SCENE_VEHICLE)?,
+        log: channel(w, channels::LOG)?,
+        state: channel(w, channels::STATE)?,
+        reference: channel(w, channels::REFERENCE)?,
+        tracking_error: channel(w, channels::TRACKING_ERROR)?,
+        control: channel(w, channels::CONTROL)?,
+        disturbance: channel(w, channels::DISTURBANCE)?,
+        ranges: if info.has_range_finder {
+            Some(channel(w, channels::RANGES)?)
+        } else {
+            None
+        },
+        telemetry: channel(w, channels::TELEMETRY)?,
+    };
+    Ok((ids, specs))
 }
 
 impl<W: Write + Seek> McapSink<W> {
@@ -144,38 +179,7 @@ impl<W: Write + Seek> McapSink<W> {
             .library(concat!("quadsim ", env!("CARGO_PKG_VERSION")))
             .create(writer)
             .map_err(io)?;
-        let mut schema_ids: BTreeMap<&str, u16> = BTreeMap::new();
-        let mut channel = |w: &mut mcap::Writer<W>, spec: &ChannelSpec| -> Result<u16, LogError> {
-            let schema = match schema_ids.get(spec.schema_name) {
-                Some(&id) => id,
-                None => {
-                    let id = w
-                        .add_schema(spec.schema_name, "jsonschema", spec.schema.as_bytes())
-                        .map_err(io)?;
-                    schema_ids.insert(spec.schema_name, id);
-                    id
-                }
-            };
-            w.add_channel(schema, spec.topic, "json", &BTreeMap::new())
-                .map_err(io)
-        };
-        let ids = Ids {
-            tf: channel(&mut w, &channels::TF)?,
-            scene_world: channel(&mut w, &channels::SCENE_WORLD)?,
-            scene_vehicle: channel(&mut w, &channels::SCENE_VEHICLE)?,
-            log: channel(&mut w, &channels::LOG)?,
-            state: channel(&mut w, &channels::STATE)?,
-            reference: channel(&mut w, &channels::REFERENCE)?,
-            tracking_error: channel(&mut w, &channels::TRACKING_ERROR)?,
-            control: channel(&mut w, &channels::CONTROL)?,
-            disturbance: channel(&mut w, &channels::DISTURBANCE)?,
-            ranges: if info.has_range_finder {
-                Some(channel(&mut w, &channels::RANGES)?)
-            } else {
-                None
-            },
-            telemetry: channel(&mut w, &channels::TELEMETRY)?,
-        };
+        let (ids, specs) = register(&mut w, path, info)?;
         w.write_metadata(&mcap::records::Metadata {
             name: "quadsim".into(),
             metadata: run_metadata(info),
@@ -184,83 +188,40 @@ impl<W: Write + Seek> McapSink<W> {
         let data_rate = options.data_rate_hz.unwrap_or(info.control_rate_hz);
         let data_every = (info.physics_rate_hz / data_rate).round().max(1.0) as u64;
         let mut sink = Self {
-            writer: Some(w),
-            path: path.to_path_buf(),
+            out: Output::new(w, path),
             ids,
-            buf: Vec::with_capacity(64 * 1024),
+            specs,
             data_every,
             scene: Ticker::new(options.scene_rate_hz),
             telemetry: Ticker::new(options.telemetry_rate_hz),
-            sequence: 0,
-            rotors_body: info.rotor_positions_body.clone(),
-            vehicle_radius_m: info.vehicle_radius_m,
+            messages: DataMessages::new(&info.rotor_positions_body),
+            vehicle_scene: VehicleScene::new(info.vehicle_radius_m, &info.rotor_positions_body),
+            telemetry_msg: TelemetryMsg::default(),
+            rotor_frames_due: true,
             funnel: FunnelWatch::new(),
             tally: Tally::default(),
         };
-        sink.write_static_scene(info)?;
+        sink.write_static_scene(info, 0.0)?;
         Ok(sink)
     }
 
     /// The file being written.
     pub fn path(&self) -> &Path {
-        &self.path
+        &self.out.path
     }
 
-    fn write_json<T: serde::Serialize>(
-        &mut self,
-        channel_id: u16,
-        time_s: f64,
-        message: &T,
-    ) -> Result<(), LogError> {
-        let Some(writer) = self.writer.as_mut() else {
-            return Err(LogError::Encode {
-                channel: self.path.display().to_string(),
-                message: "the log is already finished".into(),
-            });
-        };
-        self.buf.clear();
-        serde_json::to_writer(&mut self.buf, message).map_err(|e| LogError::Encode {
-            channel: format!("channel {channel_id}"),
-            message: e.to_string(),
-        })?;
-        let t = nanos(time_s);
-        self.sequence = self.sequence.wrapping_add(1);
-        writer
-            .write_to_known_channel(
-                &mcap::records::MessageHeader {
-                    channel_id,
-                    sequence: self.sequence,
-                    log_time: t,
-                    publish_time: t,
-                },
-                &self.buf,
-            )
-            .map_err(|e| write_error(&self.path, e))
+    /// Hands every message written from now on to `tee` as well (the live view); the tee is
+    /// told the channels first.
+    pub fn set_tee(&mut self, mut tee: Box<dyn MessageTee>) {
+        tee.channels(&self.specs);
+        self.out.tee = Some(tee);
     }
 
-    fn write_static_scene(&mut self, info: &RunInfo) -> Result<(), LogError> {
+    /// Writes the static scene (obstacles, reference path) at `time_s`: at the start, and again
+    /// for a live viewer that connected later.
+    pub fn write_static_scene(&mut self, info: &RunInfo, time_s: f64) -> Result<(), LogError> {
         let update = scene::static_scene(info);
-        self.write_json(self.ids.scene_world, 0.0, &update)
-    }
-
-    fn write_vehicle_scene(
-        &mut self,
-        r: &StepRecord<'_>,
-        bound: Option<Vector3>,
-    ) -> Result<(), LogError> {
-        let rotors_body = std::mem::take(&mut self.rotors_body);
-        let view = VehicleScene {
-            time_s: r.time_s,
-            rotors_body: &rotors_body,
-            radius_m: self.vehicle_radius_m,
-            reference_world: r.reference.position_world.into(),
-            funnel_bound_m: bound,
-        };
-        let id = self.ids.scene_vehicle;
-        let written =
-            scene::with_vehicle_scene(&view, |update| self.write_json(id, r.time_s, update));
-        self.rotors_body = rotors_body;
-        written
+        self.out.put(self.ids.scene_world, time_s, &update)
     }
 
     fn log(
@@ -270,27 +231,26 @@ impl<W: Write + Seek> McapSink<W> {
         kind: &str,
         message: &str,
     ) -> Result<(), LogError> {
-        let name = format!("quadsim.{kind}");
+        use foxglove::messages::log::Level;
         let log = Log {
-            timestamp: Time::from_nanos(nanos(time_s)),
+            timestamp: Some(scene::timestamp(time_s)),
             level: match level {
-                EventLevel::Info => 2,
-                EventLevel::Warning => 3,
-                EventLevel::Error => 4,
-            },
-            message: Cow::Borrowed(message),
-            name: Cow::Owned(name),
-            file: Cow::Borrowed(""),
+                EventLevel::Info => Level::Info,
+                EventLevel::Warning => Level::Warning,
+                EventLevel::Error => Level::Error,
+            } as i32,
+            message: message.to_string(),
+            name: format!("quadsim.{kind}"),
+            file: String::new(),
             line: 0,
         };
         self.tally.events += 1;
-        self.write_json(self.ids.log, time_s, &log)
+        self.out.put(self.ids.log, time_s, &log)
     }
 
     /// Logs a warning on each axis whose error has just left the funnel.
-    fn check_funnel(&mut self, r: &StepRecord<'_>, bound: &Vector3) -> Result<(), LogError> {
+    fn check_funnel(&mut self, r: &StepRecord<'_>, b: [f64; 3]) -> Result<(), LogError> {
         let e = mapping::position_error(r);
-        let b = [bound.x, bound.y, bound.z];
         let entered = self.funnel.update([e.x, e.y, e.z], b);
         for axis in (0..3).filter(|&axis| entered[axis]) {
             let name = ['x', 'y', 'z'][axis];
@@ -305,22 +265,20 @@ impl<W: Write + Seek> McapSink<W> {
         Ok(())
     }
 
-    /// The data channels of one record.
-    fn write_data(&mut self, r: &StepRecord<'_>, bound: Option<Vector3>) -> Result<(), LogError> {
+    /// The data channels of one record (with the rotor frames in `/tf` when they are due).
+    fn write_data(&mut self, r: &StepRecord<'_>, bound: Option<[f64; 3]>) -> Result<(), LogError> {
         let t = r.time_s;
-        let ts = Time::from_nanos(nanos(t));
-        self.write_json(self.ids.tf, t, &mapping::transform(r, ts))?;
-        self.write_json(self.ids.state, t, &mapping::state(r, ts))?;
-        self.write_json(self.ids.reference, t, &mapping::reference(r, ts))?;
-        self.write_json(
-            self.ids.tracking_error,
-            t,
-            &mapping::tracking_error(r, ts, bound),
-        )?;
-        self.write_json(self.ids.control, t, &mapping::control(r, ts))?;
-        self.write_json(self.ids.disturbance, t, &mapping::disturbance(r, ts))?;
-        if let Some(id) = self.ids.ranges {
-            self.write_json(id, t, &mapping::ranges(r, ts))?;
+        let rotors = std::mem::take(&mut self.rotor_frames_due);
+        let m = &mut self.messages;
+        self.out.put(self.ids.tf, t, m.tf(r, rotors))?;
+        m.fill(r, bound);
+        self.out.put(self.ids.state, t, &m.state)?;
+        self.out.put(self.ids.reference, t, &m.reference)?;
+        self.out.put(self.ids.tracking_error, t, &m.tracking_error)?;
+        self.out.put(self.ids.control, t, &m.control)?;
+        self.out.put(self.ids.disturbance, t, &m.disturbance)?;
+        if let Some(ranges) = self.ids.ranges {
+            self.out.put(ranges, t, &m.ranges)?;
         }
         Ok(())
     }
@@ -333,18 +291,20 @@ impl<W: Write + Seek> LogSink for McapSink<W> {
         let error_m = mapping::position_error(r).norm();
         self.tally.max_error_m = self.tally.max_error_m.max(error_m);
         let bound = telemetry3(r, key::FUNNEL_BOUND_M);
-        if let Some(b) = &bound {
+        if let Some(b) = bound {
             self.check_funnel(r, b)?;
         }
         if self.scene.due(r.time_s) {
-            self.write_vehicle_scene(r, bound)?;
+            let update =
+                self.vehicle_scene
+                    .at(r.time_s, r.reference.position_world.into(), bound);
+            self.out.put(self.ids.scene_vehicle, r.time_s, update)?;
+            self.rotor_frames_due = true;
         }
         if self.telemetry.due(r.time_s) {
-            let message = TelemetryOut {
-                timestamp: Time::from_nanos(nanos(r.time_s)),
-                values: r.telemetry,
-            };
-            self.write_json(self.ids.telemetry, r.time_s, &message)?;
+            self.telemetry_msg.fill_from(r.telemetry);
+            self.out
+                .put(self.ids.telemetry, r.time_s, &self.telemetry_msg)?;
         }
         if r.step.is_multiple_of(self.data_every) {
             self.write_data(r, bound)?;
@@ -362,7 +322,7 @@ impl<W: Write + Seek> LogSink for McapSink<W> {
     }
 
     fn finish(&mut self) -> Result<(), LogError> {
-        let Some(mut writer) = self.writer.take() else {
+        let Some(mut writer) = self.out.writer.take() else {
             return Ok(());
         };
         let summary: BTreeMap<String, String> = [
@@ -381,7 +341,8 @@ impl<W: Write + Seek> LogSink for McapSink<W> {
         .into_iter()
         .map(|(k, v)| (k.to_string(), v))
         .collect();
-        let io = |e: mcap::McapError| write_error(&self.path, e);
+        let path = self.out.path.clone();
+        let io = |e: mcap::McapError| write_error(&path, e);
         writer
             .write_metadata(&mcap::records::Metadata {
                 name: "quadsim.summary".into(),
@@ -391,7 +352,7 @@ impl<W: Write + Seek> LogSink for McapSink<W> {
         writer.finish().map_err(io)?;
         let mut inner = writer.into_inner();
         inner.flush().map_err(|source| LogError::Io {
-            path: self.path.clone(),
+            path: path.clone(),
             source,
         })
     }

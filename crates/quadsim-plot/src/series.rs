@@ -5,9 +5,11 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use quadsim_core::telemetry_keys as key;
 use quadsim_core::{Obstacle, ObstacleShape};
 use quadsim_log::Recording;
+use quadsim_mcap::messages::Vec3;
+use quadsim_mcap::views::{PoseView, SceneEntityView, SceneUpdateView, Xyz};
 use quadsim_mcap::{
     ControlMsg, DisturbanceMsg, McapLog, ReadError, ReferenceMsg, StateMsg, TrackingErrorMsg,
-    channels, foxglove,
+    channels,
 };
 
 /// The shape of an obstacle as drawn: a box, an ellipsoid or an upright cylinder of these half
@@ -77,8 +79,8 @@ fn arr(v: &Vector3<f64>) -> [f64; 3] {
     [v.x, v.y, v.z]
 }
 
-fn fox(v: &foxglove::Vector3) -> [f64; 3] {
-    [v.x, v.y, v.z]
+fn fox(v: &Vec3) -> [f64; 3] {
+    v.to_array()
 }
 
 /// Outlines of obstacles (the ground is left out: it would flatten the 3D view).
@@ -255,14 +257,13 @@ impl FlightSeries {
 
     /// Read back from a quadsim MCAP log (its data channels and `/scene/world`).
     pub fn from_mcap(name: &str, log: &McapLog) -> Result<Self, ReadError> {
-        let states: Vec<StateMsg> = log.decode(channels::STATE.topic)?;
+        let states: Vec<(u64, StateMsg)> = log.decode_timed(channels::STATE.topic)?;
         let refs: Vec<ReferenceMsg> = log.decode(channels::REFERENCE.topic)?;
         let errors: Vec<TrackingErrorMsg> = log.decode(channels::TRACKING_ERROR.topic)?;
-        let controls: Vec<ControlMsg<'static>> = log.decode(channels::CONTROL.topic)?;
+        let controls: Vec<ControlMsg> = log.decode(channels::CONTROL.topic)?;
         let disturbances: Vec<DisturbanceMsg> = log.decode(channels::DISTURBANCE.topic)?;
-        let scenes: Vec<foxglove::SceneUpdate<'static>> =
-            log.decode(channels::SCENE_WORLD.topic)?;
-        let all3 = |v: &[Option<foxglove::Vector3>]| -> Option<Vec<[f64; 3]>> {
+        let scenes: Vec<SceneUpdateView> = log.decode(channels::SCENE_WORLD.topic)?;
+        let all3 = |v: &[Option<Vec3>]| -> Option<Vec<[f64; 3]>> {
             v.iter().map(|o| o.as_ref().map(fox)).collect()
         };
         let rpy_reference: Option<Vec<[f64; 3]>> = refs
@@ -274,19 +275,16 @@ impl FlightSeries {
             .flat_map(|update| update.entities.iter())
             .flat_map(entity_outlines)
             .collect();
-        let bounds: Vec<Option<foxglove::Vector3>> = errors.iter().map(|e| e.bound_m).collect();
-        let rates: Vec<Option<foxglove::Vector3>> =
-            errors.iter().map(|e| e.funnel_variable_rate).collect();
-        let dp: Vec<Option<foxglove::Vector3>> =
-            disturbances.iter().map(|d| d.position.estimate).collect();
-        let da: Vec<Option<foxglove::Vector3>> =
-            disturbances.iter().map(|d| d.attitude.estimate).collect();
+        let bounds: Vec<Option<Vec3>> = errors.iter().map(|e| e.bound_m).collect();
+        let rates: Vec<Option<Vec3>> = errors.iter().map(|e| e.funnel_variable_rate).collect();
+        let dp: Vec<Option<Vec3>> = disturbances.iter().map(|d| d.position.estimate).collect();
+        let da: Vec<Option<Vec3>> = disturbances.iter().map(|d| d.attitude.estimate).collect();
         Ok(Self {
             name: name.to_string(),
-            time_s: states.iter().map(|s| s.timestamp.as_secs_f64()).collect(),
-            position: states.iter().map(|s| fox(&s.position_world)).collect(),
+            time_s: states.iter().map(|(t, _)| *t as f64 * 1e-9).collect(),
+            position: states.iter().map(|(_, s)| fox(&s.position_world)).collect(),
             reference: refs.iter().map(|r| fox(&r.position_world)).collect(),
-            rpy: states.iter().map(|s| fox(&s.rpy_rad)).collect(),
+            rpy: states.iter().map(|(_, s)| s.attitude.rpy_rad()).collect(),
             rpy_reference,
             error: errors.iter().map(|e| fox(&e.error_m)).collect(),
             bound: all3(&bounds),
@@ -301,7 +299,7 @@ impl FlightSeries {
                 .map(|d| fox(&d.attitude.truth))
                 .collect(),
             d_attitude_estimate: all3(&da),
-            thrust_n: controls.iter().map(|c| c.thrust_n).collect(),
+            thrust_n: controls.iter().map(|c| f64::from(c.thrust_n)).collect(),
             torque_nm: controls.iter().map(|c| fox(&c.torque_body)).collect(),
             obstacles,
         }
@@ -310,7 +308,7 @@ impl FlightSeries {
 }
 
 /// A Foxglove pose as an isometry.
-fn isometry(p: &foxglove::Pose) -> Isometry3<f64> {
+fn isometry(p: &PoseView) -> Isometry3<f64> {
     Isometry3::from_parts(
         Translation3::new(p.position.x, p.position.y, p.position.z),
         UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
@@ -324,13 +322,13 @@ fn isometry(p: &foxglove::Pose) -> Isometry3<f64> {
 
 /// The outlines of one entity of `/scene/world`: its boxes, cylinders, spheres (not a capsule's
 /// end caps) and meshes (as their bounding boxes); none for the reference path and the ground.
-fn entity_outlines(e: &foxglove::SceneEntity<'_>) -> Vec<Outline> {
+fn entity_outlines(e: &SceneEntityView) -> Vec<Outline> {
     let name = e.id.to_string();
     if name == "reference_path" || name == "ground" {
         return Vec::new();
     }
-    let half = |s: &foxglove::Vector3| Vector3::new(s.x, s.y, s.z) / 2.0;
-    let outline = |pose: &foxglove::Pose, size: &foxglove::Vector3, kind| Outline {
+    let half = |s: &Xyz| Vector3::new(s.x, s.y, s.z) / 2.0;
+    let outline = |pose: &PoseView, size: &Xyz, kind| Outline {
         name: name.clone(),
         pose_world: isometry(pose),
         half_extents: half(size),
