@@ -141,7 +141,10 @@ fn a_run_reads_back_with_every_channel_its_counts_monotonic_times_and_the_world_
         assert!(arm > 0.05 && arm < 1.0, "{arm}");
     }
     let with_rotors = tf.iter().filter(|(_, m)| m.transforms.len() > 1).count() as u64;
-    assert_eq!(with_rotors, scene, "at every scene tick (the first at t = 0)");
+    assert_eq!(
+        with_rotors, scene,
+        "at every scene tick (the first at t = 0)"
+    );
     assert!(
         errors.iter().all(|e| e.bound_m.is_some()),
         "the funnel is logged"
@@ -211,7 +214,10 @@ fn every_message_decodes_into_its_declared_schema_and_the_standard_ones_are_foxg
         if topic == "/tf" || topic == "/log" || topic.starts_with("/scene/") {
             assert!(c.schema_name.starts_with("foxglove."), "{topic}");
             let schema = official(&c.schema_name).expect("a standard schema");
-            assert_eq!(*schema.data, *c.schema, "{topic}: Foxglove's own descriptors");
+            assert_eq!(
+                *schema.data, *c.schema,
+                "{topic}: Foxglove's own descriptors"
+            );
         } else {
             assert!(c.schema_name.starts_with("quadsim."), "{topic}");
         }
@@ -219,7 +225,10 @@ fn every_message_decodes_into_its_declared_schema_and_the_standard_ones_are_foxg
         assert!(!messages.is_empty(), "{topic}");
         for (i, (_, data)) in messages.iter().enumerate() {
             if let Err(e) = decode_strictly(&d, data) {
-                panic!("{topic} message {i} does not decode as {}: {e}", c.schema_name);
+                panic!(
+                    "{topic} message {i} does not decode as {}: {e}",
+                    c.schema_name
+                );
             }
         }
     }

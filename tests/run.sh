@@ -21,7 +21,8 @@ if [ ! -x "$venv/bin/python" ]; then
 fi
 py="$venv/bin/python"
 "$py" -m pip install --quiet --upgrade pip
-deps=(numpy gymnasium pytest)
+# mcap + mcap-protobuf-support and websockets: the third-party readers of the logs and the live view.
+deps=(numpy gymnasium pytest mcap mcap-protobuf-support websockets)
 if [ "${QUADSIM_TEST_RAY:-1}" != "0" ]; then
   deps+=(ray)
 fi

@@ -78,15 +78,14 @@ fn quadsim_schema<T: Encode>(name: &str) -> foxglove::Schema {
     let derived = T::get_schema().expect("derived messages have schemas");
     let mut set = foxglove::prost_types::FileDescriptorSet::decode(&*derived.data)
         .expect("the derive writes a valid FileDescriptorSet");
-    let main = set.file.last_mut().expect("the derive writes the message's own file last");
+    let main = set
+        .file
+        .last_mut()
+        .expect("the derive writes the message's own file last");
     main.package = Some("quadsim".into());
     main.name = Some(format!("quadsim/{name}.proto"));
     main.message_type[0].name = Some(name.into());
-    foxglove::Schema::new(
-        format!("quadsim.{name}"),
-        "protobuf",
-        set.encode_to_vec(),
-    )
+    foxglove::Schema::new(format!("quadsim.{name}"), "protobuf", set.encode_to_vec())
 }
 
 /// `foxglove.FrameTransforms`: `world` → `base_link` at the data rate; `base_link` → `rotor_<i>`

@@ -28,10 +28,13 @@ pub struct LiveError {
     pub message: String,
 }
 
+/// A message kept for subscribers to come: its channel, log time (ns) and bytes.
+type Kept = (Arc<RawChannel>, u64, Vec<u8>);
+
 /// The last message of each once-written channel (`/scene/world`), by topic.
 #[derive(Default)]
 struct Latched {
-    messages: Mutex<BTreeMap<String, (Arc<RawChannel>, u64, Vec<u8>)>>,
+    messages: Mutex<BTreeMap<String, Kept>>,
 }
 
 impl ServerListener for Latched {
@@ -58,7 +61,9 @@ pub struct LiveView {
 
 impl std::fmt::Debug for LiveView {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("LiveView").field("port", &self.port()).finish()
+        f.debug_struct("LiveView")
+            .field("port", &self.port())
+            .finish()
     }
 }
 

@@ -10,8 +10,8 @@ pub enum LogCompression {
     None,
     /// LZ4.
     Lz4,
-    /// Zstandard at level 1 (the default): small files, compressed on the simulating thread
-    /// unless [`McapOptions::compression_threads`] asks for workers.
+    /// Zstandard at level 1 (the default): small files, compressed on a worker thread when the
+    /// machine has more than one core ([`McapOptions::compression_threads`]).
     #[default]
     Zstd,
 }
@@ -28,8 +28,9 @@ pub struct McapOptions {
     pub telemetry_rate_hz: f64,
     /// Chunk compression.
     pub compression: LogCompression,
-    /// Zstandard worker threads (0, the default: none; compression runs inside the simulation
-    /// loop's thread).
+    /// Zstandard worker threads (0: none, compression runs inside the simulation loop's thread;
+    /// the default: 1 on a machine with more than one core, else 0). The decompressed content
+    /// does not depend on it.
     pub compression_threads: u32,
 }
 
@@ -40,7 +41,10 @@ impl Default for McapOptions {
             scene_rate_hz: 30.0,
             telemetry_rate_hz: 30.0,
             compression: LogCompression::Zstd,
-            compression_threads: 0,
+            compression_threads: match std::thread::available_parallelism() {
+                Ok(n) if n.get() > 1 => 1,
+                _ => 0,
+            },
         }
     }
 }

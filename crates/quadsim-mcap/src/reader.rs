@@ -235,14 +235,12 @@ impl McapLog {
                     Some(d) => crate::decode::to_json(d, data),
                     None => serde_json::from_slice(data).map_err(|e| e.to_string()),
                 };
-                value
-                    .map(|v| (*t, v))
-                    .map_err(|message| ReadError::Decode {
-                        path: self.path.clone(),
-                        topic: topic.to_string(),
-                        index,
-                        message,
-                    })
+                value.map(|v| (*t, v)).map_err(|message| ReadError::Decode {
+                    path: self.path.clone(),
+                    topic: topic.to_string(),
+                    index,
+                    message,
+                })
             })
             .collect()
     }

@@ -274,7 +274,8 @@ impl<W: Write + Seek> McapSink<W> {
         m.fill(r, bound);
         self.out.put(self.ids.state, t, &m.state)?;
         self.out.put(self.ids.reference, t, &m.reference)?;
-        self.out.put(self.ids.tracking_error, t, &m.tracking_error)?;
+        self.out
+            .put(self.ids.tracking_error, t, &m.tracking_error)?;
         self.out.put(self.ids.control, t, &m.control)?;
         self.out.put(self.ids.disturbance, t, &m.disturbance)?;
         if let Some(ranges) = self.ids.ranges {
@@ -295,9 +296,9 @@ impl<W: Write + Seek> LogSink for McapSink<W> {
             self.check_funnel(r, b)?;
         }
         if self.scene.due(r.time_s) {
-            let update =
-                self.vehicle_scene
-                    .at(r.time_s, r.reference.position_world.into(), bound);
+            let update = self
+                .vehicle_scene
+                .at(r.time_s, r.reference.position_world.into(), bound);
             self.out.put(self.ids.scene_vehicle, r.time_s, update)?;
             self.rotor_frames_due = true;
         }

@@ -58,9 +58,19 @@ pub struct RunArgs {
     /// MCAP chunk compression.
     #[arg(long, value_enum, default_value_t = CompressionArg::Zstd)]
     compression: CompressionArg,
-    /// Zstandard worker threads (0: compress on the simulating thread).
-    #[arg(long, value_name = "N", default_value_t = 0)]
-    log_threads: u32,
+    /// Zstandard worker threads (0: compress on the simulating thread; default: 1 on a machine
+    /// with more than one core, else 0).
+    #[arg(long, value_name = "N")]
+    log_threads: Option<u32>,
+    /// Serve the run live to the Foxglove app (Foxglove WebSocket on 127.0.0.1) while it flies.
+    #[arg(long)]
+    pub(super) live: bool,
+    /// The live view's port (0: any free port; the one taken is printed).
+    #[arg(long, value_name = "PORT", default_value_t = 8765, requires = "live")]
+    pub(super) port: u16,
+    /// The live run's pace: this many times real time, or `max`.
+    #[arg(long, value_name = "X|max", default_value = "1", requires = "live")]
+    pub(super) speed: super::live::Speed,
 }
 
 impl RunArgs {
@@ -91,7 +101,9 @@ impl RunArgs {
                 CompressionArg::Lz4 => LogCompression::Lz4,
                 CompressionArg::Zstd => LogCompression::Zstd,
             },
-            compression_threads: self.log_threads,
+            compression_threads: self
+                .log_threads
+                .unwrap_or(McapOptions::default().compression_threads),
         })
     }
 }

@@ -11,6 +11,7 @@ use quadsim_metrics::{MetricsDefinition, PaperMetrics};
 use quadsim_sim::StepStatus;
 use quadsim_world::Scenario;
 
+use super::live::LiveRun;
 use crate::Failure;
 use crate::progress::Progress;
 
@@ -47,16 +48,18 @@ pub(crate) fn fly(
     warnings: &[String],
     quiet: bool,
 ) -> Result<Flight, Failure> {
-    fly_with(scenario, None, log, warnings, quiet)
+    fly_with(scenario, None, log, warnings, quiet, None)
 }
 
-/// [`fly`] with `controller` instead of the world's own (when given).
+/// [`fly`] with `controller` instead of the world's own (when given), and with `live` served to
+/// the Foxglove app (the log's messages, paced).
 pub(crate) fn fly_with(
     scenario: &Scenario,
     controller: Option<Box<dyn quadsim_core::Controller>>,
     log: Option<(&Path, McapOptions)>,
     warnings: &[String],
     quiet: bool,
+    live: Option<&mut LiveRun>,
 ) -> Result<Flight, Failure> {
     let mut sim = match controller {
         Some(c) => scenario.simulation_with(c),
@@ -65,9 +68,16 @@ pub(crate) fn fly_with(
     .map_err(Failure::bad_input)?;
     let controller_name = sim.controller_name().to_string();
     let mut recording = Recording::with_capacity(scenario.config().total_steps() as usize + 1);
-    let mcap = match log {
+    let mut mcap = match log {
         Some((path, options)) => Some(open_log(scenario, path, options)?),
         None => None,
+    };
+    let pace = match (live, mcap.as_mut()) {
+        (Some(live), Some(sink)) => {
+            sink.set_tee(live.view.tee());
+            Some(&live.pace)
+        }
+        _ => None,
     };
     let mut sink = Tee(&mut recording, mcap);
     let started = Instant::now();
@@ -92,6 +102,9 @@ pub(crate) fn fly_with(
             }
             step += 1;
             progress.update(step, sim.time_s());
+            if let Some(pace) = pace {
+                pace.wait(sim.time_s());
+            }
         }
         progress.finish();
         Ok(())

@@ -3,6 +3,7 @@
 
 mod args;
 mod flight;
+mod live;
 mod report;
 mod text;
 
@@ -31,12 +32,31 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
     let log_path = folder.as_ref().map(|d| d.join("run.mcap"));
     let quiet = args.quiet || args.json;
     crate::interrupt::install();
-    let main = fly(
+    let mut live = match (args.live, &log_path) {
+        (false, _) => None,
+        (true, None) => {
+            return Err(Failure::bad_input(anyhow::anyhow!(
+                "--live with --no-log: the live view is fed by the log; allowed: --live without --no-log"
+            )));
+        }
+        (true, Some(_)) => Some(live::LiveRun::start(
+            args.port,
+            args.speed,
+            scenario.name(),
+        )?),
+    };
+    let main = flight::fly_with(
         &scenario,
+        None,
         log_path.as_deref().map(|p| (p, options)),
         &warnings,
         quiet,
-    )?;
+        live.as_mut(),
+    );
+    if let Some(live) = live {
+        live.view.stop();
+    }
+    let main = main?;
     let interrupted = matches!(
         main.summary.outcome,
         quadsim_sim::Outcome::Interrupted { .. }
@@ -102,6 +122,7 @@ pub(crate) fn report_json(
         log_path.as_deref().map(|p| (p, options)),
         &warnings,
         true,
+        None,
     )?;
     let mut flown_variants = Vec::new();
     for v in variants {

@@ -140,10 +140,7 @@ fn funnel_world() -> Scenario {
     // writer truncating the URDF while the first parses it made the parse fail (seen in CI).
     static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
     let call = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    let dir = std::env::temp_dir().join(format!(
-        "quadsim-varied-{}-{call}",
-        std::process::id()
-    ));
+    let dir = std::env::temp_dir().join(format!("quadsim-varied-{}-{call}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::write(dir.join("paper_quad.urdf"), quadsim_model::PAPER_QUAD_URDF).unwrap();
     let world = r#"
