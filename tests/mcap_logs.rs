@@ -635,3 +635,22 @@ fn a_log_of_the_0_1_0_json_format_reads_back() {
     assert_eq!(code, 0, "{stderr}");
     assert!(stdout.contains("outcome = completed"), "{stdout}");
 }
+
+/// The log's writer thread changes where the file is written, not what: the same bytes as
+/// written on the simulating thread, with every compression.
+#[test]
+fn the_writer_thread_writes_the_same_file_as_the_simulating_thread() {
+    for compression in ["zstd", "lz4", "none"] {
+        let dir = scratch(&format!("writer_thread_{compression}"));
+        let mut files = Vec::new();
+        for extra in [&[][..], &["--log-inline"][..]] {
+            let out = dir.join(format!("{}", extra.len()));
+            let mut args = vec!["--no-plots", "--compression", compression];
+            args.extend_from_slice(extra);
+            run_to("worlds/paper_case1.toml", &out, &args);
+            files.push(std::fs::read(out.join("run.mcap")).unwrap());
+        }
+        assert!(files[0].len() > 1_000_000, "{compression}: a whole run");
+        assert!(files[0] == files[1], "{compression}: the files differ");
+    }
+}

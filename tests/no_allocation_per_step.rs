@@ -94,6 +94,33 @@ fn forest_world() -> SimulationBuilder {
     world("forest.toml").builder()
 }
 
+/// Allocations per step (on the simulating thread) of `paper_case1` on the model backend logged
+/// into an MCAP file at the control rate, written on this thread or on the log's own.
+fn allocations_per_logged_step(writer_thread: bool) -> f64 {
+    use quadsim::mcap::{McapOptions, McapSink, RunInfo};
+    let scenario = world("paper_case1.toml");
+    let mut sim = paper_world().backend(BackendKind::Model).build().unwrap();
+    let info = RunInfo {
+        physics_rate_hz: scenario.config().physics_rate_hz,
+        control_rate_hz: scenario.config().control_rate_hz,
+        rotor_positions_body: vec![[0.2, 0.0, 0.0]; 4],
+        ..RunInfo::default()
+    };
+    let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("allocations.mcap");
+    let options = McapOptions {
+        writer_thread,
+        compression_threads: 0,
+        ..McapOptions::default()
+    };
+    let mut sink = McapSink::create(&path, &info, options).unwrap();
+    let n = allocations_per_call(|| {
+        sim.step_recorded(&mut sink).unwrap();
+    });
+    drop(sink);
+    let _ = std::fs::remove_file(&path);
+    n
+}
+
 #[test]
 fn the_simulation_loop_does_not_allocate_per_step() {
     // One test function, so no other test thread allocates while counting.
@@ -112,11 +139,31 @@ fn the_simulation_loop_does_not_allocate_per_step() {
     )
     .unwrap();
     let fleet_step = allocations_per_call(|| fleet.step().unwrap());
+    let logged_inline = allocations_per_logged_step(false);
+    let logged = allocations_per_logged_step(true);
     println!("rapier's own, per step: one body {bare}, ten bodies {bare_10}");
     println!("fleet of 10 paper_case1 runs in one rapier world: {fleet_step} per fleet step");
     println!("paper_case1 (funnel + UIOs): model backend {paper_model}, rapier {paper_rapier}");
     println!("hover (geometric): model backend {model}, rapier {rapier}");
     println!("forest: model backend {forest_model}, rapier {forest_rapier}");
+    println!(
+        "paper_case1 on the model backend, MCAP log at the control rate: {logged} (writer \
+         thread), {logged_inline} (inline)"
+    );
+    // The sink encodes every message in place into a reused batch: with the log's writer
+    // thread, the simulating thread allocates nothing per step (batches are recycled).
+    assert!(
+        logged < 0.001,
+        "the MCAP log allocates {logged} times per logged step"
+    );
+    // Written inline, what allocates is the mcap crate's: each chunk (about every 1 400 logged
+    // steps) starts a fresh message index per channel, whose vectors grow by doubling, some 90
+    // allocations a chunk, 0.07 a step (45 a step before the nested messages were written in
+    // place).
+    assert!(
+        logged_inline < 0.1,
+        "the inline MCAP log allocates {logged_inline} times per logged step"
+    );
     for (what, n) in [
         ("paper_case1 on the model backend", paper_model),
         ("hover on the model backend", model),

@@ -68,6 +68,23 @@ struct Ratios {
     quadsim_allocations_per_step_rapier: Option<f64>,
     /// quadsim's allocations per step on the model backend.
     quadsim_allocations_per_step_model: Option<f64>,
+    /// Closed loop on rapier with the MCAP log (control rate, zstd) over the closed loop
+    /// without logging.
+    mcap_log_over_closed_loop: f64,
+    /// The same on the model backend.
+    mcap_log_over_closed_loop_model: f64,
+    /// The MCAP log's message data per physics step on rapier, bytes (uncompressed, without
+    /// record headers and indexes).
+    mcap_payload_bytes_per_step: f64,
+    /// The MCAP file per physics step on rapier, bytes (as written: zstd).
+    mcap_file_bytes_per_step: f64,
+}
+
+/// What the MCAP log of a timed run weighed.
+#[derive(Debug, Clone, Copy, Default)]
+struct LogSize {
+    payload_bytes_per_step: f64,
+    file_bytes_per_step: f64,
 }
 
 #[derive(Serialize)]
@@ -196,8 +213,9 @@ fn measure_world(
     base: &Scenario,
     steps: u64,
     recorded: &ClosedLoopForces,
-) -> Result<Vec<(BackendKind, &'static str, Timed)>, Failure> {
+) -> Result<(Vec<(BackendKind, &'static str, Timed)>, LogSize), Failure> {
     let mut out = Vec::new();
+    let mut size = LogSize::default();
     // The bare rapier step: the vehicle body held up by a constant force, among the world's
     // obstacles, nothing else. Once with the force set anew every step, as the closed loop sets
     // its forces (rapier then marks the body modified), once with it left as set.
@@ -253,15 +271,23 @@ fn measure_world(
         };
         let mut mcap = McapSink::create(&file, &info, McapOptions::default())
             .with_context(|| format!("creating {}", file.display()))?;
-        let t = time_run(&s, steps, &mut mcap);
+        let t = time_run(&s, steps, &mut mcap)?;
+        if backend == BackendKind::Rapier {
+            let n = t.0.max(1) as f64;
+            size = LogSize {
+                payload_bytes_per_step: mcap.payload_bytes() as f64 / n,
+                file_bytes_per_step: std::fs::metadata(&file).map_or(f64::NAN, |m| m.len() as f64)
+                    / n,
+            };
+        }
         drop(mcap);
         let _ = std::fs::remove_file(&file);
-        out.push((backend, MCAP, t?));
+        out.push((backend, MCAP, t));
     }
-    Ok(out)
+    Ok((out, size))
 }
 
-fn ratios(world: &str, rows: &[Row]) -> Ratios {
+fn ratios(world: &str, rows: &[Row], size: LogSize) -> Ratios {
     let row = |backend: &str, what: &str| {
         rows.iter()
             .find(|r| r.world == world && r.backend == backend && r.what == what)
@@ -280,6 +306,11 @@ fn ratios(world: &str, rows: &[Row]) -> Ratios {
             .zip(bare.allocations_per_step)
             .map(|(c, b)| c - b),
         quadsim_allocations_per_step_model: row("model", CLOSED_LOOP).allocations_per_step,
+        mcap_log_over_closed_loop: row("rapier", MCAP).us_per_step / closed.us_per_step,
+        mcap_log_over_closed_loop_model: row("model", MCAP).us_per_step
+            / row("model", CLOSED_LOOP).us_per_step,
+        mcap_payload_bytes_per_step: size.payload_bytes_per_step,
+        mcap_file_bytes_per_step: size.file_bytes_per_step,
     }
 }
 
@@ -292,12 +323,11 @@ pub(crate) fn bench(args: &BenchArgs) -> Result<(), Failure> {
         let steps = args.steps.min(base.config().total_steps()).max(1);
         let recorded = record_closed_loop(&base, steps)?;
         let first = rows.len();
+        let mut size = LogSize::default();
         for _ in 0..args.repeat {
-            for (i, (backend, what, (n, secs, allocations))) in
-                measure_world(&base, steps, &recorded)?
-                    .into_iter()
-                    .enumerate()
-            {
+            let (measured, log_size) = measure_world(&base, steps, &recorded)?;
+            size = log_size;
+            for (i, (backend, what, (n, secs, allocations))) in measured.into_iter().enumerate() {
                 let us = secs * 1e6 / n.max(1) as f64;
                 let allocations_per_step = allocations.map(|a| a as f64 / n.max(1) as f64);
                 match rows.get_mut(first + i) {
@@ -318,7 +348,7 @@ pub(crate) fn bench(args: &BenchArgs) -> Result<(), Failure> {
                 }
             }
         }
-        all_ratios.push(ratios(base.name(), &rows));
+        all_ratios.push(ratios(base.name(), &rows, size));
     }
     let report = Report {
         repeat: args.repeat,
@@ -367,6 +397,15 @@ fn print_text(report: &Report) {
             allocations(r.rapier_allocations_per_step),
             allocations(r.quadsim_allocations_per_step_rapier),
             allocations(r.quadsim_allocations_per_step_model),
+        );
+        println!(
+            "{}: the MCAP log (control rate, zstd) costs {:.2}× the closed loop on rapier, {:.2}× \
+             on the model backend; {:.0} bytes of messages and {:.0} bytes of file per step",
+            r.world,
+            r.mcap_log_over_closed_loop,
+            r.mcap_log_over_closed_loop_model,
+            r.mcap_payload_bytes_per_step,
+            r.mcap_file_bytes_per_step,
         );
     }
 }

@@ -21,6 +21,7 @@ mod decode;
 pub mod live;
 mod mapping;
 pub mod messages;
+mod nested;
 mod options;
 mod output;
 mod reader;
@@ -28,6 +29,7 @@ mod scene;
 mod sink;
 mod tee;
 mod ticker;
+mod writer;
 pub mod views;
 
 pub use messages::{

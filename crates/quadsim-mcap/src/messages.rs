@@ -12,6 +12,8 @@
 
 use serde::Deserialize;
 
+use crate::nested::nested_message;
+
 /// A number read back: a JSON number, or `null` (how 0.1.0 wrote a NaN) or `"NaN"`, `"inf"`,
 /// `"-inf"` (how the reader renders a non-finite protobuf value).
 pub(crate) fn number<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f32, D::Error> {
@@ -35,7 +37,7 @@ pub(crate) fn number64<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D:
 }
 
 /// A vector of three single-precision components (`x`, `y`, `z`).
-#[derive(Debug, Clone, Copy, Default, PartialEq, foxglove::Encode, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Deserialize)]
 pub struct Vec3 {
     /// x.
     #[serde(deserialize_with = "number")]
@@ -47,6 +49,11 @@ pub struct Vec3 {
     #[serde(deserialize_with = "number")]
     pub z: f32,
 }
+
+nested_message!(Vec3 { x: f32, y: f32, z: f32 });
+nested_message!(Quat { x: f32, y: f32, z: f32, w: f32 });
+nested_message!(TrueVsEstimated { truth: Vec3, estimate: Option<Vec3> });
+nested_message!(NamedValue { name: String, value: f64 });
 
 impl Vec3 {
     /// As double-precision components.
@@ -66,7 +73,7 @@ impl From<nalgebra::Vector3<f64>> for Vec3 {
 }
 
 /// A unit quaternion, single precision (`x`, `y`, `z`, `w`).
-#[derive(Debug, Clone, Copy, PartialEq, foxglove::Encode, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 pub struct Quat {
     /// x.
     #[serde(deserialize_with = "number")]
@@ -176,7 +183,7 @@ pub struct ControlMsg {
 }
 
 /// One observer channel: the true lumped disturbance and its estimate.
-#[derive(Debug, Clone, Copy, Default, PartialEq, foxglove::Encode, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Deserialize)]
 pub struct TrueVsEstimated {
     /// The true value.
     pub truth: Vec3,
@@ -208,7 +215,7 @@ pub struct RangesMsg {
 }
 
 /// One named value of `quadsim.Telemetry`.
-#[derive(Debug, Clone, Default, PartialEq, foxglove::Encode, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
 pub struct NamedValue {
     /// The name (a key of `quadsim_core::telemetry_keys` or the controller's own).
     pub name: String,
@@ -246,5 +253,84 @@ impl TelemetryMsg {
                 }),
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use foxglove::Encode;
+    use serde::de::DeserializeOwned;
+
+    use super::*;
+    use crate::channels;
+
+    /// `message` encoded, decoded with its channel's schema (as a reader would) and read back.
+    fn round_trip<T: Encode + DeserializeOwned>(spec: channels::ChannelSpec, message: &T) -> T {
+        let mut buf = Vec::new();
+        message.encode(&mut buf).unwrap();
+        let schema = spec.schema();
+        let d = crate::decode::descriptor(&schema.name, &schema.data).unwrap();
+        T::deserialize(crate::decode::to_json(&d, &buf).unwrap()).unwrap()
+    }
+
+    fn v(x: f32, y: f32, z: f32) -> Vec3 {
+        Vec3 { x, y, z }
+    }
+
+    #[test]
+    fn nested_messages_round_trip_through_their_schemas_present_or_absent() {
+        let d = DisturbanceMsg {
+            force_world: v(1.0, -2.0, 3.5),
+            torque_body: v(0.0, 0.0, -1e-3),
+            position: TrueVsEstimated {
+                truth: v(4.0, 5.0, 6.0),
+                estimate: Some(v(4.5, 5.5, f32::NAN)),
+            },
+            attitude: TrueVsEstimated {
+                truth: v(-7.0, 8.0, 9.0),
+                estimate: None,
+            },
+        };
+        let back = round_trip(channels::DISTURBANCE, &d);
+        assert_eq!(back.force_world, d.force_world);
+        assert_eq!(back.attitude, d.attitude);
+        assert_eq!(back.position.truth, d.position.truth);
+        let e = back.position.estimate.unwrap();
+        assert_eq!((e.x, e.y), (4.5, 5.5));
+        assert!(e.z.is_nan());
+        let s = StateMsg {
+            position_world: v(0.5, -0.3, 0.6),
+            velocity_world: v(1.0, 2.0, 3.0),
+            attitude: Quat {
+                x: 0.1,
+                y: 0.2,
+                z: 0.3,
+                w: 0.9,
+            },
+            rates_body: v(-1.0, 0.0, 1.0),
+        };
+        assert_eq!(round_trip(channels::STATE, &s), s);
+        let mut t = TelemetryMsg::default();
+        t.values.push(NamedValue {
+            name: "funnel_bound_x_m".into(),
+            value: 0.25,
+        });
+        assert_eq!(round_trip(channels::TELEMETRY, &t), t);
+        let c = ControlMsg {
+            thrust_n: 19.6,
+            torque_body: v(0.1, 0.2, 0.3),
+            rotor_thrusts_n: vec![4.9, 4.8, 5.0, 4.9],
+        };
+        assert_eq!(round_trip(channels::CONTROL, &c), c);
+    }
+
+    #[test]
+    fn the_encoded_length_is_what_is_written() {
+        // The derive leaves a nested message's length prefix out of `encoded_len`; the
+        // hand-written nested messages count it.
+        let d = DisturbanceMsg::default();
+        let mut buf = Vec::new();
+        d.encode(&mut buf).unwrap();
+        assert_eq!(Some(buf.len()), d.encoded_len());
     }
 }

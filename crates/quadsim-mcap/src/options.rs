@@ -10,8 +10,8 @@ pub enum LogCompression {
     None,
     /// LZ4.
     Lz4,
-    /// Zstandard at level 1 (the default): small files, compressed on a worker thread when the
-    /// machine has more than one core ([`McapOptions::compression_threads`]).
+    /// Zstandard at level 1 (the default): small files, compressed on the log's writer thread
+    /// when the machine has more than one core ([`McapOptions::writer_thread`]).
     #[default]
     Zstd,
 }
@@ -28,9 +28,12 @@ pub struct McapOptions {
     pub telemetry_rate_hz: f64,
     /// Chunk compression.
     pub compression: LogCompression,
-    /// Zstandard worker threads (0: none, compression runs inside the simulation loop's thread;
-    /// the default: 1 on a machine with more than one core, else 0). The decompressed content
-    /// does not depend on it.
+    /// Write, index and compress on a thread of the log's own, the simulating thread only
+    /// encoding the messages (the default on a machine with more than one core). The file is
+    /// the same either way.
+    pub writer_thread: bool,
+    /// Zstandard's own worker threads (0, the default: zstd runs in the writing thread; more
+    /// costs a lock per record written and was slower in `quadsim bench`).
     pub compression_threads: u32,
 }
 
@@ -41,10 +44,8 @@ impl Default for McapOptions {
             scene_rate_hz: 30.0,
             telemetry_rate_hz: 30.0,
             compression: LogCompression::Zstd,
-            compression_threads: match std::thread::available_parallelism() {
-                Ok(n) if n.get() > 1 => 1,
-                _ => 0,
-            },
+            writer_thread: std::thread::available_parallelism().is_ok_and(|n| n.get() > 1),
+            compression_threads: 0,
         }
     }
 }

@@ -8,6 +8,7 @@ use foxglove::Encode;
 use quadsim_core::LogError;
 
 use crate::tee::MessageTee;
+use crate::writer::McapWriter;
 
 /// Nanoseconds of a simulation time, s (negative times clamp to 0).
 pub(crate) fn nanos(time_s: f64) -> u64 {
@@ -36,23 +37,24 @@ pub(crate) struct Channel {
     pub topic: &'static str,
 }
 
-/// The MCAP writer, the encoding buffer, the sequence counter and the tee.
-pub(crate) struct Output<W: Write + Seek> {
-    pub writer: Option<mcap::Writer<W>>,
+/// The MCAP writer (inline or on its thread), the sequence counter and the tee.
+pub(crate) struct Output<W: Write + Seek + Send + 'static> {
+    pub writer: McapWriter<W>,
     pub path: PathBuf,
-    buf: Vec<u8>,
     sequence: u32,
     pub tee: Option<Box<dyn MessageTee>>,
+    /// Bytes of message data written (uncompressed, without record headers).
+    pub payload_bytes: u64,
 }
 
-impl<W: Write + Seek> Output<W> {
-    pub(crate) fn new(writer: mcap::Writer<W>, path: &Path) -> Self {
+impl<W: Write + Seek + Send + 'static> Output<W> {
+    pub(crate) fn new(writer: McapWriter<W>, path: &Path) -> Self {
         Self {
-            writer: Some(writer),
+            writer,
             path: path.to_path_buf(),
-            buf: Vec::with_capacity(64 * 1024),
             sequence: 0,
             tee: None,
+            payload_bytes: 0,
         }
     }
 
@@ -63,34 +65,23 @@ impl<W: Write + Seek> Output<W> {
         time_s: f64,
         message: &T,
     ) -> Result<(), LogError> {
-        let Some(writer) = self.writer.as_mut() else {
-            return Err(LogError::Encode {
-                channel: self.path.display().to_string(),
-                message: "the log is already finished".into(),
-            });
-        };
-        self.buf.clear();
-        message
-            .encode(&mut self.buf)
-            .map_err(|e| LogError::Encode {
-                channel: channel.topic.to_string(),
-                message: e.to_string(),
-            })?;
         let t = nanos(time_s);
         self.sequence = self.sequence.wrapping_add(1);
-        writer
-            .write_to_known_channel(
-                &mcap::records::MessageHeader {
-                    channel_id: channel.id,
-                    sequence: self.sequence,
-                    log_time: t,
-                    publish_time: t,
-                },
-                &self.buf,
-            )
-            .map_err(|e| write_error(&self.path, e))?;
+        let header = mcap::records::MessageHeader {
+            channel_id: channel.id,
+            sequence: self.sequence,
+            log_time: t,
+            publish_time: t,
+        };
+        let data = self.writer.message(header, |buf| {
+            message.encode(buf).map_err(|e| LogError::Encode {
+                channel: channel.topic.to_string(),
+                message: e.to_string(),
+            })
+        })?;
+        self.payload_bytes += data.len() as u64;
         if let Some(tee) = self.tee.as_deref_mut() {
-            tee.message(channel.topic, t, &self.buf);
+            tee.message(channel.topic, t, data);
         }
         Ok(())
     }

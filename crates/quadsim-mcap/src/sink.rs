@@ -17,6 +17,7 @@ use crate::output::{Channel, Output, write_error};
 use crate::scene::{self, VehicleScene};
 use crate::tee::MessageTee;
 use crate::ticker::Ticker;
+use crate::writer::McapWriter;
 
 struct Ids {
     tf: Channel,
@@ -51,7 +52,7 @@ struct Tally {
 /// [`LogSink::finish`] writes the index and footer: the file is valid whatever the outcome.
 /// Dropping an unfinished sink finishes it too. Per record nothing is allocated: the messages
 /// are kept and rewritten in place, and encoded into one buffer.
-pub struct McapSink<W: Write + Seek> {
+pub struct McapSink<W: Write + Seek + Send + 'static> {
     out: Output<W>,
     ids: Ids,
     specs: Vec<ChannelSpec>,
@@ -66,7 +67,7 @@ pub struct McapSink<W: Write + Seek> {
     tally: Tally,
 }
 
-impl<W: Write + Seek> std::fmt::Debug for McapSink<W> {
+impl<W: Write + Seek + Send + 'static> std::fmt::Debug for McapSink<W> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("McapSink")
             .field("path", &self.out.path)
@@ -157,7 +158,7 @@ fn register<W: Write + Seek>(
     Ok((ids, specs))
 }
 
-impl<W: Write + Seek> McapSink<W> {
+impl<W: Write + Seek + Send + 'static> McapSink<W> {
     /// Starts a log on `writer`; `path` names it in errors.
     pub fn new(
         writer: W,
@@ -187,8 +188,13 @@ impl<W: Write + Seek> McapSink<W> {
         .map_err(io)?;
         let data_rate = options.data_rate_hz.unwrap_or(info.control_rate_hz);
         let data_every = (info.physics_rate_hz / data_rate).round().max(1.0) as u64;
+        let writer = if options.writer_thread {
+            McapWriter::threaded(w, path.to_path_buf())
+        } else {
+            McapWriter::inline(w, path.to_path_buf())
+        };
         let mut sink = Self {
-            out: Output::new(w, path),
+            out: Output::new(writer, path),
             ids,
             specs,
             data_every,
@@ -208,6 +214,12 @@ impl<W: Write + Seek> McapSink<W> {
     /// The file being written.
     pub fn path(&self) -> &Path {
         &self.out.path
+    }
+
+    /// Bytes of message data written so far: the messages' encoded size, before compression and
+    /// without the records' headers and the file's indexes.
+    pub fn payload_bytes(&self) -> u64 {
+        self.out.payload_bytes
     }
 
     /// Hands every message written from now on to `tee` as well (the live view); the tee is
@@ -285,7 +297,7 @@ impl<W: Write + Seek> McapSink<W> {
     }
 }
 
-impl<W: Write + Seek> LogSink for McapSink<W> {
+impl<W: Write + Seek + Send + 'static> LogSink for McapSink<W> {
     fn record(&mut self, r: &StepRecord<'_>) -> Result<(), LogError> {
         self.tally.records += 1;
         self.tally.last_time_s = r.time_s;
@@ -323,9 +335,6 @@ impl<W: Write + Seek> LogSink for McapSink<W> {
     }
 
     fn finish(&mut self) -> Result<(), LogError> {
-        let Some(mut writer) = self.out.writer.take() else {
-            return Ok(());
-        };
         let summary: BTreeMap<String, String> = [
             (
                 "outcome",
@@ -342,24 +351,21 @@ impl<W: Write + Seek> LogSink for McapSink<W> {
         .into_iter()
         .map(|(k, v)| (k.to_string(), v))
         .collect();
-        let path = self.out.path.clone();
-        let io = |e: mcap::McapError| write_error(&path, e);
-        writer
-            .write_metadata(&mcap::records::Metadata {
-                name: "quadsim.summary".into(),
-                metadata: summary,
-            })
-            .map_err(io)?;
-        writer.finish().map_err(io)?;
-        let mut inner = writer.into_inner();
+        let Some(mut inner) = self
+            .out
+            .writer
+            .finish(crate::writer::metadata("quadsim.summary", summary))?
+        else {
+            return Ok(());
+        };
         inner.flush().map_err(|source| LogError::Io {
-            path: path.clone(),
+            path: self.out.path.clone(),
             source,
         })
     }
 }
 
-impl<W: Write + Seek> Drop for McapSink<W> {
+impl<W: Write + Seek + Send + 'static> Drop for McapSink<W> {
     fn drop(&mut self) {
         let _ = self.finish();
     }

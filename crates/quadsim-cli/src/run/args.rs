@@ -58,10 +58,13 @@ pub struct RunArgs {
     /// MCAP chunk compression.
     #[arg(long, value_enum, default_value_t = CompressionArg::Zstd)]
     compression: CompressionArg,
-    /// Zstandard worker threads (0: compress on the simulating thread; default: 1 on a machine
-    /// with more than one core, else 0).
-    #[arg(long, value_name = "N")]
-    log_threads: Option<u32>,
+    /// Zstandard's own worker threads, besides the log's writer thread (0: none).
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    log_threads: u32,
+    /// Write the log on the simulating thread (by default a thread of its own writes, indexes
+    /// and compresses it on a machine with more than one core).
+    #[arg(long)]
+    log_inline: bool,
     /// Serve the run live to the Foxglove app (Foxglove WebSocket on 127.0.0.1) while it flies.
     #[arg(long)]
     pub(super) live: bool,
@@ -101,9 +104,8 @@ impl RunArgs {
                 CompressionArg::Lz4 => LogCompression::Lz4,
                 CompressionArg::Zstd => LogCompression::Zstd,
             },
-            compression_threads: self
-                .log_threads
-                .unwrap_or(McapOptions::default().compression_threads),
+            writer_thread: !self.log_inline && McapOptions::default().writer_thread,
+            compression_threads: self.log_threads,
         })
     }
 }
