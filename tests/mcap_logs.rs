@@ -553,59 +553,103 @@ fn the_run_folder_holds_the_log_the_summary_and_the_figures() {
 /// What a crash or a full disk leaves: the log of a run cut at 1 %, 5 %, 20 % and 90 % of its
 /// length. Every reader reads it for what it holds or refuses it with an error: no panic (a
 /// panicking command exits 101).
+/// `inspect`, `export --csv` and `plot` of `log` cut to its first `len` bytes: each exits 0 with
+/// what it recovered, or 2 when nothing is readable, never a panic; and the library reads the cut
+/// consistently (every series as long as the time).
+fn read_cut(whole: &[u8], len: usize, dir: &Path, tag: &str) -> [i32; 3] {
+    let cut = dir.join(format!("{tag}-{len}.mcap"));
+    std::fs::write(&cut, &whole[..len]).unwrap();
+    let path = cut.to_str().unwrap();
+    let figures = dir.join(format!("{tag}-{len}-figures"));
+    let csv = dir.join(format!("{tag}-{len}-csv"));
+    let mut codes = [0; 3];
+    for (i, args) in [
+        vec!["inspect", path],
+        vec!["export", path, "--csv", csv.to_str().unwrap()],
+        vec!["plot", path, "--out", figures.to_str().unwrap()],
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let (code, stdout, stderr) = quadsim(&args);
+        assert!(
+            (code == 0 || code == 2) && !stderr.contains("panicked"),
+            "{args:?} of {tag} cut at {len} of {} bytes: exit {code}\n{stdout}\n{stderr}",
+            whole.len()
+        );
+        codes[i] = code;
+    }
+    let opened = McapLog::open(&cut);
+    assert_eq!(opened.is_ok(), codes[0] == 0, "{tag} at {len}: inspect agrees");
+    if let Ok(log) = opened
+        && let Ok(series) = quadsim::plot::FlightSeries::from_mcap("cut", &log)
+    {
+        let n = series.time_s.len();
+        for l in [
+            series.position.len(),
+            series.error.len(),
+            series.thrust_n.len(),
+            series.torque_nm.len(),
+            series.d_position.len(),
+        ] {
+            assert_eq!(l, n, "{tag} at {len}");
+        }
+        assert!(series.bound.as_ref().is_none_or(|b| b.len() == n));
+    }
+    let _ = std::fs::remove_file(&cut);
+    let _ = std::fs::remove_dir_all(&figures);
+    let _ = std::fs::remove_dir_all(&csv);
+    codes
+}
+
+/// Byte offsets to cut a file of `len` bytes at: the first bytes (magic, header), 24 spread
+/// over the file, the last bytes (footer, end magic).
+fn cut_offsets(len: usize) -> Vec<usize> {
+    let mut at = vec![0, 1, 7, 8, 9, 30, 200, 1000];
+    at.extend((1..24).map(|k| len * k / 24 + k));
+    at.extend([len - 9, len - 8, len - 1]);
+    at.retain(|&n| n < len);
+    at.sort_unstable();
+    at.dedup();
+    at
+}
+
 #[test]
 fn a_log_cut_short_anywhere_is_read_for_what_it_holds_never_a_panic() {
     let dir = scratch("cut");
+    // A 2 s run of paper_case1 (the funnel, both observers) on the model backend.
+    let world = std::fs::read_to_string(common::repo().join("worlds/paper_case1.toml"))
+        .unwrap()
+        .replace("duration_s = 40.0", "duration_s = 2.0")
+        .replace(
+            "../models/",
+            &format!("{}/models/", common::repo().display()),
+        );
+    let world_path = dir.join("short.toml");
+    std::fs::write(&world_path, world).unwrap();
     run_to(
-        "worlds/paper_case1.toml",
-        &dir,
+        world_path.to_str().unwrap(),
+        &dir.join("run"),
         &["--no-plots", "--backend", "model"],
     );
-    let whole = std::fs::read(dir.join("run.mcap")).unwrap();
-    let mut plotted = 0;
-    for percent in [1usize, 5, 20, 90] {
-        let cut = dir.join(format!("cut{percent}.mcap"));
-        std::fs::write(&cut, &whole[..whole.len() * percent / 100]).unwrap();
-        let path = cut.to_str().unwrap();
-        let figures = dir.join(format!("figures{percent}"));
-        let csv = dir.join(format!("cut{percent}.csv"));
-        for args in [
-            vec!["inspect", path],
-            vec!["export", path, "--csv", csv.to_str().unwrap()],
-            vec!["plot", path, "--out", figures.to_str().unwrap()],
-        ] {
-            let (code, stdout, stderr) = quadsim(&args);
-            assert!(
-                code == 0 || code == 1 || code == 2,
-                "{args:?} at {percent} %: exit {code}\n{stdout}\n{stderr}"
-            );
-            assert!(
-                !stderr.contains("panicked"),
-                "{args:?} at {percent} %: {stderr}"
-            );
-            if args[0] == "plot" && code == 0 {
-                plotted += 1;
-            }
-        }
-        // What the library reads of it is consistent: every series as long as the time.
-        if let Ok(log) = McapLog::open(&cut)
-            && let Ok(series) = quadsim::plot::FlightSeries::from_mcap("cut", &log)
-        {
-            let n = series.time_s.len();
-            assert!(n < 40_001, "a cut log holds less than the run");
-            for len in [
-                series.position.len(),
-                series.error.len(),
-                series.thrust_n.len(),
-                series.torque_nm.len(),
-                series.d_position.len(),
-            ] {
-                assert_eq!(len, n, "at {percent} %");
-            }
-            assert!(series.bound.as_ref().is_none_or(|b| b.len() == n));
-        }
+    let new = std::fs::read(dir.join("run/run.mcap")).unwrap();
+    let old = std::fs::read(common::repo().join("tests/data/logs/hover_json_0.1.0.mcap")).unwrap();
+    for (tag, whole) in [("protobuf", &new), ("json-0.1.0", &old)] {
+        let offsets = cut_offsets(whole.len());
+        let codes: Vec<[i32; 3]> = offsets
+            .iter()
+            .map(|&n| read_cut(whole, n, &dir, tag))
+            .collect();
+        // Nothing is readable before the header is whole; the later cuts are read and plotted.
+        assert_eq!(codes[0], [2, 2, 2], "{tag}: an empty file");
+        let plotted = codes.iter().filter(|c| c[2] == 0).count();
+        assert!(
+            plotted * 2 >= offsets.len(),
+            "{tag}: {plotted} of {} cuts plotted",
+            offsets.len()
+        );
+        assert!(codes.iter().rev().take(3).all(|c| *c == [0, 0, 0]), "{tag}");
     }
-    assert!(plotted >= 2, "the longer cuts are plotted ({plotted})");
 }
 
 /// A log as quadsim 0.1.0 writes it (JSON messages with JSON Schemas; 0.2 s of `hover.toml` on

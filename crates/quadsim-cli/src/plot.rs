@@ -35,7 +35,21 @@ fn series(path: &PathBuf) -> Result<FlightSeries, Failure> {
         }
         _ => name,
     };
-    FlightSeries::from_mcap(&name, &log).map_err(Failure::bad_input)
+    let series = FlightSeries::from_mcap(&name, &log).map_err(Failure::bad_input)?;
+    if series.time_s.len() < 2 {
+        // A log cut before its second state (a crash at the start): nothing to draw is bad
+        // input, as an unreadable file is.
+        return Err(Failure::bad_input(anyhow::anyhow!(
+            "{}: nothing to plot: the log holds {} message(s) of {}{}",
+            path.display(),
+            series.time_s.len(),
+            quadsim_mcap::channels::STATE.topic,
+            log.unfinished
+                .as_ref()
+                .map_or(String::new(), |why| format!(" (unfinished: {why})"))
+        )));
+    }
+    Ok(series)
 }
 
 pub(crate) fn plot(args: &PlotArgs) -> Result<(), Failure> {
