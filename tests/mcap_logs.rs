@@ -698,3 +698,55 @@ fn the_writer_thread_writes_the_same_file_as_the_simulating_thread() {
         assert!(files[0] == files[1], "{compression}: the files differ");
     }
 }
+
+/// Every message path and topic of the Foxglove layout the README ships
+/// (`docs/foxglove-layout.json`) exists in a run's log: the topic is a channel, and the fields
+/// resolve to a number in its first message (a modifier such as `.@negative` aside).
+#[test]
+fn the_shipped_foxglove_layout_names_what_the_log_holds() {
+    let dir = scratch("layout");
+    let log = run_to(
+        "worlds/paper_case1.toml",
+        &dir,
+        &["--no-plots", "--backend", "model", "--data-rate", "20"],
+    );
+    let text = std::fs::read_to_string(common::repo().join("docs/foxglove-layout.json")).unwrap();
+    let layout: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let panels = layout["configById"].as_object().unwrap();
+    let mut checked = 0;
+    for (id, config) in panels {
+        for p in config["paths"].as_array().into_iter().flatten() {
+            let value = p["value"].as_str().unwrap();
+            let (topic, fields) = value.split_once('.').unwrap();
+            let first = &log.json(topic).unwrap_or_default();
+            let (_, message) = first
+                .first()
+                .unwrap_or_else(|| panic!("{id}: {topic} is not in the log"));
+            let mut at = message;
+            for f in fields.split('.').filter(|f| !f.starts_with('@')) {
+                at = at
+                    .get(f)
+                    .unwrap_or_else(|| panic!("{id}: {value}: no field {f} in {message}"));
+            }
+            assert!(at.is_number(), "{id}: {value} is {at}");
+            checked += 1;
+        }
+        for topic in ["topicToRender"]
+            .iter()
+            .filter_map(|k| config.get(*k).and_then(|t| t.as_str()))
+            .chain(
+                config["topics"]
+                    .as_object()
+                    .into_iter()
+                    .flat_map(|t| t.keys().map(String::as_str)),
+            )
+        {
+            assert!(log.channels.contains_key(topic), "{id}: {topic}");
+            checked += 1;
+        }
+        if let Some(frame) = config.get("followTf").and_then(|f| f.as_str()) {
+            assert_eq!(frame, quadsim::mcap::channels::BODY_FRAME, "{id}");
+        }
+    }
+    assert!(checked >= 20, "{checked} paths and topics");
+}
