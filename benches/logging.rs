@@ -1,7 +1,8 @@
 //! What logging costs: the paper's Case 1 (40 s, 40 000 steps on rapier) flown with no sink, the
-//! in-memory recording, and the MCAP sink at full rate (every data channel every step; zstd on the
-//! simulating thread, zstd with one worker thread, LZ4, uncompressed) and at 100 Hz. Criterion reports whole runs; divide by 40 000 for
-//! the cost per step.
+//! in-memory recording, and the MCAP sink at full rate (every data channel every step; zstd on
+//! the log's writer thread, the default on a multi-core machine; zstd, LZ4 and uncompressed on the
+//! simulating thread) and at 100 Hz. Criterion reports whole runs; divide by 40 000 for the cost
+//! per step.
 
 use std::hint::black_box;
 
@@ -35,21 +36,42 @@ fn logging(c: &mut Criterion) {
             black_box(scenario.simulation().unwrap().run(&mut rec).unwrap())
         })
     });
-    for (name, compression, threads, data_rate_hz) in [
-        ("mcap_full_rate_zstd", LogCompression::Zstd, 0, None),
+    for (name, compression, writer_thread, data_rate_hz) in [
         (
-            "mcap_full_rate_zstd_1_worker",
+            "mcap_full_rate_zstd_writer_thread",
             LogCompression::Zstd,
-            1,
+            true,
             None,
         ),
-        ("mcap_full_rate_lz4", LogCompression::Lz4, 0, None),
-        ("mcap_full_rate_uncompressed", LogCompression::None, 0, None),
-        ("mcap_100_hz_zstd", LogCompression::Zstd, 0, Some(100.0)),
+        (
+            "mcap_full_rate_zstd_inline",
+            LogCompression::Zstd,
+            false,
+            None,
+        ),
+        (
+            "mcap_full_rate_lz4_inline",
+            LogCompression::Lz4,
+            false,
+            None,
+        ),
+        (
+            "mcap_full_rate_uncompressed_inline",
+            LogCompression::None,
+            false,
+            None,
+        ),
+        (
+            "mcap_100_hz_zstd_inline",
+            LogCompression::Zstd,
+            false,
+            Some(100.0),
+        ),
     ] {
         let options = McapOptions {
             compression,
-            compression_threads: threads,
+            writer_thread,
+            compression_threads: 0,
             data_rate_hz,
             ..McapOptions::default()
         };

@@ -310,24 +310,45 @@ fn a_non_finite_command_leaves_a_finished_log_ending_with_the_outcome() {
     assert!(states.iter().all(|s| s.position_world.z.is_finite()));
 }
 
-#[test]
-fn ctrl_c_leaves_a_finished_log_ending_with_the_outcome() {
-    let dir = scratch("sigint");
+/// `quadsim run tests/data/long_hover.toml --out dir --quiet --no-plots` and `extra`, started.
+fn spawn_long_hover(dir: &Path, extra: &[&str]) -> std::process::Child {
     let world = common::repo().join("tests/data/long_hover.toml");
-    let child = Command::new(env!("CARGO_BIN_EXE_quadsim"))
-        .args([
-            "run",
-            world.to_str().unwrap(),
-            "--out",
-            dir.to_str().unwrap(),
-            "--quiet",
-            "--no-plots",
-        ])
+    let mut args = vec![
+        "run",
+        world.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+        "--quiet",
+        "--no-plots",
+    ];
+    args.extend_from_slice(extra);
+    Command::new(env!("CARGO_BIN_EXE_quadsim"))
+        .args(args)
         .current_dir(common::repo())
         .stdout(std::process::Stdio::piped())
         .stderr(std::process::Stdio::piped())
         .spawn()
+        .unwrap()
+}
+
+/// Sends SIGINT (Ctrl-C) to `child` and waits: its exit code and standard error.
+fn interrupt(child: std::process::Child) -> (Option<i32>, String) {
+    let status = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
         .unwrap();
+    assert!(status.success());
+    let out = child.wait_with_output().unwrap();
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn ctrl_c_leaves_a_finished_log_ending_with_the_outcome() {
+    let dir = scratch("sigint");
+    let child = spawn_long_hover(&dir, &[]);
     // Wait until the run is under way (the log exists and has grown), then interrupt it.
     let started = Instant::now();
     let log_path = dir.join("run.mcap");
@@ -339,14 +360,8 @@ fn ctrl_c_leaves_a_finished_log_ending_with_the_outcome() {
         std::thread::sleep(Duration::from_millis(20));
     }
     std::thread::sleep(Duration::from_millis(300));
-    let status = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(status.success());
-    let out = child.wait_with_output().unwrap();
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(130), "{stderr}");
+    let (code, stderr) = interrupt(child);
+    assert_eq!(code, Some(130), "{stderr}");
     assert!(stderr.contains("interrupted"), "{stderr}");
     let log = McapLog::open(&log_path).unwrap();
     let last = last_log(&log);
@@ -580,7 +595,11 @@ fn read_cut(whole: &[u8], len: usize, dir: &Path, tag: &str) -> [i32; 3] {
         codes[i] = code;
     }
     let opened = McapLog::open(&cut);
-    assert_eq!(opened.is_ok(), codes[0] == 0, "{tag} at {len}: inspect agrees");
+    assert_eq!(
+        opened.is_ok(),
+        codes[0] == 0,
+        "{tag} at {len}: inspect agrees"
+    );
     if let Ok(log) = opened
         && let Ok(series) = quadsim::plot::FlightSeries::from_mcap("cut", &log)
     {
@@ -749,4 +768,26 @@ fn the_shipped_foxglove_layout_names_what_the_log_holds() {
         }
     }
     assert!(checked >= 20, "{checked} paths and topics");
+}
+
+/// `--live --speed 1`: the run is paced at real time (1.5 s of wall clock fly about 1.5 s, where
+/// `--speed max` flies a hundred times more), and Ctrl-C ends it cleanly with the server: exit
+/// 130, the log finished with the outcome, no panic.
+#[test]
+fn a_live_run_is_paced_and_ctrl_c_stops_it_and_its_server_cleanly() {
+    let dir = scratch("live_sigint");
+    let child = spawn_long_hover(&dir, &["--live", "--port", "0", "--speed", "1"]);
+    std::thread::sleep(Duration::from_millis(1500));
+    let (code, stderr) = interrupt(child);
+    assert_eq!(code, Some(130), "{stderr}");
+    assert!(stderr.contains("live view: ws://127.0.0.1:"), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    let log = McapLog::open(dir.join("run.mcap")).unwrap();
+    assert!(log.unfinished.is_none(), "{:?}", log.unfinished);
+    assert!(last_log(&log).message.starts_with("outcome: interrupted"));
+    let flown = log.duration_s();
+    assert!(
+        flown > 0.3 && flown < 5.0,
+        "{flown} s flown in 1.5 s at 1× real time"
+    );
 }

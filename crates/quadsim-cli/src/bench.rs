@@ -97,6 +97,9 @@ struct Report {
 /// Steps timed, seconds, allocations.
 type Timed = (u64, f64, Option<u64>);
 
+/// One measurement of a world: the backend, what was timed, and its figures.
+type Measured = (BackendKind, &'static str, Timed);
+
 /// Times `steps` physics steps of `f` (which says whether the run goes on), counting
 /// allocations.
 fn timed(mut f: impl FnMut() -> Result<bool, Failure>, steps: u64) -> Result<Timed, Failure> {
@@ -213,7 +216,7 @@ fn measure_world(
     base: &Scenario,
     steps: u64,
     recorded: &ClosedLoopForces,
-) -> Result<(Vec<(BackendKind, &'static str, Timed)>, LogSize), Failure> {
+) -> Result<(Vec<Measured>, LogSize), Failure> {
     let mut out = Vec::new();
     let mut size = LogSize::default();
     // The bare rapier step: the vehicle body held up by a constant force, among the world's

@@ -29,8 +29,8 @@ mod scene;
 mod sink;
 mod tee;
 mod ticker;
-mod writer;
 pub mod views;
+mod writer;
 
 pub use messages::{
     ControlMsg, DisturbanceMsg, RangesMsg, ReferenceMsg, StateMsg, TelemetryMsg, TrackingErrorMsg,

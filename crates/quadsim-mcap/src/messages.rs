@@ -50,10 +50,22 @@ pub struct Vec3 {
     pub z: f32,
 }
 
-nested_message!(Vec3 { x: f32, y: f32, z: f32 });
-nested_message!(Quat { x: f32, y: f32, z: f32, w: f32 });
+nested_message!(Vec3 {
+    x: f32,
+    y: f32,
+    z: f32
+});
+nested_message!(Quat {
+    x: f32,
+    y: f32,
+    z: f32,
+    w: f32
+});
 nested_message!(TrueVsEstimated { truth: Vec3, estimate: Option<Vec3> });
-nested_message!(NamedValue { name: String, value: f64 });
+nested_message!(NamedValue {
+    name: String,
+    value: f64
+});
 
 impl Vec3 {
     /// As double-precision components.

@@ -60,7 +60,7 @@ struct Worker<W> {
 
 enum Mode<W: Write + Seek> {
     Inline {
-        writer: mcap::Writer<W>,
+        writer: Box<mcap::Writer<W>>,
         buf: Vec<u8>,
     },
     Threaded(Worker<W>),
@@ -77,7 +77,7 @@ impl<W: Write + Seek + Send + 'static> McapWriter<W> {
     pub(crate) fn inline(writer: mcap::Writer<W>, path: PathBuf) -> Self {
         Self {
             mode: Some(Mode::Inline {
-                writer,
+                writer: Box::new(writer),
                 buf: Vec::with_capacity(64 << 10),
             }),
             path,
@@ -123,7 +123,6 @@ impl<W: Write + Seek + Send + 'static> McapWriter<W> {
             }
         }
     }
-
 
     /// Appends one message: `encode` writes its bytes at the end of the buffer it is given.
     /// Returns the message's bytes (for the tee).
