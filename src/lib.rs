@@ -48,6 +48,7 @@ pub use quadsim_mcap as mcap;
 pub use quadsim_metrics as metrics;
 pub use quadsim_model as model;
 pub use quadsim_plot as plot;
+pub use quadsim_sensors as sensors;
 pub use quadsim_sim as sim;
 pub use quadsim_trajectory as trajectory;
 pub use quadsim_world as world;

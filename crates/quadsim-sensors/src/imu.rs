@@ -1,0 +1,200 @@
+//! [`Imu`]: a three-axis gyroscope and accelerometer with the noise of a real part.
+
+use nalgebra::Vector3;
+use quadsim_core::SplitMix64;
+
+use crate::noise::NoisyAxis;
+
+/// A parameter out of its range: which, its value, what is allowed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{field} = {value}: allowed: {allowed}")]
+pub struct SensorError {
+    /// The parameter, as in a world file (`gyroscope.noise_density`).
+    pub field: &'static str,
+    /// Its value.
+    pub value: f64,
+    /// What it may be.
+    pub allowed: &'static str,
+}
+
+/// The noise of one kind of axis (datasheet style; Kalibr's names).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AxisNoise {
+    /// White-noise density `N`: rad/s/√Hz (gyroscope), m/s²/√Hz (accelerometer). The Allan
+    /// deviation's −½ slope crosses `τ = 1 s` at `N`.
+    pub noise_density: f64,
+    /// Bias random walk `K`: rad/s²/√Hz, m/s³/√Hz. The +½ slope crosses `τ = 3 s` at `K`.
+    pub bias_random_walk: f64,
+    /// Standard deviation of the bias at power-on: rad/s, m/s².
+    pub turn_on_bias_sigma: f64,
+    /// Full-scale range: readings saturate at `±range` (rad/s, m/s²).
+    pub range: f64,
+}
+
+impl AxisNoise {
+    fn validate(&self, prefix: Fields) -> Result<(), SensorError> {
+        let check = |field, value: f64, ok: bool, allowed| {
+            if ok {
+                Ok(())
+            } else {
+                Err(SensorError {
+                    field,
+                    value,
+                    allowed,
+                })
+            }
+        };
+        let non_negative = "a finite number ≥ 0";
+        let d = self.noise_density;
+        check(prefix.density, d, d.is_finite() && d >= 0.0, non_negative)?;
+        let k = self.bias_random_walk;
+        check(prefix.walk, k, k.is_finite() && k >= 0.0, non_negative)?;
+        let b = self.turn_on_bias_sigma;
+        check(prefix.turn_on, b, b.is_finite() && b >= 0.0, non_negative)?;
+        let r = self.range;
+        check(prefix.range, r, r > 0.0, "a number > 0 (∞: no saturation)")
+    }
+}
+
+/// The field names of one axis kind, for errors.
+#[derive(Clone, Copy)]
+struct Fields {
+    density: &'static str,
+    walk: &'static str,
+    turn_on: &'static str,
+    range: &'static str,
+}
+
+const GYRO: Fields = Fields {
+    density: "gyroscope.noise_density",
+    walk: "gyroscope.bias_random_walk",
+    turn_on: "gyroscope.turn_on_bias_sigma",
+    range: "gyroscope.range",
+};
+const ACCEL: Fields = Fields {
+    density: "accelerometer.noise_density",
+    walk: "accelerometer.bias_random_walk",
+    turn_on: "accelerometer.turn_on_bias_sigma",
+    range: "accelerometer.range",
+};
+
+/// An IMU's parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ImuParams {
+    /// The gyroscope's axes.
+    pub gyroscope: AxisNoise,
+    /// The accelerometer's axes.
+    pub accelerometer: AxisNoise,
+    /// Seed of the noise.
+    pub seed: u64,
+}
+
+impl ImuParams {
+    /// The Analog Devices ADIS16448 as the RotorS Gazebo IMU plugin (and PX4's, derived from
+    /// it) sets its defaults (`gazebo_imu_plugin.h`, the datasheet's figures doubled):
+    /// gyroscope `N` = 3.39 × 10⁻⁴ rad/s/√Hz, `K` = 3.88 × 10⁻⁵ rad/s²/√Hz, turn-on bias
+    /// 0.5 °/s; accelerometer `N` = 4 × 10⁻³ m/s²/√Hz, `K` = 6 × 10⁻³ m/s³/√Hz, turn-on bias
+    /// 20 mg. Ranges are the datasheet's: ±1000 °/s, ±18 g. (The plugin's biases are
+    /// Gauss–Markov with correlation times of 1000 s and 300 s; here they are the random walk
+    /// of Kalibr's model, which the Allan deviation's +½ slope describes.)
+    pub const ADIS16448: ImuParams = ImuParams {
+        gyroscope: AxisNoise {
+            noise_density: 0.000_339_198,
+            bias_random_walk: 0.000_038_765,
+            turn_on_bias_sigma: 0.5 / 180.0 * std::f64::consts::PI,
+            range: 1000.0 / 180.0 * std::f64::consts::PI,
+        },
+        accelerometer: AxisNoise {
+            noise_density: 0.004,
+            bias_random_walk: 0.006,
+            turn_on_bias_sigma: 0.020 * 9.8,
+            range: 18.0 * 9.80665,
+        },
+        seed: 0,
+    };
+
+    /// Checks every parameter.
+    pub fn validate(&self) -> Result<(), SensorError> {
+        self.gyroscope.validate(GYRO)?;
+        self.accelerometer.validate(ACCEL)
+    }
+}
+
+impl Default for ImuParams {
+    fn default() -> Self {
+        Self::ADIS16448
+    }
+}
+
+/// One IMU sample, body frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ImuReading {
+    /// Angular rate, rad/s.
+    pub rates_body: Vector3<f64>,
+    /// Specific force (acceleration minus gravity), m/s².
+    pub specific_force_body: Vector3<f64>,
+}
+
+/// A three-axis gyroscope and accelerometer sampled every `dt_s`.
+#[derive(Debug, Clone)]
+pub struct Imu {
+    gyroscope: [NoisyAxis; 3],
+    accelerometer: [NoisyAxis; 3],
+    rng: SplitMix64,
+    dt_s: f64,
+}
+
+impl Imu {
+    /// An IMU of `params` sampled every `dt_s`; its turn-on biases are drawn now.
+    pub fn new(params: &ImuParams, dt_s: f64) -> Result<Self, SensorError> {
+        params.validate()?;
+        if !(dt_s.is_finite() && dt_s > 0.0) {
+            return Err(SensorError {
+                field: "dt_s",
+                value: dt_s,
+                allowed: "a finite number > 0 (s)",
+            });
+        }
+        let mut rng = SplitMix64::stream(params.seed, 0x1a0);
+        let gyroscope = std::array::from_fn(|_| NoisyAxis::new(&params.gyroscope, dt_s, &mut rng));
+        let accelerometer =
+            std::array::from_fn(|_| NoisyAxis::new(&params.accelerometer, dt_s, &mut rng));
+        Ok(Self {
+            gyroscope,
+            accelerometer,
+            rng,
+            dt_s,
+        })
+    }
+
+    /// The sample period, s.
+    pub fn dt_s(&self) -> f64 {
+        self.dt_s
+    }
+
+    /// What the IMU reads for the true body rates and specific force.
+    pub fn sample(
+        &mut self,
+        rates_body: &Vector3<f64>,
+        specific_force_body: &Vector3<f64>,
+    ) -> ImuReading {
+        let mut out = ImuReading {
+            rates_body: Vector3::zeros(),
+            specific_force_body: Vector3::zeros(),
+        };
+        for i in 0..3 {
+            out.rates_body[i] = self.gyroscope[i].sample(rates_body[i], &mut self.rng);
+            out.specific_force_body[i] =
+                self.accelerometer[i].sample(specific_force_body[i], &mut self.rng);
+        }
+        out
+    }
+
+    /// The biases now: gyroscope (rad/s), accelerometer (m/s²).
+    pub fn biases(&self) -> (Vector3<f64>, Vector3<f64>) {
+        (
+            Vector3::from_fn(|i, _| self.gyroscope[i].bias()),
+            Vector3::from_fn(|i, _| self.accelerometer[i].bias()),
+        )
+    }
+}
