@@ -76,6 +76,8 @@ fn a_run_reads_back_with_every_channel_its_counts_monotonic_times_and_the_world_
         ("/control", data),
         ("/disturbance", data),
         ("/ranges", data),
+        ("/ranges/points", data),
+        ("/reference/pose", scene),       // 30 Hz, like the scene
         ("/controller/telemetry", scene), // 30 Hz, like the scene
         ("/scene/vehicle", scene),
         ("/scene/world", 1),
@@ -207,11 +209,14 @@ fn every_message_decodes_into_its_declared_schema_and_the_standard_ones_are_foxg
         "foxglove.FrameTransforms" => foxglove::messages::FrameTransforms::get_schema(),
         "foxglove.SceneUpdate" => foxglove::messages::SceneUpdate::get_schema(),
         "foxglove.Log" => foxglove::messages::Log::get_schema(),
+        "foxglove.PoseInFrame" => foxglove::messages::PoseInFrame::get_schema(),
+        "foxglove.PointCloud" => foxglove::messages::PointCloud::get_schema(),
         _ => None,
     };
     for (topic, c) in &log.channels {
         let d = declared(&log, topic);
-        if topic == "/tf" || topic == "/log" || topic.starts_with("/scene/") {
+        let standard = ["/tf", "/log", "/reference/pose", "/ranges/points"];
+        if standard.contains(&topic.as_str()) || topic.starts_with("/scene/") {
             assert!(c.schema_name.starts_with("foxglove."), "{topic}");
             let schema = official(&c.schema_name).expect("a standard schema");
             assert_eq!(
@@ -719,13 +724,14 @@ fn the_writer_thread_writes_the_same_file_as_the_simulating_thread() {
 }
 
 /// Every message path and topic of the Foxglove layout the README ships
-/// (`docs/foxglove-layout.json`) exists in a run's log: the topic is a channel, and the fields
+/// (`docs/foxglove-layout.json`) exists in a run's log (`forest.toml`, which has every channel):
+/// the topic is a channel, and the fields
 /// resolve to a number in its first message (a modifier such as `.@negative` aside).
 #[test]
 fn the_shipped_foxglove_layout_names_what_the_log_holds() {
     let dir = scratch("layout");
     let log = run_to(
-        "worlds/paper_case1.toml",
+        "worlds/forest.toml",
         &dir,
         &["--no-plots", "--backend", "model", "--data-rate", "20"],
     );

@@ -21,7 +21,7 @@ from mcap_protobuf.decoder import DecoderFactory
 from conftest import REPO, quadsim_cli, run_cli
 from test_runs import VOLATILE
 
-STANDARD = {"/tf", "/log", "/scene/world", "/scene/vehicle"}
+STANDARD = {"/tf", "/log", "/scene/world", "/scene/vehicle", "/reference/pose", "/ranges/points"}
 # The Foxglove WebSocket protocol v1, under its first name and the one the Foxglove SDK's server
 # (0.30) negotiates: it refuses a client offering only `foxglove.websocket.v1` (HTTP 400). The
 # messages are the same (JSON ops; binary message data: opcode 1, subscription id, log time).
@@ -52,7 +52,10 @@ def test_every_message_of_a_run_decodes_into_its_declared_schema(short_world, tm
         assert name.startswith("foxglove." if topic in STANDARD else "quadsim."), (topic, name)
     # forest.toml: 1 s at a 500 Hz data rate, a range finder, the world's start at (0, 0, 1.5).
     assert counts["/vehicle/state"] == 501
-    assert counts["/ranges"] == 501
+    assert counts["/ranges"] == counts["/ranges/points"] == 501
+    cloud = first["/ranges/points"]
+    assert cloud.frame_id == "base_link" and cloud.point_stride == 12
+    assert len(cloud.data) == 12 * len(first["/ranges"].ranges_m)
     assert first["/vehicle/state"].position_world.z == pytest.approx(1.5)
     tf = first["/tf"].transforms
     assert (tf[0].parent_frame_id, tf[0].child_frame_id) == ("world", "base_link")

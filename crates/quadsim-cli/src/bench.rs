@@ -269,7 +269,7 @@ fn measure_world(
             physics_rate_hz: s.config().physics_rate_hz,
             control_rate_hz: s.config().control_rate_hz,
             duration_s: s.config().duration_s,
-            has_range_finder: s.config().environment.range_finder.is_some(),
+            range_directions_body: crate::log_setup::range_directions(&s),
             ..RunInfo::default()
         };
         let mut mcap = McapSink::create(&file, &info, McapOptions::default())

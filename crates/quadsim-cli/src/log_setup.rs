@@ -54,6 +54,17 @@ pub(crate) fn run_info(scenario: &Scenario) -> RunInfo {
                 [p.x, p.y, p.z]
             })
             .collect(),
-        has_range_finder: scenario.config().environment.range_finder.is_some(),
+        range_directions_body: range_directions(scenario),
     }
+}
+
+/// The range finder's beams of `scenario`, unit directions in the body frame (none without one).
+pub(crate) fn range_directions(scenario: &Scenario) -> Vec<[f64; 3]> {
+    scenario
+        .config()
+        .environment
+        .range_finder
+        .iter()
+        .flat_map(|f| f.directions_body.iter().map(|d| [d.x, d.y, d.z]))
+        .collect()
 }

@@ -117,6 +117,21 @@ pub const LOG: ChannelSpec = ChannelSpec {
     cadence: Cadence::Events,
     schema: standard::<foxglove::messages::Log>,
 };
+/// `foxglove.PoseInFrame`: the reference pose (position, yaw) in `world`, at the scene rate.
+pub const REFERENCE_POSE: ChannelSpec = ChannelSpec {
+    topic: "/reference/pose",
+    schema_name: "foxglove.PoseInFrame",
+    cadence: Cadence::Scene,
+    schema: standard::<foxglove::messages::PoseInFrame>,
+};
+/// `foxglove.PointCloud`: the range finder's beams as points in `base_link` (only in worlds
+/// with a range finder).
+pub const RANGE_POINTS: ChannelSpec = ChannelSpec {
+    topic: "/ranges/points",
+    schema_name: "foxglove.PointCloud",
+    cadence: Cadence::Data,
+    schema: standard::<foxglove::messages::PointCloud>,
+};
 /// `quadsim.State`.
 pub const STATE: ChannelSpec = ChannelSpec {
     topic: "/vehicle/state",
@@ -167,12 +182,15 @@ pub const TELEMETRY: ChannelSpec = ChannelSpec {
     schema: || quadsim_schema::<TelemetryMsg>("Telemetry"),
 };
 
-/// Every channel, in the order the sink registers them (`/ranges` only with a range finder).
-pub const ALL: [ChannelSpec; 11] = [
+/// Every channel, in the order the sink registers them (`/ranges` and `/ranges/points` only
+/// with a range finder).
+pub const ALL: [ChannelSpec; 13] = [
     TF,
     SCENE_WORLD,
     SCENE_VEHICLE,
     LOG,
+    REFERENCE_POSE,
+    RANGE_POINTS,
     STATE,
     REFERENCE,
     TRACKING_ERROR,

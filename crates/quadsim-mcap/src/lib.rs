@@ -9,8 +9,9 @@
 //! [Foxglove SDK](https://docs.rs/foxglove): Foxglove's `foxglove.FrameTransforms` (`/tf`:
 //! `world` → `base_link` → `rotor_<i>`, ROS REP 103/105), `foxglove.SceneUpdate`
 //! (`/scene/world`: obstacles and the reference path, once; `/scene/vehicle`: the vehicle and the
-//! funnel tube, at 30 Hz) and `foxglove.Log` (`/log`: outcome, contacts, funnel violations,
-//! warnings), and quadsim's own `quadsim.State`, `Reference`, `TrackingError` (with `±B(t)`),
+//! funnel tube, at 30 Hz), `foxglove.Log` (`/log`: outcome, contacts, funnel violations,
+//! warnings), `foxglove.PoseInFrame` (`/reference/pose`) and `foxglove.PointCloud`
+//! (`/ranges/points`: the range finder's beams), and quadsim's own `quadsim.State`, `Reference`, `TrackingError` (with `±B(t)`),
 //! `Control`, `Disturbance` (true against estimated, per observer), `Ranges` and `Telemetry`
 //! ([`messages`]). Logs of quadsim 0.1.0 (JSON) still read back.
 #![warn(missing_docs)]
@@ -24,6 +25,7 @@ pub mod messages;
 mod nested;
 mod options;
 mod output;
+mod range_cloud;
 mod reader;
 mod scene;
 mod sink;

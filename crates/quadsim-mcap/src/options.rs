@@ -81,6 +81,7 @@ pub struct RunInfo {
     pub vehicle_radius_m: f64,
     /// Rotor hubs relative to the centre of mass, body frame, m.
     pub rotor_positions_body: Vec<[f64; 3]>,
-    /// Whether the world has a range finder (then `/ranges` exists).
-    pub has_range_finder: bool,
+    /// The range finder's beams, unit directions in the body frame (none: no range finder;
+    /// with some, `/ranges` and `/ranges/points` exist).
+    pub range_directions_body: Vec<[f64; 3]>,
 }

@@ -163,6 +163,33 @@ impl VehicleScene {
     }
 }
 
+/// `/reference/pose`, to be rewritten in place by [`set_reference_pose`].
+pub(crate) fn reference_pose() -> foxglove::messages::PoseInFrame {
+    foxglove::messages::PoseInFrame {
+        timestamp: Some(Timestamp::new(0, 0)),
+        frame_id: WORLD_FRAME.into(),
+        pose: at([0.0; 3]),
+    }
+}
+
+/// The reference's position and yaw at `r`, in `world`.
+pub(crate) fn set_reference_pose(
+    pose: &mut foxglove::messages::PoseInFrame,
+    r: &quadsim_core::StepRecord<'_>,
+) {
+    let half = 0.5 * r.reference.yaw_rad;
+    pose.timestamp = Some(timestamp(r.time_s));
+    pose.pose = Some(Pose {
+        position: Some(vector3(r.reference.position_world.into())),
+        orientation: Some(Quaternion {
+            x: 0.0,
+            y: 0.0,
+            z: half.sin(),
+            w: half.cos(),
+        }),
+    });
+}
+
 /// One obstacle as a scene entity named after it, in the `world` frame.
 pub(crate) fn obstacle_entity(o: &Obstacle) -> SceneEntity {
     let mut e = entity(WORLD_FRAME, &o.name);

@@ -5,7 +5,7 @@ use std::fs::File;
 use std::io::{BufWriter, Seek, Write};
 use std::path::Path;
 
-use foxglove::messages::Log;
+use foxglove::messages::{Log, PoseInFrame};
 use quadsim_core::telemetry_keys as key;
 use quadsim_core::{EventLevel, FunnelWatch, LogError, LogEvent, LogSink, StepRecord};
 
@@ -14,6 +14,7 @@ use crate::mapping::{self, DataMessages, telemetry3};
 use crate::messages::TelemetryMsg;
 use crate::options::{LogCompression, McapOptions, RunInfo};
 use crate::output::{Channel, Output, write_error};
+use crate::range_cloud::RangeCloud;
 use crate::scene::{self, VehicleScene};
 use crate::tee::MessageTee;
 use crate::ticker::Ticker;
@@ -29,7 +30,8 @@ struct Ids {
     tracking_error: Channel,
     control: Channel,
     disturbance: Channel,
-    ranges: Option<Channel>,
+    ranges: Option<(Channel, Channel)>,
+    reference_pose: Channel,
     telemetry: Channel,
 }
 
@@ -61,6 +63,8 @@ pub struct McapSink<W: Write + Seek + Send + 'static> {
     telemetry: Ticker,
     messages: DataMessages,
     vehicle_scene: VehicleScene,
+    reference_pose: PoseInFrame,
+    range_cloud: RangeCloud,
     telemetry_msg: TelemetryMsg,
     rotor_frames_due: bool,
     funnel: FunnelWatch,
@@ -143,15 +147,19 @@ fn register<W: Write + Seek>(
         scene_world: channel(w, channels::SCENE_WORLD)?,
         scene_vehicle: channel(w, channels::SCENE_VEHICLE)?,
         log: channel(w, channels::LOG)?,
+        reference_pose: channel(w, channels::REFERENCE_POSE)?,
         state: channel(w, channels::STATE)?,
         reference: channel(w, channels::REFERENCE)?,
         tracking_error: channel(w, channels::TRACKING_ERROR)?,
         control: channel(w, channels::CONTROL)?,
         disturbance: channel(w, channels::DISTURBANCE)?,
-        ranges: if info.has_range_finder {
-            Some(channel(w, channels::RANGES)?)
-        } else {
+        ranges: if info.range_directions_body.is_empty() {
             None
+        } else {
+            Some((
+                channel(w, channels::RANGES)?,
+                channel(w, channels::RANGE_POINTS)?,
+            ))
         },
         telemetry: channel(w, channels::TELEMETRY)?,
     };
@@ -202,6 +210,8 @@ impl<W: Write + Seek + Send + 'static> McapSink<W> {
             telemetry: Ticker::new(options.telemetry_rate_hz),
             messages: DataMessages::new(&info.rotor_positions_body),
             vehicle_scene: VehicleScene::new(info.vehicle_radius_m, &info.rotor_positions_body),
+            reference_pose: scene::reference_pose(),
+            range_cloud: RangeCloud::new(&info.range_directions_body),
             telemetry_msg: TelemetryMsg::default(),
             rotor_frames_due: true,
             funnel: FunnelWatch::new(),
@@ -290,8 +300,11 @@ impl<W: Write + Seek + Send + 'static> McapSink<W> {
             .put(self.ids.tracking_error, t, &m.tracking_error)?;
         self.out.put(self.ids.control, t, &m.control)?;
         self.out.put(self.ids.disturbance, t, &m.disturbance)?;
-        if let Some(ranges) = self.ids.ranges {
+        if let Some((ranges, points)) = self.ids.ranges {
             self.out.put(ranges, t, &m.ranges)?;
+            self.range_cloud
+                .set(scene::timestamp(t), r.ranges_m.as_slice());
+            self.out.put(points, t, &self.range_cloud)?;
         }
         Ok(())
     }
@@ -312,6 +325,9 @@ impl<W: Write + Seek + Send + 'static> LogSink for McapSink<W> {
                 .vehicle_scene
                 .at(r.time_s, r.reference.position_world.into(), bound);
             self.out.put(self.ids.scene_vehicle, r.time_s, update)?;
+            scene::set_reference_pose(&mut self.reference_pose, r);
+            self.out
+                .put(self.ids.reference_pose, r.time_s, &self.reference_pose)?;
             self.rotor_frames_due = true;
         }
         if self.telemetry.due(r.time_s) {
