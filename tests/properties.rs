@@ -22,6 +22,7 @@ fn layout(n: usize, radius: f64, phase: f64, c: f64) -> Vec<Rotor> {
                 min_thrust_n: 0.0,
                 max_thrust_n: 100.0,
                 time_constant_s: 0.0,
+                motor: None,
             }
         })
         .collect()

@@ -25,6 +25,6 @@ pub use drag::Drag;
 pub use error::ModelError;
 pub use mass_properties::MassProperties;
 pub use mixer::{Allocation, Mixer};
-pub use rotor::{Rotor, Spin};
+pub use rotor::{MotorSpeed, Rotor, Spin};
 pub use urdf::{LoadedVehicle, ModelWarning, load_urdf, parse_urdf};
 pub use vehicle_model::VehicleModel;

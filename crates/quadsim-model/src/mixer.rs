@@ -252,6 +252,7 @@ mod tests {
             min_thrust_n: 0.0,
             max_thrust_n: max,
             time_constant_s: 0.0,
+            motor: None,
         }
     }
 

@@ -35,8 +35,39 @@ pub struct Rotor {
     pub min_thrust_n: f64,
     /// Largest thrust, N.
     pub max_thrust_n: f64,
-    /// First-order motor time constant, s (0: the thrust follows the command at once).
+    /// First-order motor time constant, s (0: the thrust follows the command at once). Not
+    /// used when the rotor has a [`MotorSpeed`] model.
     pub time_constant_s: f64,
+    /// A rotor-speed motor (RotorS/PX4 convention), or `None` for the thrust-level lag above.
+    pub motor: Option<MotorSpeed>,
+}
+
+/// A motor modelled by its speed, as RotorS and PX4's Gazebo plugins do: thrust `k_f ω²`, drag
+/// torque `k_m ω² = c · thrust` (with `c` the rotor's `torque_per_thrust_m`, RotorS's
+/// `momentConstant`), and the speed following its command with one time constant spinning up and
+/// another spinning down, between 0 and the largest speed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MotorSpeed {
+    /// `k_f`, N/(rad/s)² (RotorS's `motorConstant`).
+    pub thrust_constant: f64,
+    /// Time constant spinning up, s (`timeConstantUp`; 0: at once).
+    pub time_constant_up_s: f64,
+    /// Time constant spinning down, s (`timeConstantDown`; 0: at once).
+    pub time_constant_down_s: f64,
+    /// Largest speed, rad/s (`maxRotVelocity`).
+    pub max_speed_rad_s: f64,
+}
+
+impl MotorSpeed {
+    /// The thrust at speed `omega_rad_s`, N.
+    pub fn thrust_n(&self, omega_rad_s: f64) -> f64 {
+        self.thrust_constant * omega_rad_s * omega_rad_s
+    }
+
+    /// The speed that makes `thrust_n` (0 for a thrust ≤ 0), rad/s.
+    pub fn speed_for(&self, thrust_n: f64) -> f64 {
+        (thrust_n.max(0.0) / self.thrust_constant).sqrt()
+    }
 }
 
 impl Rotor {

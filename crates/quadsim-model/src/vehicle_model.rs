@@ -57,6 +57,7 @@ impl VehicleModel {
         let mut m = self.clone();
         for r in &mut m.rotors {
             r.time_constant_s = 0.0;
+            r.motor = None;
         }
         m.mixer = Mixer::new(&m.rotors, &m.mass.com_body, false).expect("mixer was valid");
         m

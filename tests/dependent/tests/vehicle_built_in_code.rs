@@ -26,6 +26,7 @@ fn x_quad() -> VehicleModel {
             min_thrust_n: 0.0,
             max_thrust_n: 6.0,
             time_constant_s: 0.02,
+            motor: None,
         }
     })
     .collect();

@@ -17,7 +17,7 @@ use nalgebra::Vector3;
 use roxmltree::Node;
 
 use super::xml::Context;
-use crate::{Drag, ModelError, Rotor, Spin};
+use crate::{Drag, ModelError, MotorSpeed, Rotor, Spin};
 
 /// What the extension declares.
 #[derive(Debug, Clone)]
@@ -107,15 +107,20 @@ fn parse_rotor(ctx: &Context, node: Node, default_name: String) -> Result<Rotor,
     };
     let inf = f64::INFINITY;
     let torque_per_thrust_m = inherited(ctx, node, "torque_per_thrust", 0.0, inf, ">= 0 m", None)?;
-    let max_thrust_n = inherited(
-        ctx,
-        node,
-        "max_thrust",
-        f64::MIN_POSITIVE,
-        inf,
-        "> 0 N",
-        None,
-    )?;
+    let motor = parse_motor(ctx, node)?;
+    let max_thrust_n = match motor {
+        // A speed-modelled motor's largest thrust is its largest speed's.
+        Some(m) if !has_inherited(node, "max_thrust") => m.thrust_n(m.max_speed_rad_s),
+        _ => inherited(
+            ctx,
+            node,
+            "max_thrust",
+            f64::MIN_POSITIVE,
+            inf,
+            "> 0 N",
+            None,
+        )?,
+    };
     let min_thrust_n = inherited(
         ctx,
         node,
@@ -143,5 +148,70 @@ fn parse_rotor(ctx: &Context, node: Node, default_name: String) -> Result<Rotor,
         min_thrust_n,
         max_thrust_n,
         time_constant_s,
+        motor,
     })
+}
+
+/// Whether `attribute` is on `rotor` or on its `<rotors>` parent.
+fn has_inherited(rotor: Node, attribute: &str) -> bool {
+    rotor.has_attribute(attribute)
+        || rotor
+            .parent_element()
+            .is_some_and(|p| p.has_tag_name("rotors") && p.has_attribute(attribute))
+}
+
+/// The rotor-speed motor of `rotor`: present when `motor_constant` is (on it or on `<rotors>`),
+/// then with `max_rot_velocity` required and `time_constant_up` / `time_constant_down`
+/// defaulting to 0.
+fn parse_motor(ctx: &Context, node: Node) -> Result<Option<MotorSpeed>, ModelError> {
+    if !has_inherited(node, "motor_constant") {
+        for attribute in ["time_constant_up", "time_constant_down", "max_rot_velocity"] {
+            if has_inherited(node, attribute) {
+                return Err(ctx.missing(
+                    node,
+                    "motor_constant=\"k_f\" (N/(rad/s)^2, > 0): the speed-model attributes need it",
+                ));
+            }
+        }
+        return Ok(None);
+    }
+    let inf = f64::INFINITY;
+    let positive = f64::MIN_POSITIVE;
+    let thrust_constant = inherited(
+        ctx,
+        node,
+        "motor_constant",
+        positive,
+        inf,
+        "> 0 N/(rad/s)^2",
+        None,
+    )?;
+    if !has_inherited(node, "max_rot_velocity") {
+        return Err(ctx.missing(node, "max_rot_velocity=\"ω_max\" (rad/s, > 0)"));
+    }
+    let max_speed_rad_s = inherited(
+        ctx,
+        node,
+        "max_rot_velocity",
+        positive,
+        inf,
+        "> 0 rad/s",
+        None,
+    )?;
+    let up = inherited(ctx, node, "time_constant_up", 0.0, inf, ">= 0 s", Some(0.0))?;
+    let down = inherited(
+        ctx,
+        node,
+        "time_constant_down",
+        0.0,
+        inf,
+        ">= 0 s",
+        Some(0.0),
+    )?;
+    Ok(Some(MotorSpeed {
+        thrust_constant,
+        time_constant_up_s: up,
+        time_constant_down_s: down,
+        max_speed_rad_s,
+    }))
 }

@@ -89,6 +89,7 @@ pub(crate) fn parse(
                 min_thrust_n: 0.0,
                 max_thrust_n,
                 time_constant_s: 0.0,
+                motor: None,
             }
         })
         .collect();
