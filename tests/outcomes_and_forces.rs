@@ -182,3 +182,60 @@ fn rotor_commands_outside_the_limits_are_clamped() {
     );
     assert_eq!(summary.saturated_steps, 10);
 }
+
+/// `hover.toml` with `[wind]` amended by `wind` (TOML lines), flown on `backend`: its largest
+/// position error after the first 6 s (the start's transient) and its final state.
+fn hover_in(wind: &str, backend: BackendKind) -> (f64, VehicleState) {
+    let text = std::fs::read_to_string(common::repo().join("worlds/hover.toml"))
+        .unwrap()
+        .replace(
+            "../models/",
+            &format!("{}/models/", common::repo().display()),
+        )
+        .replace("[bounds]", &format!("[wind]\n{wind}\n\n[bounds]"));
+    let scenario = quadsim::world::Scenario::parse(&text, std::path::Path::new("hover_wind.toml"))
+        .unwrap_or_else(|e| panic!("{wind}: {e}"));
+    let mut s = scenario;
+    s.set_backend(backend);
+    let mut sim = s.simulation().unwrap();
+    let mut worst: f64 = 0.0;
+    while sim.step() == quadsim::sim::StepStatus::Running {
+        if sim.time_s() > 6.0 {
+            let e = sim.state().position_world - Vector3::new(0.0, 0.0, 1.0);
+            worst = worst.max(e.norm());
+        }
+    }
+    (worst, *sim.state())
+}
+
+#[test]
+fn dryden_turbulence_shakes_a_hover_by_its_severity_and_its_seed() {
+    for backend in BACKENDS {
+        let (calm, _) = hover_in("", backend);
+        let (light, a) = hover_in("turbulence = \"light\"\nturbulence_seed = 4", backend);
+        let (_, again) = hover_in("turbulence = \"light\"\nturbulence_seed = 4", backend);
+        let (_, other) = hover_in("turbulence = \"light\"\nturbulence_seed = 5", backend);
+        let (severe, _) = hover_in("turbulence = \"severe\"\nturbulence_seed = 4", backend);
+        println!(
+            "{backend}: worst error after 6 s: calm {calm:.2e}, light {light:.2e}, severe {severe:.2e} m"
+        );
+        assert!(
+            light > 10.0 * calm.max(1e-6),
+            "{backend}: {light} against {calm}"
+        );
+        assert!(
+            severe > 2.0 * light,
+            "{backend}: severe {severe}, light {light}"
+        );
+        assert_eq!(a, again, "{backend}: the same seed flies the same");
+        assert_ne!(a, other, "{backend}: another seed, other gusts");
+    }
+    // A level the model does not have is refused with the allowed ones.
+    let text = std::fs::read_to_string(common::repo().join("worlds/hover.toml"))
+        .unwrap()
+        .replace("[bounds]", "[wind]\nturbulence = \"stormy\"\n\n[bounds]");
+    let e = quadsim::world::Scenario::parse(&text, std::path::Path::new("stormy.toml"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("stormy") && e.contains("moderate"), "{e}");
+}

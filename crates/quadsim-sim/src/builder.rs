@@ -71,6 +71,7 @@ impl Simulation {
                 initial_state: VehicleState::at_rest(Vector3::zeros()),
                 bounds: None,
                 wind_world: Vector3::zeros(),
+                turbulence: None,
                 rotors_start_at_hover: true,
                 model_gyroscopic: false,
                 environment: Arc::new(Environment::default()),
@@ -171,7 +172,13 @@ impl SimulationBuilder {
         self
     }
 
-    /// Constant wind, world frame, m/s (default zero).
+    /// Dryden turbulence on top of the wind (default: none).
+    pub fn turbulence(mut self, turbulence: Option<crate::Turbulence>) -> Self {
+        self.config.turbulence = turbulence;
+        self
+    }
+
+    /// Constant wind, world frame, m/s (default: none).
     pub fn wind_world(mut self, wind_world: Vector3<f64>) -> Self {
         self.config.wind_world = wind_world;
         self

@@ -41,6 +41,8 @@ pub struct SimulationConfig {
     pub bounds: Option<Bounds>,
     /// Constant wind, world frame, m/s.
     pub wind_world: Vector3<f64>,
+    /// Dryden turbulence on top of the wind (none by default).
+    pub turbulence: Option<Turbulence>,
     /// Rotors start at the hover thrust (a vehicle already flying) rather than at 0.
     pub rotors_start_at_hover: bool,
     /// Adds the gyroscopic term `−J⁻¹(ω × Jω)` to the model backend (model (1) omits it; rapier
@@ -50,6 +52,42 @@ pub struct SimulationConfig {
     pub environment: Arc<Environment>,
     /// Injected faults (none by default).
     pub faults: Faults,
+}
+
+/// Dryden turbulence of a run (see [`crate::Dryden`]): its severity, the altitude its intensities
+/// and scale lengths are taken at, and its seed. The airspeed of the frozen-turbulence hypothesis
+/// is the mean wind's speed (at least 1 m/s); the longitudinal gust blows along the mean wind's
+/// horizontal direction (world x in still air).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Turbulence {
+    /// MIL-F-8785C's level.
+    pub severity: crate::TurbulenceSeverity,
+    /// Altitude of the model, m (below 10 ft, 10 ft).
+    pub altitude_m: f64,
+    /// Seed of the gusts.
+    pub seed: u64,
+}
+
+impl Turbulence {
+    /// The gust process for a run of `config` stepped every `dt_s`, and the rotation from its
+    /// `(u, v, w)` axes to the world frame.
+    pub(crate) fn process(
+        &self,
+        wind_world: &Vector3<f64>,
+        dt_s: f64,
+    ) -> (crate::Dryden, nalgebra::Rotation3<f64>) {
+        let params =
+            crate::DrydenParams::low_altitude(self.severity, self.altitude_m, wind_world.norm());
+        let heading = if wind_world.x.hypot(wind_world.y) > 1e-9 {
+            wind_world.y.atan2(wind_world.x)
+        } else {
+            0.0
+        };
+        (
+            crate::Dryden::new(params, dt_s, self.seed),
+            nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), heading),
+        )
+    }
 }
 
 impl SimulationConfig {

@@ -157,6 +157,14 @@ impl Scenario {
             initial_state: initial,
             bounds: None,
             wind_world: vector(&file.wind.velocity_world),
+            turbulence: file.wind.turbulence.map(|level| quadsim_sim::Turbulence {
+                severity: level.into(),
+                altitude_m: file
+                    .wind
+                    .turbulence_altitude_m
+                    .unwrap_or(initial.position_world.z),
+                seed: file.wind.turbulence_seed,
+            }),
             rotors_start_at_hover: file.run.rotors_start_at_hover,
             model_gyroscopic: file.run.model_gyroscopic,
             environment: Arc::new(Environment::default()),
@@ -428,6 +436,7 @@ impl Scenario {
             .environment(c.environment.clone())
             .bounds(c.bounds)
             .wind_world(c.wind_world)
+            .turbulence(c.turbulence)
             .faults(c.faults.clone())
             .rotors_start_at_hover(c.rotors_start_at_hover)
             .model_gyroscopic(c.model_gyroscopic);

@@ -153,6 +153,15 @@ pub(crate) fn validate_numbers(file: &WorldFile, invalid: &Invalid) -> Result<()
     finite3("initial.rpy", &file.initial.rpy, invalid)?;
     finite3("initial.rates_body", &file.initial.rates_body, invalid)?;
     finite3("wind.velocity_world", &file.wind.velocity_world, invalid)?;
+    if let Some(h) = file.wind.turbulence_altitude_m
+        && !(h.is_finite() && h >= 0.0)
+    {
+        return Err(invalid(
+            "wind.turbulence_altitude_m",
+            h.to_string(),
+            "allowed: a finite number >= 0 (m)",
+        ));
+    }
     if let Some(b) = &file.bounds
         && let (Some(min), Some(max)) = (&b.min, &b.max)
     {

@@ -87,7 +87,17 @@ impl Simulation {
             outcome: None,
             contacts_reported: 0,
             faults,
+            wind_now_world: nalgebra::Vector3::zeros(),
+            gusts: None,
         };
+        sim.wind_now_world = sim.config.wind_world;
+        sim.gusts = sim
+            .config
+            .turbulence
+            .map(|t| t.process(&sim.config.wind_world, dt_s));
+        if let Some((gusts, to_world)) = sim.gusts.as_mut() {
+            sim.wind_now_world = sim.config.wind_world + *to_world * gusts.step();
+        }
         sim.evaluate_disturbances();
         Ok(sim)
     }

@@ -102,6 +102,10 @@ pub struct Simulation {
     /// Contacts already handed to a sink as events.
     contacts_reported: usize,
     faults: crate::faults::FaultState,
+    /// The wind now, world frame, m/s: the mean wind plus the turbulence's gust.
+    wind_now_world: nalgebra::Vector3<f64>,
+    /// The turbulence and the rotation from its axes to the world (`None`: none).
+    gusts: Option<(crate::Dryden, nalgebra::Rotation3<f64>)>,
 }
 
 impl std::fmt::Debug for Simulation {
@@ -129,7 +133,7 @@ impl Simulation {
         let s = &self.state;
         let mass = self.model.mass_kg();
         let inertia = self.model.inertia_body();
-        let airspeed = s.velocity_world - self.config.wind_world;
+        let airspeed = s.velocity_world - self.wind_now_world;
         let force =
             self.model.drag.force_world(mass, &s.attitude, &airspeed) + disturbance.force_world;
         let mut torque =
@@ -321,7 +325,7 @@ impl Simulation {
         self.dynamics.step(&ExternalForces {
             rotor_thrusts_n,
             disturbance: self.disturbance,
-            wind_world: self.config.wind_world,
+            wind_world: self.wind_now_world,
         });
         Ok(None)
     }
@@ -341,6 +345,9 @@ impl Simulation {
         }
         self.stats
             .add((self.state.position_world - self.reference.position_world).norm());
+        if let Some((gusts, to_world)) = self.gusts.as_mut() {
+            self.wind_now_world = self.config.wind_world + *to_world * gusts.step();
+        }
         self.evaluate_disturbances();
         self.surroundings
             .read_ranges(&self.state, &mut self.ranges_m);
