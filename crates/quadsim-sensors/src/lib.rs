@@ -3,7 +3,8 @@
 //! Sensor models, each with its own rate, seed, noise and bias model, in SI units with
 //! datasheet-style parameters: [`Imu`] (accelerometer and gyroscope, the noise model of
 //! Kalibr and of the RotorS/PX4 Gazebo IMU plugin, defaults of the ADIS16448 as those plugins
-//! give them), and [`allan_deviation`], the overlapping Allan deviation that datasheets quote
+//! give them), [`PositionSensor`] (motion capture, RTK GNSS, GNSS: noise, rate, latency), and
+//! [`allan_deviation`], the overlapping Allan deviation that datasheets quote
 //! and that checks the models.
 //!
 //! A sensor samples the truth it is given (the simulator's state) and returns what the part would
@@ -13,7 +14,9 @@
 mod allan;
 mod imu;
 mod noise;
+mod position;
 
 pub use allan::allan_deviation;
 pub use imu::{AxisNoise, Imu, ImuParams, ImuReading, SensorError};
 pub use noise::NoisyAxis;
+pub use position::{PositionReading, PositionSensor, PositionSensorParams};
