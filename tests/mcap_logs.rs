@@ -702,6 +702,29 @@ fn a_log_of_the_0_1_0_json_format_reads_back() {
     let (code, stdout, stderr) = quadsim(&["inspect", path.to_str().unwrap()]);
     assert_eq!(code, 0, "{stderr}");
     assert!(stdout.contains("outcome = completed"), "{stdout}");
+    // The whole old log exports and plots through the command line too.
+    let dir = scratch("old_log");
+    let csv = dir.join("csv");
+    let (code, _, stderr) = quadsim(&[
+        "export",
+        path.to_str().unwrap(),
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let state = std::fs::read_to_string(csv.join("vehicle_state.csv")).unwrap();
+    assert_eq!(state.lines().count(), 1 + 11, "{state}");
+    assert!(state.lines().next().unwrap().contains("position_world.x"));
+    let figures = dir.join("figures");
+    let (code, stdout, stderr) = quadsim(&[
+        "plot",
+        path.to_str().unwrap(),
+        "--out",
+        figures.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("fig4"), "{stdout}");
+    assert!(figures.join("fig4_tracking_errors.svg").exists());
 }
 
 /// The log's writer thread changes where the file is written, not what: the same bytes as
