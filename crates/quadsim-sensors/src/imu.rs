@@ -3,19 +3,8 @@
 use nalgebra::Vector3;
 use quadsim_core::SplitMix64;
 
+use crate::error::SensorError;
 use crate::noise::NoisyAxis;
-
-/// A parameter out of its range: which, its value, what is allowed.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{field} = {value}: allowed: {allowed}")]
-pub struct SensorError {
-    /// The parameter, as in a world file (`gyroscope.noise_density`).
-    pub field: &'static str,
-    /// Its value.
-    pub value: f64,
-    /// What it may be.
-    pub allowed: &'static str,
-}
 
 /// The noise of one kind of axis (datasheet style; Kalibr's names).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -33,26 +22,11 @@ pub struct AxisNoise {
 
 impl AxisNoise {
     fn validate(&self, prefix: Fields) -> Result<(), SensorError> {
-        let check = |field, value: f64, ok: bool, allowed| {
-            if ok {
-                Ok(())
-            } else {
-                Err(SensorError {
-                    field,
-                    value,
-                    allowed,
-                })
-            }
-        };
-        let non_negative = "a finite number ≥ 0";
-        let d = self.noise_density;
-        check(prefix.density, d, d.is_finite() && d >= 0.0, non_negative)?;
-        let k = self.bias_random_walk;
-        check(prefix.walk, k, k.is_finite() && k >= 0.0, non_negative)?;
-        let b = self.turn_on_bias_sigma;
-        check(prefix.turn_on, b, b.is_finite() && b >= 0.0, non_negative)?;
+        SensorError::non_negative(prefix.density, self.noise_density)?;
+        SensorError::non_negative(prefix.walk, self.bias_random_walk)?;
+        SensorError::non_negative(prefix.turn_on, self.turn_on_bias_sigma)?;
         let r = self.range;
-        check(prefix.range, r, r > 0.0, "a number > 0 (∞: no saturation)")
+        SensorError::check(prefix.range, r, r > 0.0, "a number > 0 (∞: no saturation)")
     }
 }
 
@@ -148,13 +122,7 @@ impl Imu {
     /// An IMU of `params` sampled every `dt_s`; its turn-on biases are drawn now.
     pub fn new(params: &ImuParams, dt_s: f64) -> Result<Self, SensorError> {
         params.validate()?;
-        if !(dt_s.is_finite() && dt_s > 0.0) {
-            return Err(SensorError {
-                field: "dt_s",
-                value: dt_s,
-                allowed: "a finite number > 0 (s)",
-            });
-        }
+        SensorError::step(dt_s)?;
         let mut rng = SplitMix64::stream(params.seed, 0x1a0);
         let gyroscope = std::array::from_fn(|_| NoisyAxis::new(&params.gyroscope, dt_s, &mut rng));
         let accelerometer =

@@ -12,11 +12,13 @@
 #![warn(missing_docs)]
 
 mod allan;
+mod error;
 mod imu;
 mod noise;
 mod position;
 
 pub use allan::allan_deviation;
-pub use imu::{AxisNoise, Imu, ImuParams, ImuReading, SensorError};
+pub use error::SensorError;
+pub use imu::{AxisNoise, Imu, ImuParams, ImuReading};
 pub use noise::NoisyAxis;
 pub use position::{PositionReading, PositionSensor, PositionSensorParams};

@@ -4,7 +4,7 @@
 use nalgebra::Vector3;
 use quadsim_core::SplitMix64;
 
-use crate::imu::SensorError;
+use crate::error::SensorError;
 
 /// A position sensor's parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -65,28 +65,16 @@ impl PositionSensorParams {
 
     /// Checks every parameter.
     pub fn validate(&self) -> Result<(), SensorError> {
-        let check = |field, value: f64, ok: bool, allowed| {
-            if ok {
-                Ok(())
-            } else {
-                Err(SensorError {
-                    field,
-                    value,
-                    allowed,
-                })
-            }
-        };
-        let non_negative = "a finite number ≥ 0";
         for (field, v) in [
             ("position.sigma_horizontal_m", self.sigma_horizontal_m),
             ("position.sigma_vertical_m", self.sigma_vertical_m),
             ("position.sigma_velocity_m_s", self.sigma_velocity_m_s),
             ("position.latency_s", self.latency_s),
         ] {
-            check(field, v, v.is_finite() && v >= 0.0, non_negative)?;
+            SensorError::non_negative(field, v)?;
         }
         let r = self.rate_hz;
-        check(
+        SensorError::check(
             "position.rate_hz",
             r,
             r.is_finite() && r > 0.0,
@@ -126,13 +114,7 @@ impl PositionSensor {
     /// A sensor of `params` on a simulation stepped every `dt_s`.
     pub fn new(params: &PositionSensorParams, dt_s: f64) -> Result<Self, SensorError> {
         params.validate()?;
-        if !(dt_s.is_finite() && dt_s > 0.0) {
-            return Err(SensorError {
-                field: "dt_s",
-                value: dt_s,
-                allowed: "a finite number > 0 (s)",
-            });
-        }
+        SensorError::step(dt_s)?;
         let every = ((1.0 / params.rate_hz) / dt_s).round().max(1.0) as u64;
         let delay_steps = (params.latency_s / dt_s).round() as u64;
         let capacity = (delay_steps / every + 2) as usize;
