@@ -3,8 +3,9 @@
 //! Sensor models, each with its own rate, seed, noise and bias model, in SI units with
 //! datasheet-style parameters: [`Imu`] (accelerometer and gyroscope, the noise model of
 //! Kalibr and of the RotorS/PX4 Gazebo IMU plugin, defaults of the ADIS16448 as those plugins
-//! give them), [`PositionSensor`] (motion capture, RTK GNSS, GNSS: noise, rate, latency), and
-//! [`allan_deviation`], the overlapping Allan deviation that datasheets quote
+//! give them), [`PositionSensor`] (motion capture, RTK GNSS, GNSS: noise, rate, latency),
+//! [`Barometer`] and [`Magnetometer`] (PX4's Gazebo plugins' defaults), the [`SensorSuite`] that
+//! steps them together, and [`allan_deviation`], the overlapping Allan deviation that datasheets quote
 //! and that checks the models.
 //!
 //! A sensor samples the truth it is given (the simulator's state) and returns what the part would
@@ -12,13 +13,19 @@
 #![warn(missing_docs)]
 
 mod allan;
+mod barometer;
 mod error;
 mod imu;
+mod magnetometer;
 mod noise;
 mod position;
+mod suite;
 
 pub use allan::allan_deviation;
+pub use barometer::{Barometer, BarometerParams};
 pub use error::SensorError;
 pub use imu::{AxisNoise, Imu, ImuParams, ImuReading};
+pub use magnetometer::{Magnetometer, MagnetometerParams};
 pub use noise::NoisyAxis;
 pub use position::{PositionReading, PositionSensor, PositionSensorParams};
+pub use suite::{SensorReadings, SensorSuite, SensorSuiteParams};
