@@ -13,6 +13,7 @@
 mod command;
 mod controller;
 pub mod disturbance;
+mod estimate;
 pub mod euler;
 mod flat_output;
 mod funnel_check;
@@ -35,6 +36,7 @@ mod wrench;
 pub use command::{AppliedInput, Command};
 pub use controller::{ControlInput, Controller, StartRefused};
 pub use disturbance::Disturbance;
+pub use estimate::Estimate;
 pub use flat_output::FlatOutput;
 pub use funnel_check::{FunnelWatch, outside_funnel};
 pub use gravity::STANDARD_GRAVITY_M_S2;

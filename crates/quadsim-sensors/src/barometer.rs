@@ -133,7 +133,11 @@ mod tests {
         let mean = readings.iter().map(|r| r.1).sum::<f64>() / n;
         let var = readings.iter().map(|r| (r.1 - mean).powi(2)).sum::<f64>() / n;
         assert!((mean - 10.0).abs() < 0.01, "{mean}");
-        assert!((var.sqrt() / p.sigma_m - 1.0).abs() < 0.05, "{}", var.sqrt());
+        assert!(
+            (var.sqrt() / p.sigma_m - 1.0).abs() < 0.05,
+            "{}",
+            var.sqrt()
+        );
         // The drift: the bias after T seconds spreads as K √T across seeds.
         let t_s: f64 = 100.0;
         let spread: f64 = (0..400)
@@ -153,7 +157,11 @@ mod tests {
             .sum::<f64>()
             / 400.0;
         let expected = 0.01 * t_s.sqrt();
-        assert!((spread.sqrt() / expected - 1.0).abs() < 0.1, "{}", spread.sqrt());
+        assert!(
+            (spread.sqrt() / expected - 1.0).abs() < 0.1,
+            "{}",
+            spread.sqrt()
+        );
     }
 
     #[test]

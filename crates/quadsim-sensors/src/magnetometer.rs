@@ -144,11 +144,8 @@ mod tests {
         assert!((expected.x - 0.2154).abs() < 1e-9 && (expected.y + 0.0113).abs() < 1e-9);
         assert!((mean - expected).norm() < 1e-4, "{mean} vs {expected}");
         let sigma = p.sigma_gauss(0.01);
-        let var_x = readings
-            .iter()
-            .map(|r| (r.x - mean.x).powi(2))
-            .sum::<f64>()
-            / readings.len() as f64;
+        let var_x =
+            readings.iter().map(|r| (r.x - mean.x).powi(2)).sum::<f64>() / readings.len() as f64;
         assert!((var_x.sqrt() / sigma - 1.0).abs() < 0.05);
     }
 

@@ -1,8 +1,8 @@
-//! [`PositionSensor`]: motion capture or GNSS — position (and, for GNSS, velocity) with white
-//! noise, a sample rate and a latency.
+//! [`PositionSensor`]: motion capture or GNSS — position (and, for motion capture, attitude;
+//! for GNSS, velocity) with white noise, a sample rate and a latency.
 
-use nalgebra::Vector3;
-use quadsim_core::SplitMix64;
+use nalgebra::{UnitQuaternion, Vector3};
+use quadsim_core::{SplitMix64, VehicleState};
 
 use crate::error::SensorError;
 
@@ -17,6 +17,9 @@ pub struct PositionSensorParams {
     pub sigma_velocity_m_s: f64,
     /// Whether the sensor reports velocity (GNSS does, motion capture does not).
     pub velocity: bool,
+    /// Standard deviation of the attitude noise about each axis, rad, for a sensor that reports
+    /// attitude (motion capture does, GNSS does not: `None`).
+    pub sigma_attitude_rad: Option<f64>,
     /// Samples per second, Hz.
     pub rate_hz: f64,
     /// Age of a sample when it is delivered, s.
@@ -26,14 +29,15 @@ pub struct PositionSensorParams {
 }
 
 impl PositionSensorParams {
-    /// A motion-capture system of the 1 mm class: σ 1 mm on every axis, 120 Hz, 10 ms latency,
-    /// position only (the figures of a typical optical system in a lab; the issue's "σ 1 mm class,
-    /// 100–200 Hz").
+    /// A motion-capture system of the 1 mm class: σ 1 mm on every axis, attitude σ 0.3°
+    /// (5 mrad), 120 Hz, 10 ms latency, no velocity (the figures of a typical optical system in a
+    /// lab; the issue's "σ 1 mm class, 100–200 Hz").
     pub const MOCAP: PositionSensorParams = PositionSensorParams {
         sigma_horizontal_m: 0.001,
         sigma_vertical_m: 0.001,
         sigma_velocity_m_s: 0.0,
         velocity: false,
+        sigma_attitude_rad: Some(0.005),
         rate_hz: 120.0,
         latency_s: 0.010,
         seed: 0,
@@ -46,6 +50,7 @@ impl PositionSensorParams {
         sigma_vertical_m: 0.04,
         sigma_velocity_m_s: 0.05,
         velocity: true,
+        sigma_attitude_rad: None,
         rate_hz: 10.0,
         latency_s: 0.1,
         seed: 0,
@@ -58,6 +63,7 @@ impl PositionSensorParams {
         sigma_vertical_m: 3.0,
         sigma_velocity_m_s: 0.1,
         velocity: true,
+        sigma_attitude_rad: None,
         rate_hz: 5.0,
         latency_s: 0.2,
         seed: 0,
@@ -72,6 +78,9 @@ impl PositionSensorParams {
             ("position.latency_s", self.latency_s),
         ] {
             SensorError::non_negative(field, v)?;
+        }
+        if let Some(a) = self.sigma_attitude_rad {
+            SensorError::non_negative("position.sigma_attitude_rad", a)?;
         }
         let r = self.rate_hz;
         SensorError::check(
@@ -92,6 +101,8 @@ pub struct PositionReading {
     pub position_world: Vector3<f64>,
     /// Velocity, world frame, m/s (`None` for a sensor without velocity).
     pub velocity_world: Option<Vector3<f64>>,
+    /// Attitude, body to world (`None` for a sensor without attitude).
+    pub attitude: Option<UnitQuaternion<f64>>,
 }
 
 /// A position sensor fed the truth every physics step: it measures at its rate and delivers each
@@ -131,6 +142,7 @@ impl PositionSensor {
                         measured_at_s: 0.0,
                         position_world: Vector3::zeros(),
                         velocity_world: None,
+                        attitude: None,
                     },
                 );
                 capacity
@@ -156,11 +168,9 @@ impl PositionSensor {
     }
 
     /// One physics step: the truth now; returns the sample delivered at this step, if any.
-    pub fn step(
-        &mut self,
-        position_world: &Vector3<f64>,
-        velocity_world: &Vector3<f64>,
-    ) -> Option<PositionReading> {
+    pub fn step(&mut self, truth: &VehicleState) -> Option<PositionReading> {
+        let position_world = &truth.position_world;
+        let velocity_world = &truth.velocity_world;
         let k = self.step;
         self.step += 1;
         if k.is_multiple_of(self.every) {
@@ -179,10 +189,15 @@ impl PositionSensor {
                         self.noise(p.sigma_velocity_m_s),
                     )
             });
+            let attitude = p.sigma_attitude_rad.map(|sigma| {
+                let tilt = Vector3::new(self.noise(sigma), self.noise(sigma), self.noise(sigma));
+                UnitQuaternion::from_scaled_axis(tilt) * truth.attitude
+            });
             let reading = PositionReading {
                 measured_at_s: k as f64 * self.dt_s,
                 position_world: position,
                 velocity_world: velocity,
+                attitude,
             };
             let slot = (self.head + self.len) % self.in_flight.len();
             self.in_flight[slot] = (k + self.delay_steps, reading);
@@ -214,7 +229,12 @@ mod tests {
         let mut out = Vec::new();
         for k in 0..(seconds / dt).round() as u64 {
             let t = k as f64 * dt;
-            if let Some(r) = s.step(&truth(t), &Vector3::new(1.0, 0.0, 0.0)) {
+            let state = VehicleState {
+                position_world: truth(t),
+                velocity_world: Vector3::new(1.0, 0.0, 0.0),
+                ..VehicleState::at_rest(Vector3::zeros())
+            };
+            if let Some(r) = s.step(&state) {
                 out.push((t, r));
             }
         }
@@ -244,7 +264,10 @@ mod tests {
         let m = delivered(&PositionSensorParams::MOCAP, 1.0, |_| Vector3::zeros());
         let s = PositionSensor::new(&PositionSensorParams::MOCAP, 0.001).unwrap();
         assert!((s.period_s() - 0.008).abs() < 1e-12 && (s.latency_s() - 0.010).abs() < 1e-12);
-        assert!(m.iter().all(|(_, r)| r.velocity_world.is_none()));
+        assert!(
+            m.iter()
+                .all(|(_, r)| r.velocity_world.is_none() && r.attitude.is_some())
+        );
         assert_eq!(m.len(), 124);
         assert!((m[0].0 - 0.010).abs() < 1e-12 && (m[1].0 - 0.018).abs() < 1e-12);
     }

@@ -197,7 +197,9 @@ impl SensorSuite {
 
     /// The position sensor's sample period and latency as used (whole steps), s.
     pub fn position_timing_s(&self) -> Option<(f64, f64)> {
-        self.position.as_ref().map(|p| (p.period_s(), p.latency_s()))
+        self.position
+            .as_ref()
+            .map(|p| (p.period_s(), p.latency_s()))
     }
 
     /// One physics step: the true state now and the true specific force (acceleration minus
@@ -214,7 +216,7 @@ impl SensorSuite {
             out.imu = Some(self.imu.sample(&truth.rates_body, specific_force_body));
         }
         if let Some(p) = self.position.as_mut() {
-            out.position = p.step(&truth.position_world, &truth.velocity_world);
+            out.position = p.step(truth);
         }
         if let Some(b) = self.barometer.as_mut() {
             out.barometer_m = b.step(truth.position_world.z);
@@ -278,6 +280,9 @@ mod tests {
             imu_divider: 0,
             ..SensorSuiteParams::default()
         };
-        assert_eq!(SensorSuite::new(&p, 0.001).unwrap_err().field, "imu.divider");
+        assert_eq!(
+            SensorSuite::new(&p, 0.001).unwrap_err().field,
+            "imu.divider"
+        );
     }
 }

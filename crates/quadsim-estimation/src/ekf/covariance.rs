@@ -1,0 +1,124 @@
+//! [`Covariance`]: the 16 × 16 error covariance, its propagation (exploiting the sparsity of the
+//! error dynamics) and the measurement update.
+
+use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
+
+/// Error-state size: δp, δv, δθ (world frame), δb_g, δb_a (body), δb_baro.
+pub(crate) const N: usize = 16;
+/// Indices of the blocks.
+pub(crate) const P: usize = 0;
+pub(crate) const V: usize = 3;
+pub(crate) const TH: usize = 6;
+pub(crate) const BG: usize = 9;
+pub(crate) const BA: usize = 12;
+pub(crate) const BB: usize = 15;
+
+pub(crate) type Mat = SMatrix<f64, N, N>;
+
+/// `A X` for the error dynamics `A` (δṗ = δv; δv̇ = −[R f]× δθ − R δb_a; δθ̇ = −R δb_g; biases
+/// constant): only the non-zero blocks are multiplied.
+fn apply_dynamics(r: &Matrix3<f64>, rf_cross: &Matrix3<f64>, x: &Mat) -> Mat {
+    let mut out = Mat::zeros();
+    out.fixed_rows_mut::<3>(P).copy_from(&x.fixed_rows::<3>(V));
+    let v_rows = -rf_cross * x.fixed_rows::<3>(TH) - r * x.fixed_rows::<3>(BA);
+    out.fixed_rows_mut::<3>(V).copy_from(&v_rows);
+    let th_rows = -r * x.fixed_rows::<3>(BG);
+    out.fixed_rows_mut::<3>(TH).copy_from(&th_rows);
+    out
+}
+
+/// The covariance of the error state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Covariance {
+    pub(crate) p: Mat,
+}
+
+impl Covariance {
+    /// Propagates over `dt_s` with the attitude `r` (body to world) and the mean specific force
+    /// `f_body`, adding `q_per_s` (the diagonal of the continuous process noise) × `dt_s`:
+    /// `Φ P Φᵀ + Q dt` with `Φ = I + A dt`.
+    pub(crate) fn propagate(
+        &mut self,
+        r: &Matrix3<f64>,
+        f_body: &Vector3<f64>,
+        q_per_s: &SVector<f64, N>,
+        dt_s: f64,
+    ) {
+        let rf_cross = (r * f_body).cross_matrix();
+        let ap = apply_dynamics(r, &rf_cross, &self.p);
+        let apat = apply_dynamics(r, &rf_cross, &ap.transpose());
+        self.p += (ap + ap.transpose()) * dt_s + apat * (dt_s * dt_s);
+        for i in 0..N {
+            self.p[(i, i)] += q_per_s[i] * dt_s;
+        }
+        self.symmetrise();
+    }
+
+    fn symmetrise(&mut self) {
+        for i in 0..N {
+            for j in (i + 1)..N {
+                let m = 0.5 * (self.p[(i, j)] + self.p[(j, i)]);
+                self.p[(i, j)] = m;
+                self.p[(j, i)] = m;
+            }
+        }
+    }
+
+    /// The update by a measurement of innovation `y`, Jacobian `h` and noise covariance `r`:
+    /// returns the error-state correction and the normalised innovation squared, or `None` when
+    /// the innovation covariance is not positive definite (the update is then skipped).
+    pub(crate) fn update<const M: usize>(
+        &mut self,
+        y: &SVector<f64, M>,
+        h: &SMatrix<f64, M, N>,
+        r: &SMatrix<f64, M, M>,
+    ) -> Option<(SVector<f64, N>, f64)> {
+        let pht = self.p * h.transpose();
+        let s = h * pht + r;
+        let chol = s.cholesky()?;
+        let s_inv = chol.inverse();
+        let k = pht * s_inv;
+        let correction = k * y;
+        let nis = (y.transpose() * s_inv * y)[(0, 0)];
+        // P − K S Kᵀ = P − K (H P): symmetric by construction, then symmetrised against rounding.
+        self.p -= k * pht.transpose();
+        self.symmetrise();
+        Some((correction, nis))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::UnitQuaternion;
+
+    /// The sparse product equals the dense one.
+    #[test]
+    fn the_sparse_propagation_equals_phi_p_phi_transposed() {
+        let r = UnitQuaternion::from_euler_angles(0.3, -0.2, 1.1).to_rotation_matrix();
+        let r = *r.matrix();
+        let f = Vector3::new(0.4, -0.3, 9.9);
+        let mut a = Mat::zeros();
+        a.fixed_view_mut::<3, 3>(P, V)
+            .copy_from(&Matrix3::identity());
+        a.fixed_view_mut::<3, 3>(V, TH)
+            .copy_from(&-(r * f).cross_matrix());
+        a.fixed_view_mut::<3, 3>(V, BA).copy_from(&-r);
+        a.fixed_view_mut::<3, 3>(TH, BG).copy_from(&-r);
+        let dt = 0.01;
+        let phi = Mat::identity() + a * dt;
+        let x = Mat::from_fn(|i, j| {
+            ((i * 7 + j * 3) % 11) as f64 * 0.1 + if i == j { 2.0 } else { 0.0 }
+        });
+        let p0 = x * x.transpose();
+        let q = SVector::<f64, N>::from_fn(|i, _| 1e-3 * (i + 1) as f64);
+        let mut c = Covariance { p: p0 };
+        c.propagate(&r, &f, &q, dt);
+        let dense = phi * p0 * phi.transpose() + Mat::from_diagonal(&(q * dt));
+        assert!(
+            (c.p - dense).norm() < 1e-9 * dense.norm(),
+            "{}",
+            (c.p - dense).norm()
+        );
+    }
+}
