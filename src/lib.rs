@@ -43,6 +43,7 @@
 
 pub use quadsim_control as control;
 pub use quadsim_core as core;
+pub use quadsim_estimation as estimation;
 pub use quadsim_log as log;
 pub use quadsim_mcap as mcap;
 pub use quadsim_metrics as metrics;

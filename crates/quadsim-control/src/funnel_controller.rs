@@ -6,8 +6,8 @@ use quadsim_core::{
     VehicleParams, euler,
 };
 
-use crate::DirtyDerivative;
 use crate::attitude_reference::{CommonTelemetry, thrust_and_attitude, wrap_angle};
+use crate::differentiator::Differentiator;
 use crate::funnel::{FunnelBoundary, FunnelError, funnel_variable};
 use crate::funnel_params::{FunnelParams, FunnelViolation, GainCondition};
 use crate::observer::{ObserverLevel, UnknownInputObserver};
@@ -41,9 +41,9 @@ pub struct FunnelController {
     funnels: [FunnelBoundary; 3],
     position_uio: UnknownInputObserver,
     attitude_uio: UnknownInputObserver,
-    d_alpha1: DirtyDerivative,
-    d_r_theta: DirtyDerivative,
-    d_alpha3: DirtyDerivative,
+    d_alpha1: Differentiator,
+    d_r_theta: Differentiator,
+    d_alpha3: Differentiator,
     vehicle: VehicleParams,
     first_update: bool,
     violation_steps: u64,
@@ -104,6 +104,16 @@ impl FunnelController {
         positive("tau_position_s", params.tau_position_s)?;
         positive("tau_attitude_s", params.tau_attitude_s)?;
         positive("differentiator_tau_s", params.differentiator_tau_s)?;
+        positive("command_filter_hz", params.command_filter_hz)?;
+        positive("command_filter_damping", params.command_filter_damping)?;
+        let differentiator = || {
+            Differentiator::new(
+                params.derivative,
+                params.differentiator_tau_s,
+                params.command_filter_hz,
+                params.command_filter_damping,
+            )
+        };
         if !(params.clamp_delta > 0.0 && params.clamp_delta < 1.0) {
             return Err(FunnelError::OutOfRange {
                 axis: '-',
@@ -117,9 +127,9 @@ impl FunnelController {
             funnels,
             position_uio: UnknownInputObserver::new(ObserverLevel::Position, params.tau_position_s),
             attitude_uio: UnknownInputObserver::new(ObserverLevel::Attitude, params.tau_attitude_s),
-            d_alpha1: DirtyDerivative::new(params.differentiator_tau_s),
-            d_r_theta: DirtyDerivative::new(params.differentiator_tau_s),
-            d_alpha3: DirtyDerivative::new(params.differentiator_tau_s),
+            d_alpha1: differentiator(),
+            d_r_theta: differentiator(),
+            d_alpha3: differentiator(),
             vehicle: VehicleParams::rigid_body(1.0, Matrix3::identity()),
             first_update: true,
             violation_steps: 0,

@@ -31,8 +31,14 @@ pub struct FunnelParams {
     pub appointed_time_s: [f64; 3],
     /// Funnel shape `ε` per axis, in (0, 1).
     pub epsilon: [f64; 3],
+    /// How `α̇_1`, `ṙ_Θ`, `α̇_3` are obtained: `"dirty"` (default) or `"command_filter"`.
+    pub derivative: crate::DerivativeKind,
     /// Time constant `τ_c` of the dirty derivatives `s/(τ_c s + 1)` for `α̇_1`, `ṙ_Θ`, `α̇_3`, s.
     pub differentiator_tau_s: f64,
+    /// Natural frequency of the command filters, Hz (with `derivative = "command_filter"`).
+    pub command_filter_hz: f64,
+    /// Damping ratio of the command filters.
+    pub command_filter_damping: f64,
     /// Where `|e| ≥ (1 − δ)B` the error is clamped to `(1 − δ)B` in (20)–(23).
     pub clamp_delta: f64,
     /// Use the UIO estimates (false: `D̂ = 0`, to see what the observers buy).
@@ -52,7 +58,10 @@ impl Default for FunnelParams {
             phi_inf_m: [0.5, 0.5, 0.5],
             appointed_time_s: [2.0, 2.0, 2.0],
             epsilon: [0.5, 0.5, 0.5],
+            derivative: crate::DerivativeKind::Dirty,
             differentiator_tau_s: 0.01,
+            command_filter_hz: 5.0,
+            command_filter_damping: 1.0,
             clamp_delta: 1e-3,
             use_observers: true,
         }

@@ -5,6 +5,8 @@
 #![warn(missing_docs)]
 
 mod attitude_reference;
+mod command_filter;
+mod differentiator;
 mod filter;
 mod fn_controller;
 pub mod funnel;
@@ -15,6 +17,8 @@ mod geometric;
 pub mod observer;
 mod sliding_mode_controller;
 
+pub use command_filter::CommandFilter;
+pub use differentiator::DerivativeKind;
 pub use filter::DirtyDerivative;
 pub use fn_controller::FnController;
 pub use funnel::{FunnelBoundary, FunnelError, FunnelVariable, funnel_variable};

@@ -27,6 +27,8 @@ pub struct StepRecord<'a> {
     pub ranges_m: &'a RangeVec,
     /// The controller's latest telemetry.
     pub telemetry: &'a Telemetry,
+    /// The estimator's latest report (runs with sensors only).
+    pub estimate: Option<&'a crate::Estimate>,
 }
 
 /// Why a sink failed.

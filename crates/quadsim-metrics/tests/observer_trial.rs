@@ -99,6 +99,7 @@ fn trial() -> ObserverTrial {
                 lumped: &lumped,
                 ranges_m: &RangeVec::zeros(0),
                 telemetry: &Telemetry::new(),
+                estimate: None,
             })
             .unwrap();
     }

@@ -40,6 +40,7 @@ pub struct SimulationBuilder {
     model: Arc<VehicleModel>,
     config: SimulationConfig,
     controller: Option<Box<dyn Controller>>,
+    estimator: Option<Box<dyn crate::Estimator>>,
     trajectory: Option<Box<dyn Trajectory>>,
     disturbances: Vec<Box<dyn Disturbance>>,
     shared: bool,
@@ -76,8 +77,10 @@ impl Simulation {
                 model_gyroscopic: false,
                 environment: Arc::new(Environment::default()),
                 faults: Faults::default(),
+                sensing: None,
             },
             controller: None,
+            estimator: None,
             trajectory: None,
             disturbances: Vec::new(),
             shared: false,
@@ -184,6 +187,20 @@ impl SimulationBuilder {
         self
     }
 
+    /// Sensors and the estimator the controller flies on (default: none, the controller sees the
+    /// true state).
+    pub fn sensing(mut self, sensing: Option<crate::Sensing>) -> Self {
+        self.config.sensing = sensing;
+        self
+    }
+
+    /// An estimator of your own in place of the EKF, fed the sensors of [`Self::sensing`]
+    /// (which must be set).
+    pub fn estimator(mut self, estimator: impl Into<Box<dyn crate::Estimator>>) -> Self {
+        self.estimator = Some(estimator.into());
+        self
+    }
+
     /// Injected faults (default: none).
     pub fn faults(mut self, faults: Faults) -> Self {
         self.config.faults = faults;
@@ -239,10 +256,14 @@ impl SimulationBuilder {
         if self.shared {
             self.config.check_shareable()?;
         }
+        if self.estimator.is_some() && self.config.sensing.is_none() {
+            return Err(SimError::EstimatorWithoutSensors);
+        }
         Simulation::from_parts(
             self.model,
             self.config,
             controller,
+            self.estimator,
             trajectory,
             self.disturbances,
             self.shared,

@@ -52,6 +52,9 @@ pub struct SimulationConfig {
     pub environment: Arc<Environment>,
     /// Injected faults (none by default).
     pub faults: Faults,
+    /// Sensors and the estimator the controller flies on (`None`, the default: the controller
+    /// sees the true state).
+    pub sensing: Option<crate::Sensing>,
 }
 
 /// Dryden turbulence of a run (see [`crate::Dryden`]): its severity, the altitude its intensities
@@ -172,6 +175,9 @@ impl SimulationConfig {
             && !b.contains(&self.initial_state.position_world)
         {
             return Err(SimError::StartsOutOfBounds);
+        }
+        if let Some(s) = &self.sensing {
+            s.validate()?;
         }
         Ok(())
     }

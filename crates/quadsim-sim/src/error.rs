@@ -62,6 +62,9 @@ pub enum SimError {
         /// Why.
         reason: String,
     },
+    /// An estimator was given without sensors to feed it.
+    #[error("an estimator needs sensors: set the sensing (world file: [[sensors]]) as well")]
+    EstimatorWithoutSensors,
     /// A log sink failed.
     #[error(transparent)]
     Log(#[from] LogError),

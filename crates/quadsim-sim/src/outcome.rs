@@ -22,4 +22,7 @@ pub struct RunSummary {
     pub saturated_steps: u64,
     /// Final position, world frame, m.
     pub final_position_world: [f64; 3],
+    /// How well the estimator estimated (runs with sensors only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub estimation: Option<crate::EstimationSummary>,
 }

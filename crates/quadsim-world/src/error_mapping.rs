@@ -71,6 +71,7 @@ pub(crate) fn sim_error(path: &Path, file: &WorldFile, e: SimError) -> WorldErro
             ("obstacles".into(), format!("name = {obstacle:?}"))
         }
         SimError::NotShareable { .. } => ("run".into(), String::new()),
+        SimError::EstimatorWithoutSensors => ("estimator".into(), String::new()),
         SimError::Log(_) => ("log".into(), String::new()),
     };
     WorldError::Invalid {

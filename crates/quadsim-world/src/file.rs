@@ -50,6 +50,12 @@ pub struct WorldFile {
     /// Injected faults.
     #[serde(default)]
     pub faults: Vec<FaultConfig>,
+    /// Sensors the vehicle carries (none: the controller sees the true state).
+    #[serde(default)]
+    pub sensors: Vec<crate::SensorConfig>,
+    /// The estimator between the sensors and the controller (default: the EKF).
+    #[serde(default)]
+    pub estimator: Option<crate::EstimatorConfig>,
 }
 
 /// One `[[faults]]` entry, chosen by `type`.

@@ -17,6 +17,7 @@ mod obstacle_config;
 mod obstacle_layout;
 mod obstacle_patterns;
 mod scenario;
+mod sensors_config;
 mod validation;
 mod variation;
 
@@ -34,6 +35,9 @@ pub use obstacle_config::{
 pub use obstacle_patterns::MAX_OBSTACLES_PER_ENTRY;
 pub use quadsim_core::SplitMix64;
 pub use scenario::Scenario;
+pub use sensors_config::{
+    AxisNoiseConfig, EstimatorConfig, EstimatorKind, PositionClass, SensorConfig,
+};
 pub use variation::{
     BadVariationRange, UnknownVariation, Variation, VariationRange, sample_values,
 };

@@ -332,4 +332,8 @@ pub struct RangeFinderConfig {
     pub directions_body: Vec<[f64; 3]>,
     /// Longest range, m (a beam that hits nothing reads this).
     pub max_range_m: f64,
+    /// White noise on each beam's reading as the controller sees it, m (default 0; applied only
+    /// with `[[sensors]]`).
+    #[serde(default)]
+    pub noise_std_m: f64,
 }

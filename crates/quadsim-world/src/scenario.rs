@@ -169,6 +169,7 @@ impl Scenario {
             model_gyroscopic: file.run.model_gyroscopic,
             environment: Arc::new(Environment::default()),
             faults: build_faults(&file, model.rotors.len(), &invalid)?,
+            sensing: crate::sensors_config::build_sensing(&file, &invalid)?,
         };
         // The rates and the duration first: the fly-away box samples the reference over the run.
         config.validate().map_err(|e| sim_error(path, &file, e))?;
@@ -438,6 +439,7 @@ impl Scenario {
             .wind_world(c.wind_world)
             .turbulence(c.turbulence)
             .faults(c.faults.clone())
+            .sensing(c.sensing)
             .rotors_start_at_hover(c.rotors_start_at_hover)
             .model_gyroscopic(c.model_gyroscopic);
         for d in self.disturbances() {

@@ -36,6 +36,9 @@ pub(crate) struct RunReport {
     pub rms_position_error_m: f64,
     pub saturated_steps: u64,
     pub final_position_world: [f64; 3],
+    /// How well the estimator did (worlds with `[[sensors]]`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub estimation: Option<quadsim_sim::EstimationSummary>,
     pub metrics: ReportMetrics,
     /// The column of the paper's Table 3 that the metrics compare with, on a paper world.
     pub paper_column: Option<PaperColumn>,
@@ -157,6 +160,7 @@ impl RunReport {
             rms_position_error_m: summary.rms_position_error_m,
             saturated_steps: summary.saturated_steps,
             final_position_world: summary.final_position_world,
+            estimation: summary.estimation,
             metrics: flight.metrics.into(),
             paper_column,
             funnel,

@@ -53,6 +53,17 @@ fn print_flight(r: &RunReport) {
         "position error: final {:.4} m, max {:.4} m, rms {:.4} m",
         r.final_position_error_m, r.max_position_error_m, r.rms_position_error_m
     );
+    if let Some(e) = &r.estimation {
+        println!(
+            "estimator  {}: what the controller saw was off by {:.1} mm rms, {:.1} mm at most (velocity {:.1} mm/s rms); mean NEES position {:.2}, velocity {:.2} (3 when consistent)",
+            e.estimator,
+            e.rms_position_error_m * 1e3,
+            e.max_position_error_m * 1e3,
+            e.rms_velocity_error_m_s * 1e3,
+            e.mean_nees_position,
+            e.mean_nees_velocity
+        );
+    }
     if let Some(funnel) = &r.funnel {
         let v = &r.metrics.paper.funnel_violations;
         match (v.first_time_s, v.first_axis) {

@@ -16,7 +16,8 @@ pub struct EkfParams {
     /// EKF2 runs at 100 Hz).
     pub covariance_rate_hz: f64,
     /// Acceleration noise added to the accelerometer's own, m/s²/√Hz: what the IMU-driven model
-    /// misses (vibration, the integration's own error).
+    /// misses (vibration, unmodelled dynamics). 0 by default: a simulated IMU reads the simulated
+    /// motion exactly up to its own noise, and the filter is then consistent on rapier (NEES ≈ 3).
     pub extra_accel_noise: f64,
     /// Cut-off of the first-order low-pass on the body rates handed to the controller, Hz
     /// (PX4's `IMU_GYRO_CUTOFF` default, 40 Hz); 0 hands the raw bias-corrected gyro on.
@@ -32,7 +33,7 @@ impl Default for EkfParams {
             initial_sigma_velocity_m_s: 0.02,
             initial_sigma_attitude_rad: 0.02,
             covariance_rate_hz: 100.0,
-            extra_accel_noise: 0.01,
+            extra_accel_noise: 0.0,
             rates_cutoff_hz: 40.0,
             seed: 0,
         }

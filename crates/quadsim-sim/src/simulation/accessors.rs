@@ -60,6 +60,16 @@ impl Simulation {
         &self.ranges_m
     }
 
+    /// The estimator's latest report (runs with sensors only).
+    pub fn estimate(&self) -> Option<&quadsim_core::Estimate> {
+        self.sensing.as_ref().map(|s| s.estimate())
+    }
+
+    /// The state the estimator gives the controller now (runs with sensors only).
+    pub fn estimated_state(&self) -> Option<VehicleState> {
+        self.sensing.as_ref().map(|s| s.measured_state())
+    }
+
     /// The controller's name.
     pub fn controller_name(&self) -> &str {
         self.controller.name()

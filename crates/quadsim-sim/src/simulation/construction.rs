@@ -22,6 +22,7 @@ impl Simulation {
         model: Arc<VehicleModel>,
         config: SimulationConfig,
         mut controller: Box<dyn Controller>,
+        estimator: Option<Box<dyn crate::Estimator>>,
         trajectory: Box<dyn Trajectory>,
         disturbances: Vec<Box<dyn Disturbance>>,
         shared: bool,
@@ -43,9 +44,14 @@ impl Simulation {
             actuators.set_thrusts(&hover.rotor_thrusts_n);
         }
         let params = model.params();
+        let sensing = config
+            .sensing
+            .as_ref()
+            .map(|s| crate::sensing::SensingState::new(s, estimator, dt_s, &state))
+            .transpose()?;
         let measurement = Measurement {
             time_s: 0.0,
-            state,
+            state: sensing.as_ref().map_or(state, |s| s.measured_state()),
             ranges_m,
         };
         let reference = trajectory.sample(0.0);
@@ -89,6 +95,7 @@ impl Simulation {
             faults,
             wind_now_world: nalgebra::Vector3::zeros(),
             gusts: None,
+            sensing,
         };
         sim.wind_now_world = sim.config.wind_world;
         sim.gusts = sim

@@ -106,6 +106,8 @@ pub struct Simulation {
     wind_now_world: nalgebra::Vector3<f64>,
     /// The turbulence and the rotation from its axes to the world (`None`: none).
     gusts: Option<(crate::Dryden, nalgebra::Rotation3<f64>)>,
+    /// The sensors and the estimator (`None`: the controller sees the truth).
+    sensing: Option<crate::sensing::SensingState>,
 }
 
 impl std::fmt::Debug for Simulation {
@@ -272,16 +274,27 @@ impl Simulation {
     /// step's start, the forces handed to the dynamics. `Some` when the run ends here.
     fn before_physics(&mut self, sink: &mut dyn LogSink) -> Result<Option<StepStatus>, SimError> {
         let t = self.time_s();
+        if let Some(s) = self.sensing.as_mut() {
+            s.step(self.step_index, &self.state);
+        }
         if self.step_index.is_multiple_of(self.control_divider) {
             let dt_control = self.dt_s * self.control_divider as f64;
-            let measurement = self.faults.sense(
-                &Measurement {
-                    time_s: t,
-                    state: self.state,
-                    ranges_m: self.ranges_m,
-                },
-                dt_control,
-            );
+            let mut seen = Measurement {
+                time_s: t,
+                state: self.state,
+                ranges_m: self.ranges_m,
+            };
+            if let Some(s) = self.sensing.as_mut() {
+                seen.state = s.measured_state();
+                let max = self
+                    .config
+                    .environment
+                    .range_finder
+                    .as_ref()
+                    .map_or(0.0, |r| r.max_range_m);
+                s.noisy_ranges(&mut seen.ranges_m, max);
+            }
+            let measurement = self.faults.sense(&seen, dt_control);
             let input = ControlInput {
                 dt_s: dt_control,
                 measurement: &measurement,
@@ -386,6 +399,7 @@ impl Simulation {
             lumped: &self.lumped,
             ranges_m: &self.ranges_m,
             telemetry: &self.telemetry,
+            estimate: self.sensing.as_ref().map(|s| s.estimate()),
         })?;
         Ok(())
     }
@@ -419,6 +433,7 @@ impl Simulation {
             rms_position_error_m: (self.stats.sum_squares / self.stats.count.max(1) as f64).sqrt(),
             saturated_steps: self.saturated_steps,
             final_position_world: [p.x, p.y, p.z],
+            estimation: self.sensing.as_ref().map(|s| s.summary()),
         }
     }
 }
