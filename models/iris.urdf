@@ -25,6 +25,7 @@
   </link>
 
   <quadsim version="1">
+    <ground_effect rotor_radius="0.127"/>  <!-- 10-inch propellers -->
     <rotors torque_per_thrust="0.06" motor_constant="8.54858e-06" max_rot_velocity="1100"
             time_constant_up="0.0125" time_constant_down="0.025">
       <rotor name="rotor_0" xyz="0.13 -0.22 0.023" spin="ccw"/>

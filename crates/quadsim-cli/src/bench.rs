@@ -270,6 +270,7 @@ fn measure_world(
             control_rate_hz: s.config().control_rate_hz,
             duration_s: s.config().duration_s,
             range_directions_body: crate::log_setup::range_directions(&s),
+            has_estimator: s.config().sensing.is_some(),
             ..RunInfo::default()
         };
         let mut mcap = McapSink::create(&file, &info, McapOptions::default())

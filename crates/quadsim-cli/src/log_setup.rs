@@ -55,6 +55,7 @@ pub(crate) fn run_info(scenario: &Scenario) -> RunInfo {
             })
             .collect(),
         range_directions_body: range_directions(scenario),
+        has_estimator: scenario.config().sensing.is_some(),
     }
 }
 

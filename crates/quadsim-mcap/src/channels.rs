@@ -12,7 +12,8 @@
 use foxglove::Encode;
 
 use crate::messages::{
-    ControlMsg, DisturbanceMsg, RangesMsg, ReferenceMsg, StateMsg, TelemetryMsg, TrackingErrorMsg,
+    ControlMsg, DisturbanceMsg, EstimatorMsg, RangesMsg, ReferenceMsg, StateMsg, TelemetryMsg,
+    TrackingErrorMsg,
 };
 
 /// The world frame (REP 105's `world`; z up).
@@ -174,6 +175,13 @@ pub const RANGES: ChannelSpec = ChannelSpec {
     cadence: Cadence::Data,
     schema: || quadsim_schema::<RangesMsg>("Ranges"),
 };
+/// `quadsim.Estimator` (only in runs with `[[sensors]]`).
+pub const ESTIMATOR: ChannelSpec = ChannelSpec {
+    topic: "/estimator",
+    schema_name: "quadsim.Estimator",
+    cadence: Cadence::Data,
+    schema: || quadsim_schema::<EstimatorMsg>("Estimator"),
+};
 /// `quadsim.Telemetry`: everything the controller reports, at the telemetry rate.
 pub const TELEMETRY: ChannelSpec = ChannelSpec {
     topic: "/controller/telemetry",
@@ -183,8 +191,8 @@ pub const TELEMETRY: ChannelSpec = ChannelSpec {
 };
 
 /// Every channel, in the order the sink registers them (`/ranges` and `/ranges/points` only
-/// with a range finder).
-pub const ALL: [ChannelSpec; 13] = [
+/// with a range finder, `/estimator` only with sensors).
+pub const ALL: [ChannelSpec; 14] = [
     TF,
     SCENE_WORLD,
     SCENE_VEHICLE,
@@ -197,6 +205,7 @@ pub const ALL: [ChannelSpec; 13] = [
     CONTROL,
     DISTURBANCE,
     RANGES,
+    ESTIMATOR,
     TELEMETRY,
 ];
 

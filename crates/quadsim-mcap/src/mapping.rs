@@ -44,6 +44,7 @@ pub(crate) struct DataMessages {
     pub control: ControlMsg,
     pub disturbance: DisturbanceMsg,
     pub ranges: RangesMsg,
+    pub estimator: crate::messages::EstimatorMsg,
 }
 
 fn transform(parent: &str, child: &str) -> FrameTransform {

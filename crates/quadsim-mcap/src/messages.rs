@@ -218,6 +218,76 @@ pub struct DisturbanceMsg {
     pub attitude: TrueVsEstimated,
 }
 
+/// `quadsim.Estimator` on `/estimator` (runs with `[[sensors]]`): the EKF's state at its horizon
+/// (behind the record's time by the sensors' latest latency), the uncertainty it claims, its
+/// bias estimates and the innovations of its latest updates.
+#[derive(Debug, Clone, Copy, Default, PartialEq, foxglove::Encode, Deserialize)]
+pub struct EstimatorMsg {
+    /// The time the filter's state is at, s.
+    #[serde(deserialize_with = "number64")]
+    pub horizon_time_s: f64,
+    /// Estimated position, world frame, m.
+    pub position_world: Vec3,
+    /// Estimated velocity, world frame, m/s.
+    pub velocity_world: Vec3,
+    /// Estimated attitude (body to world).
+    pub attitude: Quat,
+    /// Standard deviation of the position error per world axis, m.
+    pub sigma_position_m: Vec3,
+    /// Standard deviation of the velocity error per world axis, m/s.
+    pub sigma_velocity_m_s: Vec3,
+    /// Standard deviation of the attitude error about each world axis, rad.
+    pub sigma_attitude_rad: Vec3,
+    /// Gyroscope bias estimate, body frame, rad/s.
+    pub gyro_bias_body: Vec3,
+    /// Accelerometer bias estimate, body frame, m/s².
+    pub accel_bias_body: Vec3,
+    /// Barometer bias estimate, m.
+    #[serde(deserialize_with = "number")]
+    pub barometer_bias_m: f32,
+    /// Latest position innovation, world frame, m.
+    pub innovation_position_m: Vec3,
+    /// Latest velocity innovation, world frame, m/s.
+    pub innovation_velocity_m_s: Vec3,
+    /// Latest attitude innovation, world frame, rad.
+    pub innovation_attitude_rad: Vec3,
+    /// Latest barometer innovation, m.
+    #[serde(deserialize_with = "number")]
+    pub innovation_barometer_m: f32,
+    /// Latest magnetometer innovation, body frame, gauss.
+    pub innovation_magnetometer_gauss: Vec3,
+    /// Normalised innovation squared of the latest position update.
+    #[serde(deserialize_with = "number")]
+    pub nis_position: f32,
+}
+
+impl EstimatorMsg {
+    /// The message of `e`.
+    pub fn of(e: &quadsim_core::Estimate) -> Self {
+        let sigma = |m: &nalgebra::Matrix3<f64>| {
+            Vec3::from(nalgebra::Vector3::from_fn(|i, _| m[(i, i)].max(0.0).sqrt()))
+        };
+        Self {
+            horizon_time_s: e.horizon_time_s,
+            position_world: e.position_world.into(),
+            velocity_world: e.velocity_world.into(),
+            attitude: e.attitude.into(),
+            sigma_position_m: sigma(&e.position_covariance),
+            sigma_velocity_m_s: sigma(&e.velocity_covariance),
+            sigma_attitude_rad: e.sigma_attitude_rad.into(),
+            gyro_bias_body: e.gyro_bias_body.into(),
+            accel_bias_body: e.accel_bias_body.into(),
+            barometer_bias_m: e.barometer_bias_m as f32,
+            innovation_position_m: e.innovation_position_m.into(),
+            innovation_velocity_m_s: e.innovation_velocity_m_s.into(),
+            innovation_attitude_rad: e.innovation_attitude_rad.into(),
+            innovation_barometer_m: e.innovation_barometer_m as f32,
+            innovation_magnetometer_gauss: e.innovation_magnetometer_gauss.into(),
+            nis_position: e.nis_position as f32,
+        }
+    }
+}
+
 /// `quadsim.Ranges` on `/ranges`: the range finder's beams.
 #[derive(Debug, Clone, Default, PartialEq, foxglove::Encode, Deserialize)]
 pub struct RangesMsg {

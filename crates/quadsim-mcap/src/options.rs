@@ -84,4 +84,6 @@ pub struct RunInfo {
     /// The range finder's beams, unit directions in the body frame (none: no range finder;
     /// with some, `/ranges` and `/ranges/points` exist).
     pub range_directions_body: Vec<[f64; 3]>,
+    /// Whether the vehicle flies on an estimator (`[[sensors]]`): then `/estimator` exists.
+    pub has_estimator: bool,
 }

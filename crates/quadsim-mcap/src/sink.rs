@@ -31,6 +31,7 @@ struct Ids {
     control: Channel,
     disturbance: Channel,
     ranges: Option<(Channel, Channel)>,
+    estimator: Option<Channel>,
     reference_pose: Channel,
     telemetry: Channel,
 }
@@ -160,6 +161,11 @@ fn register<W: Write + Seek>(
                 channel(w, channels::RANGES)?,
                 channel(w, channels::RANGE_POINTS)?,
             ))
+        },
+        estimator: if info.has_estimator {
+            Some(channel(w, channels::ESTIMATOR)?)
+        } else {
+            None
         },
         telemetry: channel(w, channels::TELEMETRY)?,
     };
@@ -305,6 +311,10 @@ impl<W: Write + Seek + Send + 'static> McapSink<W> {
             self.range_cloud
                 .set(scene::timestamp(t), r.ranges_m.as_slice());
             self.out.put(points, t, &self.range_cloud)?;
+        }
+        if let (Some(channel), Some(e)) = (self.ids.estimator, r.estimate) {
+            m.estimator = crate::messages::EstimatorMsg::of(e);
+            self.out.put(channel, t, &m.estimator)?;
         }
         Ok(())
     }

@@ -74,13 +74,18 @@ pub fn parse_urdf(text: &str, file: &Path) -> Result<LoadedVehicle, ModelError> 
     let mut warnings = Vec::new();
     let body = links::weld(&ctx, &robot, &mut warnings)?;
     let root = doc.root_element();
-    let (rotors, drag, rotor_element) =
+    let (rotors, drag, ground_effect, rotor_element) =
         if let Some(ext) = root.children().find(|n| n.has_tag_name("quadsim")) {
             let parsed = extension::parse(&ctx, ext)?;
-            (parsed.rotors, parsed.drag, "quadsim")
+            (parsed.rotors, parsed.drag, parsed.ground_effect, "quadsim")
         } else if let Some(props) = root.children().find(|n| n.has_tag_name("properties")) {
             let parsed = gym::parse(&ctx, props, &robot, &body, &mut warnings)?;
-            (parsed.rotors, parsed.drag, "properties")
+            (
+                parsed.rotors,
+                parsed.drag,
+                parsed.ground_effect,
+                "properties",
+            )
         } else {
             return Err(ModelError::NoRotors {
                 file: file.to_path_buf(),
@@ -100,7 +105,10 @@ pub fn parse_urdf(text: &str, file: &Path) -> Result<LoadedVehicle, ModelError> 
     }
     let name = robot.name.clone();
     match VehicleModel::new(name, body.mass, rotors.clone(), drag, body.collision) {
-        Some(model) => Ok(LoadedVehicle { model, warnings }),
+        Some(mut model) => {
+            model.ground_effect = ground_effect;
+            Ok(LoadedVehicle { model, warnings })
+        }
         None => Err(ModelError::Uncontrollable {
             file: file.to_path_buf(),
             element: rotor_element.to_string(),

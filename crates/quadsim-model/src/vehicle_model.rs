@@ -25,6 +25,8 @@ pub struct VehicleModel {
     pub collision: Vec<CollisionShape>,
     /// Gravity, m/s².
     pub gravity_m_s2: f64,
+    /// How the rotors' thrust grows near the ground (`None`: it does not).
+    pub ground_effect: Option<crate::GroundEffect>,
     mixer: Mixer,
 }
 
@@ -47,6 +49,7 @@ impl VehicleModel {
             drag,
             collision,
             gravity_m_s2: STANDARD_GRAVITY_M_S2,
+            ground_effect: None,
             mixer,
         })
     }

@@ -26,6 +26,8 @@ pub struct Extension {
     pub rotors: Vec<Rotor>,
     /// Drag coefficients (zero when `<drag>` is absent).
     pub drag: Drag,
+    /// `<ground_effect rotor_radius="…"/>`: Cheeseman–Bennett's.
+    pub ground_effect: Option<crate::GroundEffect>,
 }
 
 /// The value of `attribute` on `rotor`, or else on its `<rotors>` parent, or `default`.
@@ -62,7 +64,24 @@ pub(crate) fn parse(ctx: &Context, ext: Node) -> Result<Extension, ModelError> {
         let default_name = format!("rotor{}", rotors.len());
         rotors.push(parse_rotor(ctx, node, default_name)?);
     }
-    Ok(Extension { rotors, drag })
+    let ground_effect = match ext.children().find(|n| n.has_tag_name("ground_effect")) {
+        Some(g) => Some(crate::GroundEffect::CheesemanBennett {
+            rotor_radius_m: ctx.number_in(
+                g,
+                "rotor_radius",
+                f64::MIN_POSITIVE,
+                10.0,
+                "> 0 m, at most 10",
+                None,
+            )?,
+        }),
+        None => None,
+    };
+    Ok(Extension {
+        rotors,
+        drag,
+        ground_effect,
+    })
 }
 
 /// `<drag linear="…" angular="…"/>`: each coefficient ≥ 0 (1/s).

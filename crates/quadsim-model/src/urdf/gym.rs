@@ -15,7 +15,9 @@
 //! - the drag `−drag_coeff·Σ(2π·rpm/60)·v_body` is linearised at hover rpm into
 //!   `k_p = drag_coeff·n·ω_hover/m` (1/s) for x, y (`drag_coeff_xy`) and z (`drag_coeff_z`);
 //!   no angular drag.
-//! - ground effect and downwash (`gnd_eff_coeff`, `dw_coeff_*`) are not modelled (a warning says so).
+//! - ground effect from `gnd_eff_coeff` and `prop_radius` (both, or neither): gym-pybullet-drones'
+//!   empirical form, [`crate::GroundEffect::Empirical`];
+//! - downwash (`dw_coeff_*`) is not modelled (a warning says so).
 
 use nalgebra::{Point3, Vector3};
 use roxmltree::Node;
@@ -32,6 +34,8 @@ pub struct GymProperties {
     pub rotors: Vec<Rotor>,
     /// Linearised drag.
     pub drag: Drag,
+    /// Ground effect (`gnd_eff_coeff` with `prop_radius`).
+    pub ground_effect: Option<crate::GroundEffect>,
 }
 
 pub(crate) fn parse(
@@ -66,6 +70,7 @@ pub(crate) fn parse(
         return Ok(GymProperties {
             rotors: Vec::new(),
             drag: Drag::none(),
+            ground_effect: None,
         });
     }
     let mass = body.mass.mass_kg;
@@ -100,12 +105,30 @@ pub(crate) fn parse(
         linear_per_s: Vector3::new(drag_xy * per_coeff, drag_xy * per_coeff, drag_z * per_coeff),
         angular_per_s: Vector3::zeros(),
     };
-    if props.has_attribute("gnd_eff_coeff") || props.has_attribute("dw_coeff_1") {
+    if props.has_attribute("dw_coeff_1") {
         warnings.push(ModelWarning {
             file: ctx.file.to_path_buf(),
-            message: "<properties>: ground effect and downwash coefficients are not modelled"
-                .into(),
+            message: "<properties>: downwash coefficients (dw_coeff_*) are not modelled".into(),
         });
     }
-    Ok(GymProperties { rotors, drag })
+    let ground_effect = if props.has_attribute("gnd_eff_coeff") {
+        Some(crate::GroundEffect::Empirical {
+            coefficient: ctx.number_in(props, "gnd_eff_coeff", 0.0, inf, ">= 0", None)?,
+            rotor_radius_m: ctx.number_in(
+                props,
+                "prop_radius",
+                f64::MIN_POSITIVE,
+                inf,
+                "> 0 m",
+                None,
+            )?,
+        })
+    } else {
+        None
+    };
+    Ok(GymProperties {
+        rotors,
+        drag,
+        ground_effect,
+    })
 }

@@ -96,7 +96,18 @@ impl Simulation {
             wind_now_world: nalgebra::Vector3::zeros(),
             gusts: None,
             sensing,
+            ground_height_m: None,
         };
+        if sim.model.ground_effect.is_some() {
+            sim.ground_height_m = sim
+                .config
+                .environment
+                .obstacles
+                .iter()
+                .filter(|o| o.shape == quadsim_core::ObstacleShape::Ground)
+                .map(|o| o.pose_world.translation.vector.z)
+                .reduce(f64::max);
+        }
         sim.wind_now_world = sim.config.wind_world;
         sim.gusts = sim
             .config

@@ -108,6 +108,9 @@ pub struct Simulation {
     gusts: Option<(crate::Dryden, nalgebra::Rotation3<f64>)>,
     /// The sensors and the estimator (`None`: the controller sees the truth).
     sensing: Option<crate::sensing::SensingState>,
+    /// Height of the world's ground plane, m, when the vehicle has a ground effect and the world
+    /// a ground.
+    ground_height_m: Option<f64>,
 }
 
 impl std::fmt::Debug for Simulation {
@@ -147,6 +150,42 @@ impl Simulation {
             acceleration_world: force / mass,
             angular_acceleration_body: inertia.try_inverse().unwrap_or_default() * torque,
         };
+    }
+
+    /// Near the ground each rotor's thrust grows by the vehicle's ground-effect ratio at its
+    /// hub's height (only while the vehicle is upright, |roll| and |pitch| < 90°, as
+    /// gym-pybullet-drones does). The extra force is part of the true lumped disturbance; the
+    /// controller's `applied` input stays what the motors made.
+    fn apply_ground_effect(&mut self, rotor_thrusts_n: &mut RotorVec) {
+        let (Some(ground_z), Some(effect)) = (self.ground_height_m, self.model.ground_effect)
+        else {
+            return;
+        };
+        let s = &self.state;
+        let up = s.attitude * nalgebra::Vector3::z();
+        if up.z <= 0.0 || s.euler_rpy().xy().abs().max() >= std::f64::consts::FRAC_PI_2 {
+            return;
+        }
+        let com = self.model.mass.com_body;
+        let mut force_body = nalgebra::Vector3::zeros();
+        let mut torque_body = nalgebra::Vector3::zeros();
+        for (thrust, rotor) in rotor_thrusts_n
+            .as_mut_slice()
+            .iter_mut()
+            .zip(&self.model.rotors)
+        {
+            let arm = rotor.position_body - com;
+            let hub_z = (s.position_world + (s.attitude * arm)).z - ground_z;
+            let extra = *thrust * (effect.thrust_ratio(hub_z) - 1.0);
+            *thrust += extra;
+            let f = nalgebra::Vector3::new(0.0, 0.0, extra);
+            force_body += f;
+            torque_body += arm.cross(&f);
+        }
+        let mass = self.model.mass_kg();
+        let inertia_inv = self.model.inertia_body().try_inverse().unwrap_or_default();
+        self.lumped.acceleration_world += s.attitude * force_body / mass;
+        self.lumped.angular_acceleration_body += inertia_inv * torque_body;
     }
 
     fn finish(&mut self, outcome: Outcome) -> StepStatus {
@@ -334,6 +373,7 @@ impl Simulation {
         if self.actuators.saturated() {
             self.saturated_steps += 1;
         }
+        self.apply_ground_effect(&mut rotor_thrusts_n);
         self.record(sink)?;
         self.dynamics.step(&ExternalForces {
             rotor_thrusts_n,
