@@ -2,8 +2,9 @@
 //! simulating thread (the test harness's own threads may allocate meanwhile), over 10 000
 //! closed-loop steps after a warm-up of 500, on both backends, in the paper world (funnel
 //! controller and both UIOs), a hover world (geometric controller) and among the 61 obstacles and
-//! four range-finder beams of `worlds/forest.toml`; and a fleet of ten paper runs in one shared
-//! rapier world.
+//! four range-finder beams of `worlds/forest.toml`, on sensors and the EKF (`hover_sensors`:
+//! IMU + motion capture; `paper_sensors`: IMU, RTK GNSS with its 100 ms latency, barometer,
+//! magnetometer, turbulence); and a fleet of ten paper runs in one shared rapier world.
 //!
 //! rapier's own allocations are counted apart, on a bare rapier world of the same bodies whose
 //! forces are set every step as quadsim sets them: stock rapier 0.36.1 allocates in every step
@@ -130,6 +131,12 @@ fn the_simulation_loop_does_not_allocate_per_step() {
     let rapier = allocations_per_step_in(hover_world(), BackendKind::Rapier);
     let bare = allocations_per_bare_rapier_step(1);
     let bare_10 = allocations_per_bare_rapier_step(10);
+    let hover_sensors =
+        allocations_per_step_in(world("hover_sensors.toml").builder(), BackendKind::Model);
+    let paper_sensors =
+        allocations_per_step_in(world("paper_sensors.toml").builder(), BackendKind::Model);
+    let paper_sensors_rapier =
+        allocations_per_step_in(world("paper_sensors.toml").builder(), BackendKind::Rapier);
     let forest_model = allocations_per_step_in(forest_world(), BackendKind::Model);
     let forest_rapier = allocations_per_step_in(forest_world(), BackendKind::Rapier);
     let mut fleet = quadsim::sim::Fleet::new(
@@ -146,6 +153,10 @@ fn the_simulation_loop_does_not_allocate_per_step() {
     println!("paper_case1 (funnel + UIOs): model backend {paper_model}, rapier {paper_rapier}");
     println!("hover (geometric): model backend {model}, rapier {rapier}");
     println!("forest: model backend {forest_model}, rapier {forest_rapier}");
+    println!(
+        "on sensors and the EKF: hover_sensors {hover_sensors}, paper_sensors {paper_sensors} \
+         (model backend), paper_sensors on rapier {paper_sensors_rapier}"
+    );
     println!(
         "paper_case1 on the model backend, MCAP log at the control rate: {logged} (writer \
          thread), {logged_inline} (inline)"
@@ -168,6 +179,14 @@ fn the_simulation_loop_does_not_allocate_per_step() {
         ("paper_case1 on the model backend", paper_model),
         ("hover on the model backend", model),
         ("forest on the model backend", forest_model),
+        (
+            "hover_sensors (IMU + mocap + EKF) on the model backend",
+            hover_sensors,
+        ),
+        (
+            "paper_sensors (IMU, RTK GNSS, baro, mag, EKF) on the model backend",
+            paper_sensors,
+        ),
     ] {
         assert_eq!(n, 0.0, "{what} allocates {n} times per step");
     }
@@ -175,6 +194,7 @@ fn the_simulation_loop_does_not_allocate_per_step() {
     for (what, n, own) in [
         ("paper_case1 on rapier", paper_rapier, bare),
         ("hover on rapier", rapier, bare),
+        ("paper_sensors on rapier", paper_sensors_rapier, bare),
         ("a fleet of 10 paper_case1 runs", fleet_step, bare_10),
     ] {
         assert_eq!(

@@ -78,6 +78,11 @@ struct Ratios {
     mcap_payload_bytes_per_step: f64,
     /// The MCAP file per physics step on rapier, bytes (as written: zstd).
     mcap_file_bytes_per_step: f64,
+    /// Worlds with sensors: the closed loop with its sensors and EKF over the same closed loop
+    /// on the true state, on the model backend (and on rapier).
+    sensing_over_truth_model: Option<f64>,
+    /// The same on rapier.
+    sensing_over_truth_rapier: Option<f64>,
 }
 
 /// What the MCAP log of a timed run weighed.
@@ -208,6 +213,7 @@ const BARE_UNTOUCHED: &str = "bare rapier step, force left untouched";
 const BARE: &str = "bare rapier step";
 const REPLAY: &str = "rapier step + forces, replaying the closed loop";
 const CLOSED_LOOP: &str = "closed loop, no logging";
+const TRUTH: &str = "closed loop on the true state (sensors and EKF off)";
 const RECORDING: &str = "closed loop, in-memory recording";
 const MCAP: &str = "closed loop, MCAP (control rate, zstd)";
 
@@ -257,6 +263,11 @@ fn measure_world(
         let mut s = base.clone();
         s.set_backend(backend);
         out.push((backend, CLOSED_LOOP, time_run(&s, steps, &mut NullSink)?));
+        if s.config().sensing.is_some() {
+            let mut truth = s.clone();
+            truth.set_sensing(None);
+            out.push((backend, TRUTH, time_run(&truth, steps, &mut NullSink)?));
+        }
         let mut rec = Recording::with_capacity(steps as usize + 1);
         out.push((backend, RECORDING, time_run(&s, steps, &mut rec)?));
         let file = std::env::temp_dir().join(format!(
@@ -292,11 +303,11 @@ fn measure_world(
 }
 
 fn ratios(world: &str, rows: &[Row], size: LogSize) -> Ratios {
-    let row = |backend: &str, what: &str| {
+    let find = |backend: &str, what: &str| {
         rows.iter()
             .find(|r| r.world == world && r.backend == backend && r.what == what)
-            .expect("every measurement is taken")
     };
+    let row = |backend: &str, what: &str| find(backend, what).expect("every measurement is taken");
     let closed = row("rapier", CLOSED_LOOP);
     let bare = row("rapier", BARE);
     Ratios {
@@ -315,6 +326,10 @@ fn ratios(world: &str, rows: &[Row], size: LogSize) -> Ratios {
             / row("model", CLOSED_LOOP).us_per_step,
         mcap_payload_bytes_per_step: size.payload_bytes_per_step,
         mcap_file_bytes_per_step: size.file_bytes_per_step,
+        sensing_over_truth_model: find("model", TRUTH)
+            .map(|t| row("model", CLOSED_LOOP).us_per_step / t.us_per_step),
+        sensing_over_truth_rapier: find("rapier", TRUTH)
+            .map(|t| closed.us_per_step / t.us_per_step),
     }
 }
 
@@ -411,5 +426,14 @@ fn print_text(report: &Report) {
             r.mcap_payload_bytes_per_step,
             r.mcap_file_bytes_per_step,
         );
+        if let (Some(model), Some(rapier)) =
+            (r.sensing_over_truth_model, r.sensing_over_truth_rapier)
+        {
+            println!(
+                "{}: the sensors and the EKF cost {model:.2}× the closed loop on the true state on \
+                 the model backend, {rapier:.2}× on rapier",
+                r.world
+            );
+        }
     }
 }

@@ -46,6 +46,21 @@ impl SplitMix64 {
         let u2 = self.next_unit();
         (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
     }
+
+    /// Two independent standard normal numbers (Marsaglia's polar method: one logarithm and one
+    /// square root for both, no trigonometry; draws pairs of uniforms until one falls inside the
+    /// unit disc, 1.27 pairs on average). Sensor models draw their noise with it.
+    pub fn normal_pair(&mut self) -> (f64, f64) {
+        loop {
+            let u = 2.0 * self.next_unit() - 1.0;
+            let v = 2.0 * self.next_unit() - 1.0;
+            let s = u * u + v * v;
+            if s > 0.0 && s < 1.0 {
+                let f = (-2.0 * s.ln() / s).sqrt();
+                return (u * f, v * f);
+            }
+        }
+    }
 }
 
 /// SplitMix64's output function (Stafford's "Mix13"): a bijection of `u64` that scatters bits.
@@ -58,6 +73,25 @@ fn mix(mut z: u64) -> u64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn normal_pairs_are_standard_and_uncorrelated() {
+        let mut r = SplitMix64::new(9);
+        let n = 200_000;
+        let (mut sx, mut sy, mut sxx, mut syy, mut sxy) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        for _ in 0..n {
+            let (x, y) = r.normal_pair();
+            sx += x;
+            sy += y;
+            sxx += x * x;
+            syy += y * y;
+            sxy += x * y;
+        }
+        let n = n as f64;
+        assert!((sx / n).abs() < 0.01 && (sy / n).abs() < 0.01);
+        assert!((sxx / n - 1.0).abs() < 0.01 && (syy / n - 1.0).abs() < 0.01);
+        assert!((sxy / n).abs() < 0.01);
+    }
 
     #[test]
     fn matches_the_reference_sequence() {

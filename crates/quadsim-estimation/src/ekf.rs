@@ -238,40 +238,37 @@ impl Ekf {
         Some(nis)
     }
 
+    fn fuse_block(&mut self, offset: usize, y: Vector3<f64>, r: Matrix3<f64>) -> Option<f64> {
+        let (dx, nis) = self.covariance.update_block(offset, &y, &r)?;
+        self.inject(&dx);
+        Some(nis)
+    }
+
     fn fuse_position(&mut self, reading: &PositionReading) {
         let Some(params) = self.sensors.position else {
             return;
         };
         let y = reading.position_world - self.nominal.position_world;
-        let mut h = SMatrix::<f64, 3, N>::zeros();
-        h.fixed_view_mut::<3, 3>(0, P)
-            .copy_from(&Matrix3::identity());
         let r = Matrix3::from_diagonal(&Vector3::new(
             params.sigma_horizontal_m.powi(2),
             params.sigma_horizontal_m.powi(2),
             params.sigma_vertical_m.powi(2),
         ));
-        if let Some(nis) = self.fuse(y, h, r) {
+        if let Some(nis) = self.fuse_block(P, y, r) {
             self.estimate.innovation_position_m = y;
             self.estimate.nis_position = nis;
         }
         if let Some(velocity) = reading.velocity_world {
             let y = velocity - self.nominal.velocity_world;
-            let mut h = SMatrix::<f64, 3, N>::zeros();
-            h.fixed_view_mut::<3, 3>(0, V)
-                .copy_from(&Matrix3::identity());
             let r = Matrix3::identity() * params.sigma_velocity_m_s.powi(2);
-            if self.fuse(y, h, r).is_some() {
+            if self.fuse_block(V, y, r).is_some() {
                 self.estimate.innovation_velocity_m_s = y;
             }
         }
         if let (Some(attitude), Some(sigma)) = (reading.attitude, params.sigma_attitude_rad) {
             let y = (attitude * self.nominal.attitude.inverse()).scaled_axis();
-            let mut h = SMatrix::<f64, 3, N>::zeros();
-            h.fixed_view_mut::<3, 3>(0, TH)
-                .copy_from(&Matrix3::identity());
             let r = Matrix3::identity() * sigma.powi(2);
-            if self.fuse(y, h, r).is_some() {
+            if self.fuse_block(TH, y, r).is_some() {
                 self.estimate.innovation_attitude_rad = y;
             }
         }

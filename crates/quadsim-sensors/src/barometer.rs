@@ -105,8 +105,9 @@ impl Barometer {
         if !k.is_multiple_of(self.every) {
             return None;
         }
-        let reading = altitude_m + self.bias_m + self.params.sigma_m * self.rng.normal();
-        self.bias_m += self.walk_sigma_m * self.rng.normal();
+        let (white, walk) = self.rng.normal_pair();
+        let reading = altitude_m + self.bias_m + self.params.sigma_m * white;
+        self.bias_m += self.walk_sigma_m * walk;
         Some(reading)
     }
 }

@@ -115,6 +115,7 @@ pub struct Imu {
     gyroscope: [NoisyAxis; 3],
     accelerometer: [NoisyAxis; 3],
     rng: SplitMix64,
+    samples: u32,
     dt_s: f64,
 }
 
@@ -131,6 +132,7 @@ impl Imu {
             gyroscope,
             accelerometer,
             rng,
+            samples: 0,
             dt_s,
         })
     }
@@ -151,9 +153,18 @@ impl Imu {
             specific_force_body: Vector3::zeros(),
         };
         for i in 0..3 {
-            out.rates_body[i] = self.gyroscope[i].sample(rates_body[i], &mut self.rng);
-            out.specific_force_body[i] =
-                self.accelerometer[i].sample(specific_force_body[i], &mut self.rng);
+            let (g, a) = self.rng.normal_pair();
+            out.rates_body[i] = self.gyroscope[i].sample(rates_body[i], g);
+            out.specific_force_body[i] = self.accelerometer[i].sample(specific_force_body[i], a);
+        }
+        self.samples += 1;
+        if self.samples == crate::noise::BIAS_WALK_EVERY {
+            self.samples = 0;
+            for i in 0..3 {
+                let (g, a) = self.rng.normal_pair();
+                self.gyroscope[i].walk(g);
+                self.accelerometer[i].walk(a);
+            }
         }
         out
     }

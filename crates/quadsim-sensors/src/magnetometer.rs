@@ -115,8 +115,9 @@ impl Magnetometer {
         let truth = attitude.inverse_transform_vector(&self.params.field_world_gauss);
         let mut reading = truth + self.bias_body;
         for i in 0..3 {
-            reading[i] += self.white_sigma * self.rng.normal();
-            self.bias_body[i] += self.walk_sigma * self.rng.normal();
+            let (white, walk) = self.rng.normal_pair();
+            reading[i] += self.white_sigma * white;
+            self.bias_body[i] += self.walk_sigma * walk;
         }
         Some(reading)
     }

@@ -78,7 +78,8 @@ pub struct EstimationSummary {
     /// RMS of `|v̂ − v|` of what the controller saw, m/s.
     pub rms_velocity_error_m_s: f64,
     /// Mean normalised estimation error squared of the position at the filter's horizon
-    /// (3 for a consistent filter), over the run after its first second.
+    /// (3 for a consistent filter), over the run after its first second (sampled every tenth
+    /// physics step).
     pub mean_nees_position: f64,
     /// The same for the velocity.
     pub mean_nees_velocity: f64,
@@ -181,7 +182,11 @@ impl SensingState {
         s.count += 1;
         let e = self.estimator.estimate();
         let horizon_time = e.horizon_step as f64 * self.dt_s;
-        if horizon_time >= 1.0 && step - e.horizon_step < self.truth.len() as u64 {
+        // The NEES every tenth step (two 3 × 3 inversions: a tenth of their cost per step).
+        if step.is_multiple_of(10)
+            && horizon_time >= 1.0
+            && step - e.horizon_step < self.truth.len() as u64
+        {
             let h = &self.truth[e.horizon_step as usize % self.truth.len()];
             if let (Some(np), Some(nv)) = (
                 nees(

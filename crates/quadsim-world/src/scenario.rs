@@ -259,6 +259,12 @@ impl Scenario {
         self.config.backend = backend;
     }
 
+    /// Replaces the world's sensors and estimator (`None`: the controller sees the true state;
+    /// `quadsim bench` times a sensor world both ways).
+    pub fn set_sensing(&mut self, sensing: Option<quadsim_sim::Sensing>) {
+        self.config.sensing = sensing;
+    }
+
     /// A fresh controller as the world configures it.
     pub fn controller(&self) -> Box<dyn Controller> {
         match &self.file.controller {

@@ -87,10 +87,50 @@ impl Covariance {
     }
 }
 
+impl Covariance {
+    /// [`Self::update`] for a measurement of three consecutive error states from `offset` on
+    /// (`H = [0 I 0]`: position, velocity or attitude), without multiplying by `H`.
+    pub(crate) fn update_block(
+        &mut self,
+        offset: usize,
+        y: &Vector3<f64>,
+        r: &Matrix3<f64>,
+    ) -> Option<(SVector<f64, N>, f64)> {
+        let pht: SMatrix<f64, N, 3> = self.p.fixed_columns::<3>(offset).into_owned();
+        let s = pht.fixed_rows::<3>(offset).into_owned() + r;
+        let s_inv = s.cholesky()?.inverse();
+        let k = pht * s_inv;
+        let correction = k * y;
+        let nis = (y.transpose() * s_inv * y)[(0, 0)];
+        self.p -= k * pht.transpose();
+        self.symmetrise();
+        Some((correction, nis))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use nalgebra::UnitQuaternion;
+
+    /// The block update is the general one with `H = [0 I 0]`.
+    #[test]
+    fn the_block_update_equals_the_general_one() {
+        let x = Mat::from_fn(|i, j| {
+            ((i * 5 + j * 7) % 13) as f64 * 0.05 + if i == j { 1.0 } else { 0.0 }
+        });
+        let p0 = x * x.transpose();
+        let y = Vector3::new(0.1, -0.2, 0.05);
+        let r = Matrix3::from_diagonal(&Vector3::new(0.01, 0.02, 0.03));
+        let mut h = SMatrix::<f64, 3, N>::zeros();
+        h.fixed_view_mut::<3, 3>(0, V)
+            .copy_from(&Matrix3::identity());
+        let (mut a, mut b) = (Covariance { p: p0 }, Covariance { p: p0 });
+        let (da, na) = a.update(&y, &h, &r).unwrap();
+        let (db, nb) = b.update_block(V, &y, &r).unwrap();
+        assert!((da - db).norm() < 1e-12 && (na - nb).abs() < 1e-12);
+        assert!((a.p - b.p).norm() < 1e-12);
+    }
 
     /// The sparse product equals the dense one.
     #[test]
