@@ -413,3 +413,69 @@ fn bench_reports_every_measurement_as_json() {
         .unwrap();
     assert!(replay["steps"].as_u64().unwrap() < 2000, "{replay}");
 }
+
+#[test]
+fn robustness_tabulates_each_controller_at_each_noise_level_and_draws_the_figure() {
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("robustness");
+    let _ = std::fs::remove_dir_all(&dir);
+    let (code, stdout, stderr) = quadsim(&[
+        "robustness",
+        "worlds/hover_sensors.toml",
+        "--vary",
+        "sensor.position.sigma_m=0.001,0.05",
+        "--controllers",
+        "funnel_robust,geometric",
+        "--seeds",
+        "2",
+        "--json",
+        "--plots",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let out: serde_json::Value = serde_json::from_str(&stdout).expect("a JSON object");
+    let cells = out["cells"].as_array().unwrap();
+    // Two controllers × (the truth row + two levels).
+    assert_eq!(cells.len(), 6, "{stdout}");
+    let cell = |c: &str, v: Option<f64>| {
+        cells
+            .iter()
+            .find(|x| x["controller"] == c && x["value"].as_f64() == v)
+            .unwrap_or_else(|| panic!("no cell {c} {v:?}: {stdout}"))
+    };
+    for c in ["funnel_robust", "geometric"] {
+        let quiet = cell(c, Some(0.001))["max_error_after_appointed_time_m"]
+            .as_f64()
+            .unwrap();
+        let noisy = cell(c, Some(0.05))["max_error_after_appointed_time_m"]
+            .as_f64()
+            .unwrap();
+        // 5 cm of position noise, filtered, still moves a hover more than 1 mm does.
+        assert!(noisy > quiet, "{c}: {noisy} against {quiet}");
+        assert_eq!(cell(c, Some(0.001))["seeds"], 2);
+    }
+    assert_eq!(cell("funnel_robust", Some(0.001))["funnel_held"], 2);
+    assert!(cell("geometric", None)["value"].is_null());
+    for f in ["robustness.svg", "robustness.png"] {
+        assert!(std::fs::metadata(dir.join(f)).unwrap().len() > 1000, "{f}");
+    }
+    // A key it does not know, and a world without sensors: bad input.
+    let (code, _, stderr) = quadsim(&[
+        "robustness",
+        "worlds/hover_sensors.toml",
+        "--vary",
+        "sensor.imu.sigma=1",
+    ]);
+    assert_eq!(code, 2);
+    assert!(
+        stderr.contains("allowed: sensor.position.sigma_m"),
+        "{stderr}"
+    );
+    let (code, _, stderr) = quadsim(&[
+        "robustness",
+        "worlds/hover.toml",
+        "--vary",
+        "sensor.position.sigma_m=0.01",
+    ]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("[[sensors]]"), "{stderr}");
+}

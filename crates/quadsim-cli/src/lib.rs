@@ -21,6 +21,7 @@ mod log_setup;
 mod output;
 mod plot;
 mod progress;
+mod robustness;
 mod run;
 mod sweep;
 mod table3;
@@ -62,6 +63,10 @@ enum Command {
     /// Case 3: the UIO, the sliding-mode observer and the RBF network estimating the
     /// position-level disturbance on the same flight.
     CompareObservers(compare_observers::CompareObserversArgs),
+    /// A sensor world flown by several controllers at several levels of one sensor parameter
+    /// (`--vary sensor.position.sigma_m=0.001,0.01,…`): the largest true tracking error and the
+    /// funnel verdict per cell, as a table, JSON and a figure.
+    Robustness(robustness::RobustnessArgs),
     /// List an MCAP log's channels, message counts, duration and run summary.
     Inspect(inspect::InspectArgs),
     /// Export an MCAP log's channels as CSV files (one per channel, with a header row).
@@ -126,6 +131,7 @@ pub fn main() -> ExitCode {
         Command::Check(args) => check::check(&args),
         Command::Inspect(args) => inspect::inspect(&args),
         Command::Compare(args) => compare::compare(&args),
+        Command::Robustness(args) => robustness::robustness(&args),
         Command::Bench(args) => bench::bench(&args),
         Command::Sweep(args) => sweep::sweep(&args),
         Command::CompareObservers(args) => compare_observers::compare_observers(&args),

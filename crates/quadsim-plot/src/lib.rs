@@ -14,10 +14,12 @@ mod comparison;
 mod fig3;
 mod paper_figures;
 mod plot_error;
+mod robustness;
 mod series;
 mod toolkit;
 
 pub use comparison::write_comparison_figures;
 pub use paper_figures::write_figures;
 pub use plot_error::PlotError;
+pub use robustness::{RobustnessCurve, write_robustness_figure};
 pub use series::{FlightSeries, Outline, OutlineKind, outlines};
