@@ -53,17 +53,17 @@ pub struct RobustnessArgs {
 /// The sensor parameter varied.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
-enum Key {
-    PositionSigma,
-    PositionLatency,
-    PositionRate,
+enum PositionKey {
+    Sigma,
+    Latency,
+    Rate,
 }
 
-impl Key {
-    const ALL: [(&'static str, Key); 3] = [
-        ("sensor.position.sigma_m", Key::PositionSigma),
-        ("sensor.position.latency_s", Key::PositionLatency),
-        ("sensor.position.rate_hz", Key::PositionRate),
+impl PositionKey {
+    const ALL: [(&'static str, PositionKey); 3] = [
+        ("sensor.position.sigma_m", PositionKey::Sigma),
+        ("sensor.position.latency_s", PositionKey::Latency),
+        ("sensor.position.rate_hz", PositionKey::Rate),
     ];
 
     fn name(self) -> &'static str {
@@ -80,30 +80,30 @@ impl Key {
             return Err("the world has no position sensor".into());
         };
         match self {
-            Key::PositionSigma => {
+            PositionKey::Sigma => {
                 let ratio = p.sigma_vertical_m / p.sigma_horizontal_m.max(f64::MIN_POSITIVE);
                 p.sigma_horizontal_m = value;
                 p.sigma_vertical_m = value * ratio;
             }
-            Key::PositionLatency => p.latency_s = value,
-            Key::PositionRate => p.rate_hz = value,
+            PositionKey::Latency => p.latency_s = value,
+            PositionKey::Rate => p.rate_hz = value,
         }
         sensing.validate().map_err(|e| e.to_string())
     }
 }
 
-fn parse_vary(text: &str) -> Result<(Key, Vec<f64>), String> {
+fn parse_vary(text: &str) -> Result<(PositionKey, Vec<f64>), String> {
     let (key, values) = text
         .split_once('=')
         .ok_or_else(|| format!("--vary {text:?}: expected KEY=V1,V2,…"))?;
-    let key = Key::ALL
+    let key = PositionKey::ALL
         .iter()
         .find(|(name, _)| *name == key)
         .map(|(_, k)| *k)
         .ok_or_else(|| {
             format!(
                 "--vary: unknown key `{key}`; allowed: {}",
-                Key::ALL.map(|(n, _)| n).join(", ")
+                PositionKey::ALL.map(|(n, _)| n).join(", ")
             )
         })?;
     let values = values
