@@ -207,3 +207,18 @@ fn hover_sensors_holds_the_hover_within_3_cm_rms_and_its_estimates_are_consisten
     }
     check_consistency("hover_sensors", &runs);
 }
+
+#[test]
+fn forest_sensors_threads_the_forest_on_the_ekf_without_contact() {
+    let s = scenario("forest_sensors.toml");
+    assert!(s.clearance(0.01).unwrap().certified(), "certified");
+    let params = funnel_params(&s);
+    let (summary, outside) = fly(s.simulation().unwrap(), &params);
+    eprintln!(
+        "forest_sensors: {} rms {:.1} mm, {outside} steps outside the funnel",
+        summary.outcome,
+        summary.rms_position_error_m * 1e3
+    );
+    assert!(summary.outcome.is_completed(), "{summary:?}");
+    assert_eq!(outside, 0);
+}
