@@ -820,3 +820,44 @@ fn a_live_run_is_paced_and_ctrl_c_stops_it_and_its_server_cleanly() {
         "{flown} s flown in 1.5 s at 1× real time"
     );
 }
+
+#[test]
+fn a_sensor_world_logs_its_sensors_and_the_estimators_state_covariance_and_innovations() {
+    let dir = scratch("sensor_log");
+    let log = run_to("worlds/hover_sensors.toml", &dir, &["--no-plots"]);
+    let estimates: Vec<(u64, quadsim::mcap::EstimatorMsg)> =
+        log.decode_timed("/estimator").unwrap();
+    let sensors: Vec<(u64, quadsim::mcap::SensorsMsg)> = log.decode_timed("/sensors").unwrap();
+    let states: Vec<(u64, quadsim::mcap::StateMsg)> = log.decode_timed("/vehicle/state").unwrap();
+    assert_eq!(estimates.len(), states.len());
+    assert_eq!(sensors.len(), states.len());
+    let late = estimates.len() / 2;
+    let (t_ns, e) = &estimates[late];
+    // The filter runs 10 ms (motion capture's latency) behind the record.
+    assert!(
+        (*t_ns as f64 * 1e-9 - e.horizon_time_s - 0.010).abs() < 1e-6,
+        "{t_ns} {e:?}"
+    );
+    // Motion capture pins the position to about a millimetre; the filter knows it.
+    let sigma = e.sigma_position_m.to_array();
+    assert!(sigma.iter().all(|s| *s > 1e-5 && *s < 3e-3), "{sigma:?}");
+    assert!(e.nis_position > 0.0);
+    let innovation = e.innovation_position_m.to_array();
+    assert!(innovation.iter().any(|v| *v != 0.0) && innovation.iter().all(|v| v.abs() < 0.01));
+    // The sensors read the truth: the mocap position within millimetres, the accelerometer
+    // about g upward while hovering.
+    let (_, s) = &sensors[late];
+    let (_, truth) = &states[late];
+    let p = s.position_world.expect("motion capture has delivered");
+    let d: f64 = (0..3)
+        .map(|i| (p.to_array()[i] - truth.position_world.to_array()[i]).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    assert!(d < 0.02, "{d}");
+    assert!((s.accel_specific_force_body.z - 9.81).abs() < 0.5, "{s:?}");
+    assert!(s.barometer_m.is_none() && s.velocity_world.is_none());
+    // A world without sensors has neither channel.
+    let plain = run_to("worlds/hover.toml", &scratch("plain_log"), &["--no-plots"]);
+    assert!(plain.json("/estimator").unwrap_or_default().is_empty());
+    assert!(plain.json("/sensors").unwrap_or_default().is_empty());
+}

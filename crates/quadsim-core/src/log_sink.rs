@@ -29,6 +29,8 @@ pub struct StepRecord<'a> {
     pub telemetry: &'a Telemetry,
     /// The estimator's latest report (runs with sensors only).
     pub estimate: Option<&'a crate::Estimate>,
+    /// The sensors' latest readings (runs with sensors only).
+    pub sensors: Option<&'a crate::SensorRecord>,
 }
 
 /// Why a sink failed.

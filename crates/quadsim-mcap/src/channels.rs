@@ -12,8 +12,8 @@
 use foxglove::Encode;
 
 use crate::messages::{
-    ControlMsg, DisturbanceMsg, EstimatorMsg, RangesMsg, ReferenceMsg, StateMsg, TelemetryMsg,
-    TrackingErrorMsg,
+    ControlMsg, DisturbanceMsg, EstimatorMsg, RangesMsg, ReferenceMsg, SensorsMsg, StateMsg,
+    TelemetryMsg, TrackingErrorMsg,
 };
 
 /// The world frame (REP 105's `world`; z up).
@@ -182,6 +182,13 @@ pub const ESTIMATOR: ChannelSpec = ChannelSpec {
     cadence: Cadence::Data,
     schema: || quadsim_schema::<EstimatorMsg>("Estimator"),
 };
+/// `quadsim.Sensors` (only in runs with `[[sensors]]`).
+pub const SENSORS: ChannelSpec = ChannelSpec {
+    topic: "/sensors",
+    schema_name: "quadsim.Sensors",
+    cadence: Cadence::Data,
+    schema: || quadsim_schema::<SensorsMsg>("Sensors"),
+};
 /// `quadsim.Telemetry`: everything the controller reports, at the telemetry rate.
 pub const TELEMETRY: ChannelSpec = ChannelSpec {
     topic: "/controller/telemetry",
@@ -191,8 +198,8 @@ pub const TELEMETRY: ChannelSpec = ChannelSpec {
 };
 
 /// Every channel, in the order the sink registers them (`/ranges` and `/ranges/points` only
-/// with a range finder, `/estimator` only with sensors).
-pub const ALL: [ChannelSpec; 14] = [
+/// with a range finder, `/estimator` and `/sensors` only with sensors).
+pub const ALL: [ChannelSpec; 15] = [
     TF,
     SCENE_WORLD,
     SCENE_VEHICLE,
@@ -206,6 +213,7 @@ pub const ALL: [ChannelSpec; 14] = [
     DISTURBANCE,
     RANGES,
     ESTIMATOR,
+    SENSORS,
     TELEMETRY,
 ];
 

@@ -35,8 +35,8 @@ pub mod views;
 mod writer;
 
 pub use messages::{
-    ControlMsg, DisturbanceMsg, EstimatorMsg, RangesMsg, ReferenceMsg, StateMsg, TelemetryMsg,
-    TrackingErrorMsg, TrueVsEstimated,
+    ControlMsg, DisturbanceMsg, EstimatorMsg, RangesMsg, ReferenceMsg, SensorsMsg, StateMsg,
+    TelemetryMsg, TrackingErrorMsg, TrueVsEstimated,
 };
 pub use options::{LogCompression, McapOptions, RunInfo};
 pub use reader::{ChannelInfo, McapLog, ReadError};

@@ -45,6 +45,7 @@ pub(crate) struct DataMessages {
     pub disturbance: DisturbanceMsg,
     pub ranges: RangesMsg,
     pub estimator: crate::messages::EstimatorMsg,
+    pub sensors: crate::messages::SensorsMsg,
 }
 
 fn transform(parent: &str, child: &str) -> FrameTransform {

@@ -288,6 +288,46 @@ impl EstimatorMsg {
     }
 }
 
+/// `quadsim.Sensors` on `/sensors` (runs with `[[sensors]]`): each sensor's latest reading, as
+/// the estimator was fed it (held until the sensor's next sample; absent before its first).
+#[derive(Debug, Clone, Copy, Default, PartialEq, foxglove::Encode, Deserialize)]
+pub struct SensorsMsg {
+    /// Gyroscope, body frame, rad/s.
+    pub gyro_rates_body: Vec3,
+    /// Accelerometer (specific force), body frame, m/s².
+    pub accel_specific_force_body: Vec3,
+    /// Position sensor, world frame, m.
+    #[serde(default)]
+    pub position_world: Option<Vec3>,
+    /// When that position was measured, s.
+    #[serde(default, deserialize_with = "number64")]
+    pub position_measured_at_s: f64,
+    /// GNSS velocity, world frame, m/s.
+    #[serde(default)]
+    pub velocity_world: Option<Vec3>,
+    /// Barometric altitude, m.
+    #[serde(default)]
+    pub barometer_m: Option<f32>,
+    /// Magnetometer, body frame, gauss.
+    #[serde(default)]
+    pub magnetometer_body_gauss: Option<Vec3>,
+}
+
+impl SensorsMsg {
+    /// The message of `r`.
+    pub fn of(r: &quadsim_core::SensorRecord) -> Self {
+        Self {
+            gyro_rates_body: r.gyro_rates_body.into(),
+            accel_specific_force_body: r.accel_specific_force_body.into(),
+            position_world: r.position_world.map(Vec3::from),
+            position_measured_at_s: r.position_measured_at_s,
+            velocity_world: r.velocity_world.map(Vec3::from),
+            barometer_m: r.barometer_m.map(|b| b as f32),
+            magnetometer_body_gauss: r.magnetometer_body_gauss.map(Vec3::from),
+        }
+    }
+}
+
 /// `quadsim.Ranges` on `/ranges`: the range finder's beams.
 #[derive(Debug, Clone, Default, PartialEq, foxglove::Encode, Deserialize)]
 pub struct RangesMsg {

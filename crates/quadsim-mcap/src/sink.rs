@@ -31,7 +31,7 @@ struct Ids {
     control: Channel,
     disturbance: Channel,
     ranges: Option<(Channel, Channel)>,
-    estimator: Option<Channel>,
+    estimator: Option<(Channel, Channel)>,
     reference_pose: Channel,
     telemetry: Channel,
 }
@@ -163,7 +163,10 @@ fn register<W: Write + Seek>(
             ))
         },
         estimator: if info.has_estimator {
-            Some(channel(w, channels::ESTIMATOR)?)
+            Some((
+                channel(w, channels::ESTIMATOR)?,
+                channel(w, channels::SENSORS)?,
+            ))
         } else {
             None
         },
@@ -312,9 +315,13 @@ impl<W: Write + Seek + Send + 'static> McapSink<W> {
                 .set(scene::timestamp(t), r.ranges_m.as_slice());
             self.out.put(points, t, &self.range_cloud)?;
         }
-        if let (Some(channel), Some(e)) = (self.ids.estimator, r.estimate) {
+        if let (Some((estimator, sensors)), Some(e), Some(s)) =
+            (self.ids.estimator, r.estimate, r.sensors)
+        {
             m.estimator = crate::messages::EstimatorMsg::of(e);
-            self.out.put(channel, t, &m.estimator)?;
+            self.out.put(estimator, t, &m.estimator)?;
+            m.sensors = crate::messages::SensorsMsg::of(s);
+            self.out.put(sensors, t, &m.sensors)?;
         }
         Ok(())
     }

@@ -100,6 +100,7 @@ fn trial() -> ObserverTrial {
                 ranges_m: &RangeVec::zeros(0),
                 telemetry: &Telemetry::new(),
                 estimate: None,
+                sensors: None,
             })
             .unwrap();
     }

@@ -73,6 +73,7 @@ fn flight_of(times: impl Iterator<Item = f64>, error: impl Fn(f64) -> Vector3<f6
             ranges_m: &RangeVec::zeros(0),
             telemetry: &telemetry,
             estimate: None,
+            sensors: None,
         })
         .unwrap();
     }

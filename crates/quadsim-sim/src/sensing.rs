@@ -99,6 +99,7 @@ pub(crate) struct SensingState {
     range_rng: SplitMix64,
     dt_s: f64,
     stats: Stats,
+    readings: quadsim_core::SensorRecord,
 }
 
 #[derive(Debug, Clone, Copy, Default)]
@@ -153,6 +154,7 @@ impl SensingState {
             range_rng: SplitMix64::stream(sensing.sensors.seed, 0x7a9),
             dt_s,
             stats: Stats::default(),
+            readings: quadsim_core::SensorRecord::default(),
         })
     }
 
@@ -173,6 +175,22 @@ impl SensingState {
         self.previous = Some((truth.velocity_world, truth.attitude));
         let readings = self.suite.step(truth, &specific_force_body);
         self.estimator.update(&readings);
+        let r = &mut self.readings;
+        if let Some(imu) = readings.imu {
+            r.gyro_rates_body = imu.rates_body;
+            r.accel_specific_force_body = imu.specific_force_body;
+        }
+        if let Some(p) = readings.position {
+            r.position_world = Some(p.position_world);
+            r.position_measured_at_s = p.measured_at_s;
+            r.velocity_world = p.velocity_world;
+        }
+        if let Some(b) = readings.barometer_m {
+            r.barometer_m = Some(b);
+        }
+        if let Some(m) = readings.magnetometer_body_gauss {
+            r.magnetometer_body_gauss = Some(m);
+        }
         let seen = self.estimator.measurement().state;
         let dp = (seen.position_world - truth.position_world).norm();
         let s = &mut self.stats;
@@ -208,6 +226,11 @@ impl SensingState {
     /// What the controller sees now.
     pub(crate) fn measured_state(&self) -> VehicleState {
         self.estimator.measurement().state
+    }
+
+    /// The sensors' latest readings.
+    pub(crate) fn readings(&self) -> &quadsim_core::SensorRecord {
+        &self.readings
     }
 
     /// The estimator's latest report.

@@ -440,6 +440,7 @@ impl Simulation {
             ranges_m: &self.ranges_m,
             telemetry: &self.telemetry,
             estimate: self.sensing.as_ref().map(|s| s.estimate()),
+            sensors: self.sensing.as_ref().map(|s| s.readings()),
         })?;
         Ok(())
     }
