@@ -28,9 +28,11 @@ const AXES: [char; 3] = ['x', 'y', 'z'];
 /// u_ω = J Ψ⁻¹(−k_4 η_2 + α̇_3 − Ψ̇ ω) − J D̂_a      (31)
 /// ```
 /// `D̂_p`, `D̂_a` come from two [`UnknownInputObserver`]s fed with the measured state and the input
-/// actually applied. `α̇_1`, `ṙ_Θ`, `α̇_3` come from [`DirtyDerivative`]s with constant
-/// `differentiator_tau_s`; `Ψ̇` is exact, from `Θ` and `Θ̇ = Ψω`. The yaw error is wrapped to
-/// `(−π, π]`.
+/// actually applied. `α̇_1`, `ṙ_Θ`, `α̇_3` come from [`crate::DirtyDerivative`]s with constant
+/// `differentiator_tau_s` (the paper's worlds), or, with `derivative = "command_filter"`, from
+/// second-order [`crate::CommandFilter`]s, whose derivative rolls measurement noise off above
+/// their bandwidth instead of amplifying it by a flat `1/τ`; `Ψ̇` is exact, from `Θ` and
+/// `Θ̇ = Ψω`. The yaw error is wrapped to `(−π, π]`.
 ///
 /// Where `|e_i| ≥ B_i` the funnel is violated: the error is clamped to `(1 − δ)B_i` so that
 /// nothing becomes NaN, the violation is counted and the first one kept with its time and axis.

@@ -26,6 +26,6 @@ pub use barometer::{Barometer, BarometerParams};
 pub use error::SensorError;
 pub use imu::{AxisNoise, Imu, ImuParams, ImuReading};
 pub use magnetometer::{Magnetometer, MagnetometerParams};
-pub use noise::NoisyAxis;
+pub use noise::{BIAS_WALK_EVERY, NoisyAxis};
 pub use position::{PositionReading, PositionSensor, PositionSensorParams};
 pub use suite::{SensorReadings, SensorSuite, SensorSuiteParams};
