@@ -10,8 +10,7 @@
 
 mod common;
 
-use quadsim::control::{DerivativeKind, FunnelBoundary, FunnelController, FunnelParams};
-use quadsim::core::outside_funnel;
+use quadsim::control::{DerivativeKind, FunnelController, FunnelParams};
 use quadsim::sim::{Faults, RunSummary, SensorNoise, Simulation, SimulationBuilder, StepStatus};
 use quadsim::world::{ControllerConfig, Scenario};
 
@@ -41,25 +40,12 @@ fn seeded(s: &Scenario, seed: u64) -> SimulationBuilder {
 /// Flies `sim` to its end; the summary and the number of steps at which the *true* error was
 /// outside the funnel `params` describes.
 fn fly(mut sim: Simulation, params: &FunnelParams) -> (RunSummary, u64) {
-    let axes = ['x', 'y', 'z'];
-    let funnels: Vec<FunnelBoundary> = (0..3)
-        .map(|i| {
-            FunnelBoundary::new(
-                axes[i],
-                params.phi0_m[i],
-                params.phi_inf_m[i],
-                params.appointed_time_s[i],
-                params.epsilon[i],
-            )
-            .unwrap()
-        })
-        .collect();
+    let funnels = params.boundaries().unwrap();
     let mut outside = 0;
     loop {
         let status = sim.step();
-        let t = sim.time_s();
         let e = sim.state().position_world - sim.reference().position_world;
-        if (0..3).any(|i| outside_funnel(e[i], funnels[i].value(t))) {
+        if FunnelParams::outside(&funnels, &e, sim.time_s()) {
             outside += 1;
         }
         if status != StepStatus::Running {

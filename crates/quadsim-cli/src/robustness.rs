@@ -8,7 +8,6 @@ use std::path::PathBuf;
 use anyhow::{Context, anyhow};
 use clap::Args;
 use quadsim_control::{DerivativeKind, FunnelBoundary, FunnelParams};
-use quadsim_core::outside_funnel;
 use quadsim_sim::{Sensing, StepStatus};
 use quadsim_world::{ControllerConfig, Scenario};
 use rayon::prelude::*;
@@ -198,7 +197,7 @@ fn fly(
         let status = sim.step();
         let t = sim.time_s();
         let e = sim.state().position_world - sim.reference().position_world;
-        if (0..3).any(|i| outside_funnel(e[i], funnels[i].value(t))) {
+        if FunnelParams::outside(funnels, &e, t) {
             outside += 1;
         }
         if t >= t_app {
@@ -229,17 +228,7 @@ pub(crate) fn robustness(args: &RobustnessArgs) -> Result<(), Failure> {
         ControllerConfig::Funnel(p) => *p,
         _ => FunnelParams::default(),
     };
-    let axes = ['x', 'y', 'z'];
-    let funnels: [FunnelBoundary; 3] = std::array::from_fn(|i| {
-        FunnelBoundary::new(
-            axes[i],
-            funnel.phi0_m[i],
-            funnel.phi_inf_m[i],
-            funnel.appointed_time_s[i],
-            funnel.epsilon[i],
-        )
-        .expect("validated with the world")
-    });
+    let funnels = funnel.boundaries().expect("validated with the world");
     let t_app = funnel.appointed_time_s.iter().copied().fold(0.0, f64::max);
     let mut jobs = Vec::new();
     for name in &args.controllers {

@@ -71,16 +71,7 @@ struct Outputs {
 impl FunnelController {
     /// Validates the parameters and builds the controller.
     pub fn new(params: FunnelParams) -> Result<Self, FunnelError> {
-        let funnel = |i: usize| {
-            FunnelBoundary::new(
-                AXES[i],
-                params.phi0_m[i],
-                params.phi_inf_m[i],
-                params.appointed_time_s[i],
-                params.epsilon[i],
-            )
-        };
-        let funnels = [funnel(0)?, funnel(1)?, funnel(2)?];
+        let funnels = params.boundaries()?;
         let positive = |field: &'static str, value: f64| {
             if value.is_finite() && value > 0.0 {
                 Ok(())

@@ -68,6 +68,32 @@ impl Default for FunnelParams {
     }
 }
 
+impl FunnelParams {
+    /// The funnels `B_x(t)`, `B_y(t)`, `B_z(t)` these parameters describe (what the controller
+    /// keeps its error inside, and what a run's true error is judged against).
+    pub fn boundaries(&self) -> Result<[crate::FunnelBoundary; 3], crate::FunnelError> {
+        let axis = |i: usize| {
+            crate::FunnelBoundary::new(
+                ['x', 'y', 'z'][i],
+                self.phi0_m[i],
+                self.phi_inf_m[i],
+                self.appointed_time_s[i],
+                self.epsilon[i],
+            )
+        };
+        Ok([axis(0)?, axis(1)?, axis(2)?])
+    }
+
+    /// Whether the error `error_m` (world frame, m) is outside any of `funnels` at `time_s`.
+    pub fn outside(
+        funnels: &[crate::FunnelBoundary; 3],
+        error_m: &nalgebra::Vector3<f64>,
+        time_s: f64,
+    ) -> bool {
+        (0..3).any(|i| quadsim_core::outside_funnel(error_m[i], funnels[i].value(time_s)))
+    }
+}
+
 /// One of the sufficient gain conditions (33) of the paper, evaluated.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GainCondition {

@@ -75,12 +75,22 @@ impl Covariance {
     ) -> Option<(SVector<f64, N>, f64)> {
         let pht = self.p * h.transpose();
         let s = h * pht + r;
-        let chol = s.cholesky()?;
-        let s_inv = chol.inverse();
+        self.correct(&pht, s, y)
+    }
+
+    /// The gain, the correction and the normalised innovation squared from `P Hᵀ` and the
+    /// innovation covariance `S`; `P` becomes `P − K (H P)` (symmetric by construction, then
+    /// symmetrised against rounding).
+    fn correct<const M: usize>(
+        &mut self,
+        pht: &SMatrix<f64, N, M>,
+        s: SMatrix<f64, M, M>,
+        y: &SVector<f64, M>,
+    ) -> Option<(SVector<f64, N>, f64)> {
+        let s_inv = s.cholesky()?.inverse();
         let k = pht * s_inv;
         let correction = k * y;
         let nis = (y.transpose() * s_inv * y)[(0, 0)];
-        // P − K S Kᵀ = P − K (H P): symmetric by construction, then symmetrised against rounding.
         self.p -= k * pht.transpose();
         self.symmetrise();
         Some((correction, nis))
@@ -98,13 +108,7 @@ impl Covariance {
     ) -> Option<(SVector<f64, N>, f64)> {
         let pht: SMatrix<f64, N, 3> = self.p.fixed_columns::<3>(offset).into_owned();
         let s = pht.fixed_rows::<3>(offset).into_owned() + r;
-        let s_inv = s.cholesky()?.inverse();
-        let k = pht * s_inv;
-        let correction = k * y;
-        let nis = (y.transpose() * s_inv * y)[(0, 0)];
-        self.p -= k * pht.transpose();
-        self.symmetrise();
-        Some((correction, nis))
+        self.correct(&pht, s, y)
     }
 }
 
