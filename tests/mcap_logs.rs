@@ -746,19 +746,32 @@ fn the_writer_thread_writes_the_same_file_as_the_simulating_thread() {
     }
 }
 
-/// Every message path and topic of the Foxglove layout the README ships
-/// (`docs/foxglove-layout.json`) exists in a run's log (`forest.toml`, which has every channel):
-/// the topic is a channel, and the fields
-/// resolve to a number in its first message (a modifier such as `.@negative` aside).
+/// Every message path and topic of the Foxglove layouts the README ships exists in a run's log:
+/// `docs/foxglove-layout.json` in `forest.toml`'s (which has every channel of a world without
+/// sensors), `docs/foxglove-layout-sensors.json` in `forest_sensors.toml`'s (the same and the
+/// sensor channels): the topic is a channel, and the fields resolve to a number in its first
+/// message (a modifier such as `.@negative` aside).
 #[test]
-fn the_shipped_foxglove_layout_names_what_the_log_holds() {
-    let dir = scratch("layout");
+fn the_shipped_foxglove_layouts_name_what_the_log_holds() {
+    for (layout, world) in [
+        ("docs/foxglove-layout.json", "worlds/forest.toml"),
+        (
+            "docs/foxglove-layout-sensors.json",
+            "worlds/forest_sensors.toml",
+        ),
+    ] {
+        check_layout(layout, world);
+    }
+}
+
+fn check_layout(layout_file: &str, world: &str) {
+    let dir = scratch(&format!("layout_{}", world.replace('/', "_")));
     let log = run_to(
-        "worlds/forest.toml",
+        world,
         &dir,
         &["--no-plots", "--backend", "model", "--data-rate", "20"],
     );
-    let text = std::fs::read_to_string(common::repo().join("docs/foxglove-layout.json")).unwrap();
+    let text = std::fs::read_to_string(common::repo().join(layout_file)).unwrap();
     let layout: serde_json::Value = serde_json::from_str(&text).unwrap();
     let panels = layout["configById"].as_object().unwrap();
     let mut checked = 0;
