@@ -305,7 +305,8 @@ impl Ekf {
         let mut h = SMatrix::<f64, 3, N>::zeros();
         h.fixed_view_mut::<3, 3>(0, TH)
             .copy_from(&(r_t * m.cross_matrix()));
-        let period = (1.0 / params.rate_hz / self.dt_s).round().max(1.0) * self.dt_s;
+        let period =
+            quadsim_sensors::steps_per_sample(params.rate_hz, self.dt_s) as f64 * self.dt_s;
         let r = Matrix3::identity() * params.sigma_gauss(period).powi(2);
         if self.fuse(y, h, r).is_some() {
             self.estimate.innovation_magnetometer_gauss = y;

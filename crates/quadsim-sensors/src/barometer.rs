@@ -42,13 +42,7 @@ impl BarometerParams {
         SensorError::non_negative("barometer.sigma_m", self.sigma_m)?;
         SensorError::non_negative("barometer.bias_random_walk_m", self.bias_random_walk_m)?;
         SensorError::non_negative("barometer.turn_on_bias_sigma_m", self.turn_on_bias_sigma_m)?;
-        let r = self.rate_hz;
-        SensorError::check(
-            "barometer.rate_hz",
-            r,
-            r.is_finite() && r > 0.0,
-            "a finite number > 0 (Hz)",
-        )
+        SensorError::rate("barometer.rate_hz", self.rate_hz)
     }
 }
 
@@ -75,7 +69,7 @@ impl Barometer {
     pub fn new(params: &BarometerParams, dt_s: f64) -> Result<Self, SensorError> {
         params.validate()?;
         SensorError::step(dt_s)?;
-        let every = ((1.0 / params.rate_hz) / dt_s).round().max(1.0) as u64;
+        let every = crate::steps_per_sample(params.rate_hz, dt_s);
         let mut rng = SplitMix64::stream(params.seed, 0xba80);
         let bias_m = params.turn_on_bias_sigma_m * rng.normal();
         Ok(Self {

@@ -41,6 +41,16 @@ impl SensorError {
         )
     }
 
+    /// A sample rate `field` must be finite and > 0 (Hz).
+    pub(crate) fn rate(field: &'static str, rate_hz: f64) -> Result<(), SensorError> {
+        Self::check(
+            field,
+            rate_hz,
+            rate_hz.is_finite() && rate_hz > 0.0,
+            "a finite number > 0 (Hz)",
+        )
+    }
+
     /// The simulation's step `dt_s` must be finite and > 0.
     pub(crate) fn step(dt_s: f64) -> Result<(), SensorError> {
         Self::check(

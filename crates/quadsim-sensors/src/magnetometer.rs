@@ -47,13 +47,7 @@ impl MagnetometerParams {
         )?;
         SensorError::non_negative("magnetometer.noise_density", self.noise_density)?;
         SensorError::non_negative("magnetometer.bias_random_walk", self.bias_random_walk)?;
-        let r = self.rate_hz;
-        SensorError::check(
-            "magnetometer.rate_hz",
-            r,
-            r.is_finite() && r > 0.0,
-            "a finite number > 0 (Hz)",
-        )
+        SensorError::rate("magnetometer.rate_hz", self.rate_hz)
     }
 
     /// The standard deviation of one sample's noise per axis at a sample period of `period_s`,
@@ -86,7 +80,7 @@ impl Magnetometer {
     pub fn new(params: &MagnetometerParams, dt_s: f64) -> Result<Self, SensorError> {
         params.validate()?;
         SensorError::step(dt_s)?;
-        let every = ((1.0 / params.rate_hz) / dt_s).round().max(1.0) as u64;
+        let every = crate::steps_per_sample(params.rate_hz, dt_s);
         let period = every as f64 * dt_s;
         Ok(Self {
             params: *params,

@@ -82,13 +82,7 @@ impl PositionSensorParams {
         if let Some(a) = self.sigma_attitude_rad {
             SensorError::non_negative("position.sigma_attitude_rad", a)?;
         }
-        let r = self.rate_hz;
-        SensorError::check(
-            "position.rate_hz",
-            r,
-            r.is_finite() && r > 0.0,
-            "a finite number > 0 (Hz)",
-        )
+        SensorError::rate("position.rate_hz", self.rate_hz)
     }
 }
 
@@ -126,7 +120,7 @@ impl PositionSensor {
     pub fn new(params: &PositionSensorParams, dt_s: f64) -> Result<Self, SensorError> {
         params.validate()?;
         SensorError::step(dt_s)?;
-        let every = ((1.0 / params.rate_hz) / dt_s).round().max(1.0) as u64;
+        let every = crate::steps_per_sample(params.rate_hz, dt_s);
         let delay_steps = (params.latency_s / dt_s).round() as u64;
         let capacity = (delay_steps / every + 2) as usize;
         Ok(Self {

@@ -100,6 +100,8 @@ pub(crate) struct SensingState {
     dt_s: f64,
     stats: Stats,
     readings: quadsim_core::SensorRecord,
+    /// What the estimator gives the controller now (taken once per step).
+    seen: VehicleState,
 }
 
 #[derive(Debug, Clone, Copy, Default)]
@@ -137,6 +139,7 @@ impl SensingState {
             }
         };
         estimator.reset(initial);
+        let seen = estimator.measurement().state;
         let name = match estimator.name() {
             "ekf" => "ekf",
             _ => "custom",
@@ -155,6 +158,7 @@ impl SensingState {
             dt_s,
             stats: Stats::default(),
             readings: quadsim_core::SensorRecord::default(),
+            seen,
         })
     }
 
@@ -191,7 +195,8 @@ impl SensingState {
         if let Some(m) = readings.magnetometer_body_gauss {
             r.magnetometer_body_gauss = Some(m);
         }
-        let seen = self.estimator.measurement().state;
+        self.seen = self.estimator.measurement().state;
+        let seen = self.seen;
         let dp = (seen.position_world - truth.position_world).norm();
         let s = &mut self.stats;
         s.sq_position += dp * dp;
@@ -225,7 +230,7 @@ impl SensingState {
 
     /// What the controller sees now.
     pub(crate) fn measured_state(&self) -> VehicleState {
-        self.estimator.measurement().state
+        self.seen
     }
 
     /// The sensors' latest readings.
