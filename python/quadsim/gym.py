@@ -49,7 +49,11 @@ ENV_IDS = {
     "quadsim/Forest-v0": "forest",
 }
 
-_DEFAULT_REWARD = (1.0, 0.1, 0.01, 100.0)
+
+
+def _float(x: Optional[float]) -> Optional[float]:
+    # None: the Rust engine's default (EnvOptions::default, the one place the defaults live).
+    return None if x is None else float(x)
 
 
 def _scenario(world: Any) -> "_quadsim.Scenario":
@@ -86,12 +90,12 @@ class QuadsimEnv(gymnasium.Env):
     def __init__(
         self,
         world: Any = "hover",
-        action: str = "thrust_torque",
+        action: Optional[str] = None,
         backend: Optional[str] = None,
         render_mode: Optional[str] = None,
-        initial_spread_m: float = 0.1,
-        residual_scale: float = 0.25,
-        reward_weights: Tuple[float, float, float, float] = _DEFAULT_REWARD,
+        initial_spread_m: Optional[float] = None,
+        residual_scale: Optional[float] = None,
+        reward_weights: Optional[Tuple[float, float, float, float]] = None,
     ) -> None:
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode {render_mode!r}: allowed: None, 'rgb_array'")
@@ -100,13 +104,13 @@ class QuadsimEnv(gymnasium.Env):
             self._scenario,
             action,
             backend,
-            float(initial_spread_m),
-            float(residual_scale),
-            tuple(float(w) for w in reward_weights),
+            _float(initial_spread_m),
+            _float(residual_scale),
+            None if reward_weights is None else tuple(float(w) for w in reward_weights),
         )
         self.observation_space, self.action_space = _spaces(self._env, self._env.action_len)
         self.render_mode = render_mode
-        self.action_kind = action
+        self.action_kind = self._env.action_kind
         self.max_episode_steps = self._env.max_episode_steps
         self._seeded = False
         self._trail: List[Tuple[float, float]] = []
@@ -191,11 +195,11 @@ class QuadsimVectorEnv(VectorEnv):
         self,
         world: Any = "hover",
         num_envs: int = 1,
-        action: str = "thrust_torque",
+        action: Optional[str] = None,
         backend: Optional[str] = None,
-        initial_spread_m: float = 0.1,
-        residual_scale: float = 0.25,
-        reward_weights: Tuple[float, float, float, float] = _DEFAULT_REWARD,
+        initial_spread_m: Optional[float] = None,
+        residual_scale: Optional[float] = None,
+        reward_weights: Optional[Tuple[float, float, float, float]] = None,
     ) -> None:
         self._scenario = _scenario(world)
         self._vec = _quadsim.VecEnv(
@@ -203,9 +207,9 @@ class QuadsimVectorEnv(VectorEnv):
             int(num_envs),
             action,
             backend,
-            float(initial_spread_m),
-            float(residual_scale),
-            tuple(float(w) for w in reward_weights),
+            _float(initial_spread_m),
+            _float(residual_scale),
+            None if reward_weights is None else tuple(float(w) for w in reward_weights),
         )
         self.num_envs = int(num_envs)
         self.single_observation_space, self.single_action_space = _spaces(

@@ -12,25 +12,31 @@ use quadsim_gym::{ActionKind, Env, EnvOptions, RewardWeights, StepResult, VecEnv
 use crate::errors;
 use crate::scenario::{PyScenario, backend};
 
+/// The options of an environment: each one not given (`None`) is [`EnvOptions::default`]'s, the
+/// one place the defaults live.
 fn options(
     py: Python<'_>,
-    action: &str,
+    action: Option<&str>,
     backend_name: Option<&str>,
-    initial_spread_m: f64,
-    residual_scale: f64,
-    reward: (f64, f64, f64, f64),
+    initial_spread_m: Option<f64>,
+    residual_scale: Option<f64>,
+    reward: Option<(f64, f64, f64, f64)>,
 ) -> PyResult<EnvOptions> {
+    let defaults = EnvOptions::default();
     Ok(EnvOptions {
-        action: ActionKind::from_name(action).map_err(|e| errors::env_error(py, e))?,
-        backend: backend(py, backend_name)?,
-        initial_spread_m,
-        residual_scale,
-        reward: RewardWeights {
-            tracking: reward.0,
-            velocity: reward.1,
-            effort: reward.2,
-            crash: reward.3,
+        action: match action {
+            Some(name) => ActionKind::from_name(name).map_err(|e| errors::env_error(py, e))?,
+            None => defaults.action,
         },
+        backend: backend(py, backend_name)?,
+        initial_spread_m: initial_spread_m.unwrap_or(defaults.initial_spread_m),
+        residual_scale: residual_scale.unwrap_or(defaults.residual_scale),
+        reward: reward.map_or(defaults.reward, |r| RewardWeights {
+            tracking: r.0,
+            velocity: r.1,
+            effort: r.2,
+            crash: r.3,
+        }),
     })
 }
 
@@ -50,15 +56,15 @@ impl PyEnv {
 #[pymethods]
 impl PyEnv {
     #[new]
-    #[pyo3(signature = (scenario, action="thrust_torque", backend=None, initial_spread_m=0.1, residual_scale=0.25, reward=(1.0, 0.1, 0.01, 100.0)))]
+    #[pyo3(signature = (scenario, action=None, backend=None, initial_spread_m=None, residual_scale=None, reward=None))]
     fn new(
         py: Python<'_>,
         scenario: &PyScenario,
-        action: &str,
+        action: Option<&str>,
         backend: Option<&str>,
-        initial_spread_m: f64,
-        residual_scale: f64,
-        reward: (f64, f64, f64, f64),
+        initial_spread_m: Option<f64>,
+        residual_scale: Option<f64>,
+        reward: Option<(f64, f64, f64, f64)>,
     ) -> PyResult<Self> {
         let options = options(
             py,
@@ -137,6 +143,12 @@ impl PyEnv {
         self.env().action_len()
     }
 
+    /// The action's kind (`thrust_torque`, `rotor_thrusts`, `residual`).
+    #[getter]
+    fn action_kind(&self) -> &'static str {
+        self.env().action_map().kind().name()
+    }
+
     /// Range-finder beams in an observation.
     #[getter]
     fn beams(&self) -> usize {
@@ -203,17 +215,17 @@ struct VecState {
 #[pymethods]
 impl PyVecEnv {
     #[new]
-    #[pyo3(signature = (scenario, num_envs, action="thrust_torque", backend=None, initial_spread_m=0.1, residual_scale=0.25, reward=(1.0, 0.1, 0.01, 100.0)))]
+    #[pyo3(signature = (scenario, num_envs, action=None, backend=None, initial_spread_m=None, residual_scale=None, reward=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
         scenario: &PyScenario,
         num_envs: usize,
-        action: &str,
+        action: Option<&str>,
         backend: Option<&str>,
-        initial_spread_m: f64,
-        residual_scale: f64,
-        reward: (f64, f64, f64, f64),
+        initial_spread_m: Option<f64>,
+        residual_scale: Option<f64>,
+        reward: Option<(f64, f64, f64, f64)>,
     ) -> PyResult<Self> {
         if num_envs == 0 {
             return Err(errors::quadsim_error(

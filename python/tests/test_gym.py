@@ -114,3 +114,38 @@ def test_gymnasium_make_vec_uses_the_vector_env():
     vec = gymnasium.make_vec("quadsim/Hover-v0", num_envs=3, vectorization_mode="vector_entry_point")
     obs, _ = vec.reset(seed=0)
     assert obs.shape == (3, 18)
+
+
+def test_step_before_reset_is_refused_single_and_vector():
+    env = QuadsimEnv("hover")
+    with pytest.raises(quadsim.errors.QuadsimError, match="reset first"):
+        env.step(np.zeros(4))
+    env.reset(seed=0)
+    env.step(np.zeros(4))
+    vec = QuadsimVectorEnv("hover", num_envs=2)
+    with pytest.raises(quadsim.errors.QuadsimError, match="reset first"):
+        vec.step(np.zeros((2, 4)))
+    vec.reset(seed=0)
+    vec.step(np.zeros((2, 4)))
+
+
+def test_a_nan_action_ends_non_finite_with_a_finite_reward_single_and_vector():
+    env = QuadsimEnv("hover")
+    env.reset(seed=0)
+    for _ in range(10):
+        _, reward, terminated, _, info = env.step(np.full(4, np.nan))
+        assert np.isfinite(reward)
+        if terminated:
+            break
+    assert terminated and info["outcome"] == "non_finite"
+    assert reward <= -100.0
+    vec = QuadsimVectorEnv("hover", num_envs=2)
+    vec.reset(seed=0)
+    actions = np.zeros((2, 4))
+    actions[0] = np.nan
+    for _ in range(10):
+        _, rewards, terminated, _, _ = vec.step(actions)
+        assert np.all(np.isfinite(rewards))
+        if terminated[0]:
+            break
+    assert terminated[0] and not terminated[1]

@@ -65,7 +65,7 @@ pub struct ActionMap {
 impl ActionMap {
     /// The map of `kind` for `model`; `residual_scale` only matters for a residual action.
     pub fn new(kind: ActionKind, model: &VehicleModel, residual_scale: f64) -> Self {
-        let n = model.rotors.len();
+        let n = model.rotors().len();
         let (mut lo, mut hi) = model.rotor_limits_n();
         if !model.has_limited_actuators() {
             let hover = model.hover_thrust_per_rotor_n();
@@ -81,7 +81,7 @@ impl ActionMap {
             let arm = model.rotor_arm_body(i);
             max_torque_body.x += arm.y.abs() * half_span;
             max_torque_body.y += arm.x.abs() * half_span;
-            max_torque_body.z += model.rotors[i].torque_per_thrust_m.abs() * half_span;
+            max_torque_body.z += model.rotors()[i].torque_per_thrust_m.abs() * half_span;
         }
         let max_thrust_n = (0..n).map(|i| hi[i]).sum();
         let min_thrust_n = (0..n).map(|i| lo[i]).sum();

@@ -251,6 +251,8 @@ impl EnvCore {
 pub struct Env {
     core: EnvCore,
     sim: Simulation,
+    /// Whether [`Env::reset`] has been called: [`Env::step`] refuses before it.
+    reset_called: bool,
 }
 
 impl std::fmt::Debug for Env {
@@ -263,11 +265,16 @@ impl std::fmt::Debug for Env {
 }
 
 impl Env {
-    /// An environment of `scenario`, reset with seed 0.
+    /// An environment of `scenario`, its run built (with seed 0) but not started: call
+    /// [`Env::reset`] before the first [`Env::step`], as gymnasium's contract asks.
     pub fn new(scenario: Arc<Scenario>, options: EnvOptions) -> Result<Self, EnvError> {
         let mut core = EnvCore::new(scenario, options)?;
         let sim = core.episode(Some(0), false)?;
-        Ok(Self { core, sim })
+        Ok(Self {
+            core,
+            sim,
+            reset_called: false,
+        })
     }
 
     /// Starts an episode and writes its first observation into `obs`. With a seed, the draws of
@@ -275,11 +282,19 @@ impl Env {
     pub fn reset(&mut self, seed: Option<u64>, obs: &mut [f64]) -> Result<(), EnvError> {
         self.sim = self.core.episode(seed, false)?;
         self.core.observe(&self.sim, obs);
+        self.reset_called = true;
         Ok(())
     }
 
     /// Flies one control period with `action` and writes the observation at its end into `obs`.
+    ///
+    /// # Errors
+    /// [`EnvError::NotReset`] before the first [`Env::reset`], [`EnvError::Ended`] after the
+    /// episode's end, [`EnvError::ActionLength`] for an action of the wrong length.
     pub fn step(&mut self, action: &[f64], obs: &mut [f64]) -> Result<StepResult, EnvError> {
+        if !self.reset_called {
+            return Err(EnvError::NotReset);
+        }
         self.core.set_action(action)?;
         let mut outcome = None;
         for _ in 0..self.core.control_divider {

@@ -2,6 +2,7 @@
 
 /// Why an environment could not be made, reset or stepped.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum EnvError {
     /// The world refused the run (its message names the file and key).
     #[error(transparent)]
@@ -19,6 +20,9 @@ pub enum EnvError {
         /// The action kind.
         kind: &'static str,
     },
+    /// `step` before the first `reset` (gymnasium's contract: reset first).
+    #[error("step before reset: call reset first (gymnasium's contract)")]
+    NotReset,
     /// `step` on an episode that has ended, before `reset`.
     #[error("the episode has ended ({0}); call reset first")]
     Ended(String),

@@ -22,6 +22,8 @@ use crate::{Env, EnvError, EnvOptions, StepResult};
 pub struct VecEnv {
     engine: Engine,
     needs_reset: Vec<bool>,
+    /// Whether [`VecEnv::reset`] has been called: [`VecEnv::step`] refuses before it.
+    reset_called: bool,
     obs_len: usize,
     act_len: usize,
 }
@@ -53,7 +55,8 @@ impl std::fmt::Debug for VecEnv {
 }
 
 impl VecEnv {
-    /// `num_envs` environments of `scenario` (at least one), reset with seeds `0..num_envs`.
+    /// `num_envs` environments of `scenario` (at least one), built with seeds `0..num_envs`;
+    /// call [`VecEnv::reset`] before the first [`VecEnv::step`], as gymnasium's contract asks.
     pub fn new(
         scenario: Arc<Scenario>,
         options: EnvOptions,
@@ -92,11 +95,14 @@ impl VecEnv {
         let mut v = Self {
             engine,
             needs_reset: vec![false; num_envs],
+            reset_called: false,
             obs_len: probe.observation_len(),
             act_len: probe.action_len(),
         };
         let mut obs = vec![0.0; num_envs * v.obs_len];
         v.reset(Some(0), &mut obs)?;
+        // Built and ready, but gymnasium's contract holds: reset before the first step.
+        v.reset_called = false;
         Ok(v)
     }
 
@@ -159,6 +165,7 @@ impl VecEnv {
             }
         }
         self.needs_reset.iter_mut().for_each(|r| *r = false);
+        self.reset_called = true;
         Ok(())
     }
 
@@ -170,6 +177,9 @@ impl VecEnv {
         obs: &mut [f64],
         results: &mut [StepResult],
     ) -> Result<(), EnvError> {
+        if !self.reset_called {
+            return Err(EnvError::NotReset);
+        }
         let (obs_len, act_len) = (self.obs_len, self.act_len);
         match &mut self.engine {
             Engine::Separate(envs) => envs

@@ -145,3 +145,84 @@ fn a_zero_residual_flies_the_worlds_controller_exactly() {
         Err(quadsim_gym::EnvError::Ended(_))
     ));
 }
+
+#[test]
+fn a_step_before_the_first_reset_is_refused_single_and_vector() {
+    let s = short("hover.toml", 0.5);
+    let mut env = Env::new(Arc::clone(&s), EnvOptions::default()).unwrap();
+    let mut obs = vec![0.0; env.observation_len()];
+    let e = env.step(&[0.0; 4], &mut obs).unwrap_err();
+    assert!(matches!(e, quadsim_gym::EnvError::NotReset), "{e}");
+    assert!(e.to_string().contains("reset first"), "{e}");
+    env.reset(Some(1), &mut obs).unwrap();
+    env.step(&[0.0; 4], &mut obs).unwrap();
+
+    for backend in [BackendKind::Rapier, BackendKind::Model] {
+        let options = EnvOptions {
+            backend: Some(backend),
+            ..EnvOptions::default()
+        };
+        let mut v = VecEnv::new(Arc::clone(&s), options, 3).unwrap();
+        let mut obs = vec![0.0; 3 * v.observation_len()];
+        let mut results = vec![StepResult::after_reset(); 3];
+        let e = v.step(&[0.0; 12], &mut obs, &mut results).unwrap_err();
+        assert!(
+            matches!(e, quadsim_gym::EnvError::NotReset),
+            "{backend}: {e}"
+        );
+        v.reset(Some(1), &mut obs).unwrap();
+        v.step(&[0.0; 12], &mut obs, &mut results).unwrap();
+    }
+}
+
+#[test]
+fn a_nan_action_ends_the_episode_non_finite_with_a_finite_reward_single_and_vector() {
+    let s = short("hover.toml", 0.5);
+    let mut env = Env::new(Arc::clone(&s), EnvOptions::default()).unwrap();
+    let mut obs = vec![0.0; env.observation_len()];
+    env.reset(Some(1), &mut obs).unwrap();
+    let mut last = StepResult::after_reset();
+    for _ in 0..10 {
+        last = env.step(&[f64::NAN; 4], &mut obs).unwrap();
+        assert!(last.reward.is_finite(), "{last:?}");
+        if last.terminated {
+            break;
+        }
+    }
+    assert!(last.terminated, "{last:?}");
+    assert_eq!(last.outcome.as_ref().map(|o| o.kind()), Some("non_finite"));
+    assert!(
+        last.reward <= -EnvOptions::default().reward.crash,
+        "{last:?}"
+    );
+
+    for backend in [BackendKind::Rapier, BackendKind::Model] {
+        let options = EnvOptions {
+            backend: Some(backend),
+            ..EnvOptions::default()
+        };
+        let mut v = VecEnv::new(Arc::clone(&s), options, 2).unwrap();
+        let mut obs = vec![0.0; 2 * v.observation_len()];
+        let mut results = vec![StepResult::after_reset(); 2];
+        v.reset(Some(1), &mut obs).unwrap();
+        let mut actions = vec![0.0; 8];
+        actions[..4].fill(f64::NAN);
+        let mut ended = false;
+        for _ in 0..10 {
+            v.step(&actions, &mut obs, &mut results).unwrap();
+            assert!(
+                results.iter().all(|r| r.reward.is_finite()),
+                "{backend}: {results:?}"
+            );
+            if results[0].terminated {
+                ended = true;
+                break;
+            }
+        }
+        assert!(ended, "{backend}: {results:?}");
+        assert!(
+            !results[1].terminated,
+            "{backend}: the other environment flies on"
+        );
+    }
+}
