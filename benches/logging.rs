@@ -9,8 +9,8 @@ use std::hint::black_box;
 use criterion::{Criterion, criterion_group, criterion_main};
 use quadsim::core::NullSink;
 use quadsim::log::Recording;
-use quadsim::mcap::{LogCompression, McapOptions, McapSink, RunInfo};
 use quadsim::world::Scenario;
+use quadsim_mcap::{LogCompression, McapOptions, McapSink, RunInfo};
 
 fn logging(c: &mut Criterion) {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/paper_case1.toml");

@@ -113,7 +113,7 @@ pub fn urdf(bytes: &[u8], repo: &Path) {
     let mut rapier = RapierBackend::new(model, &initial, 1e-3);
     let mut dynamics = ModelBackend::new(model, &initial, 1e-3, true);
     let forces = ExternalForces {
-        rotor_thrusts_n: RotorVec::splat(model.rotors.len(), model.hover_thrust_per_rotor_n()),
+        rotor_thrusts_n: RotorVec::splat(model.rotors().len(), model.hover_thrust_per_rotor_n()),
         disturbance: Wrench::zero(),
         wind_world: nalgebra::Vector3::zeros(),
     };

@@ -18,16 +18,24 @@ pub enum Error {
     /// A log sink failed ([`crate::core::LogError`]).
     #[error(transparent)]
     Log(Box<quadsim_core::LogError>),
-    /// An MCAP log could not be read ([`crate::mcap::ReadError`]).
+    /// An MCAP log could not be read (`quadsim::mcap::ReadError`; feature `mcap`).
+    #[cfg(feature = "mcap")]
     #[error(transparent)]
     Read(Box<quadsim_mcap::ReadError>),
-    /// A figure could not be drawn ([`crate::plot::PlotError`]).
+    /// A figure could not be drawn (`quadsim::plot::PlotError`; feature `plot`).
+    #[cfg(feature = "plot")]
     #[error(transparent)]
     Plot(Box<quadsim_plot::PlotError>),
+    /// An experiment could not be done (`quadsim::experiments::ExperimentError`; feature
+    /// `experiments`).
+    #[cfg(feature = "experiments")]
+    #[error(transparent)]
+    Experiment(Box<quadsim_experiments::ExperimentError>),
 }
 
 macro_rules! from_boxed {
-    ($($variant:ident($error:ty)),* $(,)?) => {$(
+    ($($(#[$cfg:meta])? $variant:ident($error:ty)),* $(,)?) => {$(
+        $(#[$cfg])?
         impl From<$error> for Error {
             fn from(error: $error) -> Self {
                 Self::$variant(Box::new(error))
@@ -41,8 +49,12 @@ from_boxed!(
     Model(quadsim_model::ModelError),
     Sim(quadsim_sim::SimError),
     Log(quadsim_core::LogError),
+    #[cfg(feature = "mcap")]
     Read(quadsim_mcap::ReadError),
+    #[cfg(feature = "plot")]
     Plot(quadsim_plot::PlotError),
+    #[cfg(feature = "experiments")]
+    Experiment(quadsim_experiments::ExperimentError),
 );
 
 #[cfg(test)]

@@ -3,18 +3,24 @@
 //! Quadrotor simulation on the rapier physics engine, with flight controllers that plug into the
 //! physics step. This facade re-exports the workspace's crates:
 //!
-//! | module | crate | what |
-//! |---|---|---|
-//! | [`core`] | `quadsim-core` | state, commands, traits (no physics engine) |
-//! | [`model`] | `quadsim-model` | URDF vehicles, mixer, drag |
-//! | [`control`] | `quadsim-control` | controllers and observers |
-//! | [`trajectory`] | `quadsim-trajectory` | references |
-//! | [`sim`] | `quadsim-sim` | rapier and model backends, the simulation loop and its builder |
-//! | [`mcap`] | `quadsim-mcap` | MCAP logs for Foxglove: sink, reader, CSV export |
-//! | [`plot`] | `quadsim-plot` | the paper's figures as SVG and PNG |
-//! | [`world`] | `quadsim-world` | world files |
-//! | [`log`] | `quadsim-log` | sinks: in-memory recording |
-//! | [`metrics`] | `quadsim-metrics` | the paper's Table 3 metrics |
+//! | module | crate | what | feature |
+//! |---|---|---|---|
+//! | [`core`] | `quadsim-core` | state, commands, traits (no physics engine) | always |
+//! | [`model`] | `quadsim-model` | URDF vehicles, mixer, drag | always |
+//! | [`control`] | `quadsim-control` | controllers and observers | always |
+//! | [`trajectory`] | `quadsim-trajectory` | references | always |
+//! | [`sensors`] | `quadsim-sensors` | IMU, position, barometer, magnetometer | always |
+//! | [`estimation`] | `quadsim-estimation` | the `Estimator` trait and the EKF | always |
+//! | [`sim`] | `quadsim-sim` | rapier and model backends, the simulation loop and its builder | always |
+//! | [`world`] | `quadsim-world` | world files | always |
+//! | [`log`] | `quadsim-log` | sinks: in-memory recording | always |
+//! | [`metrics`] | `quadsim-metrics` | the paper's Table 3 metrics | always |
+//! | `mcap` | `quadsim-mcap` | MCAP logs for Foxglove: sink, reader, CSV export | `mcap` (`live`: the WebSocket server) |
+//! | `plot` | `quadsim-plot` | the paper's figures as SVG and PNG | `plot` |
+//! | `experiments` | `quadsim-experiments` | run reports, sweeps, comparisons, robustness | `experiments` |
+//!
+//! The default features are the library for physics tests; the command-line tool is the package
+//! `quadsim-cli`.
 //!
 //! [`prelude`] has what a physics test needs, and [`Error`] is the one error type such a test
 //! can `?` through.
@@ -44,10 +50,14 @@
 pub use quadsim_control as control;
 pub use quadsim_core as core;
 pub use quadsim_estimation as estimation;
+#[cfg(feature = "experiments")]
+pub use quadsim_experiments as experiments;
 pub use quadsim_log as log;
+#[cfg(feature = "mcap")]
 pub use quadsim_mcap as mcap;
 pub use quadsim_metrics as metrics;
 pub use quadsim_model as model;
+#[cfg(feature = "plot")]
 pub use quadsim_plot as plot;
 pub use quadsim_sensors as sensors;
 pub use quadsim_sim as sim;
@@ -83,3 +93,8 @@ pub mod prelude {
 #[cfg(doctest)]
 #[doc = include_str!("../README.md")]
 struct ReadmeDoctests;
+
+/// The Rust guide's examples (`docs/rust.md`), compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../docs/rust.md")]
+struct RustGuideDoctests;

@@ -18,6 +18,7 @@ use std::path::Path;
 use quadsim::log::Recording;
 use quadsim::sim::BackendKind;
 use quadsim::world::Scenario;
+use quadsim_experiments::{NoHooks, Preflight, RunOptions};
 use serde_json::Value;
 
 /// Fields that measure the machine, not the flight.
@@ -39,7 +40,9 @@ fn digest(rec: &Recording) -> String {
             rec.attitude[i],
             rec.rates_body[i],
         );
-        for x in [p.x, p.y, p.z, v.x, v.y, v.z, q.i, q.j, q.k, q.w, w.x, w.y, w.z] {
+        for x in [
+            p.x, p.y, p.z, v.x, v.y, v.z, q.i, q.j, q.k, q.w, w.x, w.y, w.z,
+        ] {
             feed(x);
         }
         feed(rec.thrust_n[i]);
@@ -55,8 +58,12 @@ fn digest(rec: &Recording) -> String {
 
 /// What `quadsim run --json --no-log` prints for `scenario`, and the main run's recording.
 fn run_report_json(scenario: &Scenario) -> (String, Recording) {
-    quadsim_cli::api::run_report_json(scenario, None, None)
-        .unwrap_or_else(|f| panic!("{}: {}", scenario.path().display(), f.error))
+    let path = scenario.path().display();
+    let preflight = Preflight::check(scenario).unwrap_or_else(|e| panic!("{path}: {e}"));
+    let flown = quadsim_experiments::run(scenario, &preflight, RunOptions::default(), &NoHooks)
+        .unwrap_or_else(|e| panic!("{path}: {e}"));
+    let json = serde_json::to_string(&flown.report).expect("JSON");
+    (json, flown.main.recording)
 }
 
 /// The run report of `world` on `backend` without its wall-clock fields, and the digest of its
@@ -101,8 +108,12 @@ fn every_world_on_both_backends_flies_as_recorded() {
                 std::fs::write(&path, &got).unwrap();
                 continue;
             }
-            let want = std::fs::read_to_string(&path)
-                .unwrap_or_else(|e| panic!("{}: {e} (record it: QUADSIM_BLESS_SUMMARIES=1)", path.display()));
+            let want = std::fs::read_to_string(&path).unwrap_or_else(|e| {
+                panic!(
+                    "{}: {e} (record it: QUADSIM_BLESS_SUMMARIES=1)",
+                    path.display()
+                )
+            });
             if got != want {
                 let first = got
                     .lines()

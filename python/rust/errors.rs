@@ -66,6 +66,7 @@ pub(crate) fn world_error(py: Python<'_>, e: &quadsim_world::WorldError) -> PyEr
             None,
             error.to_string(),
         ),
+        other => (String::new(), None, None, None, other.to_string()),
     };
     raised(class(py, "WorldError").and_then(|c| c.call1((message, file, line, key, value, reason))))
 }
@@ -75,12 +76,22 @@ pub(crate) fn quadsim_error(py: Python<'_>, message: String) -> PyErr {
     raised(class(py, "QuadsimError").and_then(|c| c.call1((message,))))
 }
 
-/// A failure of the command-line pipeline: a world's refusal if that is what it is.
-pub(crate) fn failure(py: Python<'_>, f: quadsim_cli::Failure) -> PyErr {
-    if let Some(w) = f.error.downcast_ref::<quadsim_world::WorldError>() {
+/// An experiment's failure: a world's refusal if that is what it is.
+pub(crate) fn experiment_error(py: Python<'_>, e: quadsim_experiments::ExperimentError) -> PyErr {
+    if let Some(w) = e.world_error() {
         return world_error(py, w);
     }
-    quadsim_error(py, format!("{:#}", f.error))
+    let mut message = e.to_string();
+    let mut source = std::error::Error::source(&e);
+    while let Some(cause) = source {
+        let text = cause.to_string();
+        if !message.ends_with(&text) {
+            message.push_str(": ");
+            message.push_str(&text);
+        }
+        source = cause.source();
+    }
+    quadsim_error(py, message)
 }
 
 /// An environment's error.

@@ -5,6 +5,8 @@ use std::sync::{Arc, Mutex};
 
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use quadsim_experiments::sweep::{Shard, SweepPlan};
+use quadsim_experiments::{ExperimentError, NoHooks, Preflight, RunOptions};
 use quadsim_sim::BackendKind;
 use quadsim_world::Scenario;
 
@@ -133,22 +135,16 @@ impl PyScenario {
             })?;
         }
         let (json_text, rec) = match controller {
-            None => {
-                py.detach(|| quadsim_cli::api::run_report_json(&scenario, log_dir.as_deref(), None))
-            }
+            None => py.detach(|| report_json(&scenario, log_dir.as_deref(), None)),
             Some(object) => {
                 let error: ErrorSlot = Arc::new(Mutex::new(None));
                 let c = PyController::new(py, object, Arc::clone(&error))?;
-                let result = quadsim_cli::api::run_report_json(
-                    &scenario,
-                    log_dir.as_deref(),
-                    Some(Box::new(c)),
-                );
+                let result = report_json(&scenario, log_dir.as_deref(), Some(Box::new(c)));
                 raise_kept(&error)?;
                 result
             }
         }
-        .map_err(|f| errors::failure(py, f))?;
+        .map_err(|e| errors::experiment_error(py, e))?;
         Ok((json(py, &json_text)?, recording_dict(py, &rec)?))
     }
 
@@ -170,9 +166,33 @@ impl PyScenario {
     }
 }
 
-/// The CSV text `quadsim sweep` writes for shard `(k, n)` of a sweep.
+/// What `quadsim run --json` prints for `scenario` (no figures; the logs in `log_dir` when
+/// given; the world's warnings on stderr), and the main run's recording.
+fn report_json(
+    scenario: &quadsim_world::Scenario,
+    log_dir: Option<&std::path::Path>,
+    controller: Option<Box<dyn quadsim_core::Controller>>,
+) -> Result<(String, quadsim_log::Recording), ExperimentError> {
+    let preflight = Preflight::check(scenario)?;
+    for w in &preflight.warnings {
+        eprintln!("{w}");
+    }
+    let options = RunOptions {
+        log_dir,
+        controller,
+        ..RunOptions::default()
+    };
+    let flown = quadsim_experiments::run(scenario, &preflight, options, &NoHooks)?;
+    let json = serde_json::to_string(&flown.report)
+        .map_err(|e| ExperimentError::write("encoding the summary", e))?;
+    Ok((json, flown.main.recording))
+}
+
+/// The CSV text `quadsim sweep` writes for shard `(k, n)` of a sweep, without the samples in
+/// `skip` (those a partial CSV already holds).
 #[pyfunction]
-#[pyo3(signature = (world, samples, seed, vary, shard=(1, 1), threads=None))]
+#[pyo3(signature = (world, samples, seed, vary, shard=(1, 1), threads=None, skip=Vec::new()))]
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn sweep_csv(
     py: Python<'_>,
     world: PathBuf,
@@ -181,7 +201,14 @@ pub(crate) fn sweep_csv(
     vary: Vec<String>,
     shard: (u64, u64),
     threads: Option<usize>,
+    skip: Vec<u64>,
 ) -> PyResult<String> {
-    py.detach(|| quadsim_cli::api::sweep_csv(&world, samples, seed, &vary, shard, threads))
-        .map_err(|f| errors::failure(py, f))
+    py.detach(|| {
+        let mut plan = SweepPlan::new(world, samples, &vary)?;
+        plan.seed = seed;
+        plan.shard = Shard::new(shard.0, shard.1)?;
+        plan.threads = threads;
+        quadsim_experiments::sweep::sweep_csv(&plan, &skip)
+    })
+    .map_err(|e| errors::experiment_error(py, e))
 }

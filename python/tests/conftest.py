@@ -25,7 +25,7 @@ def quadsim_cli() -> str:
             return str(candidate)
     found = shutil.which("quadsim")
     if found is None:
-        pytest.fail("the quadsim binary: build it (cargo build --bin quadsim) or set QUADSIM_BIN")
+        pytest.fail("the quadsim binary: build it (cargo build -p quadsim-cli) or set QUADSIM_BIN")
     return found
 
 

@@ -35,7 +35,18 @@ def test_ray_rows_equal_the_clis(short_world, tmp_path):
             path, samples=6, seed=42, vary=["initial.position.x=-2.5..-1.5", "mass_scale=0.9..1.1"],
             shards=2,
         )
+        # A sweep killed half-way: three rows and the start of a fourth, out of order.
+        full = csv_path.read_text()
+        lines = full.splitlines(keepends=True)
+        partial = tmp_path / "partial.csv"
+        partial.write_text(lines[0] + lines[3] + lines[1] + lines[5] + lines[2][:20])
+        resumed = quadsim.ray.sweep_csv(
+            path, samples=6, seed=42,
+            vary={"initial.position.x": (-2.5, -1.5), "mass_scale": (0.9, 1.1)},
+            shards=2, csv_path=partial,
+        )
     finally:
         ray_module.shutdown()
-    assert text == csv_path.read_text()
+    assert text == full
+    assert resumed == full and partial.read_text() == full
     assert len(rows) == 6 and [r["sample"] for r in rows] == [str(i) for i in range(6)]

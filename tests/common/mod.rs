@@ -4,12 +4,18 @@
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use quadsim::core::{LogError, LogSink, StepRecord, VehicleState};
-use quadsim::model::{VehicleModel, load_urdf};
+use quadsim_core::{LogError, LogSink, StepRecord, VehicleState};
+use quadsim_model::{VehicleModel, load_urdf};
 
-/// The repository root.
+/// The repository root: the folder with `worlds/` at or above the package of the test (the
+/// root package's tests, and the command-line tool's in `crates/quadsim-cli`).
 pub fn repo() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+    let package = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    package
+        .ancestors()
+        .find(|dir| dir.join("worlds").is_dir() && dir.join("crates").is_dir())
+        .unwrap_or(&package)
+        .to_path_buf()
 }
 
 /// A model from `models/`.
@@ -85,9 +91,9 @@ impl CrashContact {
 
 /// [`CrashContact`] of `worlds/crash.toml`.
 pub fn crash_contact() -> CrashContact {
-    use quadsim::model::CollisionGeometry;
-    use quadsim::sim::ObstacleShape;
-    let s = quadsim::world::Scenario::load(repo().join("worlds/crash.toml")).unwrap();
+    use quadsim_model::CollisionGeometry;
+    use quadsim_sim::ObstacleShape;
+    let s = quadsim_world::Scenario::load(repo().join("worlds/crash.toml")).unwrap();
     let wall = s.obstacles().iter().find(|o| o.name == "wall").unwrap();
     let ObstacleShape::Box { half_extents } = wall.shape else {
         panic!("the wall is a box")

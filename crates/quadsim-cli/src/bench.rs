@@ -217,6 +217,35 @@ const TRUTH: &str = "closed loop on the true state (sensors and EKF off)";
 const RECORDING: &str = "closed loop, in-memory recording";
 const MCAP: &str = "closed loop, MCAP (control rate, zstd)";
 
+/// The closed loop of `s` logged to a temporary MCAP file, and the log's size per step.
+fn time_mcap(s: &Scenario, steps: u64) -> Result<(Timed, LogSize), Failure> {
+    let file = std::env::temp_dir().join(format!(
+        "quadsim-bench-{}-{}.mcap",
+        std::process::id(),
+        s.name()
+    ));
+    let info = RunInfo {
+        world_name: s.name().to_string(),
+        physics_rate_hz: s.config().physics_rate_hz,
+        control_rate_hz: s.config().control_rate_hz,
+        duration_s: s.config().duration_s,
+        range_directions_body: quadsim_experiments::range_directions(s),
+        has_estimator: s.config().sensing.is_some(),
+        ..RunInfo::default()
+    };
+    let mut mcap = McapSink::create(&file, &info, McapOptions::default())
+        .with_context(|| format!("creating {}", file.display()))?;
+    let t = time_run(s, steps, &mut mcap)?;
+    let n = t.0.max(1) as f64;
+    let size = LogSize {
+        payload_bytes_per_step: mcap.payload_bytes() as f64 / n,
+        file_bytes_per_step: std::fs::metadata(&file).map_or(f64::NAN, |m| m.len() as f64) / n,
+    };
+    drop(mcap);
+    let _ = std::fs::remove_file(&file);
+    Ok((t, size))
+}
+
 /// Every measurement of one world, once: `(backend, what, timed)`.
 fn measure_world(
     base: &Scenario,
@@ -270,33 +299,10 @@ fn measure_world(
         }
         let mut rec = Recording::with_capacity(steps as usize + 1);
         out.push((backend, RECORDING, time_run(&s, steps, &mut rec)?));
-        let file = std::env::temp_dir().join(format!(
-            "quadsim-bench-{}-{}.mcap",
-            std::process::id(),
-            s.name()
-        ));
-        let info = RunInfo {
-            world_name: s.name().to_string(),
-            physics_rate_hz: s.config().physics_rate_hz,
-            control_rate_hz: s.config().control_rate_hz,
-            duration_s: s.config().duration_s,
-            range_directions_body: crate::log_setup::range_directions(&s),
-            has_estimator: s.config().sensing.is_some(),
-            ..RunInfo::default()
-        };
-        let mut mcap = McapSink::create(&file, &info, McapOptions::default())
-            .with_context(|| format!("creating {}", file.display()))?;
-        let t = time_run(&s, steps, &mut mcap)?;
+        let (t, log_size) = time_mcap(&s, steps)?;
         if backend == BackendKind::Rapier {
-            let n = t.0.max(1) as f64;
-            size = LogSize {
-                payload_bytes_per_step: mcap.payload_bytes() as f64 / n,
-                file_bytes_per_step: std::fs::metadata(&file).map_or(f64::NAN, |m| m.len() as f64)
-                    / n,
-            };
+            size = log_size;
         }
-        drop(mcap);
-        let _ = std::fs::remove_file(&file);
         out.push((backend, MCAP, t));
     }
     Ok((out, size))

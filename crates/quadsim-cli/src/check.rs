@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::{Context, anyhow};
 use clap::Args;
-use quadsim_sim::ClearanceReport;
+use quadsim_experiments::{tube_description, verdict};
 use quadsim_world::Scenario;
 
 use crate::Failure;
@@ -23,34 +23,6 @@ pub struct CheckArgs {
     /// Print the report as JSON instead of text.
     #[arg(long)]
     json: bool,
-}
-
-/// What the tube is made of, in words.
-pub(crate) fn tube_description(scenario: &Scenario, report: &ClearanceReport) -> String {
-    let kind = if scenario.funnels().is_some() {
-        "reference ± funnel B_i(t) per axis"
-    } else {
-        "the reference itself (the controller guarantees no error bound)"
-    };
-    format!(
-        "{kind}, grown by the vehicle's bounding radius {:.3} m, sampled every {} s over {} s",
-        report.bounding_radius_m, report.step_s, report.duration_s
-    )
-}
-
-/// One line about the certificate.
-pub(crate) fn verdict(report: &ClearanceReport) -> String {
-    match (&report.first_contact, report.tightest()) {
-        (Some(c), _) => format!(
-            "NOT certified: the tube touches obstacle `{}` at t = {:.2} s (tube centre ({:.2}, {:.2}, {:.2}) m)",
-            c.obstacle, c.time_s, c.centre_world[0], c.centre_world[1], c.centre_world[2]
-        ),
-        (None, Some(t)) => format!(
-            "certified: the tube clears every obstacle; tightest `{}` by {:.3} m at t = {:.2} s",
-            t.obstacle, t.min_clearance_m, t.time_s
-        ),
-        (None, None) => "certified: the world has no obstacles".into(),
-    }
 }
 
 pub(crate) fn check(args: &CheckArgs) -> Result<(), Failure> {

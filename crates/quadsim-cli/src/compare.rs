@@ -5,12 +5,10 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use clap::Args;
-use quadsim_control::{FunnelParams, GeometricGains, SmcParams};
-use quadsim_log::Recording;
+use quadsim_experiments::compare::{ComparedFlight, Comparison};
 use quadsim_metrics::table3;
 use quadsim_sim::BackendKind;
-use quadsim_world::{ControllerConfig, Scenario};
-use serde::Serialize;
+use quadsim_world::Scenario;
 
 use crate::Failure;
 use crate::text_table::TextTable;
@@ -39,94 +37,24 @@ pub struct CompareArgs {
     plots: Option<PathBuf>,
 }
 
-#[derive(Serialize)]
-struct Entry {
-    controller: String,
-    outcome: String,
-    convergence_time_s: [f64; 3],
-    tracking_std_m: [f64; 3],
-    tracking_std_no_transient_m: [f64; 3],
-    q_phi: f64,
-    q_theta: f64,
-    q_psi: f64,
-    q_thrust: f64,
-    funnel_violations: u64,
-    wall_time_s: f64,
-}
-
-#[derive(Serialize)]
-struct Output<'a> {
-    world: &'a str,
-    backend: BackendKind,
-    paper_world: bool,
-    controllers: Vec<Entry>,
-}
-
-fn config_for(name: &str, scenario: &Scenario) -> Result<ControllerConfig, Failure> {
-    let own = scenario.controller_config();
-    Ok(match (name, own) {
-        ("funnel", ControllerConfig::Funnel(_))
-        | ("smc", ControllerConfig::Smc(_))
-        | ("geometric", ControllerConfig::Geometric(_)) => own.clone(),
-        ("funnel", _) => ControllerConfig::Funnel(FunnelParams::default()),
-        ("smc", _) => ControllerConfig::Smc(SmcParams::default()),
-        ("geometric", _) => ControllerConfig::Geometric(GeometricGains::default()),
-        (other, _) => {
-            return Err(Failure::bad_input(anyhow::anyhow!(
-                "--controllers: unknown controller `{other}`; allowed: funnel, smc, geometric"
-            )));
-        }
-    })
-}
-
 pub(crate) fn compare(args: &CompareArgs) -> Result<(), Failure> {
     let mut scenario = Scenario::load(&args.world).map_err(Failure::bad_input)?;
     if let Some(b) = args.backend {
         scenario.set_backend(b);
     }
-    let mut entries = Vec::new();
-    let mut series = Vec::new();
-    for name in &args.controllers {
-        let s = scenario
-            .with_controller(config_for(name, &scenario)?)
-            .map_err(Failure::bad_input)?;
-        let mut rec = Recording::with_capacity(s.config().total_steps() as usize + 1);
-        let summary = s
-            .simulation()
-            .map_err(Failure::bad_input)?
-            .run(&mut rec)
-            .with_context(|| format!("flying {} with {name}", s.path().display()))?;
-        let m = crate::run::paper_metrics(&s, &rec);
-        if args.plots.is_some() {
-            series.push(quadsim_plot::FlightSeries::from_recording(name, &rec, &[]));
-        }
-        entries.push(Entry {
-            controller: name.clone(),
-            outcome: summary.outcome.to_string(),
-            convergence_time_s: m.convergence_time_s,
-            tracking_std_m: m.tracking_std_m,
-            tracking_std_no_transient_m: m.tracking_std_no_transient_m,
-            q_phi: m.control_effort.q_phi,
-            q_theta: m.control_effort.q_theta,
-            q_psi: m.control_effort.q_psi,
-            q_thrust: m.control_effort.q_thrust,
-            funnel_violations: m.funnel_violations.count,
-            wall_time_s: summary.wall_time_s,
-        });
-    }
+    let out = quadsim_experiments::compare::compare(&scenario, &args.controllers)?;
     if let Some(dir) = &args.plots {
+        let series: Vec<_> = out
+            .controllers
+            .iter()
+            .map(|e| quadsim_plot::FlightSeries::from_recording(&e.controller, &e.recording, &[]))
+            .collect();
         let files = quadsim_plot::write_comparison_figures(dir, &series)
             .with_context(|| format!("drawing the figures into {}", dir.display()))?;
         for f in files {
             eprintln!("wrote {}", f.display());
         }
     }
-    let out = Output {
-        world: scenario.name(),
-        backend: scenario.config().backend,
-        paper_world: scenario.is_paper_world(),
-        controllers: entries,
-    };
     if args.json {
         println!(
             "{}",
@@ -138,7 +66,7 @@ pub(crate) fn compare(args: &CompareArgs) -> Result<(), Failure> {
     Ok(())
 }
 
-fn print_table(out: &Output<'_>, markdown: bool) {
+fn print_table(out: &Comparison, markdown: bool) {
     println!(
         "world {}   backend {}   (definitions: `quadsim run --help` and the README)",
         out.world, out.backend
@@ -157,7 +85,7 @@ fn print_table(out: &Output<'_>, markdown: bool) {
 
 /// One row per metric and axis, one column per controller, and the paper's two columns on a
 /// paper world.
-fn metrics_table(out: &Output<'_>) -> TextTable {
+fn metrics_table(out: &Comparison) -> TextTable {
     let mut header = vec!["metric".to_string(), "axis".to_string()];
     header.extend(out.controllers.iter().map(|e| e.controller.clone()));
     if out.paper_world {
@@ -167,7 +95,7 @@ fn metrics_table(out: &Output<'_>) -> TextTable {
     let mut rows: Vec<Vec<String>> = Vec::new();
     let mut add = |metric: &str,
                    axis: &str,
-                   value: &dyn Fn(&Entry) -> f64,
+                   value: &dyn Fn(&ComparedFlight) -> f64,
                    paper: Option<(f64, f64)>,
                    digits: usize| {
         let mut row = vec![metric.to_string(), axis.to_string()];
@@ -224,7 +152,7 @@ fn metrics_table(out: &Output<'_>) -> TextTable {
     add("∫|u| dt", "Q_theta", &|e| e.q_theta, Some(q(1)), 2);
     add("∫|u| dt", "Q_psi", &|e| e.q_psi, Some(q(2)), 2);
     add("∫|u_T − mg| dt", "Q_T", &|e| e.q_thrust, None, 2);
-    let violations = |e: &Entry| e.funnel_violations as f64;
+    let violations = |e: &ComparedFlight| e.funnel_violations as f64;
     add("funnel violations (steps)", "", &violations, None, 0);
     TextTable {
         header,

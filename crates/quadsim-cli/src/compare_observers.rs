@@ -5,14 +5,8 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use clap::Args;
-use quadsim_control::{
-    ObserverLevel, RbfnnObserver, RbfnnParams, SlidingModeObserver, SmoGains, UnknownInputObserver,
-};
-use quadsim_core::Observer;
-use quadsim_metrics::{ObserverScore, ObserverTrial};
 use quadsim_sim::BackendKind;
-use quadsim_world::{ControllerConfig, Scenario};
-use serde::Serialize;
+use quadsim_world::Scenario;
 
 use crate::Failure;
 
@@ -32,53 +26,12 @@ pub struct CompareObserversArgs {
     warm_up: f64,
 }
 
-#[derive(Serialize)]
-struct Output<'a> {
-    world: &'a str,
-    backend: BackendKind,
-    controller: String,
-    outcome: String,
-    warm_up_s: f64,
-    observers: Vec<ObserverScore>,
-}
-
 pub(crate) fn compare_observers(args: &CompareObserversArgs) -> Result<(), Failure> {
     let mut scenario = Scenario::load(&args.world).map_err(Failure::bad_input)?;
     if let Some(b) = args.backend {
         scenario.set_backend(b);
     }
-    let tau = match scenario.controller_config() {
-        ControllerConfig::Funnel(p) => p.tau_position_s,
-        ControllerConfig::Geometric(_) | ControllerConfig::Smc(_) => 0.02,
-    };
-    let observers: Vec<Box<dyn Observer>> = vec![
-        Box::new(UnknownInputObserver::new(ObserverLevel::Position, tau)),
-        Box::new(SlidingModeObserver::new(SmoGains::default())),
-        Box::new(RbfnnObserver::new(RbfnnParams::default())),
-    ];
-    let every = scenario
-        .config()
-        .control_divider()
-        .map_err(Failure::bad_input)?;
-    let mut trial = ObserverTrial::new(
-        observers,
-        scenario.model().params(),
-        every,
-        1.0 / scenario.config().control_rate_hz,
-        args.warm_up,
-    );
-    let mut sim = scenario.simulation().map_err(Failure::bad_input)?;
-    let summary = sim
-        .run(&mut trial)
-        .with_context(|| format!("running {}", scenario.path().display()))?;
-    let out = Output {
-        world: scenario.name(),
-        backend: scenario.config().backend,
-        controller: scenario.controller().name().to_string(),
-        outcome: summary.outcome.to_string(),
-        warm_up_s: args.warm_up,
-        observers: trial.scores(),
-    };
+    let out = quadsim_experiments::compare_observers::compare_observers(&scenario, args.warm_up)?;
     if args.json {
         println!(
             "{}",

@@ -1,6 +1,7 @@
 //! # quadsim-cli
 //!
-//! The `quadsim` command-line tool (the binary is the root package's `quadsim`).
+//! The `quadsim` command-line tool (the binary `quadsim` of this package); the experiments
+//! behind its commands are the library `quadsim-experiments`.
 //!
 //! Exit codes: `run`: 0 when a run was flown to an outcome (whatever the outcome); `check`: 0 when
 //! the world is certified collision-free, 1 when it is not; both: 2 for bad input (a world or
@@ -9,15 +10,14 @@
 #![warn(missing_docs)]
 
 mod allocations;
-pub mod api;
 mod bench;
 mod check;
 mod compare;
 mod compare_observers;
 mod export;
+mod hooks;
 mod inspect;
 mod interrupt;
-mod log_setup;
 mod output;
 mod plot;
 mod progress;
@@ -88,6 +88,15 @@ impl Failure {
     pub(crate) fn bad_input(error: impl Into<anyhow::Error>) -> Self {
         Self {
             code: 2,
+            error: error.into(),
+        }
+    }
+}
+
+impl From<quadsim_experiments::ExperimentError> for Failure {
+    fn from(error: quadsim_experiments::ExperimentError) -> Self {
+        Self {
+            code: if error.is_bad_input() { 2 } else { 1 },
             error: error.into(),
         }
     }

@@ -1,5 +1,6 @@
 //! The Table-3-style comparison printed by `quadsim run`.
 
+use quadsim_experiments::PaperColumn;
 use quadsim_metrics::{PaperMetrics, table3};
 
 const AXES: [&str; 3] = ["e_x", "e_y", "e_z"];
@@ -11,16 +12,6 @@ fn rows(label: &str, values: &[f64; 3], published: Option<[f64; 3]>) {
         let label = if i == 0 { label } else { "" };
         println!("{label:<38} {axis:>8} {value:>10.4} {paper}");
     }
-}
-
-/// Which column of the paper's Table 3 a run compares with.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
-#[serde(rename_all = "snake_case")]
-pub(crate) enum PaperColumn {
-    /// The proposed method (the funnel controller).
-    Proposed,
-    /// The continuous sliding-mode controller of ref. \[43\].
-    Csmc,
 }
 
 /// Prints the metrics; with `paper`, that column of the paper's Table 3 beside them.

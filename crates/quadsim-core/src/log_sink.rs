@@ -35,6 +35,7 @@ pub struct StepRecord<'a> {
 
 /// Why a sink failed.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum LogError {
     /// Writing a file failed.
     #[error("{path}: {source}")]

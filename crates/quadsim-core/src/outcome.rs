@@ -5,6 +5,7 @@ use serde::Serialize;
 /// How a run ended. A controller that diverges is an outcome, not an error.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "type", rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum Outcome {
     /// The whole duration was flown.
     Completed,

@@ -70,6 +70,34 @@ fn zero_imu() -> ImuReading {
     }
 }
 
+/// The process noise per second and the prior covariance's diagonal, from the sensors' noise
+/// and the filter's initial uncertainty.
+fn noise_and_prior(
+    params: &EkfParams,
+    sensors: &SensorSuiteParams,
+) -> (SVector<f64, N>, SVector<f64, N>) {
+    let (g, a) = (&sensors.imu.gyroscope, &sensors.imu.accelerometer);
+    let mut q = SVector::<f64, N>::zeros();
+    let mut p0 = SVector::<f64, N>::zeros();
+    let accel_q = a.noise_density.powi(2) + params.extra_accel_noise.powi(2);
+    for i in 0..3 {
+        q[V + i] = accel_q;
+        q[TH + i] = g.noise_density.powi(2);
+        q[BG + i] = g.bias_random_walk.powi(2);
+        q[BA + i] = a.bias_random_walk.powi(2);
+        p0[P + i] = params.initial_sigma_position_m.powi(2);
+        p0[V + i] = params.initial_sigma_velocity_m_s.powi(2);
+        p0[TH + i] = params.initial_sigma_attitude_rad.powi(2);
+        p0[BG + i] = g.turn_on_bias_sigma.powi(2);
+        p0[BA + i] = a.turn_on_bias_sigma.powi(2);
+    }
+    if let Some(b) = &sensors.barometer {
+        q[BB] = b.bias_random_walk_m.powi(2);
+        p0[BB] = b.turn_on_bias_sigma_m.powi(2);
+    }
+    (q, p0)
+}
+
 impl Ekf {
     /// A filter for the sensors of `sensors` on a simulation stepped every `dt_s`.
     pub fn new(
@@ -95,25 +123,7 @@ impl Ekf {
             .round()
             .max(1.0) as u32;
 
-        let (g, a) = (&sensors.imu.gyroscope, &sensors.imu.accelerometer);
-        let mut q = SVector::<f64, N>::zeros();
-        let mut p0 = SVector::<f64, N>::zeros();
-        let accel_q = a.noise_density.powi(2) + params.extra_accel_noise.powi(2);
-        for i in 0..3 {
-            q[V + i] = accel_q;
-            q[TH + i] = g.noise_density.powi(2);
-            q[BG + i] = g.bias_random_walk.powi(2);
-            q[BA + i] = a.bias_random_walk.powi(2);
-            p0[P + i] = params.initial_sigma_position_m.powi(2);
-            p0[V + i] = params.initial_sigma_velocity_m_s.powi(2);
-            p0[TH + i] = params.initial_sigma_attitude_rad.powi(2);
-            p0[BG + i] = g.turn_on_bias_sigma.powi(2);
-            p0[BA + i] = a.turn_on_bias_sigma.powi(2);
-        }
-        if let Some(b) = &sensors.barometer {
-            q[BB] = b.bias_random_walk_m.powi(2);
-            p0[BB] = b.turn_on_bias_sigma_m.powi(2);
-        }
+        let (q, p0) = noise_and_prior(params, sensors);
         let rates_alpha = if params.rates_cutoff_hz > 0.0 {
             let tau = 1.0 / (2.0 * std::f64::consts::PI * params.rates_cutoff_hz);
             imu_dt_s / (tau + imu_dt_s)

@@ -2,6 +2,7 @@
 
 /// A parameter of an estimator, or of the sensors it is built for, out of its range.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum EstimatorError {
     /// An estimator parameter: which, its value, what is allowed.
     #[error("estimator.{field} = {value}: allowed: {allowed}")]

@@ -7,6 +7,7 @@ use serde::de::DeserializeOwned;
 
 /// Why a log could not be read or exported.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum ReadError {
     /// The file could not be read or written.
     #[error("{path}: {source}")]

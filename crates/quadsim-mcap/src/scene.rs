@@ -190,6 +190,34 @@ pub(crate) fn set_reference_pose(
     });
 }
 
+/// A triangle mesh as a triangle list (three points a triangle), at `pose`.
+fn triangle_list(
+    vertices: &[[f64; 3]],
+    triangles: &[[u32; 3]],
+    pose: Option<foxglove::messages::Pose>,
+    color: Option<foxglove::messages::Color>,
+) -> TriangleListPrimitive {
+    let points = triangles
+        .iter()
+        .flat_map(|t| {
+            t.iter().map(|&i| {
+                let v = vertices[i as usize];
+                Point3 {
+                    x: v[0],
+                    y: v[1],
+                    z: v[2],
+                }
+            })
+        })
+        .collect();
+    TriangleListPrimitive {
+        pose,
+        points,
+        color,
+        ..TriangleListPrimitive::default()
+    }
+}
+
 /// One obstacle as a scene entity named after it, in the `world` frame.
 pub(crate) fn obstacle_entity(o: &Obstacle) -> SceneEntity {
     let mut e = entity(WORLD_FRAME, &o.name);
@@ -250,27 +278,7 @@ pub(crate) fn obstacle_entity(o: &Obstacle) -> SceneEntity {
         ObstacleShape::TriMesh {
             vertices,
             triangles,
-        } => {
-            let points = triangles
-                .iter()
-                .flat_map(|t| {
-                    t.iter().map(|&i| {
-                        let v = vertices[i as usize];
-                        Point3 {
-                            x: v[0],
-                            y: v[1],
-                            z: v[2],
-                        }
-                    })
-                })
-                .collect();
-            e.triangles = vec![TriangleListPrimitive {
-                pose: p,
-                points,
-                color,
-                ..TriangleListPrimitive::default()
-            }];
-        }
+        } => e.triangles = vec![triangle_list(vertices, triangles, p, color)],
     }
     e
 }

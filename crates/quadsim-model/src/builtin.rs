@@ -21,6 +21,6 @@ mod tests {
     fn the_paper_quadrotor_weighs_two_kilograms_and_has_four_rotors() {
         let m = super::paper_quadrotor();
         assert_eq!(m.mass_kg(), 2.0);
-        assert_eq!(m.rotors.len(), 4);
+        assert_eq!(m.rotors().len(), 4);
     }
 }

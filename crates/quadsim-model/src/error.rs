@@ -3,6 +3,7 @@ use std::path::PathBuf;
 /// Why a vehicle description could not be loaded. Every variant names the file; those about an
 /// element name it and, where it applies, the allowed range.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum ModelError {
     /// The file could not be read.
     #[error("{file}: cannot read the file: {source}")]
@@ -136,5 +137,14 @@ pub enum ModelError {
         element: String,
         /// The wrench direction that cannot be produced, in words.
         weakest: String,
+    },
+    /// A vehicle assembled in code ([`crate::VehicleModel::new`], `with_rotors`, `with_mass`)
+    /// whose rotors cannot make independent thrust, roll, pitch and yaw torques, or are too many.
+    #[error("vehicle `{vehicle}`: {reason}")]
+    Invalid {
+        /// The vehicle's name.
+        vehicle: String,
+        /// What is wrong, and what is allowed.
+        reason: String,
     },
 }

@@ -12,6 +12,8 @@
 pub mod extension;
 pub mod gym;
 mod links;
+
+pub(crate) use links::weakest_direction_words;
 mod xml;
 
 use std::path::{Path, PathBuf};
@@ -105,11 +107,11 @@ pub fn parse_urdf(text: &str, file: &Path) -> Result<LoadedVehicle, ModelError> 
     }
     let name = robot.name.clone();
     match VehicleModel::new(name, body.mass, rotors.clone(), drag, body.collision) {
-        Some(mut model) => {
+        Ok(mut model) => {
             model.ground_effect = ground_effect;
             Ok(LoadedVehicle { model, warnings })
         }
-        None => Err(ModelError::Uncontrollable {
+        Err(_) => Err(ModelError::Uncontrollable {
             file: file.to_path_buf(),
             element: rotor_element.to_string(),
             weakest: links::weakest_direction_words(&rotors, &body.mass.com_body),

@@ -3,7 +3,7 @@ use std::path::PathBuf;
 use nalgebra::{Matrix3, Vector3};
 use quadsim_core::{RotorVec, STANDARD_GRAVITY_M_S2, VehicleParams};
 
-use crate::{CollisionShape, Drag, MassProperties, Mixer, Rotor};
+use crate::{CollisionShape, Drag, MassProperties, Mixer, ModelError, Rotor};
 
 /// The compiled, immutable description of a vehicle (MuJoCo's "model"): share it with `Arc`
 /// between runs; everything that changes during a run lives in the simulator.
@@ -15,10 +15,11 @@ pub struct VehicleModel {
     pub name: String,
     /// The file it was loaded from, if any.
     pub source: Option<PathBuf>,
-    /// Mass, centre of mass and inertia of the whole vehicle (all links welded together).
-    pub mass: MassProperties,
+    /// Mass, centre of mass and inertia of the whole vehicle (all links welded together); private
+    /// with the rotors, so that the mixer derived from both is never stale.
+    mass: MassProperties,
     /// Rotors, in command order.
-    pub rotors: Vec<Rotor>,
+    rotors: Vec<Rotor>,
     /// Aerodynamic damping.
     pub drag: Drag,
     /// Collision shapes in the body frame.
@@ -31,17 +32,21 @@ pub struct VehicleModel {
 }
 
 impl VehicleModel {
-    /// Assembles a model; `None` when the rotors cannot make independent thrust, roll, pitch and
-    /// yaw (see [`Mixer::new`]). Loaders validate the inputs first and report why.
+    /// Assembles a model with limited actuators (each rotor's thrust range and lag).
+    ///
+    /// # Errors
+    /// [`ModelError::Invalid`] when the rotors cannot make independent thrust, roll, pitch and
+    /// yaw (see [`Mixer::new`]) or are more than [`quadsim_core::MAX_ROTORS`]. Loaders validate
+    /// their inputs first and report why in the file's terms.
     pub fn new(
         name: String,
         mass: MassProperties,
         rotors: Vec<Rotor>,
         drag: Drag,
         collision: Vec<CollisionShape>,
-    ) -> Option<Self> {
-        let mixer = Mixer::new(&rotors, &mass.com_body, true)?;
-        Some(Self {
+    ) -> Result<Self, ModelError> {
+        let mixer = mixer_for(&name, &rotors, &mass, true)?;
+        Ok(Self {
             name,
             source: None,
             mass,
@@ -64,6 +69,44 @@ impl VehicleModel {
         }
         m.mixer = Mixer::new(&m.rotors, &m.mass.com_body, false).expect("mixer was valid");
         m
+    }
+
+    /// Mass, centre of mass and inertia of the whole vehicle (all links welded together).
+    pub fn mass(&self) -> &MassProperties {
+        &self.mass
+    }
+
+    /// Rotors, in command order.
+    pub fn rotors(&self) -> &[Rotor] {
+        &self.rotors
+    }
+
+    /// The same vehicle with other mass properties (the mixer derived anew: it depends on the
+    /// centre of mass).
+    ///
+    /// # Errors
+    /// [`ModelError::Invalid`] when the rotors cannot control the vehicle about the new centre of
+    /// mass.
+    pub fn with_mass(&self, mass: MassProperties) -> Result<Self, ModelError> {
+        let mixer = mixer_for(&self.name, &self.rotors, &mass, self.mixer.is_limited())?;
+        Ok(Self {
+            mass,
+            mixer,
+            ..self.clone()
+        })
+    }
+
+    /// The same vehicle with other rotors (the mixer derived anew).
+    ///
+    /// # Errors
+    /// As [`VehicleModel::new`].
+    pub fn with_rotors(&self, rotors: Vec<Rotor>) -> Result<Self, ModelError> {
+        let mixer = mixer_for(&self.name, &rotors, &self.mass, self.mixer.is_limited())?;
+        Ok(Self {
+            rotors,
+            mixer,
+            ..self.clone()
+        })
     }
 
     /// The same vehicle with another drag model.
@@ -147,4 +190,31 @@ impl VehicleModel {
     pub fn rotor_arm_body(&self, i: usize) -> Vector3<f64> {
         self.rotors[i].position_body - self.mass.com_body
     }
+}
+
+/// The mixer of `rotors` about `mass`'s centre of mass, or why there is none.
+fn mixer_for(
+    name: &str,
+    rotors: &[Rotor],
+    mass: &MassProperties,
+    limited: bool,
+) -> Result<Mixer, ModelError> {
+    let invalid = |reason: String| ModelError::Invalid {
+        vehicle: name.to_string(),
+        reason,
+    };
+    if rotors.len() > quadsim_core::MAX_ROTORS {
+        return Err(invalid(format!(
+            "{} rotors; allowed: at most {}",
+            rotors.len(),
+            quadsim_core::MAX_ROTORS
+        )));
+    }
+    Mixer::new(rotors, &mass.com_body, limited).ok_or_else(|| {
+        invalid(format!(
+            "the rotors cannot produce independent thrust, roll, pitch and yaw torques ({} is not \
+             controllable); allowed: a layout whose allocation matrix has rank 4",
+            crate::urdf::weakest_direction_words(rotors, &mass.com_body)
+        ))
+    })
 }

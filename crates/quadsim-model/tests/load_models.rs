@@ -16,10 +16,10 @@ fn paper_quad_has_table1_parameters() {
     assert_eq!(m.mass_kg(), 2.0);
     assert_eq!(m.inertia_body()[(0, 0)], 0.16);
     assert_eq!(m.inertia_body()[(2, 2)], 0.32);
-    assert_eq!(m.rotors.len(), 4);
-    assert_eq!(m.rotors[0].spin, Spin::Ccw);
-    assert_eq!(m.rotors[1].spin, Spin::Cw);
-    assert_eq!(m.rotors[0].max_thrust_n, 12.0);
+    assert_eq!(m.rotors().len(), 4);
+    assert_eq!(m.rotors()[0].spin, Spin::Ccw);
+    assert_eq!(m.rotors()[1].spin, Spin::Cw);
+    assert_eq!(m.rotors()[0].max_thrust_n, 12.0);
     assert_eq!(m.drag.linear_per_s.x, 0.01);
     assert_eq!(m.drag.angular_per_s.z, 0.012);
     assert!((m.max_thrust_n() / (2.0 * 9.81) - 2.446).abs() < 1e-3);
@@ -35,8 +35,8 @@ fn gym_pybullet_drones_models_load_unchanged() {
         let loaded = load_urdf(models_dir().join("gym-pybullet-drones").join(file)).unwrap();
         let m = &loaded.model;
         assert_eq!(m.mass_kg(), mass, "{file}");
-        assert_eq!(m.rotors.len(), 4, "{file}");
-        assert_eq!(m.rotors[0].spin, spin0, "{file}");
+        assert_eq!(m.rotors().len(), 4, "{file}");
+        assert_eq!(m.rotors()[0].spin, spin0, "{file}");
         assert!(m.max_thrust_n() > 2.0 * mass * 9.81, "{file}");
         assert!(m.drag.linear_per_s.x > 0.0, "{file}");
         // The visual mesh cf2.dae is not shipped: a warning, not an error.
@@ -71,7 +71,7 @@ fn rotor_speed_motors_load_in_the_rotors_convention() {
         "the line was replaced"
     );
     let v = quadsim_model::parse_urdf(&text, std::path::Path::new("speed.urdf")).unwrap();
-    for r in &v.model.rotors {
+    for r in v.model.rotors() {
         let m = r.motor.expect("a speed model");
         assert_eq!(m.thrust_constant, 1.2e-5);
         assert_eq!((m.time_constant_up_s, m.time_constant_down_s), (0.03, 0.06));
@@ -81,12 +81,12 @@ fn rotor_speed_motors_load_in_the_rotors_convention() {
     }
     // The paper's own file keeps the thrust-level model.
     let paper = quadsim_model::paper_quadrotor();
-    assert!(paper.rotors.iter().all(|r| r.motor.is_none()));
+    assert!(paper.rotors().iter().all(|r| r.motor.is_none()));
     // Ideal actuators drop the speed model with the lag.
     assert!(
         v.model
             .with_ideal_actuators()
-            .rotors
+            .rotors()
             .iter()
             .all(|r| r.motor.is_none())
     );

@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 /// Why a figure could not be written.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum PlotError {
     /// The folder could not be made.
     #[error("{path}: {source}")]

@@ -17,6 +17,62 @@ pub struct RobustnessCurve {
     pub points: Vec<(f64, f64, bool)>,
 }
 
+/// Curve `n` of the figure: its line, a marker per finite point (filled where it held), a cross
+/// on the "lost" row per lost run.
+fn draw_curve<DB: DrawingBackend>(
+    chart: &mut ChartContext<'_, DB, Cartesian2d<LogCoord<f64>, LogCoord<f64>>>,
+    n: usize,
+    c: &RobustnessCurve,
+    lost_y: f64,
+) -> Result<(), String> {
+    let finite = |v: f64| v.is_finite() && v > 0.0;
+    let color = COLORS[n % COLORS.len()];
+    let points: Vec<(f64, f64)> = c
+        .points
+        .iter()
+        .filter(|p| finite(p.0) && finite(p.1))
+        .map(|p| (p.0, p.1))
+        .collect();
+    chart
+        .draw_series(LineSeries::new(
+            points.iter().copied(),
+            color.stroke_width(2),
+        ))
+        .map_err(|e| e.to_string())?
+        .label(c.name.as_str())
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+    chart
+        .draw_series(
+            c.points
+                .iter()
+                .filter(|p| finite(p.0) && finite(p.1))
+                .map(|p| {
+                    let style = if p.2 {
+                        color.filled()
+                    } else {
+                        color.stroke_width(2)
+                    };
+                    Circle::new((p.0, p.1), 5, style)
+                }),
+        )
+        .map_err(|e| e.to_string())?;
+    chart
+        .draw_series(
+            c.points
+                .iter()
+                .filter(|p| finite(p.0) && p.1.is_infinite())
+                .map(|p| {
+                    Cross::new(
+                        (p.0, lost_y * (1.0 + 0.08 * n as f64)),
+                        6,
+                        color.stroke_width(2),
+                    )
+                }),
+        )
+        .map_err(|e| e.to_string())?;
+    Ok(())
+}
+
 fn draw<DB: DrawingBackend>(
     root: DrawingArea<DB, plotters::coord::Shift>,
     title: &str,
@@ -73,52 +129,7 @@ fn draw<DB: DrawingBackend>(
         .draw()
         .map_err(|e| e.to_string())?;
     for (n, c) in curves.iter().enumerate() {
-        let color = COLORS[n % COLORS.len()];
-        let points: Vec<(f64, f64)> = c
-            .points
-            .iter()
-            .filter(|p| finite(p.0) && finite(p.1))
-            .map(|p| (p.0, p.1))
-            .collect();
-        chart
-            .draw_series(LineSeries::new(
-                points.iter().copied(),
-                color.stroke_width(2),
-            ))
-            .map_err(|e| e.to_string())?
-            .label(c.name.as_str())
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-            });
-        chart
-            .draw_series(
-                c.points
-                    .iter()
-                    .filter(|p| finite(p.0) && finite(p.1))
-                    .map(|p| {
-                        let style = if p.2 {
-                            color.filled()
-                        } else {
-                            color.stroke_width(2)
-                        };
-                        Circle::new((p.0, p.1), 5, style)
-                    }),
-            )
-            .map_err(|e| e.to_string())?;
-        chart
-            .draw_series(
-                c.points
-                    .iter()
-                    .filter(|p| finite(p.0) && p.1.is_infinite())
-                    .map(|p| {
-                        Cross::new(
-                            (p.0, lost_y * (1.0 + 0.08 * n as f64)),
-                            6,
-                            color.stroke_width(2),
-                        )
-                    }),
-            )
-            .map_err(|e| e.to_string())?;
+        draw_curve(&mut chart, n, c, lost_y)?;
     }
     chart
         .configure_series_labels()

@@ -37,10 +37,10 @@ pub struct Actuators {
 impl Actuators {
     /// Rotors of `model` at rest, stepped every `dt_s`.
     pub fn new(model: &VehicleModel, dt_s: f64) -> Self {
-        let n = model.rotors.len();
+        let n = model.rotors().len();
         let mut blend_n = RotorVec::zeros(n);
         let mut speeds = [None; quadsim_core::MAX_ROTORS];
-        for (i, r) in model.rotors.iter().enumerate() {
+        for (i, r) in model.rotors().iter().enumerate() {
             blend_n[i] = blend(dt_s, r.time_constant_s);
             speeds[i] = r.motor.map(|m| SpeedState {
                 model: m,
@@ -147,24 +147,29 @@ impl Actuators {
 
 #[cfg(test)]
 mod tests {
-    use quadsim_model::{MotorSpeed, paper_quadrotor};
+    use quadsim_model::{MotorSpeed, Rotor, paper_quadrotor};
 
     use super::*;
 
     /// The paper's vehicle with rotor-speed motors: `k_f` such that 12 N is 1000 rad/s, spinning
     /// up in 30 ms and down in 60 ms.
     fn speed_motors() -> VehicleModel {
-        let mut model = paper_quadrotor();
+        let model = paper_quadrotor();
         let motor = MotorSpeed {
             thrust_constant: 12.0 / 1000.0f64.powi(2),
             time_constant_up_s: 0.03,
             time_constant_down_s: 0.06,
             max_speed_rad_s: 1000.0,
         };
-        for r in &mut model.rotors {
-            r.motor = Some(motor);
-        }
-        model
+        let rotors = model
+            .rotors()
+            .iter()
+            .map(|r| Rotor {
+                motor: Some(motor),
+                ..r.clone()
+            })
+            .collect();
+        model.with_rotors(rotors).unwrap()
     }
 
     /// The time the speed takes to cover 1 − 1/e of a step from `from_n` to `to_n` of thrust.
@@ -173,7 +178,7 @@ mod tests {
         let dt = 1e-4;
         let mut a = Actuators::new(&model, dt);
         a.set_thrusts(&RotorVec::from_slice(&[from_n; 4]));
-        let motor = model.rotors[0].motor.unwrap();
+        let motor = model.rotors()[0].motor.unwrap();
         let (w0, w1) = (motor.speed_for(from_n), motor.speed_for(to_n));
         a.command(
             &model,

@@ -8,6 +8,7 @@ use quadsim_core::{Controller, Disturbance, Trajectory, VehicleState};
 use quadsim_model::VehicleModel;
 use quadsim_trajectory::Hover;
 
+use crate::simulation::construction::{Parts, StackSource};
 use crate::{
     BackendKind, Bounds, CollisionPolicy, Environment, Faults, Obstacle, RangeFinder, SimError,
     Simulation, SimulationConfig,
@@ -36,6 +37,7 @@ use crate::{
 /// assert!(summary.max_position_error_m < 1e-3, "{summary:?}");
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
+#[must_use = "a builder does nothing until `.build()`"]
 pub struct SimulationBuilder {
     model: Arc<VehicleModel>,
     config: SimulationConfig,
@@ -43,6 +45,8 @@ pub struct SimulationBuilder {
     estimator: Option<Box<dyn crate::Estimator>>,
     trajectory: Option<Box<dyn Trajectory>>,
     disturbances: Vec<Box<dyn Disturbance>>,
+    /// A flight stack of the caller's instead of quadsim's own.
+    stack: Option<Box<dyn crate::FlightStack>>,
     shared: bool,
 }
 
@@ -54,6 +58,7 @@ impl std::fmt::Debug for SimulationBuilder {
             .field("controller", &self.controller.as_ref().map(|c| c.name()))
             .field("trajectory", &self.trajectory.as_ref().map(|t| t.name()))
             .field("disturbances", &self.disturbances.len())
+            .field("flight_stack", &self.stack.as_ref().map(|s| s.name()))
             .field("shared", &self.shared)
             .finish()
     }
@@ -83,6 +88,7 @@ impl Simulation {
             estimator: None,
             trajectory: None,
             disturbances: Vec::new(),
+            stack: None,
             shared: false,
         }
     }
@@ -201,6 +207,14 @@ impl SimulationBuilder {
         self
     }
 
+    /// A flight stack of your own (an autopilot in the loop, say) in place of quadsim's
+    /// [`crate::OnboardStack`]: it replaces the controller, the trajectory, the estimator and the
+    /// sensing of this builder, which are then not used. The plant is the same.
+    pub fn flight_stack(mut self, stack: impl crate::FlightStack + 'static) -> Self {
+        self.stack = Some(Box::new(stack));
+        self
+    }
+
     /// Injected faults (default: none).
     pub fn faults(mut self, faults: Faults) -> Self {
         self.config.faults = faults;
@@ -259,14 +273,19 @@ impl SimulationBuilder {
         if self.estimator.is_some() && self.config.sensing.is_none() {
             return Err(SimError::EstimatorWithoutSensors);
         }
-        Simulation::from_parts(
-            self.model,
-            self.config,
-            controller,
-            self.estimator,
-            trajectory,
-            self.disturbances,
-            self.shared,
-        )
+        Simulation::from_parts(Parts {
+            model: self.model,
+            config: self.config,
+            disturbances: self.disturbances,
+            stack: match self.stack {
+                Some(stack) => StackSource::Given(stack),
+                None => StackSource::Onboard {
+                    controller,
+                    estimator: self.estimator,
+                    trajectory,
+                },
+            },
+            shared: self.shared,
+        })
     }
 }

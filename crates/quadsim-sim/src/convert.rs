@@ -34,6 +34,12 @@ pub(crate) fn pose_from_glam(p: &Pose) -> Isometry3<f64> {
     )
 }
 
+/// The pose that turns a parry cylinder (whose axis is y) to run along z, the axis of quadsim's,
+/// URDF's and the world files' cylinders. Capsules need none: parry has `capsule_z`.
+pub(crate) fn cylinder_along_z() -> Pose {
+    Pose::from_rotation(Rotation::from_rotation_x(std::f64::consts::FRAC_PI_2))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

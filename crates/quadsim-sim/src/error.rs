@@ -2,7 +2,11 @@ use quadsim_core::{LogError, StartRefused};
 
 /// Why a simulation could not be built or a run could not be logged.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum SimError {
+    /// The estimator refused its parameters (a reason not named by a field).
+    #[error("estimator: {0}")]
+    Estimator(String),
     /// A number outside its allowed range.
     #[error("{field} = {value}: out of range; allowed: {allowed}")]
     OutOfRange {

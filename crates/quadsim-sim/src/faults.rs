@@ -2,7 +2,7 @@
 //! that returns NaN. Configured per run in [`crate::SimulationConfig::faults`].
 
 use nalgebra::{UnitQuaternion, Vector3};
-use quadsim_core::{Measurement, RotorVec, SplitMix64};
+use quadsim_core::{Measurement, SplitMix64};
 
 /// A rotor that fails (efficiency 0) or loses efficiency from a time on.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -55,16 +55,17 @@ pub struct Faults {
     pub controller_nan_at_s: Option<f64>,
 }
 
-/// The faults' running state during a run.
+/// The measurement faults' running state during a run (noise, dropouts, a controller's NaN: the
+/// flight stack's; rotor faults act in the plant).
 #[derive(Debug, Clone)]
-pub(crate) struct FaultState {
+pub(crate) struct MeasurementFaults {
     faults: Faults,
     rng: SplitMix64,
     rates_bias: Vector3<f64>,
     last: Option<Measurement>,
 }
 
-impl FaultState {
+impl MeasurementFaults {
     pub(crate) fn new(faults: &Faults) -> Self {
         Self {
             rng: SplitMix64::new(faults.noise.map_or(0, |n| n.seed)),
@@ -77,20 +78,6 @@ impl FaultState {
     /// True when the controller's command is to be replaced by NaN at `t_s`.
     pub(crate) fn controller_nan(&self, t_s: f64) -> bool {
         self.faults.controller_nan_at_s.is_some_and(|t| t_s >= t)
-    }
-
-    /// The thrusts the rotors make at `t_s` given what the motors would make.
-    pub(crate) fn rotor_thrusts(&self, t_s: f64, thrusts: &mut RotorVec) {
-        for f in &self.faults.rotors {
-            if t_s >= f.start_s && f.rotor < thrusts.len() {
-                thrusts[f.rotor] *= f.efficiency;
-            }
-        }
-    }
-
-    /// True when some rotor fault is active at `t_s`.
-    pub(crate) fn any_rotor_fault(&self, t_s: f64) -> bool {
-        self.faults.rotors.iter().any(|f| t_s >= f.start_s)
     }
 
     fn noise3(&mut self, std: f64) -> Vector3<f64> {

@@ -94,7 +94,7 @@ impl Fleet {
     /// Run `sim`'s vehicle as a new body of `world`.
     fn member(world: &mut PhysicsWorld, i: usize, mut sim: Simulation) -> Result<Member, SimError> {
         let model = sim.model().clone();
-        let Some(shared) = sim.shared_body() else {
+        let Some(shared) = sim.plant_mut().shared_body() else {
             return Err(SimError::NotShareable {
                 reason: format!("run {i} was not built with SimulationBuilder::shared"),
             });
@@ -185,7 +185,11 @@ impl Fleet {
         }
         for m in &mut self.members {
             if m.running {
-                let shared = m.sim.shared_body().expect("fleet runs are shared");
+                let shared = m
+                    .sim
+                    .plant_mut()
+                    .shared_body()
+                    .expect("fleet runs are shared");
                 m.forces.apply(
                     body_for_forces(&mut self.world.bodies, m.body),
                     &shared.forces,
@@ -201,7 +205,11 @@ impl Fleet {
                 continue;
             }
             let state = body_state(&self.world.bodies[m.body]);
-            m.sim.shared_body().expect("fleet runs are shared").state = state;
+            m.sim
+                .plant_mut()
+                .shared_body()
+                .expect("fleet runs are shared")
+                .state = state;
             if m.sim.end_shared_step(sinks.sink(i))? != StepStatus::Running {
                 m.running = false;
             }

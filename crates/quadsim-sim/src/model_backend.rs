@@ -47,14 +47,14 @@ impl ModelBackend {
         dt_s: f64,
         gyroscopic: bool,
     ) -> Self {
-        let inertia = vehicle.mass.inertia_body;
+        let inertia = vehicle.mass().inertia_body;
         Self {
             p: initial.position_world,
             v: initial.velocity_world,
             rpy: initial.euler_rpy(),
             omega: initial.rates_body,
             dt_s,
-            mass_kg: vehicle.mass.mass_kg,
+            mass_kg: vehicle.mass().mass_kg,
             inertia,
             inertia_inv: inertia.try_inverse().unwrap_or_else(Matrix3::zeros),
             gravity: vehicle.gravity_m_s2,

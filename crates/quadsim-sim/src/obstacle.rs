@@ -3,10 +3,10 @@
 
 use nalgebra::Vector3;
 use quadsim_core::{Obstacle, ObstacleShape};
-use rapier3d_f64::prelude::{Pose, Rotation, SharedShape, Vector};
+use rapier3d_f64::prelude::{Pose, SharedShape, Vector};
 
 use crate::SimError;
-use crate::convert::{pose_to_glam, to_glam};
+use crate::convert::{cylinder_along_z, pose_to_glam, to_glam};
 
 /// An obstacle's parry geometry.
 pub trait ObstacleGeometry {
@@ -22,7 +22,7 @@ pub trait ObstacleGeometry {
 impl ObstacleGeometry for Obstacle {
     fn parry_shape(&self) -> Result<(SharedShape, Pose), SimError> {
         let pose = pose_to_glam(&self.pose_world);
-        let along_z = Pose::from_rotation(Rotation::from_rotation_x(std::f64::consts::FRAC_PI_2));
+        let along_z = cylinder_along_z();
         Ok(match &self.shape {
             ObstacleShape::Ground => (SharedShape::halfspace(Vector::Z), pose),
             ObstacleShape::Box { half_extents: h } => (SharedShape::cuboid(h[0], h[1], h[2]), pose),

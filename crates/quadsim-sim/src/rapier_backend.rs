@@ -37,17 +37,17 @@ impl BodyForces {
     pub(crate) fn new(model: &VehicleModel) -> Self {
         Self {
             rotor_positions: model
-                .rotors
+                .rotors()
                 .iter()
                 .map(|r| to_glam(&r.position_body))
                 .collect(),
             reaction_per_newton: model
-                .rotors
+                .rotors()
                 .iter()
                 .map(|r| r.spin.reaction_sign() * r.torque_per_thrust_m)
                 .collect(),
-            mass_kg: model.mass.mass_kg,
-            inertia_body: model.mass.inertia_body,
+            mass_kg: model.mass().mass_kg,
+            inertia_body: model.mass().inertia_body,
             drag: model.drag,
         }
     }
@@ -104,8 +104,8 @@ pub(crate) fn body_state(rb: &RigidBody) -> VehicleState {
 /// The rigid body of `model` at `initial`: mass properties from its `<inertial>`, never asleep,
 /// gyroscopic torque on, CCD on.
 pub(crate) fn vehicle_body(model: &VehicleModel, initial: &VehicleState) -> RigidBody {
-    let com = model.mass.com_body;
-    let j = model.mass.inertia_body;
+    let com = model.mass().com_body;
+    let j = model.mass().inertia_body;
     let inertia = Matrix::from_cols_array(&[
         j[(0, 0)],
         j[(1, 0)],
@@ -127,7 +127,7 @@ pub(crate) fn vehicle_body(model: &VehicleModel, initial: &VehicleState) -> Rigi
         .angvel(to_glam(&(initial.attitude * initial.rates_body)))
         .additional_mass_properties(MassProperties::with_inertia_matrix(
             to_glam(&com),
-            model.mass.mass_kg,
+            model.mass().mass_kg,
             inertia,
         ))
         .can_sleep(false)
@@ -146,7 +146,7 @@ impl std::fmt::Debug for RapierBackend {
 
 /// A rapier collider for a URDF shape (URDF cylinders and capsules run along z, parry's along y).
 pub(crate) fn collider_for(geometry: &CollisionGeometry) -> ColliderBuilder {
-    let along_z = Pose::from_rotation(Rotation::from_rotation_x(std::f64::consts::FRAC_PI_2));
+    let along_z = crate::convert::cylinder_along_z();
     match *geometry {
         CollisionGeometry::Box { half_extents: h } => ColliderBuilder::cuboid(h[0], h[1], h[2]),
         CollisionGeometry::Sphere { radius } => ColliderBuilder::ball(radius),

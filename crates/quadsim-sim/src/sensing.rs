@@ -62,6 +62,7 @@ fn estimator_error(e: quadsim_estimation::EstimatorError) -> SimError {
             allowed: allowed.into(),
         },
         quadsim_estimation::EstimatorError::Sensor(s) => sensor_error(s),
+        other => SimError::Estimator(other.to_string()),
     }
 }
 

@@ -109,7 +109,7 @@ impl Surroundings {
             policy: env.on_collision,
             geometric,
             rays,
-            com_body: model.mass.com_body,
+            com_body: model.mass().com_body,
             directions_body,
             max_range_m,
             exempt: Vec::with_capacity(8),

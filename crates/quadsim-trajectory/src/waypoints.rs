@@ -3,6 +3,7 @@ use quadsim_core::{FlatOutput, Trajectory};
 
 /// Why a waypoint trajectory cannot be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum WaypointError {
     /// Fewer than two waypoints.
     #[error("waypoints: {count} given; allowed: at least 2")]

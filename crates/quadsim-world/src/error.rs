@@ -2,6 +2,7 @@ use std::path::PathBuf;
 
 /// Why a world could not be loaded. Every variant names the world file.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum WorldError {
     /// The file could not be read.
     #[error("{}: cannot read the world file: {source}", path.display())]

@@ -73,6 +73,8 @@ pub(crate) fn sim_error(path: &Path, file: &WorldFile, e: SimError) -> WorldErro
         SimError::NotShareable { .. } => ("run".into(), String::new()),
         SimError::EstimatorWithoutSensors => ("estimator".into(), String::new()),
         SimError::Log(_) => ("log".into(), String::new()),
+        SimError::Estimator(_) => ("estimator".into(), String::new()),
+        _ => ("run".into(), String::new()),
     };
     WorldError::Invalid {
         path: path.to_path_buf(),

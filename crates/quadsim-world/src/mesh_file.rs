@@ -13,6 +13,7 @@ pub struct MeshData {
 
 /// Why a mesh file cannot be used.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum MeshError {
     /// The file cannot be read.
     #[error("cannot read the mesh file: {0}")]

@@ -168,7 +168,7 @@ impl Scenario {
             rotors_start_at_hover: file.run.rotors_start_at_hover,
             model_gyroscopic: file.run.model_gyroscopic,
             environment: Arc::new(Environment::default()),
-            faults: build_faults(&file, model.rotors.len(), &invalid)?,
+            faults: build_faults(&file, model.rotors().len(), &invalid)?,
             sensing: crate::sensors_config::build_sensing(&file, &invalid)?,
         };
         // The rates and the duration first: the fly-away box samples the reference over the run.

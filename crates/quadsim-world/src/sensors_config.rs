@@ -209,7 +209,13 @@ pub(crate) fn build_sensing(
     }
     let mut suite = SensorSuiteParams::default();
     let mut seen = [None::<usize>; 4];
-    let mut entry_of = |kind: usize, i: usize, name: &str| {
+    for (i, s) in file.sensors.iter().enumerate() {
+        let (kind, name) = match s {
+            SensorConfig::Imu { .. } => (0, "imu"),
+            SensorConfig::Position { .. } => (1, "position sensor"),
+            SensorConfig::Barometer { .. } => (2, "barometer"),
+            SensorConfig::Magnetometer { .. } => (3, "magnetometer"),
+        };
         if let Some(first) = seen[kind] {
             return Err(invalid(
                 &format!("sensors[{i}].type"),
@@ -218,119 +224,7 @@ pub(crate) fn build_sensing(
             ));
         }
         seen[kind] = Some(i);
-        Ok(())
-    };
-    for (i, s) in file.sensors.iter().enumerate() {
-        match s {
-            SensorConfig::Imu {
-                rate_hz,
-                gyroscope,
-                accelerometer,
-                seed,
-            } => {
-                entry_of(0, i, "imu")?;
-                suite.imu = ImuParams {
-                    gyroscope: gyroscope.over(ImuParams::ADIS16448.gyroscope),
-                    accelerometer: accelerometer.over(ImuParams::ADIS16448.accelerometer),
-                    seed: *seed,
-                };
-                if let Some(rate) = rate_hz {
-                    let ratio = file.run.physics_rate_hz / rate;
-                    if !(rate.is_finite() && *rate > 0.0)
-                        || (ratio - ratio.round()).abs() > 1e-9 * ratio
-                        || ratio.round() < 1.0
-                    {
-                        return Err(invalid(
-                            &format!("sensors[{i}].rate_hz"),
-                            rate.to_string(),
-                            &format!(
-                                "allowed: a rate that divides run.physics_rate_hz = {}",
-                                file.run.physics_rate_hz
-                            ),
-                        ));
-                    }
-                    suite.imu_divider = ratio.round() as u64;
-                }
-            }
-            SensorConfig::Position {
-                class,
-                sigma_m,
-                sigma_vertical_m,
-                sigma_velocity_m_s,
-                sigma_attitude_rad,
-                rate_hz,
-                latency_s,
-                seed,
-            } => {
-                entry_of(1, i, "position sensor")?;
-                let base = match class {
-                    PositionClass::Mocap => PositionSensorParams::MOCAP,
-                    PositionClass::RtkGnss => PositionSensorParams::RTK_GNSS,
-                    PositionClass::Gnss => PositionSensorParams::GNSS,
-                };
-                let ratio = base.sigma_vertical_m / base.sigma_horizontal_m;
-                let horizontal = sigma_m.unwrap_or(base.sigma_horizontal_m);
-                if sigma_attitude_rad.is_some() && base.sigma_attitude_rad.is_none() {
-                    return Err(invalid(
-                        &format!("sensors[{i}].sigma_attitude_rad"),
-                        format!("{sigma_attitude_rad:?}"),
-                        "a GNSS class reports no attitude; allowed with class = \"mocap\"",
-                    ));
-                }
-                if sigma_velocity_m_s.is_some() && !base.velocity {
-                    return Err(invalid(
-                        &format!("sensors[{i}].sigma_velocity_m_s"),
-                        format!("{sigma_velocity_m_s:?}"),
-                        "motion capture reports no velocity; allowed with a GNSS class",
-                    ));
-                }
-                suite.position = Some(PositionSensorParams {
-                    sigma_horizontal_m: horizontal,
-                    sigma_vertical_m: sigma_vertical_m.unwrap_or(horizontal * ratio),
-                    sigma_velocity_m_s: sigma_velocity_m_s.unwrap_or(base.sigma_velocity_m_s),
-                    sigma_attitude_rad: sigma_attitude_rad.or(base.sigma_attitude_rad),
-                    rate_hz: rate_hz.unwrap_or(base.rate_hz),
-                    latency_s: latency_s.unwrap_or(base.latency_s),
-                    seed: *seed,
-                    ..base
-                });
-            }
-            SensorConfig::Barometer {
-                sigma_m,
-                bias_random_walk_m,
-                turn_on_bias_sigma_m,
-                rate_hz,
-                seed,
-            } => {
-                entry_of(2, i, "barometer")?;
-                let b = BarometerParams::PX4_SITL;
-                suite.barometer = Some(BarometerParams {
-                    sigma_m: sigma_m.unwrap_or(b.sigma_m),
-                    bias_random_walk_m: bias_random_walk_m.unwrap_or(b.bias_random_walk_m),
-                    turn_on_bias_sigma_m: turn_on_bias_sigma_m.unwrap_or(b.turn_on_bias_sigma_m),
-                    rate_hz: rate_hz.unwrap_or(b.rate_hz),
-                    seed: *seed,
-                });
-            }
-            SensorConfig::Magnetometer {
-                field_world_gauss,
-                noise_density,
-                bias_random_walk,
-                rate_hz,
-                seed,
-            } => {
-                entry_of(3, i, "magnetometer")?;
-                let m = MagnetometerParams::PX4_SITL;
-                suite.magnetometer = Some(MagnetometerParams {
-                    field_world_gauss: field_world_gauss
-                        .map_or(m.field_world_gauss, nalgebra::Vector3::from),
-                    noise_density: noise_density.unwrap_or(m.noise_density),
-                    bias_random_walk: bias_random_walk.unwrap_or(m.bias_random_walk),
-                    rate_hz: rate_hz.unwrap_or(m.rate_hz),
-                    seed: *seed,
-                });
-            }
-        }
+        s.apply(i, file.run.physics_rate_hz, &mut suite, invalid)?;
     }
     if seen[0].is_none() {
         return Err(invalid(
@@ -357,38 +251,179 @@ pub(crate) fn build_sensing(
     })?;
     let est = file.estimator.clone().unwrap_or_default();
     suite.seed = est.seed;
-    let d = EkfParams::default();
-    let ekf = EkfParams {
-        initial_sigma_position_m: est
-            .initial_sigma_position_m
-            .unwrap_or(d.initial_sigma_position_m),
-        initial_sigma_velocity_m_s: est
-            .initial_sigma_velocity_m_s
-            .unwrap_or(d.initial_sigma_velocity_m_s),
-        initial_sigma_attitude_rad: est
-            .initial_sigma_attitude_rad
-            .unwrap_or(d.initial_sigma_attitude_rad),
-        covariance_rate_hz: est.covariance_rate_hz.unwrap_or(d.covariance_rate_hz),
-        extra_accel_noise: est.extra_accel_noise.unwrap_or(d.extra_accel_noise),
-        rates_cutoff_hz: est.rates_cutoff_hz.unwrap_or(d.rates_cutoff_hz),
-        seed: est.seed,
-    };
-    ekf.validate().map_err(|e| match e {
-        quadsim_sim::EstimatorError::OutOfRange {
-            field,
-            value,
-            allowed,
-        } => invalid(
-            &format!("estimator.{field}"),
-            value.to_string(),
-            &format!("allowed: {allowed}"),
-        ),
-        other => invalid("estimator", String::new(), &other.to_string()),
-    })?;
+    let ekf = est.ekf_params(invalid)?;
     let range_noise_std_m = file.range_finder.as_ref().map_or(0.0, |r| r.noise_std_m);
     Ok(Some(Sensing {
         sensors: suite,
         ekf,
         range_noise_std_m,
     }))
+}
+
+impl SensorConfig {
+    /// Puts entry `i` into `suite`, over its part's or class's defaults.
+    fn apply(
+        &self,
+        i: usize,
+        physics_rate_hz: f64,
+        suite: &mut SensorSuiteParams,
+        invalid: &Invalid,
+    ) -> Result<(), WorldError> {
+        match self {
+            SensorConfig::Imu {
+                rate_hz,
+                gyroscope,
+                accelerometer,
+                seed,
+            } => {
+                suite.imu = ImuParams {
+                    gyroscope: gyroscope.over(ImuParams::ADIS16448.gyroscope),
+                    accelerometer: accelerometer.over(ImuParams::ADIS16448.accelerometer),
+                    seed: *seed,
+                };
+                if let Some(rate) = rate_hz {
+                    suite.imu_divider = imu_divider(i, *rate, physics_rate_hz, invalid)?;
+                }
+            }
+            SensorConfig::Position { .. } => suite.position = Some(self.position(i, invalid)?),
+            SensorConfig::Barometer {
+                sigma_m,
+                bias_random_walk_m,
+                turn_on_bias_sigma_m,
+                rate_hz,
+                seed,
+            } => {
+                let b = BarometerParams::PX4_SITL;
+                suite.barometer = Some(BarometerParams {
+                    sigma_m: sigma_m.unwrap_or(b.sigma_m),
+                    bias_random_walk_m: bias_random_walk_m.unwrap_or(b.bias_random_walk_m),
+                    turn_on_bias_sigma_m: turn_on_bias_sigma_m.unwrap_or(b.turn_on_bias_sigma_m),
+                    rate_hz: rate_hz.unwrap_or(b.rate_hz),
+                    seed: *seed,
+                });
+            }
+            SensorConfig::Magnetometer {
+                field_world_gauss,
+                noise_density,
+                bias_random_walk,
+                rate_hz,
+                seed,
+            } => {
+                let m = MagnetometerParams::PX4_SITL;
+                suite.magnetometer = Some(MagnetometerParams {
+                    field_world_gauss: field_world_gauss
+                        .map_or(m.field_world_gauss, nalgebra::Vector3::from),
+                    noise_density: noise_density.unwrap_or(m.noise_density),
+                    bias_random_walk: bias_random_walk.unwrap_or(m.bias_random_walk),
+                    rate_hz: rate_hz.unwrap_or(m.rate_hz),
+                    seed: *seed,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// A position entry (entry `i`) over its class's defaults.
+    fn position(&self, i: usize, invalid: &Invalid) -> Result<PositionSensorParams, WorldError> {
+        let SensorConfig::Position {
+            class,
+            sigma_m,
+            sigma_vertical_m,
+            sigma_velocity_m_s,
+            sigma_attitude_rad,
+            rate_hz,
+            latency_s,
+            seed,
+        } = self
+        else {
+            unreachable!("called on position entries only")
+        };
+        let base = match class {
+            PositionClass::Mocap => PositionSensorParams::MOCAP,
+            PositionClass::RtkGnss => PositionSensorParams::RTK_GNSS,
+            PositionClass::Gnss => PositionSensorParams::GNSS,
+        };
+        let ratio = base.sigma_vertical_m / base.sigma_horizontal_m;
+        let horizontal = sigma_m.unwrap_or(base.sigma_horizontal_m);
+        if sigma_attitude_rad.is_some() && base.sigma_attitude_rad.is_none() {
+            return Err(invalid(
+                &format!("sensors[{i}].sigma_attitude_rad"),
+                format!("{sigma_attitude_rad:?}"),
+                "a GNSS class reports no attitude; allowed with class = \"mocap\"",
+            ));
+        }
+        if sigma_velocity_m_s.is_some() && !base.velocity {
+            return Err(invalid(
+                &format!("sensors[{i}].sigma_velocity_m_s"),
+                format!("{sigma_velocity_m_s:?}"),
+                "motion capture reports no velocity; allowed with a GNSS class",
+            ));
+        }
+        Ok(PositionSensorParams {
+            sigma_horizontal_m: horizontal,
+            sigma_vertical_m: sigma_vertical_m.unwrap_or(horizontal * ratio),
+            sigma_velocity_m_s: sigma_velocity_m_s.unwrap_or(base.sigma_velocity_m_s),
+            sigma_attitude_rad: sigma_attitude_rad.or(base.sigma_attitude_rad),
+            rate_hz: rate_hz.unwrap_or(base.rate_hz),
+            latency_s: latency_s.unwrap_or(base.latency_s),
+            seed: *seed,
+            ..base
+        })
+    }
+}
+
+/// Physics steps per IMU sample for entry `i`'s `rate_hz`, which must divide the physics rate.
+fn imu_divider(
+    i: usize,
+    rate_hz: f64,
+    physics_rate_hz: f64,
+    invalid: &Invalid,
+) -> Result<u64, WorldError> {
+    let ratio = physics_rate_hz / rate_hz;
+    if !(rate_hz.is_finite() && rate_hz > 0.0)
+        || (ratio - ratio.round()).abs() > 1e-9 * ratio
+        || ratio.round() < 1.0
+    {
+        return Err(invalid(
+            &format!("sensors[{i}].rate_hz"),
+            rate_hz.to_string(),
+            &format!("allowed: a rate that divides run.physics_rate_hz = {physics_rate_hz}"),
+        ));
+    }
+    Ok(ratio.round() as u64)
+}
+
+impl EstimatorConfig {
+    /// The EKF's parameters: each key given, else its default; checked.
+    fn ekf_params(&self, invalid: &Invalid) -> Result<EkfParams, WorldError> {
+        let d = EkfParams::default();
+        let ekf = EkfParams {
+            initial_sigma_position_m: self
+                .initial_sigma_position_m
+                .unwrap_or(d.initial_sigma_position_m),
+            initial_sigma_velocity_m_s: self
+                .initial_sigma_velocity_m_s
+                .unwrap_or(d.initial_sigma_velocity_m_s),
+            initial_sigma_attitude_rad: self
+                .initial_sigma_attitude_rad
+                .unwrap_or(d.initial_sigma_attitude_rad),
+            covariance_rate_hz: self.covariance_rate_hz.unwrap_or(d.covariance_rate_hz),
+            extra_accel_noise: self.extra_accel_noise.unwrap_or(d.extra_accel_noise),
+            rates_cutoff_hz: self.rates_cutoff_hz.unwrap_or(d.rates_cutoff_hz),
+            seed: self.seed,
+        };
+        ekf.validate().map_err(|e| match e {
+            quadsim_sim::EstimatorError::OutOfRange {
+                field,
+                value,
+                allowed,
+            } => invalid(
+                &format!("estimator.{field}"),
+                value.to_string(),
+                &format!("allowed: {allowed}"),
+            ),
+            other => invalid("estimator", String::new(), &other.to_string()),
+        })?;
+        Ok(ekf)
+    }
 }

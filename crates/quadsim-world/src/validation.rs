@@ -195,6 +195,7 @@ pub(crate) fn validate_numbers(file: &WorldFile, invalid: &Invalid) -> Result<()
                     quadsim_control::FunnelError::StartsOutside { error_m, .. } => {
                         ("controller.phi0_m".to_string(), error_m.to_string())
                     }
+                    _ => ("controller".to_string(), String::new()),
                 };
                 return Err(invalid(&field, value, &e.to_string()));
             }

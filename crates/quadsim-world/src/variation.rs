@@ -204,12 +204,17 @@ impl Scenario {
                 if value <= 0.0 {
                     return Err(invalid("allowed: a multiplier > 0".into()));
                 }
-                let mut model = (**s.model()).clone();
+                let mut mass = *s.model().mass();
                 if variation == Variation::MassScale {
-                    model.mass.mass_kg *= value;
+                    mass.mass_kg *= value;
                 } else {
-                    model.mass.inertia_body *= value;
+                    mass.inertia_body *= value;
                 }
+                // The centre of mass is kept: the mixer stays what it was.
+                let model = s
+                    .model()
+                    .with_mass(mass)
+                    .map_err(|e| invalid(e.to_string()))?;
                 s.set_model(Arc::new(model));
             }
             Variation::DisturbanceScale => {

@@ -1,38 +1,37 @@
-//! `quadsim run`: flies a world and its variants, draws the figures, and reports one
-//! [`report::RunReport`] as text or JSON (and into `summary.json`).
+//! `quadsim run`: flies a world and its variants ([`quadsim_experiments::run`]), draws the
+//! figures, and reports the run as text or JSON (and into `summary.json`).
 
 mod args;
-mod flight;
 mod live;
-mod report;
 mod text;
 
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
+use quadsim_experiments::{Flight, Preflight, RunOptions};
 use quadsim_world::Scenario;
 
 pub use args::RunArgs;
-pub(crate) use flight::paper_metrics;
+pub(crate) use live::Pace;
 
 use crate::Failure;
-use flight::{Flight, fly};
-use report::RunReport;
+use crate::hooks::CliHooks;
+use crate::progress::Progress;
 
 pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
     let mut scenario = Scenario::load(&args.world).map_err(Failure::bad_input)?;
     if let Some(b) = args.backend {
         scenario.set_backend(b);
     }
-    let (warnings, certified) = preflight(&scenario)?;
-    let options = args.mcap_options()?;
+    let preflight = Preflight::check(&scenario)?;
+    for w in &preflight.warnings {
+        eprintln!("{w}");
+    }
+    let mcap = args.mcap_options()?;
     let folder =
         (!args.no_log).then(|| crate::output::run_folder(scenario.name(), args.out.as_deref()));
-    let variants = scenario.variants().map_err(Failure::bad_input)?;
-    let log_path = folder.as_ref().map(|d| d.join("run.mcap"));
     let quiet = args.quiet || args.json;
-    crate::interrupt::install();
-    let mut live = match (args.live, &log_path) {
+    let live = match (args.live, &folder) {
         (false, _) => None,
         (true, None) => {
             return Err(Failure::bad_input(anyhow::anyhow!(
@@ -45,40 +44,32 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
             scenario.name(),
         )?),
     };
-    let main = flight::fly_with(
-        &scenario,
-        None,
-        log_path.as_deref().map(|p| (p, options)),
-        &warnings,
-        quiet,
-        live.as_mut(),
-    );
+    let progress = Progress::new(scenario.name(), scenario.config().duration_s, quiet);
+    let hooks = CliHooks::new(progress, live.as_ref().map(|l| &l.pace));
+    let options = RunOptions {
+        log_dir: folder.as_deref(),
+        mcap,
+        controller: None,
+        tee: live.as_ref().map(|l| l.view.tee()),
+    };
+    let flown = quadsim_experiments::run(&scenario, &preflight, options, &hooks);
+    hooks.finish();
     if let Some(live) = live {
         live.view.stop();
     }
-    let main = main?;
-    let interrupted = matches!(
-        main.summary.outcome,
-        quadsim_sim::Outcome::Interrupted { .. }
-    );
-    let mut flown_variants = Vec::new();
-    if !interrupted {
-        for v in variants {
-            let path = folder
-                .as_ref()
-                .map(|d| d.join(format!("variant-{}.mcap", v.name())));
-            let flight = fly(&v, path.as_deref().map(|p| (p, options)), &[], quiet)?;
-            flown_variants.push((v, flight));
-        }
-    }
-    let mut files: Vec<PathBuf> = log_path.iter().cloned().collect();
+    let flown = flown?;
+    let mut report = flown.report;
     let plot_dir = args.plots.clone().or_else(|| folder.clone());
-    if let Some(dir) = plot_dir.filter(|_| !args.no_plots && !main.recording.is_empty()) {
-        files.extend(draw(&dir, &scenario, &main, &flown_variants)?);
+    if let Some(dir) = plot_dir.filter(|_| !args.no_plots && !flown.main.recording.is_empty()) {
+        let figures = draw(&dir, &scenario, &flown.main, &flown.variants)?;
+        report
+            .files
+            .extend(figures.iter().map(|p| p.display().to_string()));
     }
     let summary_path = folder.as_ref().map(|d| d.join("summary.json"));
-    files.extend(summary_path.iter().cloned());
-    let report = RunReport::new(&scenario, main, &flown_variants, certified, log_path, files);
+    report
+        .files
+        .extend(summary_path.iter().map(|p| p.display().to_string()));
     let json = serde_json::to_string_pretty(&report).context("encoding the summary")?;
     if let Some(path) = &summary_path {
         std::fs::write(path, format!("{json}\n"))
@@ -99,66 +90,6 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
         });
     }
     Ok(())
-}
-
-/// What `quadsim run --json` prints for `scenario` (without figures; the log `run.mcap` in
-/// `log_dir` when given), and the main run's recording.
-pub(crate) fn report_json(
-    scenario: &Scenario,
-    log_dir: Option<&Path>,
-    controller: Option<Box<dyn quadsim_core::Controller>>,
-) -> Result<(String, quadsim_log::Recording), Failure> {
-    let (warnings, certified) = preflight(scenario)?;
-    let log_path = log_dir.map(|d| d.join("run.mcap"));
-    let options = quadsim_mcap::McapOptions::default();
-    // The world's variants fly the world's controller: not with a controller of the caller's.
-    let variants = match controller {
-        None => scenario.variants().map_err(Failure::bad_input)?,
-        Some(_) => Vec::new(),
-    };
-    let main = flight::fly_with(
-        scenario,
-        controller,
-        log_path.as_deref().map(|p| (p, options)),
-        &warnings,
-        true,
-        None,
-    )?;
-    let mut flown_variants = Vec::new();
-    for v in variants {
-        let path = log_dir.map(|d| d.join(format!("variant-{}.mcap", v.name())));
-        let flight = fly(&v, path.as_deref().map(|p| (p, options)), &[], true)?;
-        flown_variants.push((v, flight));
-    }
-    let files: Vec<PathBuf> = log_path.iter().cloned().collect();
-    let recording = main.recording.clone();
-    let report = RunReport::new(scenario, main, &flown_variants, certified, log_path, files);
-    let json = serde_json::to_string(&report).context("encoding the summary")?;
-    Ok((json, recording))
-}
-
-/// The world's warnings (printed now, and logged), and whether its obstacles are certified
-/// clear of the reference (`None` without obstacles).
-fn preflight(scenario: &Scenario) -> Result<(Vec<String>, Option<bool>), Failure> {
-    let mut warnings: Vec<String> = scenario.warnings().iter().map(|w| w.to_string()).collect();
-    warnings.extend(scenario.controller_warnings());
-    let certified = if scenario.obstacles().is_empty() {
-        None
-    } else {
-        let report = scenario.clearance(0.01).map_err(Failure::bad_input)?;
-        if !report.certified() {
-            warnings.push(format!(
-                "{}: warning: {} (flying anyway; see `quadsim check`)",
-                scenario.path().display(),
-                crate::check::verdict(&report)
-            ));
-        }
-        Some(report.certified())
-    };
-    for w in &warnings {
-        eprintln!("{w}");
-    }
-    Ok((warnings, certified))
 }
 
 /// The paper's figures of the main run, with the variants beside it, into `dir`.

@@ -1,6 +1,6 @@
 //! The human summary of `quadsim run`, rendered from its [`RunReport`].
 
-use super::report::RunReport;
+use quadsim_experiments::RunReport;
 
 /// Prints `report` as text.
 pub(crate) fn print(report: &RunReport) {

@@ -2,11 +2,7 @@
 
 use std::path::PathBuf;
 
-use anyhow::anyhow;
 use clap::{Args, Subcommand};
-use quadsim_world::{BadVariationRange, VariationRange};
-
-use crate::Failure;
 
 /// `quadsim sweep`.
 #[derive(Debug, Args)]
@@ -53,26 +49,16 @@ pub(super) struct SweepRun {
     /// Run only shard K of N (1-based): the samples i with i mod N = K − 1.
     #[arg(long, value_name = "K/N")]
     pub(super) shard: Option<String>,
-    /// Write one CSV row per sample here.
+    /// Write one CSV row per sample here, each as its sample finishes (in sample order once
+    /// the sweep ends).
     #[arg(long)]
     pub(super) csv: Option<PathBuf>,
+    /// Keep the rows the `--csv` file already holds (a sweep killed half-way) and fly only the
+    /// samples it lacks: the file ends as an uninterrupted sweep's, byte for byte.
+    #[arg(long, requires = "csv")]
+    pub(super) resume: bool,
     /// Fly the samples N at a time in one shared rapier world (`Fleet`): the same rows, faster
     /// for many samples of a rapier world; N recordings are held in memory per thread.
     #[arg(long, value_name = "N")]
     pub(super) fleet: Option<usize>,
-}
-
-pub(super) fn parse_variation(s: &str) -> Result<VariationRange, Failure> {
-    s.parse()
-        .map_err(|e: BadVariationRange| Failure::bad_input(anyhow!("--vary {e}")))
-}
-
-pub(super) fn parse_shard(s: &str) -> Result<(u64, u64), Failure> {
-    let bad = || Failure::bad_input(anyhow!("--shard {s:?}: allowed: K/N with 1 <= K <= N"));
-    let (k, n) = s.split_once('/').ok_or_else(bad)?;
-    let (k, n): (u64, u64) = (k.parse().map_err(|_| bad())?, n.parse().map_err(|_| bad())?);
-    if k == 0 || n == 0 || k > n {
-        return Err(bad());
-    }
-    Ok((k, n))
 }

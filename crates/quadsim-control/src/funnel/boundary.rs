@@ -1,5 +1,6 @@
 /// Why a funnel cannot be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum FunnelError {
     /// A parameter outside its range.
     #[error("funnel {axis}: {field} = {value}: out of range; allowed: {allowed}")]

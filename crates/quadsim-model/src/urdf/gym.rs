@@ -38,6 +38,44 @@ pub struct GymProperties {
     pub ground_effect: Option<crate::GroundEffect>,
 }
 
+/// The rotors' hubs: the inertial origins of `prop0_link`, `prop1_link`, … in the body frame,
+/// in order, up to the first missing one.
+fn prop_positions(robot: &urdf_rs::Robot, body: &WeldedBody) -> Vec<(String, Vector3<f64>)> {
+    let mut positions = Vec::new();
+    for i in 0.. {
+        let name = format!("prop{i}_link");
+        let Some(link) = robot.links.iter().find(|l| l.name == name) else {
+            break;
+        };
+        let Some(pose) = body.link_poses.get(&name) else {
+            break;
+        };
+        let o = &link.inertial.origin.xyz;
+        positions.push((name, (pose * Point3::new(o[0], o[1], o[2])).coords));
+    }
+    positions
+}
+
+/// Ground effect from `gnd_eff_coeff` with `prop_radius`, when declared.
+fn ground_effect(ctx: &Context, props: Node) -> Result<Option<crate::GroundEffect>, ModelError> {
+    let inf = f64::INFINITY;
+    Ok(if props.has_attribute("gnd_eff_coeff") {
+        Some(crate::GroundEffect::Empirical {
+            coefficient: ctx.number_in(props, "gnd_eff_coeff", 0.0, inf, ">= 0", None)?,
+            rotor_radius_m: ctx.number_in(
+                props,
+                "prop_radius",
+                f64::MIN_POSITIVE,
+                inf,
+                "> 0 m",
+                None,
+            )?,
+        })
+    } else {
+        None
+    })
+}
+
 pub(crate) fn parse(
     ctx: &Context,
     props: Node,
@@ -53,18 +91,7 @@ pub(crate) fn parse(
     let drag_z = ctx.number_in(props, "drag_coeff_z", 0.0, inf, ">= 0", Some(0.0))?;
     let _arm = ctx.number_in(props, "arm", f64::MIN_POSITIVE, inf, "> 0 m", Some(1.0))?;
 
-    let mut positions = Vec::new();
-    for i in 0.. {
-        let name = format!("prop{i}_link");
-        let Some(link) = robot.links.iter().find(|l| l.name == name) else {
-            break;
-        };
-        let Some(pose) = body.link_poses.get(&name) else {
-            break;
-        };
-        let o = &link.inertial.origin.xyz;
-        positions.push((name, (pose * Point3::new(o[0], o[1], o[2])).coords));
-    }
+    let positions = prop_positions(robot, body);
     let n = positions.len();
     if n == 0 {
         return Ok(GymProperties {
@@ -111,21 +138,7 @@ pub(crate) fn parse(
             message: "<properties>: downwash coefficients (dw_coeff_*) are not modelled".into(),
         });
     }
-    let ground_effect = if props.has_attribute("gnd_eff_coeff") {
-        Some(crate::GroundEffect::Empirical {
-            coefficient: ctx.number_in(props, "gnd_eff_coeff", 0.0, inf, ">= 0", None)?,
-            rotor_radius_m: ctx.number_in(
-                props,
-                "prop_radius",
-                f64::MIN_POSITIVE,
-                inf,
-                "> 0 m",
-                None,
-            )?,
-        })
-    } else {
-        None
-    };
+    let ground_effect = ground_effect(ctx, props)?;
     Ok(GymProperties {
         rotors,
         drag,

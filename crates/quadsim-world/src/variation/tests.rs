@@ -184,13 +184,13 @@ fn every_variation_changes_what_it_names_and_nothing_else() {
     assert_eq!(w(&v(Variation::WindX, 3.0)), Vector3::new(3.0, 0.0, 0.0));
     assert_eq!(w(&v(Variation::WindY, 3.0)), Vector3::new(0.0, 3.0, 0.0));
     assert_eq!(w(&v(Variation::WindZ, 3.0)), Vector3::new(0.0, 0.0, 3.0));
-    let m0 = base.model().mass;
+    let m0 = *base.model().mass();
     let heavy = v(Variation::MassScale, 1.5);
-    assert_eq!(heavy.model().mass.mass_kg, m0.mass_kg * 1.5);
-    assert_eq!(heavy.model().mass.inertia_body, m0.inertia_body);
+    assert_eq!(heavy.model().mass().mass_kg, m0.mass_kg * 1.5);
+    assert_eq!(heavy.model().mass().inertia_body, m0.inertia_body);
     let stiff = v(Variation::InertiaScale, 1.5);
-    assert_eq!(stiff.model().mass.mass_kg, m0.mass_kg);
-    assert_eq!(stiff.model().mass.inertia_body, m0.inertia_body * 1.5);
+    assert_eq!(stiff.model().mass().mass_kg, m0.mass_kg);
+    assert_eq!(stiff.model().mass().inertia_body, m0.inertia_body * 1.5);
     let mut gusty = v(Variation::DisturbanceScale, 3.0);
     assert!(matches!(
         &*gusty.disturbance_configs_mut(),

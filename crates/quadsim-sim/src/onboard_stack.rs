@@ -1,0 +1,156 @@
+//! [`OnboardStack`]: quadsim's own flight stack — the sensors and the estimator (or the truth),
+//! measurement faults, range-finder noise, the trajectory and a [`Controller`] at its own rate.
+
+use quadsim_core::{
+    Command, ControlInput, Controller, Estimate, FlatOutput, Measurement, SensorRecord, Telemetry,
+    Trajectory, VehicleParams, VehicleState,
+};
+
+use crate::faults::MeasurementFaults;
+use crate::flight_stack::{FlightStack, PlantOutput, StackCommand};
+use crate::sensing::SensingState;
+use crate::{EstimationSummary, Estimator, SimError, SimulationConfig};
+
+/// The sensors, the estimator, the measurement faults, the trajectory and the controller of a
+/// run, as [`crate::Simulation::builder`] assembles them from a [`SimulationConfig`].
+pub struct OnboardStack {
+    controller: Box<dyn Controller>,
+    trajectory: Box<dyn Trajectory>,
+    reference: FlatOutput,
+    /// The sensors and the estimator (`None`: the controller sees the truth).
+    sensing: Option<SensingState>,
+    faults: MeasurementFaults,
+    telemetry: Telemetry,
+    /// Physics steps per control period.
+    control_divider: u64,
+    /// The control period, s.
+    dt_control_s: f64,
+    /// The range finder's range (for its noise's clamp), m.
+    max_range_m: f64,
+}
+
+impl OnboardStack {
+    /// The stack of `config` around `controller` and `trajectory` (the EKF of `config.sensing`
+    /// unless `estimator` is given), for a vehicle of `params` starting from `initial` with the
+    /// range readings `ranges_m`: the controller is checked against the start and reset.
+    ///
+    /// # Errors
+    /// [`SimError`] for sensing parameters out of range, a control rate that does not divide the
+    /// physics rate, or a start the controller refuses (outside its funnel, say).
+    pub(crate) fn new(
+        config: &SimulationConfig,
+        mut controller: Box<dyn Controller>,
+        estimator: Option<Box<dyn Estimator>>,
+        trajectory: Box<dyn Trajectory>,
+        params: &VehicleParams,
+        initial: &VehicleState,
+        ranges_m: &quadsim_core::RangeVec,
+    ) -> Result<Self, SimError> {
+        let dt_s = 1.0 / config.physics_rate_hz;
+        let control_divider = config.control_divider()?;
+        let sensing = config
+            .sensing
+            .as_ref()
+            .map(|s| SensingState::new(s, estimator, dt_s, initial))
+            .transpose()?;
+        let measurement = Measurement {
+            time_s: 0.0,
+            state: sensing.as_ref().map_or(*initial, |s| s.measured_state()),
+            ranges_m: *ranges_m,
+        };
+        let reference = trajectory.sample(0.0);
+        controller.check_start(params, &measurement, &reference)?;
+        controller.reset(params, &measurement);
+        let mut telemetry = Telemetry::new();
+        controller.telemetry(&mut telemetry);
+        Ok(Self {
+            controller,
+            trajectory,
+            reference,
+            sensing,
+            faults: MeasurementFaults::new(&config.faults),
+            telemetry,
+            control_divider,
+            dt_control_s: dt_s * control_divider as f64,
+            max_range_m: config
+                .environment
+                .range_finder
+                .as_ref()
+                .map_or(0.0, |r| r.max_range_m),
+        })
+    }
+}
+
+impl FlightStack for OnboardStack {
+    fn name(&self) -> &str {
+        self.controller.name()
+    }
+
+    fn step(&mut self, plant: &PlantOutput<'_>) -> StackCommand {
+        if let Some(s) = self.sensing.as_mut() {
+            s.step(plant.step, plant.state);
+        }
+        if !plant.step.is_multiple_of(self.control_divider) {
+            return StackCommand::Hold;
+        }
+        let t = plant.time_s;
+        let mut seen = Measurement {
+            time_s: t,
+            state: *plant.state,
+            ranges_m: *plant.ranges_m,
+        };
+        if let Some(s) = self.sensing.as_mut() {
+            seen.state = s.measured_state();
+            s.noisy_ranges(&mut seen.ranges_m, self.max_range_m);
+        }
+        let measurement = self.faults.sense(&seen, self.dt_control_s);
+        let input = ControlInput {
+            dt_s: self.dt_control_s,
+            measurement: &measurement,
+            reference: &self.reference,
+            applied: plant.applied,
+        };
+        let mut command = self.controller.update(&input);
+        if self.faults.controller_nan(t) {
+            command = Command::ThrustTorque {
+                thrust_n: f64::NAN,
+                torque_body: nalgebra::Vector3::zeros(),
+            };
+        }
+        self.telemetry.clear();
+        self.controller.telemetry(&mut self.telemetry);
+        if command.is_finite() {
+            StackCommand::New(command)
+        } else {
+            StackCommand::NonFinite("controller command")
+        }
+    }
+
+    fn reference(&self) -> &FlatOutput {
+        &self.reference
+    }
+
+    fn advance(&mut self, time_s: f64) {
+        self.reference = self.trajectory.sample(time_s);
+    }
+
+    fn telemetry(&self) -> &Telemetry {
+        &self.telemetry
+    }
+
+    fn estimate(&self) -> Option<&Estimate> {
+        self.sensing.as_ref().map(|s| s.estimate())
+    }
+
+    fn estimated_state(&self) -> Option<VehicleState> {
+        self.sensing.as_ref().map(|s| s.measured_state())
+    }
+
+    fn sensors(&self) -> Option<&SensorRecord> {
+        self.sensing.as_ref().map(|s| s.readings())
+    }
+
+    fn estimation(&self) -> Option<EstimationSummary> {
+        self.sensing.as_ref().map(|s| s.summary())
+    }
+}

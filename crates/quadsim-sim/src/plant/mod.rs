@@ -1,0 +1,270 @@
+//! [`Plant`]: the true world of a run — the vehicle's dynamics, its actuators and motors, rotor
+//! faults, the air (wind and gusts), the loads on it (disturbances, drag, ground effect) and its
+//! surroundings (obstacles, contacts, range readings) — stepped with a command.
+
+mod air;
+mod loads;
+
+use std::sync::Arc;
+
+use quadsim_core::{
+    AppliedInput, Command, LumpedDisturbance, Outcome, RangeVec, RotorVec, VehicleParams,
+    VehicleState, Wrench,
+};
+use quadsim_model::VehicleModel;
+
+use crate::dynamics::{Dynamics, SharedBody};
+use crate::surroundings::Surroundings;
+use crate::{
+    Actuators, BackendKind, Contact, ExternalForces, ModelBackend, RapierBackend, RotorFault,
+    SimError, SimulationConfig,
+};
+use air::Air;
+use loads::Loads;
+
+/// The true world of one run. A step, as [`crate::Simulation`] drives it:
+/// [`Plant::command`] when the flight stack has a new command, [`Plant::actuate`] (the motors
+/// advance, rotor faults and ground effect act), [`Plant::step_physics`], then
+/// [`Plant::read_state`] and, for a finite state, [`Plant::settle`] (the air, the loads of the
+/// next step, the range readings, the contacts).
+///
+/// Nothing of it is seen by the controller but through the flight stack: the plant holds the
+/// truth (the state, the applied input, the true lumped disturbance, the true ranges).
+pub struct Plant {
+    model: Arc<VehicleModel>,
+    params: VehicleParams,
+    dynamics: Dynamics,
+    actuators: Actuators,
+    rotor_faults: Vec<RotorFault>,
+    air: Air,
+    loads: Loads,
+    surroundings: Surroundings,
+    state: VehicleState,
+    applied: AppliedInput,
+    /// What the rotors make over the current step (ground effect included): the dynamics' input.
+    thrusts_n: RotorVec,
+    ranges_m: RangeVec,
+}
+
+impl Plant {
+    /// The plant of `config` for `model` (a body of a fleet's shared rapier world with
+    /// `shared`), the disturbances `disturbances` acting on it, its loads evaluated for the
+    /// first step.
+    ///
+    /// # Errors
+    /// [`SimError`] for an initial attitude the model backend cannot integrate, or a start
+    /// inside an obstacle.
+    pub(crate) fn new(
+        model: Arc<VehicleModel>,
+        config: &SimulationConfig,
+        disturbances: Vec<Box<dyn quadsim_core::Disturbance>>,
+        shared: bool,
+    ) -> Result<Self, SimError> {
+        let dt_s = 1.0 / config.physics_rate_hz;
+        let mut dynamics = dynamics(&model, config, dt_s, shared)?;
+        let state = dynamics.state();
+        let surroundings = Surroundings::new(&config.environment, &model, &mut dynamics)?;
+        let mut ranges_m = RangeVec::new();
+        surroundings.read_ranges(&state, &mut ranges_m);
+        let mut actuators = Actuators::new(&model, dt_s);
+        if config.rotors_start_at_hover {
+            let hover = model.mixer().allocate(
+                model.mass_kg() * model.gravity_m_s2,
+                &nalgebra::Vector3::zeros(),
+            );
+            actuators.set_thrusts(&hover.rotor_thrusts_n);
+        }
+        let gyroscopic = match config.backend {
+            BackendKind::Rapier => true,
+            BackendKind::Model => config.model_gyroscopic,
+        };
+        let ground_height_m = if model.ground_effect.is_some() {
+            config
+                .environment
+                .obstacles
+                .iter()
+                .filter(|o| o.shape == quadsim_core::ObstacleShape::Ground)
+                .map(|o| o.pose_world.translation.vector.z)
+                .reduce(f64::max)
+        } else {
+            None
+        };
+        let applied = actuators.applied(&model);
+        let mut plant = Self {
+            params: model.params(),
+            thrusts_n: RotorVec::zeros(model.rotors().len()),
+            model,
+            dynamics,
+            actuators,
+            rotor_faults: config.faults.rotors.clone(),
+            air: Air::new(config, dt_s),
+            loads: Loads::new(disturbances, gyroscopic, ground_height_m),
+            surroundings,
+            state,
+            applied,
+            ranges_m,
+        };
+        plant.evaluate_loads(0.0);
+        Ok(plant)
+    }
+
+    /// The vehicle.
+    pub fn model(&self) -> &Arc<VehicleModel> {
+        &self.model
+    }
+
+    /// What a controller designer would know of the vehicle.
+    pub fn params(&self) -> &VehicleParams {
+        &self.params
+    }
+
+    /// The true state, at the start of the current step.
+    pub fn state(&self) -> &VehicleState {
+        &self.state
+    }
+
+    /// The input the rotors apply over the current step (what the motors make, rotor faults
+    /// included; ground effect is part of the lumped disturbance instead).
+    pub fn applied(&self) -> &AppliedInput {
+        &self.applied
+    }
+
+    /// The disturbances' wrench acting over the current step.
+    pub fn disturbance(&self) -> &Wrench {
+        self.loads.disturbance()
+    }
+
+    /// The true lumped disturbance over the current step.
+    pub fn lumped(&self) -> &LumpedDisturbance {
+        self.loads.lumped()
+    }
+
+    /// The range finder's true readings at the current state, m.
+    pub fn ranges_m(&self) -> &RangeVec {
+        &self.ranges_m
+    }
+
+    /// Every contact with an obstacle so far.
+    pub fn contacts(&self) -> &[Contact] {
+        self.surroundings.contacts()
+    }
+
+    /// Whether the last command saturated a rotor.
+    pub fn saturated(&self) -> bool {
+        self.actuators.saturated()
+    }
+
+    /// The rapier backend, when the plant has a rapier world of its own.
+    pub fn rapier(&mut self) -> Option<&mut RapierBackend> {
+        match &mut self.dynamics {
+            Dynamics::Rapier(b) => Some(b),
+            _ => None,
+        }
+    }
+
+    /// Hands `command` to the mixer and the motors: it is held until the next.
+    pub fn command(&mut self, command: &Command) {
+        self.actuators.command(&self.model, command);
+    }
+
+    /// The motors advance over the step that starts at `t_s`; rotor faults act, the applied input
+    /// is what the rotors then make, and ground effect adds to the thrusts the dynamics get.
+    pub fn actuate(&mut self, t_s: f64) {
+        let mut thrusts_n: RotorVec = self.actuators.step();
+        self.applied = if self.rotor_faults.iter().any(|f| t_s >= f.start_s) {
+            for f in &self.rotor_faults {
+                if t_s >= f.start_s && f.rotor < thrusts_n.len() {
+                    thrusts_n[f.rotor] *= f.efficiency;
+                }
+            }
+            let (thrust_n, torque_body) = self.model.mixer().wrench(&thrusts_n);
+            AppliedInput {
+                rotor_thrusts_n: thrusts_n,
+                thrust_n,
+                torque_body,
+            }
+        } else {
+            self.actuators.applied(&self.model)
+        };
+        self.loads
+            .apply_ground_effect(&self.state, &self.model, &mut thrusts_n);
+        self.thrusts_n = thrusts_n;
+    }
+
+    /// The dynamics advance one physics step under the rotors' thrusts, the disturbances and the
+    /// wind (a body of a fleet's world only hands its forces over: the fleet steps the world).
+    pub fn step_physics(&mut self) {
+        self.dynamics.step(&ExternalForces {
+            rotor_thrusts_n: self.thrusts_n,
+            disturbance: *self.loads.disturbance(),
+            wind_world: self.air.now_world(),
+        });
+    }
+
+    /// Reads the new state from the dynamics (it may be non-finite: then call nothing else).
+    pub fn read_state(&mut self) -> &VehicleState {
+        self.state = self.dynamics.state();
+        &self.state
+    }
+
+    /// After a finite new state at `t_s`: the next gust, the loads over the next step, the range
+    /// readings, and the contacts; `Some` with the collision outcome when the vehicle hit an
+    /// obstacle.
+    pub fn settle(&mut self, t_s: f64) -> Option<Outcome> {
+        self.air.step();
+        self.evaluate_loads(t_s);
+        self.surroundings
+            .read_ranges(&self.state, &mut self.ranges_m);
+        self.surroundings
+            .check_contacts(&self.dynamics, &self.state, t_s)
+    }
+
+    fn evaluate_loads(&mut self, t_s: f64) {
+        let wind = self.air.now_world();
+        self.loads
+            .evaluate(t_s, &self.state, &self.model, &self.params, &wind);
+    }
+
+    /// The state and forces exchanged with a fleet's world (`None` for a plant of its own).
+    pub(crate) fn shared_body(&mut self) -> Option<&mut SharedBody> {
+        match &mut self.dynamics {
+            Dynamics::Shared(b) => Some(b),
+            _ => None,
+        }
+    }
+}
+
+/// The dynamics `config` asks for: rapier (its own world, or a body of a shared one) or the
+/// rigid-body model (refused at a pitch of ±90°, where its Euler angles are singular).
+fn dynamics(
+    model: &VehicleModel,
+    config: &SimulationConfig,
+    dt_s: f64,
+    shared: bool,
+) -> Result<Dynamics, SimError> {
+    let initial = config.initial_state;
+    Ok(match config.backend {
+        BackendKind::Rapier if shared => Dynamics::Shared(Box::new(SharedBody {
+            state: initial,
+            forces: ExternalForces {
+                rotor_thrusts_n: RotorVec::zeros(model.rotors().len()),
+                disturbance: Wrench::zero(),
+                wind_world: config.wind_world,
+            },
+        })),
+        BackendKind::Rapier => {
+            Dynamics::Rapier(Box::new(RapierBackend::new(model, &initial, dt_s)))
+        }
+        BackendKind::Model => {
+            if initial.euler_rpy().y.abs() >= std::f64::consts::FRAC_PI_2 - 1e-9 {
+                return Err(SimError::SingularInitialAttitude);
+            }
+            Dynamics::Model(Box::new(ModelBackend::new(
+                model,
+                &initial,
+                dt_s,
+                config.model_gyroscopic,
+            )))
+        }
+    })
+}
