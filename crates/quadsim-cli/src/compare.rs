@@ -68,7 +68,7 @@ pub(crate) fn compare(args: &CompareArgs) -> Result<(), Failure> {
 
 fn print_table(out: &Comparison, markdown: bool) {
     println!(
-        "world {}   backend {}   (definitions: `quadsim run --help` and the README)",
+        "world {}   backend {}   (definitions: docs/reproducing-the-paper.md)",
         out.world, out.backend
     );
     for e in &out.controllers {
