@@ -77,13 +77,13 @@ pub mod prelude {
     pub use quadsim_control::{FnController, GeometricController, GeometricGains};
     pub use quadsim_core::{
         AppliedInput, Command, ControlInput, Controller, FlatOutput, Measurement, NullSink,
-        RotorVec, Telemetry, VehicleParams, VehicleState,
+        Obstacle, ObstacleShape, Outcome, RotorVec, Telemetry, VehicleParams, VehicleState,
     };
     pub use quadsim_log::Recording;
     pub use quadsim_model::VehicleModel;
     pub use quadsim_sim::{
-        BackendKind, CollisionPolicy, Fleet, Obstacle, ObstacleGeometry, ObstacleShape, Outcome,
-        RunSummary, Simulation, SimulationBuilder,
+        BackendKind, CollisionPolicy, Fleet, ObstacleGeometry, RunSummary, Simulation,
+        SimulationBuilder,
     };
     pub use quadsim_trajectory::{Circle, Hover, Line};
     pub use quadsim_world::Scenario;

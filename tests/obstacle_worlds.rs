@@ -11,8 +11,9 @@ mod common;
 use std::path::{Path, PathBuf};
 
 use nalgebra::Vector3;
+use quadsim::core::{ObstacleShape, Outcome};
 use quadsim::log::Recording;
-use quadsim::sim::{BackendKind, ObstacleGeometry, ObstacleShape, Outcome};
+use quadsim::sim::{BackendKind, ObstacleGeometry};
 use quadsim::world::Scenario;
 
 fn world(name: &str) -> PathBuf {

@@ -91,8 +91,8 @@ impl CrashContact {
 
 /// [`CrashContact`] of `worlds/crash.toml`.
 pub fn crash_contact() -> CrashContact {
+    use quadsim_core::ObstacleShape;
     use quadsim_model::CollisionGeometry;
-    use quadsim_sim::ObstacleShape;
     let s = quadsim_world::Scenario::load(repo().join("worlds/crash.toml")).unwrap();
     let wall = s.obstacles().iter().find(|o| o.name == "wall").unwrap();
     let ObstacleShape::Box { half_extents } = wall.shape else {

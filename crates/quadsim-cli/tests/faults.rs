@@ -4,10 +4,10 @@
 #[path = "../../../tests/common/mod.rs"]
 mod common;
 
+use quadsim::core::Outcome;
 use quadsim::log::Recording;
 use quadsim::mcap::McapLog;
 use quadsim::mcap::views::LogView;
-use quadsim::sim::Outcome;
 use quadsim::world::Scenario;
 
 fn world(controller: &str, extra: &str) -> String {

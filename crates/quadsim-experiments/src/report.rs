@@ -6,9 +6,10 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use quadsim_core::Controller;
+use quadsim_core::Outcome;
 use quadsim_mcap::{McapOptions, MessageTee};
 use quadsim_metrics::PaperMetrics;
-use quadsim_sim::{BackendKind, Contact, Outcome};
+use quadsim_sim::{BackendKind, Contact};
 use quadsim_world::{ControllerConfig, Scenario};
 use serde::Serialize;
 

@@ -26,7 +26,7 @@ pub use drag::Drag;
 pub use error::ModelError;
 pub use ground_effect::GroundEffect;
 pub use mass_properties::MassProperties;
-pub use mixer::{Allocation, Mixer};
+pub use mixer::{Allocation, Mixer, MixerError};
 pub use rotor::{MotorSpeed, Rotor, Spin};
 pub use urdf::{LoadedVehicle, ModelWarning, load_urdf, parse_urdf};
 pub use vehicle_model::VehicleModel;

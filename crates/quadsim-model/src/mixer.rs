@@ -46,28 +46,59 @@ impl Allocation {
     }
 }
 
+/// Why rotors make no mixer.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum MixerError {
+    /// No rotors, or more than a mixer holds.
+    #[error("{count} rotors; allowed: 1 to {max}")]
+    RotorCount {
+        /// Rotors given.
+        count: usize,
+        /// The most a mixer holds ([`MAX_ROTORS`]).
+        max: usize,
+    },
+    /// The allocation matrix is not of rank 4: the rotors cannot make independent thrust, roll,
+    /// pitch and yaw.
+    #[error(
+        "the rotors cannot produce independent thrust, roll, pitch and yaw torques; allowed: a \
+         layout whose allocation matrix has rank 4"
+    )]
+    Uncontrollable,
+}
+
 impl Mixer {
     /// Builds the mixer of `rotors` about the centre of mass `com_body`; `limited` selects whether
-    /// thrusts are held to each rotor's `[min, max]`. Returns `None` when the allocation matrix is
-    /// not of rank 4 (the rotors cannot make independent thrust, roll, pitch and yaw).
-    pub fn new(rotors: &[Rotor], com_body: &Vector3<f64>, limited: bool) -> Option<Self> {
+    /// thrusts are held to each rotor's `[min, max]`.
+    ///
+    /// # Errors
+    /// [`MixerError::RotorCount`] for no rotors or too many, [`MixerError::Uncontrollable`] when
+    /// the allocation matrix is not of rank 4.
+    pub fn new(
+        rotors: &[Rotor],
+        com_body: &Vector3<f64>,
+        limited: bool,
+    ) -> Result<Self, MixerError> {
         let n = rotors.len();
         if n == 0 || n > MAX_ROTORS {
-            return None;
+            return Err(MixerError::RotorCount {
+                count: n,
+                max: MAX_ROTORS,
+            });
         }
         let a = Self::allocation_matrix(rotors, com_body);
         if Self::weakest_direction(&a).0 < 1e-9 {
-            return None;
+            return Err(MixerError::Uncontrollable);
         }
         let gram = a * a.transpose();
-        let inverse = a.transpose() * gram.try_inverse()?;
+        let inverse = a.transpose() * gram.try_inverse().ok_or(MixerError::Uncontrollable)?;
         let mut min_thrust_n = RotorVec::zeros(n);
         let mut max_thrust_n = RotorVec::zeros(n);
         for (i, r) in rotors.iter().enumerate() {
             min_thrust_n[i] = r.min_thrust_n;
             max_thrust_n[i] = r.max_thrust_n;
         }
-        Some(Self {
+        Ok(Self {
             rotor_count: n,
             allocation: a,
             inverse,
@@ -367,7 +398,7 @@ mod tests {
             rotor(0.2, 0.0, Spin::Ccw, 0.05, 1.0),
             rotor(-0.2, 0.0, Spin::Cw, 0.05, 1.0),
         ];
-        assert!(Mixer::new(&rotors, &Vector3::zeros(), true).is_none());
+        assert!(Mixer::new(&rotors, &Vector3::zeros(), true).is_err());
     }
 
     #[test]
@@ -376,6 +407,6 @@ mod tests {
         for r in &mut rotors {
             r.spin = Spin::Cw;
         }
-        assert!(Mixer::new(&rotors, &Vector3::zeros(), true).is_none());
+        assert!(Mixer::new(&rotors, &Vector3::zeros(), true).is_err());
     }
 }

@@ -3,7 +3,7 @@ use std::path::PathBuf;
 use nalgebra::{Matrix3, Vector3};
 use quadsim_core::{RotorVec, STANDARD_GRAVITY_M_S2, VehicleParams};
 
-use crate::{CollisionShape, Drag, MassProperties, Mixer, ModelError, Rotor};
+use crate::{CollisionShape, Drag, MassProperties, Mixer, MixerError, ModelError, Rotor};
 
 /// The compiled, immutable description of a vehicle (MuJoCo's "model"): share it with `Arc`
 /// between runs; everything that changes during a run lives in the simulator.
@@ -203,18 +203,12 @@ fn mixer_for(
         vehicle: name.to_string(),
         reason,
     };
-    if rotors.len() > quadsim_core::MAX_ROTORS {
-        return Err(invalid(format!(
-            "{} rotors; allowed: at most {}",
-            rotors.len(),
-            quadsim_core::MAX_ROTORS
-        )));
-    }
-    Mixer::new(rotors, &mass.com_body, limited).ok_or_else(|| {
-        invalid(format!(
+    Mixer::new(rotors, &mass.com_body, limited).map_err(|e| match e {
+        MixerError::Uncontrollable => invalid(format!(
             "the rotors cannot produce independent thrust, roll, pitch and yaw torques ({} is not \
              controllable); allowed: a layout whose allocation matrix has rank 4",
             crate::urdf::weakest_direction_words(rotors, &mass.com_body)
-        ))
+        )),
+        other => invalid(other.to_string()),
     })
 }

@@ -55,9 +55,9 @@ pub use obstacle_world::ObstacleWorld;
 pub use onboard_stack::OnboardStack;
 pub use outcome::RunSummary;
 pub use plant::Plant;
-pub use quadsim_core::Outcome;
-pub use quadsim_core::{Obstacle, ObstacleShape};
-pub use quadsim_estimation::{Ekf, EkfParams, Estimator, EstimatorError};
+// Used throughout the crate; not re-exported (their one path is their own crate's).
+use quadsim_core::{Obstacle, Outcome};
+use quadsim_estimation::Estimator;
 pub use rapier_backend::RapierBackend;
 pub use sensing::{EstimationSummary, Sensing};
 pub use simulation::{Simulation, StepStatus};

@@ -159,9 +159,9 @@ impl ObstacleWorld {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::ObstacleShape;
     use nalgebra::{Isometry3, Translation3, UnitQuaternion};
     use proptest::prelude::*;
+    use quadsim_core::ObstacleShape;
 
     /// The ground and a grid of tilted cylinders, boxes and capsules.
     fn course() -> Vec<Obstacle> {

@@ -5,7 +5,8 @@
 #[path = "../../../tests/common/mod.rs"]
 mod common;
 
-use quadsim_sim::{BackendKind, Fleet, Outcome, SimError, SimulationBuilder};
+use quadsim_core::Outcome;
+use quadsim_sim::{BackendKind, Fleet, SimError, SimulationBuilder};
 use quadsim_world::Scenario;
 
 fn world(name: &str) -> Scenario {

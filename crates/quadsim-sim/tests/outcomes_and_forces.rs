@@ -7,10 +7,11 @@ use std::sync::Arc;
 
 use nalgebra::Vector3;
 use quadsim_control::FnController;
+use quadsim_core::Outcome;
 use quadsim_core::disturbance::ConstantWrench;
 use quadsim_core::{Command, ControlInput, NullSink, RotorVec, VehicleState, Wrench};
 use quadsim_model::{Drag, VehicleModel};
-use quadsim_sim::{BackendKind, Bounds, Outcome, Simulation, SimulationBuilder};
+use quadsim_sim::{BackendKind, Bounds, Simulation, SimulationBuilder};
 
 use common::ErrorAfter;
 

@@ -33,7 +33,6 @@ pub use obstacle_config::{
     ObstacleConfig, PrimitiveConfig, RangeFinderConfig, ScatterConfig, SphereConfig,
 };
 pub use obstacle_patterns::MAX_OBSTACLES_PER_ENTRY;
-pub use quadsim_core::SplitMix64;
 pub use scenario::Scenario;
 pub use sensors_config::{
     AxisNoiseConfig, EstimatorConfig, EstimatorKind, PositionClass, SensorConfig,

@@ -2,8 +2,8 @@
 //! `obstacles[i].key`, and the pose helpers the layouts share.
 
 use nalgebra::{Isometry3, Translation3, Vector3};
+use quadsim_core::ObstacleShape;
 use quadsim_core::euler;
-use quadsim_sim::ObstacleShape;
 
 use crate::obstacle_config::PrimitiveConfig;
 use crate::{WorldError, validation::Invalid};

@@ -2,8 +2,9 @@
 //! scatter kept clear of the reference.
 
 use nalgebra::{Isometry3, Translation3, Vector3};
+use quadsim_core::{Obstacle, ObstacleShape};
 use quadsim_core::{SplitMix64, Trajectory};
-use quadsim_sim::{Obstacle, ObstacleGeometry, ObstacleShape};
+use quadsim_sim::ObstacleGeometry;
 
 use crate::WorldError;
 use crate::obstacle_check::{Checker, pose, vector};

@@ -4,10 +4,10 @@ use std::sync::Arc;
 use nalgebra::Vector3;
 use quadsim_control::{FunnelController, GeometricController, SlidingModeController};
 use quadsim_core::disturbance::{ConstantWrench, PaperSinusoids, StepGust};
-use quadsim_core::{Controller, Disturbance, Trajectory, VehicleState, Wrench, euler};
+use quadsim_core::{Controller, Disturbance, Obstacle, Trajectory, VehicleState, Wrench, euler};
 use quadsim_model::{ModelWarning, VehicleModel};
 use quadsim_sim::{
-    BackendKind, ClearanceReport, Environment, Obstacle, SimError, Simulation, SimulationBuilder,
+    BackendKind, ClearanceReport, Environment, SimError, Simulation, SimulationBuilder,
     SimulationConfig,
 };
 

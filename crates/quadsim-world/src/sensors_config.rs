@@ -1,11 +1,12 @@
 //! `[[sensors]]` and `[estimator]`: what the vehicle carries and what fuses it, as the world
 //! file writes them, and the [`quadsim_sim::Sensing`] built from them.
 
+use quadsim_estimation::{EkfParams, EstimatorError};
 use quadsim_sensors::{
     AxisNoise, BarometerParams, ImuParams, MagnetometerParams, PositionSensorParams,
     SensorSuiteParams,
 };
-use quadsim_sim::{EkfParams, Sensing};
+use quadsim_sim::Sensing;
 use serde::{Deserialize, Serialize};
 
 use crate::validation::Invalid;
@@ -413,7 +414,7 @@ impl EstimatorConfig {
             seed: self.seed,
         };
         ekf.validate().map_err(|e| match e {
-            quadsim_sim::EstimatorError::OutOfRange {
+            EstimatorError::OutOfRange {
                 field,
                 value,
                 allowed,

@@ -71,7 +71,7 @@ fn flown(
         index,
         values,
         outcome: summary.outcome.kind().to_string(),
-        collision: matches!(summary.outcome, quadsim_sim::Outcome::Collision { .. }),
+        collision: matches!(summary.outcome, quadsim_core::Outcome::Collision { .. }),
         funnel_violation_steps: m.funnel_violations.count,
         metrics: [
             m.convergence_time_s[0],
