@@ -119,9 +119,8 @@ impl Ekf {
         let lag_steps = sensors.max_latency_steps(dt_s).div_ceil(div) * div;
         let imu_slots = (lag_steps / div) as usize + 2;
         let slots = |rate_hz: f64| ((lag_steps as f64 * dt_s * rate_hz).ceil() as usize) + 2;
-        let cov_every = ((1.0 / params.covariance_rate_hz) / imu_dt_s)
-            .round()
-            .max(1.0) as u32;
+        let cov_every =
+            quadsim_core::PeriodSteps::of(params.covariance_rate_hz, imu_dt_s).nearest() as u32;
 
         let (q, p0) = noise_and_prior(params, sensors);
         let rates_alpha = if params.rates_cutoff_hz > 0.0 {

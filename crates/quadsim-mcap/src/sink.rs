@@ -204,7 +204,8 @@ impl<W: Write + Seek + Send + 'static> McapSink<W> {
         })
         .map_err(io)?;
         let data_rate = options.data_rate_hz.unwrap_or(info.control_rate_hz);
-        let data_every = (info.physics_rate_hz / data_rate).round().max(1.0) as u64;
+        let data_every =
+            quadsim_core::PeriodSteps::of(data_rate, 1.0 / info.physics_rate_hz).nearest();
         let writer = if options.writer_thread {
             McapWriter::threaded(w, path.to_path_buf())
         } else {

@@ -30,9 +30,10 @@ pub use noise::{BIAS_WALK_EVERY, NoisyAxis};
 pub use position::{PositionReading, PositionSensor, PositionSensorParams};
 pub use suite::{SensorReadings, SensorSuite, SensorSuiteParams};
 
-/// Physics steps of `dt_s` between two samples of a sensor at `rate_hz`: the period rounded to
-/// whole steps, at least one (120 Hz at 1 kHz is a sample every 8 steps). Every sensor of the
-/// crate samples on it, and an estimator that must know a sensor's period uses it too.
+/// Physics steps of `dt_s` between two samples of a sensor at `rate_hz`: quadsim's one rule,
+/// [`quadsim_core::PeriodSteps::nearest`] (120 Hz at 1 kHz is a sample every 8 steps). Every
+/// sensor of the crate samples on it, and an estimator that must know a sensor's period uses it
+/// too.
 pub fn steps_per_sample(rate_hz: f64, dt_s: f64) -> u64 {
-    ((1.0 / rate_hz) / dt_s).round().max(1.0) as u64
+    quadsim_core::PeriodSteps::of(rate_hz, dt_s).nearest()
 }

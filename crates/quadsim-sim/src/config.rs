@@ -97,15 +97,12 @@ impl SimulationConfig {
     /// Physics steps per control update; an error unless the control rate divides the physics
     /// rate exactly.
     pub fn control_divider(&self) -> Result<u64, SimError> {
-        let ratio = self.physics_rate_hz / self.control_rate_hz;
-        let rounded = ratio.round();
-        if !(ratio.is_finite() && rounded >= 1.0 && (ratio - rounded).abs() <= 1e-9 * ratio) {
-            return Err(SimError::ControlRateDoesNotDivide {
+        quadsim_core::PeriodSteps::of(self.control_rate_hz, 1.0 / self.physics_rate_hz)
+            .exact()
+            .ok_or(SimError::ControlRateDoesNotDivide {
                 physics_rate_hz: self.physics_rate_hz,
                 control_rate_hz: self.control_rate_hz,
-            });
-        }
-        Ok(rounded as u64)
+            })
     }
 
     /// Number of physics steps of the run.

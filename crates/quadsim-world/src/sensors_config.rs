@@ -380,18 +380,15 @@ fn imu_divider(
     physics_rate_hz: f64,
     invalid: &Invalid,
 ) -> Result<u64, WorldError> {
-    let ratio = physics_rate_hz / rate_hz;
-    if !(rate_hz.is_finite() && rate_hz > 0.0)
-        || (ratio - ratio.round()).abs() > 1e-9 * ratio
-        || ratio.round() < 1.0
-    {
-        return Err(invalid(
-            &format!("sensors[{i}].rate_hz"),
-            rate_hz.to_string(),
-            &format!("allowed: a rate that divides run.physics_rate_hz = {physics_rate_hz}"),
-        ));
-    }
-    Ok(ratio.round() as u64)
+    quadsim_core::PeriodSteps::of(rate_hz, 1.0 / physics_rate_hz)
+        .exact()
+        .ok_or_else(|| {
+            invalid(
+                &format!("sensors[{i}].rate_hz"),
+                rate_hz.to_string(),
+                &format!("allowed: a rate that divides run.physics_rate_hz = {physics_rate_hz}"),
+            )
+        })
 }
 
 impl EstimatorConfig {
