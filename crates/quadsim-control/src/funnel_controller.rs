@@ -1,6 +1,7 @@
 //! The UIO-based appointed-time funnel controller of Zhang, Shao et al. (2022).
 
 use nalgebra::{Matrix3, Vector3};
+use quadsim_core::OutOfRange;
 use quadsim_core::{
     Command, ControlInput, Controller, FlatOutput, Measurement, Observer, StartRefused, Telemetry,
     VehicleParams, euler,
@@ -72,17 +73,8 @@ impl FunnelController {
     /// Validates the parameters and builds the controller.
     pub fn new(params: FunnelParams) -> Result<Self, FunnelError> {
         let funnels = params.boundaries()?;
-        let positive = |field: &'static str, value: f64| {
-            if value.is_finite() && value > 0.0 {
-                Ok(())
-            } else {
-                Err(FunnelError::OutOfRange {
-                    axis: '-',
-                    field,
-                    value,
-                    allowed: "a finite number > 0".into(),
-                })
-            }
+        let positive = |field: &str, value: f64| {
+            OutOfRange::positive(field, value).map_err(FunnelError::OutOfRange)
         };
         for (name, gains) in [
             ("k1", params.k1),
@@ -90,8 +82,8 @@ impl FunnelController {
             ("k3", params.k3),
             ("k4", params.k4),
         ] {
-            for g in gains {
-                positive(name, g)?;
+            for (i, g) in gains.iter().enumerate() {
+                positive(&format!("{name}[{i}]"), *g)?;
             }
         }
         positive("tau_position_s", params.tau_position_s)?;
@@ -107,14 +99,14 @@ impl FunnelController {
                 params.command_filter_damping,
             )
         };
-        if !(params.clamp_delta > 0.0 && params.clamp_delta < 1.0) {
-            return Err(FunnelError::OutOfRange {
-                axis: '-',
-                field: "clamp_delta",
-                value: params.clamp_delta,
-                allowed: "0 < clamp_delta < 1".into(),
-            });
-        }
+        let delta = params.clamp_delta;
+        OutOfRange::check(
+            "clamp_delta",
+            delta,
+            delta > 0.0 && delta < 1.0,
+            "0 < clamp_delta < 1",
+        )
+        .map_err(FunnelError::OutOfRange)?;
         Ok(Self {
             params,
             funnels,

@@ -2,7 +2,7 @@ use nalgebra::{Matrix3, Rotation3, Vector3};
 use quadsim_core::{Command, ControlInput, Controller, Measurement, Telemetry, VehicleParams};
 use serde::{Deserialize, Serialize};
 
-use crate::gain_error::{GainError, non_negative, positive};
+use quadsim_core::OutOfRange;
 
 /// Gains of [`GeometricController`], normalised by mass and inertia so that one set flies vehicles
 /// of any size: position and velocity gains are accelerations per metre and per m/s, attitude
@@ -67,7 +67,7 @@ pub struct GeometricController {
 
 impl GeometricGains {
     /// Checks every gain against its allowed range.
-    pub fn validate(&self) -> Result<(), GainError> {
+    pub fn validate(&self) -> Result<(), OutOfRange> {
         for (name, value) in [
             ("position", self.position),
             ("velocity", self.velocity),
@@ -75,12 +75,12 @@ impl GeometricGains {
             ("rate", self.rate),
             ("max_tilt_rad", self.max_tilt_rad),
         ] {
-            positive(name, value)?;
+            OutOfRange::positive(name, value)?;
         }
-        non_negative("integral", self.integral)?;
-        non_negative("integral_limit", self.integral_limit)?;
+        OutOfRange::non_negative("integral", self.integral)?;
+        OutOfRange::non_negative("integral_limit", self.integral_limit)?;
         if self.max_tilt_rad >= std::f64::consts::FRAC_PI_2 {
-            return Err(GainError::new(
+            return Err(OutOfRange::new(
                 "max_tilt_rad",
                 self.max_tilt_rad,
                 "(0, π/2) rad",
@@ -101,7 +101,7 @@ impl GeometricController {
     /// A controller with `gains`, refused unless every gain is finite and > 0 (`integral` and
     /// `integral_limit` ≥ 0) and `max_tilt_rad` < π/2; vehicle parameters arrive with
     /// [`Controller::reset`].
-    pub fn new(gains: GeometricGains) -> Result<Self, GainError> {
+    pub fn new(gains: GeometricGains) -> Result<Self, OutOfRange> {
         gains.validate()?;
         Ok(Self {
             gains,

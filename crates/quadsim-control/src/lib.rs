@@ -12,7 +12,8 @@ mod fn_controller;
 pub mod funnel;
 mod funnel_controller;
 mod funnel_params;
-mod gain_error;
+#[cfg(test)]
+mod gain_checks;
 mod geometric;
 pub mod observer;
 mod sliding_mode_controller;
@@ -24,7 +25,6 @@ pub use fn_controller::FnController;
 pub use funnel::{FunnelBoundary, FunnelError, FunnelVariable, funnel_variable};
 pub use funnel_controller::FunnelController;
 pub use funnel_params::{FunnelParams, FunnelViolation, GainCondition};
-pub use gain_error::GainError;
 pub use geometric::{GeometricController, GeometricGains};
 pub use observer::{
     ObserverLevel, RBF_NODES, RbfnnObserver, RbfnnParams, SlidingModeObserver, SmoGains,

@@ -6,9 +6,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::DirtyDerivative;
 use crate::attitude_reference::{CommonTelemetry, psi_dot, thrust_and_attitude, wrap_angle};
-use crate::gain_error::{GainError, positive};
 use crate::observer::levant::{Levant3, signed_power};
 use crate::observer::{SlidingModeObserver, SmoGains};
+use quadsim_core::OutOfRange;
 
 /// Which sliding surface the [`SlidingModeController`] uses, per axis, on an error `e` and its
 /// rate `ė`.
@@ -111,7 +111,7 @@ pub struct SlidingModeController {
 
 impl SmcParams {
     /// Checks every gain against its allowed range.
-    pub fn validate(&self) -> Result<(), GainError> {
+    pub fn validate(&self) -> Result<(), OutOfRange> {
         for (name, gains) in [
             ("ks1", self.ks1),
             ("ks2", self.ks2),
@@ -123,17 +123,21 @@ impl SmcParams {
             ("observer_attitude.lambda", self.observer_attitude.lambda),
         ] {
             if !gains.iter().all(|g| g.is_finite() && *g > 0.0) {
-                return Err(GainError::new(name, gains, "finite numbers > 0"));
+                return Err(OutOfRange::new(
+                    name,
+                    format!("{gains:?}"),
+                    "finite numbers > 0",
+                ));
             }
         }
         if !(self.exponent > 1.0 && self.exponent < 2.0) {
-            return Err(GainError::new(
+            return Err(OutOfRange::new(
                 "exponent",
                 self.exponent,
                 "(1, 2) (a nonsingular terminal surface)",
             ));
         }
-        positive("differentiator_tau_s", self.differentiator_tau_s)
+        OutOfRange::positive("differentiator_tau_s", self.differentiator_tau_s)
     }
 }
 
@@ -147,7 +151,7 @@ impl Default for SlidingModeController {
 impl SlidingModeController {
     /// A controller with `params`, refused unless every gain is finite and > 0 and the
     /// exponent is in (1, 2).
-    pub fn new(params: SmcParams) -> Result<Self, GainError> {
+    pub fn new(params: SmcParams) -> Result<Self, OutOfRange> {
         params.validate()?;
         Ok(Self {
             params,

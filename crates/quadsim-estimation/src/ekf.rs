@@ -5,7 +5,7 @@ mod nominal;
 mod params;
 
 use nalgebra::{Matrix3, SMatrix, SVector, UnitQuaternion, Vector3};
-use quadsim_core::{Estimate, Measurement, SplitMix64, VehicleState};
+use quadsim_core::{Estimate, Measurement, OutOfRange, SplitMix64, VehicleState};
 use quadsim_sensors::{ImuReading, PositionReading, SensorReadings, SensorSuiteParams};
 
 use crate::ring::Ring;
@@ -105,15 +105,9 @@ impl Ekf {
         sensors: &SensorSuiteParams,
         dt_s: f64,
     ) -> Result<Self, EstimatorError> {
-        params.validate()?;
-        sensors.validate()?;
-        if !(dt_s.is_finite() && dt_s > 0.0) {
-            return Err(EstimatorError::OutOfRange {
-                field: "dt_s",
-                value: dt_s,
-                allowed: "a finite number > 0 (s)",
-            });
-        }
+        params.validate().map_err(EstimatorError::OutOfRange)?;
+        sensors.validate().map_err(EstimatorError::Sensor)?;
+        OutOfRange::positive("dt_s", dt_s).map_err(EstimatorError::OutOfRange)?;
         let div = sensors.imu_divider;
         let imu_dt_s = dt_s * div as f64;
         let lag_steps = sensors.max_latency_steps(dt_s).div_ceil(div) * div;

@@ -1,20 +1,16 @@
 //! [`EstimatorError`]: what an estimator refuses to be built from.
 
+use quadsim_core::OutOfRange;
+
 /// A parameter of an estimator, or of the sensors it is built for, out of its range.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum EstimatorError {
-    /// An estimator parameter: which, its value, what is allowed.
-    #[error("estimator.{field} = {value}: allowed: {allowed}")]
-    OutOfRange {
-        /// The parameter, as in a world file.
-        field: &'static str,
-        /// Its value.
-        value: f64,
-        /// What it may be.
-        allowed: &'static str,
-    },
-    /// A sensor parameter.
-    #[error(transparent)]
-    Sensor(#[from] quadsim_sensors::SensorError),
+    /// One of the estimator's own parameters (named as its parameter struct names it), or the
+    /// step `dt_s`.
+    #[error("estimator: {0}")]
+    OutOfRange(OutOfRange),
+    /// A parameter of the sensors (named as [`quadsim_sensors::SensorSuiteParams`] names it).
+    #[error("sensors: {0}")]
+    Sensor(OutOfRange),
 }

@@ -29,7 +29,7 @@
 //! }
 //! let seen = ekf.measurement();
 //! assert!((seen.state.position_world - truth.position_world).norm() < 0.01);
-//! # Ok::<(), quadsim_estimation::EstimatorError>(())
+//! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 #![warn(missing_docs)]
 

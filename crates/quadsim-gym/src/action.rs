@@ -40,11 +40,11 @@ impl ActionKind {
             "rotor_thrusts" => Ok(Self::RotorThrusts),
             "thrust_torque" => Ok(Self::ThrustTorque),
             "residual" => Ok(Self::Residual),
-            other => Err(EnvError::Option {
-                option: "action",
-                value: format!("{other:?}"),
-                allowed: "\"rotor_thrusts\", \"thrust_torque\" or \"residual\"",
-            }),
+            other => Err(EnvError::Option(quadsim_core::OutOfRange::new(
+                "action",
+                format!("{other:?}"),
+                "\"rotor_thrusts\", \"thrust_torque\" or \"residual\"",
+            ))),
         }
     }
 }

@@ -88,20 +88,8 @@ pub(crate) struct EnvCore {
 
 impl EnvCore {
     pub(crate) fn new(scenario: Arc<Scenario>, options: EnvOptions) -> Result<Self, EnvError> {
-        if !(options.initial_spread_m.is_finite() && options.initial_spread_m >= 0.0) {
-            return Err(EnvError::Option {
-                option: "initial_spread_m",
-                value: options.initial_spread_m.to_string(),
-                allowed: "a finite number >= 0 (m)",
-            });
-        }
-        if !(options.residual_scale.is_finite() && options.residual_scale > 0.0) {
-            return Err(EnvError::Option {
-                option: "residual_scale",
-                value: options.residual_scale.to_string(),
-                allowed: "a finite number > 0",
-            });
-        }
+        quadsim_core::OutOfRange::non_negative("initial_spread_m", options.initial_spread_m)?;
+        quadsim_core::OutOfRange::positive("residual_scale", options.residual_scale)?;
         let map = ActionMap::new(options.action, scenario.model(), options.residual_scale);
         let layout = ObservationLayout {
             beams: scenario

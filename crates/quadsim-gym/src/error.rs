@@ -26,14 +26,7 @@ pub enum EnvError {
     /// `step` on an episode that has ended, before `reset`.
     #[error("the episode has ended ({0}); call reset first")]
     Ended(String),
-    /// An option out of its range.
-    #[error("{option} = {value}: allowed: {allowed}")]
-    Option {
-        /// The option's name.
-        option: &'static str,
-        /// Its value.
-        value: String,
-        /// What it may be.
-        allowed: &'static str,
-    },
+    /// An option out of its range (named as [`crate::EnvOptions`] names it).
+    #[error(transparent)]
+    Option(#[from] quadsim_core::OutOfRange),
 }

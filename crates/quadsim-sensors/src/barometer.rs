@@ -1,16 +1,17 @@
 //! [`Barometer`]: altitude from static pressure, with white noise and a drifting bias, at its
 //! own rate.
 
-use quadsim_core::SplitMix64;
-
-use crate::error::SensorError;
+use quadsim_core::{OutOfRange, SplitMix64};
+use serde::{Deserialize, Serialize};
 
 /// Air density of the ISA at sea level, kg/m³, and standard gravity, m/s²: a pressure error of
 /// `δp` Pa reads as `δp / (ρ g)` m of altitude.
 const RHO_G: f64 = 1.225 * 9.806_65;
 
-/// A barometer's parameters, in metres of altitude.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// A barometer's parameters, in metres of altitude. Read from a file, a key left out keeps the
+/// value of [`BarometerParams::PX4_SITL`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct BarometerParams {
     /// Standard deviation of the white noise of a sample, m.
     pub sigma_m: f64,
@@ -38,11 +39,11 @@ impl BarometerParams {
     };
 
     /// Checks every parameter.
-    pub fn validate(&self) -> Result<(), SensorError> {
-        SensorError::non_negative("barometer.sigma_m", self.sigma_m)?;
-        SensorError::non_negative("barometer.bias_random_walk_m", self.bias_random_walk_m)?;
-        SensorError::non_negative("barometer.turn_on_bias_sigma_m", self.turn_on_bias_sigma_m)?;
-        SensorError::rate("barometer.rate_hz", self.rate_hz)
+    pub fn validate(&self) -> Result<(), OutOfRange> {
+        OutOfRange::non_negative("sigma_m", self.sigma_m)?;
+        OutOfRange::non_negative("bias_random_walk_m", self.bias_random_walk_m)?;
+        OutOfRange::non_negative("turn_on_bias_sigma_m", self.turn_on_bias_sigma_m)?;
+        crate::checks::rate("rate_hz", self.rate_hz)
     }
 }
 
@@ -66,9 +67,9 @@ pub struct Barometer {
 impl Barometer {
     /// A barometer of `params` on a simulation stepped every `dt_s`; its turn-on bias is drawn
     /// now.
-    pub fn new(params: &BarometerParams, dt_s: f64) -> Result<Self, SensorError> {
+    pub fn new(params: &BarometerParams, dt_s: f64) -> Result<Self, OutOfRange> {
         params.validate()?;
-        SensorError::step(dt_s)?;
+        crate::checks::step(dt_s)?;
         let every = crate::steps_per_sample(params.rate_hz, dt_s);
         let mut rng = SplitMix64::stream(params.seed, 0xba80);
         let bias_m = params.turn_on_bias_sigma_m * rng.normal();
@@ -166,11 +167,11 @@ mod tests {
             ..BarometerParams::PX4_SITL
         };
         let e = Barometer::new(&p, 0.001).unwrap_err();
-        assert_eq!(e.field, "barometer.rate_hz");
+        assert_eq!(e.field, "rate_hz");
         let p = BarometerParams {
             sigma_m: -1.0,
             ..BarometerParams::PX4_SITL
         };
-        assert_eq!(p.validate().unwrap_err().field, "barometer.sigma_m");
+        assert_eq!(p.validate().unwrap_err().field, "sigma_m");
     }
 }

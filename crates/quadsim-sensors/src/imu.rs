@@ -1,13 +1,14 @@
 //! [`Imu`]: a three-axis gyroscope and accelerometer with the noise of a real part.
 
 use nalgebra::Vector3;
-use quadsim_core::SplitMix64;
+use quadsim_core::{OutOfRange, SplitMix64};
+use serde::{Deserialize, Serialize};
 
-use crate::error::SensorError;
 use crate::noise::NoisyAxis;
 
 /// The noise of one kind of axis (datasheet style; Kalibr's names).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct AxisNoise {
     /// White-noise density `N`: rad/s/√Hz (gyroscope), m/s²/√Hz (accelerometer). The Allan
     /// deviation's −½ slope crosses `τ = 1 s` at `N`.
@@ -21,39 +22,19 @@ pub struct AxisNoise {
 }
 
 impl AxisNoise {
-    fn validate(&self, prefix: Fields) -> Result<(), SensorError> {
-        SensorError::non_negative(prefix.density, self.noise_density)?;
-        SensorError::non_negative(prefix.walk, self.bias_random_walk)?;
-        SensorError::non_negative(prefix.turn_on, self.turn_on_bias_sigma)?;
+    /// Checks every parameter.
+    pub fn validate(&self) -> Result<(), OutOfRange> {
+        OutOfRange::non_negative("noise_density", self.noise_density)?;
+        OutOfRange::non_negative("bias_random_walk", self.bias_random_walk)?;
+        OutOfRange::non_negative("turn_on_bias_sigma", self.turn_on_bias_sigma)?;
         let r = self.range;
-        SensorError::check(prefix.range, r, r > 0.0, "a number > 0 (∞: no saturation)")
+        OutOfRange::check("range", r, r > 0.0, "a number > 0 (∞: no saturation)")
     }
 }
 
-/// The field names of one axis kind, for errors.
-#[derive(Clone, Copy)]
-struct Fields {
-    density: &'static str,
-    walk: &'static str,
-    turn_on: &'static str,
-    range: &'static str,
-}
-
-const GYRO: Fields = Fields {
-    density: "gyroscope.noise_density",
-    walk: "gyroscope.bias_random_walk",
-    turn_on: "gyroscope.turn_on_bias_sigma",
-    range: "gyroscope.range",
-};
-const ACCEL: Fields = Fields {
-    density: "accelerometer.noise_density",
-    walk: "accelerometer.bias_random_walk",
-    turn_on: "accelerometer.turn_on_bias_sigma",
-    range: "accelerometer.range",
-};
-
-/// An IMU's parameters.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// An IMU's parameters. Read from a file, a key left out keeps the ADIS16448's value.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct ImuParams {
     /// The gyroscope's axes.
     pub gyroscope: AxisNoise,
@@ -88,9 +69,13 @@ impl ImuParams {
     };
 
     /// Checks every parameter.
-    pub fn validate(&self) -> Result<(), SensorError> {
-        self.gyroscope.validate(GYRO)?;
-        self.accelerometer.validate(ACCEL)
+    pub fn validate(&self) -> Result<(), OutOfRange> {
+        self.gyroscope
+            .validate()
+            .map_err(|e| e.within("gyroscope"))?;
+        self.accelerometer
+            .validate()
+            .map_err(|e| e.within("accelerometer"))
     }
 }
 
@@ -121,9 +106,9 @@ pub struct Imu {
 
 impl Imu {
     /// An IMU of `params` sampled every `dt_s`; its turn-on biases are drawn now.
-    pub fn new(params: &ImuParams, dt_s: f64) -> Result<Self, SensorError> {
+    pub fn new(params: &ImuParams, dt_s: f64) -> Result<Self, OutOfRange> {
         params.validate()?;
-        SensorError::step(dt_s)?;
+        crate::checks::step(dt_s)?;
         let mut rng = SplitMix64::stream(params.seed, 0x1a0);
         let gyroscope = std::array::from_fn(|_| NoisyAxis::new(&params.gyroscope, dt_s, &mut rng));
         let accelerometer =

@@ -14,7 +14,7 @@
 
 mod allan;
 mod barometer;
-mod error;
+mod checks;
 mod imu;
 mod magnetometer;
 mod noise;
@@ -23,7 +23,6 @@ mod suite;
 
 pub use allan::allan_deviation;
 pub use barometer::{Barometer, BarometerParams};
-pub use error::SensorError;
 pub use imu::{AxisNoise, Imu, ImuParams, ImuReading};
 pub use magnetometer::{Magnetometer, MagnetometerParams};
 pub use noise::{BIAS_WALK_EVERY, NoisyAxis};

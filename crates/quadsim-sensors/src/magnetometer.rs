@@ -2,12 +2,13 @@
 //! at its own rate.
 
 use nalgebra::{UnitQuaternion, Vector3};
-use quadsim_core::SplitMix64;
+use quadsim_core::{OutOfRange, SplitMix64};
+use serde::{Deserialize, Serialize};
 
-use crate::error::SensorError;
-
-/// A magnetometer's parameters (gauss, as PX4's plugin).
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// A magnetometer's parameters (gauss, as PX4's plugin). Read from a file, a key left out keeps
+/// the value of [`MagnetometerParams::PX4_SITL`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct MagnetometerParams {
     /// The field where the vehicle flies, world frame (x east, y north, z up: REP 103), gauss.
     pub field_world_gauss: Vector3<f64>,
@@ -37,17 +38,17 @@ impl MagnetometerParams {
     };
 
     /// Checks every parameter.
-    pub fn validate(&self) -> Result<(), SensorError> {
+    pub fn validate(&self) -> Result<(), OutOfRange> {
         let f = self.field_world_gauss;
-        SensorError::check(
-            "magnetometer.field_world_gauss",
-            f.norm(),
+        OutOfRange::check(
+            "field_world_gauss",
+            format!("[{}, {}, {}]", f.x, f.y, f.z),
             f.iter().all(|x| x.is_finite()) && f.xy().norm() > 1e-3,
             "finite, with a horizontal part of at least 1 mG (else it gives no heading)",
         )?;
-        SensorError::non_negative("magnetometer.noise_density", self.noise_density)?;
-        SensorError::non_negative("magnetometer.bias_random_walk", self.bias_random_walk)?;
-        SensorError::rate("magnetometer.rate_hz", self.rate_hz)
+        OutOfRange::non_negative("noise_density", self.noise_density)?;
+        OutOfRange::non_negative("bias_random_walk", self.bias_random_walk)?;
+        crate::checks::rate("rate_hz", self.rate_hz)
     }
 
     /// The standard deviation of one sample's noise per axis at a sample period of `period_s`,
@@ -77,9 +78,9 @@ pub struct Magnetometer {
 
 impl Magnetometer {
     /// A magnetometer of `params` on a simulation stepped every `dt_s`.
-    pub fn new(params: &MagnetometerParams, dt_s: f64) -> Result<Self, SensorError> {
+    pub fn new(params: &MagnetometerParams, dt_s: f64) -> Result<Self, OutOfRange> {
         params.validate()?;
-        SensorError::step(dt_s)?;
+        crate::checks::step(dt_s)?;
         let every = crate::steps_per_sample(params.rate_hz, dt_s);
         let period = every as f64 * dt_s;
         Ok(Self {
@@ -151,7 +152,7 @@ mod tests {
             ..MagnetometerParams::PX4_SITL
         };
         let e = Magnetometer::new(&p, 0.001).unwrap_err();
-        assert_eq!(e.field, "magnetometer.field_world_gauss");
+        assert_eq!(e.field, "field_world_gauss");
         assert!(e.to_string().contains("horizontal"));
     }
 }

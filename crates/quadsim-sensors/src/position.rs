@@ -2,14 +2,18 @@
 //! for GNSS, velocity) with white noise, a sample rate and a latency.
 
 use nalgebra::{UnitQuaternion, Vector3};
-use quadsim_core::{SplitMix64, VehicleState};
+use quadsim_core::{OutOfRange, SplitMix64, VehicleState};
+use serde::{Deserialize, Serialize};
 
-use crate::error::SensorError;
-
-/// A position sensor's parameters.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// A position sensor's parameters. Read from a file, every key but `sigma_attitude_rad` must be
+/// given (a world file starts from its `class`'s figures instead): there is no one default for
+/// motion capture and GNSS alike.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct PositionSensorParams {
-    /// Standard deviation of the position noise, horizontal (x, y), m.
+    /// Standard deviation of the position noise, horizontal (x, y), m (`sigma_m` in files
+    /// written before it had this name).
+    #[serde(alias = "sigma_m")]
     pub sigma_horizontal_m: f64,
     /// Standard deviation of the position noise, vertical (z), m.
     pub sigma_vertical_m: f64,
@@ -19,6 +23,7 @@ pub struct PositionSensorParams {
     pub velocity: bool,
     /// Standard deviation of the attitude noise about each axis, rad, for a sensor that reports
     /// attitude (motion capture does, GNSS does not: `None`).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub sigma_attitude_rad: Option<f64>,
     /// Samples per second, Hz.
     pub rate_hz: f64,
@@ -70,19 +75,19 @@ impl PositionSensorParams {
     };
 
     /// Checks every parameter.
-    pub fn validate(&self) -> Result<(), SensorError> {
+    pub fn validate(&self) -> Result<(), OutOfRange> {
         for (field, v) in [
-            ("position.sigma_horizontal_m", self.sigma_horizontal_m),
-            ("position.sigma_vertical_m", self.sigma_vertical_m),
-            ("position.sigma_velocity_m_s", self.sigma_velocity_m_s),
-            ("position.latency_s", self.latency_s),
+            ("sigma_horizontal_m", self.sigma_horizontal_m),
+            ("sigma_vertical_m", self.sigma_vertical_m),
+            ("sigma_velocity_m_s", self.sigma_velocity_m_s),
+            ("latency_s", self.latency_s),
         ] {
-            SensorError::non_negative(field, v)?;
+            OutOfRange::non_negative(field, v)?;
         }
         if let Some(a) = self.sigma_attitude_rad {
-            SensorError::non_negative("position.sigma_attitude_rad", a)?;
+            OutOfRange::non_negative("sigma_attitude_rad", a)?;
         }
-        SensorError::rate("position.rate_hz", self.rate_hz)
+        crate::checks::rate("rate_hz", self.rate_hz)
     }
 }
 
@@ -117,9 +122,9 @@ pub struct PositionSensor {
 
 impl PositionSensor {
     /// A sensor of `params` on a simulation stepped every `dt_s`.
-    pub fn new(params: &PositionSensorParams, dt_s: f64) -> Result<Self, SensorError> {
+    pub fn new(params: &PositionSensorParams, dt_s: f64) -> Result<Self, OutOfRange> {
         params.validate()?;
-        SensorError::step(dt_s)?;
+        crate::checks::step(dt_s)?;
         let every = crate::steps_per_sample(params.rate_hz, dt_s);
         let delay_steps = (params.latency_s / dt_s).round() as u64;
         let capacity = (delay_steps / every + 2) as usize;
@@ -297,16 +302,13 @@ mod tests {
             rate_hz: 0.0,
             ..PositionSensorParams::MOCAP
         };
-        assert_eq!(
-            PositionSensor::new(&p, 0.001).unwrap_err().field,
-            "position.rate_hz"
-        );
+        assert_eq!(PositionSensor::new(&p, 0.001).unwrap_err().field, "rate_hz");
         let p = PositionSensorParams {
             latency_s: -0.1,
             ..PositionSensorParams::MOCAP
         };
         let e = PositionSensor::new(&p, 0.001).unwrap_err();
-        assert_eq!(e.field, "position.latency_s");
+        assert_eq!(e.field, "latency_s");
         assert!(e.to_string().contains("allowed"));
     }
 }

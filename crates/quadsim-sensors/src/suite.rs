@@ -1,9 +1,8 @@
 //! [`SensorSuite`]: the sensors a vehicle carries, stepped together with the physics.
 
 use nalgebra::Vector3;
-use quadsim_core::{SplitMix64, VehicleState};
+use quadsim_core::{OutOfRange, SplitMix64, VehicleState};
 
-use crate::error::SensorError;
 use crate::{
     Barometer, BarometerParams, Imu, ImuParams, ImuReading, Magnetometer, MagnetometerParams,
     PositionReading, PositionSensor, PositionSensorParams,
@@ -44,22 +43,23 @@ impl Default for SensorSuiteParams {
 
 impl SensorSuiteParams {
     /// Checks every sensor's parameters.
-    pub fn validate(&self) -> Result<(), SensorError> {
-        self.imu.validate()?;
-        SensorError::check(
-            "imu.divider",
-            self.imu_divider as f64,
+    /// Fields are named as in this struct (`imu.gyroscope.range`, `imu_divider`).
+    pub fn validate(&self) -> Result<(), OutOfRange> {
+        self.imu.validate().map_err(|e| e.within("imu"))?;
+        OutOfRange::check(
+            "imu_divider",
+            self.imu_divider,
             (1..=1000).contains(&self.imu_divider),
             "1 to 1000 physics steps per sample",
         )?;
         if let Some(p) = &self.position {
-            p.validate()?;
+            p.validate().map_err(|e| e.within("position"))?;
         }
         if let Some(b) = &self.barometer {
-            b.validate()?;
+            b.validate().map_err(|e| e.within("barometer"))?;
         }
         if let Some(m) = &self.magnetometer {
-            m.validate()?;
+            m.validate().map_err(|e| e.within("magnetometer"))?;
         }
         Ok(())
     }
@@ -122,9 +122,9 @@ fn mixed(sensor_seed: u64, suite_seed: u64, kind: u64) -> u64 {
 
 impl SensorSuite {
     /// The sensors of `params` on a simulation stepped every `dt_s`.
-    pub fn new(params: &SensorSuiteParams, dt_s: f64) -> Result<Self, SensorError> {
+    pub fn new(params: &SensorSuiteParams, dt_s: f64) -> Result<Self, OutOfRange> {
         params.validate()?;
-        SensorError::step(dt_s)?;
+        crate::checks::step(dt_s)?;
         let s = params.seed;
         let imu = Imu::new(
             &ImuParams {
@@ -282,7 +282,7 @@ mod tests {
         };
         assert_eq!(
             SensorSuite::new(&p, 0.001).unwrap_err().field,
-            "imu.divider"
+            "imu_divider"
         );
     }
 }

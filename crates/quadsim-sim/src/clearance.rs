@@ -95,13 +95,7 @@ pub fn sweep_clearance(
     duration_s: f64,
     step_s: f64,
 ) -> Result<ClearanceReport, SimError> {
-    if !(step_s.is_finite() && step_s > 0.0) {
-        return Err(SimError::OutOfRange {
-            field: "clearance step_s",
-            value: step_s,
-            allowed: "a finite number > 0".into(),
-        });
-    }
+    quadsim_core::OutOfRange::positive("step_s", step_s)?;
     let world = ObstacleWorld::new(obstacles)?;
     let mut report = ClearanceReport {
         obstacles: obstacles

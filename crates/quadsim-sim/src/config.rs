@@ -1,7 +1,7 @@
 use std::sync::Arc;
 
 use nalgebra::Vector3;
-use quadsim_core::VehicleState;
+use quadsim_core::{OutOfRange, VehicleState};
 
 use crate::faults::Faults;
 use crate::{BackendKind, Environment, SimError};
@@ -133,40 +133,38 @@ impl SimulationConfig {
 
     /// Checks every number; see [`SimError`] for what is rejected.
     pub fn validate(&self) -> Result<(), SimError> {
-        let positive = |field: &'static str, value: f64, max: f64| {
-            if value.is_finite() && value > 0.0 && value <= max {
-                Ok(())
-            } else {
-                Err(SimError::OutOfRange {
-                    field,
-                    value,
-                    allowed: format!("(0, {max}]"),
-                })
-            }
+        let positive = |field: &str, value: f64, max: f64| {
+            OutOfRange::check(
+                field,
+                value,
+                value.is_finite() && value > 0.0 && value <= max,
+                format!("(0, {max}]"),
+            )
         };
         positive("physics_rate_hz", self.physics_rate_hz, 1.0e6)?;
         positive("control_rate_hz", self.control_rate_hz, 1.0e6)?;
         positive("duration_s", self.duration_s, 1.0e6)?;
         self.control_divider()?;
         if self.total_steps() > 1_000_000_000 {
-            return Err(SimError::OutOfRange {
-                field: "duration_s",
-                value: self.duration_s,
-                allowed: format!(
+            return Err(SimError::OutOfRange(OutOfRange::new(
+                "duration_s",
+                self.duration_s,
+                format!(
                     "at most 1e9 physics steps ({} s at this rate)",
                     1e9 / self.physics_rate_hz
                 ),
-            });
+            )));
         }
         if !self.initial_state.is_finite() {
             return Err(SimError::NonFiniteInitialState);
         }
         if !self.wind_world.iter().all(|x| x.is_finite()) {
-            return Err(SimError::OutOfRange {
-                field: "wind_world",
-                value: f64::NAN,
-                allowed: "finite numbers".into(),
-            });
+            let w = self.wind_world;
+            return Err(SimError::OutOfRange(OutOfRange::new(
+                "wind_world",
+                format!("[{}, {}, {}]", w.x, w.y, w.z),
+                "finite numbers (m/s)",
+            )));
         }
         if let Some(b) = &self.bounds
             && !b.contains(&self.initial_state.position_world)
@@ -174,7 +172,7 @@ impl SimulationConfig {
             return Err(SimError::StartsOutOfBounds);
         }
         if let Some(s) = &self.sensing {
-            s.validate()?;
+            s.validate().map_err(|e| e.within("sensing"))?;
         }
         Ok(())
     }

@@ -1,22 +1,16 @@
-use quadsim_core::{LogError, StartRefused};
+use quadsim_core::{LogError, OutOfRange, StartRefused};
 
 /// Why a simulation could not be built or a run could not be logged.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum SimError {
-    /// The estimator refused its parameters (a reason not named by a field).
-    #[error("estimator: {0}")]
-    Estimator(String),
-    /// A number outside its allowed range.
-    #[error("{field} = {value}: out of range; allowed: {allowed}")]
-    OutOfRange {
-        /// The setting.
-        field: &'static str,
-        /// Its value.
-        value: f64,
-        /// The allowed range.
-        allowed: String,
-    },
+    /// The estimator refused its parameters.
+    #[error(transparent)]
+    Estimator(#[from] quadsim_estimation::EstimatorError),
+    /// A number outside its allowed range, named as [`crate::SimulationConfig`] names it
+    /// (`physics_rate_hz`, `sensing.sensors.imu.gyroscope.range`).
+    #[error(transparent)]
+    OutOfRange(#[from] OutOfRange),
     /// The control rate does not divide the physics rate.
     #[error(
         "control_rate_hz = {control_rate_hz} does not divide physics_rate_hz = {physics_rate_hz}; \

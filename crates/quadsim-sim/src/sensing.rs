@@ -2,7 +2,7 @@
 //! controller; [`EstimationSummary`]: how well it estimated.
 
 use nalgebra::{UnitQuaternion, Vector3};
-use quadsim_core::{Estimate, STANDARD_GRAVITY_M_S2, SplitMix64, VehicleState};
+use quadsim_core::{Estimate, OutOfRange, STANDARD_GRAVITY_M_S2, SplitMix64, VehicleState};
 use quadsim_estimation::{Ekf, EkfParams, Estimator};
 use quadsim_sensors::{SensorSuite, SensorSuiteParams};
 use serde::Serialize;
@@ -26,43 +26,12 @@ pub struct Sensing {
 }
 
 impl Sensing {
-    /// Checks every parameter, naming the field.
-    pub fn validate(&self) -> Result<(), SimError> {
-        self.sensors.validate().map_err(sensor_error)?;
-        self.ekf.validate().map_err(estimator_error)?;
-        let n = self.range_noise_std_m;
-        if !(n.is_finite() && n >= 0.0) {
-            return Err(SimError::OutOfRange {
-                field: "range_finder.noise_std_m",
-                value: n,
-                allowed: "a finite number ≥ 0 (m)".into(),
-            });
-        }
-        Ok(())
-    }
-}
-
-fn sensor_error(e: quadsim_sensors::SensorError) -> SimError {
-    SimError::OutOfRange {
-        field: e.field,
-        value: e.value,
-        allowed: e.allowed.into(),
-    }
-}
-
-fn estimator_error(e: quadsim_estimation::EstimatorError) -> SimError {
-    match e {
-        quadsim_estimation::EstimatorError::OutOfRange {
-            field,
-            value,
-            allowed,
-        } => SimError::OutOfRange {
-            field,
-            value,
-            allowed: allowed.into(),
-        },
-        quadsim_estimation::EstimatorError::Sensor(s) => sensor_error(s),
-        other => SimError::Estimator(other.to_string()),
+    /// Checks every parameter, naming the field as this struct does (`sensors.imu_divider`,
+    /// `ekf.covariance_rate_hz`, `range_noise_std_m`).
+    pub fn validate(&self) -> Result<(), OutOfRange> {
+        self.sensors.validate().map_err(|e| e.within("sensors"))?;
+        self.ekf.validate().map_err(|e| e.within("ekf"))?;
+        OutOfRange::non_negative("range_noise_std_m", self.range_noise_std_m)
     }
 }
 
@@ -131,13 +100,12 @@ impl SensingState {
         dt_s: f64,
         initial: &VehicleState,
     ) -> Result<Self, SimError> {
-        sensing.validate()?;
-        let suite = SensorSuite::new(&sensing.sensors, dt_s).map_err(sensor_error)?;
+        sensing.validate().map_err(|e| e.within("sensing"))?;
+        let suite =
+            SensorSuite::new(&sensing.sensors, dt_s).map_err(|e| e.within("sensing.sensors"))?;
         let mut estimator = match estimator {
             Some(e) => e,
-            None => {
-                Box::new(Ekf::new(&sensing.ekf, &sensing.sensors, dt_s).map_err(estimator_error)?)
-            }
+            None => Box::new(Ekf::new(&sensing.ekf, &sensing.sensors, dt_s)?),
         };
         estimator.reset(initial);
         let seen = estimator.measurement().state;

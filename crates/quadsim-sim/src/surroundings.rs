@@ -98,11 +98,11 @@ impl Surroundings {
             None => (Vec::new(), 0.0),
         };
         if directions_body.len() > quadsim_core::MAX_RANGES {
-            return Err(SimError::OutOfRange {
-                field: "range_finder.directions_body",
-                value: directions_body.len() as f64,
-                allowed: format!("at most {} beams", quadsim_core::MAX_RANGES),
-            });
+            return Err(SimError::OutOfRange(quadsim_core::OutOfRange::new(
+                "environment.range_finder.directions_body",
+                format!("{} beams", directions_body.len()),
+                format!("at most {} beams", quadsim_core::MAX_RANGES),
+            )));
         }
         let mut s = Self {
             names: env.obstacles.iter().map(|o| o.name.clone()).collect(),

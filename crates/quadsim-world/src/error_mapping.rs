@@ -40,14 +40,20 @@ fn line_column(text: &str, offset: usize) -> (usize, usize) {
 /// `e`, raised while building a run of the world in `file` at `path`, with the world-file key
 /// it concerns.
 pub(crate) fn sim_error(path: &Path, file: &WorldFile, e: SimError) -> WorldError {
+    if let SimError::OutOfRange(r) = e {
+        // The world checks the wind and the sensing itself before it builds the run's
+        // configuration: what the simulation's check can still refuse are the rates and the
+        // duration, which `[run]` writes under the configuration's own names.
+        let r = r.within("run");
+        return WorldError::Invalid {
+            path: path.to_path_buf(),
+            line: None,
+            field: r.field,
+            value: r.value,
+            reason: format!("allowed: {}", r.allowed),
+        };
+    }
     let (field, value) = match &e {
-        SimError::OutOfRange { field, value, .. } => match *field {
-            "wind_world" => (
-                "wind.velocity_world".to_string(),
-                format!("{:?}", file.wind.velocity_world),
-            ),
-            f => (format!("run.{f}"), value.to_string()),
-        },
         SimError::ControlRateDoesNotDivide {
             control_rate_hz, ..
         } => ("run.control_rate_hz".into(), control_rate_hz.to_string()),

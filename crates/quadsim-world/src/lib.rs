@@ -35,7 +35,7 @@ pub use obstacle_config::{
 pub use obstacle_patterns::MAX_OBSTACLES_PER_ENTRY;
 pub use scenario::Scenario;
 pub use sensors_config::{
-    AxisNoiseConfig, EstimatorConfig, EstimatorKind, PositionClass, SensorConfig,
+    EstimatorConfig, EstimatorKind, ImuEntry, PositionClass, PositionEntry, SensorConfig,
 };
 pub use variation::{
     BadVariationRange, UnknownVariation, Variation, VariationRange, sample_values,

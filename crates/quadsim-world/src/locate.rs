@@ -90,7 +90,9 @@ pub(crate) fn refine(text: &str, line: usize, message: &str) -> Option<usize> {
     };
     let matches: Box<dyn Fn(&str) -> bool> =
         if let Some(key) = between(message, "unknown field `", '`') {
-            Box::new(move |l: &str| assigns(l, &key))
+            // The key opens the line, or sits in an inline table (`gyroscope = { k = 1 }`).
+            let inline = [format!("{{ {key} ="), format!(", {key} =")];
+            Box::new(move |l: &str| assigns(l, &key) || inline.iter().any(|p| l.contains(p)))
         } else if let Some(v) = between(message, "invalid type: string \"", '"') {
             let quoted = format!("\"{v}\"");
             Box::new(move |l: &str| {
@@ -139,7 +141,7 @@ mod tests {
 
     #[test]
     fn refines_errors_reported_at_a_table_header() {
-        let text = "[[obstacles]]\ntype = \"box\"\nsise = [1, 2, 3]\nname = 5\nxyz = \"here\"\n";
+        let text = "[[obstacles]]\ntype = \"box\"\nsise = [1, 2, 3]\nname = 5\nxyz = \"here\"\nnoise = { a = 1, rnage = 2 }\n";
         assert_eq!(
             refine(text, 1, "unknown field `sise`, expected one of"),
             Some(3)
@@ -152,6 +154,7 @@ mod tests {
             refine(text, 1, "invalid type: string \"here\", expected an array"),
             Some(5)
         );
+        assert_eq!(refine(text, 1, "unknown field `rnage`, expected"), Some(6));
         assert_eq!(refine(text, 2, "unknown field `sise`"), None);
     }
 }

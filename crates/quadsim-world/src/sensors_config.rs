@@ -1,174 +1,91 @@
-//! `[[sensors]]` and `[estimator]`: what the vehicle carries and what fuses it, as the world
-//! file writes them, and the [`quadsim_sim::Sensing`] built from them.
+//! `[[sensors]]` and `[estimator]`: what the vehicle carries and what fuses it. Serde reads each
+//! entry straight into the sensors' and the filter's own parameter structs (a key left out keeps
+//! its part's or class's value, an unknown key is refused), and [`build_sensing`] checks them
+//! and makes the run's [`quadsim_sim::Sensing`].
 
-use quadsim_estimation::{EkfParams, EstimatorError};
+use quadsim_core::OutOfRange;
+use quadsim_estimation::EkfParams;
 use quadsim_sensors::{
-    AxisNoise, BarometerParams, ImuParams, MagnetometerParams, PositionSensorParams,
-    SensorSuiteParams,
+    BarometerParams, ImuParams, MagnetometerParams, PositionSensorParams, SensorSuiteParams,
 };
 use quadsim_sim::Sensing;
-use serde::{Deserialize, Serialize};
+use serde::de::{DeserializeOwned, Error as _};
+use serde::{Deserialize, Deserializer, Serialize};
 
-use crate::validation::Invalid;
+use crate::validation::{Invalid, out_of_range};
 use crate::{WorldError, WorldFile};
 
-/// One `[[sensors]]` entry, chosen by `type`. Every key but `type` is optional: the defaults are
-/// the named part's or class's.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+/// One `[[sensors]]` entry, chosen by `type`: the part's parameters with the keys given on top.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "type", rename_all = "snake_case")]
 pub enum SensorConfig {
-    /// Gyroscope and accelerometer (the ADIS16448 as PX4's and RotorS's Gazebo plugins model it).
-    Imu {
-        /// Samples per second, Hz (default: the physics rate, which it must divide).
-        #[serde(default)]
-        rate_hz: Option<f64>,
-        /// Overrides of the gyroscope's noise.
-        #[serde(default)]
-        gyroscope: AxisNoiseConfig,
-        /// Overrides of the accelerometer's noise.
-        #[serde(default)]
-        accelerometer: AxisNoiseConfig,
-        /// Seed of its noise (mixed with `estimator.seed`).
-        #[serde(default)]
-        seed: u64,
-    },
-    /// Motion capture or GNSS: position (and attitude or velocity), at a rate, with a latency.
-    Position {
-        /// `"mocap"` (default), `"rtk_gnss"` or `"gnss"`.
-        #[serde(default)]
-        class: PositionClass,
-        /// Horizontal noise σ, m (the vertical keeps the class's ratio to it unless
-        /// `sigma_vertical_m` is given).
-        #[serde(default)]
-        sigma_m: Option<f64>,
-        /// Vertical noise σ, m.
-        #[serde(default)]
-        sigma_vertical_m: Option<f64>,
-        /// Velocity noise σ, m/s (GNSS classes).
-        #[serde(default)]
-        sigma_velocity_m_s: Option<f64>,
-        /// Attitude noise σ, rad (mocap).
-        #[serde(default)]
-        sigma_attitude_rad: Option<f64>,
-        /// Samples per second, Hz.
-        #[serde(default)]
-        rate_hz: Option<f64>,
-        /// Latency, s.
-        #[serde(default)]
-        latency_s: Option<f64>,
-        /// Seed of its noise.
-        #[serde(default)]
-        seed: u64,
-    },
-    /// A barometric altimeter (PX4's Gazebo plugin).
-    Barometer {
-        /// White noise σ, m.
-        #[serde(default)]
-        sigma_m: Option<f64>,
-        /// Bias random walk, m/√s.
-        #[serde(default)]
-        bias_random_walk_m: Option<f64>,
-        /// Bias at power-on σ, m.
-        #[serde(default)]
-        turn_on_bias_sigma_m: Option<f64>,
-        /// Samples per second, Hz.
-        #[serde(default)]
-        rate_hz: Option<f64>,
-        /// Seed of its noise.
-        #[serde(default)]
-        seed: u64,
-    },
-    /// A three-axis magnetometer (PX4's Gazebo plugin).
-    Magnetometer {
-        /// The field, world frame (x east, y north, z up), gauss.
-        #[serde(default)]
-        field_world_gauss: Option<[f64; 3]>,
-        /// White-noise density, gauss/√Hz.
-        #[serde(default)]
-        noise_density: Option<f64>,
-        /// Bias random walk, gauss/√s.
-        #[serde(default)]
-        bias_random_walk: Option<f64>,
-        /// Samples per second, Hz.
-        #[serde(default)]
-        rate_hz: Option<f64>,
-        /// Seed of its noise.
-        #[serde(default)]
-        seed: u64,
-    },
+    /// Gyroscope and accelerometer: [`ImuParams::ADIS16448`] under the keys given
+    /// (`gyroscope = { noise_density = 1e-4 }` changes that figure alone).
+    Imu(ImuEntry),
+    /// Motion capture or GNSS: its `class`'s figures under the keys given.
+    Position(PositionEntry),
+    /// A barometric altimeter: [`BarometerParams::PX4_SITL`] under the keys given.
+    Barometer(BarometerParams),
+    /// A three-axis magnetometer: [`MagnetometerParams::PX4_SITL`] under the keys given.
+    Magnetometer(MagnetometerParams),
+}
+
+/// `type = "imu"`: the IMU's parameters and its sample rate.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ImuEntry {
+    /// Samples per second, Hz (default: the physics rate, which it must divide).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rate_hz: Option<f64>,
+    /// The noise of its axes and its seed (mixed with `estimator.seed`).
+    #[serde(flatten)]
+    pub params: ImuParams,
+}
+
+/// `type = "position"`: a class and its parameters. Giving `sigma_horizontal_m` alone scales the
+/// vertical σ with it (the class's ratio).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PositionEntry {
+    /// Whose figures the keys left out keep.
+    pub class: PositionClass,
+    /// The sensor's parameters.
+    #[serde(flatten)]
+    pub params: PositionSensorParams,
 }
 
 /// `sensors.position.class`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum PositionClass {
-    /// Motion capture, σ 1 mm, 120 Hz, 10 ms, with attitude.
+    /// [`PositionSensorParams::MOCAP`]: σ 1 mm, 120 Hz, 10 ms, with attitude.
     #[default]
     Mocap,
-    /// RTK GNSS, σ 2 cm / 4 cm, velocity, 10 Hz, 100 ms.
+    /// [`PositionSensorParams::RTK_GNSS`]: σ 2 cm / 4 cm, velocity, 10 Hz, 100 ms.
     RtkGnss,
-    /// GNSS, σ 1.5 m / 3 m, velocity, 5 Hz, 200 ms.
+    /// [`PositionSensorParams::GNSS`]: σ 1.5 m / 3 m, velocity, 5 Hz, 200 ms.
     Gnss,
 }
 
-/// Overrides of one inertial axis kind's noise (`sensors.gyroscope`, `sensors.accelerometer`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
-#[serde(deny_unknown_fields)]
-pub struct AxisNoiseConfig {
-    /// White-noise density (rad/s/√Hz, m/s²/√Hz).
-    #[serde(default)]
-    pub noise_density: Option<f64>,
-    /// Bias random walk (rad/s²/√Hz, m/s³/√Hz).
-    #[serde(default)]
-    pub bias_random_walk: Option<f64>,
-    /// Bias at power-on σ (rad/s, m/s²).
-    #[serde(default)]
-    pub turn_on_bias_sigma: Option<f64>,
-    /// Full-scale range (rad/s, m/s²).
-    #[serde(default)]
-    pub range: Option<f64>,
-}
-
-impl AxisNoiseConfig {
-    fn over(&self, base: AxisNoise) -> AxisNoise {
-        AxisNoise {
-            noise_density: self.noise_density.unwrap_or(base.noise_density),
-            bias_random_walk: self.bias_random_walk.unwrap_or(base.bias_random_walk),
-            turn_on_bias_sigma: self.turn_on_bias_sigma.unwrap_or(base.turn_on_bias_sigma),
-            range: self.range.unwrap_or(base.range),
+impl PositionClass {
+    /// The class's figures.
+    pub fn params(self) -> PositionSensorParams {
+        match self {
+            Self::Mocap => PositionSensorParams::MOCAP,
+            Self::RtkGnss => PositionSensorParams::RTK_GNSS,
+            Self::Gnss => PositionSensorParams::GNSS,
         }
     }
 }
 
-/// `[estimator]`: the EKF's settings (every key optional) and the seed of the run's sensing.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
-#[serde(deny_unknown_fields)]
+/// `[estimator]`: the filter's parameters (every key optional) and its `type`.
+#[derive(Debug, Clone, PartialEq, Serialize, Default)]
 pub struct EstimatorConfig {
     /// `"ekf"` (the only estimator a world file can name; the default).
-    #[serde(default, rename = "type")]
+    #[serde(rename = "type")]
     pub kind: EstimatorKind,
-    /// Initial position error σ, m.
-    #[serde(default)]
-    pub initial_sigma_position_m: Option<f64>,
-    /// Initial velocity error σ, m/s.
-    #[serde(default)]
-    pub initial_sigma_velocity_m_s: Option<f64>,
-    /// Initial attitude error σ, rad.
-    #[serde(default)]
-    pub initial_sigma_attitude_rad: Option<f64>,
-    /// Covariance propagation rate, Hz.
-    #[serde(default)]
-    pub covariance_rate_hz: Option<f64>,
-    /// Extra acceleration process noise, m/s²/√Hz.
-    #[serde(default)]
-    pub extra_accel_noise: Option<f64>,
-    /// Low-pass cut-off of the rates handed to the controller, Hz (0: none).
-    #[serde(default)]
-    pub rates_cutoff_hz: Option<f64>,
-    /// Seed of the run's sensing: every sensor's noise (mixed with each one's own seed) and the
-    /// filter's initial error.
-    #[serde(default)]
-    pub seed: u64,
+    /// The EKF's parameters; its `seed` seeds the run's whole sensing (every sensor's noise,
+    /// mixed with each one's own seed, and the filter's initial error).
+    #[serde(flatten)]
+    pub ekf: EkfParams,
 }
 
 /// `estimator.type`.
@@ -180,17 +97,97 @@ pub enum EstimatorKind {
     Ekf,
 }
 
-/// The world-file key of a sensor parameter named `field` by the sensors crate, in entry `i`.
-fn world_key(i: usize, field: &str) -> String {
-    let key = match field {
-        "position.sigma_horizontal_m" => "sigma_m",
-        "imu.divider" => "rate_hz",
-        f => f.split_once('.').map_or(f, |(kind, rest)| match kind {
-            "gyroscope" | "accelerometer" => f,
-            _ => rest,
-        }),
-    };
-    format!("sensors[{i}].{key}")
+/// `T` read from `table`, each key left out keeping `base`'s value (nested tables too).
+fn over<T: Serialize + DeserializeOwned>(base: &T, table: toml::Table) -> Result<T, String> {
+    let mut merged = toml::Table::try_from(base).map_err(|e| e.to_string())?;
+    merge(&mut merged, table);
+    T::deserialize(toml::Value::Table(merged)).map_err(|e| e.message().to_string())
+}
+
+fn merge(into: &mut toml::Table, from: toml::Table) {
+    for (key, value) in from {
+        match (into.get_mut(&key), value) {
+            (Some(toml::Value::Table(a)), toml::Value::Table(b)) => merge(a, b),
+            (_, value) => {
+                into.insert(key, value);
+            }
+        }
+    }
+}
+
+/// `key` taken out of `table`, read as `T`.
+fn take<T: DeserializeOwned>(table: &mut toml::Table, key: &str) -> Result<Option<T>, String> {
+    table
+        .remove(key)
+        .map(|v| T::deserialize(v).map_err(|e| format!("{key}: {}", e.message())))
+        .transpose()
+}
+
+impl<'de> Deserialize<'de> for SensorConfig {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        const TYPES: &[&str] = &["imu", "position", "barometer", "magnetometer"];
+        let mut table = toml::Table::deserialize(d)?;
+        let kind: String = take(&mut table, "type")
+            .map_err(D::Error::custom)?
+            .ok_or_else(|| D::Error::missing_field("type"))?;
+        let entry = match kind.as_str() {
+            "imu" => take(&mut table, "rate_hz").and_then(|rate_hz| {
+                let params = over(&ImuParams::ADIS16448, table)?;
+                Ok(Self::Imu(ImuEntry { rate_hz, params }))
+            }),
+            "position" => position_entry(table).map(Self::Position),
+            "barometer" => over(&BarometerParams::PX4_SITL, table).map(Self::Barometer),
+            "magnetometer" => over(&MagnetometerParams::PX4_SITL, table).map(Self::Magnetometer),
+            other => return Err(D::Error::unknown_variant(other, TYPES)),
+        };
+        entry.map_err(D::Error::custom)
+    }
+}
+
+/// A position entry: its class's figures under the keys given, the vertical σ scaled with a
+/// horizontal one given alone.
+fn position_entry(mut table: toml::Table) -> Result<PositionEntry, String> {
+    let class: PositionClass = take(&mut table, "class")?.unwrap_or_default();
+    let base = class.params();
+    if let Some(h) = table.remove("sigma_m") {
+        // The key's name in files written before it was `sigma_horizontal_m`.
+        if table.contains_key("sigma_horizontal_m") {
+            return Err("give one of `sigma_horizontal_m` and `sigma_m` (the same key)".into());
+        }
+        table.insert("sigma_horizontal_m".into(), h);
+    }
+    if let Some(h) = table.get("sigma_horizontal_m").cloned()
+        && !table.contains_key("sigma_vertical_m")
+    {
+        let h: f64 = f64::deserialize(h).map_err(|e| e.message().to_string())?;
+        let ratio = base.sigma_vertical_m / base.sigma_horizontal_m;
+        table.insert("sigma_vertical_m".into(), toml::Value::Float(h * ratio));
+    }
+    let params = over(&base, table)?;
+    Ok(PositionEntry { class, params })
+}
+
+impl<'de> Deserialize<'de> for EstimatorConfig {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let mut table = toml::Table::deserialize(d)?;
+        let kind = take(&mut table, "type")
+            .map_err(D::Error::custom)?
+            .unwrap_or_default();
+        let ekf = EkfParams::deserialize(toml::Value::Table(table))
+            .map_err(|e| D::Error::custom(e.message()))?;
+        Ok(Self { kind, ekf })
+    }
+}
+
+impl SensorConfig {
+    fn kind(&self) -> (usize, &'static str) {
+        match self {
+            Self::Imu(_) => (0, "imu"),
+            Self::Position(_) => (1, "position sensor"),
+            Self::Barometer(_) => (2, "barometer"),
+            Self::Magnetometer(_) => (3, "magnetometer"),
+        }
+    }
 }
 
 /// The sensing of `file` (`None` without `[[sensors]]`), checked; errors name the entry and key.
@@ -211,12 +208,7 @@ pub(crate) fn build_sensing(
     let mut suite = SensorSuiteParams::default();
     let mut seen = [None::<usize>; 4];
     for (i, s) in file.sensors.iter().enumerate() {
-        let (kind, name) = match s {
-            SensorConfig::Imu { .. } => (0, "imu"),
-            SensorConfig::Position { .. } => (1, "position sensor"),
-            SensorConfig::Barometer { .. } => (2, "barometer"),
-            SensorConfig::Magnetometer { .. } => (3, "magnetometer"),
-        };
+        let (kind, name) = s.kind();
         if let Some(first) = seen[kind] {
             return Err(invalid(
                 &format!("sensors[{i}].type"),
@@ -225,7 +217,8 @@ pub(crate) fn build_sensing(
             ));
         }
         seen[kind] = Some(i);
-        s.apply(i, file.run.physics_rate_hz, &mut suite, invalid)?;
+        s.apply(file.run.physics_rate_hz, &mut suite)
+            .map_err(|e| out_of_range(invalid, &format!("sensors[{i}]"), e))?;
     }
     if seen[0].is_none() {
         return Err(invalid(
@@ -234,194 +227,83 @@ pub(crate) fn build_sensing(
             "the estimator integrates an IMU: add a [[sensors]] entry with type = \"imu\"",
         ));
     }
-    let index_of = |field: &str| -> usize {
-        let kind = match field.split('.').next().unwrap_or("") {
-            "gyroscope" | "accelerometer" | "imu" => 0,
-            "position" => 1,
-            "barometer" => 2,
-            _ => 3,
-        };
-        seen[kind].unwrap_or(0)
-    };
-    suite.validate().map_err(|e| {
-        invalid(
-            &world_key(index_of(e.field), e.field),
-            e.value.to_string(),
-            &format!("allowed: {}", e.allowed),
-        )
-    })?;
     let est = file.estimator.clone().unwrap_or_default();
-    suite.seed = est.seed;
-    let ekf = est.ekf_params(invalid)?;
+    est.ekf
+        .validate()
+        .map_err(|e| out_of_range(invalid, "estimator", e))?;
+    suite.seed = est.ekf.seed;
     let range_noise_std_m = file.range_finder.as_ref().map_or(0.0, |r| r.noise_std_m);
     Ok(Some(Sensing {
         sensors: suite,
-        ekf,
+        ekf: est.ekf,
         range_noise_std_m,
     }))
 }
 
 impl SensorConfig {
-    /// Puts entry `i` into `suite`, over its part's or class's defaults.
-    fn apply(
-        &self,
-        i: usize,
-        physics_rate_hz: f64,
-        suite: &mut SensorSuiteParams,
-        invalid: &Invalid,
-    ) -> Result<(), WorldError> {
+    /// Checks the entry and puts it into `suite`; errors name its keys.
+    fn apply(&self, physics_rate_hz: f64, suite: &mut SensorSuiteParams) -> Result<(), OutOfRange> {
         match self {
-            SensorConfig::Imu {
-                rate_hz,
-                gyroscope,
-                accelerometer,
-                seed,
-            } => {
-                suite.imu = ImuParams {
-                    gyroscope: gyroscope.over(ImuParams::ADIS16448.gyroscope),
-                    accelerometer: accelerometer.over(ImuParams::ADIS16448.accelerometer),
-                    seed: *seed,
-                };
+            Self::Imu(ImuEntry { rate_hz, params }) => {
+                params.validate()?;
+                suite.imu = *params;
                 if let Some(rate) = rate_hz {
-                    suite.imu_divider = imu_divider(i, *rate, physics_rate_hz, invalid)?;
+                    suite.imu_divider = imu_divider(*rate, physics_rate_hz)?;
                 }
             }
-            SensorConfig::Position { .. } => suite.position = Some(self.position(i, invalid)?),
-            SensorConfig::Barometer {
-                sigma_m,
-                bias_random_walk_m,
-                turn_on_bias_sigma_m,
-                rate_hz,
-                seed,
-            } => {
-                let b = BarometerParams::PX4_SITL;
-                suite.barometer = Some(BarometerParams {
-                    sigma_m: sigma_m.unwrap_or(b.sigma_m),
-                    bias_random_walk_m: bias_random_walk_m.unwrap_or(b.bias_random_walk_m),
-                    turn_on_bias_sigma_m: turn_on_bias_sigma_m.unwrap_or(b.turn_on_bias_sigma_m),
-                    rate_hz: rate_hz.unwrap_or(b.rate_hz),
-                    seed: *seed,
-                });
+            Self::Position(PositionEntry { class, params }) => {
+                params.validate()?;
+                check_class(*class, params)?;
+                suite.position = Some(*params);
             }
-            SensorConfig::Magnetometer {
-                field_world_gauss,
-                noise_density,
-                bias_random_walk,
-                rate_hz,
-                seed,
-            } => {
-                let m = MagnetometerParams::PX4_SITL;
-                suite.magnetometer = Some(MagnetometerParams {
-                    field_world_gauss: field_world_gauss
-                        .map_or(m.field_world_gauss, nalgebra::Vector3::from),
-                    noise_density: noise_density.unwrap_or(m.noise_density),
-                    bias_random_walk: bias_random_walk.unwrap_or(m.bias_random_walk),
-                    rate_hz: rate_hz.unwrap_or(m.rate_hz),
-                    seed: *seed,
-                });
+            Self::Barometer(b) => {
+                b.validate()?;
+                suite.barometer = Some(*b);
+            }
+            Self::Magnetometer(m) => {
+                m.validate()?;
+                suite.magnetometer = Some(*m);
             }
         }
         Ok(())
     }
-
-    /// A position entry (entry `i`) over its class's defaults.
-    fn position(&self, i: usize, invalid: &Invalid) -> Result<PositionSensorParams, WorldError> {
-        let SensorConfig::Position {
-            class,
-            sigma_m,
-            sigma_vertical_m,
-            sigma_velocity_m_s,
-            sigma_attitude_rad,
-            rate_hz,
-            latency_s,
-            seed,
-        } = self
-        else {
-            unreachable!("called on position entries only")
-        };
-        let base = match class {
-            PositionClass::Mocap => PositionSensorParams::MOCAP,
-            PositionClass::RtkGnss => PositionSensorParams::RTK_GNSS,
-            PositionClass::Gnss => PositionSensorParams::GNSS,
-        };
-        let ratio = base.sigma_vertical_m / base.sigma_horizontal_m;
-        let horizontal = sigma_m.unwrap_or(base.sigma_horizontal_m);
-        if sigma_attitude_rad.is_some() && base.sigma_attitude_rad.is_none() {
-            return Err(invalid(
-                &format!("sensors[{i}].sigma_attitude_rad"),
-                format!("{sigma_attitude_rad:?}"),
-                "a GNSS class reports no attitude; allowed with class = \"mocap\"",
-            ));
-        }
-        if sigma_velocity_m_s.is_some() && !base.velocity {
-            return Err(invalid(
-                &format!("sensors[{i}].sigma_velocity_m_s"),
-                format!("{sigma_velocity_m_s:?}"),
-                "motion capture reports no velocity; allowed with a GNSS class",
-            ));
-        }
-        Ok(PositionSensorParams {
-            sigma_horizontal_m: horizontal,
-            sigma_vertical_m: sigma_vertical_m.unwrap_or(horizontal * ratio),
-            sigma_velocity_m_s: sigma_velocity_m_s.unwrap_or(base.sigma_velocity_m_s),
-            sigma_attitude_rad: sigma_attitude_rad.or(base.sigma_attitude_rad),
-            rate_hz: rate_hz.unwrap_or(base.rate_hz),
-            latency_s: latency_s.unwrap_or(base.latency_s),
-            seed: *seed,
-            ..base
-        })
-    }
 }
 
-/// Physics steps per IMU sample for entry `i`'s `rate_hz`, which must divide the physics rate.
-fn imu_divider(
-    i: usize,
-    rate_hz: f64,
-    physics_rate_hz: f64,
-    invalid: &Invalid,
-) -> Result<u64, WorldError> {
+/// What a class cannot report: attitude from GNSS, velocity from motion capture.
+fn check_class(class: PositionClass, p: &PositionSensorParams) -> Result<(), OutOfRange> {
+    let base = class.params();
+    if base.sigma_attitude_rad.is_none()
+        && let Some(a) = p.sigma_attitude_rad
+    {
+        return Err(OutOfRange::new(
+            "sigma_attitude_rad",
+            a,
+            "none: a GNSS class reports no attitude (allowed with class = \"mocap\")",
+        ));
+    }
+    if !base.velocity && (p.velocity || p.sigma_velocity_m_s != 0.0) {
+        return Err(OutOfRange::new(
+            "sigma_velocity_m_s",
+            p.sigma_velocity_m_s,
+            "none: motion capture reports no velocity (allowed with a GNSS class)",
+        ));
+    }
+    Ok(())
+}
+
+/// Physics steps per IMU sample for `rate_hz`, which must divide the physics rate.
+fn imu_divider(rate_hz: f64, physics_rate_hz: f64) -> Result<u64, OutOfRange> {
     quadsim_core::PeriodSteps::of(rate_hz, 1.0 / physics_rate_hz)
         .exact()
+        .filter(|d| (1..=1000).contains(d))
         .ok_or_else(|| {
-            invalid(
-                &format!("sensors[{i}].rate_hz"),
-                rate_hz.to_string(),
-                &format!("allowed: a rate that divides run.physics_rate_hz = {physics_rate_hz}"),
+            OutOfRange::new(
+                "rate_hz",
+                rate_hz,
+                format!(
+                    "a rate that divides run.physics_rate_hz = {physics_rate_hz}, at most 1000 \
+                     physics steps per sample"
+                ),
             )
         })
-}
-
-impl EstimatorConfig {
-    /// The EKF's parameters: each key given, else its default; checked.
-    fn ekf_params(&self, invalid: &Invalid) -> Result<EkfParams, WorldError> {
-        let d = EkfParams::default();
-        let ekf = EkfParams {
-            initial_sigma_position_m: self
-                .initial_sigma_position_m
-                .unwrap_or(d.initial_sigma_position_m),
-            initial_sigma_velocity_m_s: self
-                .initial_sigma_velocity_m_s
-                .unwrap_or(d.initial_sigma_velocity_m_s),
-            initial_sigma_attitude_rad: self
-                .initial_sigma_attitude_rad
-                .unwrap_or(d.initial_sigma_attitude_rad),
-            covariance_rate_hz: self.covariance_rate_hz.unwrap_or(d.covariance_rate_hz),
-            extra_accel_noise: self.extra_accel_noise.unwrap_or(d.extra_accel_noise),
-            rates_cutoff_hz: self.rates_cutoff_hz.unwrap_or(d.rates_cutoff_hz),
-            seed: self.seed,
-        };
-        ekf.validate().map_err(|e| match e {
-            EstimatorError::OutOfRange {
-                field,
-                value,
-                allowed,
-            } => invalid(
-                &format!("estimator.{field}"),
-                value.to_string(),
-                &format!("allowed: {allowed}"),
-            ),
-            other => invalid("estimator", String::new(), &other.to_string()),
-        })?;
-        Ok(ekf)
-    }
 }

@@ -1,13 +1,21 @@
 //! Checking a world file's numbers before anything is built from them: every field finite and
 //! in its range, with the field named.
 
-use quadsim_control::FunnelController;
+use quadsim_control::{FunnelController, FunnelError};
+use quadsim_core::OutOfRange;
 
 use crate::file::{ControllerConfig, DisturbanceConfig, TrajectoryConfig};
 use crate::{WorldError, WorldFile};
 
 /// Builds a [`WorldError::Invalid`] for the world file at hand: `(field, value, reason)`.
 pub(crate) type Invalid<'a> = dyn Fn(&str, String, &str) -> WorldError + 'a;
+
+/// A lower crate's refusal of a struct the world file's `table` holds (its fields are that
+/// table's keys), as an error of the file at that key.
+pub(crate) fn out_of_range(invalid: &Invalid, table: &str, e: OutOfRange) -> WorldError {
+    let e = e.within(table);
+    invalid(&e.field, e.value, &format!("allowed: {}", e.allowed))
+}
 
 pub(crate) fn finite3(field: &str, a: &[f64; 3], invalid: &Invalid) -> Result<(), WorldError> {
     if a.iter().all(|x| x.is_finite()) {
@@ -177,35 +185,17 @@ pub(crate) fn validate_numbers(file: &WorldFile, invalid: &Invalid) -> Result<()
     }
     validate_trajectory(&file.trajectory, invalid)?;
     match &file.controller {
-        ControllerConfig::Geometric(g) => g.validate().map_err(|e| gain_refused(e, invalid))?,
-        ControllerConfig::Smc(p) => p.validate().map_err(|e| gain_refused(e, invalid))?,
-        ControllerConfig::Funnel(params) => {
-            if let Err(e) = FunnelController::new(*params) {
-                let (field, value) = match &e {
-                    quadsim_control::FunnelError::OutOfRange { field, value, .. } => {
-                        // The funnel's own names for what the world file calls these keys.
-                        let key = match *field {
-                            "T" => "appointed_time_s",
-                            "phi_0" => "phi0_m",
-                            "phi_inf" => "phi_inf_m",
-                            other => other,
-                        };
-                        (format!("controller.{key}"), value.to_string())
-                    }
-                    quadsim_control::FunnelError::StartsOutside { error_m, .. } => {
-                        ("controller.phi0_m".to_string(), error_m.to_string())
-                    }
-                    _ => ("controller".to_string(), String::new()),
-                };
-                return Err(invalid(&field, value, &e.to_string()));
-            }
-        }
+        ControllerConfig::Geometric(g) => g
+            .validate()
+            .map_err(|e| out_of_range(invalid, "controller", e))?,
+        ControllerConfig::Smc(p) => p
+            .validate()
+            .map_err(|e| out_of_range(invalid, "controller", e))?,
+        ControllerConfig::Funnel(params) => match FunnelController::new(*params) {
+            Ok(_) => {}
+            Err(FunnelError::OutOfRange(e)) => return Err(out_of_range(invalid, "controller", e)),
+            Err(e) => return Err(invalid("controller", String::new(), &e.to_string())),
+        },
     }
     validate_disturbances(&file.disturbances, invalid)
-}
-
-/// A controller's refusal of its gains, located at its key of the `[controller]` table.
-fn gain_refused(e: quadsim_control::GainError, invalid: &Invalid) -> WorldError {
-    let allowed = format!("allowed: {}", e.allowed);
-    invalid(&format!("controller.{}", e.field), e.value, &allowed)
 }

@@ -1,19 +1,13 @@
+use quadsim_core::OutOfRange;
+
 /// Why a funnel cannot be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum FunnelError {
-    /// A parameter outside its range.
-    #[error("funnel {axis}: {field} = {value}: out of range; allowed: {allowed}")]
-    OutOfRange {
-        /// `x`, `y` or `z`.
-        axis: char,
-        /// The parameter.
-        field: &'static str,
-        /// Its value.
-        value: f64,
-        /// The allowed range.
-        allowed: String,
-    },
+    /// A parameter outside its range, named as [`crate::FunnelParams`] names it (with the
+    /// axis's index for the per-axis ones: `phi0_m[2]`).
+    #[error("funnel: {0}")]
+    OutOfRange(OutOfRange),
     /// The initial error lies outside the funnel.
     #[error(
         "funnel {axis}: the initial error |e(0)| = {error_m} m is not inside the funnel \
@@ -54,24 +48,40 @@ impl FunnelBoundary {
         appointed_time_s: f64,
         epsilon: f64,
     ) -> Result<Self, FunnelError> {
-        let bad = |field: &'static str, value: f64, allowed: String| FunnelError::OutOfRange {
-            axis,
-            field,
-            value,
-            allowed,
+        let index = match axis {
+            'x' => "[0]",
+            'y' => "[1]",
+            'z' => "[2]",
+            _ => "",
         };
-        if !(epsilon.is_finite() && epsilon > 0.0 && epsilon < 1.0) {
-            return Err(bad("epsilon", epsilon, "0 < epsilon < 1".into()));
-        }
-        if !(phi_inf_m.is_finite() && phi_inf_m > 0.0) {
-            return Err(bad("phi_inf", phi_inf_m, "> 0 m".into()));
-        }
-        if !(phi0_m.is_finite() && phi0_m > phi_inf_m) {
-            return Err(bad("phi_0", phi0_m, format!("> phi_inf = {phi_inf_m} m")));
-        }
-        if !(appointed_time_s.is_finite() && appointed_time_s > 0.0) {
-            return Err(bad("T", appointed_time_s, "> 0 s".into()));
-        }
+        let check = |field: &str, value: f64, ok: bool, allowed: String| {
+            OutOfRange::check(&format!("{field}{index}"), value, ok, allowed)
+                .map_err(FunnelError::OutOfRange)
+        };
+        check(
+            "epsilon",
+            epsilon,
+            epsilon.is_finite() && epsilon > 0.0 && epsilon < 1.0,
+            "0 < epsilon < 1".into(),
+        )?;
+        check(
+            "phi_inf_m",
+            phi_inf_m,
+            phi_inf_m.is_finite() && phi_inf_m > 0.0,
+            "a finite number > 0 (m)".into(),
+        )?;
+        check(
+            "phi0_m",
+            phi0_m,
+            phi0_m.is_finite() && phi0_m > phi_inf_m,
+            format!("> phi_inf_m{index} = {phi_inf_m} m"),
+        )?;
+        check(
+            "appointed_time_s",
+            appointed_time_s,
+            appointed_time_s.is_finite() && appointed_time_s > 0.0,
+            "a finite number > 0 (s)".into(),
+        )?;
         Ok(Self {
             phi0_m,
             phi_inf_m,

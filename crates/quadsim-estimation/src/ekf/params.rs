@@ -1,10 +1,13 @@
 //! [`EkfParams`]: what the filter is told beyond its sensors' datasheets.
 
-use crate::EstimatorError;
+use quadsim_core::OutOfRange;
+use serde::{Deserialize, Serialize};
 
 /// The filter's own settings. Its process and measurement noise come from the sensors it is
-/// built for (their datasheet figures: a filter tuned to its parts); these are the rest.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// built for (their datasheet figures: a filter tuned to its parts); these are the rest. Read
+/// from a file, a key left out keeps its default.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct EkfParams {
     /// Standard deviation of the initial position error per axis, m.
     pub initial_sigma_position_m: f64,
@@ -41,19 +44,8 @@ impl Default for EkfParams {
 }
 
 impl EkfParams {
-    /// Checks every parameter.
-    pub fn validate(&self) -> Result<(), EstimatorError> {
-        let check = |field, value: f64, ok: bool, allowed| {
-            if ok {
-                Ok(())
-            } else {
-                Err(EstimatorError::OutOfRange {
-                    field,
-                    value,
-                    allowed,
-                })
-            }
-        };
+    /// Checks every parameter (named as its field is).
+    pub fn validate(&self) -> Result<(), OutOfRange> {
         for (field, v) in [
             ("initial_sigma_position_m", self.initial_sigma_position_m),
             (
@@ -67,10 +59,10 @@ impl EkfParams {
             ("extra_accel_noise", self.extra_accel_noise),
             ("rates_cutoff_hz", self.rates_cutoff_hz),
         ] {
-            check(field, v, v.is_finite() && v >= 0.0, "a finite number ≥ 0")?;
+            OutOfRange::non_negative(field, v)?;
         }
         let r = self.covariance_rate_hz;
-        check(
+        OutOfRange::check(
             "covariance_rate_hz",
             r,
             r.is_finite() && r > 0.0,

@@ -1,49 +1,5 @@
-//! [`GainError`]: a controller's gain outside its allowed range, refused by its constructor.
-
-/// A gain (or other parameter) of a controller outside its allowed range. `field` is the
-/// parameter's name as a world file's `[controller]` table spells it.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{field} = {value}: allowed: {allowed}")]
-pub struct GainError {
-    /// The parameter, e.g. `ks1`, `observer_position.lambda`, `max_tilt_rad`.
-    pub field: String,
-    /// Its value, as written.
-    pub value: String,
-    /// What it may be.
-    pub allowed: &'static str,
-}
-
-impl GainError {
-    pub(crate) fn new(
-        field: impl Into<String>,
-        value: impl std::fmt::Debug,
-        allowed: &'static str,
-    ) -> Self {
-        Self {
-            field: field.into(),
-            value: format!("{value:?}"),
-            allowed,
-        }
-    }
-}
-
-/// `Ok` if `value` is finite and > 0.
-pub(crate) fn positive(field: &str, value: f64) -> Result<(), GainError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(())
-    } else {
-        Err(GainError::new(field, value, "a finite number > 0"))
-    }
-}
-
-/// `Ok` if `value` is finite and ≥ 0.
-pub(crate) fn non_negative(field: &str, value: f64) -> Result<(), GainError> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(())
-    } else {
-        Err(GainError::new(field, value, "a finite number >= 0"))
-    }
-}
+//! Tests of the controllers' refusal of gains out of range ([`quadsim_core::OutOfRange`], named
+//! as a world file's `[controller]` table writes them).
 
 #[cfg(test)]
 mod tests {
@@ -56,7 +12,7 @@ mod tests {
             ..GeometricGains::default()
         };
         let e = GeometricController::new(g).unwrap_err();
-        assert_eq!((e.field.as_str(), e.value.as_str()), ("velocity", "-1.0"));
+        assert_eq!((e.field.as_str(), e.value.as_str()), ("velocity", "-1"));
         let g = GeometricGains {
             max_tilt_rad: 2.0,
             ..GeometricGains::default()
