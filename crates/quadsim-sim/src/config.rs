@@ -171,6 +171,9 @@ impl SimulationConfig {
         {
             return Err(SimError::StartsOutOfBounds);
         }
+        if let Some(n) = &self.faults.noise {
+            n.validate().map_err(|e| e.within("faults.noise"))?;
+        }
         if let Some(s) = &self.sensing {
             s.validate().map_err(|e| e.within("sensing"))?;
         }

@@ -2,7 +2,8 @@
 //! that returns NaN. Configured per run in [`crate::SimulationConfig::faults`].
 
 use nalgebra::{UnitQuaternion, Vector3};
-use quadsim_core::{Measurement, SplitMix64};
+use quadsim_core::{Measurement, OutOfRange, SplitMix64};
+use serde::{Deserialize, Serialize};
 
 /// A rotor that fails (efficiency 0) or loses efficiency from a time on.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -16,8 +17,10 @@ pub struct RotorFault {
 }
 
 /// Noise on the measurements the controller sees (the simulation and the logs keep the truth):
-/// white noise per component and a random-walk bias on the body rates.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+/// white noise per component and a random-walk bias on the body rates. Read from a file, a key
+/// left out is 0.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct SensorNoise {
     /// Position noise, standard deviation, m.
     pub position_std_m: f64,
@@ -31,6 +34,22 @@ pub struct SensorNoise {
     pub rates_bias_walk_rad_s: f64,
     /// Seed of the noise.
     pub seed: u64,
+}
+
+impl SensorNoise {
+    /// Checks that every standard deviation and walk is finite and ≥ 0.
+    pub fn validate(&self) -> Result<(), OutOfRange> {
+        for (field, v) in [
+            ("position_std_m", self.position_std_m),
+            ("velocity_std_m_s", self.velocity_std_m_s),
+            ("attitude_std_rad", self.attitude_std_rad),
+            ("rates_std_rad_s", self.rates_std_rad_s),
+            ("rates_bias_walk_rad_s", self.rates_bias_walk_rad_s),
+        ] {
+            OutOfRange::non_negative(field, v)?;
+        }
+        Ok(())
+    }
 }
 
 /// An interval during which the controller gets no new measurement (it keeps the last one).

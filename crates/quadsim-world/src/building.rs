@@ -11,7 +11,7 @@ use quadsim_trajectory::{Circle, Hover, Lemniscate, Line, PaperReference, Timing
 
 use crate::file::{ActuatorsConfig, TrajectoryConfig};
 use crate::obstacle_layout::{LayoutContext, build_obstacles};
-use crate::validation::{Invalid, positive};
+use crate::validation::{Invalid, out_of_range, positive};
 use crate::{WorldError, WorldFile};
 
 /// The vehicle that `vehicle.urdf` names (relative to the world file at `path`), with the
@@ -98,24 +98,11 @@ pub(crate) fn build_faults(
                 let fault = rotor_fault(*rotor, *time_s, *efficiency, rotor_count, &at, invalid)?;
                 faults.rotors.push(fault);
             }
-            FaultConfig::SensorNoise {
-                position_std_m,
-                velocity_std_m_s,
-                attitude_std_rad,
-                rates_std_rad_s,
-                rates_bias_walk_rad_s,
-                seed,
-            } => {
-                let noise = quadsim_sim::SensorNoise {
-                    position_std_m: *position_std_m,
-                    velocity_std_m_s: *velocity_std_m_s,
-                    attitude_std_rad: *attitude_std_rad,
-                    rates_std_rad_s: *rates_std_rad_s,
-                    rates_bias_walk_rad_s: *rates_bias_walk_rad_s,
-                    seed: *seed,
-                };
-                check_noise(&noise, &at, invalid)?;
-                faults.noise = Some(noise);
+            FaultConfig::SensorNoise(noise) => {
+                noise
+                    .validate()
+                    .map_err(|e| out_of_range(invalid, &format!("faults[{i}]"), e))?;
+                faults.noise = Some(*noise);
             }
             FaultConfig::Dropout { start_s, end_s } => {
                 time("start_s", *start_s)?;
@@ -168,30 +155,6 @@ fn rotor_fault(
         start_s,
         efficiency,
     })
-}
-
-/// A `sensor_noise` fault's standard deviations: each finite and ≥ 0.
-fn check_noise(
-    noise: &quadsim_sim::SensorNoise,
-    at: &dyn Fn(&str) -> String,
-    invalid: &Invalid,
-) -> Result<(), WorldError> {
-    for (k, v) in [
-        ("position_std_m", noise.position_std_m),
-        ("velocity_std_m_s", noise.velocity_std_m_s),
-        ("attitude_std_rad", noise.attitude_std_rad),
-        ("rates_std_rad_s", noise.rates_std_rad_s),
-        ("rates_bias_walk_rad_s", noise.rates_bias_walk_rad_s),
-    ] {
-        if !(v.is_finite() && v >= 0.0) {
-            return Err(invalid(
-                &at(k),
-                v.to_string(),
-                "allowed: a finite number >= 0",
-            ));
-        }
-    }
-    Ok(())
 }
 
 /// `{ type = "…" }` of a trajectory, for messages.

@@ -72,27 +72,9 @@ pub enum FaultConfig {
         #[serde(default)]
         efficiency: f64,
     },
-    /// Noise on the measurements the controller sees.
-    SensorNoise {
-        /// Position, standard deviation, m.
-        #[serde(default)]
-        position_std_m: f64,
-        /// Velocity, m/s.
-        #[serde(default)]
-        velocity_std_m_s: f64,
-        /// Attitude, rad.
-        #[serde(default)]
-        attitude_std_rad: f64,
-        /// Body rates, rad/s.
-        #[serde(default)]
-        rates_std_rad_s: f64,
-        /// Body-rate bias random walk, rad/s per √s.
-        #[serde(default)]
-        rates_bias_walk_rad_s: f64,
-        /// Seed of the noise.
-        #[serde(default)]
-        seed: u64,
-    },
+    /// Noise on the measurements the controller sees (its keys: [`quadsim_sim::SensorNoise`]'s
+    /// fields, each 0 unless given).
+    SensorNoise(quadsim_sim::SensorNoise),
     /// No new measurement between `start_s` and `end_s` (the last one is held).
     Dropout {
         /// Start, s.
