@@ -27,9 +27,9 @@ fn main() -> Result<(), quadsim::Error> {
         obstacle(
             "wall",
             Vector3::new(wall_x_m, y_m, 1.5),
-            ObstacleShape::Box {
+            ObstacleShape::Primitive(Primitive::Box {
                 half_extents: [0.1, 2.0, 1.5],
-            },
+            }),
         )
     };
     let speed_m_s = 1.0;

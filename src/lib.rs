@@ -77,7 +77,8 @@ pub mod prelude {
     pub use quadsim_control::{FnController, GeometricController, GeometricGains};
     pub use quadsim_core::{
         AppliedInput, Command, ControlInput, Controller, FlatOutput, Measurement, NullSink,
-        Obstacle, ObstacleShape, Outcome, RotorVec, Telemetry, VehicleParams, VehicleState,
+        Obstacle, ObstacleShape, Outcome, Primitive, RotorVec, Telemetry, VehicleParams,
+        VehicleState,
     };
     pub use quadsim_log::Recording;
     pub use quadsim_model::VehicleModel;

@@ -176,24 +176,30 @@ impl PyEnv {
         let sim = env.simulation();
         let p = sim.state().position_world;
         let r = sim.reference().position_world;
-        let circles = env
-            .scenario()
-            .obstacles()
-            .iter()
-            .filter_map(|o| {
-                let c = o.pose_world.translation.vector;
-                let radius = match &o.shape {
-                    quadsim_core::ObstacleShape::Sphere { radius }
-                    | quadsim_core::ObstacleShape::Cylinder { radius, .. }
-                    | quadsim_core::ObstacleShape::Capsule { radius, .. } => *radius,
-                    quadsim_core::ObstacleShape::Box { half_extents } => {
-                        half_extents[0].max(half_extents[1])
-                    }
-                    _ => return None,
-                };
-                Some((c.x, c.y, radius))
-            })
-            .collect();
+        let circles =
+            env.scenario()
+                .obstacles()
+                .iter()
+                .filter_map(|o| {
+                    let c = o.pose_world.translation.vector;
+                    let radius = match &o.shape {
+                        quadsim_core::ObstacleShape::Primitive(
+                            quadsim_core::Primitive::Sphere { radius },
+                        )
+                        | quadsim_core::ObstacleShape::Primitive(
+                            quadsim_core::Primitive::Cylinder { radius, .. },
+                        )
+                        | quadsim_core::ObstacleShape::Primitive(
+                            quadsim_core::Primitive::Capsule { radius, .. },
+                        ) => *radius,
+                        quadsim_core::ObstacleShape::Primitive(quadsim_core::Primitive::Box {
+                            half_extents,
+                        }) => half_extents[0].max(half_extents[1]),
+                        _ => return None,
+                    };
+                    Some((c.x, c.y, radius))
+                })
+                .collect();
         ([p.x, p.y, p.z], [r.x, r.y, r.z], circles)
     }
 }

@@ -91,11 +91,10 @@ impl CrashContact {
 
 /// [`CrashContact`] of `worlds/crash.toml`.
 pub fn crash_contact() -> CrashContact {
-    use quadsim_core::ObstacleShape;
-    use quadsim_model::CollisionGeometry;
+    use quadsim_core::{ObstacleShape, Primitive};
     let s = quadsim_world::Scenario::load(repo().join("worlds/crash.toml")).unwrap();
     let wall = s.obstacles().iter().find(|o| o.name == "wall").unwrap();
-    let ObstacleShape::Box { half_extents } = wall.shape else {
+    let ObstacleShape::Primitive(Primitive::Box { half_extents }) = wall.shape else {
         panic!("the wall is a box")
     };
     let face_x_m = wall.pose_world.translation.x - half_extents[0];
@@ -104,7 +103,7 @@ pub fn crash_contact() -> CrashContact {
         .collision
         .iter()
         .map(|c| match c.geometry {
-            CollisionGeometry::Cylinder { radius, .. } => c.pose_body.translation.x + radius,
+            Primitive::Cylinder { radius, .. } => c.pose_body.translation.x + radius,
             _ => panic!("the paper quad's collision shape is its rotor disc"),
         })
         .fold(0.0, f64::max);

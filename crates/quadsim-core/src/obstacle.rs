@@ -5,35 +5,15 @@ use std::sync::Arc;
 
 use nalgebra::Isometry3;
 
+use crate::Primitive;
+
 /// The geometry of an obstacle, in its own frame.
 #[derive(Debug, Clone, PartialEq)]
 pub enum ObstacleShape {
     /// The half-space below the plane `z = 0` of the obstacle's frame (the ground).
     Ground,
-    /// A box with these half extents, m.
-    Box {
-        /// Half extents along x, y, z, m.
-        half_extents: [f64; 3],
-    },
-    /// A sphere.
-    Sphere {
-        /// Radius, m.
-        radius: f64,
-    },
-    /// A cylinder along the obstacle's z axis.
-    Cylinder {
-        /// Radius, m.
-        radius: f64,
-        /// Half the length, m.
-        half_length: f64,
-    },
-    /// A capsule along the obstacle's z axis.
-    Capsule {
-        /// Radius, m.
-        radius: f64,
-        /// Half the distance between the cap centres, m.
-        half_length: f64,
-    },
+    /// A box, sphere, cylinder or capsule.
+    Primitive(Primitive),
     /// A triangle mesh.
     TriMesh {
         /// Vertices in the obstacle frame, m.

@@ -6,7 +6,7 @@ use foxglove::messages::{
     Color, CubePrimitive, CylinderPrimitive, KeyValuePair, LinePrimitive, Point3, Pose, Quaternion,
     SceneEntity, SceneUpdate, SpherePrimitive, Timestamp, TriangleListPrimitive, Vector3,
 };
-use quadsim_core::{Obstacle, ObstacleShape};
+use quadsim_core::{Obstacle, ObstacleShape, Primitive};
 
 use crate::channels::{BODY_FRAME, WORLD_FRAME};
 use crate::options::RunInfo;
@@ -243,28 +243,28 @@ pub(crate) fn obstacle_entity(o: &Obstacle) -> SceneEntity {
                 color: Some(GROUND_COLOR),
             }];
         }
-        ObstacleShape::Box { half_extents: h } => {
+        ObstacleShape::Primitive(Primitive::Box { half_extents: h }) => {
             e.cubes = vec![CubePrimitive {
                 pose: p,
                 size: Some(vector3([2.0 * h[0], 2.0 * h[1], 2.0 * h[2]])),
                 color,
             }];
         }
-        ObstacleShape::Sphere { radius } => {
+        ObstacleShape::Primitive(Primitive::Sphere { radius }) => {
             e.spheres = vec![SpherePrimitive {
                 pose: p,
                 size: Some(vector3([2.0 * radius; 3])),
                 color,
             }];
         }
-        ObstacleShape::Cylinder {
+        ObstacleShape::Primitive(Primitive::Cylinder {
             radius,
             half_length,
-        } => e.cylinders = vec![cylinder(*radius, *half_length)],
-        ObstacleShape::Capsule {
+        }) => e.cylinders = vec![cylinder(*radius, *half_length)],
+        ObstacleShape::Primitive(Primitive::Capsule {
             radius,
             half_length,
-        } => {
+        }) => {
             let cap = |z: f64| SpherePrimitive {
                 pose: Some(pose(
                     &(o.pose_world * nalgebra::Translation3::new(0.0, 0.0, z)),

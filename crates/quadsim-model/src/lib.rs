@@ -21,7 +21,7 @@ pub mod urdf;
 mod vehicle_model;
 
 pub use builtin::{PAPER_QUAD_URDF, paper_quadrotor};
-pub use collision::{CollisionGeometry, CollisionShape};
+pub use collision::CollisionShape;
 pub use drag::Drag;
 pub use error::ModelError;
 pub use ground_effect::GroundEffect;

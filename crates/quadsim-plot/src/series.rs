@@ -3,7 +3,7 @@
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use quadsim_core::telemetry_keys as key;
-use quadsim_core::{Obstacle, ObstacleShape};
+use quadsim_core::{Obstacle, ObstacleShape, Primitive};
 use quadsim_log::Recording;
 use quadsim_mcap::messages::Vec3;
 use quadsim_mcap::views::{PoseView, SceneEntityView, SceneUpdateView, Xyz};
@@ -89,21 +89,23 @@ pub fn outlines(obstacles: &[Obstacle]) -> Vec<Outline> {
     for o in obstacles {
         let (half, kind) = match &o.shape {
             ObstacleShape::Ground => continue,
-            ObstacleShape::Box { half_extents: h } => {
+            ObstacleShape::Primitive(Primitive::Box { half_extents: h }) => {
                 (Vector3::new(h[0], h[1], h[2]), OutlineKind::Box)
             }
-            ObstacleShape::Sphere { radius } => (Vector3::repeat(*radius), OutlineKind::Ellipsoid),
-            ObstacleShape::Cylinder {
+            ObstacleShape::Primitive(Primitive::Sphere { radius }) => {
+                (Vector3::repeat(*radius), OutlineKind::Ellipsoid)
+            }
+            ObstacleShape::Primitive(Primitive::Cylinder {
                 radius,
                 half_length,
-            } => (
+            }) => (
                 Vector3::new(*radius, *radius, *half_length),
                 OutlineKind::Cylinder,
             ),
-            ObstacleShape::Capsule {
+            ObstacleShape::Primitive(Primitive::Capsule {
                 radius,
                 half_length,
-            } => (
+            }) => (
                 Vector3::new(*radius, *radius, half_length + radius),
                 OutlineKind::Cylinder,
             ),

@@ -2,6 +2,7 @@
 
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
 use rapier3d_f64::math::{Pose, Rotation, Vector};
+use rapier3d_f64::prelude::SharedShape;
 
 pub(crate) fn to_glam(v: &Vector3<f64>) -> Vector {
     Vector::new(v.x, v.y, v.z)
@@ -36,8 +37,32 @@ pub(crate) fn pose_from_glam(p: &Pose) -> Isometry3<f64> {
 
 /// The pose that turns a parry cylinder (whose axis is y) to run along z, the axis of quadsim's,
 /// URDF's and the world files' cylinders. Capsules need none: parry has `capsule_z`.
-pub(crate) fn cylinder_along_z() -> Pose {
+fn cylinder_along_z() -> Pose {
     Pose::from_rotation(Rotation::from_rotation_x(std::f64::consts::FRAC_PI_2))
+}
+
+/// A primitive as a parry shape and the pose of that shape in the primitive's frame (a
+/// cylinder turned to run along z): the one conversion for the vehicle's colliders and the
+/// obstacles'.
+pub(crate) fn primitive_shape(primitive: &quadsim_core::Primitive) -> (SharedShape, Pose) {
+    use quadsim_core::Primitive;
+    match *primitive {
+        Primitive::Box { half_extents: h } => {
+            (SharedShape::cuboid(h[0], h[1], h[2]), Pose::IDENTITY)
+        }
+        Primitive::Sphere { radius } => (SharedShape::ball(radius), Pose::IDENTITY),
+        Primitive::Cylinder {
+            radius,
+            half_length,
+        } => (
+            SharedShape::cylinder(half_length, radius),
+            cylinder_along_z(),
+        ),
+        Primitive::Capsule {
+            radius,
+            half_length,
+        } => (SharedShape::capsule_z(half_length, radius), Pose::IDENTITY),
+    }
 }
 
 #[cfg(test)]

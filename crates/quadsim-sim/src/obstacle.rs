@@ -6,7 +6,7 @@ use quadsim_core::{Obstacle, ObstacleShape};
 use rapier3d_f64::prelude::{Pose, SharedShape, Vector};
 
 use crate::SimError;
-use crate::convert::{cylinder_along_z, pose_to_glam, to_glam};
+use crate::convert::{pose_to_glam, primitive_shape, to_glam};
 
 /// An obstacle's parry geometry.
 pub trait ObstacleGeometry {
@@ -22,19 +22,12 @@ pub trait ObstacleGeometry {
 impl ObstacleGeometry for Obstacle {
     fn parry_shape(&self) -> Result<(SharedShape, Pose), SimError> {
         let pose = pose_to_glam(&self.pose_world);
-        let along_z = cylinder_along_z();
         Ok(match &self.shape {
             ObstacleShape::Ground => (SharedShape::halfspace(Vector::Z), pose),
-            ObstacleShape::Box { half_extents: h } => (SharedShape::cuboid(h[0], h[1], h[2]), pose),
-            ObstacleShape::Sphere { radius } => (SharedShape::ball(*radius), pose),
-            ObstacleShape::Cylinder {
-                radius,
-                half_length,
-            } => (SharedShape::cylinder(*half_length, *radius), pose * along_z),
-            ObstacleShape::Capsule {
-                radius,
-                half_length,
-            } => (SharedShape::capsule_z(*half_length, *radius), pose),
+            ObstacleShape::Primitive(p) => {
+                let (shape, local) = primitive_shape(p);
+                (shape, pose * local)
+            }
             ObstacleShape::TriMesh {
                 vertices,
                 triangles,

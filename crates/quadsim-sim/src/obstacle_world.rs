@@ -161,7 +161,7 @@ mod tests {
     use super::*;
     use nalgebra::{Isometry3, Translation3, UnitQuaternion};
     use proptest::prelude::*;
-    use quadsim_core::ObstacleShape;
+    use quadsim_core::{ObstacleShape, Primitive};
 
     /// The ground and a grid of tilted cylinders, boxes and capsules.
     fn course() -> Vec<Obstacle> {
@@ -175,17 +175,17 @@ mod tests {
         for k in 0..40 {
             let (x, y) = ((k % 8) as f64 * 2.0 - 7.0, (k / 8) as f64 * 2.5 - 5.0);
             let shape = match k % 4 {
-                0 | 1 => ObstacleShape::Cylinder {
+                0 | 1 => ObstacleShape::Primitive(Primitive::Cylinder {
                     radius: 0.2 + 0.05 * (k % 3) as f64,
                     half_length: 1.0 + 0.5 * (k % 5) as f64,
-                },
-                2 => ObstacleShape::Box {
+                }),
+                2 => ObstacleShape::Primitive(Primitive::Box {
                     half_extents: [0.3, 0.4, 0.8],
-                },
-                _ => ObstacleShape::Capsule {
+                }),
+                _ => ObstacleShape::Primitive(Primitive::Capsule {
                     radius: 0.3,
                     half_length: 0.6,
-                },
+                }),
             };
             let tilt = UnitQuaternion::from_euler_angles(0.1 * (k % 3) as f64, 0.2, 0.3 * k as f64);
             obstacles.push(Obstacle {

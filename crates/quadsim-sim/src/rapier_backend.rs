@@ -1,6 +1,7 @@
 use nalgebra::{UnitQuaternion, Vector3};
+use quadsim_core::Primitive;
 use quadsim_core::VehicleState;
-use quadsim_model::{CollisionGeometry, VehicleModel};
+use quadsim_model::VehicleModel;
 use rapier3d_f64::parry::query;
 use rapier3d_f64::prelude::*;
 
@@ -144,21 +145,10 @@ impl std::fmt::Debug for RapierBackend {
     }
 }
 
-/// A rapier collider for a URDF shape (URDF cylinders and capsules run along z, parry's along y).
-pub(crate) fn collider_for(geometry: &CollisionGeometry) -> ColliderBuilder {
-    let along_z = crate::convert::cylinder_along_z();
-    match *geometry {
-        CollisionGeometry::Box { half_extents: h } => ColliderBuilder::cuboid(h[0], h[1], h[2]),
-        CollisionGeometry::Sphere { radius } => ColliderBuilder::ball(radius),
-        CollisionGeometry::Cylinder {
-            radius,
-            half_length,
-        } => ColliderBuilder::cylinder(half_length, radius).position(along_z),
-        CollisionGeometry::Capsule {
-            radius,
-            half_length,
-        } => ColliderBuilder::capsule_z(half_length, radius),
-    }
+/// A rapier collider for a vehicle's collision primitive.
+pub(crate) fn collider_for(geometry: &Primitive) -> ColliderBuilder {
+    let (shape, local) = crate::convert::primitive_shape(geometry);
+    ColliderBuilder::new(shape).position(local)
 }
 
 /// The colliders of `model`'s collision shapes, in the body frame, of zero density (the body's

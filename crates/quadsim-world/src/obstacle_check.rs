@@ -2,8 +2,8 @@
 //! `obstacles[i].key`, and the pose helpers the layouts share.
 
 use nalgebra::{Isometry3, Translation3, Vector3};
-use quadsim_core::ObstacleShape;
 use quadsim_core::euler;
+use quadsim_core::{ObstacleShape, Primitive};
 
 use crate::obstacle_config::PrimitiveConfig;
 use crate::{WorldError, validation::Invalid};
@@ -111,29 +111,29 @@ impl Checker<'_> {
         Ok(match *shape {
             PrimitiveConfig::Box { size } => {
                 self.positive3(&format!("{prefix}size"), &size)?;
-                ObstacleShape::Box {
+                ObstacleShape::Primitive(Primitive::Box {
                     half_extents: [size[0] / 2.0, size[1] / 2.0, size[2] / 2.0],
-                }
+                })
             }
             PrimitiveConfig::Sphere { radius } => {
                 self.positive(&format!("{prefix}radius"), radius)?;
-                ObstacleShape::Sphere { radius }
+                ObstacleShape::Primitive(Primitive::Sphere { radius })
             }
             PrimitiveConfig::Cylinder { radius, length } => {
                 self.positive(&format!("{prefix}radius"), radius)?;
                 self.positive(&format!("{prefix}length"), length)?;
-                ObstacleShape::Cylinder {
+                ObstacleShape::Primitive(Primitive::Cylinder {
                     radius,
                     half_length: length / 2.0,
-                }
+                })
             }
             PrimitiveConfig::Capsule { radius, length } => {
                 self.positive(&format!("{prefix}radius"), radius)?;
                 self.non_negative(&format!("{prefix}length"), length)?;
-                ObstacleShape::Capsule {
+                ObstacleShape::Primitive(Primitive::Capsule {
                     radius,
                     half_length: length / 2.0,
-                }
+                })
             }
         })
     }

@@ -250,7 +250,11 @@ pub struct ScatterConfig {
     pub restitution: Option<f64>,
 }
 
-/// The shape of each copy of a `grid` or `scatter`, chosen by `type`.
+/// The shape of each copy of a `grid` or `scatter`, chosen by `type`: a world file's way of
+/// writing a [`quadsim_core::Primitive`], the one shape type of obstacles and vehicles. It stays
+/// a type of its own because the file writes full sizes and lengths (as URDF does) where the
+/// primitive holds half extents, and because serde reads it; it becomes a primitive, checked, in
+/// one place (the obstacle checker).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum PrimitiveConfig {

@@ -2,7 +2,7 @@
 //! scatter kept clear of the reference.
 
 use nalgebra::{Isometry3, Translation3, Vector3};
-use quadsim_core::{Obstacle, ObstacleShape};
+use quadsim_core::{Obstacle, ObstacleShape, Primitive};
 use quadsim_core::{SplitMix64, Trajectory};
 use quadsim_sim::ObstacleGeometry;
 
@@ -45,9 +45,9 @@ impl GateConfig {
             out.push(obstacle(
                 format!("{name}.{part}"),
                 gate * Translation3::from(vector(&offset)),
-                ObstacleShape::Box {
+                ObstacleShape::Primitive(Primitive::Box {
                     half_extents: [size[0] / 2.0, size[1] / 2.0, size[2] / 2.0],
-                },
+                }),
                 surface,
             ));
         }

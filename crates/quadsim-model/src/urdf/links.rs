@@ -7,7 +7,8 @@ use roxmltree::Node;
 
 use super::ModelWarning;
 use super::xml::{Context, urdf_pose};
-use crate::{CollisionGeometry, CollisionShape, MassProperties, Mixer, ModelError, Rotor};
+use crate::{CollisionShape, MassProperties, Mixer, ModelError, Rotor};
+use quadsim_core::Primitive;
 
 /// The vehicle as one rigid body, in the root link's frame.
 pub(crate) struct WeldedBody {
@@ -231,22 +232,22 @@ fn collision_shape(
         }
     };
     let geometry = match &c.geometry {
-        urdf_rs::Geometry::Box { size } => CollisionGeometry::Box {
+        urdf_rs::Geometry::Box { size } => Primitive::Box {
             half_extents: [
                 positive(size[0], "size")? / 2.0,
                 positive(size[1], "size")? / 2.0,
                 positive(size[2], "size")? / 2.0,
             ],
         },
-        urdf_rs::Geometry::Cylinder { radius, length } => CollisionGeometry::Cylinder {
+        urdf_rs::Geometry::Cylinder { radius, length } => Primitive::Cylinder {
             radius: positive(*radius, "radius")?,
             half_length: positive(*length, "length")? / 2.0,
         },
-        urdf_rs::Geometry::Capsule { radius, length } => CollisionGeometry::Capsule {
+        urdf_rs::Geometry::Capsule { radius, length } => Primitive::Capsule {
             radius: positive(*radius, "radius")?,
             half_length: positive(*length, "length")? / 2.0,
         },
-        urdf_rs::Geometry::Sphere { radius } => CollisionGeometry::Sphere {
+        urdf_rs::Geometry::Sphere { radius } => Primitive::Sphere {
             radius: positive(*radius, "radius")?,
         },
         urdf_rs::Geometry::Mesh { filename, .. } => {
