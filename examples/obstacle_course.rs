@@ -35,6 +35,7 @@ fn main() -> Result<(), quadsim::Error> {
     let speed_m_s = 1.0;
     let course = |wall: Obstacle| {
         Simulation::builder(vehicle.clone())
+            .controller(GeometricController::default())
             .initial_state(VehicleState::at_rest(Vector3::new(0.0, 0.0, 1.0)))
             .trajectory(Line {
                 start_world: Vector3::new(0.0, 0.0, 1.0),

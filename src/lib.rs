@@ -25,8 +25,8 @@
 //! [`prelude`] has what a physics test needs, and [`Error`] is the one error type such a test
 //! can `?` through.
 //!
-//! From a URDF to an assertion: the paper's quadrotor, built and flown by the default controller
-//! (the geometric one) to hover one metre up, and the recording checked.
+//! From a URDF to an assertion: the paper's quadrotor, flown by the geometric controller to hover
+//! one metre up, and the recording checked.
 //!
 //! ```
 //! use quadsim::prelude::*;
@@ -34,6 +34,7 @@
 //! let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/models/paper_quad.urdf");
 //! let vehicle = quadsim::model::load_urdf(urdf)?.model;
 //! let mut sim = Simulation::builder(vehicle)
+//!     .controller(GeometricController::default())
 //!     .initial_state(VehicleState::at_rest(Vector3::new(0.3, -0.2, 0.7)))
 //!     .trajectory(Hover { position_world: Vector3::new(0.0, 0.0, 1.0), yaw_rad: 0.0 })
 //!     .duration_s(5.0)

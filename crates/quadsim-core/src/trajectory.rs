@@ -9,6 +9,18 @@ pub trait Trajectory: Send + Sync {
     fn sample(&self, t_s: f64) -> FlatOutput;
 }
 
+/// A flat output held for ever: the reference of a hover at its position and yaw (as from
+/// [`FlatOutput::stationary`]), or any other constant sample.
+impl Trajectory for FlatOutput {
+    fn name(&self) -> &str {
+        "constant"
+    }
+
+    fn sample(&self, _t_s: f64) -> FlatOutput {
+        *self
+    }
+}
+
 /// Any trajectory, boxed (see the `From` impl of `Box<dyn Controller>`).
 impl<T: Trajectory + 'static> From<T> for Box<dyn Trajectory> {
     fn from(trajectory: T) -> Self {

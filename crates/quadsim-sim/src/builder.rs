@@ -3,10 +3,8 @@
 use std::sync::Arc;
 
 use nalgebra::Vector3;
-use quadsim_control::GeometricController;
-use quadsim_core::{Controller, Disturbance, Trajectory, VehicleState};
+use quadsim_core::{Controller, Disturbance, FlatOutput, Trajectory, VehicleState};
 use quadsim_model::VehicleModel;
-use quadsim_trajectory::Hover;
 
 use crate::simulation::construction::{Parts, StackSource};
 use crate::{
@@ -17,10 +15,10 @@ use crate::{
 /// Builds a [`Simulation`]: start from [`Simulation::builder`], replace what the run needs,
 /// then [`SimulationBuilder::build`].
 ///
-/// Defaults fly: a [`GeometricController`] with its default gains, hovering at the initial
-/// position (and yaw), from rest at the origin, for 10 s, physics and control at 1 kHz, on
-/// rapier, rotors spinning at hover thrust, no obstacles, no wind, no disturbance, no faults, no
-/// bounds.
+/// A controller is the one thing to give (or a whole [`crate::FlightStack`] instead). The rest
+/// has defaults: hovering at the initial position (and yaw), from rest at the origin, for 10 s,
+/// physics and control at 1 kHz, on rapier, rotors spinning at hover thrust, no obstacles, no
+/// wind, no disturbance, no faults, no bounds.
 ///
 /// ```
 /// use quadsim_sim::{BackendKind, Simulation};
@@ -28,6 +26,7 @@ use crate::{
 /// use nalgebra::Vector3;
 ///
 /// let mut sim = Simulation::builder(quadsim_model::paper_quadrotor())
+///     .controller(quadsim_control::GeometricController::default())
 ///     .initial_state(VehicleState::at_rest(Vector3::new(0.0, 0.0, 1.0)))
 ///     .duration_s(2.0)
 ///     .backend(BackendKind::Model)
@@ -95,13 +94,13 @@ impl Simulation {
 }
 
 impl SimulationBuilder {
-    /// The controller (default: [`GeometricController`] with `GeometricGains::default()`).
+    /// The controller (required unless a [`Self::flight_stack`] is given).
     pub fn controller(mut self, controller: impl Into<Box<dyn Controller>>) -> Self {
         self.controller = Some(controller.into());
         self
     }
 
-    /// The reference (default: [`Hover`] at the initial position and yaw).
+    /// The reference (default: holding the initial position and yaw).
     pub fn trajectory(mut self, trajectory: impl Into<Box<dyn Trajectory>>) -> Self {
         self.trajectory = Some(trajectory.into());
         self
@@ -259,14 +258,11 @@ impl SimulationBuilder {
     pub fn build(self) -> Result<Simulation, SimError> {
         let initial = self.config.initial_state;
         let trajectory = self.trajectory.unwrap_or_else(|| {
-            Box::new(Hover {
-                position_world: initial.position_world,
-                yaw_rad: initial.euler_rpy().z,
-            })
+            Box::new(FlatOutput::stationary(
+                initial.position_world,
+                initial.euler_rpy().z,
+            ))
         });
-        let controller = self
-            .controller
-            .unwrap_or_else(|| Box::new(GeometricController::default()));
         if self.shared {
             self.config.check_shareable()?;
         }
@@ -280,12 +276,26 @@ impl SimulationBuilder {
             stack: match self.stack {
                 Some(stack) => StackSource::Given(stack),
                 None => StackSource::Onboard {
-                    controller,
+                    controller: self.controller.ok_or(SimError::NoController)?,
                     estimator: self.estimator,
                     trajectory,
                 },
             },
             shared: self.shared,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_run_needs_a_controller_or_a_flight_stack() {
+        let e = Simulation::builder(quadsim_model::paper_quadrotor())
+            .build()
+            .unwrap_err();
+        assert!(matches!(e, SimError::NoController), "{e}");
+        assert!(e.to_string().contains("SimulationBuilder::controller"));
     }
 }

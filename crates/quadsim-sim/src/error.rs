@@ -60,6 +60,12 @@ pub enum SimError {
         /// Why.
         reason: String,
     },
+    /// Neither a controller nor a flight stack was given to the builder.
+    #[error(
+        "no controller: give one with SimulationBuilder::controller (or a whole flight stack \
+         with SimulationBuilder::flight_stack)"
+    )]
+    NoController,
     /// An estimator was given without sensors to feed it.
     #[error("an estimator needs sensors: set the sensing (world file: [[sensors]]) as well")]
     EstimatorWithoutSensors,

@@ -29,6 +29,7 @@ use crate::{RunSummary, SimError, Simulation, StepStatus};
 /// let runs = (0..3)
 ///     .map(|k| {
 ///         Simulation::builder(quadsim_model::paper_quadrotor())
+///             .controller(quadsim_control::GeometricController::default())
 ///             .duration_s(0.5 + k as f64)
 ///             .shared()
 ///             .build()

@@ -43,6 +43,7 @@ fn x_quad() -> VehicleModel {
 fn a_vehicle_built_in_code_follows_a_circle() -> Result<(), quadsim::Error> {
     let centre = Vector3::new(0.0, 0.0, 2.0);
     let mut sim = Simulation::builder(x_quad())
+        .controller(GeometricController::default())
         .initial_state(VehicleState::at_rest(centre + Vector3::new(1.0, 0.0, 0.0)))
         .trajectory(Circle {
             centre_world: centre,
@@ -80,6 +81,7 @@ fn a_vehicle_built_in_code_follows_a_circle() -> Result<(), quadsim::Error> {
 #[test]
 fn the_builder_refuses_a_control_rate_that_does_not_divide_the_physics_rate() {
     let error = Simulation::builder(x_quad())
+        .controller(GeometricController::default())
         .control_rate_hz(300.0)
         .build()
         .unwrap_err();

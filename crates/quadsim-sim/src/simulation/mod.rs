@@ -44,6 +44,7 @@ pub enum StepStatus {
 /// use quadsim_sim::{Simulation, StepStatus};
 ///
 /// let mut sim = Simulation::builder(quadsim_model::paper_quadrotor())
+///     .controller(quadsim_control::GeometricController::default())
 ///     .initial_state(VehicleState::at_rest(Vector3::new(0.0, 0.0, 1.0)))
 ///     .duration_s(0.1)
 ///     .build()?;
