@@ -20,8 +20,9 @@ use quadsim_core::SplitMix64;
 const FT: f64 = 0.3048;
 const KNOT: f64 = 0.514_444;
 
-/// MIL-F-8785C's low-altitude severity levels.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// MIL-F-8785C's low-altitude severity levels (in files: `"light"`, `"moderate"`, `"severe"`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum TurbulenceSeverity {
     /// `W₂₀` = 15 kt.
     Light,

@@ -217,7 +217,7 @@ pub struct WindConfig {
     pub velocity_world: [f64; 3],
     /// Dryden turbulence on top of it (MIL-F-8785C, low altitude): none by default.
     #[serde(default)]
-    pub turbulence: Option<TurbulenceLevel>,
+    pub turbulence: Option<quadsim_sim::TurbulenceSeverity>,
     /// Seed of the turbulence.
     #[serde(default)]
     pub turbulence_seed: u64,
@@ -225,28 +225,6 @@ pub struct WindConfig {
     /// initial altitude).
     #[serde(default)]
     pub turbulence_altitude_m: Option<f64>,
-}
-
-/// `wind.turbulence`: MIL-F-8785C's low-altitude levels.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum TurbulenceLevel {
-    /// 15 kt at 20 ft.
-    Light,
-    /// 30 kt at 20 ft.
-    Moderate,
-    /// 45 kt at 20 ft.
-    Severe,
-}
-
-impl From<TurbulenceLevel> for quadsim_sim::TurbulenceSeverity {
-    fn from(level: TurbulenceLevel) -> Self {
-        match level {
-            TurbulenceLevel::Light => Self::Light,
-            TurbulenceLevel::Moderate => Self::Moderate,
-            TurbulenceLevel::Severe => Self::Severe,
-        }
-    }
 }
 
 /// `[trajectory]`, chosen by `type`.

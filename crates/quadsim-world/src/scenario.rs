@@ -158,7 +158,7 @@ impl Scenario {
             bounds: None,
             wind_world: vector(&file.wind.velocity_world),
             turbulence: file.wind.turbulence.map(|level| quadsim_sim::Turbulence {
-                severity: level.into(),
+                severity: level,
                 altitude_m: file
                     .wind
                     .turbulence_altitude_m
