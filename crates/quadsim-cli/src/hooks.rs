@@ -47,7 +47,10 @@ impl Hooks for CliHooks<'_> {
     }
 
     fn stepped(&self, step: u64, time_s: f64) {
-        if let Some(p) = &self.progress {
+        // The bar moves every 256 steps: take its lock only then, not every physics step.
+        if let Some(p) = &self.progress
+            && step.is_multiple_of(Progress::EVERY_STEPS)
+        {
             p.lock().expect("never poisoned").update(step, time_s);
         }
         if let Some(pace) = self.pace {

@@ -15,6 +15,9 @@ pub(crate) struct Progress {
 }
 
 impl Progress {
+    /// The bar moves every this many physics steps.
+    pub(crate) const EVERY_STEPS: u64 = 256;
+
     /// A bar for a run of `duration_s` simulated seconds, or none.
     pub(crate) fn new(label: &str, duration_s: f64, quiet: bool) -> Self {
         let bar = (!quiet && std::io::stdout().is_terminal()).then(|| {
@@ -41,7 +44,7 @@ impl Progress {
     /// Reports simulated time `t_s`; cheap enough to call every step (it looks every 256).
     pub(crate) fn update(&mut self, step: u64, t_s: f64) {
         let Some(bar) = &self.bar else { return };
-        if !step.is_multiple_of(256) {
+        if !step.is_multiple_of(Self::EVERY_STEPS) {
             return;
         }
         let wall = self.started.elapsed();

@@ -2,8 +2,7 @@
 
 #[path = "../../../tests/common/mod.rs"]
 mod common;
-
-use std::process::Command;
+mod tool;
 
 /// Runs the binary; `run` without `--out` gets `--no-log`, so tests leave no `runs/` folders.
 fn quadsim(args: &[&str]) -> (i32, String, String) {
@@ -11,16 +10,7 @@ fn quadsim(args: &[&str]) -> (i32, String, String) {
     if args.first() == Some(&"run") && !args.contains(&"--out") {
         args.push("--no-log");
     }
-    let out = Command::new(env!("CARGO_BIN_EXE_quadsim"))
-        .args(&args)
-        .current_dir(common::repo())
-        .output()
-        .expect("the quadsim binary runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+    tool::quadsim(&args)
 }
 
 #[test]

@@ -7,22 +7,11 @@
 
 #[path = "../../../tests/common/mod.rs"]
 mod common;
+mod tool;
+
+use tool::quadsim_json;
 
 use std::process::Command;
-
-fn quadsim_json(args: &[&str]) -> serde_json::Value {
-    let out = Command::new(env!("CARGO_BIN_EXE_quadsim"))
-        .args(args)
-        .current_dir(common::repo())
-        .output()
-        .expect("the quadsim binary runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("JSON")
-}
 
 fn compare(world: &str, backend: &str) -> serde_json::Value {
     quadsim_json(&["compare-observers", world, "--backend", backend, "--json"])

@@ -11,6 +11,9 @@
 
 #[path = "../../../tests/common/mod.rs"]
 mod common;
+mod tool;
+
+use tool::quadsim;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -25,19 +28,6 @@ use quadsim::mcap::{
     TelemetryMsg, TrackingErrorMsg, channels,
 };
 use quadsim::sim::{BackendKind, Simulation};
-
-fn quadsim(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_quadsim"))
-        .args(args)
-        .current_dir(common::repo())
-        .output()
-        .expect("the quadsim binary runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
 
 /// A fresh folder under the target directory.
 fn scratch(name: &str) -> PathBuf {

@@ -3,25 +3,14 @@
 
 #[path = "../../../tests/common/mod.rs"]
 mod common;
+mod tool;
+
+use tool::quadsim_ok as quadsim;
 
 use quadsim::world::{Scenario, VariationRange};
 
 use std::path::PathBuf;
 use std::process::Command;
-
-fn quadsim(args: &[&str]) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_quadsim"))
-        .args(args)
-        .current_dir(common::repo())
-        .output()
-        .expect("the quadsim binary runs");
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8_lossy(&out.stdout).into_owned()
-}
 
 fn scratch(name: &str) -> PathBuf {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
