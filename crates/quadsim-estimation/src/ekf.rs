@@ -34,25 +34,9 @@ pub use params::EkfParams;
 /// Fixed memory: the IMU samples and measurements in flight wait in rings sized at construction.
 #[derive(Debug, Clone)]
 pub struct Ekf {
-    params: EkfParams,
-    sensors: SensorSuiteParams,
-    dt_s: f64,
-    lag_steps: u64,
-    q_per_s: SVector<f64, N>,
-    p0: SVector<f64, N>,
-    cov_every: u32,
-    // The filter at its horizon.
-    nominal: Nominal,
-    covariance: Covariance,
-    horizon_step: u64,
-    pending_dt_s: f64,
-    pending_force_sum: Vector3<f64>,
-    pending_samples: u32,
-    // What waits for the filter.
-    imu: Ring<(u64, ImuReading)>,
-    positions: Ring<(u64, PositionReading)>,
-    barometer: Ring<(u64, f64)>,
-    magnetometer: Ring<(u64, Vector3<f64>)>,
+    setup: Setup,
+    horizon: Horizon,
+    queues: Queues,
     // The present.
     output: Nominal,
     output_step: u64,
@@ -61,6 +45,69 @@ pub struct Ekf {
     rates_alpha: f64,
     estimate: Estimate,
     rng: SplitMix64,
+}
+
+/// What the filter was built with, and what it derived from that once.
+#[derive(Debug, Clone)]
+struct Setup {
+    params: EkfParams,
+    sensors: SensorSuiteParams,
+    dt_s: f64,
+    lag_steps: u64,
+    q_per_s: SVector<f64, N>,
+    p0: SVector<f64, N>,
+    cov_every: u32,
+}
+
+/// The filter at its horizon, `lag_steps` behind the present.
+#[derive(Debug, Clone)]
+struct Horizon {
+    nominal: Nominal,
+    covariance: Covariance,
+    step: u64,
+    /// The IMU samples since the covariance last moved.
+    pending: PendingImu,
+}
+
+/// The IMU samples the covariance has not yet been propagated over.
+#[derive(Debug, Clone, Copy)]
+struct PendingImu {
+    dt_s: f64,
+    force_sum: Vector3<f64>,
+    samples: u32,
+}
+
+impl PendingImu {
+    const NONE: PendingImu = PendingImu {
+        dt_s: 0.0,
+        force_sum: Vector3::new(0.0, 0.0, 0.0),
+        samples: 0,
+    };
+}
+
+/// What waits for the filter to reach the time it was taken.
+#[derive(Debug, Clone)]
+struct Queues {
+    imu: Ring<(u64, ImuReading)>,
+    positions: Ring<(u64, PositionReading)>,
+    barometer: Ring<(u64, f64)>,
+    magnetometer: Ring<(u64, Vector3<f64>)>,
+}
+
+impl Queues {
+    fn dropped(&self) -> u64 {
+        self.imu.dropped()
+            + self.positions.dropped()
+            + self.barometer.dropped()
+            + self.magnetometer.dropped()
+    }
+
+    fn clear(&mut self) {
+        self.imu.clear();
+        self.positions.clear();
+        self.barometer.clear();
+        self.magnetometer.clear();
+    }
 }
 
 fn zero_imu() -> ImuReading {
@@ -138,31 +185,35 @@ impl Ekf {
             attitude: None,
         };
         Ok(Self {
-            params: *params,
-            sensors: *sensors,
-            dt_s,
-            lag_steps,
-            q_per_s: q,
-            p0,
-            cov_every,
-            nominal,
-            covariance: Covariance {
-                p: SMatrix::from_diagonal(&p0),
+            setup: Setup {
+                params: *params,
+                sensors: *sensors,
+                dt_s,
+                lag_steps,
+                q_per_s: q,
+                p0,
+                cov_every,
             },
-            horizon_step: 0,
-            pending_dt_s: 0.0,
-            pending_force_sum: Vector3::zeros(),
-            pending_samples: 0,
-            imu: Ring::new(imu_slots, (0, zero_imu())),
-            positions: Ring::new(
-                sensors.position.map_or(1, |p| slots(p.rate_hz)),
-                (0, no_position),
-            ),
-            barometer: Ring::new(sensors.barometer.map_or(1, |b| slots(b.rate_hz)), (0, 0.0)),
-            magnetometer: Ring::new(
-                sensors.magnetometer.map_or(1, |m| slots(m.rate_hz)),
-                (0, Vector3::zeros()),
-            ),
+            horizon: Horizon {
+                nominal,
+                covariance: Covariance {
+                    p: SMatrix::from_diagonal(&p0),
+                },
+                step: 0,
+                pending: PendingImu::NONE,
+            },
+            queues: Queues {
+                imu: Ring::new(imu_slots, (0, zero_imu())),
+                positions: Ring::new(
+                    sensors.position.map_or(1, |p| slots(p.rate_hz)),
+                    (0, no_position),
+                ),
+                barometer: Ring::new(sensors.barometer.map_or(1, |b| slots(b.rate_hz)), (0, 0.0)),
+                magnetometer: Ring::new(
+                    sensors.magnetometer.map_or(1, |m| slots(m.rate_hz)),
+                    (0, Vector3::zeros()),
+                ),
+            },
             output: nominal,
             output_step: 0,
             step: 0,
@@ -175,16 +226,13 @@ impl Ekf {
 
     /// How many physics steps the filter's horizon is behind the present.
     pub fn lag_steps(&self) -> u64 {
-        self.lag_steps
+        self.setup.lag_steps
     }
 
     /// Measurements and IMU samples dropped because a ring was full (0 unless the sensors
     /// deliver faster than they were declared).
     pub fn dropped(&self) -> u64 {
-        self.imu.dropped()
-            + self.positions.dropped()
-            + self.barometer.dropped()
-            + self.magnetometer.dropped()
+        self.queues.dropped()
     }
 
     fn normal3(&mut self, sigma: f64) -> Vector3<f64> {
@@ -193,33 +241,35 @@ impl Ekf {
 
     /// Brings the covariance up to the filter's nominal state.
     fn flush_covariance(&mut self) {
-        if self.pending_samples == 0 {
+        if self.horizon.pending.samples == 0 {
             return;
         }
-        let f_mean = self.pending_force_sum / self.pending_samples as f64;
-        let r = *self.nominal.attitude.to_rotation_matrix().matrix();
-        self.covariance
-            .propagate(&r, &f_mean, &self.q_per_s, self.pending_dt_s);
-        self.pending_dt_s = 0.0;
-        self.pending_force_sum = Vector3::zeros();
-        self.pending_samples = 0;
+        let f_mean = self.horizon.pending.force_sum / self.horizon.pending.samples as f64;
+        let r = *self.horizon.nominal.attitude.to_rotation_matrix().matrix();
+        self.horizon.covariance.propagate(
+            &r,
+            &f_mean,
+            &self.setup.q_per_s,
+            self.horizon.pending.dt_s,
+        );
+        self.horizon.pending = PendingImu::NONE;
     }
 
     /// The filter moves to `step` on the IMU sample that covers the interval up to it.
     fn advance_filter(&mut self, step: u64, imu: &ImuReading) {
-        let dt = (step - self.horizon_step) as f64 * self.dt_s;
-        self.pending_force_sum += self.nominal.specific_force_body(imu);
-        self.nominal.propagate(imu, dt);
-        self.pending_dt_s += dt;
-        self.pending_samples += 1;
-        self.horizon_step = step;
-        if self.pending_samples >= self.cov_every {
+        let dt = (step - self.horizon.step) as f64 * self.setup.dt_s;
+        self.horizon.pending.force_sum += self.horizon.nominal.specific_force_body(imu);
+        self.horizon.nominal.propagate(imu, dt);
+        self.horizon.pending.dt_s += dt;
+        self.horizon.pending.samples += 1;
+        self.horizon.step = step;
+        if self.horizon.pending.samples >= self.setup.cov_every {
             self.flush_covariance();
         }
     }
 
     fn inject(&mut self, dx: &SVector<f64, N>) {
-        let n = &mut self.nominal;
+        let n = &mut self.horizon.nominal;
         n.position_world += dx.fixed_rows::<3>(P);
         n.velocity_world += dx.fixed_rows::<3>(V);
         n.attitude =
@@ -236,22 +286,22 @@ impl Ekf {
         h: SMatrix<f64, M, N>,
         r: SMatrix<f64, M, M>,
     ) -> Option<f64> {
-        let (dx, nis) = self.covariance.update(&y, &h, &r)?;
+        let (dx, nis) = self.horizon.covariance.update(&y, &h, &r)?;
         self.inject(&dx);
         Some(nis)
     }
 
     fn fuse_block(&mut self, offset: usize, y: Vector3<f64>, r: Matrix3<f64>) -> Option<f64> {
-        let (dx, nis) = self.covariance.update_block(offset, &y, &r)?;
+        let (dx, nis) = self.horizon.covariance.update_block(offset, &y, &r)?;
         self.inject(&dx);
         Some(nis)
     }
 
     fn fuse_position(&mut self, reading: &PositionReading) {
-        let Some(params) = self.sensors.position else {
+        let Some(params) = self.setup.sensors.position else {
             return;
         };
-        let y = reading.position_world - self.nominal.position_world;
+        let y = reading.position_world - self.horizon.nominal.position_world;
         let r = Matrix3::from_diagonal(&Vector3::new(
             params.sigma_horizontal_m.powi(2),
             params.sigma_horizontal_m.powi(2),
@@ -262,14 +312,14 @@ impl Ekf {
             self.estimate.nis_position = nis;
         }
         if let Some(velocity) = reading.velocity_world {
-            let y = velocity - self.nominal.velocity_world;
+            let y = velocity - self.horizon.nominal.velocity_world;
             let r = Matrix3::identity() * params.sigma_velocity_m_s.powi(2);
             if self.fuse_block(V, y, r).is_some() {
                 self.estimate.innovation_velocity_m_s = y;
             }
         }
         if let (Some(attitude), Some(sigma)) = (reading.attitude, params.sigma_attitude_rad) {
-            let y = (attitude * self.nominal.attitude.inverse()).scaled_axis();
+            let y = (attitude * self.horizon.nominal.attitude.inverse()).scaled_axis();
             let r = Matrix3::identity() * sigma.powi(2);
             if self.fuse_block(TH, y, r).is_some() {
                 self.estimate.innovation_attitude_rad = y;
@@ -278,11 +328,13 @@ impl Ekf {
     }
 
     fn fuse_barometer(&mut self, altitude_m: f64) {
-        let Some(params) = self.sensors.barometer else {
+        let Some(params) = self.setup.sensors.barometer else {
             return;
         };
         let y = SVector::<f64, 1>::new(
-            altitude_m - self.nominal.position_world.z - self.nominal.barometer_bias_m,
+            altitude_m
+                - self.horizon.nominal.position_world.z
+                - self.horizon.nominal.barometer_bias_m,
         );
         let mut h = SMatrix::<f64, 1, N>::zeros();
         h[(0, P + 2)] = 1.0;
@@ -294,11 +346,12 @@ impl Ekf {
     }
 
     fn fuse_magnetometer(&mut self, field_body: &Vector3<f64>) {
-        let Some(params) = self.sensors.magnetometer else {
+        let Some(params) = self.setup.sensors.magnetometer else {
             return;
         };
         let m = params.field_world_gauss;
         let r_t = self
+            .horizon
             .nominal
             .attitude
             .to_rotation_matrix()
@@ -308,8 +361,8 @@ impl Ekf {
         let mut h = SMatrix::<f64, 3, N>::zeros();
         h.fixed_view_mut::<3, 3>(0, TH)
             .copy_from(&(r_t * m.cross_matrix()));
-        let period =
-            quadsim_sensors::steps_per_sample(params.rate_hz, self.dt_s) as f64 * self.dt_s;
+        let period = quadsim_sensors::steps_per_sample(params.rate_hz, self.setup.dt_s) as f64
+            * self.setup.dt_s;
         let r = Matrix3::identity() * params.sigma_gauss(period).powi(2);
         if self.fuse(y, h, r).is_some() {
             self.estimate.innovation_magnetometer_gauss = y;
@@ -321,20 +374,29 @@ impl Ekf {
     fn fuse_due(&mut self) -> bool {
         let due = |front: Option<u64>, horizon: u64| front.is_some_and(|s| s <= horizon);
         let mut fused = false;
-        while due(self.positions.front().map(|x| x.0), self.horizon_step) {
-            let (_, reading) = self.positions.pop().expect("checked");
+        while due(
+            self.queues.positions.front().map(|x| x.0),
+            self.horizon.step,
+        ) {
+            let (_, reading) = self.queues.positions.pop().expect("checked");
             self.flush_covariance();
             self.fuse_position(&reading);
             fused = true;
         }
-        while due(self.barometer.front().map(|x| x.0), self.horizon_step) {
-            let (_, altitude) = self.barometer.pop().expect("checked");
+        while due(
+            self.queues.barometer.front().map(|x| x.0),
+            self.horizon.step,
+        ) {
+            let (_, altitude) = self.queues.barometer.pop().expect("checked");
             self.flush_covariance();
             self.fuse_barometer(altitude);
             fused = true;
         }
-        while due(self.magnetometer.front().map(|x| x.0), self.horizon_step) {
-            let (_, field) = self.magnetometer.pop().expect("checked");
+        while due(
+            self.queues.magnetometer.front().map(|x| x.0),
+            self.horizon.step,
+        ) {
+            let (_, field) = self.queues.magnetometer.pop().expect("checked");
             self.flush_covariance();
             self.fuse_magnetometer(&field);
             fused = true;
@@ -344,10 +406,10 @@ impl Ekf {
 
     fn report(&mut self) {
         let e = &mut self.estimate;
-        let n = &self.nominal;
-        let p = &self.covariance.p;
-        e.horizon_step = self.horizon_step;
-        e.horizon_time_s = self.horizon_step as f64 * self.dt_s;
+        let n = &self.horizon.nominal;
+        let p = &self.horizon.covariance.p;
+        e.horizon_step = self.horizon.step;
+        e.horizon_time_s = self.horizon.step as f64 * self.setup.dt_s;
         e.position_world = n.position_world;
         e.velocity_world = n.velocity_world;
         e.attitude = n.attitude;
@@ -361,12 +423,12 @@ impl Ekf {
 
     /// The present state: the filter's, carried through the IMU samples after its horizon.
     fn repropagate_output(&mut self) {
-        self.output = self.nominal;
-        let mut last = self.horizon_step;
-        for i in 0..self.imu.len() {
-            let (step, imu) = *self.imu.get(i).expect("in range");
+        self.output = self.horizon.nominal;
+        let mut last = self.horizon.step;
+        for i in 0..self.queues.imu.len() {
+            let (step, imu) = *self.queues.imu.get(i).expect("in range");
             self.output
-                .propagate(&imu, (step - last) as f64 * self.dt_s);
+                .propagate(&imu, (step - last) as f64 * self.setup.dt_s);
             last = step;
         }
         self.output_step = last;
@@ -379,11 +441,11 @@ impl Estimator for Ekf {
     }
 
     fn reset(&mut self, initial: &VehicleState) {
-        self.rng = SplitMix64::stream(self.params.seed, 0xe4f);
-        let dp = self.normal3(self.params.initial_sigma_position_m);
-        let dv = self.normal3(self.params.initial_sigma_velocity_m_s);
-        let dth = self.normal3(self.params.initial_sigma_attitude_rad);
-        self.nominal = Nominal {
+        self.rng = SplitMix64::stream(self.setup.params.seed, 0xe4f);
+        let dp = self.normal3(self.setup.params.initial_sigma_position_m);
+        let dv = self.normal3(self.setup.params.initial_sigma_velocity_m_s);
+        let dth = self.normal3(self.setup.params.initial_sigma_attitude_rad);
+        self.horizon.nominal = Nominal {
             position_world: initial.position_world + dp,
             velocity_world: initial.velocity_world + dv,
             attitude: UnitQuaternion::from_scaled_axis(dth) * initial.attitude,
@@ -391,22 +453,17 @@ impl Estimator for Ekf {
             accel_bias_body: Vector3::zeros(),
             barometer_bias_m: 0.0,
         };
-        self.covariance = Covariance {
-            p: SMatrix::from_diagonal(&self.p0),
+        self.horizon.covariance = Covariance {
+            p: SMatrix::from_diagonal(&self.setup.p0),
         };
-        self.horizon_step = 0;
-        self.pending_dt_s = 0.0;
-        self.pending_force_sum = Vector3::zeros();
-        self.pending_samples = 0;
-        self.imu.clear();
-        self.positions.clear();
-        self.barometer.clear();
-        self.magnetometer.clear();
-        self.output = self.nominal;
+        self.horizon.step = 0;
+        self.horizon.pending = PendingImu::NONE;
+        self.queues.clear();
+        self.output = self.horizon.nominal;
         self.output_step = 0;
         self.step = 0;
         self.rates_body = initial.rates_body;
-        self.estimate = Estimate::at(self.nominal.position_world);
+        self.estimate = Estimate::at(self.horizon.nominal.position_world);
         self.report();
     }
 
@@ -414,29 +471,29 @@ impl Estimator for Ekf {
         let k = readings.step;
         self.step = k;
         if let Some(p) = readings.position {
-            let measured = (p.measured_at_s / self.dt_s).round() as u64;
-            self.positions.push((measured, p));
+            let measured = (p.measured_at_s / self.setup.dt_s).round() as u64;
+            self.queues.positions.push((measured, p));
         }
         if let Some(b) = readings.barometer_m {
-            self.barometer.push((k, b));
+            self.queues.barometer.push((k, b));
         }
         if let Some(m) = readings.magnetometer_body_gauss {
-            self.magnetometer.push((k, m));
+            self.queues.magnetometer.push((k, m));
         }
         let Some(imu) = readings.imu else {
             return;
         };
         // The sample at step 0 covers the interval before the run: nothing to propagate.
         if k > 0 {
-            self.imu.push((k, imu));
+            self.queues.imu.push((k, imu));
         }
         let corrected_before = self.estimate.updates;
         let mut moved = false;
-        while let Some(&(step, sample)) = self.imu.front() {
-            if step + self.lag_steps > k {
+        while let Some(&(step, sample)) = self.queues.imu.front() {
+            if step + self.setup.lag_steps > k {
                 break;
             }
-            self.imu.pop();
+            self.queues.imu.pop();
             self.advance_filter(step, &sample);
             self.fuse_due();
             moved = true;
@@ -448,7 +505,7 @@ impl Estimator for Ekf {
             self.repropagate_output();
         } else if k > self.output_step {
             self.output
-                .propagate(&imu, (k - self.output_step) as f64 * self.dt_s);
+                .propagate(&imu, (k - self.output_step) as f64 * self.setup.dt_s);
             self.output_step = k;
         }
         let rates = imu.rates_body - self.output.gyro_bias_body;
@@ -457,7 +514,7 @@ impl Estimator for Ekf {
 
     fn measurement(&self) -> Measurement {
         Measurement::new(
-            self.step as f64 * self.dt_s,
+            self.step as f64 * self.setup.dt_s,
             VehicleState {
                 position_world: self.output.position_world,
                 velocity_world: self.output.velocity_world,
