@@ -123,7 +123,7 @@ impl SimulationConfig {
             && self.environment.on_collision != crate::CollisionPolicy::Stop
         {
             return Err(SimError::NotShareable {
-                reason: "run.on_collision = \"continue\" among obstacles (a shared world has no \
+                reason: "on_collision = \"continue\" among obstacles (a shared world has no \
                          contact response); allowed: \"stop\""
                     .into(),
             });

@@ -67,7 +67,7 @@ pub enum SimError {
     )]
     NoController,
     /// An estimator was given without sensors to feed it.
-    #[error("an estimator needs sensors: set the sensing (world file: [[sensors]]) as well")]
+    #[error("an estimator needs sensors: set the sensing as well")]
     EstimatorWithoutSensors,
     /// A log sink failed.
     #[error(transparent)]
