@@ -37,7 +37,7 @@ def test_a_bad_world_file_raises_world_error_naming_file_line_and_key(short_worl
     e = caught.value
     assert e.file == str(path)
     assert e.line == line
-    assert e.key == "controller.k1"
+    assert e.key == "controller.k1[1]"  # the element refused
     assert f"{path}:{line}:" in str(e)
     with pytest.raises(quadsim.WorldError) as missing:
         quadsim.Scenario.load(path.parent / "nowhere.toml")
