@@ -168,7 +168,7 @@ impl PySimulation {
     /// The controller's latest telemetry, a dict of floats.
     #[getter]
     fn telemetry<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let run = self.lock();
+        let mut run = self.lock();
         let d = PyDict::new(py);
         for (name, value) in run.sim.telemetry().entries() {
             d.set_item(*name, *value)?;

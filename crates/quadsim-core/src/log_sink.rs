@@ -83,6 +83,12 @@ pub struct LogEvent<'a> {
 pub trait LogSink {
     /// Takes one step's record.
     fn record(&mut self, record: &StepRecord<'_>) -> Result<(), LogError>;
+    /// Whether the sink keeps records at all (`true` unless it says otherwise). A simulation
+    /// builds no record for a sink that does not (nor what only a record needs: the
+    /// controller's telemetry, the true lumped disturbance); events and the outcome still come.
+    fn takes_records(&self) -> bool {
+        true
+    }
     /// Takes an event. The simulation reports each contact that begins (with
     /// `on_collision = "continue"`) and, last, the run's outcome. Sinks without an event channel
     /// ignore events (the default).
@@ -108,6 +114,9 @@ impl LogSink for NullSink {
     fn record(&mut self, _record: &StepRecord<'_>) -> Result<(), LogError> {
         Ok(())
     }
+    fn takes_records(&self) -> bool {
+        false
+    }
     fn finish(&mut self) -> Result<(), LogError> {
         Ok(())
     }
@@ -122,6 +131,9 @@ impl<A: LogSink, B: LogSink> LogSink for Tee<A, B> {
     fn record(&mut self, record: &StepRecord<'_>) -> Result<(), LogError> {
         self.0.record(record)?;
         self.1.record(record)
+    }
+    fn takes_records(&self) -> bool {
+        self.0.takes_records() || self.1.takes_records()
     }
     fn event(&mut self, event: &LogEvent<'_>) -> Result<(), LogError> {
         self.0.event(event)?;
@@ -142,6 +154,9 @@ impl<S: LogSink + ?Sized> LogSink for &mut S {
     fn record(&mut self, record: &StepRecord<'_>) -> Result<(), LogError> {
         (**self).record(record)
     }
+    fn takes_records(&self) -> bool {
+        (**self).takes_records()
+    }
     fn event(&mut self, event: &LogEvent<'_>) -> Result<(), LogError> {
         (**self).event(event)
     }
@@ -156,6 +171,9 @@ impl<S: LogSink + ?Sized> LogSink for &mut S {
 impl<S: LogSink> LogSink for Option<S> {
     fn record(&mut self, record: &StepRecord<'_>) -> Result<(), LogError> {
         self.as_mut().map_or(Ok(()), |s| s.record(record))
+    }
+    fn takes_records(&self) -> bool {
+        self.as_ref().is_some_and(|s| s.takes_records())
     }
     fn event(&mut self, event: &LogEvent<'_>) -> Result<(), LogError> {
         self.as_mut().map_or(Ok(()), |s| s.event(event))

@@ -54,7 +54,11 @@ pub trait FlightStack: Send {
     /// The physics has advanced to `time_s`: the reference moves on.
     fn advance(&mut self, time_s: f64);
 
-    /// The controller's latest telemetry.
+    /// Brings [`Self::telemetry`] up to date: a stack may fill its telemetry only when it is
+    /// asked for (most steps of most runs nobody reads it). Called before every read.
+    fn refresh_telemetry(&mut self) {}
+
+    /// The controller's telemetry as of the last [`Self::refresh_telemetry`].
     fn telemetry(&self) -> &Telemetry;
 
     /// The estimator's latest report (stacks with an estimator).

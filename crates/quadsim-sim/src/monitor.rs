@@ -119,15 +119,21 @@ impl Monitor {
         (step >= self.total_steps).then(|| self.finish(Outcome::Completed))
     }
 
-    /// Hands `sink` the record of step `step` at `t_s`.
+    /// Hands `sink` the record of step `step` at `t_s`: nothing (and nothing of it is computed:
+    /// the controller's telemetry, the true lumped disturbance) for a sink that takes no records.
     pub(crate) fn record(
         &self,
         sink: &mut dyn LogSink,
         step: u64,
         t_s: f64,
         plant: &Plant,
-        stack: &dyn FlightStack,
+        stack: &mut dyn FlightStack,
     ) -> Result<(), SimError> {
+        if !sink.takes_records() {
+            return Ok(());
+        }
+        let lumped = plant.lumped();
+        stack.refresh_telemetry();
         sink.record(&StepRecord {
             step,
             time_s: t_s,
@@ -135,7 +141,7 @@ impl Monitor {
             reference: stack.reference(),
             applied: plant.applied(),
             disturbance: plant.disturbance(),
-            lumped: plant.lumped(),
+            lumped: &lumped,
             ranges_m: plant.ranges_m(),
             telemetry: stack.telemetry(),
             estimate: stack.estimate(),

@@ -20,7 +20,10 @@ pub struct OnboardStack {
     /// The sensors and the estimator (`None`: the controller sees the truth).
     sensing: Option<SensingState>,
     faults: MeasurementFaults,
+    /// The controller's telemetry, as of its last update when `telemetry_due` is false.
     telemetry: Telemetry,
+    /// Whether the controller has updated since `telemetry` was filled.
+    telemetry_due: bool,
     /// Physics steps per control period.
     control_divider: u64,
     /// The control period, s.
@@ -61,15 +64,14 @@ impl OnboardStack {
         let reference = trajectory.sample(0.0);
         controller.check_start(params, &measurement, &reference)?;
         controller.reset(params, &measurement);
-        let mut telemetry = Telemetry::new();
-        controller.telemetry(&mut telemetry);
         Ok(Self {
             controller,
             trajectory,
             reference,
             sensing,
             faults: MeasurementFaults::new(&config.faults),
-            telemetry,
+            telemetry: Telemetry::new(),
+            telemetry_due: true,
             control_divider,
             dt_control_s: dt_s * control_divider as f64,
             max_range_m: config
@@ -117,8 +119,8 @@ impl FlightStack for OnboardStack {
                 torque_body: nalgebra::Vector3::zeros(),
             };
         }
-        self.telemetry.clear();
-        self.controller.telemetry(&mut self.telemetry);
+        // Filled when asked for: the controller is not touched again before its next update.
+        self.telemetry_due = true;
         if command.is_finite() {
             StackCommand::New(command)
         } else {
@@ -132,6 +134,14 @@ impl FlightStack for OnboardStack {
 
     fn advance(&mut self, time_s: f64) {
         self.reference = self.trajectory.sample(time_s);
+    }
+
+    fn refresh_telemetry(&mut self) {
+        if self.telemetry_due {
+            self.telemetry.clear();
+            self.controller.telemetry(&mut self.telemetry);
+            self.telemetry_due = false;
+        }
     }
 
     fn telemetry(&self) -> &Telemetry {

@@ -7,11 +7,20 @@ use quadsim_core::{Disturbance, LumpedDisturbance, RotorVec, VehicleParams, Vehi
 use quadsim_model::VehicleModel;
 
 /// The disturbances and the truth of the lumped disturbance.
+///
+/// The disturbances' wrench is physics (it acts on the vehicle every step); the lumped
+/// disturbance is only ground truth for logs and metrics, so it is not computed every step but
+/// when it is read ([`Loads::lumped`]), from what it was evaluated at: the state and the wind of
+/// the last [`Loads::evaluate`] (the plant keeps that state until its next evaluation) and the
+/// ground effect's share of the step.
 pub(crate) struct Loads {
     disturbances: Vec<Box<dyn Disturbance>>,
     /// The disturbances' wrench acting over the current step.
     disturbance: Wrench,
-    lumped: LumpedDisturbance,
+    /// The wind at the last evaluation (the drag's airspeed in the lumped disturbance).
+    wind_world: Vector3<f64>,
+    /// The ground effect's share of the lumped disturbance over the current step, when it acts.
+    ground_effect: Option<LumpedDisturbance>,
     /// Whether the dynamics include the gyroscopic torque (then it is part of `D_a`).
     gyroscopic: bool,
     /// Height of the world's ground plane, m, when the vehicle has a ground effect and the world
@@ -28,7 +37,8 @@ impl Loads {
         Self {
             disturbances,
             disturbance: Wrench::zero(),
-            lumped: LumpedDisturbance::default(),
+            wind_world: Vector3::zeros(),
+            ground_effect: None,
             gyroscopic,
             ground_height_m,
         }
@@ -39,19 +49,37 @@ impl Loads {
         &self.disturbance
     }
 
-    /// The true lumped disturbance over the current step.
-    pub(crate) fn lumped(&self) -> &LumpedDisturbance {
-        &self.lumped
+    /// The true lumped disturbance over the current step, the vehicle at `state` (the state of
+    /// the last [`Self::evaluate`]): the disturbances together with drag on the airspeed and,
+    /// where the dynamics have it, the gyroscopic torque, and the ground effect's share.
+    pub(crate) fn lumped(&self, state: &VehicleState, model: &VehicleModel) -> LumpedDisturbance {
+        let s = state;
+        let disturbance = &self.disturbance;
+        let mass = model.mass_kg();
+        let inertia = model.inertia_body();
+        let airspeed = s.velocity_world - self.wind_world;
+        let force = model.drag.force_world(mass, &s.attitude, &airspeed) + disturbance.force_world;
+        let mut torque = model.drag.torque_body(&inertia, &s.rates_body) + disturbance.torque_body;
+        if self.gyroscopic {
+            torque -= s.rates_body.cross(&(inertia * s.rates_body));
+        }
+        let mut lumped = LumpedDisturbance {
+            acceleration_world: force / mass,
+            angular_acceleration_body: inertia.try_inverse().unwrap_or_default() * torque,
+        };
+        if let Some(extra) = &self.ground_effect {
+            lumped.acceleration_world += extra.acceleration_world;
+            lumped.angular_acceleration_body += extra.angular_acceleration_body;
+        }
+        lumped
     }
 
-    /// Evaluates the disturbances at time `t_s` and `state` (they then act over the next step)
-    /// and the true lumped disturbance they make together with drag on the airspeed (`wind_world`
-    /// the wind now) and, where the dynamics have it, the gyroscopic torque.
+    /// Evaluates the disturbances at time `t_s` and `state` (they then act over the next step);
+    /// `wind_world` is the wind now (for the lumped disturbance's drag, when it is read).
     pub(crate) fn evaluate(
         &mut self,
         t_s: f64,
         state: &VehicleState,
-        model: &VehicleModel,
         params: &VehicleParams,
         wind_world: &Vector3<f64>,
     ) {
@@ -60,19 +88,8 @@ impl Loads {
             disturbance += d.wrench(t_s, state, params);
         }
         self.disturbance = disturbance;
-        let s = state;
-        let mass = model.mass_kg();
-        let inertia = model.inertia_body();
-        let airspeed = s.velocity_world - wind_world;
-        let force = model.drag.force_world(mass, &s.attitude, &airspeed) + disturbance.force_world;
-        let mut torque = model.drag.torque_body(&inertia, &s.rates_body) + disturbance.torque_body;
-        if self.gyroscopic {
-            torque -= s.rates_body.cross(&(inertia * s.rates_body));
-        }
-        self.lumped = LumpedDisturbance {
-            acceleration_world: force / mass,
-            angular_acceleration_body: inertia.try_inverse().unwrap_or_default() * torque,
-        };
+        self.wind_world = *wind_world;
+        self.ground_effect = None;
     }
 
     /// Near the ground each rotor's thrust grows by the vehicle's ground-effect ratio at its
@@ -111,7 +128,9 @@ impl Loads {
         }
         let mass = model.mass_kg();
         let inertia_inv = model.inertia_body().try_inverse().unwrap_or_default();
-        self.lumped.acceleration_world += s.attitude * force_body / mass;
-        self.lumped.angular_acceleration_body += inertia_inv * torque_body;
+        self.ground_effect = Some(LumpedDisturbance {
+            acceleration_world: s.attitude * force_body / mass,
+            angular_acceleration_body: inertia_inv * torque_body,
+        });
     }
 }

@@ -134,9 +134,10 @@ impl Plant {
         self.loads.disturbance()
     }
 
-    /// The true lumped disturbance over the current step.
-    pub fn lumped(&self) -> &LumpedDisturbance {
-        self.loads.lumped()
+    /// The true lumped disturbance over the current step (computed when asked: only logs and
+    /// metrics read it).
+    pub fn lumped(&self) -> LumpedDisturbance {
+        self.loads.lumped(&self.state, &self.model)
     }
 
     /// The range finder's true readings at the current state, m.
@@ -221,8 +222,7 @@ impl Plant {
 
     fn evaluate_loads(&mut self, t_s: f64) {
         let wind = self.air.now_world();
-        self.loads
-            .evaluate(t_s, &self.state, &self.model, &self.params, &wind);
+        self.loads.evaluate(t_s, &self.state, &self.params, &wind);
     }
 
     /// The state and forces exchanged with a fleet's world (`None` for a plant of its own).

@@ -82,8 +82,9 @@ impl Simulation {
         self.stack.name()
     }
 
-    /// The controller's latest telemetry.
-    pub fn telemetry(&self) -> &Telemetry {
+    /// The controller's latest telemetry (filled when first asked after each control update).
+    pub fn telemetry(&mut self) -> &Telemetry {
+        self.stack.refresh_telemetry();
         self.stack.telemetry()
     }
 

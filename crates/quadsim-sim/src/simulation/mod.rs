@@ -212,13 +212,13 @@ impl Simulation {
         Ok(status)
     }
 
-    fn record(&self, sink: &mut dyn LogSink) -> Result<(), SimError> {
+    fn record(&mut self, sink: &mut dyn LogSink) -> Result<(), SimError> {
         self.monitor.record(
             sink,
             self.step_index,
             self.time_s(),
             &self.plant,
-            self.stack.as_ref(),
+            self.stack.as_mut(),
         )
     }
 
@@ -249,8 +249,8 @@ impl Simulation {
         )
     }
 
-    /// The true lumped disturbance now.
-    pub fn lumped_disturbance(&self) -> &LumpedDisturbance {
+    /// The true lumped disturbance now (computed when asked: the run itself never needs it).
+    pub fn lumped_disturbance(&self) -> LumpedDisturbance {
         self.plant.lumped()
     }
 }
