@@ -187,16 +187,22 @@ impl FunnelController {
 }
 
 impl FunnelController {
-    /// The UIOs' estimates `(D̂_p, D̂_a)`: zero at the first update (no period behind it) and
-    /// when the observers are off.
-    fn observe(&mut self, input: &ControlInput<'_>) -> (Vector3<f64>, Vector3<f64>) {
+    /// The UIOs' estimates `(D̂_p, D̂_a)` (`trig` of the measured Euler angles): zero at the
+    /// first update (no period behind it) and when the observers are off.
+    fn observe(
+        &mut self,
+        input: &ControlInput<'_>,
+        trig: &euler::EulerTrig,
+    ) -> (Vector3<f64>, Vector3<f64>) {
         let m = input.measurement;
         let (d_hat_p, d_hat_a) = if self.first_update {
             (Vector3::zeros(), Vector3::zeros())
         } else {
             (
-                self.position_uio.update(input.dt_s, m, input.applied),
-                self.attitude_uio.update(input.dt_s, m, input.applied),
+                self.position_uio
+                    .update_with_attitude(input.dt_s, m, input.applied, trig),
+                self.attitude_uio
+                    .update_with_attitude(input.dt_s, m, input.applied, trig),
             )
         };
         self.first_update = false;
@@ -245,24 +251,23 @@ impl FunnelController {
     }
 
     /// The attitude loop: the body torque tracking the attitude reference `r_Θ`, with the
-    /// attitude UIO's estimate `D̂_a` compensated.
+    /// attitude UIO's estimate `D̂_a` compensated (`rpy` the measured Euler angles, `trig` their
+    /// sines and cosines).
     fn attitude_torque(
         &mut self,
         dt: f64,
         s: &quadsim_core::VehicleState,
+        (rpy, trig): (&Vector3<f64>, &euler::EulerTrig),
         r_theta: Vector3<f64>,
         d_hat_a: Vector3<f64>,
     ) -> Vector3<f64> {
         let p = &self.params;
         let inertia = self.vehicle.inertia_body;
         let r_theta_dot = self.d_r_theta.update(dt, r_theta);
-        let rpy = s.euler_rpy();
         let mut e2 = rpy - r_theta;
         e2.z = wrap_angle(e2.z);
         let k3 = Vector3::from(p.k3);
         let alpha3 = -k3.component_mul(&e2) + r_theta_dot;
-        // One sin/cos of roll and pitch for Ψ, Ψ⁻¹ and Ψ̇.
-        let trig = euler::EulerTrig::new(&rpy);
         let psi = trig.body_rates_to_euler_rates();
         let rpy_dot = psi * s.rates_body;
         let eta2 = rpy_dot - alpha3;
@@ -318,7 +323,11 @@ impl Controller for FunnelController {
         let dt = input.dt_s;
         let s = &input.measurement.state;
         let r = input.reference;
-        let (d_hat_p, d_hat_a) = self.observe(input);
+        // The measured attitude as Euler angles and their sines and cosines, once, for the
+        // position UIO's Φ(Θ) and the attitude loop's Ψ, Ψ⁻¹ and Ψ̇.
+        let rpy = s.euler_rpy();
+        let trig = euler::EulerTrig::new(&rpy);
+        let (d_hat_p, d_hat_a) = self.observe(input, &trig);
 
         // Position loop: the funnel's virtual velocity α₁, then the acceleration α₂ (26).
         let alpha1 = self.virtual_velocity(input);
@@ -335,7 +344,7 @@ impl Controller for FunnelController {
             self.vehicle.gravity_m_s2,
         );
         self.guard_clamps += clamps;
-        let torque_body = self.attitude_torque(dt, s, r_theta, d_hat_a);
+        let torque_body = self.attitude_torque(dt, s, (&rpy, &trig), r_theta, d_hat_a);
 
         self.out.d_hat_p = d_hat_p;
         self.out.d_hat_a = d_hat_a;

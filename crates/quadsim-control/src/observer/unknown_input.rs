@@ -1,7 +1,8 @@
 use nalgebra::{Matrix3, Vector3};
+use quadsim_core::euler::EulerTrig;
 use quadsim_core::{AppliedInput, Measurement, Observer, VehicleParams};
 
-use super::known_input::position_known_acceleration;
+use super::known_input::{known_acceleration_along, position_known_acceleration};
 
 use crate::filter::FirstOrderLag;
 
@@ -95,6 +96,39 @@ impl UnknownInputObserver {
             ObserverLevel::Attitude => self.inertia_inv * applied.torque_body,
         }
     }
+
+    /// [`Observer::update`] with the measured attitude's sines and cosines already computed
+    /// (`attitude` of `measurement.state`'s Euler angles): what a controller that needs them
+    /// itself hands over, so that they are computed once per update.
+    pub fn update_with_attitude(
+        &mut self,
+        dt_s: f64,
+        measurement: &Measurement,
+        applied: &AppliedInput,
+        attitude: &EulerTrig,
+    ) -> Vector3<f64> {
+        let u = match self.level {
+            ObserverLevel::Position => known_acceleration_along(
+                &attitude.thrust_direction_world(),
+                applied,
+                self.mass_kg,
+                self.gravity,
+            ),
+            ObserverLevel::Attitude => self.inertia_inv * applied.torque_body,
+        };
+        self.advance(dt_s, self.signal(measurement), u)
+    }
+
+    /// One period of both filters: the signal now `x`, the known input `u` held over the period.
+    fn advance(&mut self, dt_s: f64, x: Vector3<f64>, u: Vector3<f64>) -> Vector3<f64> {
+        self.signal_filtered =
+            self.lag
+                .linear_input(self.signal_filtered, self.previous_signal, x, dt_s);
+        self.input_filtered = self.lag.held_input(self.input_filtered, u, dt_s);
+        self.previous_signal = x;
+        self.estimate = (x - self.signal_filtered) / self.lag.tau_s() - self.input_filtered;
+        self.estimate
+    }
 }
 
 impl Observer for UnknownInputObserver {
@@ -129,13 +163,7 @@ impl Observer for UnknownInputObserver {
     ) -> Vector3<f64> {
         let x = self.signal(measurement);
         let u = self.known_acceleration(measurement, applied);
-        self.signal_filtered =
-            self.lag
-                .linear_input(self.signal_filtered, self.previous_signal, x, dt_s);
-        self.input_filtered = self.lag.held_input(self.input_filtered, u, dt_s);
-        self.previous_signal = x;
-        self.estimate = (x - self.signal_filtered) / self.lag.tau_s() - self.input_filtered;
-        self.estimate
+        self.advance(dt_s, x, u)
     }
 
     fn estimate(&self) -> Vector3<f64> {
