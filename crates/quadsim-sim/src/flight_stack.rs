@@ -51,6 +51,14 @@ pub trait FlightStack: Send {
     /// The reference the vehicle should be at now.
     fn reference(&self) -> &FlatOutput;
 
+    /// Whether [`Self::step`] of physics step `step` reads the range finder (the simulation
+    /// casts the rays only for a step whose readings someone reads). `true` unless the stack
+    /// says otherwise.
+    fn reads_ranges(&self, step: u64) -> bool {
+        let _ = step;
+        true
+    }
+
     /// The physics has advanced to `time_s`: the reference moves on.
     fn advance(&mut self, time_s: f64);
 

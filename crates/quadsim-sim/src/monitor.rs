@@ -126,12 +126,13 @@ impl Monitor {
         sink: &mut dyn LogSink,
         step: u64,
         t_s: f64,
-        plant: &Plant,
+        plant: &mut Plant,
         stack: &mut dyn FlightStack,
     ) -> Result<(), SimError> {
         if !sink.takes_records() {
             return Ok(());
         }
+        plant.refresh_ranges();
         let lumped = plant.lumped();
         stack.refresh_telemetry();
         sink.record(&StepRecord {
@@ -142,7 +143,7 @@ impl Monitor {
             applied: plant.applied(),
             disturbance: plant.disturbance(),
             lumped: &lumped,
-            ranges_m: plant.ranges_m(),
+            ranges_m: plant.refreshed_ranges_m(),
             telemetry: stack.telemetry(),
             estimate: stack.estimate(),
             sensors: stack.sensors(),

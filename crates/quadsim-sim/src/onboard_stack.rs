@@ -128,6 +128,11 @@ impl FlightStack for OnboardStack {
         }
     }
 
+    fn reads_ranges(&self, step: u64) -> bool {
+        // The controller sees the ranges at its own rate only.
+        step.is_multiple_of(self.control_divider)
+    }
+
     fn reference(&self) -> &FlatOutput {
         &self.reference
     }

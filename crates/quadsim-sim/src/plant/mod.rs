@@ -44,6 +44,9 @@ pub struct Plant {
     /// What the rotors make over the current step (ground effect included): the dynamics' input.
     thrusts_n: RotorVec,
     ranges_m: RangeVec,
+    /// Whether `ranges_m` is of the current state (the readings are cast when they are read:
+    /// a controller slower than the physics, or no range finder reader at all, skips the rays).
+    ranges_fresh: bool,
 }
 
 impl Plant {
@@ -103,6 +106,7 @@ impl Plant {
             state,
             applied,
             ranges_m,
+            ranges_fresh: true,
         };
         plant.evaluate_loads(0.0);
         Ok(plant)
@@ -140,9 +144,30 @@ impl Plant {
         self.loads.lumped(&self.state, &self.model)
     }
 
-    /// The range finder's true readings at the current state, m.
-    pub fn ranges_m(&self) -> &RangeVec {
+    /// The range finder's true readings at the current state, m (cast now unless
+    /// [`Self::refresh_ranges`] already did).
+    pub fn ranges_m(&self) -> RangeVec {
+        if self.ranges_fresh {
+            return self.ranges_m;
+        }
+        let mut ranges_m = RangeVec::new();
+        self.surroundings.read_ranges(&self.state, &mut ranges_m);
+        ranges_m
+    }
+
+    /// The readings [`Self::refresh_ranges`] cast last: those of the current state right after
+    /// it.
+    pub(crate) fn refreshed_ranges_m(&self) -> &RangeVec {
         &self.ranges_m
+    }
+
+    /// Casts the range finder's rays from the current state, unless they already were.
+    pub fn refresh_ranges(&mut self) {
+        if !self.ranges_fresh {
+            self.surroundings
+                .read_ranges(&self.state, &mut self.ranges_m);
+            self.ranges_fresh = true;
+        }
     }
 
     /// Every contact with an obstacle so far.
@@ -208,14 +233,13 @@ impl Plant {
         &self.state
     }
 
-    /// After a finite new state at `t_s`: the next gust, the loads over the next step, the range
-    /// readings, and the contacts; `Some` with the collision outcome when the vehicle hit an
-    /// obstacle.
+    /// After a finite new state at `t_s`: the next gust, the loads over the next step, the
+    /// contacts (the range readings are due again: cast when read); `Some` with the collision
+    /// outcome when the vehicle hit an obstacle.
     pub fn settle(&mut self, t_s: f64) -> Option<Outcome> {
         self.air.step();
         self.evaluate_loads(t_s);
-        self.surroundings
-            .read_ranges(&self.state, &mut self.ranges_m);
+        self.ranges_fresh = false;
         self.surroundings
             .check_contacts(&self.dynamics, &self.state, t_s)
     }

@@ -63,7 +63,7 @@ impl Simulation {
 
     /// The latest range-finder readings (the truth; the controller sees them through its
     /// sensors' noise), m.
-    pub fn ranges_m(&self) -> &quadsim_core::RangeVec {
+    pub fn ranges_m(&self) -> quadsim_core::RangeVec {
         self.plant.ranges_m()
     }
 

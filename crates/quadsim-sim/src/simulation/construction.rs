@@ -59,7 +59,7 @@ impl Simulation {
                 trajectory,
                 plant.params(),
                 plant.state(),
-                plant.ranges_m(),
+                &plant.ranges_m(),
             )?),
             StackSource::Given(stack) => stack,
         };

@@ -168,11 +168,14 @@ impl Simulation {
     /// step's start. `Some` when the run ends here.
     fn before_physics(&mut self, sink: &mut dyn LogSink) -> Result<Option<StepStatus>, SimError> {
         let t = self.time_s();
+        if sink.takes_records() || self.stack.reads_ranges(self.step_index) {
+            self.plant.refresh_ranges();
+        }
         let plant = PlantOutput {
             step: self.step_index,
             time_s: t,
             state: self.plant.state(),
-            ranges_m: self.plant.ranges_m(),
+            ranges_m: self.plant.refreshed_ranges_m(),
             applied: self.plant.applied(),
         };
         match self.stack.step(&plant) {
@@ -217,7 +220,7 @@ impl Simulation {
             sink,
             self.step_index,
             self.time_s(),
-            &self.plant,
+            &mut self.plant,
             self.stack.as_mut(),
         )
     }
