@@ -135,8 +135,12 @@ fn time_run(scenario: &Scenario, steps: u64, sink: &mut dyn LogSink) -> Result<T
         },
         steps,
     )?;
+    // The sink's finish is part of the run's cost: a log written on a thread of its own may
+    // still hold a backlog of the steps timed (up to its batches in flight).
+    let finishing = Instant::now();
     let _ = sink.finish();
-    Ok(timed)
+    let (n, secs, allocations) = timed;
+    Ok((n, secs + finishing.elapsed().as_secs_f64(), allocations))
 }
 
 /// The world's vehicle body alone in a rapier world with the world's obstacles, at the initial
