@@ -93,10 +93,12 @@ fn the_uio_estimates_the_lumped_disturbance_within_5_percent() {
             assert!(channel(name).relative_rms() < 0.05, "{backend} {name}");
         }
         if backend == BackendKind::Model {
-            // attitude_psi reaches 5.7 % over the whole run: its error is the t = 9 s transient
-            // (Ḋ_ψ spikes through the drag on the kinematic ω_z of the roll/pitch manoeuvre, and the
-            // UIO lags by τ₂ = 0.01 s); outside [8.9, 12] s it is 1.2 %. See the README.
-            for name in ["attitude_phi", "attitude_theta"] {
+            // Over the whole run on model (1), the attitude channels too: attitude_psi is the
+            // closest (4.5 %; 1.2 % outside [8.9, 12] s), its error the t = 9 s transient (Ḋ_ψ
+            // spikes through the drag on the kinematic ω_z of the roll/pitch manoeuvre, and the
+            // UIO lags by τ₂ = 0.01 s). It was 5.7 % while the position UIO's known input was
+            // first order (see `case1_transient_at_1_ms_agrees_with_a_converged_0_1_ms_run`).
+            for name in ["attitude_phi", "attitude_theta", "attitude_psi"] {
                 assert!(channel(name).relative_rms() < 0.05, "{backend} {name}");
             }
         }
@@ -112,13 +114,14 @@ fn the_uio_estimates_the_lumped_disturbance_within_5_percent() {
     }
 }
 
-/// Why `attitude_psi` misses 5 % on the model backend: not the implementation. Theorem 1's error
+/// How close the attitude UIO is to what any observer with its `τ₂` can do. Theorem 1's error
 /// dynamics `D̃̇ = −D̃/τ₂ + Ḋ` are those of an ideal first-order lag of the truth; applied to the
 /// recorded true `D_a` it gives the error any UIO with `τ₂ = 0.01 s` must have on this flight.
 /// quadsim's discrete UIO sits between that ideal lag and the same lag one sample later (a sampled
-/// observer sees `D` only through the step that just ended), and for ψ the ideal lag alone is over
-/// 5 %: the yaw-rate spike at t = 9 s (ω_z ≈ 38 rad/s within 25 ms, from the Euler-rate coupling of
-/// the −87° roll the ideal actuators fly) is faster than τ₂.
+/// observer sees `D` only through the step that just ended). For ψ the ideal lag is 4.3 %: the
+/// yaw-rate spike at t = 9 s (|ω_z| ≈ 30 rad/s within 25 ms, from the Euler-rate coupling of the
+/// roll-through the ideal actuators fly) is faster than τ₂. (While the position UIO's known input
+/// was first order the spike reached 39 rad/s and the ideal lag alone was 5.4 %.)
 #[test]
 fn the_attitude_uio_is_at_theorem_1s_limit_on_the_model_backend() {
     let s = scenario("paper_case1.toml", BackendKind::Model);
@@ -155,9 +158,6 @@ fn the_attitude_uio_is_at_theorem_1s_limit_on_the_model_backend() {
             actual <= ideal_one_sample_late && actual >= 0.95 * ideal,
             "axis {axis}: {actual} against [{ideal}, {ideal_one_sample_late}]"
         );
-        if axis == 2 {
-            assert!(ideal > 0.05, "the ψ bound is {ideal}");
-        }
     }
 }
 
@@ -254,5 +254,69 @@ fn an_initial_error_outside_the_funnel_is_refused_naming_the_axis() {
     assert!(
         err.contains("funnel y") && err.contains("6.5") && err.contains("phi_0 = 6"),
         "{err}"
+    );
+}
+
+/// The `t = 9 s` transient of Case 1 on model (1) at the paper world's 1 ms step against a
+/// converged reference at 0.1 ms (physics and control): the yaw-rate spike `|ω_z|` and the true
+/// `D_ψ` it drives agree within 5 %. They did not while the position UIO paired the applied
+/// thrust with the attitude at the end of its period only (first order): `D̂_p,z` erred by
+/// ~0.9 m/s² through the roll, the `α_z2 + g ≥ 0.1 g` guard fired 42 times against the
+/// reference's 32 per millisecond of flight (now 31), and `|ω_z|` peaked at 39 rad/s against
+/// the reference's ~30.
+#[test]
+fn case1_transient_at_1_ms_agrees_with_a_converged_0_1_ms_run() {
+    let path = common::repo().join("worlds").join("paper_case1.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let at = |rate_hz: f64| {
+        let world = text
+            .replace(
+                "physics_rate_hz = 1000.0",
+                &format!("physics_rate_hz = {rate_hz:.1}"),
+            )
+            .replace(
+                "control_rate_hz = 1000.0",
+                &format!("control_rate_hz = {rate_hz:.1}"),
+            );
+        let mut s = Scenario::parse(&world, &path).unwrap();
+        assert_eq!(s.config().physics_rate_hz, rate_hz);
+        s.set_backend(BackendKind::Model);
+        s.set_duration_s(12.0);
+        let (_, _, rec) = fly(&s);
+        let window: Vec<usize> = (0..rec.len())
+            .filter(|&k| (8.9..=12.0).contains(&rec.time_s[k]))
+            .collect();
+        let peak_rate = window
+            .iter()
+            .map(|&k| rec.rates_body[k].z.abs())
+            .fold(0.0, f64::max);
+        let peak_d_psi = window
+            .iter()
+            .map(|&k| rec.lumped_angular_acceleration_body[k].z.abs())
+            .fold(0.0, f64::max);
+        // The `α_z2 + g ≥ 0.1 g` guard's clamps per millisecond of flight.
+        let clamps = rec
+            .telemetry("guard_clamps")
+            .map_or(0.0, |c| c[c.len() - 1]);
+        (peak_rate, peak_d_psi, clamps * 1000.0 / rate_hz)
+    };
+    let (rate_1ms, d_psi_1ms, clamps_1ms) = at(1000.0);
+    let (rate_ref, d_psi_ref, clamps_ref) = at(10000.0);
+    println!(
+        "|ω_z| peak {rate_1ms:.2} rad/s at 1 ms, {rate_ref:.2} at 0.1 ms; \
+         |D_ψ| peak {d_psi_1ms:.2} rad/s² at 1 ms, {d_psi_ref:.2} at 0.1 ms; \
+         guard clamps per ms {clamps_1ms:.1} at 1 ms, {clamps_ref:.1} at 0.1 ms"
+    );
+    assert!(
+        (rate_1ms / rate_ref - 1.0).abs() < 0.05,
+        "|ω_z| peak {rate_1ms} against {rate_ref}"
+    );
+    assert!(
+        (d_psi_1ms / d_psi_ref - 1.0).abs() < 0.05,
+        "|D_ψ| peak {d_psi_1ms} against {d_psi_ref}"
+    );
+    assert!(
+        (clamps_1ms / clamps_ref - 1.0).abs() < 0.1,
+        "guard clamps per ms {clamps_1ms} against {clamps_ref}"
     );
 }

@@ -3,8 +3,11 @@
 //! the reference files in `tests/data/summaries/`.
 //!
 //! The references were recorded before the library was restructured (issue "A library, not an
-//! application"); a change that is only structure or speed leaves every one of them unchanged. A
-//! change meant to move numbers re-records them, and says which and by how much:
+//! application") and re-recorded once since, for the position UIO's second-order known input
+//! (issue "quadsim's own work per step": every world flown by the funnel controller moved; see
+//! docs/reproducing-the-paper.md). A change that is only structure or speed leaves every one of
+//! them unchanged. A change meant to move numbers re-records them, and says which and by how
+//! much:
 //!
 //! ```sh
 //! QUADSIM_BLESS_SUMMARIES=1 cargo test --test summaries

@@ -27,14 +27,21 @@ pub enum ObserverLevel {
 /// where `x` is the measured signal and `u` the known part of its derivative. Theorem 1: the error
 /// obeys `D̃̇ = −D̃/τ + Ḋ`, so it decays like `e^{−t/τ}` to a ball of radius about `τ·sup|Ḋ|`.
 ///
-/// **Discretisation** (exact, no forward Euler): with `h = dt/τ`,
+/// **Discretisation** (no forward Euler): with `h = dt/τ`,
 /// - the signal, sampled and taken as linear between samples (first-order hold):
 ///   `x_f ← e^{−h} x_f + (1 − e^{−h}) x_prev + (1 − (1 − e^{−h})/h)(x − x_prev)`;
-/// - the known input, held over the period it was applied (zero-order hold):
+/// - the known input over the period that just ended, held (zero-order hold):
 ///   `u_f ← e^{−h} u_f + (1 − e^{−h}) u`.
 ///
-/// Both are the exact solutions of the filter ODEs for such inputs, so a constant disturbance under
-/// a constant input is estimated exactly once the `e^{−t/τ}` transient has passed.
+/// What is exact and what is not: both updates are the exact solutions of the filter ODEs for
+/// such inputs, so a constant disturbance under a constant input is estimated exactly once the
+/// `e^{−t/τ}` transient has passed. The attitude level's known input `J⁻¹ u_ω` is held by the
+/// actuators, so it is exact. The position level's `u_v = Φ(Θ) u_T/m − G_z` is not held: the
+/// thrust `u_T,k−1` is, but its direction `Φ(Θ)` turns with the vehicle over the period, and the
+/// observer knows it only at the period's two ends. It takes the mean of the two,
+/// `½(Φ(Θ_k−1) + Φ(Θ_k))` (the trapezoidal rule: second order in the period); pairing the
+/// thrust with the end's `Φ(Θ_k)` alone is first order, and at a fast roll-through (Case 1's
+/// `t = 9 s`) it errs by ~1 m/s² in `D̂_p`.
 #[derive(Debug, Clone)]
 pub struct UnknownInputObserver {
     level: ObserverLevel,
@@ -46,6 +53,9 @@ pub struct UnknownInputObserver {
     signal_filtered: Vector3<f64>,
     input_filtered: Vector3<f64>,
     previous_signal: Vector3<f64>,
+    /// `Φ(Θ)` at the previous update (position level): the start of the period that ends at the
+    /// next.
+    previous_thrust_direction_world: Vector3<f64>,
     estimate: Vector3<f64>,
 }
 
@@ -66,6 +76,7 @@ impl UnknownInputObserver {
             signal_filtered: Vector3::zeros(),
             input_filtered: Vector3::zeros(),
             previous_signal: Vector3::zeros(),
+            previous_thrust_direction_world: Vector3::z(),
             estimate: Vector3::zeros(),
         }
     }
@@ -87,7 +98,8 @@ impl UnknownInputObserver {
         }
     }
 
-    /// The known part of the signal's derivative under `applied` at the measured attitude.
+    /// The known part of the signal's derivative under `applied` at the measured attitude (the
+    /// update itself takes the position level's over the period: see the type's doc).
     pub fn known_acceleration(&self, m: &Measurement, applied: &AppliedInput) -> Vector3<f64> {
         match self.level {
             ObserverLevel::Position => {
@@ -108,15 +120,25 @@ impl UnknownInputObserver {
         attitude: &EulerTrig,
     ) -> Vector3<f64> {
         let u = match self.level {
-            ObserverLevel::Position => known_acceleration_along(
-                &attitude.thrust_direction_world(),
-                applied,
-                self.mass_kg,
-                self.gravity,
-            ),
+            ObserverLevel::Position => {
+                self.period_known_acceleration(&attitude.thrust_direction_world(), applied)
+            }
             ObserverLevel::Attitude => self.inertia_inv * applied.torque_body,
         };
         self.advance(dt_s, self.signal(measurement), u)
+    }
+
+    /// The position level's known input over the period that ends at an attitude whose thrust
+    /// direction is `thrust_direction_world`: the applied thrust along the mean of the period's
+    /// two end directions (the type's doc says why). Remembers the direction for the next.
+    fn period_known_acceleration(
+        &mut self,
+        thrust_direction_world: &Vector3<f64>,
+        applied: &AppliedInput,
+    ) -> Vector3<f64> {
+        let mean = (self.previous_thrust_direction_world + thrust_direction_world) * 0.5;
+        self.previous_thrust_direction_world = *thrust_direction_world;
+        known_acceleration_along(&mean, applied, self.mass_kg, self.gravity)
     }
 
     /// One period of both filters: the signal now `x`, the known input `u` held over the period.
@@ -152,6 +174,8 @@ impl Observer for UnknownInputObserver {
         self.signal_filtered = self.signal(initial);
         self.input_filtered = Vector3::zeros();
         self.previous_signal = self.signal(initial);
+        self.previous_thrust_direction_world =
+            quadsim_core::euler::thrust_direction_world(&initial.state.euler_rpy());
         self.estimate = Vector3::zeros();
     }
 
@@ -162,7 +186,13 @@ impl Observer for UnknownInputObserver {
         applied: &AppliedInput,
     ) -> Vector3<f64> {
         let x = self.signal(measurement);
-        let u = self.known_acceleration(measurement, applied);
+        let u = match self.level {
+            ObserverLevel::Position => self.period_known_acceleration(
+                &quadsim_core::euler::thrust_direction_world(&measurement.state.euler_rpy()),
+                applied,
+            ),
+            ObserverLevel::Attitude => self.inertia_inv * applied.torque_body,
+        };
         self.advance(dt_s, x, u)
     }
 
@@ -230,6 +260,48 @@ mod tests {
                 "{level:?} at 20τ: {e} vs {d}"
             );
         }
+    }
+
+    #[test]
+    fn a_thrust_turning_with_the_vehicle_is_known_to_second_order() {
+        // Rolling at a constant 5 rad/s under a constant thrust, no disturbance: the velocity
+        // is integrated exactly (Φ = (0, −sin φ, cos φ) at zero pitch and yaw), so whatever
+        // the observer estimates is its own error in the known input over each period. The mean
+        // of the period's end directions errs by ~(u_T/m) ω² h²/12 (2e-5 m/s² here); pairing the
+        // thrust with the end's direction alone would err by ~(u_T/m) ω h / 2 (0.025 m/s²).
+        let p = params();
+        let (tau, dt, omega) = (0.02, 1e-3, 5.0);
+        let applied = AppliedInput {
+            rotor_thrusts_n: RotorVec::zeros(4),
+            thrust_n: 20.0,
+            torque_body: Vector3::zeros(),
+        };
+        let accel = applied.thrust_n / p.mass_kg;
+        let at = |k: usize, v: Vector3<f64>| {
+            let phi = omega * k as f64 * dt;
+            let mut state = VehicleState::at_rest(Vector3::zeros());
+            state.velocity_world = v;
+            state.attitude = nalgebra::UnitQuaternion::from_euler_angles(phi, 0.0, 0.0);
+            state.rates_body = Vector3::new(omega, 0.0, 0.0);
+            Measurement::new(k as f64 * dt, state)
+        };
+        let mut obs = UnknownInputObserver::new(ObserverLevel::Position, tau);
+        let mut v = Vector3::zeros();
+        obs.reset(&p, &at(0, v));
+        let mut worst: f64 = 0.0;
+        for k in 1..=600 {
+            let (phi0, phi1) = (omega * (k - 1) as f64 * dt, omega * k as f64 * dt);
+            v.y += accel * (phi1.cos() - phi0.cos()) / omega;
+            v.z += accel * (phi1.sin() - phi0.sin()) / omega - p.gravity_m_s2 * dt;
+            let e = obs.update(dt, &at(k, v), &applied);
+            if k as f64 * dt > 5.0 * tau {
+                worst = worst.max(e.norm());
+            }
+        }
+        assert!(
+            worst < 1e-4,
+            "worst estimate {worst} m/s² with no disturbance"
+        );
     }
 
     #[test]
