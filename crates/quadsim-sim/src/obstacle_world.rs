@@ -71,19 +71,33 @@ impl ObstacleWorld {
     }
 
     /// Calls `f(obstacle index, contact point (world), depth)` for every obstacle within
-    /// `max_distance_m` of `shape` at `pose` (0: touching or penetrating; depth ≥ 0).
+    /// `max_distance_m` of `shape` at `pose` (0: touching or penetrating; depth ≥ 0), in the
+    /// obstacles' order. `reach` is a box known to hold the shape at its pose (a bound for a
+    /// whole vehicle, say): an obstacle whose box is too far from it is not looked at further,
+    /// and one whose box holds it (the ground's spans all space) needs no box of the shape;
+    /// neither changes what is found.
     pub fn for_each_contact(
         &self,
         shape: &SharedShape,
         pose: &Pose,
+        reach: &Aabb,
         max_distance_m: f64,
         mut f: impl FnMut(usize, Vector3<f64>, f64),
     ) {
-        let aabb = shape.compute_aabb(pose);
+        let mut shape_aabb: Option<Aabb> = None;
         for (i, (s, p)) in self.entries.iter().enumerate() {
-            // Broad phase: boxes further apart than `max_distance_m` cannot be in contact.
-            if self.aabb_distance(i, &aabb) > max_distance_m {
+            // Broad phase: boxes further apart than `max_distance_m` cannot be in contact. The
+            // shape's box lies inside `reach`, so it is at least as far as `reach` is.
+            if self.aabb_distance(i, reach) > max_distance_m {
                 continue;
+            }
+            let b = &self.aabbs[i];
+            let holds_reach = b.mins.cmple(reach.mins).all() && reach.maxs.cmple(b.maxs).all();
+            if !holds_reach {
+                let aabb = shape_aabb.get_or_insert_with(|| shape.compute_aabb(pose));
+                if self.aabb_distance(i, aabb) > max_distance_m {
+                    continue;
+                }
             }
             // Obstacle first: parry 0.31's contact(support map, half-space) returns a wrong,
             // penetrating contact for a shape far above the plane; (half-space, support map) is

@@ -3,6 +3,7 @@
 use nalgebra::Vector3;
 use quadsim_core::{RangeVec, VehicleState};
 use quadsim_model::VehicleModel;
+use rapier3d_f64::parry::bounding_volume::Aabb;
 use rapier3d_f64::prelude::{Pose, SharedShape};
 
 use crate::convert::{pose_to_glam, to_glam};
@@ -28,8 +29,8 @@ const TOUCHING_M: f64 = 0.001;
 pub(crate) struct Surroundings {
     names: Vec<String>,
     policy: CollisionPolicy,
-    /// On the model backend: the obstacles as parry shapes and the vehicle as one compound shape.
-    geometric: Option<(ObstacleWorld, Vec<(Pose, SharedShape)>)>,
+    /// On the model backend: the obstacles as parry shapes and the vehicle's parts.
+    geometric: Option<GeometricContacts>,
     /// The obstacles for the range finder's rays, on both backends (static shapes with a box
     /// test first: cheaper than rapier's query pipeline for a few beams).
     rays: Option<ObstacleWorld>,
@@ -41,6 +42,33 @@ pub(crate) struct Surroundings {
     touching: Vec<(usize, Vector3<f64>, f64)>,
     touching_before: Vec<(usize, Vector3<f64>, f64)>,
     contacts: Vec<Contact>,
+}
+
+/// The model backend's contact test: the obstacles as parry shapes, the vehicle's parts, and a
+/// ball around the body-frame origin that holds every part (a box around it is the broad phase
+/// that most steps end with: nothing near).
+struct GeometricContacts {
+    world: ObstacleWorld,
+    parts: Vec<(Pose, SharedShape)>,
+    /// Radius of a ball centred on the body-frame origin that holds every part, m.
+    reach_m: f64,
+}
+
+impl GeometricContacts {
+    fn new(world: ObstacleWorld, parts: Vec<(Pose, SharedShape)>) -> Self {
+        let reach_m = parts
+            .iter()
+            .map(|(pose, shape)| {
+                let ball = shape.compute_local_bounding_sphere();
+                pose.transform_point(ball.center()).length() + ball.radius()
+            })
+            .fold(0.0, f64::max);
+        Self {
+            world,
+            parts,
+            reach_m,
+        }
+    }
 }
 
 /// The vehicle's collision shapes with their poses in the body frame (a ball of the bounding
@@ -80,13 +108,14 @@ impl Surroundings {
                 None
             }
             Dynamics::Model(_) | Dynamics::Shared(_) if env.obstacles.is_empty() => None,
-            Dynamics::Model(_) | Dynamics::Shared(_) => {
-                Some((ObstacleWorld::new(&env.obstacles)?, vehicle_parts(model)))
-            }
+            Dynamics::Model(_) | Dynamics::Shared(_) => Some(GeometricContacts::new(
+                ObstacleWorld::new(&env.obstacles)?,
+                vehicle_parts(model),
+            )),
         };
         let rays = match (&geometric, &env.range_finder) {
             (_, None) => None,
-            (Some((world, _)), Some(_)) => Some(world.clone()),
+            (Some(g), Some(_)) => Some(g.world.clone()),
             (None, Some(_)) if env.obstacles.is_empty() => None,
             (None, Some(_)) => Some(ObstacleWorld::new(&env.obstacles)?),
         };
@@ -153,14 +182,24 @@ impl Surroundings {
     ) {
         match (dynamics, &self.geometric) {
             (Dynamics::Rapier(b), _) => b.for_each_contact(max_distance_m, f),
-            (Dynamics::Model(_) | Dynamics::Shared(_), Some((world, parts))) => {
+            (Dynamics::Model(_) | Dynamics::Shared(_), Some(g)) => {
                 let origin = state.position_world - state.attitude * self.com_body;
+                // A box around the whole vehicle for the broad phase (its ball's, widened by a
+                // margin over the rounding of the parts' own boxes).
+                let reach = Vector3::repeat(g.reach_m * (1.0 + 1e-9) + 1e-9);
+                let reach_box = Aabb::new(to_glam(&(origin - reach)), to_glam(&(origin + reach)));
                 let body = Pose::from_parts(
                     to_glam(&origin),
                     crate::convert::rotation_to_glam(&state.attitude),
                 );
-                for (part_pose, shape) in parts {
-                    world.for_each_contact(shape, &(body * *part_pose), max_distance_m, &mut f);
+                for (part_pose, shape) in &g.parts {
+                    g.world.for_each_contact(
+                        shape,
+                        &(body * *part_pose),
+                        &reach_box,
+                        max_distance_m,
+                        &mut f,
+                    );
                 }
             }
             (Dynamics::Model(_) | Dynamics::Shared(_), None) => {}
