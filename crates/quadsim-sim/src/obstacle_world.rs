@@ -88,14 +88,14 @@ impl ObstacleWorld {
         for (i, (s, p)) in self.entries.iter().enumerate() {
             // Broad phase: boxes further apart than `max_distance_m` cannot be in contact. The
             // shape's box lies inside `reach`, so it is at least as far as `reach` is.
-            if self.aabb_distance(i, reach) > max_distance_m {
+            if self.boxes_further_than(i, reach, max_distance_m) {
                 continue;
             }
             let b = &self.aabbs[i];
             let holds_reach = b.mins.cmple(reach.mins).all() && reach.maxs.cmple(b.maxs).all();
             if !holds_reach {
                 let aabb = shape_aabb.get_or_insert_with(|| shape.compute_aabb(pose));
-                if self.aabb_distance(i, aabb) > max_distance_m {
+                if self.boxes_further_than(i, aabb, max_distance_m) {
                     continue;
                 }
             }
@@ -127,6 +127,17 @@ impl ObstacleWorld {
         let y = gap(aabb.mins.y, aabb.maxs.y, b.mins.y, b.maxs.y);
         let z = gap(aabb.mins.z, aabb.maxs.z, b.mins.z, b.maxs.z);
         (x * x + y * y + z * z).sqrt()
+    }
+
+    /// `self.aabb_distance(i, aabb) > max_distance_m`, answered by one axis's gap alone when it
+    /// is twice as wide (most obstacles of a course, most steps), by the distance otherwise.
+    fn boxes_further_than(&self, i: usize, aabb: &Aabb, max_distance_m: f64) -> bool {
+        let b = &self.aabbs[i];
+        let gaps = (aabb.mins - b.maxs).max(b.mins - aabb.maxs);
+        if gaps.max_element() > 2.0 * max_distance_m {
+            return true;
+        }
+        self.aabb_distance(i, aabb) > max_distance_m
     }
 
     /// Length along the ray from `origin_world` in `direction_world` (unit) to the nearest
