@@ -51,7 +51,7 @@ pub use flight_stack::{FlightStack, PlantOutput, StackCommand};
 pub use forces::ExternalForces;
 pub use model_backend::ModelBackend;
 pub use obstacle::ObstacleGeometry;
-pub use obstacle_world::ObstacleWorld;
+pub use obstacle_world::{ObstacleWorld, Reach};
 pub use onboard_stack::OnboardStack;
 pub use outcome::RunSummary;
 pub use plant::Plant;

@@ -5,6 +5,7 @@ use nalgebra::Vector3;
 use rapier3d_f64::parry::bounding_volume::Aabb;
 use rapier3d_f64::parry::partitioning::{Bvh, BvhBuildStrategy};
 use rapier3d_f64::parry::query::{self, Ray};
+use rapier3d_f64::parry::shape::Shape;
 use rapier3d_f64::prelude::{Pose, SharedShape};
 
 use crate::Obstacle;
@@ -23,6 +24,51 @@ pub struct ObstacleWorld {
     bounded: Vec<usize>,
     /// Obstacles without a finite box (the ground's half-space): cast one by one.
     unbounded: Vec<usize>,
+}
+
+/// A ball known to hold a shape (a vehicle and all its parts), world frame: the broad phase of
+/// [`ObstacleWorld::for_each_contact`]. Its radius is widened by a margin over the rounding of
+/// the shapes' own boxes and distances, so that it never rules out a contact the narrow phase
+/// would find.
+#[derive(Debug, Clone, Copy)]
+pub struct Reach {
+    center_world: Vector3<f64>,
+    radius_m: f64,
+}
+
+impl Reach {
+    /// The ball at `center_world` of radius `radius_m` (widened by the margin).
+    pub fn new(center_world: Vector3<f64>, radius_m: f64) -> Self {
+        Self {
+            center_world,
+            radius_m: radius_m * (1.0 + 1e-9) + 1e-9,
+        }
+    }
+
+    /// The ball's box.
+    fn aabb(&self) -> Aabb {
+        let r = Vector3::repeat(self.radius_m);
+        Aabb::new(
+            to_glam(&(self.center_world - r)),
+            to_glam(&(self.center_world + r)),
+        )
+    }
+
+    /// Whether `shape` at `pose` is a half-space the ball is further than `max_distance_m`
+    /// above (a half-space's box is all space: no box test rules it out).
+    pub(crate) fn clear_of_halfspace(
+        &self,
+        shape: &dyn Shape,
+        pose: &Pose,
+        max_distance_m: f64,
+    ) -> bool {
+        let Some(half) = shape.as_halfspace() else {
+            return false;
+        };
+        let normal = from_glam(pose.rotation * half.normal);
+        let above = normal.dot(&(self.center_world - from_glam(pose.translation)));
+        above - self.radius_m > max_distance_m + 1e-9
+    }
 }
 
 /// Boxes wider than this (m) are left out of the ray tree: a half-space's box spans ±10³⁰⁰, which
@@ -80,17 +126,21 @@ impl ObstacleWorld {
         &self,
         shape: &SharedShape,
         pose: &Pose,
-        reach: &Aabb,
+        reach: &Reach,
         max_distance_m: f64,
         mut f: impl FnMut(usize, Vector3<f64>, f64),
     ) {
+        let reach_box = reach.aabb();
         let mut shape_aabb: Option<Aabb> = None;
         for (i, (s, p)) in self.entries.iter().enumerate() {
             // Broad phase: boxes further apart than `max_distance_m` cannot be in contact. The
-            // shape's box lies inside `reach`, so it is at least as far as `reach` is.
-            if self.boxes_further_than(i, reach, max_distance_m) {
+            // shape's box lies inside `reach`'s, so it is at least as far as that one is.
+            if self.boxes_further_than(i, &reach_box, max_distance_m)
+                || reach.clear_of_halfspace(s.as_ref(), p, max_distance_m)
+            {
                 continue;
             }
+            let reach = &reach_box;
             let b = &self.aabbs[i];
             let holds_reach = b.mins.cmple(reach.mins).all() && reach.maxs.cmple(b.maxs).all();
             if !holds_reach {

@@ -6,6 +6,7 @@ use rapier3d_f64::parry::query;
 use rapier3d_f64::prelude::*;
 
 use crate::convert::{from_glam, pose_to_glam, rotation_from_glam, rotation_to_glam, to_glam};
+use crate::obstacle_world::Reach;
 use crate::{ExternalForces, Obstacle, ObstacleGeometry, SimError};
 
 /// The vehicle as a rapier rigid body in a rapier world.
@@ -267,6 +268,20 @@ impl RapierBackend {
                         .position_wrt_parent()
                         .copied()
                         .unwrap_or(Pose::IDENTITY);
+                // The ground's pair is always in the narrow phase (a half-space's box is all
+                // space): a ball around the collider well above it settles it without a query.
+                let ball = vehicle.shape().compute_local_bounding_sphere();
+                let reach = Reach::new(
+                    from_glam(vehicle_pose.transform_point(ball.center())),
+                    ball.radius(),
+                );
+                if reach.clear_of_halfspace(
+                    other_collider.shape(),
+                    other_collider.position(),
+                    max_distance_m,
+                ) {
+                    continue;
+                }
                 // Obstacle first: parry 0.31 gets (support map, half-space) wrong in the other
                 // order (see `obstacle_world::contact`).
                 if let Ok(Some(c)) = query::contact(

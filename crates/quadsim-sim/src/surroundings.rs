@@ -3,11 +3,11 @@
 use nalgebra::Vector3;
 use quadsim_core::{RangeVec, VehicleState};
 use quadsim_model::VehicleModel;
-use rapier3d_f64::parry::bounding_volume::Aabb;
 use rapier3d_f64::prelude::{Pose, SharedShape};
 
 use crate::convert::{pose_to_glam, to_glam};
 use crate::dynamics::Dynamics;
+use crate::obstacle_world::Reach;
 use crate::rapier_backend::collider_for;
 use crate::{CollisionPolicy, Contact, Environment, ObstacleWorld, Outcome, SimError};
 
@@ -184,10 +184,8 @@ impl Surroundings {
             (Dynamics::Rapier(b), _) => b.for_each_contact(max_distance_m, f),
             (Dynamics::Model(_) | Dynamics::Shared(_), Some(g)) => {
                 let origin = state.position_world - state.attitude * self.com_body;
-                // A box around the whole vehicle for the broad phase (its ball's, widened by a
-                // margin over the rounding of the parts' own boxes).
-                let reach = Vector3::repeat(g.reach_m * (1.0 + 1e-9) + 1e-9);
-                let reach_box = Aabb::new(to_glam(&(origin - reach)), to_glam(&(origin + reach)));
+                // A ball around the whole vehicle for the broad phase.
+                let reach = Reach::new(origin, g.reach_m);
                 let body = Pose::from_parts(
                     to_glam(&origin),
                     crate::convert::rotation_to_glam(&state.attitude),
@@ -196,7 +194,7 @@ impl Surroundings {
                     g.world.for_each_contact(
                         shape,
                         &(body * *part_pose),
-                        &reach_box,
+                        &reach,
                         max_distance_m,
                         &mut f,
                     );
