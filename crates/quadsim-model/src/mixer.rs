@@ -24,6 +24,11 @@ pub struct Mixer {
     min_thrust_n: RotorVec,
     max_thrust_n: RotorVec,
     limited: bool,
+    /// Rotor thrusts per newton of collective thrust (no torque).
+    per_newton: RotorVec,
+    /// The collective thrusts every rotor can make without leaving its limits, `(lo, hi)` N
+    /// (`lo > hi` when none can).
+    collective_range_n: (f64, f64),
 }
 
 /// The rotor thrusts chosen for a wrench, and how much of the wrench had to be given up.
@@ -98,14 +103,31 @@ impl Mixer {
             min_thrust_n[i] = r.min_thrust_n;
             max_thrust_n[i] = r.max_thrust_n;
         }
-        Ok(Self {
+        let mut mixer = Self {
             rotor_count: n,
             allocation: a,
             inverse,
             min_thrust_n,
             max_thrust_n,
             limited,
-        })
+            per_newton: RotorVec::zeros(n),
+            collective_range_n: (f64::NEG_INFINITY, f64::INFINITY),
+        };
+        // The collective thrust's share of every allocation, once per mixer.
+        mixer.per_newton = mixer.solve(Vector4::new(1.0, 0.0, 0.0, 0.0));
+        let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+        for i in 0..n {
+            let a = mixer.per_newton[i];
+            if a > 0.0 {
+                lo = lo.max(mixer.min_thrust_n[i] / a);
+                hi = hi.min(mixer.max_thrust_n[i] / a);
+            } else if a < 0.0 {
+                lo = lo.max(mixer.max_thrust_n[i] / a);
+                hi = hi.min(mixer.min_thrust_n[i] / a);
+            }
+        }
+        mixer.collective_range_n = (lo, hi);
+        Ok(mixer)
     }
 
     fn allocation_matrix(rotors: &[Rotor], com_body: &Vector3<f64>) -> SMatrix<f64, 4, MAX_ROTORS> {
@@ -225,18 +247,8 @@ impl Mixer {
             };
         }
         // 1. Collective thrust: t0 = u_T·a, clamped so that every rotor is within its limits.
-        let per_newton = self.solve(Vector4::new(1.0, 0.0, 0.0, 0.0));
-        let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
-        for i in 0..n {
-            let a = per_newton[i];
-            if a > 0.0 {
-                lo = lo.max(self.min_thrust_n[i] / a);
-                hi = hi.min(self.max_thrust_n[i] / a);
-            } else if a < 0.0 {
-                lo = lo.max(self.max_thrust_n[i] / a);
-                hi = hi.min(self.min_thrust_n[i] / a);
-            }
-        }
+        let per_newton = self.per_newton;
+        let (lo, hi) = self.collective_range_n;
         let collective = if lo <= hi {
             thrust_n.clamp(lo, hi)
         } else {
