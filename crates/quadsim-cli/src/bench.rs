@@ -1,8 +1,9 @@
 //! `quadsim bench <world>…`: throughput — µs per physics step, real-time factor and allocations
 //! per step for the bare rapier step of each world, rapier replaying the closed loop's forces,
 //! and the closed loop without logging, with the in-memory recording and with the MCAP sink, on
-//! both backends. Every measurement is repeated (interleaved) and the fastest kept; the ratios
-//! compare figures of the same run.
+//! both backends (a sink's finish is timed with its run: the MCAP writer thread's backlog is part
+//! of the log's cost). Every measurement is repeated (interleaved) and the fastest kept; the
+//! ratios compare figures of the same run.
 
 use std::path::PathBuf;
 use std::time::Instant;
