@@ -2,7 +2,7 @@
 //! contacts and range readings, and the clearance certificate.
 
 use nalgebra::Vector3;
-use rapier3d_f64::parry::bounding_volume::Aabb;
+use rapier3d_f64::parry::bounding_volume::{Aabb, BoundingVolume};
 use rapier3d_f64::parry::partitioning::{Bvh, BvhBuildStrategy};
 use rapier3d_f64::parry::query::{self, Ray};
 use rapier3d_f64::parry::shape::Shape;
@@ -24,7 +24,13 @@ pub struct ObstacleWorld {
     bounded: Vec<usize>,
     /// Obstacles without a finite box (the ground's half-space): cast one by one.
     unbounded: Vec<usize>,
+    /// Every obstacle's index, in order.
+    all: Vec<usize>,
 }
+
+/// How many obstacles near a shape [`ObstacleWorld::for_each_contact`] sorts on the stack
+/// (beyond that it looks at all of them).
+const NEAR_CAPACITY: usize = 32;
 
 /// A ball known to hold a shape (a vehicle and all its parts), world frame: the broad phase of
 /// [`ObstacleWorld::for_each_contact`]. Its radius is widened by a margin over the rounding of
@@ -96,6 +102,7 @@ impl ObstacleWorld {
             extents.is_finite() && extents.max_element() < UNBOUNDED_EXTENT_M
         });
         let leaves: Vec<Aabb> = bounded.iter().map(|&i| aabbs[i]).collect();
+        let aabbs_len = aabbs.len();
         let bvh = Bvh::from_leaves(BvhBuildStrategy::Binned, &leaves);
         Ok(Self {
             entries,
@@ -103,6 +110,7 @@ impl ObstacleWorld {
             bvh,
             bounded,
             unbounded,
+            all: (0..aabbs_len).collect(),
         })
     }
 
@@ -131,8 +139,37 @@ impl ObstacleWorld {
         mut f: impl FnMut(usize, Vector3<f64>, f64),
     ) {
         let reach_box = reach.aabb();
+        // The obstacles that can be near, in their order: the tree's boxes that meet the reach's
+        // box widened by `max_distance_m` (every box within that distance does) and the
+        // unbounded ones; all of them when more than the buffer holds.
+        let mut near = [0usize; NEAR_CAPACITY];
+        let mut count = 0;
+        let widened = reach_box.loosened(max_distance_m * (1.0 + 1e-9) + 1e-9);
+        for leaf in self.bvh.intersect_aabb(&widened) {
+            if count == NEAR_CAPACITY {
+                count = usize::MAX;
+                break;
+            }
+            near[count] = self.bounded[leaf as usize];
+            count += 1;
+        }
+        for &i in &self.unbounded {
+            if count >= NEAR_CAPACITY {
+                count = usize::MAX;
+                break;
+            }
+            near[count] = i;
+            count += 1;
+        }
+        let candidates: &[usize] = if count == usize::MAX {
+            &self.all
+        } else {
+            near[..count].sort_unstable();
+            &near[..count]
+        };
         let mut shape_aabb: Option<Aabb> = None;
-        for (i, (s, p)) in self.entries.iter().enumerate() {
+        for &i in candidates {
+            let (s, p) = &self.entries[i];
             // Broad phase: boxes further apart than `max_distance_m` cannot be in contact. The
             // shape's box lies inside `reach`'s, so it is at least as far as that one is.
             if self.boxes_further_than(i, &reach_box, max_distance_m)
@@ -275,6 +312,35 @@ mod tests {
     }
 
     proptest! {
+        /// The broad phase (the tree's candidates, the half-space settled by the ball, the whole
+        /// scan when more than the buffer are near) finds exactly the contacts, in the same
+        /// order, of parry's query on every obstacle; small balls meet a few obstacles, large
+        /// ones more than the buffer holds.
+        #[test]
+        fn contacts_match_a_brute_force_query(
+            c in prop::array::uniform3(-9.0..9.0f64),
+            radius in prop_oneof![0.05..1.0f64, 3.0..8.0f64],
+        ) {
+            let center = Vector3::new(c[0], c[1], c[2].abs() * 0.4 + 0.05);
+            let world = ObstacleWorld::new(&course()).unwrap();
+            let ball = SharedShape::ball(radius);
+            let pose = Pose::from_translation(to_glam(&center));
+            let max = 0.01;
+            let mut ours = Vec::new();
+            world.for_each_contact(&ball, &pose, &Reach::new(center, radius), max, |i, p, d| {
+                ours.push((i, p, d));
+            });
+            let mut brute = Vec::new();
+            for (i, (s, p)) in world.entries.iter().enumerate() {
+                if let Ok(Some(c)) = query::contact(p, s.as_ref(), &pose, ball.as_ref(), max)
+                    && c.dist <= max
+                {
+                    brute.push((i, from_glam(c.point1), (-c.dist).max(0.0)));
+                }
+            }
+            prop_assert_eq!(ours, brute);
+        }
+
         /// The tree and the closed-form cylinders give the nearest hit of a brute-force parry cast
         /// over every obstacle.
         #[test]
