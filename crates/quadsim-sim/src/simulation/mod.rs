@@ -29,8 +29,8 @@ pub enum StepStatus {
 /// applied during its previous period, never the disturbance); the plant's mixer allocates it and
 /// holds it; the motors advance through their lag; the step's start is recorded; the plant's
 /// dynamics step under every force; the reference moves on; the monitor checks the new state,
-/// the plant settles (air, loads, ranges, contacts) and the monitor decides whether the run goes
-/// on. The run stops early with [`Outcome::NonFinite`], [`Outcome::Collision`] or
+/// the plant settles (air, loads, contacts; the range readings are cast when read) and the
+/// monitor decides whether the run goes on. The run stops early with [`Outcome::NonFinite`], [`Outcome::Collision`] or
 /// [`Outcome::FlyAway`].
 ///
 /// quadsim allocates nothing per step (rapier 0.36 does, twice: see docs/performance.md).
