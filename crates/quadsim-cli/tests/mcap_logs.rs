@@ -747,8 +747,10 @@ fn the_writer_thread_writes_the_same_file_as_the_simulating_thread() {
 /// Every message path and topic of the Foxglove layouts the README ships exists in a run's log:
 /// `docs/foxglove-layout.json` in `forest.toml`'s (which has every channel of a world without
 /// sensors), `docs/foxglove-layout-sensors.json` in `forest_sensors.toml`'s (the same and the
-/// sensor channels): the topic is a channel, and the fields resolve to a number in its first
-/// message (a modifier such as `.@negative` aside).
+/// sensor channels), `docs/foxglove-layout-vision.json` in `forest_vision.toml`'s (the depth
+/// camera's image and calibration, the lidar's cloud, the optical frame): the topic is a channel,
+/// and the fields resolve to a number in its first message (a modifier such as `.@negative`
+/// aside).
 #[test]
 fn the_shipped_foxglove_layouts_name_what_the_log_holds() {
     for (layout, world) in [
@@ -756,6 +758,10 @@ fn the_shipped_foxglove_layouts_name_what_the_log_holds() {
         (
             "docs/foxglove-layout-sensors.json",
             "worlds/forest_sensors.toml",
+        ),
+        (
+            "docs/foxglove-layout-vision.json",
+            "worlds/forest_vision.toml",
         ),
     ] {
         check_layout(layout, world);
@@ -790,9 +796,15 @@ fn check_layout(layout_file: &str, world: &str) {
             assert!(at.is_number(), "{id}: {value} is {at}");
             checked += 1;
         }
+        let image_mode = &config["imageMode"];
         for topic in ["topicToRender"]
             .iter()
             .filter_map(|k| config.get(*k).and_then(|t| t.as_str()))
+            .chain(
+                ["imageTopic", "calibrationTopic"]
+                    .iter()
+                    .filter_map(|k| image_mode.get(*k).and_then(|t| t.as_str())),
+            )
             .chain(
                 config["topics"]
                     .as_object()
@@ -805,6 +817,28 @@ fn check_layout(layout_file: &str, world: &str) {
         }
         if let Some(frame) = config.get("followTf").and_then(|f| f.as_str()) {
             assert_eq!(frame, quadsim::mcap::channels::BODY_FRAME, "{id}");
+        }
+        // Every frame the layout shows is one `/tf` names.
+        for frame in config["transforms"]
+            .as_object()
+            .into_iter()
+            .flat_map(|t| t.keys())
+            .filter_map(|k| k.strip_prefix("frame:"))
+        {
+            let named = log
+                .json("/tf")
+                .unwrap_or_default()
+                .iter()
+                .take(3)
+                .any(|(_, m)| {
+                    m["transforms"]
+                        .as_array()
+                        .into_iter()
+                        .flatten()
+                        .any(|t| t["child_frame_id"] == frame || t["parent_frame_id"] == frame)
+                });
+            assert!(named, "{id}: frame {frame} is not in /tf");
+            checked += 1;
         }
     }
     assert!(checked >= 20, "{checked} paths and topics");
@@ -871,4 +905,68 @@ fn a_sensor_world_logs_its_sensors_and_the_estimators_state_covariance_and_innov
     let plain = run_to("worlds/hover.toml", &scratch("plain_log"), &["--no-plots"]);
     assert!(plain.json("/estimator").unwrap_or_default().is_empty());
     assert!(plain.json("/sensors").unwrap_or_default().is_empty());
+}
+
+/// A world with a depth camera and a lidar logs every image and scan at the sensors' rates, as
+/// `foxglove.RawImage` (`32FC1`, in the camera's optical frame) with its calibration and as a
+/// `foxglove.PointCloud` in `base_link`; the first image is the camera's render of the start,
+/// bit for bit (the seeded noise included).
+#[test]
+fn a_vision_world_logs_its_depth_images_and_lidar_scans() {
+    use prost::Message;
+    let dir = scratch("vision_log");
+    let log = run_to(
+        "worlds/forest_vision.toml",
+        &dir,
+        &["--no-plots", "--backend", "model", "--data-rate", "20"],
+    );
+    let images = log.raw("/camera/front/depth").unwrap();
+    let calibrations = log.json("/camera/front/calibration").unwrap();
+    let scans = log.raw("/lidar/top").unwrap();
+    // The steps of 25 s (0 to 24 999; the final state has no step) that are multiples of 33
+    // (30 Hz at 1 kHz, rounded) and of 100 (10 Hz).
+    assert_eq!(images.len(), 24_999 / 33 + 1);
+    assert_eq!(calibrations.len(), images.len());
+    assert_eq!(scans.len(), 24_999 / 100 + 1);
+    let first = foxglove::messages::RawImage::decode(&*images[0].1).unwrap();
+    assert_eq!(first.encoding, "32FC1");
+    assert_eq!((first.width, first.height, first.step), (64, 48, 256));
+    assert_eq!(first.frame_id, "front_optical");
+    let (_, calibration) = &calibrations[0];
+    // 64 pixels over 90°: fx = 32 / tan 45°.
+    let fx = calibration["K"][0].as_f64().unwrap();
+    assert!((fx - 32.0).abs() < 1e-9, "{calibration}");
+    assert_eq!(calibration["K"][2].as_f64(), Some(31.5));
+    let scenario =
+        quadsim::world::Scenario::load(common::repo().join("worlds/forest_vision.toml")).unwrap();
+    let quadsim::sim::RaySensorKind::DepthCamera(params) =
+        scenario.config().environment.ray_sensors[0].kind
+    else {
+        panic!("the first sensor is the camera");
+    };
+    let scene = quadsim::sim::RayScene::new(&scenario.config().environment.obstacles).unwrap();
+    let mut camera = quadsim::sim::DepthCamera::new(&params).unwrap();
+    camera.render(&scene, &scenario.config().initial_state, 0.0);
+    let logged: Vec<f32> = first
+        .data
+        .chunks(4)
+        .map(|c| f32::from_le_bytes(c.try_into().unwrap()))
+        .collect();
+    assert_eq!(logged.len(), camera.depth_m().len());
+    assert!(
+        logged
+            .iter()
+            .zip(camera.depth_m())
+            .all(|(a, b)| a.to_bits() == b.to_bits())
+    );
+    // The ground fills the lower rows, trees some of the upper ones; far sky reads +∞.
+    let finite = logged.iter().filter(|d| d.is_finite()).count();
+    assert!(finite > 1000 && finite < 3072, "{finite} finite pixels");
+    let cloud = foxglove::messages::PointCloud::decode(&*scans[0].1).unwrap();
+    assert_eq!(cloud.frame_id, "base_link");
+    assert!(
+        cloud.data.len() / 12 > 1000,
+        "{} returns",
+        cloud.data.len() / 12
+    );
 }

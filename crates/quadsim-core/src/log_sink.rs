@@ -4,6 +4,7 @@ use crate::Outcome;
 use crate::{
     AppliedInput, FlatOutput, LumpedDisturbance, RangeVec, Telemetry, VehicleState, Wrench,
 };
+use crate::{DepthImageFrame, PointCloudFrame};
 
 /// Everything known about one physics step, for logging. Borrowed: a sink copies what it keeps.
 #[derive(Debug, Clone, Copy)]
@@ -102,6 +103,18 @@ pub trait LogSink {
         let _ = outcome;
         Ok(())
     }
+    /// Takes a depth image, at its camera's rate, from a sink that takes records. Sinks without
+    /// an image channel ignore it (the default).
+    fn depth_image(&mut self, image: &DepthImageFrame<'_>) -> Result<(), LogError> {
+        let _ = image;
+        Ok(())
+    }
+    /// Takes a lidar scan, at its lidar's rate, from a sink that takes records. Sinks without a
+    /// point-cloud channel ignore it (the default).
+    fn point_cloud(&mut self, cloud: &PointCloudFrame<'_>) -> Result<(), LogError> {
+        let _ = cloud;
+        Ok(())
+    }
     /// Completes the output (indexes, footers). Called once, whatever the outcome of the run.
     fn finish(&mut self) -> Result<(), LogError>;
 }
@@ -143,6 +156,14 @@ impl<A: LogSink, B: LogSink> LogSink for Tee<A, B> {
         self.0.outcome(outcome)?;
         self.1.outcome(outcome)
     }
+    fn depth_image(&mut self, image: &DepthImageFrame<'_>) -> Result<(), LogError> {
+        self.0.depth_image(image)?;
+        self.1.depth_image(image)
+    }
+    fn point_cloud(&mut self, cloud: &PointCloudFrame<'_>) -> Result<(), LogError> {
+        self.0.point_cloud(cloud)?;
+        self.1.point_cloud(cloud)
+    }
     fn finish(&mut self) -> Result<(), LogError> {
         let a = self.0.finish();
         let b = self.1.finish();
@@ -163,6 +184,12 @@ impl<S: LogSink + ?Sized> LogSink for &mut S {
     fn outcome(&mut self, outcome: &Outcome) -> Result<(), LogError> {
         (**self).outcome(outcome)
     }
+    fn depth_image(&mut self, image: &DepthImageFrame<'_>) -> Result<(), LogError> {
+        (**self).depth_image(image)
+    }
+    fn point_cloud(&mut self, cloud: &PointCloudFrame<'_>) -> Result<(), LogError> {
+        (**self).point_cloud(cloud)
+    }
     fn finish(&mut self) -> Result<(), LogError> {
         (**self).finish()
     }
@@ -180,6 +207,12 @@ impl<S: LogSink> LogSink for Option<S> {
     }
     fn outcome(&mut self, outcome: &Outcome) -> Result<(), LogError> {
         self.as_mut().map_or(Ok(()), |s| s.outcome(outcome))
+    }
+    fn depth_image(&mut self, image: &DepthImageFrame<'_>) -> Result<(), LogError> {
+        self.as_mut().map_or(Ok(()), |s| s.depth_image(image))
+    }
+    fn point_cloud(&mut self, cloud: &PointCloudFrame<'_>) -> Result<(), LogError> {
+        self.as_mut().map_or(Ok(()), |s| s.point_cloud(cloud))
     }
     fn finish(&mut self) -> Result<(), LogError> {
         self.as_mut().map_or(Ok(()), |s| s.finish())

@@ -1,6 +1,7 @@
 //! [`run_info`]: what a run's MCAP log says about its world.
 
-use quadsim_mcap::RunInfo;
+use quadsim_mcap::{RaySensorInfo, RunInfo};
+use quadsim_sim::RaySensorKind;
 use quadsim_world::{ObstacleConfig, Scenario};
 
 /// Samples of the reference path drawn in the scene.
@@ -56,7 +57,35 @@ pub fn run_info(scenario: &Scenario) -> RunInfo {
             .collect(),
         range_directions_body: range_directions(scenario),
         has_estimator: scenario.config().sensing.is_some(),
+        ray_sensors: ray_sensors(scenario),
     }
+}
+
+/// The depth cameras and lidars of `scenario`, as the log needs them.
+pub fn ray_sensors(scenario: &Scenario) -> Vec<RaySensorInfo> {
+    scenario
+        .config()
+        .environment
+        .ray_sensors
+        .iter()
+        .map(|s| match &s.kind {
+            RaySensorKind::DepthCamera(p) => {
+                let k = p.intrinsics();
+                RaySensorInfo {
+                    name: s.name.clone(),
+                    mount: p.mount(),
+                    camera: Some(k),
+                    beams: k.pixels(),
+                }
+            }
+            RaySensorKind::Lidar(p) => RaySensorInfo {
+                name: s.name.clone(),
+                mount: p.mount(),
+                camera: None,
+                beams: p.beams(),
+            },
+        })
+        .collect()
 }
 
 /// The range finder's beams of `scenario`, unit directions in the body frame (none without one).

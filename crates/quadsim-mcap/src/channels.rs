@@ -39,6 +39,8 @@ pub enum Cadence {
     Events,
     /// At the telemetry rate (30 Hz by default).
     Telemetry,
+    /// At its sensor's own rate (a depth camera's images, a lidar's scans).
+    Sensor,
 }
 
 /// One channel.
@@ -197,6 +199,55 @@ pub const TELEMETRY: ChannelSpec = ChannelSpec {
     schema: || quadsim_schema::<TelemetryMsg>("Telemetry"),
 };
 
+/// `topic` as a `&'static str`: each distinct topic is kept once for the life of the process
+/// (the ray-cast sensors' topics hold their names; a run has a handful).
+fn interned(topic: String) -> &'static str {
+    use std::collections::BTreeSet;
+    use std::sync::{Mutex, OnceLock};
+    static TOPICS: OnceLock<Mutex<BTreeSet<&'static str>>> = OnceLock::new();
+    let mut topics = TOPICS
+        .get_or_init(|| Mutex::new(BTreeSet::new()))
+        .lock()
+        .unwrap_or_else(|e| e.into_inner());
+    if let Some(&t) = topics.get(topic.as_str()) {
+        return t;
+    }
+    let t: &'static str = Box::leak(topic.into_boxed_str());
+    topics.insert(t);
+    t
+}
+
+/// `foxglove.RawImage`: depth camera `name`'s images (`32FC1`, metres along the optical axis,
+/// REP 118: `+∞` beyond range, `−∞` too near, NaN dropped) in its optical frame, at its rate.
+pub fn depth_image(name: &str) -> ChannelSpec {
+    ChannelSpec {
+        topic: interned(format!("/camera/{name}/depth")),
+        schema_name: "foxglove.RawImage",
+        cadence: Cadence::Sensor,
+        schema: standard::<foxglove::messages::RawImage>,
+    }
+}
+
+/// `foxglove.CameraCalibration`: depth camera `name`'s intrinsics, with each image.
+pub fn camera_calibration(name: &str) -> ChannelSpec {
+    ChannelSpec {
+        topic: interned(format!("/camera/{name}/calibration")),
+        schema_name: "foxglove.CameraCalibration",
+        cadence: Cadence::Sensor,
+        schema: standard::<foxglove::messages::CameraCalibration>,
+    }
+}
+
+/// `foxglove.PointCloud`: lidar `name`'s returns in `base_link`, at its rate.
+pub fn lidar_points(name: &str) -> ChannelSpec {
+    ChannelSpec {
+        topic: interned(format!("/lidar/{name}")),
+        schema_name: "foxglove.PointCloud",
+        cadence: Cadence::Sensor,
+        schema: standard::<foxglove::messages::PointCloud>,
+    }
+}
+
 /// Every channel, in the order the sink registers them (`/ranges` and `/ranges/points` only
 /// with a range finder, `/estimator` and `/sensors` only with sensors).
 pub const ALL: [ChannelSpec; 15] = [
@@ -223,7 +274,14 @@ mod tests {
 
     #[test]
     fn every_schema_is_named_as_its_channel_says_and_resolves() {
-        for spec in ALL {
+        let sensors = [
+            depth_image("front"),
+            camera_calibration("front"),
+            lidar_points("top"),
+        ];
+        assert_eq!(sensors[0].topic, "/camera/front/depth");
+        assert!(std::ptr::eq(sensors[0].topic, depth_image("front").topic));
+        for spec in ALL.into_iter().chain(sensors) {
             let schema = spec.schema();
             assert_eq!(schema.name, spec.schema_name);
             assert_eq!(schema.encoding, "protobuf");

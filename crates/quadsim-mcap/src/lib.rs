@@ -11,7 +11,9 @@
 //! (`/scene/world`: obstacles and the reference path, once; `/scene/vehicle`: the vehicle and the
 //! funnel tube, at 30 Hz), `foxglove.Log` (`/log`: outcome, contacts, funnel violations,
 //! warnings), `foxglove.PoseInFrame` (`/reference/pose`) and `foxglove.PointCloud`
-//! (`/ranges/points`: the range finder's beams), and quadsim's own `quadsim.State`, `Reference`, `TrackingError` (with `±B(t)`),
+//! (`/ranges/points`: the range finder's beams; `/lidar/<name>`: a lidar's returns),
+//! `foxglove.RawImage` and `foxglove.CameraCalibration` (`/camera/<name>/depth` and
+//! `/camera/<name>/calibration`: a depth camera's images, `32FC1`), and quadsim's own `quadsim.State`, `Reference`, `TrackingError` (with `±B(t)`),
 //! `Control`, `Disturbance` (true against estimated, per observer), `Ranges` and `Telemetry`
 //! ([`messages`]). Logs of quadsim 0.1.0 (JSON) still read back.
 #![warn(missing_docs)]
@@ -26,6 +28,7 @@ mod nested;
 mod options;
 mod output;
 mod range_cloud;
+mod ray_images;
 mod reader;
 mod scene;
 mod sink;
@@ -38,7 +41,8 @@ pub use messages::{
     ControlMsg, DisturbanceMsg, EstimatorMsg, RangesMsg, ReferenceMsg, SensorsMsg, StateMsg,
     TelemetryMsg, TrackingErrorMsg, TrueVsEstimated,
 };
-pub use options::{LogCompression, McapOptions, RunInfo};
+pub use options::{LogCompression, McapOptions, RaySensorInfo, RunInfo};
+pub use ray_images::optical_frame;
 pub use reader::{ChannelInfo, McapLog, ReadError};
 pub use sink::McapSink;
 pub use tee::MessageTee;

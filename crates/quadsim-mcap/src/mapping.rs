@@ -62,14 +62,33 @@ fn transform(parent: &str, child: &str) -> FrameTransform {
 }
 
 impl DataMessages {
-    /// The messages of a vehicle with rotor hubs at `rotors_body` (body frame, m).
-    pub(crate) fn new(rotors_body: &[[f64; 3]]) -> Self {
+    /// The messages of a vehicle with rotor hubs at `rotors_body` (body frame, m) and the
+    /// ray-cast sensors `sensors` (each a frame under `base_link`; a camera's optical frame under
+    /// that).
+    pub(crate) fn new(rotors_body: &[[f64; 3]], sensors: &[crate::RaySensorInfo]) -> Self {
         let body = transform(WORLD_FRAME, BODY_FRAME);
         let mut all = vec![body.clone()];
         for (i, p) in rotors_body.iter().enumerate() {
             let mut rotor = transform(BODY_FRAME, &rotor_frame(i));
             rotor.translation = Some(vector3(*p));
             all.push(rotor);
+        }
+        let quaternion = |q: &nalgebra::UnitQuaternion<f64>| Quaternion {
+            x: q.i,
+            y: q.j,
+            z: q.k,
+            w: q.w,
+        };
+        for sensor in sensors {
+            let mut link = transform(BODY_FRAME, &sensor.name);
+            link.translation = Some(vector3(sensor.mount.position_body.into()));
+            link.rotation = Some(quaternion(&sensor.mount.rotation_body));
+            all.push(link);
+            if sensor.camera.is_some() {
+                let mut optical = transform(&sensor.name, &crate::optical_frame(&sensor.name));
+                optical.rotation = Some(quaternion(&quadsim_core::optical_to_link()));
+                all.push(optical);
+            }
         }
         Self {
             tf_body: FrameTransforms {

@@ -1,7 +1,7 @@
 //! How a run is logged ([`McapOptions`], [`LogCompression`]) and what the log says about it
 //! besides its steps ([`RunInfo`]).
 
-use quadsim_core::Obstacle;
+use quadsim_core::{Obstacle, PinholeIntrinsics, SensorMount};
 
 /// Chunk compression of the MCAP file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -86,4 +86,20 @@ pub struct RunInfo {
     pub range_directions_body: Vec<[f64; 3]>,
     /// Whether the vehicle flies on an estimator (`[[sensors]]`): then `/estimator` exists.
     pub has_estimator: bool,
+    /// The depth cameras and lidars: each has its channels (`/camera/<name>/depth` and
+    /// `/camera/<name>/calibration`, or `/lidar/<name>`) and its frames in `/tf`.
+    pub ray_sensors: Vec<RaySensorInfo>,
+}
+
+/// A depth camera or a lidar, as the log needs it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RaySensorInfo {
+    /// Its name (unique in the run).
+    pub name: String,
+    /// Where it sits on the vehicle.
+    pub mount: SensorMount,
+    /// A camera's intrinsics (`None`: a lidar).
+    pub camera: Option<PinholeIntrinsics>,
+    /// Its rays (a camera's pixels, a lidar's beams): the most points a message holds.
+    pub beams: usize,
 }

@@ -15,6 +15,7 @@ use crate::messages::TelemetryMsg;
 use crate::options::{LogCompression, McapOptions, RunInfo};
 use crate::output::{Channel, Output, write_error};
 use crate::range_cloud::RangeCloud;
+use crate::ray_images::{DepthImageMsg, LidarCloudMsg};
 use crate::scene::{self, VehicleScene};
 use crate::tee::MessageTee;
 use crate::ticker::Ticker;
@@ -34,6 +35,10 @@ struct Ids {
     estimator: Option<(Channel, Channel)>,
     reference_pose: Channel,
     telemetry: Channel,
+    /// Per depth camera: its name, its image and calibration channels.
+    cameras: Vec<(String, Channel, Channel)>,
+    /// Per lidar: its name and its cloud's channel.
+    lidars: Vec<(String, Channel)>,
 }
 
 /// Running figures for the summary metadata written at the end.
@@ -66,6 +71,10 @@ pub struct McapSink<W: Write + Seek + Send + 'static> {
     vehicle_scene: VehicleScene,
     reference_pose: PoseInFrame,
     range_cloud: RangeCloud,
+    /// Per depth camera (in `ids.cameras`' order): its image and calibration, rewritten.
+    camera_msgs: Vec<(DepthImageMsg, foxglove::messages::CameraCalibration)>,
+    /// Per lidar (in `ids.lidars`' order): its cloud, rewritten.
+    lidar_msgs: Vec<LidarCloudMsg>,
     telemetry_msg: TelemetryMsg,
     rotor_frames_due: bool,
     funnel: FunnelWatch,
@@ -143,7 +152,7 @@ fn register<W: Write + Seek>(
             topic: spec.topic,
         })
     };
-    let ids = Ids {
+    let mut ids = Ids {
         tf: channel(w, channels::TF)?,
         scene_world: channel(w, channels::SCENE_WORLD)?,
         scene_vehicle: channel(w, channels::SCENE_VEHICLE)?,
@@ -171,7 +180,19 @@ fn register<W: Write + Seek>(
             None
         },
         telemetry: channel(w, channels::TELEMETRY)?,
+        cameras: Vec::new(),
+        lidars: Vec::new(),
     };
+    for sensor in &info.ray_sensors {
+        if sensor.camera.is_some() {
+            let image = channel(w, channels::depth_image(&sensor.name))?;
+            let calibration = channel(w, channels::camera_calibration(&sensor.name))?;
+            ids.cameras.push((sensor.name.clone(), image, calibration));
+        } else {
+            let cloud = channel(w, channels::lidar_points(&sensor.name))?;
+            ids.lidars.push((sensor.name.clone(), cloud));
+        }
+    }
     Ok((ids, specs))
 }
 
@@ -218,10 +239,27 @@ impl<W: Write + Seek + Send + 'static> McapSink<W> {
             data_every,
             scene: Ticker::new(options.scene_rate_hz),
             telemetry: Ticker::new(options.telemetry_rate_hz),
-            messages: DataMessages::new(&info.rotor_positions_body),
+            messages: DataMessages::new(&info.rotor_positions_body, &info.ray_sensors),
             vehicle_scene: VehicleScene::new(info.vehicle_radius_m, &info.rotor_positions_body),
             reference_pose: scene::reference_pose(),
             range_cloud: RangeCloud::new(&info.range_directions_body),
+            camera_msgs: info
+                .ray_sensors
+                .iter()
+                .filter_map(|s| {
+                    let k = s.camera.as_ref()?;
+                    Some((
+                        DepthImageMsg::new(&s.name, k),
+                        crate::ray_images::calibration(&s.name, k),
+                    ))
+                })
+                .collect(),
+            lidar_msgs: info
+                .ray_sensors
+                .iter()
+                .filter(|s| s.camera.is_none())
+                .map(|s| LidarCloudMsg::new(s.beams))
+                .collect(),
             telemetry_msg: TelemetryMsg::default(),
             rotor_frames_due: true,
             funnel: FunnelWatch::new(),
@@ -366,6 +404,35 @@ impl<W: Write + Seek + Send + 'static> LogSink for McapSink<W> {
     fn outcome(&mut self, outcome: &quadsim_core::Outcome) -> Result<(), LogError> {
         self.tally.outcome = Some(outcome.to_string());
         Ok(())
+    }
+
+    fn depth_image(&mut self, image: &quadsim_core::DepthImageFrame<'_>) -> Result<(), LogError> {
+        let Some(i) = self
+            .ids
+            .cameras
+            .iter()
+            .position(|(n, _, _)| n == image.name)
+        else {
+            return Ok(());
+        };
+        let (_, image_channel, calibration_channel) = self.ids.cameras[i];
+        let stamp = scene::timestamp(image.time_s);
+        let (msg, calibration) = &mut self.camera_msgs[i];
+        msg.set(stamp, image);
+        calibration.timestamp = Some(stamp);
+        self.out
+            .put(image_channel, image.time_s, &self.camera_msgs[i].0)?;
+        self.out
+            .put(calibration_channel, image.time_s, &self.camera_msgs[i].1)
+    }
+
+    fn point_cloud(&mut self, cloud: &quadsim_core::PointCloudFrame<'_>) -> Result<(), LogError> {
+        let Some(i) = self.ids.lidars.iter().position(|(n, _)| n == cloud.name) else {
+            return Ok(());
+        };
+        let channel = self.ids.lidars[i].1;
+        self.lidar_msgs[i].set(scene::timestamp(cloud.time_s), cloud);
+        self.out.put(channel, cloud.time_s, &self.lidar_msgs[i])
     }
 
     fn finish(&mut self) -> Result<(), LogError> {

@@ -33,6 +33,8 @@ pub struct Environment {
     pub on_collision: CollisionPolicy,
     /// An optional range finder.
     pub range_finder: Option<RangeFinder>,
+    /// Depth cameras and lidars, cast against the obstacles.
+    pub ray_sensors: Vec<crate::RaySensor>,
 }
 
 /// One contact between the vehicle and an obstacle.

@@ -37,6 +37,7 @@ mod sensing;
 mod simulation;
 mod surroundings;
 mod turbulence;
+mod vision;
 
 pub use actuators::Actuators;
 pub use backend::BackendKind;
@@ -62,3 +63,4 @@ pub use rapier_backend::RapierBackend;
 pub use sensing::{EstimationSummary, Sensing};
 pub use simulation::{Simulation, StepStatus};
 pub use turbulence::{Dryden, DrydenParams, TurbulenceSeverity};
+pub use vision::{DepthCamera, Lidar, RayScene, RaySensor, RaySensorKind};

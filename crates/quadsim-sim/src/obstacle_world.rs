@@ -124,6 +124,11 @@ impl ObstacleWorld {
         self.entries.is_empty()
     }
 
+    /// The obstacles' shapes and world poses, in order.
+    pub(crate) fn shapes(&self) -> impl Iterator<Item = (&SharedShape, &Pose)> {
+        self.entries.iter().map(|(s, p)| (s, p))
+    }
+
     /// Calls `f(obstacle index, contact point (world), depth)` for every obstacle within
     /// `max_distance_m` of `shape` at `pose` (0: touching or penetrating; depth ≥ 0), in the
     /// obstacles' order. `reach` is a box known to hold the shape at its pose (a bound for a

@@ -59,6 +59,7 @@ pub(crate) fn environment(
         obstacles,
         on_collision: file.run.on_collision,
         range_finder,
+        ray_sensors: crate::sensors_config::build_ray_sensors(file, invalid)?,
     })
 }
 

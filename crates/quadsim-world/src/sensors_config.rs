@@ -6,9 +6,10 @@
 use quadsim_core::OutOfRange;
 use quadsim_estimation::EkfParams;
 use quadsim_sensors::{
-    BarometerParams, ImuParams, MagnetometerParams, PositionSensorParams, SensorSuiteParams,
+    BarometerParams, DepthCameraParams, ImuParams, LidarParams, MagnetometerParams,
+    PositionSensorParams, SensorSuiteParams,
 };
-use quadsim_sim::Sensing;
+use quadsim_sim::{RaySensor, RaySensorKind, Sensing};
 use serde::de::{DeserializeOwned, Error as _};
 use serde::{Deserialize, Deserializer, Serialize};
 
@@ -28,6 +29,24 @@ pub enum SensorConfig {
     Barometer(BarometerParams),
     /// A three-axis magnetometer: [`MagnetometerParams::PX4_SITL`] under the keys given.
     Magnetometer(MagnetometerParams),
+    /// A depth camera: [`DepthCameraParams::default`] under the keys given, and a `name`
+    /// (default `"depth"`).
+    DepthCamera(RayEntry<DepthCameraParams>),
+    /// A lidar: [`LidarParams::default`] under the keys given, and a `name` (default `"lidar"`).
+    Lidar(RayEntry<LidarParams>),
+}
+
+/// `type = "depth_camera"` or `"lidar"`: the sensor's name and parameters. Ray-cast sensors are
+/// the world's to render (they see the obstacles): they need no estimator, and the estimator
+/// does not fuse them.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RayEntry<P> {
+    /// The name: the log's topic (`/camera/<name>/…`, `/lidar/<name>`) and the key of Python's
+    /// `sim.sensors`.
+    pub name: String,
+    /// The sensor's parameters.
+    #[serde(flatten)]
+    pub params: P,
 }
 
 /// `type = "imu"`: the IMU's parameters and its sample rate.
@@ -125,7 +144,14 @@ fn take<T: DeserializeOwned>(table: &mut toml::Table, key: &str) -> Result<Optio
 
 impl<'de> Deserialize<'de> for SensorConfig {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        const TYPES: &[&str] = &["imu", "position", "barometer", "magnetometer"];
+        const TYPES: &[&str] = &[
+            "imu",
+            "position",
+            "barometer",
+            "magnetometer",
+            "depth_camera",
+            "lidar",
+        ];
         let mut table = toml::Table::deserialize(d)?;
         let kind: String = take(&mut table, "type")
             .map_err(D::Error::custom)?
@@ -138,6 +164,16 @@ impl<'de> Deserialize<'de> for SensorConfig {
             "position" => position_entry(table).map(Self::Position),
             "barometer" => over(&BarometerParams::PX4_SITL, table).map(Self::Barometer),
             "magnetometer" => over(&MagnetometerParams::PX4_SITL, table).map(Self::Magnetometer),
+            "depth_camera" => take(&mut table, "name").and_then(|name: Option<String>| {
+                let params = over(&DepthCameraParams::default(), table)?;
+                let name = name.unwrap_or_else(|| "depth".into());
+                Ok(Self::DepthCamera(RayEntry { name, params }))
+            }),
+            "lidar" => take(&mut table, "name").and_then(|name: Option<String>| {
+                let params = over(&LidarParams::default(), table)?;
+                let name = name.unwrap_or_else(|| "lidar".into());
+                Ok(Self::Lidar(RayEntry { name, params }))
+            }),
             other => return Err(D::Error::unknown_variant(other, TYPES)),
         };
         entry.map_err(D::Error::custom)
@@ -180,13 +216,28 @@ impl<'de> Deserialize<'de> for EstimatorConfig {
 }
 
 impl SensorConfig {
-    fn kind(&self) -> (usize, &'static str) {
+    /// The estimator's sensors: their slot and name (`None` for a ray-cast sensor).
+    fn kind(&self) -> Option<(usize, &'static str)> {
         match self {
-            Self::Imu(_) => (0, "imu"),
-            Self::Position(_) => (1, "position sensor"),
-            Self::Barometer(_) => (2, "barometer"),
-            Self::Magnetometer(_) => (3, "magnetometer"),
+            Self::Imu(_) => Some((0, "imu")),
+            Self::Position(_) => Some((1, "position sensor")),
+            Self::Barometer(_) => Some((2, "barometer")),
+            Self::Magnetometer(_) => Some((3, "magnetometer")),
+            Self::DepthCamera(_) | Self::Lidar(_) => None,
         }
+    }
+
+    /// The entry as a ray-cast sensor of the environment (`None` for the estimator's sensors).
+    pub fn ray_sensor(&self) -> Option<RaySensor> {
+        let (name, kind) = match self {
+            Self::DepthCamera(e) => (&e.name, RaySensorKind::DepthCamera(e.params)),
+            Self::Lidar(e) => (&e.name, RaySensorKind::Lidar(e.params)),
+            _ => return None,
+        };
+        Some(RaySensor {
+            name: name.clone(),
+            kind,
+        })
     }
 }
 
@@ -195,12 +246,13 @@ pub(crate) fn build_sensing(
     file: &WorldFile,
     invalid: &Invalid,
 ) -> Result<Option<Sensing>, WorldError> {
-    if file.sensors.is_empty() {
+    if file.sensors.iter().all(|s| s.kind().is_none()) {
         if file.estimator.is_some() {
             return Err(invalid(
                 "estimator",
                 "[estimator]".into(),
-                "an estimator needs sensors: add [[sensors]] entries (an imu at least)",
+                "an estimator needs sensors: add [[sensors]] entries (an imu at least; depth \
+                 cameras and lidars are not fused)",
             ));
         }
         return Ok(None);
@@ -208,7 +260,9 @@ pub(crate) fn build_sensing(
     let mut suite = SensorSuiteParams::default();
     let mut seen = [None::<usize>; 4];
     for (i, s) in file.sensors.iter().enumerate() {
-        let (kind, name) = s.kind();
+        let Some((kind, name)) = s.kind() else {
+            continue;
+        };
         if let Some(first) = seen[kind] {
             return Err(invalid(
                 &format!("sensors[{i}].type"),
@@ -264,9 +318,38 @@ impl SensorConfig {
                 m.validate()?;
                 suite.magnetometer = Some(*m);
             }
+            Self::DepthCamera(_) | Self::Lidar(_) => {}
         }
         Ok(())
     }
+}
+
+/// The depth cameras and lidars of `file`'s `[[sensors]]`, checked; errors name the entry and
+/// key.
+pub(crate) fn build_ray_sensors(
+    file: &WorldFile,
+    invalid: &Invalid,
+) -> Result<Vec<RaySensor>, WorldError> {
+    let mut sensors: Vec<RaySensor> = Vec::new();
+    for (i, entry) in file.sensors.iter().enumerate() {
+        let Some(sensor) = entry.ray_sensor() else {
+            continue;
+        };
+        let checked = match &sensor.kind {
+            RaySensorKind::DepthCamera(p) => p.validate(),
+            RaySensorKind::Lidar(p) => p.validate(),
+        };
+        checked.map_err(|e| out_of_range(invalid, &format!("sensors[{i}]"), e))?;
+        if sensor.name.is_empty() || sensors.iter().any(|s| s.name == sensor.name) {
+            return Err(invalid(
+                &format!("sensors[{i}].name"),
+                format!("{:?}", sensor.name),
+                "a name no other depth camera or lidar of the world has",
+            ));
+        }
+        sensors.push(sensor);
+    }
+    Ok(sensors)
 }
 
 /// What a class cannot report: attitude from GNSS, velocity from motion capture.

@@ -16,6 +16,23 @@ impl Simulation {
         self.step_index as f64 * self.dt_s
     }
 
+    /// The depth camera called `name` (its latest image: [`crate::DepthCamera::depth_m`]).
+    pub fn camera(&self, name: &str) -> Option<&crate::DepthCamera> {
+        self.vision.as_ref()?.camera(name)
+    }
+
+    /// The lidar called `name` (its latest scan: [`crate::Lidar::ranges_m`]).
+    pub fn lidar(&self, name: &str) -> Option<&crate::Lidar> {
+        self.vision.as_ref()?.lidar(name)
+    }
+
+    /// The names of the run's depth cameras and lidars, in the environment's order.
+    pub fn ray_sensor_names(&self) -> Vec<&str> {
+        self.vision
+            .as_ref()
+            .map_or_else(Vec::new, |v| v.names().collect())
+    }
+
     /// The true world: the dynamics, actuators, loads and surroundings.
     pub fn plant(&self) -> &Plant {
         &self.plant

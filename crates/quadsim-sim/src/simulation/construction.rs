@@ -69,7 +69,9 @@ impl Simulation {
             plant.state(),
             stack.reference(),
         );
+        let vision = crate::vision::Vision::new(&config.environment, 1.0 / config.physics_rate_hz)?;
         Ok(Self {
+            vision,
             dt_s: 1.0 / config.physics_rate_hz,
             step_index: 0,
             config,

@@ -64,6 +64,8 @@ pub struct Simulation {
     plant: Plant,
     stack: Box<dyn FlightStack>,
     monitor: Monitor,
+    /// The depth cameras and lidars (runs with any).
+    vision: Option<crate::vision::Vision>,
 }
 
 impl std::fmt::Debug for Simulation {
@@ -168,6 +170,9 @@ impl Simulation {
     /// step's start. `Some` when the run ends here.
     fn before_physics(&mut self, sink: &mut dyn LogSink) -> Result<Option<StepStatus>, SimError> {
         let t = self.time_s();
+        if let Some(vision) = &mut self.vision {
+            vision.step(self.step_index, t, self.plant.state());
+        }
         if sink.takes_records() || self.stack.reads_ranges(self.step_index) {
             self.plant.refresh_ranges();
         }
@@ -189,6 +194,11 @@ impl Simulation {
         self.plant.actuate(t);
         self.monitor.saturated(self.plant.saturated());
         self.record(sink)?;
+        if let Some(vision) = &self.vision
+            && sink.takes_records()
+        {
+            vision.log(self.step_index, sink)?;
+        }
         Ok(None)
     }
 

@@ -1,0 +1,140 @@
+//! What the vehicle sees: ray-cast sensors ([`DepthCamera`], [`Lidar`]) against the world's
+//! obstacles ([`RayScene`]), each at its own rate, and the run's set of them ([`Vision`]).
+
+mod camera;
+mod lidar;
+mod scene;
+
+pub use camera::DepthCamera;
+pub use lidar::Lidar;
+pub use scene::RayScene;
+
+use quadsim_core::{LogError, LogSink, OutOfRange, PeriodSteps, VehicleState};
+use quadsim_sensors::{DepthCameraParams, LidarParams};
+
+use crate::{Environment, SimError};
+
+/// A ray-cast sensor of a run: its name (unique in the run) and what it is.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RaySensor {
+    /// The name (logs, Python's `sim.sensors[name]`).
+    pub name: String,
+    /// The sensor.
+    pub kind: RaySensorKind,
+}
+
+/// What a [`RaySensor`] is.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum RaySensorKind {
+    /// A depth camera.
+    DepthCamera(DepthCameraParams),
+    /// A lidar.
+    Lidar(LidarParams),
+}
+
+/// One sensor of a run, rendered every `every` physics steps.
+#[derive(Debug, Clone)]
+enum Renderer {
+    Camera(DepthCamera),
+    Lidar(Lidar),
+}
+
+#[derive(Debug, Clone)]
+struct Slot {
+    name: String,
+    every: u64,
+    renderer: Renderer,
+    /// The physics step of the latest render.
+    rendered_at: Option<u64>,
+}
+
+/// The run's ray-cast sensors and the scene they see: each renders at the start of the physics
+/// steps of its rate (step 0 first) from the true state, and its image is logged then.
+#[derive(Debug, Clone)]
+pub(crate) struct Vision {
+    scene: RayScene,
+    slots: Vec<Slot>,
+}
+
+impl Vision {
+    /// The sensors of `env` on a run stepped every `dt_s` (`None` without any).
+    pub(crate) fn new(env: &Environment, dt_s: f64) -> Result<Option<Self>, SimError> {
+        if env.ray_sensors.is_empty() {
+            return Ok(None);
+        }
+        let scene = RayScene::new(&env.obstacles)?;
+        let mut slots: Vec<Slot> = Vec::with_capacity(env.ray_sensors.len());
+        for (i, sensor) in env.ray_sensors.iter().enumerate() {
+            let field = format!("environment.ray_sensors[{i}]");
+            if sensor.name.is_empty() || slots.iter().any(|s| s.name == sensor.name) {
+                return Err(SimError::OutOfRange(OutOfRange::new(
+                    format!("{field}.name"),
+                    format!("{:?}", sensor.name),
+                    "a name no other ray sensor of the run has",
+                )));
+            }
+            let (renderer, rate_hz) = match &sensor.kind {
+                RaySensorKind::DepthCamera(p) => (
+                    Renderer::Camera(DepthCamera::new(p).map_err(|e| e.within(&field))?),
+                    p.rate_hz,
+                ),
+                RaySensorKind::Lidar(p) => (
+                    Renderer::Lidar(Lidar::new(p).map_err(|e| e.within(&field))?),
+                    p.rate_hz,
+                ),
+            };
+            slots.push(Slot {
+                name: sensor.name.clone(),
+                every: PeriodSteps::of(rate_hz, dt_s).nearest(),
+                renderer,
+                rendered_at: None,
+            });
+        }
+        Ok(Some(Self { scene, slots }))
+    }
+
+    /// Renders the sensors due at physics step `step` (time `time_s`) from `state`.
+    pub(crate) fn step(&mut self, step: u64, time_s: f64, state: &VehicleState) {
+        for slot in &mut self.slots {
+            if step.is_multiple_of(slot.every) {
+                match &mut slot.renderer {
+                    Renderer::Camera(c) => c.render(&self.scene, state, time_s),
+                    Renderer::Lidar(l) => l.render(&self.scene, state, time_s),
+                }
+                slot.rendered_at = Some(step);
+            }
+        }
+    }
+
+    /// Hands `sink` the images and scans rendered at `step`.
+    pub(crate) fn log(&self, step: u64, sink: &mut dyn LogSink) -> Result<(), LogError> {
+        for slot in self.slots.iter().filter(|s| s.rendered_at == Some(step)) {
+            match &slot.renderer {
+                Renderer::Camera(c) => sink.depth_image(&c.frame(&slot.name))?,
+                Renderer::Lidar(l) => sink.point_cloud(&l.frame(&slot.name))?,
+            }
+        }
+        Ok(())
+    }
+
+    /// The camera called `name`.
+    pub(crate) fn camera(&self, name: &str) -> Option<&DepthCamera> {
+        self.slots.iter().find_map(|s| match &s.renderer {
+            Renderer::Camera(c) if s.name == name => Some(c),
+            _ => None,
+        })
+    }
+
+    /// The lidar called `name`.
+    pub(crate) fn lidar(&self, name: &str) -> Option<&Lidar> {
+        self.slots.iter().find_map(|s| match &s.renderer {
+            Renderer::Lidar(l) if s.name == name => Some(l),
+            _ => None,
+        })
+    }
+
+    /// The sensors' names, in order.
+    pub(crate) fn names(&self) -> impl Iterator<Item = &str> {
+        self.slots.iter().map(|s| s.name.as_str())
+    }
+}
