@@ -8,6 +8,11 @@
 * ``vector_env``: ``QuadsimVectorEnv.step`` at N = 1, 100, 1000 on the model and rapier backends:
   environment steps/s and physics steps/s (one control period of the world is
   physics_rate/control_rate physics steps).
+* ``depth_vector_env``: ``QuadsimVectorEnv.step`` on ``forest_depth`` (a 64 x 48 depth camera at
+  30 Hz, the observation a ``Dict`` with the batch of N images) at N = 100: environment steps/s
+  and the camera's images rendered per second across the N vehicles (a control period of 2 ms
+  renders a new image in 2/33 of the periods), against the same world without the image in the
+  observation (``depth=False``: the camera still renders; the difference is the batch of images).
 * ``crazyflow``: the same figures for crazyflow (JAX, CPU) when it is installed, in the same run.
 
 Measure a release build (``pip install ./python``); a test build (``--profile dev``) is slower.
@@ -87,6 +92,25 @@ def vector_env(world, backend, n, calls, repeat):
     }
 
 
+def depth_vector_env(n, calls, repeat):
+    s = quadsim.Scenario.load(quadsim.world_path("forest_depth"))
+    physics_per_step = round(s.physics_rate_hz / s.control_rate_hz)
+    out = {"world": "forest_depth", "backend": "model", "num_envs": n}
+    for key, depth in (("with_images", True), ("without_images", False)):
+        env = QuadsimVectorEnv("forest_depth", num_envs=n, backend="model", action="residual", depth=depth)
+        env.reset(seed=0)
+        actions = np.zeros(env.action_space.shape)
+        seconds = best_of(repeat, lambda: per_call(lambda: env.step(actions), calls))
+        out[key] = {
+            "env_steps_per_s": n / seconds,
+            "us_per_world_step": seconds / (n * physics_per_step) * 1e6,
+        }
+    # The camera renders every 33 physics steps (30 Hz at 1 kHz, rounded).
+    out["images_rendered_per_s"] = out["with_images"]["env_steps_per_s"] * physics_per_step / 33
+    out["images_observed_per_s"] = out["with_images"]["env_steps_per_s"]
+    return out
+
+
 def crazyflow(n, calls, repeat):
     try:
         import crazyflow
@@ -125,12 +149,14 @@ def main():
         "cores": os.cpu_count(),
         "single_env": single_env("hover", 20000 // scale, 5),
         "vector_env": [],
+        "depth_vector_env": None,
         "crazyflow": [],
     }
     for backend in ("model", "rapier"):
         for n in (1, 100, 1000):
             calls = max(5, (20000 // n) // scale)
             out["vector_env"].append(vector_env("hover", backend, n, calls, 3))
+    out["depth_vector_env"] = depth_vector_env(100, max(5, 200 // scale), 3)
     for n in (1, 100, 1000):
         c = crazyflow(n, max(5, (2000 // n) // scale), 3)
         if c is not None:

@@ -10,7 +10,8 @@
   summary of ``quadsim run --json`` and the recording as numpy arrays),
   :meth:`Scenario.simulation` gives a run to step, with a Python controller if you like.
 * :mod:`quadsim.gym` -- gymnasium environments (registered: ``quadsim/Hover-v0``,
-  ``quadsim/PaperCase1-v0``, ``quadsim/Forest-v0``) and a vector environment.
+  ``quadsim/PaperCase1-v0``, ``quadsim/Forest-v0``, ``quadsim/ForestDepth-v0``) and a vector
+  environment; :attr:`Simulation.sensors` holds a run's depth images and lidar scans.
 * :mod:`quadsim.ray` -- Monte Carlo sweeps as Ray tasks, row for row those of ``quadsim sweep``.
 """
 
@@ -40,11 +41,12 @@ __all__ = [
 _HERE = os.path.dirname(os.path.abspath(__file__))
 
 #: The worlds shipped with the package (copies of the repository's ``worlds/``).
-WORLDS = ("hover", "paper_case1", "forest")
+WORLDS = ("hover", "paper_case1", "forest", "forest_depth")
 
 
 def world_path(name: str) -> str:
-    """The path of a world shipped with the package: ``hover``, ``paper_case1`` or ``forest``."""
+    """The path of a world shipped with the package: ``hover``, ``paper_case1``, ``forest`` or
+    ``forest_depth`` (the forest with a depth camera)."""
     if name not in WORLDS:
         raise ValueError(f"world {name!r}: allowed: {', '.join(WORLDS)}")
     return os.path.join(_HERE, "worlds", f"{name}.toml")

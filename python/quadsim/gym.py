@@ -25,6 +25,16 @@ per axis (inf without a funnel).
 
 ``reset(seed=...)`` moves the world's initial position by a uniform draw in +-``initial_spread_m``
 (0.1 m) per axis: the same seed gives bit-identical episodes.
+
+**Seeing**: in a world with a depth camera (``quadsim/ForestDepth-v0``) the observation is a
+``Dict`` of ``state`` (the vector above) and ``depth`` (the camera's latest image, height x width,
+``float32``, metres along the optical axis, clipped to ``[0, max_depth_m]``: beyond range and
+dropped pixels read the maximum, nearer than the minimum reads 0); with ``lidar=True`` and a
+lidar in the world, ``lidar`` too (channels x samples, its ranges, clipped the same way). The
+image is the one taken at the camera's rate, so it may be up to a camera period old.
+``depth=False`` leaves the image out; ``flatten=True`` makes the observation one ``float64``
+vector, the state then the image row by row (then the lidar). The vector environment returns the
+same ``Dict`` with each entry batched (one array of N images, written by the engine in one pass).
 """
 
 from __future__ import annotations
@@ -39,6 +49,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from . import _quadsim
+from .render import SceneRenderer, trail_point
 
 __all__ = ["QuadsimEnv", "QuadsimVectorEnv", "register_environments", "ENV_IDS"]
 
@@ -47,6 +58,7 @@ ENV_IDS = {
     "quadsim/Hover-v0": "hover",
     "quadsim/PaperCase1-v0": "paper_case1",
     "quadsim/Forest-v0": "forest",
+    "quadsim/ForestDepth-v0": "forest_depth",
 }
 
 
@@ -64,7 +76,9 @@ def _scenario(world: Any) -> "_quadsim.Scenario":
     if isinstance(world, _quadsim.Scenario):
         return world
     path = os.fspath(world)
-    if path in ("hover", "paper_case1", "forest"):
+    from . import WORLDS
+
+    if path in WORLDS:
         path = world_path(path)
     return _quadsim.Scenario.load(path)
 
@@ -82,6 +96,52 @@ def _spaces(env: Any, action_len: int) -> Tuple[spaces.Box, spaces.Box]:
     return observation, action
 
 
+class _Observation:
+    """How an environment's observation is made of its state and its images."""
+
+    def __init__(self, engine: Any, state: spaces.Box, depth: Optional[bool], lidar: bool, flatten: bool) -> None:
+        layout = engine.images
+        self.depth = layout["depth"] if depth in (None, True) else None
+        if depth is True and self.depth is None:
+            raise ValueError("depth=True: the world has no depth camera ([[sensors]] type = \"depth_camera\")")
+        self.lidar = layout["lidar"] if lidar else None
+        if lidar and self.lidar is None:
+            raise ValueError("lidar=True: the world has no lidar ([[sensors]] type = \"lidar\")")
+        self.flatten = flatten
+        self.images = self.depth is not None or self.lidar is not None
+        parts: Dict[str, spaces.Space] = {"state": state}
+        for key, sensor in (("depth", self.depth), ("lidar", self.lidar)):
+            if sensor is not None:
+                _, rows, cols, max_m = sensor
+                parts[key] = spaces.Box(0.0, float(max_m), shape=(rows, cols), dtype=np.float32)
+        if not self.images:
+            self.space: spaces.Space = state
+        elif flatten:
+            low = np.concatenate([parts[k].low.ravel().astype(np.float64) for k in parts])
+            high = np.concatenate([parts[k].high.ravel().astype(np.float64) for k in parts])
+            self.space = spaces.Box(low=low, high=high, dtype=np.float64)
+        else:
+            self.space = spaces.Dict(parts)
+
+    def make(self, state: np.ndarray, images: Tuple[Any, Any]) -> Any:
+        """The observation of ``state`` and ``images`` (``read_images()``'s pair)."""
+        if not self.images:
+            return state
+        parts = {"state": state}
+        if self.depth is not None:
+            parts["depth"] = images[0]
+        if self.lidar is not None:
+            parts["lidar"] = images[1]
+        if self.flatten:
+            batched = state.ndim == 2
+            rows = state.shape[0] if batched else None
+            pieces = [
+                v.reshape(rows, -1) if batched else v.reshape(-1) for v in parts.values()
+            ]
+            return np.concatenate(pieces, axis=-1).astype(np.float64)
+        return parts
+
+
 class QuadsimEnv(gymnasium.Env):
     """A quadsim world as a gymnasium environment (see the module's documentation)."""
 
@@ -96,6 +156,9 @@ class QuadsimEnv(gymnasium.Env):
         initial_spread_m: Optional[float] = None,
         residual_scale: Optional[float] = None,
         reward_weights: Optional[Tuple[float, float, float, float]] = None,
+        depth: Optional[bool] = None,
+        lidar: bool = False,
+        flatten: bool = False,
     ) -> None:
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode {render_mode!r}: allowed: None, 'rgb_array'")
@@ -108,12 +171,20 @@ class QuadsimEnv(gymnasium.Env):
             _float(residual_scale),
             None if reward_weights is None else tuple(float(w) for w in reward_weights),
         )
-        self.observation_space, self.action_space = _spaces(self._env, self._env.action_len)
+        state_space, self.action_space = _spaces(self._env, self._env.action_len)
+        self._observation = _Observation(self._env, state_space, depth, lidar, flatten)
+        self.observation_space = self._observation.space
         self.render_mode = render_mode
         self.action_kind = self._env.action_kind
         self.max_episode_steps = self._env.max_episode_steps
         self._seeded = False
-        self._trail: List[Tuple[float, float]] = []
+        self._trail: List[List[float]] = []
+        self._renderer: Optional[SceneRenderer] = None
+
+    def _observe(self, state: np.ndarray) -> Any:
+        if not self._observation.images:
+            return state
+        return self._observation.make(state, self._env.read_images())
 
     def reset(
         self, *, seed: Optional[int] = None, options: Optional[Dict[str, Any]] = None
@@ -128,7 +199,12 @@ class QuadsimEnv(gymnasium.Env):
         self._seeded = True
         obs = self._env.reset(rust_seed)
         self._trail = []
-        return obs, {}
+        if self._renderer is not None:
+            self._renderer.reset()
+        if self.render_mode is not None:
+            position, _, _ = self._env.scene()
+            self._trail.append(trail_point(position))
+        return self._observe(obs), {}
 
     def step(
         self, action: Any
@@ -141,45 +217,27 @@ class QuadsimEnv(gymnasium.Env):
             info["outcome"] = outcome
         if self.render_mode is not None:
             position, _, _ = self._env.scene()
-            self._trail.append((position[0], position[1]))
-        return obs, reward, terminated, truncated, info
+            self._trail.append(trail_point(position))
+        return self._observe(obs), reward, terminated, truncated, info
 
     def render(self) -> Optional[np.ndarray]:
-        """With ``render_mode="rgb_array"``: a top-down view (400 x 400 x 3, uint8) of the
-        obstacles (grey), the vehicle's trail (blue), the vehicle and the reference (red)."""
+        """With ``render_mode="rgb_array"``: the world from above and from the side, to scale,
+        with the obstacles, the reference path in its funnel tube, the trail, the vehicle, the
+        reference and, with a depth camera, its latest image (see :mod:`quadsim.render`)."""
         if self.render_mode is None:
             return None
-        position, reference, circles = self._env.scene()
-        return _top_down(position, reference, circles, self._trail)
-
-
-def _top_down(
-    position: Sequence[float],
-    reference: Sequence[float],
-    circles: Sequence[Tuple[float, float, float]],
-    trail: Sequence[Tuple[float, float]],
-    size: int = 400,
-) -> np.ndarray:
-    xs = [position[0], reference[0]] + [c[0] for c in circles] + [p[0] for p in trail]
-    ys = [position[1], reference[1]] + [c[1] for c in circles] + [p[1] for p in trail]
-    cx, cy = (min(xs) + max(xs)) / 2.0, (min(ys) + max(ys)) / 2.0
-    half = max(max(xs) - min(xs), max(ys) - min(ys), 2.0) / 2.0 + 1.0
-    scale = size / (2.0 * half)
-    image = np.full((size, size, 3), 255, dtype=np.uint8)
-    rows, cols = np.mgrid[0:size, 0:size]
-    wx = cx + (cols + 0.5 - size / 2.0) / scale
-    wy = cy - (rows + 0.5 - size / 2.0) / scale
-
-    def disc(x: float, y: float, r: float, color: Tuple[int, int, int]) -> None:
-        image[(wx - x) ** 2 + (wy - y) ** 2 <= r * r] = color
-
-    for x, y, r in circles:
-        disc(x, y, r, (150, 150, 160))
-    for x, y in trail:
-        disc(x, y, 1.5 / scale, (40, 90, 220))
-    disc(reference[0], reference[1], 4.0 / scale, (220, 40, 40))
-    disc(position[0], position[1], 5.0 / scale, (20, 60, 200))
-    return image
+        if self._renderer is None:
+            obstacles, path = self._env.scene_static()
+            camera = self._env.images["depth"]
+            self._renderer = SceneRenderer(
+                obstacles,
+                path,
+                None if camera is None else (camera[1], camera[2]),
+                None if camera is None else camera[3],
+            )
+        position, reference, _ = self._env.scene()
+        depth = self._env.read_images()[0] if self._renderer.depth_shape else None
+        return self._renderer.frame(position, reference, self._trail, depth)
 
 
 class QuadsimVectorEnv(VectorEnv):
@@ -200,6 +258,9 @@ class QuadsimVectorEnv(VectorEnv):
         initial_spread_m: Optional[float] = None,
         residual_scale: Optional[float] = None,
         reward_weights: Optional[Tuple[float, float, float, float]] = None,
+        depth: Optional[bool] = None,
+        lidar: bool = False,
+        flatten: bool = False,
     ) -> None:
         self._scenario = _scenario(world)
         self._vec = _quadsim.VecEnv(
@@ -212,9 +273,9 @@ class QuadsimVectorEnv(VectorEnv):
             None if reward_weights is None else tuple(float(w) for w in reward_weights),
         )
         self.num_envs = int(num_envs)
-        self.single_observation_space, self.single_action_space = _spaces(
-            self._vec, self._vec.action_len
-        )
+        state_space, self.single_action_space = _spaces(self._vec, self._vec.action_len)
+        self._observation = _Observation(self._vec, state_space, depth, lidar, flatten)
+        self.single_observation_space = self._observation.space
         self.observation_space = batch_space(self.single_observation_space, self.num_envs)
         self.action_space = batch_space(self.single_action_space, self.num_envs)
         self.render_mode = None
@@ -235,7 +296,12 @@ class QuadsimVectorEnv(VectorEnv):
         else:
             seeds = [int(s) % (1 << 64) for s in seed]
         self._seeded = True
-        return self._vec.reset(seeds), {}
+        return self._observe(self._vec.reset(seeds)), {}
+
+    def _observe(self, state: np.ndarray) -> Any:
+        if not self._observation.images:
+            return state
+        return self._observation.make(state, self._vec.read_images())
 
     def step(
         self, actions: Any
@@ -244,12 +310,18 @@ class QuadsimVectorEnv(VectorEnv):
             self.num_envs, -1
         )
         obs, rewards, terminated, truncated, cost, margin = self._vec.step(actions)
-        return obs, rewards, terminated, truncated, {"cost": cost, "funnel_margin": margin}
+        return (
+            self._observe(obs),
+            rewards,
+            terminated,
+            truncated,
+            {"cost": cost, "funnel_margin": margin},
+        )
 
 
 def register_environments() -> None:
-    """Registers ``quadsim/Hover-v0``, ``quadsim/PaperCase1-v0`` and ``quadsim/Forest-v0``
-    (done on ``import quadsim``)."""
+    """Registers ``quadsim/Hover-v0``, ``quadsim/PaperCase1-v0``, ``quadsim/Forest-v0`` and
+    ``quadsim/ForestDepth-v0`` (done on ``import quadsim``)."""
     for env_id, world in ENV_IDS.items():
         if env_id in gymnasium.registry:
             continue

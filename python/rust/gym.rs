@@ -4,7 +4,8 @@
 use std::sync::{Arc, Mutex};
 
 use numpy::{
-    PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods,
+    PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2,
+    PyUntypedArrayMethods,
 };
 use pyo3::prelude::*;
 use quadsim_gym::{ActionKind, Env, EnvOptions, RewardWeights, StepResult, VecEnv};
@@ -38,6 +39,21 @@ fn options(
             crash: r.3,
         }),
     })
+}
+
+/// `layout` as `{"depth": (name, rows, columns, max_m) | None, "lidar": … | None}`.
+fn image_layout<'py>(
+    py: Python<'py>,
+    layout: &quadsim_gym::ImageLayout,
+) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+    let d = pyo3::types::PyDict::new(py);
+    for (key, sensor) in [("depth", &layout.depth), ("lidar", &layout.lidar)] {
+        match sensor {
+            Some(s) => d.set_item(key, (s.name.as_str(), s.rows, s.columns, s.max_m))?,
+            None => d.set_item(key, py.None())?,
+        }
+    }
+    Ok(d)
 }
 
 /// One world as an environment.
@@ -168,6 +184,50 @@ impl PyEnv {
         self.env().max_episode_steps()
     }
 
+    /// The obstacles and the sampled reference path with its funnel, for drawing (see
+    /// [`scene_static`]).
+    #[allow(clippy::type_complexity)]
+    fn scene_static(&self) -> (Vec<(String, Vec<f64>)>, Vec<[f64; 7]>) {
+        scene_static(self.env().scenario(), 600)
+    }
+
+    /// Simulated time of the episode, s.
+    #[getter]
+    fn time_s(&self) -> f64 {
+        self.env().simulation().time_s()
+    }
+
+    /// The depth camera and the lidar the observation may carry: `{"depth": (name, rows,
+    /// columns, max_m) | None, "lidar": … | None}`.
+    #[getter]
+    fn images<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+        image_layout(py, self.env().images())
+    }
+
+    /// The latest depth image (rows × columns, float32, clipped to [0, max]) and lidar scan
+    /// (channels × samples), each `None` without its sensor.
+    #[allow(clippy::type_complexity)]
+    fn read_images<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(
+        Option<Bound<'py, PyArray2<f32>>>,
+        Option<Bound<'py, PyArray2<f32>>>,
+    )> {
+        let env = self.env();
+        let layout = env.images();
+        let mut depth = vec![0.0f32; layout.depth_len()];
+        let mut lidar = vec![0.0f32; layout.lidar_len()];
+        env.write_images(&mut depth, &mut lidar);
+        let shaped = |buf: Vec<f32>, s: &Option<quadsim_gym::ImageSensor>| match s {
+            Some(s) => PyArray1::from_vec(py, buf)
+                .reshape([s.rows, s.columns])
+                .map(Some),
+            None => Ok(None),
+        };
+        Ok((shaped(depth, &layout.depth)?, shaped(lidar, &layout.lidar)?))
+    }
+
     /// The vehicle's and reference's positions now (world frame, m), and the obstacles' as
     /// `(x, y, radius)` circles seen from above, for drawing.
     #[allow(clippy::type_complexity)]
@@ -202,6 +262,78 @@ impl PyEnv {
                 .collect();
         ([p.x, p.y, p.z], [r.x, r.y, r.z], circles)
     }
+}
+
+/// What a picture of the world needs once: the obstacles seen from above and from the side —
+/// `("circle", x, y, radius, z_min, z_max)` for upright cylinders, spheres and capsules,
+/// `("box", x, y, half_x, half_y, yaw, z_min, z_max)` for boxes (and meshes, by their vertices'
+/// box) — and the reference path sampled with the funnel's bounds: rows of `(t, x, y, z, B_x,
+/// B_y, B_z)` (`B` infinite without a funnel).
+#[allow(clippy::type_complexity)]
+pub(crate) fn scene_static(
+    scenario: &quadsim_world::Scenario,
+    samples: usize,
+) -> (Vec<(String, Vec<f64>)>, Vec<[f64; 7]>) {
+    use quadsim_core::{ObstacleShape, Primitive};
+    let mut obstacles = Vec::new();
+    for o in scenario.obstacles() {
+        let c = o.pose_world.translation.vector;
+        let (_, _, yaw) = o.pose_world.rotation.euler_angles();
+        let circle = |r: f64, h: f64| ("circle".to_string(), vec![c.x, c.y, r, c.z - h, c.z + h]);
+        let entry = match &o.shape {
+            ObstacleShape::Ground => continue,
+            ObstacleShape::Primitive(Primitive::Cylinder {
+                radius,
+                half_length,
+            }) => circle(*radius, *half_length),
+            ObstacleShape::Primitive(Primitive::Sphere { radius }) => circle(*radius, *radius),
+            ObstacleShape::Primitive(Primitive::Capsule {
+                radius,
+                half_length,
+            }) => circle(*radius, half_length + radius),
+            ObstacleShape::Primitive(Primitive::Box { half_extents: h }) => (
+                "box".to_string(),
+                vec![c.x, c.y, h[0], h[1], yaw, c.z - h[2], c.z + h[2]],
+            ),
+            ObstacleShape::TriMesh { vertices, .. } => {
+                let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+                for v in vertices.iter() {
+                    let w = o.pose_world * nalgebra::Point3::new(v[0], v[1], v[2]);
+                    for k in 0..3 {
+                        lo[k] = lo[k].min(w[k]);
+                        hi[k] = hi[k].max(w[k]);
+                    }
+                }
+                (
+                    "box".to_string(),
+                    vec![
+                        0.5 * (lo[0] + hi[0]),
+                        0.5 * (lo[1] + hi[1]),
+                        0.5 * (hi[0] - lo[0]),
+                        0.5 * (hi[1] - lo[1]),
+                        0.0,
+                        lo[2],
+                        hi[2],
+                    ],
+                )
+            }
+        };
+        obstacles.push(entry);
+    }
+    let duration = scenario.config().duration_s;
+    let funnels = scenario.funnels();
+    let trajectory = scenario.trajectory();
+    let path = (0..=samples)
+        .map(|k| {
+            let t = duration * k as f64 / samples as f64;
+            let p = trajectory.sample(t).position_world;
+            let b = funnels.as_ref().map_or([f64::INFINITY; 3], |f| {
+                [f[0].value(t), f[1].value(t), f[2].value(t)]
+            });
+            [t, p.x, p.y, p.z, b[0], b[1], b[2]]
+        })
+        .collect();
+    (obstacles, path)
 }
 
 /// `num_envs` environments of one world, stepped together with the GIL released.
@@ -329,6 +461,46 @@ impl PyVecEnv {
             PyArray1::from_vec(py, cost),
             PyArray1::from_vec(py, margin).reshape([n, 3])?,
         ))
+    }
+
+    /// The range finder's longest range, m (`None` without one).
+    #[getter]
+    fn max_range_m(&self) -> Option<f64> {
+        let guard = self.inner.lock().unwrap_or_else(|p| p.into_inner());
+        guard.envs.max_range_m()
+    }
+
+    /// The depth camera and the lidar each observation may carry (as `Env.images`).
+    #[getter]
+    fn images<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+        let guard = self.inner.lock().unwrap_or_else(|p| p.into_inner());
+        image_layout(py, &guard.envs.images())
+    }
+
+    /// Every environment's latest depth image (N × rows × columns, float32, one batch) and
+    /// lidar scan (N × channels × samples), each `None` without its sensor.
+    #[allow(clippy::type_complexity)]
+    fn read_images<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(
+        Option<Bound<'py, PyArray3<f32>>>,
+        Option<Bound<'py, PyArray3<f32>>>,
+    )> {
+        let mut guard = self.inner.lock().unwrap_or_else(|p| p.into_inner());
+        let st = &mut *guard;
+        let n = st.envs.len();
+        let layout = st.envs.images();
+        let mut depth = vec![0.0f32; n * layout.depth_len()];
+        let mut lidar = vec![0.0f32; n * layout.lidar_len()];
+        py.detach(|| st.envs.write_images(&mut depth, &mut lidar));
+        let shaped = |buf: Vec<f32>, s: &Option<quadsim_gym::ImageSensor>| match s {
+            Some(s) => PyArray1::from_vec(py, buf)
+                .reshape([n, s.rows, s.columns])
+                .map(Some),
+            None => Ok(None),
+        };
+        Ok((shaped(depth, &layout.depth)?, shaped(lidar, &layout.lidar)?))
     }
 
     /// Environments in the vector.

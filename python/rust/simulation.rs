@@ -176,6 +176,48 @@ impl PySimulation {
         Ok(d)
     }
 
+    /// The depth cameras' latest images (height × width, float32, metres along the optical
+    /// axis: `inf` beyond range, `-inf` too near, NaN dropped) and the lidars' latest ranges
+    /// (channels × samples, float32, m, the same conventions), by name: a dict of numpy arrays
+    /// (copies).
+    #[getter]
+    fn sensors<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        use numpy::{PyArray1, PyArrayMethods};
+        let run = self.lock();
+        let d = PyDict::new(py);
+        for name in run.sim.ray_sensor_names() {
+            if let Some(c) = run.sim.camera(name) {
+                let k = c.intrinsics();
+                let image = PyArray1::from_slice(py, c.depth_m())
+                    .reshape([k.height as usize, k.width as usize])?;
+                d.set_item(name, image)?;
+            } else if let Some(l) = run.sim.lidar(name) {
+                let p = l.params();
+                let ranges = PyArray1::from_slice(py, l.ranges_m())
+                    .reshape([p.channels as usize, p.samples as usize])?;
+                d.set_item(name, ranges)?;
+            }
+        }
+        Ok(d)
+    }
+
+    /// Lidar `name`'s latest returns, body frame, m: an N × 3 float32 array (`None` without
+    /// that lidar).
+    fn lidar_points<'py>(
+        &self,
+        py: Python<'py>,
+        name: &str,
+    ) -> PyResult<Option<Bound<'py, numpy::PyArray2<f32>>>> {
+        use numpy::{PyArray1, PyArrayMethods};
+        let run = self.lock();
+        let Some(l) = run.sim.lidar(name) else {
+            return Ok(None);
+        };
+        let flat: Vec<f32> = l.points_body().iter().flatten().copied().collect();
+        let n = l.points_body().len();
+        Ok(Some(PyArray1::from_vec(py, flat).reshape([n, 3])?))
+    }
+
     /// The controller's name.
     #[getter]
     fn controller(&self) -> String {

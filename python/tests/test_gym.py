@@ -69,13 +69,98 @@ def test_the_funnel_cost_and_margin_on_the_paper_world():
     assert margins[first] <= 0.0 < margins[0]
 
 
-def test_render_gives_an_rgb_array():
-    env = QuadsimEnv("forest", render_mode="rgb_array", backend="model")
+def test_render_draws_the_world_to_scale_with_the_trail_and_the_depth_image():
+    from quadsim import render
+
+    env = QuadsimEnv("forest_depth", action="residual", render_mode="rgb_array", backend="model")
     env.reset(seed=0)
-    env.step(np.zeros(4))
+    first = env.render()
+    for _ in range(1500):
+        env.step(np.zeros(4))
     image = env.render()
-    assert image.shape == (400, 400, 3) and image.dtype == np.uint8
-    assert len(np.unique(image.reshape(-1, 3), axis=0)) >= 3, "obstacles, vehicle, background"
+    assert image.dtype == np.uint8 and image.shape == first.shape and image.shape[2] == 3
+    colors = {tuple(c) for c in np.unique(image.reshape(-1, 3), axis=0)}
+    for color in (render.OBSTACLE, render.PATH, render.TUBE, render.TRAIL, render.VEHICLE):
+        assert color in colors, color
+    # The trail grows: more of it after 3 s of flight than at the start.
+    trail = lambda im: np.all(im == render.TRAIL, axis=-1).sum()
+    assert trail(image) > trail(first) + 50
+    # To scale: a 0.25 m trunk is a disc of 0.25 m at the renderer's metres per pixel.
+    r = env.unwrapped._renderer if hasattr(env, "unwrapped") else env._renderer
+    assert r is not None and abs(r.top.scale * (r.top.hi[0] - r.top.lo[0]) - r.top.width) < 1.0
+    # The depth image's panel: not white, and it changes as the vehicle flies.
+    panel = lambda im: im[:, r.top.width + 6 :]
+    assert not np.all(panel(image) == 255) and not np.array_equal(panel(image), panel(first))
+    # A world without a camera draws the map alone.
+    plain = QuadsimEnv("forest", render_mode="rgb_array", backend="model")
+    plain.reset(seed=0)
+    assert plain.render().shape[1] < image.shape[1]
+
+
+def test_record_video_writes_a_video_of_the_rendered_frames(tmp_path):
+    # RecordVideo writes with moviepy (tests/run.sh installs it; never skipped).
+    from gymnasium.wrappers import RecordVideo
+
+    env = RecordVideo(
+        gymnasium.make("quadsim/ForestDepth-v0", render_mode="rgb_array", backend="model", action="residual"),
+        str(tmp_path),
+        episode_trigger=lambda episode: True,
+        video_length=40,
+        disable_logger=True,
+    )
+    env.reset(seed=0)
+    for _ in range(40):
+        env.step(np.zeros(4))
+    env.close()
+    videos = list(tmp_path.glob("*.mp4"))
+    assert len(videos) == 1 and videos[0].stat().st_size > 10_000, videos
+
+
+def test_a_depth_world_observes_a_dict_of_state_and_image_within_its_space():
+    env = QuadsimEnv("forest_depth", action="residual", backend="model")
+    obs, _ = env.reset(seed=0)
+    assert isinstance(env.observation_space, gymnasium.spaces.Dict)
+    assert obs["state"].shape == (22,) and obs["depth"].shape == (48, 64)
+    assert obs["depth"].dtype == np.float32 and env.observation_space.contains(obs)
+    # The start already sees the ground ahead (nearer than the 20 m maximum) and open sky.
+    assert obs["depth"].min() < 5.0 and obs["depth"].max() == 20.0
+    images = []
+    for _ in range(40):
+        obs, *_ = env.step(np.zeros(4))
+        assert env.observation_space.contains(obs)
+        images.append(obs["depth"])
+    # A new image every 33 physics steps (30 Hz at 1 kHz): 80 ms of flight holds two.
+    assert sum(not np.array_equal(a, b) for a, b in zip(images, images[1:])) >= 2
+    flat = QuadsimEnv("forest_depth", action="residual", backend="model", flatten=True)
+    f, _ = flat.reset(seed=0)
+    first, _ = QuadsimEnv("forest_depth", action="residual", backend="model").reset(seed=0)
+    np.testing.assert_array_equal(f, np.concatenate([first["state"], first["depth"].ravel()]))
+    assert flat.observation_space.shape == (22 + 48 * 64,)
+    blind = QuadsimEnv("forest_depth", backend="model", depth=False)
+    assert blind.observation_space.shape == (22,)
+    with pytest.raises(ValueError, match="no lidar"):
+        QuadsimEnv("forest_depth", lidar=True)
+    with pytest.raises(ValueError, match="no depth camera"):
+        QuadsimEnv("forest", depth=True)
+
+
+@pytest.mark.parametrize("backend", ["model", "rapier"])
+def test_a_vector_env_batches_the_images_of_n_single_envs_bit_for_bit(short_world, backend):
+    path = short_world("forest_depth", 0.2)
+    n = 3
+    vec = QuadsimVectorEnv(str(path), num_envs=n, action="residual", backend=backend)
+    assert vec.observation_space["depth"].shape == (n, 48, 64)
+    singles = [QuadsimEnv(str(path), action="residual", backend=backend) for _ in range(n)]
+    obs, _ = vec.reset(seed=5)
+    for i, env in enumerate(singles):
+        o, _ = env.reset(seed=5 + i)
+        np.testing.assert_array_equal(obs["depth"][i], o["depth"])
+    for _ in range(30):
+        obs, *_ = vec.step(np.zeros((n, 4)))
+        for i, env in enumerate(singles):
+            o, *_ = env.step(np.zeros(4))
+            np.testing.assert_array_equal(obs["state"][i], o["state"])
+            np.testing.assert_array_equal(obs["depth"][i], o["depth"])
 
 
 @pytest.mark.parametrize("backend", ["model", "rapier"])

@@ -23,7 +23,12 @@ def test_the_packaged_worlds_are_the_repositorys():
 def test_every_registered_id_makes_and_resets(env_id):
     env = gymnasium.make(env_id)
     obs, info = env.reset(seed=0)
-    assert obs.shape == env.observation_space.shape
+    if isinstance(obs, dict):
+        assert {k: v.shape for k, v in obs.items()} == {
+            k: s.shape for k, s in env.observation_space.spaces.items()
+        }
+    else:
+        assert obs.shape == env.observation_space.shape
     assert env.observation_space.contains(obs)
 
 

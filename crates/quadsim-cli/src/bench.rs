@@ -84,6 +84,16 @@ struct Ratios {
     sensing_over_truth_model: Option<f64>,
     /// The same on rapier.
     sensing_over_truth_rapier: Option<f64>,
+    /// Worlds with depth cameras or lidars: the closed loop with them over the same closed loop
+    /// without them, on rapier (the world's cost of seeing, averaged per physics step).
+    ray_sensors_over_blind_rapier: Option<f64>,
+    /// The same on the model backend.
+    ray_sensors_over_blind_model: Option<f64>,
+    /// One image of the world's first depth camera, µs: the fastest of the renders of the poses
+    /// of a flight, timed one by one.
+    depth_image_us: Option<f64>,
+    /// One scan of its first lidar, µs, timed the same way.
+    lidar_scan_us: Option<f64>,
 }
 
 /// What the MCAP log of a timed run weighed.
@@ -221,6 +231,7 @@ const CLOSED_LOOP: &str = "closed loop, no logging";
 const TRUTH: &str = "closed loop on the true state (sensors and EKF off)";
 const RECORDING: &str = "closed loop, in-memory recording";
 const MCAP: &str = "closed loop, MCAP (control rate, zstd)";
+const BLIND: &str = "closed loop without its cameras and lidars";
 
 /// The closed loop of `s` logged to a temporary MCAP file, and the log's size per step.
 fn time_mcap(s: &Scenario, steps: u64) -> Result<(Timed, LogSize), Failure> {
@@ -302,6 +313,11 @@ fn measure_world(
             truth.set_sensing(None);
             out.push((backend, TRUTH, time_run(&truth, steps, &mut NullSink)?));
         }
+        if !s.config().environment.ray_sensors.is_empty() {
+            let mut blind = s.clone();
+            blind.remove_ray_sensors();
+            out.push((backend, BLIND, time_run(&blind, steps, &mut NullSink)?));
+        }
         let mut rec = Recording::with_capacity(steps as usize + 1);
         out.push((backend, RECORDING, time_run(&s, steps, &mut rec)?));
         let (t, log_size) = time_mcap(&s, steps)?;
@@ -341,7 +357,71 @@ fn ratios(world: &str, rows: &[Row], size: LogSize) -> Ratios {
             .map(|t| row("model", CLOSED_LOOP).us_per_step / t.us_per_step),
         sensing_over_truth_rapier: find("rapier", TRUTH)
             .map(|t| closed.us_per_step / t.us_per_step),
+        ray_sensors_over_blind_rapier: find("rapier", BLIND)
+            .map(|b| closed.us_per_step / b.us_per_step),
+        ray_sensors_over_blind_model: find("model", BLIND)
+            .map(|b| row("model", CLOSED_LOOP).us_per_step / b.us_per_step),
+        depth_image_us: None,
+        lidar_scan_us: None,
     }
+}
+
+/// The median time of one render of the world's first depth camera and of its first lidar, µs,
+/// over the poses of a flight (one every sensor period, up to 300 of them; each render timed
+/// alone, the fastest of `repeat` passes kept per pose): `None` for a sensor the world lacks.
+fn time_ray_sensors(base: &Scenario, repeat: u64) -> Result<(Option<f64>, Option<f64>), Failure> {
+    use quadsim_sim::{DepthCamera, Lidar, RayScene, RaySensorKind};
+    let environment = &base.config().environment;
+    if environment.ray_sensors.is_empty() {
+        return Ok((None, None));
+    }
+    let scene = RayScene::new(&environment.obstacles).map_err(Failure::bad_input)?;
+    let mut s = base.clone();
+    s.set_backend(BackendKind::Model);
+    let mut sim = s.simulation().map_err(Failure::bad_input)?;
+    let mut states = vec![*sim.state()];
+    let mut step = 0u64;
+    while sim.step() == StepStatus::Running && states.len() < 300 {
+        step += 1;
+        if step.is_multiple_of(33) {
+            states.push(*sim.state());
+        }
+    }
+    let median = |mut times: Vec<f64>| {
+        times.sort_by(f64::total_cmp);
+        times[times.len() / 2]
+    };
+    let time = |render: &mut dyn FnMut(&quadsim_core::VehicleState)| {
+        let times: Vec<f64> = states
+            .iter()
+            .map(|state| {
+                (0..repeat.max(1))
+                    .map(|_| {
+                        let start = Instant::now();
+                        render(state);
+                        start.elapsed().as_secs_f64() * 1e6
+                    })
+                    .fold(f64::INFINITY, f64::min)
+            })
+            .collect();
+        median(times)
+    };
+    let mut depth = None;
+    let mut lidar = None;
+    for sensor in &environment.ray_sensors {
+        match &sensor.kind {
+            RaySensorKind::DepthCamera(p) if depth.is_none() => {
+                let mut camera = DepthCamera::new(p).map_err(Failure::bad_input)?;
+                depth = Some(time(&mut |state| camera.render(&scene, state, 0.0)));
+            }
+            RaySensorKind::Lidar(p) if lidar.is_none() => {
+                let mut scanner = Lidar::new(p).map_err(Failure::bad_input)?;
+                lidar = Some(time(&mut |state| scanner.render(&scene, state, 0.0)));
+            }
+            _ => {}
+        }
+    }
+    Ok((depth, lidar))
 }
 
 pub(crate) fn bench(args: &BenchArgs) -> Result<(), Failure> {
@@ -378,7 +458,10 @@ pub(crate) fn bench(args: &BenchArgs) -> Result<(), Failure> {
                 }
             }
         }
-        all_ratios.push(ratios(base.name(), &rows, size));
+        let mut world_ratios = ratios(base.name(), &rows, size);
+        (world_ratios.depth_image_us, world_ratios.lidar_scan_us) =
+            time_ray_sensors(&base, args.repeat)?;
+        all_ratios.push(world_ratios);
     }
     let report = Report {
         repeat: args.repeat,
@@ -437,6 +520,21 @@ fn print_text(report: &Report) {
             r.mcap_payload_bytes_per_step,
             r.mcap_file_bytes_per_step,
         );
+        if let (Some(rapier), Some(model)) = (
+            r.ray_sensors_over_blind_rapier,
+            r.ray_sensors_over_blind_model,
+        ) {
+            let each = |what: &str, us: Option<f64>| {
+                us.map_or(String::new(), |us| format!("; one {what}: {us:.1} µs"))
+            };
+            println!(
+                "{}: its cameras and lidars cost {rapier:.2}× the closed loop without them on \
+                 rapier, {model:.2}× on the model backend{}{}",
+                r.world,
+                each("depth image", r.depth_image_us),
+                each("lidar scan", r.lidar_scan_us),
+            );
+        }
         if let (Some(model), Some(rapier)) =
             (r.sensing_over_truth_model, r.sensing_over_truth_rapier)
         {

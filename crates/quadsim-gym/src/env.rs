@@ -84,6 +84,7 @@ pub(crate) struct EnvCore {
     rng: SplitMix64,
     control_divider: u64,
     ended: Option<Outcome>,
+    images: crate::ImageLayout,
 }
 
 impl EnvCore {
@@ -101,6 +102,7 @@ impl EnvCore {
         };
         let slot: ActionSlot = Arc::new(Mutex::new(vec![0.0; map.len()]));
         Ok(Self {
+            images: crate::ImageLayout::of(&scenario),
             funnels: scenario.funnels(),
             control_divider: scenario.config().control_divider()?,
             scenario,
@@ -221,6 +223,19 @@ impl EnvCore {
         }
     }
 
+    pub(crate) fn images(&self) -> &crate::ImageLayout {
+        &self.images
+    }
+
+    pub(crate) fn max_range_m(&self) -> Option<f64> {
+        self.scenario
+            .config()
+            .environment
+            .range_finder
+            .as_ref()
+            .map(|r| r.max_range_m)
+    }
+
     pub(crate) fn control_divider(&self) -> u64 {
         self.control_divider
     }
@@ -324,15 +339,20 @@ impl Env {
         self.core.ended.as_ref()
     }
 
+    /// The depth image and lidar scan the observation may carry.
+    pub fn images(&self) -> &crate::ImageLayout {
+        self.core.images()
+    }
+
+    /// The latest depth image into `depth` and lidar scan into `lidar` (see
+    /// [`crate::ImageLayout::write`]).
+    pub fn write_images(&self, depth: &mut [f32], lidar: &mut [f32]) {
+        self.core.images().write(&self.sim, depth, lidar);
+    }
+
     /// The range finder's longest range, m (`None` without one).
     pub fn max_range_m(&self) -> Option<f64> {
-        self.core
-            .scenario
-            .config()
-            .environment
-            .range_finder
-            .as_ref()
-            .map(|r| r.max_range_m)
+        self.core.max_range_m()
     }
 
     /// Control periods in a whole episode.

@@ -126,6 +126,60 @@ impl VecEnv {
         self.act_len
     }
 
+    /// The depth image and lidar scan each environment's observation may carry.
+    pub fn images(&self) -> crate::ImageLayout {
+        match &self.engine {
+            Engine::Separate(envs) => envs[0].images().clone(),
+            Engine::Shared(batches) => batches[0].cores[0].images().clone(),
+        }
+    }
+
+    /// Every environment's latest depth image into its row of `depth` (`N ×` the image's
+    /// length) and lidar scan into its row of `lidar` — one batch each, written in parallel; an
+    /// empty slice skips it.
+    pub fn write_images(&mut self, depth: &mut [f32], lidar: &mut [f32]) {
+        let layout = self.images();
+        let (dl, ll) = (layout.depth_len(), layout.lidar_len());
+        let n = self.len();
+        let (mut d_rows, mut l_rows) = (batch_rows(depth, dl, n), batch_rows(lidar, ll, n));
+        match &mut self.engine {
+            // `&mut` for rayon: a simulation is `Send`, not `Sync`.
+            Engine::Separate(envs) => envs
+                .par_iter_mut()
+                .zip(d_rows.par_iter_mut())
+                .zip(l_rows.par_iter_mut())
+                .for_each(|((env, d), l)| layout.write(env.simulation(), d, l)),
+            Engine::Shared(batches) => {
+                let mut jobs = Vec::new();
+                let (mut d_rest, mut l_rest) = (&mut d_rows[..], &mut l_rows[..]);
+                for batch in batches.iter_mut() {
+                    let k = batch.cores.len();
+                    let (d, d_tail) = d_rest.split_at_mut(k);
+                    let (l, l_tail) = l_rest.split_at_mut(k);
+                    (d_rest, l_rest) = (d_tail, l_tail);
+                    jobs.push((batch, d, l));
+                }
+                jobs.into_par_iter().for_each(|(batch, d, l)| {
+                    let fleet = batch
+                        .fleet
+                        .as_mut()
+                        .expect("a vector env is reset when made");
+                    for (j, (d, l)) in d.iter_mut().zip(l.iter_mut()).enumerate() {
+                        layout.write(fleet.run_at(j), d, l);
+                    }
+                });
+            }
+        }
+    }
+
+    /// The range finder's longest range, m (`None` without one).
+    pub fn max_range_m(&self) -> Option<f64> {
+        match &self.engine {
+            Engine::Separate(envs) => envs[0].max_range_m(),
+            Engine::Shared(batches) => batches[0].cores[0].max_range_m(),
+        }
+    }
+
     /// Whether the environments share rapier worlds (one per batch).
     pub fn shares_worlds(&self) -> bool {
         matches!(self.engine, Engine::Shared(_))
@@ -220,6 +274,15 @@ impl VecEnv {
                     .try_for_each(|(batch, o, a, r, z)| batch.step(a, o, r, z, obs_len, act_len))
             }
         }
+    }
+}
+
+/// `buf` as `n` rows of `len` (`n` empty rows when it is empty).
+fn batch_rows(buf: &mut [f32], len: usize, n: usize) -> Vec<&mut [f32]> {
+    if buf.is_empty() || len == 0 {
+        (0..n).map(|_| &mut [][..]).collect()
+    } else {
+        buf.chunks_mut(len).collect()
     }
 }
 

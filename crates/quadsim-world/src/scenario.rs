@@ -265,6 +265,16 @@ impl Scenario {
         self.config.sensing = sensing;
     }
 
+    /// Takes the depth cameras and lidars off the vehicle (what they cost is then measured
+    /// against the same flight without them; the flight itself does not change).
+    pub fn remove_ray_sensors(&mut self) {
+        if !self.config.environment.ray_sensors.is_empty() {
+            let mut environment = (*self.config.environment).clone();
+            environment.ray_sensors.clear();
+            self.config.environment = std::sync::Arc::new(environment);
+        }
+    }
+
     /// A fresh controller as the world configures it.
     pub fn controller(&self) -> Box<dyn Controller> {
         match &self.file.controller {

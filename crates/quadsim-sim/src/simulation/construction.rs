@@ -69,7 +69,11 @@ impl Simulation {
             plant.state(),
             stack.reference(),
         );
-        let vision = crate::vision::Vision::new(&config.environment, 1.0 / config.physics_rate_hz)?;
+        let vision = crate::vision::Vision::new(
+            &config.environment,
+            1.0 / config.physics_rate_hz,
+            plant.state(),
+        )?;
         Ok(Self {
             vision,
             dt_s: 1.0 / config.physics_rate_hz,

@@ -57,8 +57,13 @@ pub(crate) struct Vision {
 }
 
 impl Vision {
-    /// The sensors of `env` on a run stepped every `dt_s` (`None` without any).
-    pub(crate) fn new(env: &Environment, dt_s: f64) -> Result<Option<Self>, SimError> {
+    /// The sensors of `env` on a run stepped every `dt_s` (`None` without any), each with its
+    /// first image taken at `t = 0` from `initial` (what an observation of the start shows).
+    pub(crate) fn new(
+        env: &Environment,
+        dt_s: f64,
+        initial: &VehicleState,
+    ) -> Result<Option<Self>, SimError> {
         if env.ray_sensors.is_empty() {
             return Ok(None);
         }
@@ -90,13 +95,16 @@ impl Vision {
                 rendered_at: None,
             });
         }
-        Ok(Some(Self { scene, slots }))
+        let mut vision = Self { scene, slots };
+        vision.step(0, 0.0, initial);
+        Ok(Some(vision))
     }
 
-    /// Renders the sensors due at physics step `step` (time `time_s`) from `state`.
+    /// Renders the sensors due at physics step `step` (time `time_s`) from `state` (once per
+    /// step).
     pub(crate) fn step(&mut self, step: u64, time_s: f64, state: &VehicleState) {
         for slot in &mut self.slots {
-            if step.is_multiple_of(slot.every) {
+            if step.is_multiple_of(slot.every) && slot.rendered_at != Some(step) {
                 match &mut slot.renderer {
                     Renderer::Camera(c) => c.render(&self.scene, state, time_s),
                     Renderer::Lidar(l) => l.render(&self.scene, state, time_s),
