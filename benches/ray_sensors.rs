@@ -1,5 +1,6 @@
-//! The ray-cast sensors' cost: one 64 × 48 depth image (`worlds/forest_depth.toml`'s camera) and
-//! one 16 × 360 lidar scan (`worlds/forest_lidar.toml`'s) among the forest's 61 obstacles, from
+//! The ray-cast sensors' cost: one 64 × 48 depth image (`worlds/forest_depth.toml`'s camera, with
+//! its noise and without, and at 320 × 240, cast in bands of rows) and one 16 × 360 lidar scan
+//! (`worlds/forest_vision.toml`'s) among the forest's 61 obstacles, from
 //! the poses the vehicle flies through, against the same images cast ray by ray on every obstacle
 //! (`RayScene::cast`: the reference the renders are tested against).
 
@@ -63,6 +64,20 @@ fn ray_sensors(c: &mut Criterion) {
             black_box(exact.depth_m()[0])
         })
     });
+    // A 320 × 240 image: cast in bands of rows, one per core.
+    let mut large = DepthCamera::new(&quadsim::sensors::DepthCameraParams {
+        width: 320,
+        height: 240,
+        ..params
+    })
+    .expect("the camera builds");
+    group.bench_function("depth_320x240_in_bands", |b| {
+        b.iter(|| {
+            k = (k + 1) % states.len();
+            large.render(&scene, &states[k], 0.0);
+            black_box(large.depth_m()[0])
+        })
+    });
     // The reference: every pixel's ray cast on every obstacle.
     let k_matrix = *camera.intrinsics();
     let mount = *camera.mount();
@@ -84,9 +99,18 @@ fn ray_sensors(c: &mut Criterion) {
             black_box(image[0])
         })
     });
-    let (scenario, scene, states) = flown("forest_lidar.toml");
-    let RaySensorKind::Lidar(params) = scenario.config().environment.ray_sensors[0].kind else {
-        panic!("forest_lidar's first sensor is its lidar");
+    let (scenario, scene, states) = flown("forest_vision.toml");
+    let Some(params) = scenario
+        .config()
+        .environment
+        .ray_sensors
+        .iter()
+        .find_map(|s| match s.kind {
+            RaySensorKind::Lidar(p) => Some(p),
+            _ => None,
+        })
+    else {
+        panic!("forest_vision has a lidar");
     };
     let mut lidar = Lidar::new(&params).expect("the lidar builds");
     group.bench_function("lidar_16x360", |b| {

@@ -460,3 +460,46 @@ fn lidar_noise_has_its_statistics() {
     let std = (errors.iter().map(|e| e * e).sum::<f64>() / errors.len() as f64).sqrt();
     assert!((std / 0.03 - 1.0).abs() < 0.05, "σ = {std}");
 }
+
+/// A large image (cast in bands of rows, one per core) equals the cast of every ray on every
+/// obstacle, pixel for pixel, and a second render of the same pose equals the first bit for bit.
+#[test]
+fn a_large_image_cast_in_bands_equals_the_reference_cast() {
+    let scene = RayScene::new(&forest(3)).unwrap();
+    let params = DepthCameraParams {
+        width: 400,
+        height: 300,
+        horizontal_fov_deg: 100.0,
+        ..Default::default()
+    };
+    let mut camera = DepthCamera::new(&params).unwrap();
+    let state = vehicle([-11.0, -2.0, 1.2], [0.05, 0.1, 0.3]);
+    camera.render(&scene, &state, 0.0);
+    let first = camera.exact_depth_m().to_vec();
+    let mut hits = 0;
+    for i in (0..first.len()).step_by(7) {
+        let (o, d) = pixel_ray(&camera, &state, i);
+        let limit = params.max_depth_m * d.norm();
+        let expected = match scene.cast(&o, &d.normalize(), limit) {
+            Some(t) if t < limit => t / d.norm(),
+            _ => f64::INFINITY,
+        };
+        if expected.is_finite() {
+            hits += 1;
+        }
+        assert!(
+            first[i] == expected || (first[i] - expected).abs() < 1e-9,
+            "pixel {i}: {} vs {expected}",
+            first[i]
+        );
+    }
+    assert!(hits > 5000, "{hits} pixels hit something");
+    camera.render(&scene, &state, 0.0);
+    assert!(
+        camera
+            .exact_depth_m()
+            .iter()
+            .zip(&first)
+            .all(|(a, b)| a.to_bits() == b.to_bits())
+    );
+}

@@ -103,27 +103,35 @@ impl DepthCamera {
             self.intrinsics.width as usize,
             self.intrinsics.height as usize,
         );
-        for item in scene.items() {
-            let rect = if item.is_unbounded() {
-                Some((0, w - 1, 0, h - 1))
-            } else {
-                self.pixel_rect(item, &origin_world, &rotation)
-            };
-            let Some((u0, u1, v0, v1)) = rect else {
-                continue;
-            };
-            let rays = item.rays_from(&origin_world, &rotation);
-            if (u0, u1) == (0, w - 1) {
-                rays.lower(&self.directions, &mut self.best_depth, v0 * w..=v1 * w + u1);
-            } else {
-                for v in v0..=v1 {
-                    rays.lower(
-                        &self.directions,
-                        &mut self.best_depth,
-                        v * w + u0..=v * w + u1,
-                    );
+        let view = View {
+            intrinsics: &self.intrinsics,
+            longest_toi: self.longest_toi,
+            origin_world: &origin_world,
+            rotation: &rotation,
+        };
+        let threads = if self.directions.len() >= PARALLEL_PIXELS {
+            std::thread::available_parallelism().map_or(1, |n| n.get().min(h))
+        } else {
+            1
+        };
+        if threads <= 1 {
+            view.cast_rows(scene, 0..h, &self.directions, &mut self.best_depth);
+        } else {
+            // Bands of whole rows, one per core: each pixel's depth is the same sequence of
+            // tests as on one thread, so the image is the same bit for bit.
+            let band_rows = h.div_ceil(threads);
+            std::thread::scope(|s| {
+                for (k, (directions, best)) in self
+                    .directions
+                    .chunks(band_rows * w)
+                    .zip(self.best_depth.chunks_mut(band_rows * w))
+                    .enumerate()
+                {
+                    let rows = k * band_rows..(k * band_rows + best.len() / w);
+                    let view = &view;
+                    s.spawn(move || view.cast_rows(scene, rows, directions, best));
                 }
-            }
+            });
         }
         let min = self.params.min_depth_m;
         for ((exact, out), &d) in self
@@ -147,18 +155,115 @@ impl DepthCamera {
         self.frames += 1;
     }
 
+    /// The latest image: depth per pixel (f32, m), row-major from the top-left pixel; `+∞`
+    /// beyond the maximum depth, `−∞` nearer than the minimum, NaN where a pixel dropped out.
+    pub fn depth_m(&self) -> &[f32] {
+        &self.depth_m
+    }
+
+    /// The latest image as cast, before the noise and in f64: the geometry's exact depth.
+    pub fn exact_depth_m(&self) -> &[f64] {
+        &self.exact_depth_m
+    }
+
+    /// The latest image, borrowed for a log.
+    pub fn frame<'a>(&'a self, name: &'a str) -> DepthImageFrame<'a> {
+        DepthImageFrame {
+            name,
+            time_s: self.time_s,
+            intrinsics: &self.intrinsics,
+            mount: &self.mount,
+            depth_m: &self.depth_m,
+        }
+    }
+
+    /// The camera's parameters.
+    pub fn params(&self) -> &DepthCameraParams {
+        &self.params
+    }
+
+    /// Its intrinsics.
+    pub fn intrinsics(&self) -> &PinholeIntrinsics {
+        &self.intrinsics
+    }
+
+    /// Where it sits.
+    pub fn mount(&self) -> &SensorMount {
+        &self.mount
+    }
+
+    /// When the latest image was taken, s.
+    pub fn time_s(&self) -> f64 {
+        self.time_s
+    }
+
+    /// Images rendered so far.
+    pub fn frames(&self) -> u64 {
+        self.frames
+    }
+}
+
+/// Images of at least this many pixels are cast in bands of rows, one per core (a thread costs
+/// tens of µs to start: a 64 × 48 image, about 70 µs on one core, does not pay for it).
+const PARALLEL_PIXELS: usize = 320 * 240;
+
+/// Where a camera looks from, for one image.
+struct View<'a> {
+    intrinsics: &'a PinholeIntrinsics,
+    longest_toi: f64,
+    origin_world: &'a Vector3<f64>,
+    /// Optical frame → world frame.
+    rotation: &'a nalgebra::Matrix3<f64>,
+}
+
+impl View<'_> {
+    /// Lowers `best` (the nearest depths of the image's rows `rows`, whose directions are
+    /// `directions`) obstacle by obstacle, on the pixels each one's box projects to.
+    fn cast_rows(
+        &self,
+        scene: &RayScene,
+        rows: std::ops::Range<usize>,
+        directions: &[Vector3<f64>],
+        best: &mut [f64],
+    ) {
+        let (w, h) = (
+            self.intrinsics.width as usize,
+            self.intrinsics.height as usize,
+        );
+        let first = rows.start;
+        for item in scene.items() {
+            let rect = if item.is_unbounded() {
+                Some((0, w - 1, 0, h - 1))
+            } else {
+                self.pixel_rect(item)
+            };
+            let Some((u0, u1, v0, v1)) = rect else {
+                continue;
+            };
+            let (v0, v1) = (v0.max(rows.start), v1.min(rows.end - 1));
+            if v0 > v1 {
+                continue;
+            }
+            let rays = item.rays_from(self.origin_world, self.rotation);
+            if (u0, u1) == (0, w - 1) {
+                rays.lower(directions, best, (v0 - first) * w..=(v1 - first) * w + u1);
+            } else {
+                for v in v0..=v1 {
+                    let row = (v - first) * w;
+                    rays.lower(directions, best, row + u0..=row + u1);
+                }
+            }
+        }
+    }
+
     /// The pixels (columns `u0..=u1`, rows `v0..=v1`) whose rays can meet `item` seen from
     /// `origin_world` with the optical frame turned by `rotation` (optical → world): none when
     /// its ball is behind the camera or beyond every ray's reach, else the bounds of the
     /// projection of its box — of the part of the box in front of the camera when it reaches
     /// behind (its corners there replaced by the points where its edges cross the plane
     /// `z = ε`, ε = 1 µm).
-    fn pixel_rect(
-        &self,
-        item: &super::scene::Item,
-        origin_world: &Vector3<f64>,
-        rotation: &nalgebra::Matrix3<f64>,
-    ) -> Option<(usize, usize, usize, usize)> {
+    fn pixel_rect(&self, item: &super::scene::Item) -> Option<(usize, usize, usize, usize)> {
+        let (origin_world, rotation) = (self.origin_world, self.rotation);
         const EPSILON_M: f64 = 1e-6;
         let to_optical = rotation.transpose();
         let center = to_optical * (item.center_world - origin_world);
@@ -167,7 +272,7 @@ impl DepthCamera {
             return None;
         }
         let corners = item.corners_world.map(|c| to_optical * (c - origin_world));
-        let k = &self.intrinsics;
+        let k = self.intrinsics;
         let (mut u_lo, mut u_hi, mut v_lo, mut v_hi) = (
             f64::INFINITY,
             f64::NEG_INFINITY,
@@ -216,52 +321,5 @@ impl DepthCamera {
         let (u0, u1) = span(u_lo, u_hi, w)?;
         let (v0, v1) = span(v_lo, v_hi, h)?;
         Some((u0, u1, v0, v1))
-    }
-
-    /// The latest image: depth per pixel (f32, m), row-major from the top-left pixel; `+∞`
-    /// beyond the maximum depth, `−∞` nearer than the minimum, NaN where a pixel dropped out.
-    pub fn depth_m(&self) -> &[f32] {
-        &self.depth_m
-    }
-
-    /// The latest image as cast, before the noise and in f64: the geometry's exact depth.
-    pub fn exact_depth_m(&self) -> &[f64] {
-        &self.exact_depth_m
-    }
-
-    /// The latest image, borrowed for a log.
-    pub fn frame<'a>(&'a self, name: &'a str) -> DepthImageFrame<'a> {
-        DepthImageFrame {
-            name,
-            time_s: self.time_s,
-            intrinsics: &self.intrinsics,
-            mount: &self.mount,
-            depth_m: &self.depth_m,
-        }
-    }
-
-    /// The camera's parameters.
-    pub fn params(&self) -> &DepthCameraParams {
-        &self.params
-    }
-
-    /// Its intrinsics.
-    pub fn intrinsics(&self) -> &PinholeIntrinsics {
-        &self.intrinsics
-    }
-
-    /// Where it sits.
-    pub fn mount(&self) -> &SensorMount {
-        &self.mount
-    }
-
-    /// When the latest image was taken, s.
-    pub fn time_s(&self) -> f64 {
-        self.time_s
-    }
-
-    /// Images rendered so far.
-    pub fn frames(&self) -> u64 {
-        self.frames
     }
 }
