@@ -148,48 +148,6 @@ class SceneRenderer:
         top = canvas[: self.top.height, : self.top.width]
         side = canvas[self.top.height : self.map_height, : self.top.width]
         for kind, p in self.obstacles:
-            reach = p[2] if kind == "circle" else float(np.hypot(p[2], p[3]))
-            xs += [p[0] - reach, p[0] + reach]
-            ys += [p[1] - reach, p[1] + reach]
-            zs += [p[-2], p[-1]]
-        margin = 1.0
-        x_lo, x_hi = min(xs) - margin, max(xs) + margin
-        y_lo, y_hi = min(ys) - margin, max(ys) + margin
-        z_lo, z_hi = min(min(zs), 0.0) - 0.5, max(zs) + margin
-        scale = width / (x_hi - x_lo)
-        self.top = _View((x_lo, y_lo), (x_hi, y_hi), scale)
-        self.side = _View((x_lo, z_lo), (x_hi, z_hi), scale)
-        self.map_height = self.top.height + self.side.height
-        self.depth_shape = depth_shape
-        self.max_depth_m = max_depth_m
-        self.depth_width = 0
-        if depth_shape is not None:
-            rows, cols = depth_shape
-            self.depth_zoom = max(1, self.map_height // (2 * rows))
-            self.depth_width = cols * self.depth_zoom + 8
-        self.height = self.map_height
-        self.width = self.top.width + self.depth_width
-        self._background = self._draw_background()
-        self._canvas = self._background.copy()
-        self._trail_drawn = 0
-
-    def _draw_background(self) -> np.ndarray:
-        canvas = np.full((self.height, self.width, 3), BACKGROUND, dtype=np.uint8)
-        top = canvas[: self.top.height, : self.top.width]
-        side = canvas[self.top.height : self.map_height, : self.top.width]
-        # The funnel tube, then the path on it.
-        finite = np.isfinite(self.path[:, 4:7]).all(axis=1)
-        for t, x, y, z, bx, by, bz in self.path[finite]:
-            c, r = self.top.pixel(x, y)
-            _disc(top, c, r, max(bx, by) * self.top.scale, TUBE)
-            c, r = self.side.pixel(x, z)
-            _rect(side, c, r, bx * self.side.scale, bz * self.side.scale, 0.0, TUBE)
-        for t, x, y, z, *_ in self.path:
-            c, r = self.top.pixel(x, y)
-            _disc(top, c, r, 1.0, PATH)
-            c, r = self.side.pixel(x, z)
-            _disc(side, c, r, 1.0, PATH)
-        for kind, p in self.obstacles:
             z0, z1 = p[-2], p[-1]
             if kind == "circle":
                 x, y, radius = p[0], p[1], p[2]
@@ -211,6 +169,18 @@ class SceneRenderer:
                 0.0,
                 OBSTACLE,
             )
+        # The funnel tube, then the path on it (over the obstacles: from the side they hide it).
+        finite = np.isfinite(self.path[:, 4:7]).all(axis=1)
+        for t, x, y, z, bx, by, bz in self.path[finite]:
+            c, r = self.top.pixel(x, y)
+            _disc(top, c, r, max(bx, by) * self.top.scale, TUBE)
+            c, r = self.side.pixel(x, z)
+            _rect(side, c, r, bx * self.side.scale, bz * self.side.scale, 0.0, TUBE)
+        for t, x, y, z, *_ in self.path:
+            c, r = self.top.pixel(x, y)
+            _disc(top, c, r, 1.0, PATH)
+            c, r = self.side.pixel(x, z)
+            _disc(side, c, r, 1.0, PATH)
         _, ground_row = self.side.pixel(0.0, 0.0)
         g = int(round(ground_row))
         if 0 <= g < side.shape[0]:

@@ -18,6 +18,7 @@
 //! ([`messages`]). Logs of quadsim 0.1.0 (JSON) still read back.
 #![warn(missing_docs)]
 
+mod body_cloud;
 pub mod channels;
 mod decode;
 #[cfg(feature = "live")]

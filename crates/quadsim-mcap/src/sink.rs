@@ -9,13 +9,14 @@ use foxglove::messages::{Log, PoseInFrame};
 use quadsim_core::telemetry_keys as key;
 use quadsim_core::{EventLevel, FunnelWatch, LogError, LogEvent, LogSink, StepRecord};
 
+use crate::body_cloud::BodyCloud;
 use crate::channels::{self, ChannelSpec};
 use crate::mapping::{self, DataMessages, telemetry3};
 use crate::messages::TelemetryMsg;
 use crate::options::{LogCompression, McapOptions, RunInfo};
 use crate::output::{Channel, Output, write_error};
 use crate::range_cloud::RangeCloud;
-use crate::ray_images::{DepthImageMsg, LidarCloudMsg};
+use crate::ray_images::DepthImageMsg;
 use crate::scene::{self, VehicleScene};
 use crate::tee::MessageTee;
 use crate::ticker::Ticker;
@@ -74,7 +75,7 @@ pub struct McapSink<W: Write + Seek + Send + 'static> {
     /// Per depth camera (in `ids.cameras`' order): its image and calibration, rewritten.
     camera_msgs: Vec<(DepthImageMsg, foxglove::messages::CameraCalibration)>,
     /// Per lidar (in `ids.lidars`' order): its cloud, rewritten.
-    lidar_msgs: Vec<LidarCloudMsg>,
+    lidar_msgs: Vec<BodyCloud>,
     telemetry_msg: TelemetryMsg,
     rotor_frames_due: bool,
     funnel: FunnelWatch,
@@ -258,7 +259,7 @@ impl<W: Write + Seek + Send + 'static> McapSink<W> {
                 .ray_sensors
                 .iter()
                 .filter(|s| s.camera.is_none())
-                .map(|s| LidarCloudMsg::new(s.beams))
+                .map(|s| BodyCloud::new(s.beams))
                 .collect(),
             telemetry_msg: TelemetryMsg::default(),
             rotor_frames_due: true,
@@ -350,9 +351,10 @@ impl<W: Write + Seek + Send + 'static> McapSink<W> {
         self.out.put(self.ids.disturbance, t, &m.disturbance)?;
         if let Some((ranges, points)) = self.ids.ranges {
             self.out.put(ranges, t, &m.ranges)?;
-            self.range_cloud
+            let cloud = self
+                .range_cloud
                 .set(scene::timestamp(t), r.ranges_m.as_slice());
-            self.out.put(points, t, &self.range_cloud)?;
+            self.out.put(points, t, cloud)?;
         }
         if let (Some((estimator, sensors)), Some(e), Some(s)) =
             (self.ids.estimator, r.estimate, r.sensors)
@@ -431,7 +433,10 @@ impl<W: Write + Seek + Send + 'static> LogSink for McapSink<W> {
             return Ok(());
         };
         let channel = self.ids.lidars[i].1;
-        self.lidar_msgs[i].set(scene::timestamp(cloud.time_s), cloud);
+        self.lidar_msgs[i].set(
+            scene::timestamp(cloud.time_s),
+            cloud.points_body.iter().copied(),
+        );
         self.out.put(channel, cloud.time_s, &self.lidar_msgs[i])
     }
 
