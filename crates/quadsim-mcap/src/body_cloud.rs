@@ -66,38 +66,18 @@ impl BodyCloud {
             + message::encoded_len_repeated(5, &self.fields)
             + pb_bytes::encoded_len(6, &self.data)
     }
-}
 
-impl foxglove::Encode for BodyCloud {
-    type Error = foxglove::FoxgloveError;
-
-    fn get_schema() -> Option<foxglove::Schema> {
-        <foxglove::messages::PointCloud as foxglove::Encode>::get_schema()
-    }
-
-    fn get_message_encoding() -> String {
-        "protobuf".to_string()
-    }
-
-    fn encode(&self, buf: &mut impl foxglove::bytes::BufMut) -> Result<(), Self::Error> {
-        if self.body_len() > buf.remaining_mut() {
-            return Err(foxglove::FoxgloveError::EncodeError(
-                "insufficient buffer".to_string(),
-            ));
-        }
+    fn encode_fields(&self, buf: &mut impl foxglove::bytes::BufMut) {
         message::encode(1, &self.timestamp, buf);
         string::encode(2, &self.frame_id, buf);
         message::encode(3, &self.pose, buf);
         fixed32::encode(4, &STRIDE, buf);
         message::encode_repeated(5, &self.fields, buf);
         pb_bytes::encode(6, &self.data, buf);
-        Ok(())
-    }
-
-    fn encoded_len(&self) -> Option<usize> {
-        Some(self.body_len())
     }
 }
+
+crate::hand_encoded::hand_encoded!(BodyCloud, foxglove::messages::PointCloud);
 
 #[cfg(test)]
 mod tests {

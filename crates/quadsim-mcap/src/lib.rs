@@ -21,6 +21,7 @@
 mod body_cloud;
 pub mod channels;
 mod decode;
+mod hand_encoded;
 #[cfg(feature = "live")]
 pub mod live;
 mod mapping;

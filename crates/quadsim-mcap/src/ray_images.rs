@@ -58,25 +58,8 @@ impl DepthImageMsg {
             + fixed32::encoded_len(5, &self.step)
             + pb_bytes::encoded_len(6, &self.data)
     }
-}
 
-impl foxglove::Encode for DepthImageMsg {
-    type Error = foxglove::FoxgloveError;
-
-    fn get_schema() -> Option<foxglove::Schema> {
-        <foxglove::messages::RawImage as foxglove::Encode>::get_schema()
-    }
-
-    fn get_message_encoding() -> String {
-        "protobuf".to_string()
-    }
-
-    fn encode(&self, buf: &mut impl foxglove::bytes::BufMut) -> Result<(), Self::Error> {
-        if self.body_len() > buf.remaining_mut() {
-            return Err(foxglove::FoxgloveError::EncodeError(
-                "insufficient buffer".to_string(),
-            ));
-        }
+    fn encode_fields(&self, buf: &mut impl foxglove::bytes::BufMut) {
         message::encode(1, &self.timestamp, buf);
         fixed32::encode(2, &self.width, buf);
         fixed32::encode(3, &self.height, buf);
@@ -84,13 +67,10 @@ impl foxglove::Encode for DepthImageMsg {
         fixed32::encode(5, &self.step, buf);
         pb_bytes::encode(6, &self.data, buf);
         string::encode(7, &self.frame_id, buf);
-        Ok(())
-    }
-
-    fn encoded_len(&self) -> Option<usize> {
-        Some(self.body_len())
     }
 }
+
+crate::hand_encoded::hand_encoded!(DepthImageMsg, foxglove::messages::RawImage);
 
 /// The calibration of camera `name` (no distortion; `R` the identity, `P = [K | 0]`).
 pub(crate) fn calibration(name: &str, k: &PinholeIntrinsics) -> CameraCalibration {
