@@ -37,6 +37,22 @@ pub enum Outcome {
         /// Where it was, world frame, m.
         position_world: [f64; 3],
     },
+    /// The flight firmware in the loop stopped answering (software in the loop): nothing came
+    /// for `waited_s` of wall-clock time.
+    FirmwareSilent {
+        /// When (simulated time), s.
+        time_s: f64,
+        /// How long the bridge waited, wall-clock s.
+        waited_s: f64,
+    },
+    /// The flight firmware in the loop restarted (its frame count went back): this run ends,
+    /// and a bridge starts the world again from its beginning for the restarted firmware.
+    FirmwareRestarted {
+        /// When (simulated time), s.
+        time_s: f64,
+        /// The frame count the restarted firmware sent.
+        frame_count: u32,
+    },
 }
 
 impl Outcome {
@@ -48,6 +64,8 @@ impl Outcome {
             Outcome::FlyAway { .. } => "fly_away",
             Outcome::Collision { .. } => "collision",
             Outcome::Interrupted { .. } => "interrupted",
+            Outcome::FirmwareSilent { .. } => "firmware_silent",
+            Outcome::FirmwareRestarted { .. } => "firmware_restarted",
         }
     }
 
@@ -76,6 +94,17 @@ impl std::fmt::Display for Outcome {
             Outcome::Interrupted { time_s } => {
                 write!(f, "interrupted: stopped at t = {time_s:.3} s")
             }
+            Outcome::FirmwareSilent { time_s, waited_s } => write!(
+                f,
+                "firmware_silent: the firmware sent nothing for {waited_s:.1} s (wall clock) at t = {time_s:.3} s"
+            ),
+            Outcome::FirmwareRestarted {
+                time_s,
+                frame_count,
+            } => write!(
+                f,
+                "firmware_restarted: the firmware restarted (frame {frame_count}) at t = {time_s:.3} s"
+            ),
             Outcome::FlyAway {
                 time_s,
                 position_world: p,

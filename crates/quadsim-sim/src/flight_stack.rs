@@ -35,6 +35,9 @@ pub enum StackCommand {
     /// The stack's command was not finite (what, in words): the run ends `non_finite` and nothing
     /// of this step is recorded.
     NonFinite(&'static str),
+    /// The stack ends the run now with this outcome (an autopilot in the loop that went silent
+    /// or restarted): the state of the step's start is recorded, with the last command held.
+    End(quadsim_core::Outcome),
 }
 
 /// Everything the controller sees and does, stepped with the physics. [`crate::Simulation`]

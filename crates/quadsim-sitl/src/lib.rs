@@ -9,7 +9,12 @@
 //!   checked ([`PacketError`] for anything else, never a panic);
 //! - [`FdmReply`]: the JSON line answering each frame, from [`FlightDynamics`] in quadsim's
 //!   frames;
-//! - [`Lockstep`]: what a frame asks for — a step, the same reply again, or a reset.
+//! - [`Lockstep`]: what a frame asks for — a step, the same reply again, or a reset;
+//! - [`JsonLink`]: quadsim's end of the backend, a UDP socket in lockstep with the firmware
+//!   (repeats answered with the same line, foreign datagrams counted and dropped, silence timed);
+//! - [`ArduPilotStack`]: the firmware as quadsim's [`quadsim_sim::FlightStack`] (its servo
+//!   outputs as rotor thrusts through [`PwmMotors`]; the truth as its flight dynamics);
+//! - [`fly_json`]: a world flown run after run while the firmware restarts.
 //!
 //! ```
 //! use nalgebra::{UnitQuaternion, Vector3};
@@ -37,11 +42,19 @@
 //! ```
 #![warn(missing_docs)]
 
+mod ardupilot_stack;
 mod fdm_reply;
 pub mod frames;
+mod json_link;
+mod json_session;
 mod lockstep;
+mod pwm_motors;
 mod servo_packet;
 
+pub use ardupilot_stack::{ArduPilotStack, telemetry_keys};
 pub use fdm_reply::{FdmReply, FlightDynamics};
+pub use json_link::{DEFAULT_SILENCE, Frame, JsonLink, LinkError, LinkStats};
+pub use json_session::fly_json;
 pub use lockstep::{FrameAction, Lockstep};
+pub use pwm_motors::PwmMotors;
 pub use servo_packet::{MAGIC_16, MAGIC_32, PacketError, ServoPacket};

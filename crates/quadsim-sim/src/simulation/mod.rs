@@ -190,6 +190,11 @@ impl Simulation {
                 // Nothing of this step is recorded: its telemetry may hold the NaN.
                 return Ok(Some(self.finish(Outcome::NonFinite { time_s: t, what })));
             }
+            StackCommand::End(outcome) => {
+                let status = self.finish(outcome);
+                self.record(sink)?;
+                return Ok(Some(status));
+            }
         }
         self.plant.actuate(t);
         self.monitor.saturated(self.plant.saturated());
