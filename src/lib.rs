@@ -15,6 +15,7 @@
 //! | [`world`] | `quadsim-world` | world files | always |
 //! | [`log`] | `quadsim-log` | sinks: in-memory recording | always |
 //! | [`metrics`] | `quadsim-metrics` | the paper's Table 3 metrics | always |
+//! | [`sitl`] | `quadsim-sitl` | firmware in the loop: frames, ArduPilot's JSON backend (UDP, lockstep) as a flight stack | always |
 //! | `mcap` | `quadsim-mcap` | MCAP logs for Foxglove: sink, reader, CSV export | `mcap` (`live`: the WebSocket server) |
 //! | `plot` | `quadsim-plot` | the paper's figures as SVG and PNG | `plot` |
 //! | `experiments` | `quadsim-experiments` | run reports, sweeps, comparisons, robustness | `experiments` |
@@ -62,6 +63,7 @@ pub use quadsim_model as model;
 pub use quadsim_plot as plot;
 pub use quadsim_sensors as sensors;
 pub use quadsim_sim as sim;
+pub use quadsim_sitl as sitl;
 pub use quadsim_trajectory as trajectory;
 pub use quadsim_world as world;
 

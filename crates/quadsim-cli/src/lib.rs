@@ -23,6 +23,7 @@ mod plot;
 mod progress;
 mod robustness;
 mod run;
+mod sitl;
 mod sweep;
 mod table3;
 mod text_table;
@@ -73,6 +74,9 @@ enum Command {
     Export(export::ExportArgs),
     /// Draw the paper's figures (Figs. 3-8, SVG and PNG) from MCAP logs.
     Plot(plot::PlotArgs),
+    /// Real flight firmware in the loop: `quadsim sitl ardupilot <world>` flies the world's plant
+    /// for ArduPilot's SITL over its JSON backend, in lockstep.
+    Sitl(sitl::SitlArgs),
 }
 
 /// An error and the exit code it deserves.
@@ -146,6 +150,7 @@ pub fn main() -> ExitCode {
         Command::CompareObservers(args) => compare_observers::compare_observers(&args),
         Command::Export(args) => export::export(&args),
         Command::Plot(args) => plot::plot(&args),
+        Command::Sitl(args) => sitl::sitl(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

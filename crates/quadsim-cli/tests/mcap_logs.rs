@@ -970,3 +970,82 @@ fn a_vision_world_logs_its_depth_images_and_lidar_scans() {
         cloud.data.len() / 12
     );
 }
+
+/// `quadsim sitl ardupilot`: a firmware played over UDP (hover pulses, then full throttle) flies
+/// the world for 200 frames and falls silent; the run ends `firmware_silent`, its log finished,
+/// with the servo outputs the firmware sent in its telemetry and the lockstep counts in the
+/// summary.
+#[test]
+fn sitl_ardupilot_logs_the_firmwares_flight() {
+    use std::io::{BufRead, BufReader};
+    use std::net::UdpSocket;
+    use std::process::Stdio;
+
+    let dir = scratch("sitl_ardupilot");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_quadsim"))
+        .args(["sitl", "ardupilot", "worlds/ardupilot_iris.toml"])
+        .args(["--listen", "127.0.0.1:0", "--silence-s", "0.5", "--out"])
+        .arg(&dir)
+        .current_dir(common::repo())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stderr = BufReader::new(child.stderr.take().unwrap());
+    let mut address: Option<String> = None;
+    let mut line = String::new();
+    while address.is_none() && stderr.read_line(&mut line).unwrap() > 0 {
+        // "listening for ArduPilot's JSON backend on udp://127.0.0.1:PORT: start …"
+        if let Some(rest) = line.split("udp://").nth(1) {
+            address = rest.split(": ").next().map(str::to_string);
+        }
+        line.clear();
+    }
+    let address = address.expect("the tool says where it listens");
+    let firmware = UdpSocket::bind("127.0.0.1:0").unwrap();
+    firmware
+        .set_read_timeout(Some(Duration::from_secs(10)))
+        .unwrap();
+    let mut datagram = Vec::new();
+    let mut reply = [0u8; 1024];
+    let mut reply_len = 0;
+    for frame_count in 1..=200u32 {
+        let pwm = if frame_count <= 100 { 1000 } else { 2000 };
+        quadsim::sitl::ServoPacket {
+            frame_rate_hz: 1000,
+            frame_count,
+            pwm_us: [pwm; 32],
+            channels: 16,
+        }
+        .encode(&mut datagram);
+        firmware.send_to(&datagram, &address).unwrap();
+        reply_len = firmware.recv(&mut reply).unwrap();
+    }
+    let text = std::str::from_utf8(&reply[..reply_len]).unwrap();
+    let last: serde_json::Value = serde_json::from_str(text).unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["runs"][0]["outcome"], "firmware_silent");
+    assert_eq!(summary["link"]["frames"], 200);
+    // 100 frames of 1 ms off on the ground, 100 at full throttle: it has lifted off (NED z < 0
+    // above the ground's −0.056).
+    let z_ned = last["position"][2].as_f64().unwrap();
+    assert!(z_ned < -0.07, "{last}");
+    let log = McapLog::open(dir.join("run.mcap")).unwrap();
+    assert!(log.outcome().unwrap().starts_with("firmware_silent: "));
+    let telemetry: Vec<TelemetryMsg> = log.decode("/controller/telemetry").unwrap();
+    let pwm: Vec<f64> = telemetry
+        .iter()
+        .flat_map(|m| m.values.iter())
+        .filter(|v| v.name == "pwm_1_us")
+        .map(|v| v.value)
+        .collect();
+    assert!(pwm.contains(&1000.0) && pwm.contains(&2000.0), "{pwm:?}");
+    assert_eq!(summary["runs"][0]["controller"], "ardupilot");
+}

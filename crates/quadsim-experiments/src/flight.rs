@@ -49,6 +49,9 @@ pub struct FlightOptions<'a> {
     pub warnings: &'a [String],
     /// A copy of every logged message (the live view); only with `log`.
     pub tee: Option<Box<dyn MessageTee>>,
+    /// This flight stack (an autopilot in the loop) instead of the world's controller, sensors
+    /// and estimator; the world's plant, obstacles and reference stay.
+    pub flight_stack: Option<Box<dyn quadsim_sim::FlightStack>>,
 }
 
 /// Flies `scenario` as `options` say, recording in memory. The log is finished whatever
@@ -63,14 +66,21 @@ pub fn fly(
     options: FlightOptions<'_>,
     hooks: &dyn Hooks,
 ) -> Result<Flight, ExperimentError> {
-    let mut sim = match options.controller {
-        Some(c) => scenario.simulation_with(c),
-        None => scenario.simulation(),
+    let stack_name = options.flight_stack.as_ref().map(|s| s.name().to_string());
+    let mut sim = match (options.flight_stack, options.controller) {
+        (Some(stack), _) => scenario.located(scenario.builder().flight_stack_boxed(stack).build()),
+        (None, Some(c)) => scenario.simulation_with(c),
+        (None, None) => scenario.simulation(),
     }?;
     let controller = sim.controller_name().to_string();
     let mut recording = Recording::with_capacity(scenario.config().total_steps() as usize + 1);
     let mut mcap = match options.log {
-        Some((path, mcap_options)) => Some(open_log(scenario, path, mcap_options)?),
+        Some((path, mcap_options)) => Some(open_log(
+            scenario,
+            path,
+            mcap_options,
+            stack_name.as_deref(),
+        )?),
         None => None,
     };
     if let (Some(tee), Some(sink)) = (options.tee, mcap.as_mut()) {
@@ -145,6 +155,7 @@ fn open_log(
     scenario: &Scenario,
     path: &Path,
     options: McapOptions,
+    stack_name: Option<&str>,
 ) -> Result<McapSink<std::io::BufWriter<std::fs::File>>, ExperimentError> {
     if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir).map_err(|source| ExperimentError::Output {
@@ -155,10 +166,13 @@ fn open_log(
             source: source.into(),
         })?;
     }
-    McapSink::create(path, &crate::log_info::run_info(scenario), options).map_err(|source| {
-        ExperimentError::Output {
-            context: format!("--out: cannot create {}", path.display()),
-            source: source.into(),
-        }
+    let mut info = crate::log_info::run_info(scenario);
+    if let Some(name) = stack_name {
+        // An autopilot in the loop flies, not the world's controller.
+        info.controller = name.to_string();
+    }
+    McapSink::create(path, &info, options).map_err(|source| ExperimentError::Output {
+        context: format!("--out: cannot create {}", path.display()),
+        source: source.into(),
     })
 }

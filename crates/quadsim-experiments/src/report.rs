@@ -275,6 +275,7 @@ pub fn run(
             log: log_path.as_deref().map(|p| (p, options.mcap)),
             warnings: &preflight.warnings,
             tee: options.tee,
+            flight_stack: None,
         },
         hooks,
     )?;

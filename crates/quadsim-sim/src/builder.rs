@@ -209,8 +209,13 @@ impl SimulationBuilder {
     /// A flight stack of your own (an autopilot in the loop, say) in place of quadsim's
     /// [`crate::OnboardStack`]: it replaces the controller, the trajectory, the estimator and the
     /// sensing of this builder, which are then not used. The plant is the same.
-    pub fn flight_stack(mut self, stack: impl crate::FlightStack + 'static) -> Self {
-        self.stack = Some(Box::new(stack));
+    pub fn flight_stack(self, stack: impl crate::FlightStack + 'static) -> Self {
+        self.flight_stack_boxed(Box::new(stack))
+    }
+
+    /// [`Self::flight_stack`], boxed already.
+    pub fn flight_stack_boxed(mut self, stack: Box<dyn crate::FlightStack>) -> Self {
+        self.stack = Some(stack);
         self
     }
 

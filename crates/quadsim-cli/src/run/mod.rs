@@ -92,6 +92,11 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
     Ok(())
 }
 
+/// A run's report as `quadsim run` prints it.
+pub(crate) fn print_report(report: &quadsim_experiments::RunReport) {
+    text::print(report);
+}
+
 /// The paper's figures of the main run, with the variants beside it, into `dir`.
 fn draw(
     dir: &Path,
