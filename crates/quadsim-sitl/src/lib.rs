@@ -14,7 +14,9 @@
 //!   (repeats answered with the same line, foreign datagrams counted and dropped, silence timed);
 //! - [`ArduPilotStack`]: the firmware as quadsim's [`quadsim_sim::FlightStack`] (its servo
 //!   outputs as rotor thrusts through [`PwmMotors`]; the truth as its flight dynamics);
-//! - [`fly_json`]: a world flown run after run while the firmware restarts.
+//! - [`fly_json`]: a world flown run after run while the firmware restarts;
+//! - [`betaflight`]: Betaflight's SITL (its simulator protocol, frames, process and CLI
+//!   configuration) flown in acro mode by quadsim's outer loop ([`betaflight::StickPilot`]).
 //!
 //! ```
 //! use nalgebra::{UnitQuaternion, Vector3};
@@ -43,6 +45,7 @@
 #![warn(missing_docs)]
 
 mod ardupilot_stack;
+pub mod betaflight;
 mod fdm_reply;
 pub mod frames;
 mod json_link;

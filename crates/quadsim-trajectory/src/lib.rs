@@ -10,6 +10,7 @@ mod hover;
 mod lemniscate;
 mod line;
 mod paper_reference;
+mod setpoints;
 mod waypoints;
 
 pub use circle::Circle;
@@ -17,4 +18,5 @@ pub use hover::Hover;
 pub use lemniscate::Lemniscate;
 pub use line::Line;
 pub use paper_reference::PaperReference;
+pub use setpoints::{SetpointError, Setpoints};
 pub use waypoints::{Timing, WaypointError, Waypoints};

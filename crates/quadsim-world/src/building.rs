@@ -7,7 +7,9 @@ use nalgebra::Vector3;
 use quadsim_core::Trajectory;
 use quadsim_model::{ModelWarning, VehicleModel};
 use quadsim_sim::{Environment, RangeFinder};
-use quadsim_trajectory::{Circle, Hover, Lemniscate, Line, PaperReference, Timing, Waypoints};
+use quadsim_trajectory::{
+    Circle, Hover, Lemniscate, Line, PaperReference, Setpoints, Timing, Waypoints,
+};
 
 use crate::file::{ActuatorsConfig, TrajectoryConfig};
 use crate::obstacle_layout::{LayoutContext, build_obstacles};
@@ -167,6 +169,7 @@ pub(crate) fn trajectory_type(config: &TrajectoryConfig) -> String {
         TrajectoryConfig::Circle { .. } => "circle",
         TrajectoryConfig::Lemniscate { .. } => "lemniscate",
         TrajectoryConfig::Waypoints { .. } => "waypoints",
+        TrajectoryConfig::Setpoints { .. } => "setpoints",
     };
     format!("{{ type = \"{name}\", … }}")
 }
@@ -230,6 +233,10 @@ pub(crate) fn build_trajectory(config: &TrajectoryConfig) -> Result<Box<dyn Traj
             };
             let points: Vec<_> = points.iter().map(vector).collect();
             Box::new(Waypoints::new(&points, &timing, *yaw).map_err(|e| e.to_string())?)
+        }
+        TrajectoryConfig::Setpoints { points, times, yaw } => {
+            let points: Vec<_> = points.iter().map(vector).collect();
+            Box::new(Setpoints::new(&points, times, *yaw).map_err(|e| e.to_string())?)
         }
     })
 }

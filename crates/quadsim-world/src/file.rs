@@ -295,6 +295,17 @@ pub enum TrajectoryConfig {
         #[serde(default)]
         yaw: f64,
     },
+    /// Set-points held in turn: the reference jumps to each point at its time (a step input).
+    Setpoints {
+        /// The points, world frame, m (at least 1).
+        points: Vec<[f64; 3]>,
+        /// From when each is held, s (≥ 0, increasing, one per point; the first point is also
+        /// held before its time).
+        times: Vec<f64>,
+        /// Yaw, rad.
+        #[serde(default)]
+        yaw: f64,
+    },
 }
 
 /// `[controller]`, chosen by `type`.

@@ -92,7 +92,8 @@ pub(crate) fn validate_trajectory(
             positive("trajectory.period_s", *period_s, invalid)?;
             yaw(y)
         }
-        TrajectoryConfig::Waypoints { points, yaw: y, .. } => {
+        TrajectoryConfig::Waypoints { points, yaw: y, .. }
+        | TrajectoryConfig::Setpoints { points, yaw: y, .. } => {
             for (i, p) in points.iter().enumerate() {
                 finite3(&format!("trajectory.points[{i}]"), p, invalid)?;
             }
