@@ -16,6 +16,7 @@ use quadsim_world::Scenario;
 use crate::Failure;
 use crate::hooks::CliHooks;
 use crate::progress::Progress;
+use crate::run::{LiveRun, Speed};
 
 /// `quadsim sitl <firmware> <world>`.
 #[derive(Debug, Args)]
@@ -71,6 +72,13 @@ struct BetaflightArgs {
     /// into DIR instead of runs/<world>-<UTC time>/.
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
+    /// Serve the flight live to the Foxglove app (Foxglove WebSocket on 127.0.0.1) while the
+    /// firmware flies it (at the firmware's pace).
+    #[arg(long)]
+    live: bool,
+    /// The live view's port (0: any free port; the one taken is printed).
+    #[arg(long, value_name = "PORT", default_value_t = 8765, requires = "live")]
+    port: u16,
     /// Print JSON instead of the human summary.
     #[arg(long)]
     json: bool,
@@ -96,6 +104,13 @@ struct ArduPilotArgs {
     /// Write no files.
     #[arg(long)]
     no_log: bool,
+    /// Serve the flight live to the Foxglove app (Foxglove WebSocket on 127.0.0.1) while the
+    /// firmware flies it (at the firmware's pace).
+    #[arg(long)]
+    live: bool,
+    /// The live view's port (0: any free port; the one taken is printed).
+    #[arg(long, value_name = "PORT", default_value_t = 8765, requires = "live")]
+    port: u16,
     /// Print JSON instead of the human summary.
     #[arg(long)]
     json: bool,
@@ -131,6 +146,12 @@ fn ardupilot(args: &ArduPilotArgs) -> Result<(), Failure> {
     let link = Arc::new(Mutex::new(link));
     let folder =
         (!args.no_log).then(|| crate::output::run_folder(scenario.name(), args.out.as_deref()));
+    if args.live && folder.is_none() {
+        return Err(Failure::bad_input(anyhow::anyhow!(
+            "--live with --no-log: the live view is fed by the log; allowed: --live without --no-log"
+        )));
+    }
+    let live = live_view(args.live, args.port, scenario.name())?;
     let quiet = args.quiet || args.json;
     if !quiet {
         eprintln!(
@@ -160,6 +181,7 @@ fn ardupilot(args: &ArduPilotArgs) -> Result<(), Failure> {
                 flight_stack: Some(Box::new(stack)),
                 log: log_path.as_deref().map(|p| (p, McapOptions::default())),
                 warnings: &preflight.warnings,
+                tee: live.as_ref().map(|l| l.view.tee()),
                 ..FlightOptions::default()
             },
             &hooks,
@@ -177,6 +199,9 @@ fn ardupilot(args: &ArduPilotArgs) -> Result<(), Failure> {
         ));
         Ok(flight.summary)
     })?;
+    if let Some(live) = live {
+        live.view.stop();
+    }
     let wall_s = started.elapsed().as_secs_f64();
     let stats = *link
         .lock()
@@ -277,6 +302,7 @@ fn betaflight(args: &BetaflightArgs) -> Result<(), Failure> {
     });
     stack.pilot_mut().rate_step = rate_step;
     let quiet = args.quiet || args.json;
+    let live = live_view(args.live, args.port, scenario.name())?;
     let log_path = folder.join("run.mcap");
     let progress = Progress::new(scenario.name(), scenario.config().duration_s, quiet);
     let hooks = CliHooks::new(progress, None);
@@ -286,11 +312,15 @@ fn betaflight(args: &BetaflightArgs) -> Result<(), Failure> {
             flight_stack: Some(Box::new(stack)),
             log: Some((&log_path, McapOptions::default())),
             warnings: &preflight.warnings,
+            tee: live.as_ref().map(|l| l.view.tee()),
             ..FlightOptions::default()
         },
         &hooks,
     );
     hooks.finish();
+    if let Some(live) = live {
+        live.view.stop();
+    }
     let flight = flight?;
     let rec = &flight.recording;
     let armed_at_s = rec
@@ -358,4 +388,10 @@ fn betaflight(args: &BetaflightArgs) -> Result<(), Failure> {
         flight.summary.sim_time_s, flight.summary.wall_time_s, args.packet_divider
     );
     Ok(())
+}
+
+/// The live view at the firmware's pace (`--live`), or none.
+fn live_view(live: bool, port: u16, world: &str) -> Result<Option<LiveRun>, Failure> {
+    live.then(|| LiveRun::start(port, Speed::Max, world))
+        .transpose()
 }

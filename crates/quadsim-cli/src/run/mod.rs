@@ -12,7 +12,7 @@ use quadsim_experiments::{Flight, Preflight, RunOptions};
 use quadsim_world::Scenario;
 
 pub use args::RunArgs;
-pub(crate) use live::Pace;
+pub(crate) use live::{LiveRun, Pace, Speed};
 
 use crate::Failure;
 use crate::hooks::CliHooks;

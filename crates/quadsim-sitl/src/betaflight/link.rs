@@ -62,7 +62,18 @@ impl BetaflightLink {
     /// # Errors
     /// When a port cannot be bound.
     pub fn bind(host: IpAddr, wait: Duration) -> io::Result<Self> {
-        let motors = UdpSocket::bind(SocketAddr::new(host, MOTOR_PORT))?;
+        Self::bind_ports(host, [MOTOR_PORT, STATE_PORT, RC_PORT], wait)
+    }
+
+    /// Binds the motor port `ports[0]` on `host` and sends the flight dynamics to `ports[1]` and
+    /// the RC to `ports[2]` (a firmware built with other ports, or a test playing the firmware;
+    /// port 0 for the motor port takes any free one, see [`Self::motor_address`]).
+    ///
+    /// # Errors
+    /// When a port cannot be bound.
+    pub fn bind_ports(host: IpAddr, ports: [u16; 3], wait: Duration) -> io::Result<Self> {
+        let [motor_port, state_port, rc_port] = ports;
+        let motors = UdpSocket::bind(SocketAddr::new(host, motor_port))?;
         motors.set_read_timeout(Some(RESEND_AFTER))?;
         let resends = (wait.as_secs_f64() / RESEND_AFTER.as_secs_f64())
             .ceil()
@@ -71,8 +82,8 @@ impl BetaflightLink {
         Ok(Self {
             motors,
             out,
-            state_to: SocketAddr::new(host, STATE_PORT),
-            rc_to: SocketAddr::new(host, RC_PORT),
+            state_to: SocketAddr::new(host, state_port),
+            rc_to: SocketAddr::new(host, rc_port),
             fdm_bytes: [0; FdmPacket::BYTES],
             rc_bytes: [0; RcPacket::BYTES],
             datagram: [0; 64],
@@ -80,6 +91,14 @@ impl BetaflightLink {
             resends,
             stats: BetaflightStats::default(),
         })
+    }
+
+    /// Where the link takes the firmware's motor packets.
+    ///
+    /// # Errors
+    /// When the socket cannot tell.
+    pub fn motor_address(&self) -> io::Result<SocketAddr> {
+        self.motors.local_addr()
     }
 
     /// What the link has seen.

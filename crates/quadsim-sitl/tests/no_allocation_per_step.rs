@@ -1,6 +1,7 @@
-//! The JSON bridge adds no allocation per physics step: the loop on the model backend (which
-//! allocates nothing per step) with ArduPilot's side played over UDP, allocations counted on the
-//! simulation's thread only.
+//! The firmware bridges add no allocation per physics step: the loop on the model backend (which
+//! allocates nothing per step) with the firmware's side played over UDP — ArduPilot's JSON
+//! backend, Betaflight's simulator protocol — allocations counted on the simulation's thread
+//! only.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -103,4 +104,77 @@ fn the_bridge_allocates_nothing_per_physics_step() {
         }
     }
     assert_eq!(simulation.join().unwrap(), 0);
+}
+
+/// The same for the Betaflight bridge, a firmware played on free ports: it answers each flight
+/// dynamics packet with a motor packet at hover.
+#[test]
+fn the_betaflight_bridge_allocates_nothing_per_physics_step() {
+    use quadsim_sitl::betaflight::{BetaflightLink, BetaflightStack, FdmPacket, RcPacket};
+    let firmware_state = UdpSocket::bind("127.0.0.1:0").unwrap();
+    let firmware_rc = UdpSocket::bind("127.0.0.1:0").unwrap();
+    let ports = [
+        0,
+        firmware_state.local_addr().unwrap().port(),
+        firmware_rc.local_addr().unwrap().port(),
+    ];
+    let link = BetaflightLink::bind_ports(
+        std::net::Ipv4Addr::LOCALHOST.into(),
+        ports,
+        Duration::from_secs(2),
+    )
+    .unwrap();
+    let motors_to = link.motor_address().unwrap();
+    let steps = 4500;
+    let firmware = std::thread::spawn(move || {
+        firmware_state
+            .set_read_timeout(Some(Duration::from_secs(5)))
+            .unwrap();
+        let mut datagram = [0u8; 256];
+        let mut answer = Vec::new();
+        for m in [0.6f32; 4] {
+            answer.extend_from_slice(&m.to_le_bytes());
+        }
+        let mut packets = 0;
+        while packets < steps {
+            let n = firmware_state.recv(&mut datagram).unwrap();
+            assert_eq!(n, FdmPacket::BYTES);
+            firmware_state.send_to(&answer, motors_to).unwrap();
+            packets += 1;
+        }
+        let mut rc = [0u8; 64];
+        firmware_rc
+            .set_read_timeout(Some(Duration::from_millis(100)))
+            .unwrap();
+        assert_eq!(firmware_rc.recv(&mut rc).unwrap(), RcPacket::BYTES);
+    });
+    let model = quadsim_model::load_urdf(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../models/iris.urdf"
+    ))
+    .unwrap()
+    .model;
+    let stack = BetaflightStack::for_model(
+        link,
+        &model,
+        1000.0,
+        Box::new(FlatOutput::stationary(Vector3::new(0.0, 0.0, 1.0), 0.0)),
+    );
+    let mut sim = Simulation::builder(model)
+        .flight_stack(stack)
+        .no_disturbances()
+        .initial_state(VehicleState::at_rest(Vector3::new(0.0, 0.0, 1.0)))
+        .duration_s(10.0)
+        .backend(BackendKind::Model)
+        .build()
+        .unwrap();
+    for _ in 0..500 {
+        assert_eq!(sim.step(), StepStatus::Running);
+    }
+    let before = allocations();
+    for _ in 500..steps {
+        assert_eq!(sim.step(), StepStatus::Running);
+    }
+    assert_eq!(allocations() - before, 0);
+    firmware.join().unwrap();
 }
