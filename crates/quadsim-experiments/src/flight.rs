@@ -88,29 +88,7 @@ pub fn fly(
     }
     let mut sink = Tee(&mut recording, mcap);
     let started = Instant::now();
-    let result = (|| -> Result<(), SimError> {
-        for w in options.warnings {
-            sink.event(&LogEvent {
-                time_s: 0.0,
-                level: EventLevel::Warning,
-                kind: "warning",
-                message: w,
-            })?;
-        }
-        let mut step = 0u64;
-        loop {
-            if hooks.stop_requested() {
-                sim.interrupt(&mut sink)?;
-                break;
-            }
-            if let StepStatus::Finished(_) = sim.step_recorded(&mut sink)? {
-                break;
-            }
-            step += 1;
-            hooks.stepped(step, sim.time_s());
-        }
-        Ok(())
-    })();
+    let result = fly_steps(&mut sim, &mut sink, options.warnings, hooks);
     let finished = sink.finish();
     if let Err(e) = result {
         // A log that cannot be written (a full disk) stops the run where it failed; the log
@@ -151,6 +129,36 @@ pub fn fly(
 
 /// Creates the MCAP log of `scenario` at `path`; an output folder that cannot be written is bad
 /// input, refused before flying.
+/// The run's steps into `sink`, the warnings first, until it ends or `hooks` stop it.
+fn fly_steps(
+    sim: &mut quadsim_sim::Simulation,
+    sink: &mut dyn LogSink,
+    warnings: &[String],
+    hooks: &dyn Hooks,
+) -> Result<(), SimError> {
+    for w in warnings {
+        sink.event(&LogEvent {
+            time_s: 0.0,
+            level: EventLevel::Warning,
+            kind: "warning",
+            message: w,
+        })?;
+    }
+    let mut step = 0u64;
+    loop {
+        if hooks.stop_requested() {
+            sim.interrupt(sink)?;
+            break;
+        }
+        if let StepStatus::Finished(_) = sim.step_recorded(sink)? {
+            break;
+        }
+        step += 1;
+        hooks.stepped(step, sim.time_s());
+    }
+    Ok(())
+}
+
 fn open_log(
     scenario: &Scenario,
     path: &Path,

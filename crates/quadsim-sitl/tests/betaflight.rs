@@ -96,6 +96,11 @@ fn betaflight_arms_hovers_steps_and_answers_a_rate_step() {
     println!("armed at t = {first_armed:.2} s (AUX1 high at {ARM_S} s)");
     assert!(first_armed < ARM_S + 1.0);
 
+    check_the_flight(&log);
+}
+
+/// The hover, the 1 m step and the roll-rate step, measured on quadsim's log of the truth.
+fn check_the_flight(log: &Recording) {
     let in_window = |(a, b): (f64, f64)| {
         log.time_s
             .iter()

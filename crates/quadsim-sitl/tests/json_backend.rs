@@ -232,7 +232,12 @@ fn frames_repeats_foreign_datagrams_restart_and_silence() {
 
     // Silence ends the run, its log finished.
     drop(fw);
-    let runs = bridge.handle.join().unwrap();
+    check_restart_and_silence(&bridge.handle.join().unwrap(), hover);
+}
+
+/// The first run ended by the restart, the second by silence, both logs finished, with the
+/// servo outputs and the dropped datagrams in the telemetry.
+fn check_restart_and_silence(runs: &[(RunSummary, Recording)], hover: u16) {
     assert_eq!(runs.len(), 2);
     let (restarted, log0) = &runs[0];
     assert_eq!(restarted.outcome.kind(), "firmware_restarted");
