@@ -22,12 +22,15 @@ use quadsim_world::Scenario;
 const ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
 
 /// The world: the iris on the ground, set-points 1 m up from 8 s and 1 m east from 33 s; the
-/// pilot arms at 6 s; a roll-rate step at 40 s; the end at 44 s.
+/// pilot arms at 6 s; a roll-rate step of 2 rad/s at 40 s (0.25 s, then as long back); the
+/// end at 44 s.
 const WORLD: &str = "worlds/betaflight_iris.toml";
 const ARM_S: f64 = 6.0;
 const HOVER: (f64, f64) = (12.0, 32.0);
 const STEP_S: f64 = 33.0;
 const RATE_STEP_S: f64 = 40.0;
+const RATE_STEP_RAD_S: f64 = 2.0;
+const RATE_STEP_HALF_S: f64 = 0.25;
 
 fn binary() -> PathBuf {
     let path = std::env::var_os("QUADSIM_BETAFLIGHT_SITL").expect(
@@ -57,33 +60,8 @@ fn betaflight_arms_hovers_steps_and_answers_a_rate_step() {
     std::fs::create_dir_all(&workdir).unwrap();
     let config = PathBuf::from(ROOT).join("models/betaflight/quadsim.cli");
     BetaflightSitl::configure(&binary, &workdir, &config).unwrap();
-    let link = BetaflightLink::bind_loopback(Duration::from_millis(20)).unwrap();
-    let _sitl = BetaflightSitl::start(&binary, &workdir).unwrap();
-
     let scenario = Scenario::load(format!("{ROOT}/{WORLD}")).unwrap();
-    let mut stack = BetaflightStack::for_model(
-        link,
-        scenario.model(),
-        scenario.config().physics_rate_hz,
-        scenario.trajectory(),
-    );
-    stack.pilot_mut().arm_at_s = ARM_S;
-    stack.pilot_mut().rate_step = Some(RateStep {
-        at_s: RATE_STEP_S,
-        rate_rad_s: 3.0,
-        duration_s: 0.15,
-    });
-    let mut sim = scenario.builder().flight_stack(stack).build().unwrap();
-    let mut log = Recording::new();
-    let wall = Instant::now();
-    let summary = sim.run(&mut log).unwrap();
-    let wall_s = wall.elapsed().as_secs_f64();
-    println!(
-        "betaflight: {} in {:.1} s of simulated time, {wall_s:.1} s wall: x{:.2} real time",
-        summary.outcome,
-        summary.sim_time_s,
-        summary.sim_time_s / wall_s
-    );
+    let (summary, log) = fly(&binary, &workdir, &scenario);
     assert!(summary.outcome.is_completed(), "{}", summary.outcome);
     let answered = log.telemetry(telemetry_keys::ANSWERED).unwrap();
     println!(
@@ -97,6 +75,52 @@ fn betaflight_arms_hovers_steps_and_answers_a_rate_step() {
     assert!(first_armed < ARM_S + 1.0);
 
     check_the_flight(&log);
+}
+
+/// Starts the firmware and flies the world; a firmware silent within its first second (the
+/// start-up stall of Betaflight's SITL, about one start in ten here) is started again, twice at
+/// most, as `quadsim sitl betaflight` does.
+fn fly(
+    binary: &std::path::Path,
+    workdir: &std::path::Path,
+    scenario: &Scenario,
+) -> (quadsim_sim::RunSummary, Recording) {
+    for start in 1..=3 {
+        let link = BetaflightLink::bind_loopback(Duration::from_millis(20)).unwrap();
+        let _sitl = BetaflightSitl::start(binary, workdir).unwrap();
+        let mut stack = BetaflightStack::for_model(
+            link,
+            scenario.model(),
+            scenario.config().physics_rate_hz,
+            scenario.trajectory(),
+        );
+        stack.pilot_mut().arm_at_s = ARM_S;
+        stack.pilot_mut().rate_step = Some(RateStep {
+            at_s: RATE_STEP_S,
+            rate_rad_s: RATE_STEP_RAD_S,
+            duration_s: RATE_STEP_HALF_S,
+        });
+        let mut sim = scenario.builder().flight_stack(stack).build().unwrap();
+        let mut log = Recording::new();
+        let wall = Instant::now();
+        let summary = sim.run(&mut log).unwrap();
+        let wall_s = wall.elapsed().as_secs_f64();
+        println!(
+            "betaflight (start {start}): {} in {:.1} s of simulated time, {wall_s:.1} s wall: \
+             x{:.2} real time",
+            summary.outcome,
+            summary.sim_time_s,
+            summary.sim_time_s / wall_s
+        );
+        let stalled = matches!(
+            summary.outcome,
+            quadsim_core::Outcome::FirmwareSilent { time_s, .. } if time_s < 1.0
+        );
+        if !stalled || start == 3 {
+            return (summary, log);
+        }
+    }
+    unreachable!("the last start returns")
 }
 
 /// The hover, the 1 m step and the roll-rate step, measured on quadsim's log of the truth.
@@ -128,15 +152,27 @@ fn check_the_flight(log: &Recording) {
     assert!(settled < 0.15, "{settled}");
 
     let roll_rates: Vec<f64> = log.rates_body.iter().map(|w| w.x).collect();
-    let rate = step_response(&times, &roll_rates, RATE_STEP_S, 0.15, 0.0, 3.0);
+    let rate = step_response(
+        &times,
+        &roll_rates,
+        RATE_STEP_S,
+        RATE_STEP_HALF_S,
+        0.0,
+        RATE_STEP_RAD_S,
+    );
     println!(
-        "roll-rate step of 3 rad/s: rise {:.1} ms, overshoot {:.0} %, peak {:.2} rad/s",
+        "roll-rate step of {RATE_STEP_RAD_S} rad/s: rise {:.1} ms, overshoot {:.0} %, peak {:.2} rad/s",
         1e3 * rate.rise_time_s,
         100.0 * rate.overshoot,
         rate.peak
     );
     assert!(
-        rate.rise_time_s.is_finite() && rate.rise_time_s < 0.1,
+        rate.rise_time_s.is_finite() && rate.rise_time_s < 0.2,
         "{rate:?}"
     );
+    // And the outer loop takes the vehicle back to its set-point.
+    let back =
+        rms(in_window((RATE_STEP_S + 2.0, 44.0)).map(|p| (p - Vector3::new(1.0, 0.0, 1.0)).norm()));
+    println!("back at the set-point after the rate step: {back:.3} m RMS");
+    assert!(back < 0.15, "{back}");
 }

@@ -92,10 +92,35 @@ pub(crate) fn validate_trajectory(
             positive("trajectory.period_s", *period_s, invalid)?;
             yaw(y)
         }
-        TrajectoryConfig::Waypoints { points, yaw: y, .. }
-        | TrajectoryConfig::Setpoints { points, yaw: y, .. } => {
+        TrajectoryConfig::Waypoints { points, yaw: y, .. } => {
             for (i, p) in points.iter().enumerate() {
                 finite3(&format!("trajectory.points[{i}]"), p, invalid)?;
+            }
+            yaw(y)
+        }
+        TrajectoryConfig::Setpoints {
+            points,
+            times,
+            yaw: y,
+        } => {
+            for (i, p) in points.iter().enumerate() {
+                finite3(&format!("trajectory.points[{i}]"), p, invalid)?;
+            }
+            if points.is_empty() || times.len() != points.len() {
+                return Err(invalid(
+                    "trajectory.times",
+                    format!("{} times for {} points", times.len(), points.len()),
+                    "allowed: at least one point, one time per point",
+                ));
+            }
+            for (i, t) in times.iter().enumerate() {
+                if !(t.is_finite() && *t >= 0.0 && (i == 0 || *t > times[i - 1])) {
+                    return Err(invalid(
+                        &format!("trajectory.times[{i}]"),
+                        t.to_string(),
+                        "allowed: finite, >= 0 s and increasing",
+                    ));
+                }
             }
             yaw(y)
         }

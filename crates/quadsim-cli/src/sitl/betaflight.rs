@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 use anyhow::Context;
+use quadsim_core::Outcome;
 use quadsim_experiments::{Flight, RunReport};
 use quadsim_sitl::betaflight::{
     BetaflightLink, BetaflightSitl, BetaflightStack, RateStep, StepResponse, step_response,
@@ -22,24 +23,13 @@ pub(super) fn betaflight(args: &BetaflightArgs) -> Result<(), Failure> {
     std::fs::create_dir_all(&folder).with_context(|| format!("creating {}", folder.display()))?;
     BetaflightSitl::configure(&binary, &folder, &args.config)
         .map_err(|e| Failure::bad_input(anyhow::anyhow!(e)))?;
-    let link = BetaflightLink::bind_loopback(Duration::from_millis(20))
-        .context("binding UDP 9002 on loopback (is another simulator using it?)")?;
-    let _sitl = BetaflightSitl::start(&binary, &folder).context("starting the firmware")?;
-    let (stack, rate_step) = stack(args, scenario, link);
     let live = live_view(args.live, args.port, scenario.name())?;
     let log_path = folder.join("run.mcap");
-    let quiet = args.quiet || args.json;
-    let flight = fly_with(
-        &world,
-        Box::new(stack),
-        Some(&log_path),
-        live.as_ref(),
-        quiet,
-    );
+    let flown = fly_firmware(args, &binary, &world, &folder, live.as_ref());
     if let Some(live) = live {
         live.view.stop();
     }
-    let flight = flight?;
+    let (flight, rate_step, starts) = flown?;
     let armed_at_s = armed_at(&flight);
     let response = rate_step.map(|s| {
         let rec = &flight.recording;
@@ -61,6 +51,7 @@ pub(super) fn betaflight(args: &BetaflightArgs) -> Result<(), Failure> {
         "config": args.config.display().to_string(),
         "armed_at_s": armed_at_s,
         "packet_divider": args.packet_divider,
+        "starts": starts,
         "real_time_factor": real_time_factor,
         "roll_rate_step": response.map(|r| response_json(&r)),
     });
@@ -82,6 +73,47 @@ pub(super) fn betaflight(args: &BetaflightArgs) -> Result<(), Failure> {
         real_time_factor,
     );
     Ok(())
+}
+
+/// How many times the firmware is started when it goes silent in its first second.
+const STARTS: usize = 3;
+
+/// Starts the firmware and flies the world; a firmware that goes silent within its first
+/// second of flight (a start-up stall of Betaflight's SITL: about one start in ten here) is
+/// started again, up to [`STARTS`] times. The flight, its rate step and the starts it took.
+fn fly_firmware(
+    args: &BetaflightArgs,
+    binary: &Path,
+    world: &(quadsim_world::Scenario, quadsim_experiments::Preflight),
+    folder: &Path,
+    live: Option<&crate::run::LiveRun>,
+) -> Result<(Flight, Option<RateStep>, usize), Failure> {
+    let quiet = args.quiet || args.json;
+    let log_path = folder.join("run.mcap");
+    let mut starts = 1;
+    loop {
+        let link = BetaflightLink::bind_loopback(Duration::from_millis(20))
+            .context("binding UDP 9002 on loopback (is another simulator using it?)")?;
+        let mut sitl = BetaflightSitl::start(binary, folder).context("starting the firmware")?;
+        let (stack, rate_step) = stack(args, &world.0, link);
+        let flight = fly_with(world, Box::new(stack), Some(&log_path), live, quiet)?;
+        if let Some(status) = sitl.exit_status() {
+            eprintln!("the firmware exited during the run: {status}");
+        }
+        let stalled = matches!(
+            flight.summary.outcome,
+            Outcome::FirmwareSilent { time_s, .. } if time_s < 1.0
+        );
+        if stalled && starts < STARTS {
+            starts += 1;
+            eprintln!(
+                "the firmware went silent at start ({}); starting it again ({starts} of {STARTS})",
+                flight.summary.outcome
+            );
+            continue;
+        }
+        return Ok((flight, rate_step, starts));
+    }
 }
 
 /// The stack for the world, its pilot set from the arguments, and the rate step it flies.

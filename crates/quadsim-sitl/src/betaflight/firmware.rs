@@ -152,6 +152,11 @@ impl BetaflightSitl {
         Err(sitl.unresponsive("it did not exit after `save`"))
     }
 
+    /// How the process ended, if it has (a firmware that crashed mid-run shows here).
+    pub fn exit_status(&mut self) -> Option<std::process::ExitStatus> {
+        self.child.try_wait().ok().flatten()
+    }
+
     fn unresponsive(&self, what: impl std::fmt::Display) -> FirmwareError {
         FirmwareError::Unresponsive {
             binary: self.binary.clone(),
