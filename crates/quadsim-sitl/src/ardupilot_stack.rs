@@ -3,14 +3,12 @@
 use std::sync::{Arc, Mutex, PoisonError};
 use std::time::Instant;
 
-use nalgebra::Vector3;
 use quadsim_core::{Command, FlatOutput, Outcome, RotorVec, Telemetry, Trajectory};
 use quadsim_sim::{FlightStack, PlantOutput, StackCommand};
 
-use crate::{FlightDynamics, Frame, JsonLink, LinkError, PwmMotors, ServoPacket};
-
-/// Standard gravity, m/s² (the accelerometer reads `+g` up at rest).
-const GRAVITY_M_S2: f64 = 9.80665;
+use crate::{
+    FlightDynamics, Frame, ImuTruth, JsonLink, LinkError, Mission, PwmMotors, ServoPacket,
+};
 
 /// Telemetry keys of [`ArduPilotStack`] (the log's `/telemetry` channel): the firmware's servo
 /// outputs and throttles, its frame rate and the bridge's timing.
@@ -53,14 +51,13 @@ pub struct ArduPilotStack {
     link: Arc<Mutex<JsonLink>>,
     motors: PwmMotors,
     max_thrust_n: RotorVec,
-    trajectory: Box<dyn Trajectory>,
-    reference: FlatOutput,
+    mission: Mission,
     dt_s: f64,
     /// The physics step at which the frame in flight ends (`None`: no frame yet).
     frame_end_step: Option<u64>,
     /// The simulated time the frames so far add up to, s.
     frames_time_s: f64,
-    previous_velocity_world: Option<Vector3<f64>>,
+    imu: ImuTruth,
     last_packet: Option<ServoPacket>,
     wall_started: Option<Instant>,
     time_s: f64,
@@ -87,17 +84,15 @@ impl ArduPilotStack {
         physics_rate_hz: f64,
         trajectory: Box<dyn Trajectory>,
     ) -> Self {
-        let reference = trajectory.sample(0.0);
         Self {
             link,
             motors,
             max_thrust_n,
-            trajectory,
-            reference,
+            mission: Mission::new(trajectory),
             dt_s: 1.0 / physics_rate_hz,
             frame_end_step: None,
             frames_time_s: 0.0,
-            previous_velocity_world: None,
+            imu: ImuTruth::new(1.0 / physics_rate_hz),
             last_packet: None,
             wall_started: None,
             time_s: 0.0,
@@ -127,17 +122,10 @@ impl ArduPilotStack {
     /// velocity change over the physics step that led here.
     fn flight_dynamics(&self, plant: &PlantOutput<'_>) -> FlightDynamics {
         let state = plant.state;
-        let gravity_world = Vector3::new(0.0, 0.0, -GRAVITY_M_S2);
-        let acceleration_world = match self.previous_velocity_world {
-            Some(v0) => (state.velocity_world - v0) / self.dt_s,
-            None => Vector3::zeros(),
-        };
         FlightDynamics {
             time_s: plant.step as f64 * self.dt_s,
             rates_body: state.rates_body,
-            specific_force_body: state
-                .attitude
-                .inverse_transform_vector(&(acceleration_world - gravity_world)),
+            specific_force_body: self.imu.specific_force_body(state),
             position_world: state.position_world,
             velocity_world: state.velocity_world,
             attitude: state.attitude,
@@ -161,11 +149,11 @@ impl FlightStack for ArduPilotStack {
     fn step(&mut self, plant: &PlantOutput<'_>) -> StackCommand {
         let due = self.frame_end_step.is_none_or(|end| plant.step >= end);
         if !due {
-            self.previous_velocity_world = Some(plant.state.velocity_world);
+            self.imu.observe(plant.state);
             return StackCommand::Hold;
         }
         let fdm = self.flight_dynamics(plant);
-        self.previous_velocity_world = Some(plant.state.velocity_world);
+        self.imu.observe(plant.state);
         let link = Arc::clone(&self.link);
         let mut link = link.lock().unwrap_or_else(PoisonError::into_inner);
         // A socket that cannot send is a firmware gone.
@@ -210,12 +198,12 @@ impl FlightStack for ArduPilotStack {
     }
 
     fn reference(&self) -> &FlatOutput {
-        &self.reference
+        self.mission.reference()
     }
 
     fn advance(&mut self, time_s: f64) {
         self.time_s = time_s;
-        self.reference = self.trajectory.sample(time_s);
+        self.mission.advance(time_s);
     }
 
     fn refresh_telemetry(&mut self) {

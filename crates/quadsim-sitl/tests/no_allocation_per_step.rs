@@ -11,7 +11,7 @@ use std::time::Duration;
 
 use nalgebra::Vector3;
 use quadsim_core::{FlatOutput, VehicleState};
-use quadsim_sim::{BackendKind, Simulation, StepStatus};
+use quadsim_sim::{BackendKind, FlightStack, Simulation, StepStatus};
 use quadsim_sitl::{ArduPilotStack, JsonLink, ServoPacket};
 
 thread_local! {
@@ -47,40 +47,52 @@ fn allocations() -> u64 {
     ALLOCATIONS.with(Cell::get)
 }
 
+fn iris() -> quadsim_model::VehicleModel {
+    quadsim_model::load_urdf(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../models/iris.urdf"
+    ))
+    .unwrap()
+    .model
+}
+
+fn hover() -> Box<FlatOutput> {
+    Box::new(FlatOutput::stationary(Vector3::new(0.0, 0.0, 1.0), 0.0))
+}
+
+/// The iris at 1 m on model (1) flown by `stack` for 4500 steps of 1 ms: the allocations on
+/// this thread during the last 4000.
+fn allocations_of_4000_steps(
+    model: quadsim_model::VehicleModel,
+    stack: impl FlightStack + 'static,
+) -> u64 {
+    let mut sim = Simulation::builder(model)
+        .flight_stack(stack)
+        .no_disturbances()
+        .initial_state(VehicleState::at_rest(Vector3::new(0.0, 0.0, 1.0)))
+        .duration_s(10.0)
+        .backend(BackendKind::Model)
+        .build()
+        .unwrap();
+    for _ in 0..500 {
+        assert_eq!(sim.step(), StepStatus::Running);
+    }
+    let before = allocations();
+    for _ in 0..4000 {
+        assert_eq!(sim.step(), StepStatus::Running);
+    }
+    allocations() - before
+}
+
 #[test]
 fn the_bridge_allocates_nothing_per_physics_step() {
     let link = JsonLink::bind("127.0.0.1:0").unwrap();
     let address = link.local_addr().unwrap();
     let link = Arc::new(Mutex::new(link));
     let simulation = std::thread::spawn(move || {
-        let model = quadsim_model::load_urdf(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../models/iris.urdf"
-        ))
-        .unwrap()
-        .model;
-        let stack = ArduPilotStack::for_model(
-            link,
-            &model,
-            1000.0,
-            Box::new(FlatOutput::stationary(Vector3::new(0.0, 0.0, 1.0), 0.0)),
-        );
-        let mut sim = Simulation::builder(model)
-            .flight_stack(stack)
-            .no_disturbances()
-            .initial_state(VehicleState::at_rest(Vector3::new(0.0, 0.0, 1.0)))
-            .duration_s(10.0)
-            .backend(BackendKind::Model)
-            .build()
-            .unwrap();
-        for _ in 0..500 {
-            assert_eq!(sim.step(), StepStatus::Running);
-        }
-        let before = allocations();
-        for _ in 0..4000 {
-            assert_eq!(sim.step(), StepStatus::Running);
-        }
-        allocations() - before
+        let model = iris();
+        let stack = ArduPilotStack::for_model(link, &model, 1000.0, hover());
+        allocations_of_4000_steps(model, stack)
     });
     let firmware = UdpSocket::bind("127.0.0.1:0").unwrap();
     firmware
@@ -148,33 +160,8 @@ fn the_betaflight_bridge_allocates_nothing_per_physics_step() {
             .unwrap();
         assert_eq!(firmware_rc.recv(&mut rc).unwrap(), RcPacket::BYTES);
     });
-    let model = quadsim_model::load_urdf(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../models/iris.urdf"
-    ))
-    .unwrap()
-    .model;
-    let stack = BetaflightStack::for_model(
-        link,
-        &model,
-        1000.0,
-        Box::new(FlatOutput::stationary(Vector3::new(0.0, 0.0, 1.0), 0.0)),
-    );
-    let mut sim = Simulation::builder(model)
-        .flight_stack(stack)
-        .no_disturbances()
-        .initial_state(VehicleState::at_rest(Vector3::new(0.0, 0.0, 1.0)))
-        .duration_s(10.0)
-        .backend(BackendKind::Model)
-        .build()
-        .unwrap();
-    for _ in 0..500 {
-        assert_eq!(sim.step(), StepStatus::Running);
-    }
-    let before = allocations();
-    for _ in 500..steps {
-        assert_eq!(sim.step(), StepStatus::Running);
-    }
-    assert_eq!(allocations() - before, 0);
+    let model = iris();
+    let stack = BetaflightStack::for_model(link, &model, 1000.0, hover());
+    assert_eq!(allocations_of_4000_steps(model, stack), 0);
     firmware.join().unwrap();
 }

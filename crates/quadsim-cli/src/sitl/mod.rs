@@ -60,10 +60,10 @@ pub(crate) struct BetaflightArgs {
     #[arg(long, value_name = "S")]
     pub(super) rate_step_at_s: Option<f64>,
     /// The roll-rate step's size, rad/s (then its opposite for as long).
-    #[arg(long, value_name = "RAD_S", default_value_t = 3.0)]
+    #[arg(long, value_name = "RAD_S", default_value_t = 2.0)]
     pub(super) rate_step_rad_s: f64,
     /// Each half of the roll-rate step, s.
-    #[arg(long, value_name = "S", default_value_t = 0.15)]
+    #[arg(long, value_name = "S", default_value_t = 0.25)]
     pub(super) rate_step_s: f64,
     /// Exchange a packet with the firmware every N physics steps (N times faster than real
     /// time, the firmware's loop at 1/N of the physics rate).

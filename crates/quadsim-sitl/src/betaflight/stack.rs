@@ -3,15 +3,13 @@
 
 use std::time::{Duration, Instant};
 
-use nalgebra::Vector3;
 use quadsim_core::{Command, FlatOutput, Outcome, RotorVec, Telemetry, Trajectory};
 use quadsim_sim::{FlightStack, PlantOutput, StackCommand};
 
 use super::frames as bf;
 use super::packets::{FdmPacket, RcPacket};
 use super::{BetaflightLink, StickPilot, Sticks};
-
-const GRAVITY_M_S2: f64 = 9.80665;
+use crate::{ImuTruth, Mission};
 
 /// Telemetry keys of [`BetaflightStack`] (the log's `/controller/telemetry`).
 pub mod telemetry_keys {
@@ -50,8 +48,7 @@ pub mod telemetry_keys {
 pub struct BetaflightStack {
     link: BetaflightLink,
     pilot: StickPilot,
-    trajectory: Box<dyn Trajectory>,
-    reference: FlatOutput,
+    mission: Mission,
     max_thrust_n: RotorVec,
     dt_s: f64,
     rc_divider: u64,
@@ -59,7 +56,7 @@ pub struct BetaflightStack {
     silence: Duration,
     motors: [f32; 4],
     sticks: Sticks,
-    previous_velocity_world: Option<Vector3<f64>>,
+    imu: ImuTruth,
     last_answer: Option<Instant>,
     started: Instant,
     time_s: f64,
@@ -84,12 +81,10 @@ impl BetaflightStack {
         physics_rate_hz: f64,
         trajectory: Box<dyn Trajectory>,
     ) -> Self {
-        let reference = trajectory.sample(0.0);
         Self {
             link,
             pilot,
-            trajectory,
-            reference,
+            mission: Mission::new(trajectory),
             max_thrust_n,
             dt_s: 1.0 / physics_rate_hz,
             rc_divider: 2,
@@ -97,7 +92,7 @@ impl BetaflightStack {
             silence: Duration::from_secs(5),
             motors: [0.0; 4],
             sticks: Sticks::default(),
-            previous_velocity_world: None,
+            imu: ImuTruth::new(1.0 / physics_rate_hz),
             last_answer: None,
             started: Instant::now(),
             time_s: 0.0,
@@ -147,13 +142,7 @@ impl BetaflightStack {
 
     fn fdm(&self, plant: &PlantOutput<'_>) -> FdmPacket {
         let state = plant.state;
-        let acceleration_world = match self.previous_velocity_world {
-            Some(v0) => (state.velocity_world - v0) / self.dt_s,
-            None => Vector3::zeros(),
-        };
-        let specific_force = state
-            .attitude
-            .inverse_transform_vector(&(acceleration_world + Vector3::new(0.0, 0.0, GRAVITY_M_S2)));
+        let specific_force = self.imu.specific_force_body(state);
         let gps = bf::gps_from_position_world(&state.position_world);
         FdmPacket {
             timestamp_s: plant.step as f64 * self.dt_s,
@@ -180,7 +169,7 @@ impl FlightStack for BetaflightStack {
                 t,
                 self.dt_s * self.rc_divider as f64,
                 plant.state,
-                &self.reference,
+                self.mission.reference(),
                 armed,
             );
             let rc = RcPacket {
@@ -195,11 +184,11 @@ impl FlightStack for BetaflightStack {
             }
         }
         if !plant.step.is_multiple_of(self.packet_divider) {
-            self.previous_velocity_world = Some(plant.state.velocity_world);
+            self.imu.observe(plant.state);
             return StackCommand::Hold;
         }
         let fdm = self.fdm(plant);
-        self.previous_velocity_world = Some(plant.state.velocity_world);
+        self.imu.observe(plant.state);
         match self.link.exchange(&fdm) {
             Ok(Some(packet)) => {
                 self.motors = packet.motors;
@@ -234,12 +223,12 @@ impl FlightStack for BetaflightStack {
     }
 
     fn reference(&self) -> &FlatOutput {
-        &self.reference
+        self.mission.reference()
     }
 
     fn advance(&mut self, time_s: f64) {
         self.time_s = time_s;
-        self.reference = self.trajectory.sample(time_s);
+        self.mission.advance(time_s);
     }
 
     fn refresh_telemetry(&mut self) {
