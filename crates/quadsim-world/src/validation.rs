@@ -106,25 +106,31 @@ pub(crate) fn validate_trajectory(
             for (i, p) in points.iter().enumerate() {
                 finite3(&format!("trajectory.points[{i}]"), p, invalid)?;
             }
-            if points.is_empty() || times.len() != points.len() {
-                return Err(invalid(
-                    "trajectory.times",
-                    format!("{} times for {} points", times.len(), points.len()),
-                    "allowed: at least one point, one time per point",
-                ));
-            }
-            for (i, t) in times.iter().enumerate() {
-                if !(t.is_finite() && *t >= 0.0 && (i == 0 || *t > times[i - 1])) {
-                    return Err(invalid(
-                        &format!("trajectory.times[{i}]"),
-                        t.to_string(),
-                        "allowed: finite, >= 0 s and increasing",
-                    ));
-                }
-            }
+            setpoint_times(points.len(), times, invalid)?;
             yaw(y)
         }
     }
+}
+
+/// A set-point trajectory's `times`: one per point, finite, from 0 on, increasing.
+fn setpoint_times(points: usize, times: &[f64], invalid: &Invalid) -> Result<(), WorldError> {
+    if points == 0 || times.len() != points {
+        return Err(invalid(
+            "trajectory.times",
+            format!("{} times for {points} points", times.len()),
+            "allowed: at least one point, one time per point",
+        ));
+    }
+    for (i, t) in times.iter().enumerate() {
+        if !(t.is_finite() && *t >= 0.0 && (i == 0 || *t > times[i - 1])) {
+            return Err(invalid(
+                &format!("trajectory.times[{i}]"),
+                t.to_string(),
+                "allowed: finite, >= 0 s and increasing",
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Every `[[disturbances]]` entry: finite wrenches, a start ≥ 0 and an end after it.

@@ -95,7 +95,7 @@ fn fly_firmware(
         let link = BetaflightLink::bind_loopback(Duration::from_millis(20))
             .context("binding UDP 9002 on loopback (is another simulator using it?)")?;
         let mut sitl = BetaflightSitl::start(binary, folder).context("starting the firmware")?;
-        let (stack, rate_step) = stack(args, &world.0, link);
+        let (stack, rate_step) = stack(args, &world.0, link)?;
         let flight = fly_with(world, Box::new(stack), Some(&log_path), live, quiet)?;
         if let Some(status) = sitl.exit_status() {
             eprintln!("the firmware exited during the run: {status}");
@@ -121,7 +121,7 @@ fn stack(
     args: &BetaflightArgs,
     scenario: &quadsim_world::Scenario,
     link: BetaflightLink,
-) -> (BetaflightStack, Option<RateStep>) {
+) -> Result<(BetaflightStack, Option<RateStep>), Failure> {
     let mut stack = BetaflightStack::for_model(
         link,
         scenario.model(),
@@ -136,7 +136,16 @@ fn stack(
         duration_s: args.rate_step_s,
     });
     stack.pilot_mut().rate_step = rate_step;
-    (stack, rate_step)
+    // A world with [[sensors]]: the firmware reads quadsim's IMU and barometer, not the truth.
+    if let Some(sensing) = scenario.config().sensing {
+        stack = stack.with_sensors(&sensing.sensors).map_err(|e| {
+            Failure::bad_input(anyhow::anyhow!(
+                "{}: sensors.{e}",
+                scenario.path().display()
+            ))
+        })?;
+    }
+    Ok((stack, rate_step))
 }
 
 /// `--binary`, else `$QUADSIM_BETAFLIGHT_SITL`; the other numbers checked.

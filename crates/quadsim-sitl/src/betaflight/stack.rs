@@ -3,7 +3,8 @@
 
 use std::time::{Duration, Instant};
 
-use quadsim_core::{Command, FlatOutput, Outcome, RotorVec, Telemetry, Trajectory};
+use quadsim_core::{Command, FlatOutput, OutOfRange, Outcome, RotorVec, Telemetry, Trajectory};
+use quadsim_sensors::{ImuReading, SensorSuite, SensorSuiteParams};
 use quadsim_sim::{FlightStack, PlantOutput, StackCommand};
 
 use super::frames as bf;
@@ -39,9 +40,17 @@ pub mod telemetry_keys {
     pub const ANSWERED: &str = "answered_share";
 }
 
+/// quadsim's sensor models between the truth and the firmware, and their latest readings.
+struct OnboardSensors {
+    suite: SensorSuite,
+    imu: Option<ImuReading>,
+    barometer_m: Option<f64>,
+}
+
 /// Betaflight's SITL as the flight stack: every physics step, the truth goes to the firmware as
 /// its flight dynamics packet ([`bf`]'s frames: gyro, accelerometer, attitude, virtual GPS,
-/// pressure), the pilot's sticks as RC (every `rc_divider` steps), and the motor outputs it
+/// pressure; the gyro, accelerometer and barometer from quadsim's sensor models with
+/// [`Self::with_sensors`]), the pilot's sticks as RC (every `rc_divider` steps), and the motor outputs it
 /// answers with become the rotor thrusts (`output² · T_max`: the output is the rotor's speed
 /// over its largest). A step the firmware does not answer in time holds the last outputs; a
 /// firmware silent for `silence` of wall-clock time ends the run ([`Outcome::FirmwareSilent`]).
@@ -57,6 +66,7 @@ pub struct BetaflightStack {
     motors: [f32; 4],
     sticks: Sticks,
     imu: ImuTruth,
+    sensors: Option<OnboardSensors>,
     last_answer: Option<Instant>,
     started: Instant,
     time_s: f64,
@@ -93,6 +103,7 @@ impl BetaflightStack {
             motors: [0.0; 4],
             sticks: Sticks::default(),
             imu: ImuTruth::new(1.0 / physics_rate_hz),
+            sensors: None,
             last_answer: None,
             started: Instant::now(),
             time_s: 0.0,
@@ -110,6 +121,21 @@ impl BetaflightStack {
         let (_, max_thrust_n) = model.rotor_limits_n();
         let pilot = StickPilot::new(model.mass_kg(), max_thrust_n.sum(), model.gravity_m_s2);
         Self::new(link, pilot, max_thrust_n, physics_rate_hz, trajectory)
+    }
+
+    /// The firmware's gyro, accelerometer and barometer from quadsim's sensor models (`params`:
+    /// the world's `[[sensors]]`, with their noise, bias, rate and seed) instead of the truth:
+    /// each packet carries the latest IMU sample and barometer reading.
+    ///
+    /// # Errors
+    /// [`OutOfRange`] for parameters the sensors refuse.
+    pub fn with_sensors(mut self, params: &SensorSuiteParams) -> Result<Self, OutOfRange> {
+        self.sensors = Some(OnboardSensors {
+            suite: SensorSuite::new(params, self.dt_s)?,
+            imu: None,
+            barometer_m: None,
+        });
+        Ok(self)
     }
 
     /// The pilot, to change its gains, arming time or rate step before the run.
@@ -142,16 +168,31 @@ impl BetaflightStack {
 
     fn fdm(&self, plant: &PlantOutput<'_>) -> FdmPacket {
         let state = plant.state;
-        let specific_force = self.imu.specific_force_body(state);
+        let (rates, specific_force, height_m) = match &self.sensors {
+            Some(OnboardSensors {
+                imu: Some(imu),
+                barometer_m,
+                ..
+            }) => (
+                imu.rates_body,
+                imu.specific_force_body,
+                barometer_m.unwrap_or(state.position_world.z),
+            ),
+            _ => (
+                state.rates_body,
+                self.imu.specific_force_body(state),
+                state.position_world.z,
+            ),
+        };
         let gps = bf::gps_from_position_world(&state.position_world);
         FdmPacket {
             timestamp_s: plant.step as f64 * self.dt_s,
-            gyro: bf::gyro_from_rates_body(&state.rates_body),
+            gyro: bf::gyro_from_rates_body(&rates),
             accel: bf::accel_from_specific_force_body(&specific_force),
             attitude_wxyz: bf::attitude_wxyz_from_attitude(&state.attitude),
             velocity: state.velocity_world.into(),
             position: gps,
-            pressure_pa: bf::pressure_pa(gps[2]),
+            pressure_pa: bf::pressure_pa(bf::HOME_ALTITUDE_M + height_m),
         }
     }
 }
@@ -163,6 +204,14 @@ impl FlightStack for BetaflightStack {
 
     fn step(&mut self, plant: &PlantOutput<'_>) -> StackCommand {
         let t = plant.time_s;
+        if let Some(sensors) = &mut self.sensors {
+            // The sensors sample every physics step, whether a packet goes now or not.
+            let readings = sensors
+                .suite
+                .step(plant.state, &self.imu.specific_force_body(plant.state));
+            sensors.imu = readings.imu.or(sensors.imu);
+            sensors.barometer_m = readings.barometer_m.or(sensors.barometer_m);
+        }
         if plant.step.is_multiple_of(self.rc_divider) {
             let armed = self.armed();
             self.sticks = self.pilot.sticks(
