@@ -154,8 +154,7 @@ impl FlightStack for ArduPilotStack {
         }
         let fdm = self.flight_dynamics(plant);
         self.imu.observe(plant.state);
-        let link = Arc::clone(&self.link);
-        let mut link = link.lock().unwrap_or_else(PoisonError::into_inner);
+        let mut link = self.link.lock().unwrap_or_else(PoisonError::into_inner);
         // A socket that cannot send is a firmware gone.
         if self.frame_end_step.is_some() && link.reply(&fdm).is_err() {
             return StackCommand::End(Outcome::FirmwareSilent {

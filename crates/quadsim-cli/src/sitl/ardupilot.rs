@@ -17,12 +17,12 @@ pub(super) fn ardupilot(args: &ArduPilotArgs) -> Result<(), Failure> {
     let link = bind(args)?;
     let folder =
         (!args.no_log).then(|| crate::output::run_folder(scenario.name(), args.out.as_deref()));
-    if args.live && folder.is_none() {
+    if args.live.live && folder.is_none() {
         return Err(Failure::bad_input(anyhow::anyhow!(
             "--live with --no-log: the live view is fed by the log; allowed: --live without --no-log"
         )));
     }
-    let live = live_view(args.live, args.port, scenario.name())?;
+    let live = live_view(&args.live, scenario.name())?;
     let quiet = args.quiet || args.json;
     let started = Instant::now();
     let mut reports = Vec::new();

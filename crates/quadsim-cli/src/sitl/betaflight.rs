@@ -23,7 +23,7 @@ pub(super) fn betaflight(args: &BetaflightArgs) -> Result<(), Failure> {
     std::fs::create_dir_all(&folder).with_context(|| format!("creating {}", folder.display()))?;
     BetaflightSitl::configure(&binary, &folder, &args.config)
         .map_err(|e| Failure::bad_input(anyhow::anyhow!(e)))?;
-    let live = live_view(args.live, args.port, scenario.name())?;
+    let live = live_view(&args.live, scenario.name())?;
     let log_path = folder.join("run.mcap");
     let flown = fly_firmware(args, &binary, &world, &folder, live.as_ref());
     if let Some(live) = live {

@@ -73,13 +73,8 @@ pub(crate) struct BetaflightArgs {
     /// into DIR instead of runs/<world>-<UTC time>/.
     #[arg(long, value_name = "DIR")]
     pub(super) out: Option<PathBuf>,
-    /// Serve the flight live to the Foxglove app (Foxglove WebSocket on 127.0.0.1) while the
-    /// firmware flies it (at the firmware's pace).
-    #[arg(long)]
-    pub(super) live: bool,
-    /// The live view's port (0: any free port; the one taken is printed).
-    #[arg(long, value_name = "PORT", default_value_t = 8765, requires = "live")]
-    pub(super) port: u16,
+    #[command(flatten)]
+    pub(super) live: LiveArgs,
     /// Print JSON instead of the human summary.
     #[arg(long)]
     pub(super) json: bool,
@@ -105,6 +100,19 @@ pub(crate) struct ArduPilotArgs {
     /// Write no files.
     #[arg(long)]
     pub(super) no_log: bool,
+    #[command(flatten)]
+    pub(super) live: LiveArgs,
+    /// Print JSON instead of the human summary.
+    #[arg(long)]
+    pub(super) json: bool,
+    /// No progress bar.
+    #[arg(long, short)]
+    pub(super) quiet: bool,
+}
+
+/// `--live` and its port, for both firmwares.
+#[derive(Debug, Args)]
+pub(crate) struct LiveArgs {
     /// Serve the flight live to the Foxglove app (Foxglove WebSocket on 127.0.0.1) while the
     /// firmware flies it (at the firmware's pace).
     #[arg(long)]
@@ -112,12 +120,6 @@ pub(crate) struct ArduPilotArgs {
     /// The live view's port (0: any free port; the one taken is printed).
     #[arg(long, value_name = "PORT", default_value_t = 8765, requires = "live")]
     pub(super) port: u16,
-    /// Print JSON instead of the human summary.
-    #[arg(long)]
-    pub(super) json: bool,
-    /// No progress bar.
-    #[arg(long, short)]
-    pub(super) quiet: bool,
 }
 
 pub(crate) fn sitl(args: &SitlArgs) -> Result<(), Failure> {
@@ -138,8 +140,9 @@ fn load_world(path: &Path) -> Result<(Scenario, Preflight), Failure> {
 }
 
 /// The live view at the firmware's pace (`--live`), or none.
-fn live_view(live: bool, port: u16, world: &str) -> Result<Option<LiveRun>, Failure> {
-    live.then(|| LiveRun::start(port, Speed::Max, world))
+fn live_view(args: &LiveArgs, world: &str) -> Result<Option<LiveRun>, Failure> {
+    args.live
+        .then(|| LiveRun::start(args.port, Speed::Max, world))
         .transpose()
 }
 
