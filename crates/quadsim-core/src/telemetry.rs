@@ -23,7 +23,7 @@ impl Telemetry {
 
     /// The value recorded under `name`, if any.
     pub fn get(&self, name: &str) -> Option<f64> {
-        // Names are `'static` constants (`telemetry_keys`): the very string pushed is most often
+        // Names are `'static` (`telemetry_keys` are statics): the very string pushed is most often
         // the one asked for, found by its address without comparing bytes.
         let same = |n: &&str| std::ptr::eq(n.as_ptr(), name.as_ptr()) && n.len() == name.len();
         self.entries
