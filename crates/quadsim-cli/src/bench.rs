@@ -175,6 +175,9 @@ struct ClosedLoopForces {
 fn record_closed_loop(base: &Scenario, steps: u64) -> Result<ClosedLoopForces, Failure> {
     let mut scenario = base.clone();
     scenario.set_backend(BackendKind::Rapier);
+    // The replay's drag sees the constant wind only: the path replayed is flown without the
+    // world's turbulence (a gust changes the path a little, not what a rapier step costs).
+    scenario.set_turbulence(None);
     let mut rec = Recording::with_capacity(steps as usize + 1);
     time_run(&scenario, steps, &mut rec)?;
     // Record k holds the state at the start of step k and the forces of step k.

@@ -411,6 +411,36 @@ fn bench_reports_every_measurement_as_json() {
     assert!(replay["steps"].as_u64().unwrap() < 2000, "{replay}");
 }
 
+/// `quadsim bench` on a world in turbulence with sensors (`paper_sensors`): the replay of the
+/// closed loop's forces retraces its path (the path replayed is flown without the gusts, which
+/// the bare body cannot know), and the sensor world is timed on the true state too.
+#[test]
+fn bench_replays_a_world_in_turbulence_and_times_its_sensors() {
+    let (code, stdout, stderr) = quadsim(&[
+        "bench",
+        "worlds/paper_sensors.toml",
+        "--steps",
+        "500",
+        "--repeat",
+        "1",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let report: serde_json::Value = serde_json::from_str(&stdout).expect("a JSON object");
+    let rows = report["rows"].as_array().expect("rows");
+    for (backend, what) in [
+        ("rapier", "rapier step + forces, replaying the closed loop"),
+        ("model", "closed loop on the true state (sensors and EKF off)"),
+    ] {
+        let row = rows
+            .iter()
+            .find(|r| r["backend"] == backend && r["what"] == what)
+            .unwrap_or_else(|| panic!("no row {backend} / {what}: {stdout}"));
+        // The replay covers the steps whose forces were recorded (one fewer than were flown).
+        assert!(row["steps"].as_u64().unwrap() >= 499, "{row}");
+    }
+}
+
 #[test]
 fn robustness_tabulates_each_controller_at_each_noise_level_and_draws_the_figure() {
     let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("robustness");

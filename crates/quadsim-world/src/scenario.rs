@@ -265,6 +265,12 @@ impl Scenario {
         self.config.sensing = sensing;
     }
 
+    /// Replaces the world's Dryden turbulence (`None`: the constant wind alone; `quadsim bench`
+    /// replays a closed loop's forces on a bare body, which knows the constant wind only).
+    pub fn set_turbulence(&mut self, turbulence: Option<quadsim_sim::Turbulence>) {
+        self.config.turbulence = turbulence;
+    }
+
     /// Takes the depth cameras and lidars off the vehicle (what they cost is then measured
     /// against the same flight without them; the flight itself does not change).
     pub fn remove_ray_sensors(&mut self) {
