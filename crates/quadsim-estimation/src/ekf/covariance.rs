@@ -12,6 +12,8 @@ pub(crate) const TH: usize = 6;
 pub(crate) const BG: usize = 9;
 pub(crate) const BA: usize = 12;
 pub(crate) const BB: usize = 15;
+/// The error states the dynamics move (δp, δv, δθ); the biases' rows of `A` are zero.
+const DYNAMIC: usize = 9;
 
 pub(crate) type Mat = SMatrix<f64, N, N>;
 
@@ -36,7 +38,10 @@ pub(crate) struct Covariance {
 impl Covariance {
     /// Propagates over `dt_s` with the attitude `r` (body to world) and the mean specific force
     /// `f_body`, adding `q_per_s` (the diagonal of the continuous process noise) × `dt_s`:
-    /// `Φ P Φᵀ + Q dt` with `Φ = I + A dt`.
+    /// `Φ P Φᵀ + Q dt` with `Φ = I + A dt`, i.e. `P + (A P + (A P)ᵀ) dt + A P Aᵀ dt² + Q dt`.
+    /// Only the upper triangle is computed and mirrored (the result is symmetric to the bit), and
+    /// only the rows the dynamics reach (`A`'s rows of the biases are zero, so are those of `A P`
+    /// and the rows and columns of `A P Aᵀ`).
     pub(crate) fn propagate(
         &mut self,
         r: &Matrix3<f64>,
@@ -47,20 +52,16 @@ impl Covariance {
         let rf_cross = (r * f_body).cross_matrix();
         let ap = apply_dynamics(r, &rf_cross, &self.p);
         let apat = apply_dynamics(r, &rf_cross, &ap.transpose());
-        self.p += (ap + ap.transpose()) * dt_s + apat * (dt_s * dt_s);
-        for i in 0..N {
-            self.p[(i, i)] += q_per_s[i] * dt_s;
-        }
-        self.symmetrise();
-    }
-
-    fn symmetrise(&mut self) {
-        for i in 0..N {
-            for j in (i + 1)..N {
-                let m = 0.5 * (self.p[(i, j)] + self.p[(j, i)]);
+        let dt2 = dt_s * dt_s;
+        for j in 0..N {
+            for i in 0..=j.min(DYNAMIC - 1) {
+                let m = self.p[(i, j)] + (ap[(i, j)] + ap[(j, i)]) * dt_s + apat[(i, j)] * dt2;
                 self.p[(i, j)] = m;
                 self.p[(j, i)] = m;
             }
+        }
+        for i in 0..N {
+            self.p[(i, i)] += q_per_s[i] * dt_s;
         }
     }
 
@@ -79,8 +80,8 @@ impl Covariance {
     }
 
     /// The gain, the correction and the normalised innovation squared from `P Hᵀ` and the
-    /// innovation covariance `S`; `P` becomes `P − K (H P)` (symmetric by construction, then
-    /// symmetrised against rounding).
+    /// innovation covariance `S`; `P` becomes `P − K (P Hᵀ)ᵀ` (`= P Hᵀ S⁻¹ H P`, symmetric: the
+    /// upper triangle is computed and mirrored).
     fn correct<const M: usize>(
         &mut self,
         pht: &SMatrix<f64, N, M>,
@@ -91,8 +92,17 @@ impl Covariance {
         let k = pht * s_inv;
         let correction = k * y;
         let nis = (y.transpose() * s_inv * y)[(0, 0)];
-        self.p -= k * pht.transpose();
-        self.symmetrise();
+        for j in 0..N {
+            for i in 0..=j {
+                let mut d = 0.0;
+                for m in 0..M {
+                    d += k[(i, m)] * pht[(j, m)];
+                }
+                let v = self.p[(i, j)] - d;
+                self.p[(i, j)] = v;
+                self.p[(j, i)] = v;
+            }
+        }
         Some((correction, nis))
     }
 }
