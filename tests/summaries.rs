@@ -3,9 +3,11 @@
 //! the reference files in `tests/data/summaries/`.
 //!
 //! The references were recorded before the library was restructured (issue "A library, not an
-//! application") and re-recorded once since, for the position UIO's second-order known input
-//! (issue "quadsim's own work per step": every world flown by the funnel controller moved; see
-//! docs/reproducing-the-paper.md). A change that is only structure or speed leaves every one of
+//! application") and re-recorded twice since (issue "quadsim's own work per step"): for the
+//! position UIO's second-order known input (every world flown by the funnel controller moved; see
+//! docs/reproducing-the-paper.md), and for the sensors' noise drawn by the ziggurat instead of the
+//! polar method and Box–Muller (the six files of the three sensor worlds: another draw of the same
+//! noise; docs/performance.md). A change that is only structure or speed leaves every one of
 //! them unchanged. A change meant to move numbers re-records them, and says which and by how
 //! much:
 //!

@@ -430,7 +430,10 @@ fn bench_replays_a_world_in_turbulence_and_times_its_sensors() {
     let rows = report["rows"].as_array().expect("rows");
     for (backend, what) in [
         ("rapier", "rapier step + forces, replaying the closed loop"),
-        ("model", "closed loop on the true state (sensors and EKF off)"),
+        (
+            "model",
+            "closed loop on the true state (sensors and EKF off)",
+        ),
     ] {
         let row = rows
             .iter()

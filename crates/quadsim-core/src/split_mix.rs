@@ -49,7 +49,8 @@ impl SplitMix64 {
 
     /// Two independent standard normal numbers (Marsaglia's polar method: one logarithm and one
     /// square root for both, no trigonometry; draws pairs of uniforms until one falls inside the
-    /// unit disc, 1.27 pairs on average). Sensor models draw their noise with it.
+    /// unit disc, 1.27 pairs on average). (The sensor models draw theirs by the ziggurat of
+    /// `quadsim-sensors`, faster still.)
     pub fn normal_pair(&mut self) -> (f64, f64) {
         loop {
             let u = 2.0 * self.next_unit() - 1.0;

@@ -4,6 +4,8 @@
 use quadsim_core::{OutOfRange, SplitMix64};
 use serde::{Deserialize, Serialize};
 
+use crate::ziggurat::normal;
+
 /// Air density of the ISA at sea level, kg/m³, and standard gravity, m/s²: a pressure error of
 /// `δp` Pa reads as `δp / (ρ g)` m of altitude.
 const RHO_G: f64 = 1.225 * 9.806_65;
@@ -100,7 +102,7 @@ impl Barometer {
         if !k.is_multiple_of(self.every) {
             return None;
         }
-        let (white, walk) = self.rng.normal_pair();
+        let (white, walk) = (normal(&mut self.rng), normal(&mut self.rng));
         let reading = altitude_m + self.bias_m + self.params.sigma_m * white;
         self.bias_m += self.walk_sigma_m * walk;
         Some(reading)

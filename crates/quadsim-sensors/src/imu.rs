@@ -4,6 +4,8 @@ use nalgebra::Vector3;
 use quadsim_core::{OutOfRange, SplitMix64};
 use serde::{Deserialize, Serialize};
 
+use crate::ziggurat::normal;
+
 use crate::noise::NoisyAxis;
 
 /// The noise of one kind of axis (datasheet style; Kalibr's names).
@@ -138,7 +140,7 @@ impl Imu {
             specific_force_body: Vector3::zeros(),
         };
         for i in 0..3 {
-            let (g, a) = self.rng.normal_pair();
+            let (g, a) = (normal(&mut self.rng), normal(&mut self.rng));
             out.rates_body[i] = self.gyroscope[i].sample(rates_body[i], g);
             out.specific_force_body[i] = self.accelerometer[i].sample(specific_force_body[i], a);
         }
@@ -146,7 +148,7 @@ impl Imu {
         if self.samples == crate::noise::BIAS_WALK_EVERY {
             self.samples = 0;
             for i in 0..3 {
-                let (g, a) = self.rng.normal_pair();
+                let (g, a) = (normal(&mut self.rng), normal(&mut self.rng));
                 self.gyroscope[i].walk(g);
                 self.accelerometer[i].walk(a);
             }

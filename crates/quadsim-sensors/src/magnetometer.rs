@@ -5,6 +5,8 @@ use nalgebra::{UnitQuaternion, Vector3};
 use quadsim_core::{OutOfRange, SplitMix64};
 use serde::{Deserialize, Serialize};
 
+use crate::ziggurat::normal;
+
 /// A magnetometer's parameters (gauss, as PX4's plugin). Read from a file, a key left out keeps
 /// the value of [`MagnetometerParams::PX4_SITL`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -110,7 +112,7 @@ impl Magnetometer {
         let truth = attitude.inverse_transform_vector(&self.params.field_world_gauss);
         let mut reading = truth + self.bias_body;
         for i in 0..3 {
-            let (white, walk) = self.rng.normal_pair();
+            let (white, walk) = (normal(&mut self.rng), normal(&mut self.rng));
             reading[i] += self.white_sigma * white;
             self.bias_body[i] += self.walk_sigma * walk;
         }

@@ -5,6 +5,8 @@ use nalgebra::{UnitQuaternion, Vector3};
 use quadsim_core::{OutOfRange, SplitMix64, VehicleState};
 use serde::{Deserialize, Serialize};
 
+use crate::ziggurat::normal;
+
 /// A position sensor's parameters. Read from a file, every key but `sigma_attitude_rad` must be
 /// given (a world file starts from its `class`'s figures instead): there is no one default for
 /// motion capture and GNSS alike.
@@ -163,7 +165,7 @@ impl PositionSensor {
     }
 
     fn noise(&mut self, sigma: f64) -> f64 {
-        sigma * self.rng.normal()
+        sigma * normal(&mut self.rng)
     }
 
     /// One physics step: the truth now; returns the sample delivered at this step, if any.

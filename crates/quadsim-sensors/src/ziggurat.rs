@@ -1,7 +1,8 @@
 //! [`normal`]: a standard normal number by Marsaglia and Tsang's ziggurat (2000), 256 layers: one
 //! 64-bit draw, one multiplication and one comparison for 98.8 % of the numbers, against the polar
-//! method's logarithm and square root for every pair. The ray-cast sensors draw their noise with
-//! it (a 64 × 48 image with noise on every pixel draws 3 072 numbers).
+//! method's logarithm and square root for every pair. Every sensor draws its per-sample noise
+//! with it: the IMU (six numbers a sample), the position sensor, the barometer, the magnetometer,
+//! and the ray-cast sensors (a 64 × 48 image with noise on every pixel draws 3 072 numbers).
 
 use std::sync::OnceLock;
 
