@@ -323,10 +323,11 @@ impl Controller for FunnelController {
         let dt = input.dt_s;
         let s = &input.measurement.state;
         let r = input.reference;
-        // The measured attitude as Euler angles and their sines and cosines, once, for the
-        // position UIO's Φ(Θ) and the attitude loop's Ψ, Ψ⁻¹ and Ψ̇.
+        // The measured attitude as Euler angles (the attitude error) and their sines and cosines
+        // (read off the rotation matrix, no trigonometric call), once, for the position UIO's
+        // Φ(Θ) and the attitude loop's Ψ, Ψ⁻¹ and Ψ̇.
         let rpy = s.euler_rpy();
-        let trig = euler::EulerTrig::new(&rpy);
+        let trig = euler::EulerTrig::from_quaternion(&s.attitude);
         let (d_hat_p, d_hat_a) = self.observe(input, &trig);
 
         // Position loop: the funnel's virtual velocity α₁, then the acceleration α₂ (26).

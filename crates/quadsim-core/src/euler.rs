@@ -30,6 +30,9 @@ pub fn thrust_direction_world(rpy: &Vector3<f64>) -> Vector3<f64> {
     EulerTrig::new(rpy).thrust_direction_world()
 }
 
+/// The largest angle step [`EulerTrig::shifted`] takes, rad.
+const SHIFT_MAX_RAD: f64 = 0.05;
+
 /// The sines and cosines of `Θ = [φ, θ, ψ]`, computed once for the several matrices of model (1)
 /// that one attitude needs (its integrator evaluates them four times per step).
 #[derive(Debug, Clone, Copy)]
@@ -56,6 +59,76 @@ impl EulerTrig {
             spsi,
             cpsi,
         }
+    }
+
+    /// The sines and cosines of the ZYX Euler angles of `q`, read off its rotation matrix
+    /// (`sin θ = −R₃₁`, `cos θ = √(R₃₂² + R₃₃²)`, `sin φ = R₃₂ / cos θ`, `sin ψ = R₂₁ / cos θ`, …)
+    /// without computing the angles: what [`rpy_from_quaternion`] followed by [`EulerTrig::new`]
+    /// gives, to rounding, with no trigonometric call. At gimbal lock (`|R₃₁| = 1`) the angles
+    /// are nalgebra's (`ψ = 0`, `φ` from the first row).
+    pub fn from_quaternion(q: &UnitQuaternion<f64>) -> Self {
+        let r = q.to_rotation_matrix();
+        let r = r.matrix();
+        let r20 = r[(2, 0)];
+        // cos θ twice: from the roll column and from the yaw row (equal to rounding), so that
+        // each pair of sine and cosine is of unit length even next to gimbal lock.
+        let cth = (r[(2, 1)] * r[(2, 1)] + r[(2, 2)] * r[(2, 2)]).sqrt();
+        let cth_yaw = (r[(0, 0)] * r[(0, 0)] + r[(1, 0)] * r[(1, 0)]).sqrt();
+        if r20.abs() < 1.0 && cth > 0.0 && cth_yaw > 0.0 {
+            return Self {
+                sphi: r[(2, 1)] / cth,
+                cphi: r[(2, 2)] / cth,
+                sth: -r20,
+                cth,
+                spsi: r[(1, 0)] / cth_yaw,
+                cpsi: r[(0, 0)] / cth_yaw,
+            };
+        }
+        // θ = ±π/2: R's first row is (0, ±sin φ, ±cos φ) with ψ = 0 (nalgebra's convention).
+        let n = (r[(0, 1)] * r[(0, 1)] + r[(0, 2)] * r[(0, 2)]).sqrt();
+        let (sphi, cphi, sth) = if r20 <= 0.0 {
+            (r[(0, 1)] / n, r[(0, 2)] / n, 1.0)
+        } else {
+            (r[(0, 1)] / n, -r[(0, 2)] / n, -1.0)
+        };
+        Self {
+            sphi,
+            cphi,
+            sth,
+            cth: 0.0,
+            spsi: 0.0,
+            cpsi: 1.0,
+        }
+    }
+
+    /// The sines and cosines of `Θ + δ` from those of `Θ`, for a small `δ` (rad): the
+    /// angle-addition formulas with `sin δ` and `cos δ` by their series (to `δ⁹` and `δ¹⁰`,
+    /// below 10⁻¹⁶ relative for `|δ| ≤ 0.05`), so no trigonometric call; `None` when some
+    /// `|δ_i|` exceeds 0.05 rad. Model (1)'s integrator evaluates the stages of a step this way.
+    pub fn shifted(&self, delta: &Vector3<f64>) -> Option<Self> {
+        if delta.iter().any(|d| d.abs() > SHIFT_MAX_RAD) {
+            return None;
+        }
+        let rotate = |s: f64, c: f64, d: f64| {
+            let d2 = d * d;
+            let sd =
+                d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0))));
+            let cd = 1.0
+                - d2 / 2.0
+                    * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0 * (1.0 - d2 / 90.0))));
+            (s * cd + c * sd, c * cd - s * sd)
+        };
+        let (sphi, cphi) = rotate(self.sphi, self.cphi, delta.x);
+        let (sth, cth) = rotate(self.sth, self.cth, delta.y);
+        let (spsi, cpsi) = rotate(self.spsi, self.cpsi, delta.z);
+        Some(Self {
+            sphi,
+            cphi,
+            sth,
+            cth,
+            spsi,
+            cpsi,
+        })
     }
 
     /// `Φ(Θ)`, the body z axis in the world frame (the third column of
@@ -167,6 +240,78 @@ mod tests {
         let q = quaternion_from_rpy(&rpy).to_rotation_matrix().into_inner();
         assert!((r - q).norm() < 1e-15, "{r} vs {q}");
         assert!((r.column(2) - trig.thrust_direction_world()).norm() < 1e-15);
+    }
+
+    fn trig_values(t: &EulerTrig) -> [f64; 6] {
+        [t.sphi, t.cphi, t.sth, t.cth, t.spsi, t.cpsi]
+    }
+
+    fn largest_difference(a: &EulerTrig, b: &EulerTrig) -> f64 {
+        let (a, b) = (trig_values(a), trig_values(b));
+        a.iter()
+            .zip(&b)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max)
+    }
+
+    /// Over a grid of attitudes (pitch up to 1.5 rad, yaw round the circle), the matrix's sines
+    /// and cosines are those of the angles nalgebra reads off the quaternion; and at gimbal lock
+    /// both take ψ = 0 and the same φ.
+    #[test]
+    fn the_trig_of_a_quaternion_is_that_of_its_angles() {
+        let mut worst: f64 = 0.0;
+        for i in 0..11 {
+            for j in 0..11 {
+                for k in 0..11 {
+                    let rpy = Vector3::new(
+                        -3.0 + 0.6 * i as f64,
+                        -1.5 + 0.3 * j as f64,
+                        -3.1 + 0.62 * k as f64,
+                    );
+                    let q = quaternion_from_rpy(&rpy);
+                    let via_angles = EulerTrig::new(&rpy_from_quaternion(&q));
+                    worst = worst.max(largest_difference(
+                        &EulerTrig::from_quaternion(&q),
+                        &via_angles,
+                    ));
+                }
+            }
+        }
+        assert!(worst < 1e-14, "{worst}");
+        // At and next to gimbal lock the split of roll and yaw is not defined: every pair is
+        // still a sine and a cosine, and the pitch's is exact.
+        for pitch in [std::f64::consts::FRAC_PI_2, -std::f64::consts::FRAC_PI_2] {
+            for q in [
+                quaternion_from_rpy(&Vector3::new(0.7, pitch, 0.3)),
+                UnitQuaternion::from_euler_angles(0.0, pitch, 0.0),
+            ] {
+                let t = trig_values(&EulerTrig::from_quaternion(&q));
+                for pair in t.chunks(2) {
+                    assert!((pair[0].hypot(pair[1]) - 1.0).abs() < 1e-12, "{t:?}");
+                }
+                assert!((t[2] - pitch.sin()).abs() < 1e-12, "{t:?}");
+            }
+        }
+    }
+
+    /// Shifted by up to 0.05 rad, the sines and cosines are those of the sum to within an ulp or
+    /// two; beyond 0.05 rad there is no shift.
+    #[test]
+    fn shifted_trig_is_the_trig_of_the_shifted_angles() {
+        let base = Vector3::new(0.4, -1.2, 2.9);
+        let trig = EulerTrig::new(&base);
+        let mut worst: f64 = 0.0;
+        for k in -10..=10 {
+            let d = 0.005 * k as f64;
+            let delta = Vector3::new(d, -0.7 * d, 0.3 * d);
+            let shifted = trig.shifted(&delta).expect("within 0.05 rad");
+            worst = worst.max(largest_difference(
+                &shifted,
+                &EulerTrig::new(&(base + delta)),
+            ));
+        }
+        assert!(worst < 1e-15, "{worst}");
+        assert!(trig.shifted(&Vector3::new(0.0, 0.051, 0.0)).is_none());
     }
 
     #[test]
