@@ -376,6 +376,71 @@ fn a_range_finder_facing_a_wall_reads_its_distance_within_a_millimetre() {
     }
 }
 
+/// Wraps a controller and keeps, at every update, the down beam's range it was given and the
+/// height it was flying at.
+struct RangeReader {
+    inner: Box<dyn quadsim::core::Controller>,
+    seen: std::sync::Arc<std::sync::Mutex<Vec<(f64, f64)>>>,
+}
+
+impl quadsim::core::Controller for RangeReader {
+    fn name(&self) -> &str {
+        "range_reader"
+    }
+    fn reset(
+        &mut self,
+        vehicle: &quadsim::core::VehicleParams,
+        initial: &quadsim::core::Measurement,
+    ) {
+        self.inner.reset(vehicle, initial);
+    }
+    fn update(&mut self, input: &quadsim::core::ControlInput<'_>) -> quadsim::core::Command {
+        let m = input.measurement;
+        if let Ok(mut seen) = self.seen.lock() {
+            seen.push((m.ranges_m[1], m.state.position_world.z));
+        }
+        self.inner.update(input)
+    }
+}
+
+/// The range finder's rays are cast for a controller that reads them (the default of
+/// `Controller::reads_ranges`): climbing half a metre from 1 m, it sees the ground's range
+/// follow its height at every update; the funnel controller, which never reads them, says so
+/// (its runs do not cast them).
+#[test]
+fn a_controller_that_reads_the_ranges_gets_them_fresh_at_every_update() {
+    let path = world("range_test.toml");
+    for backend in ["rapier", "model"] {
+        let text = range_world(backend, 4.0, 0.0)
+            .replacen(
+                "position = [0.0, 0.0, 1.5]",
+                "position = [0.0, 0.0, 1.0]",
+                1,
+            )
+            .replace("phi0_m = [0.5, 0.5, 0.5]", "phi0_m = [0.8, 0.8, 0.8]");
+        let s = Scenario::parse(&text, &path).unwrap();
+        assert!(!s.controller().reads_ranges());
+        let seen = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
+        let reader = RangeReader {
+            inner: s.controller(),
+            seen: seen.clone(),
+        };
+        let mut sim = s.builder().controller(reader).build().unwrap();
+        let summary = sim.run(&mut quadsim::core::NullSink).unwrap();
+        assert_eq!(summary.outcome, Outcome::Completed, "{backend}");
+        let seen = seen.lock().unwrap();
+        assert!(seen.len() > 1000, "{backend}: {} updates", seen.len());
+        let climbed = seen.last().unwrap().1 - seen[0].1;
+        assert!(climbed > 0.3, "{backend}: climbed {climbed} m");
+        for (range, z) in seen.iter() {
+            assert!(
+                (range - z).abs() < 1e-3,
+                "{backend}: range {range} at height {z}"
+            );
+        }
+    }
+}
+
 #[test]
 fn a_range_finder_turns_with_the_vehicle() {
     // Yawed by −90°, the body x beam looks along world −y (it misses the wall) and the body y

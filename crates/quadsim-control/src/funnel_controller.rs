@@ -287,6 +287,11 @@ impl Controller for FunnelController {
         "funnel"
     }
 
+    /// Never: it flies on the state alone.
+    fn reads_ranges(&self) -> bool {
+        false
+    }
+
     fn check_start(
         &self,
         _vehicle: &VehicleParams,

@@ -131,6 +131,11 @@ impl Controller for GeometricController {
         "geometric"
     }
 
+    /// Never: it flies on the state alone.
+    fn reads_ranges(&self) -> bool {
+        false
+    }
+
     fn reset(&mut self, vehicle: &VehicleParams, _initial: &Measurement) {
         self.mass_kg = vehicle.mass_kg;
         self.inertia = vehicle.inertia_body;

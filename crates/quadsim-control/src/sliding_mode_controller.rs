@@ -186,6 +186,11 @@ impl Controller for SlidingModeController {
         "smc"
     }
 
+    /// Never: it flies on the state alone.
+    fn reads_ranges(&self) -> bool {
+        false
+    }
+
     fn reset(&mut self, vehicle: &VehicleParams, initial: &Measurement) {
         self.vehicle = vehicle.clone();
         self.position_smo.reset(vehicle, initial);

@@ -55,6 +55,14 @@ pub trait Controller: Send {
 
     /// Reports internal signals (funnel bounds, estimates, surfaces) for logging. Read-only.
     fn telemetry(&self, _out: &mut Telemetry) {}
+
+    /// Whether [`Self::update`] reads the range finder (`input.measurement.ranges_m`). The
+    /// default says yes; a controller that never looks at the ranges says no, and then the
+    /// range finder's rays are not cast for it (only for the steps a log records). Answer
+    /// honestly: a controller that says no and reads them anyway sees stale ranges.
+    fn reads_ranges(&self) -> bool {
+        true
+    }
 }
 
 /// A controller's refusal to start a run, with its reason (which names the axis and the numbers).

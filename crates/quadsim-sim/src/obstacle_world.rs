@@ -2,8 +2,9 @@
 //! contacts and range readings, and the clearance certificate.
 
 use nalgebra::Vector3;
+use rapier3d_f64::math::Vector;
 use rapier3d_f64::parry::bounding_volume::{Aabb, BoundingVolume};
-use rapier3d_f64::parry::partitioning::{Bvh, BvhBuildStrategy};
+use rapier3d_f64::parry::partitioning::{Bvh, BvhBuildStrategy, TraversalAction};
 use rapier3d_f64::parry::query::{self, Ray};
 use rapier3d_f64::parry::shape::Shape;
 use rapier3d_f64::prelude::{Pose, SharedShape};
@@ -75,6 +76,29 @@ impl Reach {
         let above = normal.dot(&(self.center_world - from_glam(pose.translation)));
         above - self.radius_m > max_distance_m + 1e-9
     }
+}
+
+/// Where a ray from `origin` with component-wise inverse direction `inverse` enters `aabb`
+/// (from `t = 0` on), `+∞` when it misses it or enters beyond `max_t`. The box is widened by
+/// 10⁻⁹ m against the rounding of the slabs (a shape touching its box's face and grazed there is
+/// never skipped); an axis the ray is parallel to and starts on a face of (`0 × ∞`, NaN) sets no
+/// bound.
+fn slab_entry(aabb: &Aabb, origin: Vector, inverse: Vector, max_t: f64) -> f64 {
+    let widen = Vector::splat(1e-9);
+    let t1 = (aabb.mins - widen - origin) * inverse;
+    let t2 = (aabb.maxs + widen - origin) * inverse;
+    let mut t_in = 0.0f64;
+    let mut t_out = max_t;
+    for a in 0..3 {
+        let (lo, hi) = (t1[a].min(t2[a]), t1[a].max(t2[a]));
+        if lo > t_in {
+            t_in = lo;
+        }
+        if hi < t_out {
+            t_out = hi;
+        }
+    }
+    if t_in <= t_out { t_in } else { f64::INFINITY }
 }
 
 /// Boxes wider than this (m) are left out of the ray tree: a half-space's box spans ±10³⁰⁰, which
@@ -248,12 +272,22 @@ impl ObstacleWorld {
                 best = best.min(toi);
             }
         }
-        // The tree visits boxes nearest first and skips those beyond the best hit so far.
-        if let Some((_, toi)) = self.bvh.cast_ray(&ray, best, |leaf, best_so_far| {
-            self.cast_ray_on(self.bounded[leaf as usize], &ray, best_so_far)
-        }) {
-            best = best.min(toi);
-        }
+        // Depth first through the tree, each box tested by its slabs with the ray's inverse
+        // direction computed once (parry's own cast, nearest first, tests each box by a general
+        // ray cast: more per box than the order saves among a few dozen obstacles), skipping the
+        // boxes entered beyond the best hit so far.
+        let inverse = ray.dir.recip();
+        self.bvh.traverse(|node| {
+            if slab_entry(&node.aabb(), ray.origin, inverse, best) >= best {
+                return TraversalAction::Prune;
+            }
+            if let Some(leaf) = node.leaf_data()
+                && let Some(toi) = self.cast_ray_on(self.bounded[leaf as usize], &ray, best)
+            {
+                best = best.min(toi);
+            }
+            TraversalAction::Continue
+        });
         best
     }
 
@@ -344,6 +378,45 @@ mod tests {
                 }
             }
             prop_assert_eq!(ours, brute);
+        }
+
+        /// The depth-first cast with slab tests gives, bit for bit, the length parry's own
+        /// nearest-first traversal of the same tree gives (what `cast_ray` did before), for any
+        /// origin, direction (some along the axes, whose inverse is infinite) and range.
+        #[test]
+        fn the_depth_first_cast_equals_the_nearest_first_one(
+            o in prop::array::uniform3(-9.0..9.0f64),
+            d in prop::array::uniform3(-1.0..1.0f64),
+            axis in 0..5usize,
+            max_range in 0.5..20.0f64,
+        ) {
+            let origin = Vector3::new(o[0], o[1], o[2].abs() * 0.4 + 0.05);
+            let direction = match axis {
+                0..=2 => {
+                    let mut e = Vector3::zeros();
+                    e[axis] = if d[0] < 0.0 { -1.0 } else { 1.0 };
+                    e
+                }
+                // Mostly level, as beams among the obstacles are.
+                _ => Vector3::new(d[0], d[1], 0.2 * d[2])
+                    .try_normalize(1e-3)
+                    .unwrap_or_else(Vector3::x),
+            };
+            let world = ObstacleWorld::new(&course()).unwrap();
+            let ours = world.cast_ray(&origin, &direction, max_range);
+            let ray = Ray::new(to_glam(&origin), to_glam(&direction));
+            let mut nearest_first = max_range;
+            for &i in &world.unbounded {
+                if let Some(toi) = world.cast_ray_on(i, &ray, nearest_first) {
+                    nearest_first = nearest_first.min(toi);
+                }
+            }
+            if let Some((_, toi)) = world.bvh.cast_ray(&ray, nearest_first, |leaf, best| {
+                world.cast_ray_on(world.bounded[leaf as usize], &ray, best)
+            }) {
+                nearest_first = nearest_first.min(toi);
+            }
+            prop_assert_eq!(ours.to_bits(), nearest_first.to_bits(), "{} vs {}", ours, nearest_first);
         }
 
         /// The tree and the closed-form cylinders give the nearest hit of a brute-force parry cast

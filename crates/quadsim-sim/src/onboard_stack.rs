@@ -103,7 +103,9 @@ impl FlightStack for OnboardStack {
         };
         if let Some(s) = self.sensing.as_mut() {
             seen.state = s.measured_state();
-            s.noisy_ranges(&mut seen.ranges_m, self.max_range_m);
+            if self.controller.reads_ranges() {
+                s.noisy_ranges(&mut seen.ranges_m, self.max_range_m);
+            }
         }
         let measurement = self.faults.sense(&seen, self.dt_control_s);
         let input = ControlInput {
@@ -129,8 +131,8 @@ impl FlightStack for OnboardStack {
     }
 
     fn reads_ranges(&self, step: u64) -> bool {
-        // The controller sees the ranges at its own rate only.
-        step.is_multiple_of(self.control_divider)
+        // The controller sees the ranges at its own rate only, and only if it reads them.
+        step.is_multiple_of(self.control_divider) && self.controller.reads_ranges()
     }
 
     fn reference(&self) -> &FlatOutput {
