@@ -106,8 +106,17 @@ impl MeasurementFaults {
         Vector3::new(self.rng.normal(), self.rng.normal(), self.rng.normal()) * std
     }
 
-    /// What the controller sees of `truth` at a control update `dt_s` after the previous one.
-    pub(crate) fn sense(&mut self, truth: &Measurement, dt_s: f64) -> Measurement {
+    /// What the controller sees of `truth` at a control update `dt_s` after the previous one:
+    /// `None` when the run has no measurement faults (it sees `truth` itself, not a copy).
+    pub(crate) fn sense(&mut self, truth: &Measurement, dt_s: f64) -> Option<Measurement> {
+        if self.faults.noise.is_none() && self.faults.dropouts.is_empty() {
+            return None;
+        }
+        Some(self.faulty(truth, dt_s))
+    }
+
+    /// [`Self::sense`] with noise or dropouts.
+    fn faulty(&mut self, truth: &Measurement, dt_s: f64) -> Measurement {
         let t = truth.time_s;
         if let Some(last) = &self.last
             && self

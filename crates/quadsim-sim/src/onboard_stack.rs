@@ -107,10 +107,10 @@ impl FlightStack for OnboardStack {
                 s.noisy_ranges(&mut seen.ranges_m, self.max_range_m);
             }
         }
-        let measurement = self.faults.sense(&seen, self.dt_control_s);
+        let faulty = self.faults.sense(&seen, self.dt_control_s);
         let input = ControlInput {
             dt_s: self.dt_control_s,
-            measurement: &measurement,
+            measurement: faulty.as_ref().unwrap_or(&seen),
             reference: &self.reference,
             applied: plant.applied,
         };
