@@ -191,10 +191,11 @@ impl Fleet {
                     .plant_mut()
                     .shared_body()
                     .expect("fleet runs are shared");
-                m.forces.apply(
-                    body_for_forces(&mut self.world.bodies, m.body),
-                    &shared.forces,
-                );
+                // The body's state as rapier holds it (at the first step not quite the initial
+                // state the run was given: the body is placed by its origin, not its centre).
+                let rb = body_for_forces(&mut self.world.bodies, m.body);
+                let state = body_state(rb);
+                m.forces.apply(rb, &state, &shared.forces);
             } else if self.world.bodies[m.body].is_enabled() {
                 // An ended run's vehicle leaves the world's work.
                 self.world.bodies[m.body].set_enabled(false);

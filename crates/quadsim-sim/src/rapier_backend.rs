@@ -1,3 +1,5 @@
+use std::cell::Cell;
+
 use nalgebra::{UnitQuaternion, Vector3};
 use quadsim_core::Primitive;
 use quadsim_core::VehicleState;
@@ -20,6 +22,8 @@ pub struct RapierBackend {
     body: RigidBodyHandle,
     vehicle_colliders: Vec<ColliderHandle>,
     forces: BodyForces,
+    /// The body's state as last read, until the world changes (the next step's forces need it).
+    state_read: Cell<Option<VehicleState>>,
 }
 
 /// What turns a step's [`ExternalForces`] into rapier forces on one vehicle's body: the rotor
@@ -55,9 +59,10 @@ impl BodyForces {
     }
 
     /// Replaces the forces `rb` holds by those of `forces`: each rotor's thrust at its hub along
-    /// body +z, the rotors' reaction torques, drag at the body's current state, the disturbance.
-    pub(crate) fn apply(&self, rb: &mut RigidBody, forces: &ExternalForces) {
-        let state = body_state(rb);
+    /// body +z, the rotors' reaction torques, drag at the body's current state `state` (what
+    /// [`body_state`] reads off `rb`: the caller has it from the end of the previous step), the
+    /// disturbance.
+    pub(crate) fn apply(&self, rb: &mut RigidBody, state: &VehicleState, forces: &ExternalForces) {
         rb.reset_forces(false);
         rb.reset_torques(false);
         let pose = *rb.position();
@@ -186,19 +191,30 @@ impl RapierBackend {
             body,
             vehicle_colliders,
             forces: BodyForces::new(model),
+            state_read: Cell::new(None),
         }
     }
 
     /// The vehicle's state (position and velocity of the centre of mass).
     pub fn state(&self) -> VehicleState {
-        body_state(&self.world.bodies[self.body])
+        let state = self
+            .state_read
+            .get()
+            .unwrap_or_else(|| body_state(&self.world.bodies[self.body]));
+        self.state_read.set(Some(state));
+        state
     }
 
     /// Applies `forces` (and drag from the current state) and advances the world by one step.
     pub fn step(&mut self, forces: &ExternalForces) {
-        self.forces
-            .apply(body_for_forces(&mut self.world.bodies, self.body), forces);
+        let state = self.state();
+        self.forces.apply(
+            body_for_forces(&mut self.world.bodies, self.body),
+            &state,
+            forces,
+        );
         self.world.step();
+        self.state_read.set(None);
     }
 
     /// One rapier step and nothing else: no quadsim forces are computed, and whatever user force
@@ -206,6 +222,7 @@ impl RapierBackend {
     /// [`RapierBackend::hold_force_world`] this is the cost of the bare physics of a hovering body.
     pub fn step_bare(&mut self) {
         self.world.step();
+        self.state_read.set(None);
     }
 
     /// Replaces the body's user force by `force_world` (N), which rapier then applies at every
@@ -309,6 +326,7 @@ impl RapierBackend {
 
     /// The rapier world, mutable.
     pub fn physics_world_mut(&mut self) -> &mut PhysicsWorld {
+        self.state_read.set(None);
         &mut self.world
     }
 
