@@ -331,8 +331,9 @@ impl Controller for FunnelController {
         // The measured attitude as Euler angles (the attitude error) and their sines and cosines
         // (read off the rotation matrix, no trigonometric call), once, for the position UIO's
         // Φ(Θ) and the attitude loop's Ψ, Ψ⁻¹ and Ψ̇.
-        let rpy = s.euler_rpy();
-        let trig = euler::EulerTrig::from_quaternion(&s.attitude);
+        let rotation = s.attitude.to_rotation_matrix();
+        let rpy = euler::rpy_from_rotation(&rotation);
+        let trig = euler::EulerTrig::from_rotation(&rotation);
         let (d_hat_p, d_hat_a) = self.observe(input, &trig);
 
         // Position loop: the funnel's virtual velocity α₁, then the acceleration α₂ (26).

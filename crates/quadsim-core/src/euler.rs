@@ -2,11 +2,18 @@
 //!
 //! `Θ = [φ, θ, ψ]`: the body-to-world rotation is `R = Rz(ψ) Ry(θ) Rx(φ)`.
 
-use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 
 /// Roll, pitch, yaw (rad) of a body-to-world rotation, ZYX order; pitch in `[-π/2, π/2]`.
 pub fn rpy_from_quaternion(q: &UnitQuaternion<f64>) -> Vector3<f64> {
     let (roll, pitch, yaw) = q.euler_angles();
+    Vector3::new(roll, pitch, yaw)
+}
+
+/// [`rpy_from_quaternion`] of the rotation matrix (the very same angles: nalgebra reads the
+/// quaternion's angles off its matrix).
+pub fn rpy_from_rotation(r: &Rotation3<f64>) -> Vector3<f64> {
+    let (roll, pitch, yaw) = r.euler_angles();
     Vector3::new(roll, pitch, yaw)
 }
 
@@ -67,7 +74,12 @@ impl EulerTrig {
     /// gives, to rounding, with no trigonometric call. At gimbal lock (`|R₃₁| = 1`) the angles
     /// are nalgebra's (`ψ = 0`, `φ` from the first row).
     pub fn from_quaternion(q: &UnitQuaternion<f64>) -> Self {
-        let r = q.to_rotation_matrix();
+        Self::from_rotation(&q.to_rotation_matrix())
+    }
+
+    /// [`Self::from_quaternion`] of the rotation matrix itself (for a caller that also reads
+    /// the angles off it: [`rpy_from_rotation`]).
+    pub fn from_rotation(r: &Rotation3<f64>) -> Self {
         let r = r.matrix();
         let r20 = r[(2, 0)];
         // cos θ twice: from the roll column and from the yaw row (equal to rounding), so that
