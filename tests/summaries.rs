@@ -6,8 +6,8 @@
 //! application") and re-recorded since (issue "quadsim's own work per step") for: the position
 //! UIO's second-order known input (every world flown by the funnel controller moved; see
 //! docs/reproducing-the-paper.md); the EKF's covariance computed as a symmetric matrix and the
-//! sines and cosines of the attitude taken without trigonometric calls (rounding-level: relative
-//! changes below 10⁻⁸ except where a contact or a sliding mode amplifies them); the sensors'
+//! funnel controller's sines and cosines of the attitude read off its rotation matrix
+//! (rounding-level: relative changes below 10⁻⁸ except where a contact amplifies them); the sensors'
 //! noise drawn by the ziggurat (the three sensor worlds: another draw of the same noise; see
 //! docs/performance.md). A change that is only structure or speed leaves every one of
 //! them unchanged. A change meant to move numbers re-records them, and says which and by how

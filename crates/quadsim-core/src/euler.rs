@@ -37,9 +37,6 @@ pub fn thrust_direction_world(rpy: &Vector3<f64>) -> Vector3<f64> {
     EulerTrig::new(rpy).thrust_direction_world()
 }
 
-/// The largest angle step [`EulerTrig::shifted`] takes, rad.
-const SHIFT_MAX_RAD: f64 = 0.05;
-
 /// The sines and cosines of `Θ = [φ, θ, ψ]`, computed once for the several matrices of model (1)
 /// that one attitude needs (its integrator evaluates them four times per step).
 #[derive(Debug, Clone, Copy)]
@@ -111,36 +108,6 @@ impl EulerTrig {
             spsi: 0.0,
             cpsi: 1.0,
         }
-    }
-
-    /// The sines and cosines of `Θ + δ` from those of `Θ`, for a small `δ` (rad): the
-    /// angle-addition formulas with `sin δ` and `cos δ` by their series (to `δ⁹` and `δ¹⁰`,
-    /// below 10⁻¹⁶ relative for `|δ| ≤ 0.05`), so no trigonometric call; `None` when some
-    /// `|δ_i|` exceeds 0.05 rad. Model (1)'s integrator evaluates the stages of a step this way.
-    pub fn shifted(&self, delta: &Vector3<f64>) -> Option<Self> {
-        if delta.iter().any(|d| d.abs() > SHIFT_MAX_RAD) {
-            return None;
-        }
-        let rotate = |s: f64, c: f64, d: f64| {
-            let d2 = d * d;
-            let sd =
-                d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0))));
-            let cd = 1.0
-                - d2 / 2.0
-                    * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0 * (1.0 - d2 / 90.0))));
-            (s * cd + c * sd, c * cd - s * sd)
-        };
-        let (sphi, cphi) = rotate(self.sphi, self.cphi, delta.x);
-        let (sth, cth) = rotate(self.sth, self.cth, delta.y);
-        let (spsi, cpsi) = rotate(self.spsi, self.cpsi, delta.z);
-        Some(Self {
-            sphi,
-            cphi,
-            sth,
-            cth,
-            spsi,
-            cpsi,
-        })
     }
 
     /// `Φ(Θ)`, the body z axis in the world frame (the third column of
@@ -304,26 +271,6 @@ mod tests {
                 assert!((t[2] - pitch.sin()).abs() < 1e-12, "{t:?}");
             }
         }
-    }
-
-    /// Shifted by up to 0.05 rad, the sines and cosines are those of the sum to within an ulp or
-    /// two; beyond 0.05 rad there is no shift.
-    #[test]
-    fn shifted_trig_is_the_trig_of_the_shifted_angles() {
-        let base = Vector3::new(0.4, -1.2, 2.9);
-        let trig = EulerTrig::new(&base);
-        let mut worst: f64 = 0.0;
-        for k in -10..=10 {
-            let d = 0.005 * k as f64;
-            let delta = Vector3::new(d, -0.7 * d, 0.3 * d);
-            let shifted = trig.shifted(&delta).expect("within 0.05 rad");
-            worst = worst.max(largest_difference(
-                &shifted,
-                &EulerTrig::new(&(base + delta)),
-            ));
-        }
-        assert!(worst < 1e-15, "{worst}");
-        assert!(trig.shifted(&Vector3::new(0.0, 0.051, 0.0)).is_none());
     }
 
     #[test]

@@ -79,17 +79,17 @@ impl ModelBackend {
         self.rpy
     }
 
-    /// The state's derivative at velocity `v`, attitude `trig` (the sines and cosines of its
-    /// Euler angles: the rotation, Φ and Ψ of this evaluation) and rates `omega`.
     fn derivative(
         &self,
         v: &Vector3<f64>,
-        trig: &euler::EulerTrig,
+        rpy: &Vector3<f64>,
         omega: &Vector3<f64>,
         thrust_n: f64,
         torque_body: &Vector3<f64>,
         forces: &ExternalForces,
     ) -> Derivative {
+        // One sin/cos of each angle for the rotation, Φ and Ψ of this evaluation.
+        let trig = euler::EulerTrig::new(rpy);
         let rotation = trig.rotation_world_from_body();
         let airspeed = v - forces.wind_world;
         let drag_force = self
@@ -117,20 +117,12 @@ impl ModelBackend {
     pub fn step(&mut self, forces: &ExternalForces) {
         let (thrust_n, torque_body) = self.mixer.wrench(&forces.rotor_thrusts_n);
         let h = self.dt_s;
-        // The sines and cosines of the step's angles once; each stage's from them by the
-        // angle-addition formulas (its angles move by at most |Θ̇| h, a few hundredths of a
-        // radian), so the four evaluations cost three trigonometric calls, not twelve.
-        let trig = euler::EulerTrig::new(&self.rpy);
-        let f = |s: &Self, d: Option<(&Derivative, f64)>| match d {
-            None => s.derivative(&s.v, &trig, &s.omega, thrust_n, &torque_body, forces),
-            Some((d, k)) => {
-                let delta = d.rpy * k;
-                let stage = trig
-                    .shifted(&delta)
-                    .unwrap_or_else(|| euler::EulerTrig::new(&(s.rpy + delta)));
-                let (v, omega) = (s.v + d.v * k, s.omega + d.omega * k);
-                s.derivative(&v, &stage, &omega, thrust_n, &torque_body, forces)
-            }
+        let f = |s: &Self, d: Option<(&Derivative, f64)>| {
+            let (v, rpy, omega) = match d {
+                None => (s.v, s.rpy, s.omega),
+                Some((d, k)) => (s.v + d.v * k, s.rpy + d.rpy * k, s.omega + d.omega * k),
+            };
+            s.derivative(&v, &rpy, &omega, thrust_n, &torque_body, forces)
         };
         let k1 = f(self, None);
         let k2 = f(self, Some((&k1, h / 2.0)));
