@@ -352,6 +352,19 @@ fn check_ratios(report: &serde_json::Value, rows: &[serde_json::Value], world: &
     }
 }
 
+/// `quadsim bench <worlds> --steps <steps> --repeat <repeat> --json`, which must succeed: its
+/// report, and its output as printed.
+fn bench_json(worlds: &[&str], steps: u64, repeat: u64) -> (serde_json::Value, String) {
+    let (steps, repeat) = (steps.to_string(), repeat.to_string());
+    let mut args = vec!["bench"];
+    args.extend_from_slice(worlds);
+    args.extend(["--steps", &steps, "--repeat", &repeat, "--json"]);
+    let (code, stdout, stderr) = quadsim(&args);
+    assert_eq!(code, 0, "{stderr}");
+    let report = serde_json::from_str(&stdout).expect("a JSON object");
+    (report, stdout)
+}
+
 /// `quadsim bench --json`: one row per world, backend and measurement, every figure positive and
 /// finite, and the replay of the closed loop's forces (which the command checks bit for bit
 /// against the recorded path, failing otherwise) present for a free flight and for one that ends
@@ -359,18 +372,7 @@ fn check_ratios(report: &serde_json::Value, rows: &[serde_json::Value], world: &
 /// on rapier exactly rapier's own. No timing is asserted.
 #[test]
 fn bench_reports_every_measurement_as_json() {
-    let (code, stdout, stderr) = quadsim(&[
-        "bench",
-        "worlds/paper_case1.toml",
-        "worlds/crash.toml",
-        "--steps",
-        "2000",
-        "--repeat",
-        "2",
-        "--json",
-    ]);
-    assert_eq!(code, 0, "{stderr}");
-    let report: serde_json::Value = serde_json::from_str(&stdout).expect("a JSON object");
+    let (report, stdout) = bench_json(&["worlds/paper_case1.toml", "worlds/crash.toml"], 2000, 2);
     assert_eq!(report["repeat"], 2);
     let rows = report["rows"].as_array().expect("rows");
     let expected = [
@@ -416,17 +418,7 @@ fn bench_reports_every_measurement_as_json() {
 /// the bare body cannot know), and the sensor world is timed on the true state too.
 #[test]
 fn bench_replays_a_world_in_turbulence_and_times_its_sensors() {
-    let (code, stdout, stderr) = quadsim(&[
-        "bench",
-        "worlds/paper_sensors.toml",
-        "--steps",
-        "500",
-        "--repeat",
-        "1",
-        "--json",
-    ]);
-    assert_eq!(code, 0, "{stderr}");
-    let report: serde_json::Value = serde_json::from_str(&stdout).expect("a JSON object");
+    let (report, stdout) = bench_json(&["worlds/paper_sensors.toml"], 500, 1);
     let rows = report["rows"].as_array().expect("rows");
     for (backend, what) in [
         ("rapier", "rapier step + forces, replaying the closed loop"),

@@ -71,11 +71,20 @@ impl PwmMotors {
     pub fn thrusts_n(&self, pwm_us: &[u16; 32], max_thrust_n: &RotorVec) -> RotorVec {
         let mut thrusts = RotorVec::zeros(self.rotors);
         for (i, t) in thrusts.as_mut_slice().iter_mut().enumerate() {
-            let u = self.throttle(pwm_us[self.channels[i]]);
-            *t = u * u * max_thrust_n.as_slice()[i];
+            *t = square_law_thrust_n(
+                self.throttle(pwm_us[self.channels[i]]),
+                max_thrust_n.as_slice()[i],
+            );
         }
         thrusts
     }
+}
+
+/// A rotor's thrust, N, at the firmware's output `u` (0 to 1) for a full thrust `max_thrust_n`:
+/// `u² T_max` (the output sets the rotor's speed, thrust goes with its square). Both firmwares'
+/// motor outputs become thrusts through it.
+pub(crate) fn square_law_thrust_n(u: f64, max_thrust_n: f64) -> f64 {
+    u * u * max_thrust_n
 }
 
 #[cfg(test)]

@@ -262,7 +262,7 @@ impl FlightStack for BetaflightStack {
         let mut thrusts = RotorVec::zeros(self.max_thrust_n.len());
         for (i, th) in thrusts.as_mut_slice().iter_mut().enumerate() {
             let m = f64::from(self.motors.get(i).copied().unwrap_or(0.0)).clamp(0.0, 1.0);
-            *th = m * m * self.max_thrust_n.as_slice()[i];
+            *th = crate::pwm_motors::square_law_thrust_n(m, self.max_thrust_n.as_slice()[i]);
         }
         StackCommand::New(Command::RotorThrusts(thrusts))
     }
