@@ -35,6 +35,7 @@ mod reader;
 mod scene;
 mod sink;
 mod tee;
+mod telemetry_lookup;
 mod ticker;
 pub mod views;
 mod writer;

@@ -11,11 +11,32 @@ use crate::messages::{
     TrueVsEstimated, Vec3,
 };
 use crate::scene::{timestamp, vector3};
+use crate::telemetry_lookup::TelemetryLookup;
 
-/// Three telemetry signals, if the controller reports all three.
-pub(crate) fn telemetry3(r: &StepRecord<'_>, names: [&str; 3]) -> Option<[f64; 3]> {
-    let t = r.telemetry;
-    Some([t.get(names[0])?, t.get(names[1])?, t.get(names[2])?])
+/// The telemetry the data channels read at every record.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Lookups {
+    /// The funnel `B(t)`.
+    pub bound: TelemetryLookup<3>,
+    attitude_reference: TelemetryLookup<2>,
+    funnel_variable_rate: TelemetryLookup<3>,
+    position_estimate: TelemetryLookup<3>,
+    attitude_estimate: TelemetryLookup<3>,
+}
+
+impl Default for Lookups {
+    fn default() -> Self {
+        Self {
+            bound: TelemetryLookup::new(key::FUNNEL_BOUND_M),
+            attitude_reference: TelemetryLookup::new([
+                key::ATTITUDE_REFERENCE_RAD[0],
+                key::ATTITUDE_REFERENCE_RAD[1],
+            ]),
+            funnel_variable_rate: TelemetryLookup::new(key::FUNNEL_VARIABLE_RATE),
+            position_estimate: TelemetryLookup::new(key::POSITION_DISTURBANCE_ESTIMATE),
+            attitude_estimate: TelemetryLookup::new(key::ATTITUDE_DISTURBANCE_ESTIMATE),
+        }
+    }
 }
 
 fn vec3(v: [f64; 3]) -> Vec3 {
@@ -46,6 +67,7 @@ pub(crate) struct DataMessages {
     pub ranges: RangesMsg,
     pub estimator: crate::messages::EstimatorMsg,
     pub sensors: crate::messages::SensorsMsg,
+    pub lookups: Lookups,
 }
 
 fn transform(parent: &str, child: &str) -> FrameTransform {
@@ -135,13 +157,12 @@ impl DataMessages {
             attitude: s.attitude.into(),
             rates_body: s.rates_body.into(),
         };
-        let attitude_reference = match (
-            r.telemetry.get(key::ATTITUDE_REFERENCE_RAD[0]),
-            r.telemetry.get(key::ATTITUDE_REFERENCE_RAD[1]),
-        ) {
-            (Some(x), Some(y)) => Some(vec3([x, y, r.reference.yaw_rad])),
-            _ => None,
-        };
+        let t = r.telemetry;
+        let attitude_reference = self
+            .lookups
+            .attitude_reference
+            .get(t)
+            .map(|[x, y]| vec3([x, y, r.reference.yaw_rad]));
         self.reference = ReferenceMsg {
             position_world: r.reference.position_world.into(),
             velocity_world: r.reference.velocity_world.into(),
@@ -152,7 +173,7 @@ impl DataMessages {
         self.tracking_error = TrackingErrorMsg {
             error_m: position_error(r).into(),
             bound_m: bound.map(vec3),
-            funnel_variable_rate: telemetry3(r, key::FUNNEL_VARIABLE_RATE).map(vec3),
+            funnel_variable_rate: self.lookups.funnel_variable_rate.get(t).map(vec3),
         };
         self.control.thrust_n = r.applied.thrust_n as f32;
         self.control.torque_body = r.applied.torque_body.into();
@@ -165,11 +186,11 @@ impl DataMessages {
             torque_body: r.disturbance.torque_body.into(),
             position: TrueVsEstimated {
                 truth: r.lumped.acceleration_world.into(),
-                estimate: telemetry3(r, key::POSITION_DISTURBANCE_ESTIMATE).map(vec3),
+                estimate: self.lookups.position_estimate.get(t).map(vec3),
             },
             attitude: TrueVsEstimated {
                 truth: r.lumped.angular_acceleration_body.into(),
-                estimate: telemetry3(r, key::ATTITUDE_DISTURBANCE_ESTIMATE).map(vec3),
+                estimate: self.lookups.attitude_estimate.get(t).map(vec3),
             },
         };
         self.ranges.ranges_m.clear();

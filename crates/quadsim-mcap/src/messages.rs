@@ -12,7 +12,7 @@
 
 use serde::Deserialize;
 
-use crate::nested::nested_message;
+use crate::nested::{nested_f32_message, nested_message};
 
 /// A number read back: a JSON number, or `null` (how 0.1.0 wrote a NaN) or `"NaN"`, `"inf"`,
 /// `"-inf"` (how the reader renders a non-finite protobuf value).
@@ -50,17 +50,8 @@ pub struct Vec3 {
     pub z: f32,
 }
 
-nested_message!(Vec3 {
-    x: f32,
-    y: f32,
-    z: f32
-});
-nested_message!(Quat {
-    x: f32,
-    y: f32,
-    z: f32,
-    w: f32
-});
+nested_f32_message!(Vec3 { x, y, z });
+nested_f32_message!(Quat { x, y, z, w });
 nested_message!(TrueVsEstimated { truth: Vec3, estimate: Option<Vec3> });
 nested_message!(NamedValue {
     name: String,
@@ -454,5 +445,87 @@ mod tests {
         let mut buf = Vec::new();
         d.encode(&mut buf).unwrap();
         assert_eq!(Some(buf.len()), d.encoded_len());
+    }
+
+    /// The bytes of quadsim's messages, as the SDK's field-by-field encoding wrote them before
+    /// the fixed-size fast path of `Vec3` and `Quat` (`nested_f32_message!`): present and absent
+    /// optional fields, NaN, infinity, −0 and a subnormal-sized value among them.
+    #[test]
+    fn the_encoding_is_byte_for_byte_the_sdks_field_by_field_one() {
+        let v = |x: f32, y: f32, z: f32| Vec3 { x, y, z };
+        let mut buf = Vec::new();
+        let state = StateMsg {
+            position_world: v(0.5, -0.3, 0.6),
+            velocity_world: v(1.0, 2.0, 3.0),
+            attitude: Quat {
+                x: 0.1,
+                y: 0.2,
+                z: 0.3,
+                w: 0.9,
+            },
+            rates_body: v(-1.0, 0.0, 1.0),
+        };
+        state.encode(&mut buf).unwrap();
+        assert_eq!(state.encoded_len(), Some(buf.len()));
+        ReferenceMsg {
+            position_world: v(1.5, 2.5, -3.5),
+            velocity_world: v(0.0, -0.0, 1e-30),
+            acceleration_world: v(f32::NAN, f32::INFINITY, 7.0),
+            yaw_rad: 0.25,
+            attitude_reference_rad: Some(v(0.01, 0.02, 0.25)),
+        }
+        .encode(&mut buf)
+        .unwrap();
+        TrackingErrorMsg {
+            error_m: v(1e-3, -2e-3, 3e-3),
+            bound_m: None,
+            funnel_variable_rate: Some(v(4.0, 5.0, 6.0)),
+        }
+        .encode(&mut buf)
+        .unwrap();
+        ControlMsg {
+            thrust_n: 19.6,
+            torque_body: v(0.1, 0.2, 0.3),
+            rotor_thrusts_n: vec![4.9, 4.8, 5.0, 4.9],
+        }
+        .encode(&mut buf)
+        .unwrap();
+        DisturbanceMsg {
+            force_world: v(1.0, -2.0, 3.5),
+            torque_body: v(0.0, 0.0, -1e-3),
+            position: TrueVsEstimated {
+                truth: v(4.0, 5.0, 6.0),
+                estimate: Some(v(4.5, 5.5, f32::NAN)),
+            },
+            attitude: TrueVsEstimated {
+                truth: v(-7.0, 8.0, 9.0),
+                estimate: None,
+            },
+        }
+        .encode(&mut buf)
+        .unwrap();
+        let mut t = TelemetryMsg::default();
+        t.values.push(NamedValue {
+            name: "funnel_bound_x_m".into(),
+            value: 0.25,
+        });
+        t.values.push(NamedValue {
+            name: "z".into(),
+            value: -1.0,
+        });
+        t.encode(&mut buf).unwrap();
+        let golden: String = [
+            "0a0f0d0000003f159a9999be1d9a99193f120f0d0000803f15000000401d000040401a140dcdcccc3d15cdcc4c3e1d9a",
+            "99993e256666663f220f0d000080bf15000000001d0000803f0a0f0d0000c03f15000020401d000060c0120f0d000000",
+            "0015000000801d6042a20d1a0f0d0000c07f150000807f1d0000e040250000803e2a0f0d0ad7233c150ad7a33c1d0000",
+            "803e0a0f0d6f12833a156f1203bb1da69b443b1a0f0d00008040150000a0401d0000c0400dcdcc9c41120f0dcdcccc3d",
+            "15cdcc4c3e1d9a99993e1dcdcc9c401d9a9999401d0000a0401dcdcc9c400a0f0d0000803f15000000c01d0000604012",
+            "0f0d0000000015000000001d6f1283ba1a220a0f0d00008040150000a0401d0000c040120f0d00009040150000b0401d",
+            "0000c07f22110a0f0d0000e0c015000000411d000010410a1b0a1066756e6e656c5f626f756e645f785f6d1100000000",
+            "0000d03f0a0c0a017a11000000000000f0bf",
+        ]
+        .concat();
+        let hex: String = buf.iter().map(|b| format!("{b:02x}")).collect();
+        assert_eq!(hex, golden);
     }
 }

@@ -6,12 +6,11 @@ use std::io::{BufWriter, Seek, Write};
 use std::path::Path;
 
 use foxglove::messages::{Log, PoseInFrame};
-use quadsim_core::telemetry_keys as key;
 use quadsim_core::{EventLevel, FunnelWatch, LogError, LogEvent, LogSink, StepRecord};
 
 use crate::body_cloud::BodyCloud;
 use crate::channels::{self, ChannelSpec};
-use crate::mapping::{self, DataMessages, telemetry3};
+use crate::mapping::{self, DataMessages};
 use crate::messages::TelemetryMsg;
 use crate::options::{LogCompression, McapOptions, RunInfo};
 use crate::output::{Channel, Output, write_error};
@@ -374,7 +373,7 @@ impl<W: Write + Seek + Send + 'static> LogSink for McapSink<W> {
         self.tally.last_time_s = r.time_s;
         let error_m = mapping::position_error(r).norm();
         self.tally.max_error_m = self.tally.max_error_m.max(error_m);
-        let bound = telemetry3(r, key::FUNNEL_BOUND_M);
+        let bound = self.messages.lookups.bound.get(r.telemetry);
         if let Some(b) = bound {
             self.check_funnel(r, b)?;
         }
