@@ -11,7 +11,7 @@ use foxglove::Encode;
 use foxglove::messages::{FrameTransform, FrameTransforms, Quaternion, Timestamp, Vector3};
 use quadsim_mcap::messages::Vec3;
 use quadsim_mcap::{
-    ControlMsg, DisturbanceMsg, ReferenceMsg, StateMsg, TrackingErrorMsg, TrueVsEstimated,
+    ControlMsg, DisturbanceMsg, ReferenceMsg, StateMsg, TfMsg, TrackingErrorMsg, TrueVsEstimated,
 };
 
 const STEPS: usize = 1_000;
@@ -26,7 +26,7 @@ fn v(t: f32, k: f32) -> Vec3 {
 
 /// One step's messages at time `t`, s.
 struct Step {
-    tf: FrameTransforms,
+    tf: TfMsg,
     state: StateMsg,
     reference: ReferenceMsg,
     tracking_error: TrackingErrorMsg,
@@ -36,7 +36,7 @@ struct Step {
 
 fn step(t: f32) -> Step {
     Step {
-        tf: FrameTransforms {
+        tf: TfMsg(FrameTransforms {
             transforms: vec![FrameTransform {
                 timestamp: Some(Timestamp::new(t as u32, (t.fract() * 1e9) as u32)),
                 parent_frame_id: "world".into(),
@@ -53,7 +53,7 @@ fn step(t: f32) -> Step {
                     w: 0.999,
                 }),
             }],
-        },
+        }),
         state: StateMsg {
             position_world: v(t, 1.0),
             velocity_world: v(t, 2.0),

@@ -12,6 +12,7 @@ use crate::messages::{
 };
 use crate::scene::{timestamp, vector3};
 use crate::telemetry_lookup::TelemetryLookup;
+use crate::tf::TfMsg;
 
 /// The telemetry the data channels read at every record.
 #[derive(Debug, Clone, Copy)]
@@ -56,9 +57,9 @@ pub(crate) fn position_error(r: &StepRecord<'_>) -> nalgebra::Vector3<f64> {
 #[derive(Debug, Default)]
 pub(crate) struct DataMessages {
     /// `/tf` with `world` → `base_link` only.
-    pub tf_body: FrameTransforms,
+    pub tf_body: TfMsg,
     /// `/tf` with the rotor frames too.
-    pub tf_all: FrameTransforms,
+    pub tf_all: TfMsg,
     pub state: StateMsg,
     pub reference: ReferenceMsg,
     pub tracking_error: TrackingErrorMsg,
@@ -113,10 +114,10 @@ impl DataMessages {
             }
         }
         Self {
-            tf_body: FrameTransforms {
+            tf_body: TfMsg(FrameTransforms {
                 transforms: vec![body],
-            },
-            tf_all: FrameTransforms { transforms: all },
+            }),
+            tf_all: TfMsg(FrameTransforms { transforms: all }),
             control: ControlMsg {
                 rotor_thrusts_n: Vec::with_capacity(quadsim_core::MAX_ROTORS),
                 ..ControlMsg::default()
@@ -126,7 +127,7 @@ impl DataMessages {
     }
 
     /// `/tf` at `r`: the body's pose, and with `rotors` the rotor frames (their timestamps).
-    pub(crate) fn tf(&mut self, r: &StepRecord<'_>, rotors: bool) -> &FrameTransforms {
+    pub(crate) fn tf(&mut self, r: &StepRecord<'_>, rotors: bool) -> &TfMsg {
         let t = timestamp(r.time_s);
         let q = r.state.attitude;
         let tf = if rotors {
@@ -134,10 +135,10 @@ impl DataMessages {
         } else {
             &mut self.tf_body
         };
-        for transform in &mut tf.transforms {
+        for transform in &mut tf.0.transforms {
             transform.timestamp = Some(t);
         }
-        let body = &mut tf.transforms[0];
+        let body = &mut tf.0.transforms[0];
         body.translation = Some(vector3(r.state.position_world.into()));
         body.rotation = Some(Quaternion {
             x: q.i,
