@@ -15,7 +15,7 @@ pub struct TfMsg(pub FrameTransforms);
 /// Bytes of `v` as a varint.
 fn varint_len(v: u64) -> usize {
     // 1 byte per started 7 bits (a zero takes one).
-    ((64 - (v | 1).leading_zeros() as usize) + 6) / 7
+    (64 - (v | 1).leading_zeros() as usize).div_ceil(7)
 }
 
 fn put_varint(mut v: u64, out: &mut impl BufMut) {
