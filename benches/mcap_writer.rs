@@ -1,11 +1,15 @@
 //! What the `mcap` crate's writer costs per message, against what compressing the same bytes
-//! costs: the measurement behind `docs/proposals/mcap-record-writes.md`.
+//! costs: the measurement behind `docs/mcap-upstream-proposal.md`.
 //!
 //! A step of quadsim's log at the control rate is six messages of ~78 bytes (pose, state,
 //! reference, tracking error, control, disturbance). Each group writes 1 000 such steps (6 000
-//! messages, fixed pseudo-random payloads) and reports the time per message:
+//! messages) and reports the time per message. The payloads are laid out as quadsim's are
+//! (protobuf keys and little-endian `f32`s of signals that change a little from step to step),
+//! so they compress about as a real log does (random bytes would not: zstd passes them through
+//! at a fraction of the cost):
 //! - `mcap_zstd`, `mcap_lz4`, `mcap_uncompressed`: `mcap::Writer::write_to_known_channel` into
-//!   memory, chunks compressed with zstd at level 1 (quadsim's setting), LZ4, or not at all;
+//!   memory, chunks compressed with zstd at level 1 on the writing thread (quadsim's setting:
+//!   `compression_threads(0)`), LZ4, or not at all;
 //! - `zstd_bulk`: the same records' bytes (header and payload, as the chunk holds them)
 //!   compressed by zstd at level 1 in one call per 64 KiB, what the writer would pay for
 //!   compression if it handed the compressor whole records in large pieces.
@@ -20,27 +24,35 @@ const STEPS: u64 = 1_000;
 const CHANNELS: u16 = 6;
 const PAYLOAD_BYTES: usize = 78;
 
-/// Deterministic payloads that compress like logged floats do (barely).
-fn payloads() -> Vec<Vec<u8>> {
-    let mut x: u64 = 0x9e37_79b9_7f4a_7c15;
-    (0..CHANNELS)
-        .map(|_| {
-            (0..PAYLOAD_BYTES)
-                .map(|_| {
-                    x ^= x << 13;
-                    x ^= x >> 7;
-                    x ^= x << 17;
-                    x as u8
+/// The payloads of every step: per channel, key bytes and `f32` values of smooth signals
+/// (`PAYLOAD_BYTES` long), different at every step as a flight's are.
+fn payloads() -> Vec<Vec<Vec<u8>>> {
+    (0..STEPS)
+        .map(|step| {
+            let t = step as f32 * 1e-3;
+            (0..CHANNELS)
+                .map(|c| {
+                    let mut p = Vec::with_capacity(PAYLOAD_BYTES);
+                    let mut k = 0u8;
+                    while p.len() + 5 <= PAYLOAD_BYTES {
+                        k += 1;
+                        let f = f32::from(c) + f32::from(k) * 0.37;
+                        p.push((k << 3) | 5);
+                        p.extend_from_slice(&((f * t).sin() * (1.0 + f)).to_le_bytes());
+                    }
+                    p.resize(PAYLOAD_BYTES, 0);
+                    p
                 })
                 .collect()
         })
         .collect()
 }
 
-fn write_mcap(compression: Option<mcap::Compression>, payloads: &[Vec<u8>]) -> usize {
+fn write_mcap(compression: Option<mcap::Compression>, payloads: &[Vec<Vec<u8>>]) -> usize {
     let mut w = mcap::WriteOptions::new()
         .compression(compression)
         .compression_level(1)
+        .compression_threads(0)
         .create(Cursor::new(Vec::with_capacity(1 << 20)))
         .expect("an in-memory writer");
     let schema = w.add_schema("s", "protobuf", b"").expect("a schema");
@@ -58,7 +70,7 @@ fn write_mcap(compression: Option<mcap::Compression>, payloads: &[Vec<u8>]) -> u
                 log_time: step * 1_000_000,
                 publish_time: step * 1_000_000,
             };
-            w.write_to_known_channel(&header, &payloads[k])
+            w.write_to_known_channel(&header, &payloads[step as usize][k])
                 .expect("a message");
         }
     }
@@ -67,10 +79,10 @@ fn write_mcap(compression: Option<mcap::Compression>, payloads: &[Vec<u8>]) -> u
 }
 
 /// The records as a chunk holds them: opcode, length, channel, sequence, two times, payload.
-fn records(payloads: &[Vec<u8>]) -> Vec<u8> {
+fn records(payloads: &[Vec<Vec<u8>>]) -> Vec<u8> {
     let mut out = Vec::new();
-    for step in 0..STEPS {
-        for (k, p) in payloads.iter().enumerate() {
+    for (step, messages) in (0..STEPS).zip(payloads) {
+        for (k, p) in messages.iter().enumerate() {
             out.push(0x05);
             out.extend_from_slice(&((2 + 4 + 8 + 8 + p.len()) as u64).to_le_bytes());
             out.extend_from_slice(&(k as u16).to_le_bytes());
@@ -86,6 +98,14 @@ fn records(payloads: &[Vec<u8>]) -> Vec<u8> {
 fn mcap_writer(c: &mut Criterion) {
     let payloads = payloads();
     let bytes = records(&payloads);
+    let bulk: usize = bytes
+        .chunks(64 << 10)
+        .map(|b| zstd::bulk::compress(b, 1).expect("compressed").len())
+        .sum();
+    eprintln!(
+        "{} bytes of records, {bulk} through zstd level 1 (a 20 s paper_case1 log: 1.63x smaller)",
+        bytes.len()
+    );
     let mut group = c.benchmark_group("mcap_writer/6000_messages_of_78_bytes");
     group.throughput(Throughput::Elements(STEPS * u64::from(CHANNELS)));
     group.bench_function("mcap_zstd", |b| {
