@@ -21,8 +21,10 @@ Measure a release build (``pip install ./python``); a test build (``--profile de
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
+import sys
 import time
 
 import numpy as np
@@ -113,8 +115,11 @@ def depth_vector_env(n, calls, repeat):
 
 def crazyflow(n, calls, repeat):
     try:
-        import crazyflow
-        from crazyflow.sim import Sim
+        # crazyflow's import prints to stdout (optional back-ends it did not find): keep the
+        # JSON on stdout clean.
+        with contextlib.redirect_stdout(sys.stderr):
+            import crazyflow
+            from crazyflow.sim import Sim
     except ImportError:
         return None
     import jax
