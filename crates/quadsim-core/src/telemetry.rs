@@ -17,6 +17,7 @@ impl Telemetry {
     }
 
     /// Records `value` under `name`.
+    #[inline]
     pub fn push(&mut self, name: &'static str, value: f64) {
         self.entries.push((name, value));
     }
@@ -26,6 +27,7 @@ impl Telemetry {
     /// reports them in the same order, finds each at its first look instead of scanning. The
     /// entry at the hint is taken when it holds the very string `name` (same address); if `name`
     /// was recorded more than once, that may be another of its entries than [`Self::get`]'s.
+    #[inline]
     pub fn get_hinted(&self, name: &str, hint: &mut usize) -> Option<f64> {
         if let Some((n, v)) = self.entries.get(*hint)
             && std::ptr::eq(n.as_ptr(), name.as_ptr())
