@@ -390,6 +390,20 @@ mod tests {
         Vec3 { x, y, z }
     }
 
+    fn sample_state() -> StateMsg {
+        StateMsg {
+            position_world: v(0.5, -0.3, 0.6),
+            velocity_world: v(1.0, 2.0, 3.0),
+            attitude: Quat {
+                x: 0.1,
+                y: 0.2,
+                z: 0.3,
+                w: 0.9,
+            },
+            rates_body: v(-1.0, 0.0, 1.0),
+        }
+    }
+
     #[test]
     fn nested_messages_round_trip_through_their_schemas_present_or_absent() {
         let d = DisturbanceMsg {
@@ -411,17 +425,7 @@ mod tests {
         let e = back.position.estimate.unwrap();
         assert_eq!((e.x, e.y), (4.5, 5.5));
         assert!(e.z.is_nan());
-        let s = StateMsg {
-            position_world: v(0.5, -0.3, 0.6),
-            velocity_world: v(1.0, 2.0, 3.0),
-            attitude: Quat {
-                x: 0.1,
-                y: 0.2,
-                z: 0.3,
-                w: 0.9,
-            },
-            rates_body: v(-1.0, 0.0, 1.0),
-        };
+        let s = sample_state();
         assert_eq!(round_trip(channels::STATE, &s), s);
         let mut t = TelemetryMsg::default();
         t.values.push(NamedValue {
@@ -454,17 +458,7 @@ mod tests {
     fn the_encoding_is_byte_for_byte_the_sdks_field_by_field_one() {
         let v = |x: f32, y: f32, z: f32| Vec3 { x, y, z };
         let mut buf = Vec::new();
-        let state = StateMsg {
-            position_world: v(0.5, -0.3, 0.6),
-            velocity_world: v(1.0, 2.0, 3.0),
-            attitude: Quat {
-                x: 0.1,
-                y: 0.2,
-                z: 0.3,
-                w: 0.9,
-            },
-            rates_body: v(-1.0, 0.0, 1.0),
-        };
+        let state = sample_state();
         state.encode(&mut buf).unwrap();
         assert_eq!(state.encoded_len(), Some(buf.len()));
         ReferenceMsg {

@@ -66,6 +66,21 @@ pub(crate) fn add_field<T: ProtobufField + Presence>(
     message.field.push(field);
 }
 
+/// The field type and wire type of a nested message (inside its `ProtobufField` impl).
+macro_rules! message_wire_type {
+    () => {
+        fn field_type() -> ::foxglove::prost_types::field_descriptor_proto::Type {
+            ::foxglove::prost_types::field_descriptor_proto::Type::Message
+        }
+
+        fn wire_type() -> u32 {
+            2
+        }
+    };
+}
+
+pub(crate) use message_wire_type;
+
 /// `ProtobufField` for a struct of named fields, numbered from 1 in the order given.
 macro_rules! nested_message {
     ($name:ident { $($field:ident: $ty:ty),* $(,)? }) => {
@@ -87,13 +102,7 @@ macro_rules! nested_message {
         }
 
         impl ::foxglove::protobuf::ProtobufField for $name {
-            fn field_type() -> ::foxglove::prost_types::field_descriptor_proto::Type {
-                ::foxglove::prost_types::field_descriptor_proto::Type::Message
-            }
-
-            fn wire_type() -> u32 {
-                2
-            }
+            $crate::nested::message_wire_type!();
 
             fn write(&self, out: &mut impl ::foxglove::bytes::BufMut) {
                 ::foxglove::protobuf::encode_varint(self.body_len() as u64, out);
@@ -170,13 +179,7 @@ macro_rules! nested_f32_message {
         }
 
         impl ::foxglove::protobuf::ProtobufField for $name {
-            fn field_type() -> ::foxglove::prost_types::field_descriptor_proto::Type {
-                ::foxglove::prost_types::field_descriptor_proto::Type::Message
-            }
-
-            fn wire_type() -> u32 {
-                2
-            }
+            $crate::nested::message_wire_type!();
 
             fn write(&self, out: &mut impl ::foxglove::bytes::BufMut) {
                 let mut b = [0u8; 1 + Self::BODY_LEN];
