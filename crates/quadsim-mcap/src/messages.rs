@@ -390,6 +390,22 @@ mod tests {
         Vec3 { x, y, z }
     }
 
+    /// Present and absent estimates, a NaN among the values.
+    fn sample_disturbance() -> DisturbanceMsg {
+        DisturbanceMsg {
+            force_world: v(1.0, -2.0, 3.5),
+            torque_body: v(0.0, 0.0, -1e-3),
+            position: TrueVsEstimated {
+                truth: v(4.0, 5.0, 6.0),
+                estimate: Some(v(4.5, 5.5, f32::NAN)),
+            },
+            attitude: TrueVsEstimated {
+                truth: v(-7.0, 8.0, 9.0),
+                estimate: None,
+            },
+        }
+    }
+
     fn sample_state() -> StateMsg {
         StateMsg {
             position_world: v(0.5, -0.3, 0.6),
@@ -406,18 +422,7 @@ mod tests {
 
     #[test]
     fn nested_messages_round_trip_through_their_schemas_present_or_absent() {
-        let d = DisturbanceMsg {
-            force_world: v(1.0, -2.0, 3.5),
-            torque_body: v(0.0, 0.0, -1e-3),
-            position: TrueVsEstimated {
-                truth: v(4.0, 5.0, 6.0),
-                estimate: Some(v(4.5, 5.5, f32::NAN)),
-            },
-            attitude: TrueVsEstimated {
-                truth: v(-7.0, 8.0, 9.0),
-                estimate: None,
-            },
-        };
+        let d = sample_disturbance();
         let back = round_trip(channels::DISTURBANCE, &d);
         assert_eq!(back.force_world, d.force_world);
         assert_eq!(back.attitude, d.attitude);
@@ -484,20 +489,7 @@ mod tests {
         }
         .encode(&mut buf)
         .unwrap();
-        DisturbanceMsg {
-            force_world: v(1.0, -2.0, 3.5),
-            torque_body: v(0.0, 0.0, -1e-3),
-            position: TrueVsEstimated {
-                truth: v(4.0, 5.0, 6.0),
-                estimate: Some(v(4.5, 5.5, f32::NAN)),
-            },
-            attitude: TrueVsEstimated {
-                truth: v(-7.0, 8.0, 9.0),
-                estimate: None,
-            },
-        }
-        .encode(&mut buf)
-        .unwrap();
+        sample_disturbance().encode(&mut buf).unwrap();
         let mut t = TelemetryMsg::default();
         t.values.push(NamedValue {
             name: "funnel_bound_x_m".into(),

@@ -66,9 +66,10 @@ pub(crate) fn add_field<T: ProtobufField + Presence>(
     message.field.push(field);
 }
 
-/// The field type and wire type of a nested message (inside its `ProtobufField` impl).
-macro_rules! message_wire_type {
-    () => {
+/// The field type, wire type and type name of the nested message `$name` (inside its
+/// `ProtobufField` impl).
+macro_rules! message_kind {
+    ($name:ident) => {
         fn field_type() -> ::foxglove::prost_types::field_descriptor_proto::Type {
             ::foxglove::prost_types::field_descriptor_proto::Type::Message
         }
@@ -76,10 +77,22 @@ macro_rules! message_wire_type {
         fn wire_type() -> u32 {
             2
         }
+
+        fn type_name() -> Option<String> {
+            Some(stringify!($name).to_string())
+        }
     };
 }
 
-pub(crate) use message_wire_type;
+pub(crate) use message_kind;
+
+/// An empty descriptor of the message `name`, for its fields to be added to.
+pub(crate) fn empty_descriptor(name: &str) -> DescriptorProto {
+    DescriptorProto {
+        name: Some(name.to_string()),
+        ..DescriptorProto::default()
+    }
+}
 
 /// `ProtobufField` for a struct of named fields, numbered from 1 in the order given.
 macro_rules! nested_message {
@@ -102,7 +115,7 @@ macro_rules! nested_message {
         }
 
         impl ::foxglove::protobuf::ProtobufField for $name {
-            $crate::nested::message_wire_type!();
+            $crate::nested::message_kind!($name);
 
             fn write(&self, out: &mut impl ::foxglove::bytes::BufMut) {
                 ::foxglove::protobuf::encode_varint(self.body_len() as u64, out);
@@ -114,15 +127,8 @@ macro_rules! nested_message {
                 let _ = n;
             }
 
-            fn type_name() -> Option<String> {
-                Some(stringify!($name).to_string())
-            }
-
             fn message_descriptor() -> Option<::foxglove::prost_types::DescriptorProto> {
-                let mut message = ::foxglove::prost_types::DescriptorProto {
-                    name: Some(stringify!($name).to_string()),
-                    ..::foxglove::prost_types::DescriptorProto::default()
-                };
+                let mut message = $crate::nested::empty_descriptor(stringify!($name));
                 let mut n = 0;
                 $(
                     n += 1;
@@ -179,7 +185,7 @@ macro_rules! nested_f32_message {
         }
 
         impl ::foxglove::protobuf::ProtobufField for $name {
-            $crate::nested::message_wire_type!();
+            $crate::nested::message_kind!($name);
 
             fn write(&self, out: &mut impl ::foxglove::bytes::BufMut) {
                 let mut b = [0u8; 1 + Self::BODY_LEN];
@@ -201,15 +207,8 @@ macro_rules! nested_f32_message {
                 }
             }
 
-            fn type_name() -> Option<String> {
-                Some(stringify!($name).to_string())
-            }
-
             fn message_descriptor() -> Option<::foxglove::prost_types::DescriptorProto> {
-                let mut message = ::foxglove::prost_types::DescriptorProto {
-                    name: Some(stringify!($name).to_string()),
-                    ..::foxglove::prost_types::DescriptorProto::default()
-                };
+                let mut message = $crate::nested::empty_descriptor(stringify!($name));
                 let mut n = 0;
                 $(
                     n += 1;
