@@ -4,6 +4,7 @@
 
 use foxglove::bytes::BufMut;
 use foxglove::messages::{FrameTransform, FrameTransforms, Quaternion, Timestamp, Vector3};
+use foxglove::protobuf::{encode_varint as put_varint, encoded_len_varint as varint_len};
 
 use crate::hand_encoded::hand_encoded;
 
@@ -11,20 +12,6 @@ use crate::hand_encoded::hand_encoded;
 /// under the SDK's schema into the bytes the SDK would write.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct TfMsg(pub FrameTransforms);
-
-/// Bytes of `v` as a varint.
-fn varint_len(v: u64) -> usize {
-    // 1 byte per started 7 bits (a zero takes one).
-    (64 - (v | 1).leading_zeros() as usize).div_ceil(7)
-}
-
-fn put_varint(mut v: u64, out: &mut impl BufMut) {
-    while v >= 0x80 {
-        out.put_u8((v as u8) | 0x80);
-        v >>= 7;
-    }
-    out.put_u8(v as u8);
-}
 
 /// Bytes of a length-delimited field (key under 16) whose body is `body` bytes.
 fn delimited_len(body: usize) -> usize {
@@ -216,9 +203,5 @@ mod tests {
             }
         }
         assert_eq!(cases, 40);
-        assert_eq!(varint_len(0), 1);
-        assert_eq!(varint_len(127), 1);
-        assert_eq!(varint_len(128), 2);
-        assert_eq!(varint_len(u64::MAX), 10);
     }
 }
