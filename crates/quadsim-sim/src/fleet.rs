@@ -1,6 +1,6 @@
 //! Many runs in one rapier world.
 
-use quadsim_core::{LogSink, NullSink};
+use quadsim_core::{LogSink, NullSink, VehicleState};
 use rapier3d_f64::prelude::*;
 
 use crate::rapier_backend::{
@@ -49,6 +49,9 @@ struct Member {
     sim: Simulation,
     body: RigidBodyHandle,
     forces: BodyForces,
+    /// The body's state as read after the last step (what the next step's forces need), until
+    /// the body is stepped again; `None` before the first step.
+    state_read: Option<VehicleState>,
     running: bool,
 }
 
@@ -75,6 +78,11 @@ impl Fleet {
                     rate = Some(this);
                     world.gravity = Vector::new(0.0, 0.0, -this.1);
                     world.integration_parameters.dt = 1.0 / this.0;
+                    // No continuous collision detection: the vehicles' colliders are disabled
+                    // (obstacles are quadsim's own), so rapier's CCD could never clamp a motion,
+                    // yet it measures every body's swept motion at every step (~0.1 µs a
+                    // vehicle). A body integrates the same with it off (tested bit for bit).
+                    world.integration_parameters.max_ccd_substeps = 0;
                 }
                 Some(first) if first != this => {
                     return Err(SimError::NotShareable {
@@ -112,6 +120,7 @@ impl Fleet {
             sim,
             body,
             forces: BodyForces::new(&model),
+            state_read: None,
             running: true,
         })
     }
@@ -194,7 +203,7 @@ impl Fleet {
                 // The body's state as rapier holds it (at the first step not quite the initial
                 // state the run was given: the body is placed by its origin, not its centre).
                 let rb = body_for_forces(&mut self.world.bodies, m.body);
-                let state = body_state(rb);
+                let state = m.state_read.unwrap_or_else(|| body_state(rb));
                 m.forces.apply(rb, &state, &shared.forces);
             } else if self.world.bodies[m.body].is_enabled() {
                 // An ended run's vehicle leaves the world's work.
@@ -207,6 +216,7 @@ impl Fleet {
                 continue;
             }
             let state = body_state(&self.world.bodies[m.body]);
+            m.state_read = Some(state);
             m.sim
                 .plant_mut()
                 .shared_body()
