@@ -29,6 +29,18 @@ fn apply_dynamics(r: &Matrix3<f64>, rf_cross: &Matrix3<f64>, x: &Mat) -> Mat {
     out
 }
 
+/// Copies the upper triangle of the column-major `p` (`p[column][row]`) onto the lower, in the
+/// first `rows` rows (the rest of the upper triangle is left as it is, and so is its mirror).
+// Indices, not iterators: every step reads one column and writes another.
+#[allow(clippy::needless_range_loop)]
+fn mirror_upper(p: &mut [[f64; N]; N], rows: usize) {
+    for j in 1..N {
+        for i in 0..j.min(rows) {
+            p[i][j] = p[j][i];
+        }
+    }
+}
+
 /// The covariance of the error state.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Covariance {
@@ -53,13 +65,15 @@ impl Covariance {
         let ap = apply_dynamics(r, &rf_cross, &self.p);
         let apat = apply_dynamics(r, &rf_cross, &ap.transpose());
         let dt2 = dt_s * dt_s;
-        for j in 0..N {
-            for i in 0..=j.min(DYNAMIC - 1) {
-                let m = self.p[(i, j)] + (ap[(i, j)] + ap[(j, i)]) * dt_s + apat[(i, j)] * dt2;
-                self.p[(i, j)] = m;
-                self.p[(j, i)] = m;
+        // On the column-major arrays (`[column][row]`), as in `correct`.
+        let (ap, apat) = (&ap.data.0, &apat.data.0);
+        let p = &mut self.p.data.0;
+        for (j, column) in p.iter_mut().enumerate() {
+            for (i, p_ij) in column.iter_mut().enumerate().take(j.min(DYNAMIC - 1) + 1) {
+                *p_ij = *p_ij + (ap[j][i] + ap[i][j]) * dt_s + apat[j][i] * dt2;
             }
         }
+        mirror_upper(p, DYNAMIC);
         for i in 0..N {
             self.p[(i, i)] += q_per_s[i] * dt_s;
         }
@@ -92,17 +106,20 @@ impl Covariance {
         let k = pht * s_inv;
         let correction = k * y;
         let nis = (y.transpose() * s_inv * y)[(0, 0)];
-        for j in 0..N {
-            for i in 0..=j {
+        // On the column-major arrays (`[column][row]`): the upper triangle, column by column (the
+        // rows of a column contiguous), then mirrored.
+        let (k, pht) = (&k.data.0, &pht.data.0);
+        let p = &mut self.p.data.0;
+        for (j, column) in p.iter_mut().enumerate() {
+            for (i, p_ij) in column.iter_mut().enumerate().take(j + 1) {
                 let mut d = 0.0;
                 for m in 0..M {
-                    d += k[(i, m)] * pht[(j, m)];
+                    d += k[m][i] * pht[m][j];
                 }
-                let v = self.p[(i, j)] - d;
-                self.p[(i, j)] = v;
-                self.p[(j, i)] = v;
+                *p_ij -= d;
             }
         }
+        mirror_upper(p, N);
         Some((correction, nis))
     }
 }
