@@ -17,10 +17,16 @@ const DYNAMIC: usize = 9;
 
 pub(crate) type Mat = SMatrix<f64, N, N>;
 
-/// `A X` for the error dynamics `A` (δṗ = δv; δv̇ = −[R f]× δθ − R δb_a; δθ̇ = −R δb_g; biases
-/// constant): only the non-zero blocks are multiplied.
-fn apply_dynamics(r: &Matrix3<f64>, rf_cross: &Matrix3<f64>, x: &Mat) -> Mat {
-    let mut out = Mat::zeros();
+/// The rows of `A X` the dynamics reach (δp, δv, δθ; `A`'s rows of the biases are zero) for the
+/// error dynamics `A` (δṗ = δv; δv̇ = −[R f]× δθ − R δb_a; δθ̇ = −R δb_g; biases constant): only
+/// the non-zero blocks are multiplied. nalgebra multiplies a static matrix column by column, so
+/// each column of the result is the same whatever the number of columns of `x`.
+fn apply_dynamics<const C: usize>(
+    r: &Matrix3<f64>,
+    rf_cross: &Matrix3<f64>,
+    x: &SMatrix<f64, N, C>,
+) -> SMatrix<f64, DYNAMIC, C> {
+    let mut out = SMatrix::<f64, DYNAMIC, C>::zeros();
     out.fixed_rows_mut::<3>(P).copy_from(&x.fixed_rows::<3>(V));
     let v_rows = -rf_cross * x.fixed_rows::<3>(TH) - r * x.fixed_rows::<3>(BA);
     out.fixed_rows_mut::<3>(V).copy_from(&v_rows);
@@ -62,15 +68,24 @@ impl Covariance {
         dt_s: f64,
     ) {
         let rf_cross = (r * f_body).cross_matrix();
+        // The rows of `A P` the dynamics reach (the others are zero), and the block of `A P Aᵀ`
+        // they make: its column `j` is `A` applied to row `j` of `A P`; beyond the dynamic rows,
+        // to a zero row (zeros, of the signs `A` gives them).
         let ap = apply_dynamics(r, &rf_cross, &self.p);
         let apat = apply_dynamics(r, &rf_cross, &ap.transpose());
+        let apat_beyond = apply_dynamics(r, &rf_cross, &SVector::<f64, N>::zeros());
         let dt2 = dt_s * dt_s;
         // On the column-major arrays (`[column][row]`), as in `correct`.
-        let (ap, apat) = (&ap.data.0, &apat.data.0);
+        let (ap, apat, apat_beyond) = (&ap.data.0, &apat.data.0, &apat_beyond.data.0[0]);
         let p = &mut self.p.data.0;
         for (j, column) in p.iter_mut().enumerate() {
             for (i, p_ij) in column.iter_mut().enumerate().take(j.min(DYNAMIC - 1) + 1) {
-                *p_ij = *p_ij + (ap[j][i] + ap[i][j]) * dt_s + apat[j][i] * dt2;
+                let (ap_ji, apat_ij) = if j < DYNAMIC {
+                    (ap[i][j], apat[j][i])
+                } else {
+                    (0.0, apat_beyond[i])
+                };
+                *p_ij = *p_ij + (ap[j][i] + ap_ji) * dt_s + apat_ij * dt2;
             }
         }
         mirror_upper(p, DYNAMIC);
