@@ -16,7 +16,9 @@ use crate::{ExternalForces, Obstacle, ObstacleGeometry, SimError};
 /// Mass properties come from the model's `<inertial>` (colliders have zero density); the body
 /// never sleeps; gyroscopic torque is on. Every step clears the forces of the previous one (rapier
 /// keeps them otherwise) and applies each rotor's thrust at its hub along body +z, the rotors'
-/// reaction torques, drag and the external disturbance.
+/// reaction torques, drag and the external disturbance. The vehicle's colliders and rapier's
+/// continuous collision detection are switched on by the first obstacle (or the first mutable
+/// access to the world): before, there is nothing to hit.
 pub struct RapierBackend {
     world: PhysicsWorld,
     body: RigidBodyHandle,
@@ -24,6 +26,8 @@ pub struct RapierBackend {
     forces: BodyForces,
     /// The body's state as last read, until the world changes (the next step's forces need it).
     state_read: Cell<Option<VehicleState>>,
+    /// Whether the vehicle's colliders are enabled (there are obstacles, or there may be).
+    collisions_on: bool,
 }
 
 /// What turns a step's [`ExternalForces`] into rapier forces on one vehicle's body: the rotor
@@ -182,9 +186,18 @@ impl RapierBackend {
         world.integration_parameters.dt = dt_s;
         let body = vehicle_body(model, initial);
         let body = world.insert_body(body);
+        // Until there is something to hit, the vehicle's colliders are disabled and rapier's
+        // continuous collision detection is off: alone in its world, the body integrates the
+        // same (tested bit for bit: `crates/quadsim-sim/tests/rapier_collisions.rs`), and rapier
+        // skips its broad phase, narrow phase and swept-motion checks for it (~8 % of a step of
+        // paper_case1, by instruction count).
+        world.integration_parameters.max_ccd_substeps = 0;
         let vehicle_colliders = vehicle_colliders(model)
             .into_iter()
-            .map(|c| world.insert_collider(c, Some(body)))
+            .map(|mut c| {
+                c.set_enabled(false);
+                world.insert_collider(c, Some(body))
+            })
             .collect();
         Self {
             world,
@@ -192,7 +205,22 @@ impl RapierBackend {
             vehicle_colliders,
             forces: BodyForces::new(model),
             state_read: Cell::new(None),
+            collisions_on: false,
         }
+    }
+
+    /// The vehicle's colliders enabled and rapier's continuous collision detection on (once
+    /// there is something the vehicle may hit).
+    fn enable_collisions(&mut self) {
+        if self.collisions_on {
+            return;
+        }
+        for &handle in &self.vehicle_colliders {
+            self.world.colliders[handle].set_enabled(true);
+        }
+        self.world.integration_parameters.max_ccd_substeps =
+            IntegrationParameters::default().max_ccd_substeps;
+        self.collisions_on = true;
     }
 
     /// The vehicle's state (position and velocity of the centre of mass).
@@ -237,6 +265,9 @@ impl RapierBackend {
     /// Adds fixed obstacles (collider user data: the obstacle's index + 1) and detects the
     /// contacts of the initial state. An error names an obstacle whose mesh parry rejects.
     pub fn add_obstacles(&mut self, obstacles: &[Obstacle]) -> Result<(), SimError> {
+        if !obstacles.is_empty() {
+            self.enable_collisions();
+        }
         for (i, o) in obstacles.iter().enumerate() {
             let (shape, pose) = o.parry_shape()?;
             let collider = ColliderBuilder::new(shape)
@@ -324,8 +355,10 @@ impl RapierBackend {
         &self.world
     }
 
-    /// The rapier world, mutable.
+    /// The rapier world, mutable (for adding colliders, say: the vehicle's colliders are
+    /// enabled and continuous collision detection is on from then on).
     pub fn physics_world_mut(&mut self) -> &mut PhysicsWorld {
+        self.enable_collisions();
         self.state_read.set(None);
         &mut self.world
     }
