@@ -113,7 +113,8 @@ pub(crate) fn body_state(rb: &RigidBody) -> VehicleState {
 }
 
 /// The rigid body of `model` at `initial`: mass properties from its `<inertial>`, never asleep,
-/// gyroscopic torque on, CCD on.
+/// gyroscopic torque on, CCD on (the body's flag: the world's CCD is off while there is nothing
+/// to hit).
 pub(crate) fn vehicle_body(model: &VehicleModel, initial: &VehicleState) -> RigidBody {
     let com = model.mass().com_body;
     let j = model.mass().inertia_body;
