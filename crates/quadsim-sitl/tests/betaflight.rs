@@ -77,9 +77,16 @@ fn betaflight_arms_hovers_steps_and_answers_a_rate_step() {
     check_the_flight(&log);
 }
 
+/// Below this real-time factor the flight is flown again: Betaflight's SITL schedules its loops
+/// by the wall clock, so a host that starves it (a run at ×0.58 once on the 2-core CI machine,
+/// ×0.86–1.0 otherwise) flies it with a control loop slower than the one it was tuned at; the
+/// hover of that run read 0.68 m RMS where every other run reads ~0.03.
+const STARVED_REAL_TIME_FACTOR: f64 = 0.7;
+
 /// Starts the firmware and flies the world; a firmware silent within its first second (the
 /// start-up stall of Betaflight's SITL, about one start in ten here) is started again, twice at
-/// most, as `quadsim sitl betaflight` does.
+/// most, as `quadsim sitl betaflight` does; so is a flight the host ran below
+/// [`STARVED_REAL_TIME_FACTOR`].
 fn fly(
     binary: &std::path::Path,
     workdir: &std::path::Path,
@@ -116,7 +123,14 @@ fn fly(
             summary.outcome,
             quadsim_core::Outcome::FirmwareSilent { time_s, .. } if time_s < 1.0
         );
-        if !stalled || start == 3 {
+        let starved = summary.sim_time_s / wall_s < STARVED_REAL_TIME_FACTOR;
+        if starved && !stalled && start < 3 {
+            println!(
+                "betaflight (start {start}): the host ran the firmware below \
+                 x{STARVED_REAL_TIME_FACTOR} real time: flown again"
+            );
+        }
+        if !(stalled || starved) || start == 3 {
             return (summary, log);
         }
     }
