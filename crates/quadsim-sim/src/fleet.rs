@@ -4,7 +4,7 @@ use quadsim_core::{LogSink, NullSink, VehicleState};
 use rapier3d_f64::prelude::*;
 
 use crate::rapier_backend::{
-    BodyForces, body_for_forces, body_state, vehicle_body, vehicle_colliders,
+    BodyForces, body_for_forces, body_state, insert_vehicle_without_collisions,
 };
 use crate::{RunSummary, SimError, Simulation, StepStatus};
 
@@ -78,11 +78,6 @@ impl Fleet {
                     rate = Some(this);
                     world.gravity = Vector::new(0.0, 0.0, -this.1);
                     world.integration_parameters.dt = 1.0 / this.0;
-                    // No continuous collision detection: the vehicles' colliders are disabled
-                    // (obstacles are quadsim's own), so rapier's CCD could never clamp a motion,
-                    // yet it measures every body's swept motion at every step (~0.1 µs a
-                    // vehicle). A body integrates the same with it off (tested bit for bit).
-                    world.integration_parameters.max_ccd_substeps = 0;
                 }
                 Some(first) if first != this => {
                     return Err(SimError::NotShareable {
@@ -108,14 +103,9 @@ impl Fleet {
                 reason: format!("run {i} was not built with SimulationBuilder::shared"),
             });
         };
-        let body = world.insert_body(vehicle_body(&model, &shared.state));
-        // The vehicle's colliders, disabled: rapier's broad phase never sees them, but the
-        // body keeps the collider extent a body of its own world has, which rapier's
-        // integration reads; with them, a vehicle flies bit for bit as alone.
-        for mut c in vehicle_colliders(&model) {
-            c.set_enabled(false);
-            world.insert_collider(c, Some(body));
-        }
+        // Obstacles are quadsim's own (the fleet's world holds only vehicles, which do not
+        // collide with each other): the vehicle's colliders stay disabled for good.
+        let (body, _) = insert_vehicle_without_collisions(world, &model, &shared.state);
         Ok(Member {
             sim,
             body,

@@ -179,27 +179,40 @@ pub(crate) fn vehicle_colliders(model: &VehicleModel) -> Vec<Collider> {
         .collect()
 }
 
+/// Inserts `model`'s vehicle at `initial` into `world` with its colliders disabled, and turns
+/// rapier's continuous collision detection off: until there is something to hit, rapier skips its
+/// broad phase, narrow phase and swept-motion checks for the vehicle (~8 % of a step of
+/// paper_case1 alone, ~9 % of a fleet's vehicle-step, by instruction count). The disabled
+/// colliders stay attached: the body keeps the collider extent rapier's integration reads, so it
+/// integrates bit for bit as with them enabled (tested: `crates/quadsim-sim/tests/
+/// rapier_collisions.rs`, and `tests/fleet.rs` against runs alone). Returns the body and its
+/// colliders' handles (to enable them when an obstacle comes).
+pub(crate) fn insert_vehicle_without_collisions(
+    world: &mut PhysicsWorld,
+    model: &VehicleModel,
+    initial: &VehicleState,
+) -> (RigidBodyHandle, Vec<ColliderHandle>) {
+    world.integration_parameters.max_ccd_substeps = 0;
+    let body = world.insert_body(vehicle_body(model, initial));
+    let colliders = vehicle_colliders(model)
+        .into_iter()
+        .map(|mut c| {
+            c.set_enabled(false);
+            world.insert_collider(c, Some(body))
+        })
+        .collect();
+    (body, colliders)
+}
+
 impl RapierBackend {
     /// A world with gravity along −z holding the vehicle at `initial`, stepped every `dt_s`.
     pub fn new(model: &VehicleModel, initial: &VehicleState, dt_s: f64) -> Self {
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::new(0.0, 0.0, -model.gravity_m_s2);
         world.integration_parameters.dt = dt_s;
-        let body = vehicle_body(model, initial);
-        let body = world.insert_body(body);
-        // Until there is something to hit, the vehicle's colliders are disabled and rapier's
-        // continuous collision detection is off: alone in its world, the body integrates the
-        // same (tested bit for bit: `crates/quadsim-sim/tests/rapier_collisions.rs`), and rapier
-        // skips its broad phase, narrow phase and swept-motion checks for it (~8 % of a step of
-        // paper_case1, by instruction count).
-        world.integration_parameters.max_ccd_substeps = 0;
-        let vehicle_colliders = vehicle_colliders(model)
-            .into_iter()
-            .map(|mut c| {
-                c.set_enabled(false);
-                world.insert_collider(c, Some(body))
-            })
-            .collect();
+        // Collisions come with the first obstacle (`Self::enable_collisions`).
+        let (body, vehicle_colliders) =
+            insert_vehicle_without_collisions(&mut world, model, initial);
         Self {
             world,
             body,
