@@ -77,16 +77,12 @@ fn betaflight_arms_hovers_steps_and_answers_a_rate_step() {
     check_the_flight(&log);
 }
 
-/// Below this real-time factor the flight is flown again: Betaflight's SITL schedules its loops
-/// by the wall clock, so a host that starves it (a run at ×0.58 once on the 2-core CI machine,
-/// ×0.86–1.0 otherwise) flies it with a control loop slower than the one it was tuned at; the
-/// hover of that run read 0.68 m RMS where every other run reads ~0.03.
-const STARVED_REAL_TIME_FACTOR: f64 = 0.7;
-
 /// Starts the firmware and flies the world; a firmware silent within its first second (the
 /// start-up stall of Betaflight's SITL, about one start in ten here) is started again, twice at
-/// most, as `quadsim sitl betaflight` does; so is a flight the host ran below
-/// [`STARVED_REAL_TIME_FACTOR`].
+/// most, as `quadsim sitl betaflight` does. A host that cannot run the pair at real time flies
+/// it slower: the firmware rescales its clock to the packets, and the link's pacing keeps that
+/// clock from leaping (`BetaflightLink::exchange`; docs/firmware-in-the-loop.md has the runs on
+/// a starved host, before and after).
 fn fly(
     binary: &std::path::Path,
     workdir: &std::path::Path,
@@ -119,18 +115,22 @@ fn fly(
             summary.sim_time_s,
             summary.sim_time_s / wall_s
         );
+        let resent = log
+            .telemetry(telemetry_keys::RESENT)
+            .and_then(|r| r.last().copied());
+        let held_s = log
+            .telemetry(telemetry_keys::HELD_BACK_S)
+            .and_then(|h| h.last().copied());
+        println!(
+            "betaflight (start {start}): {} packets sent again, new packets held back {:.1} s",
+            resent.unwrap_or(0.0),
+            held_s.unwrap_or(0.0)
+        );
         let stalled = matches!(
             summary.outcome,
             quadsim_core::Outcome::FirmwareSilent { time_s, .. } if time_s < 1.0
         );
-        let starved = summary.sim_time_s / wall_s < STARVED_REAL_TIME_FACTOR;
-        if starved && !stalled && start < 3 {
-            println!(
-                "betaflight (start {start}): the host ran the firmware below \
-                 x{STARVED_REAL_TIME_FACTOR} real time: flown again"
-            );
-        }
-        if !(stalled || starved) || start == 3 {
+        if !stalled || start == 3 {
             return (summary, log);
         }
     }

@@ -5,6 +5,7 @@ use std::io;
 use std::net::{IpAddr, Ipv4Addr, SocketAddr, UdpSocket};
 use std::time::Duration;
 
+use super::pacing::{RESEND_AFTER_MIN, SendPacing};
 use super::packets::{FdmPacket, MotorPacket, RcPacket};
 
 /// The firmware's ports (fixed in its SITL target): it sends its motors to 9002 and reads the
@@ -16,7 +17,7 @@ pub const STATE_PORT: u16 = 9003;
 pub const RC_PORT: u16 = 9004;
 
 /// What the link has seen.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct BetaflightStats {
     /// Flight dynamics packets sent.
     pub sent: u64,
@@ -24,6 +25,11 @@ pub struct BetaflightStats {
     pub answered: u64,
     /// Datagrams on the motor port that were not motor packets, dropped.
     pub dropped: u64,
+    /// Packets sent again, unanswered after three usual intervals.
+    pub resent: u64,
+    /// Wall-clock time spent holding a new packet back so that it does not follow the previous
+    /// datagram too closely (see [`BetaflightLink::exchange`]), s.
+    pub held_back_s: f64,
 }
 
 /// The sockets: the motor port bound on the firmware's host, one socket sending the flight
@@ -39,13 +45,11 @@ pub struct BetaflightLink {
     fdm_bytes: [u8; FdmPacket::BYTES],
     rc_bytes: [u8; RcPacket::BYTES],
     datagram: [u8; 64],
-    missed_last: bool,
-    resends: u32,
+    stale_answer_possible: bool,
+    wait: Duration,
+    pacing: SendPacing,
     stats: BetaflightStats,
 }
-
-/// How long to wait for an answer before sending the same packet again.
-const RESEND_AFTER: Duration = Duration::from_millis(2);
 
 impl BetaflightLink {
     /// Binds the motor port on loopback (the firmware's default host), waiting up to `wait` for
@@ -74,10 +78,7 @@ impl BetaflightLink {
     pub fn bind_ports(host: IpAddr, ports: [u16; 3], wait: Duration) -> io::Result<Self> {
         let [motor_port, state_port, rc_port] = ports;
         let motors = UdpSocket::bind(SocketAddr::new(host, motor_port))?;
-        motors.set_read_timeout(Some(RESEND_AFTER))?;
-        let resends = (wait.as_secs_f64() / RESEND_AFTER.as_secs_f64())
-            .ceil()
-            .max(1.0) as u32;
+        motors.set_read_timeout(Some(RESEND_AFTER_MIN))?;
         let out = UdpSocket::bind(SocketAddr::new(host, 0))?;
         Ok(Self {
             motors,
@@ -87,8 +88,9 @@ impl BetaflightLink {
             fdm_bytes: [0; FdmPacket::BYTES],
             rc_bytes: [0; RcPacket::BYTES],
             datagram: [0; 64],
-            missed_last: false,
-            resends,
+            stale_answer_possible: false,
+            wait,
+            pacing: SendPacing::default(),
             stats: BetaflightStats::default(),
         })
     }
@@ -116,29 +118,39 @@ impl BetaflightLink {
     }
 
     /// Sends `fdm` and waits for the motor packet it is answered with: `None` when none came
-    /// within the wait (the firmware is starting, busy or gone). Unanswered, the same packet is
-    /// sent again every 2 ms within the wait: the firmware takes a packet of the same timestamp
-    /// as no time passed, so its clock is not slowed down by the wait.
+    /// within the wait (the firmware is starting, busy or gone). Unanswered after three usual
+    /// intervals between packets (2 ms at least), the same packet is sent again, and so on within
+    /// the wait: the firmware takes a packet of the same timestamp as no time passed, so its
+    /// clock is not slowed down by the wait. A new packet never follows the previous datagram by
+    /// less than half the usual interval: the firmware rates its clock by that gap, and a gap of
+    /// microseconds (a late answer arriving just after a packet went again) made its clock leap
+    /// and its failsafe disarm the vehicle in the air (the `pacing` module says more).
     ///
     /// # Errors
     /// When a socket fails.
     pub fn exchange(&mut self, fdm: &FdmPacket) -> io::Result<Option<MotorPacket>> {
-        if self.missed_last {
-            // An answer that came after its wait is stale now: drop it.
+        if self.stale_answer_possible {
+            // An answer that came after its wait, or a second answer to a packet sent twice, is
+            // stale now: drop it.
             self.motors.set_nonblocking(true)?;
             while self.motors.recv(&mut self.datagram).is_ok() {}
             self.motors.set_nonblocking(false)?;
         }
+        self.stats.held_back_s += self.pacing.wait_for_new().as_secs_f64();
         fdm.encode(&mut self.fdm_bytes);
         ignore_refused(self.out.send_to(&self.fdm_bytes, self.state_to))?;
+        self.pacing.sent_new();
         self.stats.sent += 1;
-        let mut resent = 0;
+        let resend_after = self.pacing.resend_after();
+        self.motors
+            .set_read_timeout(Some(resend_after.min(self.wait)))?;
+        let mut waited = Duration::ZERO;
+        self.stale_answer_possible = false;
         loop {
             match self.motors.recv(&mut self.datagram) {
                 Ok(n) => match MotorPacket::decode(&self.datagram[..n]) {
                     Some(packet) => {
                         self.stats.answered += 1;
-                        self.missed_last = false;
                         return Ok(Some(packet));
                     }
                     None => self.stats.dropped += 1,
@@ -151,12 +163,14 @@ impl BetaflightLink {
                             | io::ErrorKind::ConnectionRefused
                     ) =>
                 {
-                    if resent + 1 >= self.resends {
-                        self.missed_last = true;
+                    waited += resend_after;
+                    self.stale_answer_possible = true;
+                    if waited >= self.wait {
                         return Ok(None);
                     }
-                    resent += 1;
                     ignore_refused(self.out.send_to(&self.fdm_bytes, self.state_to))?;
+                    self.pacing.sent_again();
+                    self.stats.resent += 1;
                 }
                 Err(e) => return Err(e),
             }

@@ -6,6 +6,7 @@
 mod firmware;
 pub mod frames;
 mod link;
+mod pacing;
 mod packets;
 mod pilot;
 mod stack;

@@ -38,6 +38,11 @@ pub mod telemetry_keys {
     pub const REAL_TIME_FACTOR: &str = "real_time_factor";
     /// The share of flight dynamics packets the firmware answered in time.
     pub const ANSWERED: &str = "answered_share";
+    /// Flight dynamics packets sent again so far (unanswered after three usual intervals).
+    pub const RESENT: &str = "resent_packets";
+    /// Wall-clock time so far that new packets were held back not to follow the previous one
+    /// too closely, s (`BetaflightLink::exchange`).
+    pub const HELD_BACK_S: &str = "held_back_s";
 }
 
 /// quadsim's sensor models between the truth and the firmware, and their latest readings.
@@ -304,6 +309,8 @@ impl FlightStack for BetaflightStack {
         if s.sent > 0 {
             t.push(k::ANSWERED, s.answered as f64 / s.sent as f64);
         }
+        t.push(k::RESENT, s.resent as f64);
+        t.push(k::HELD_BACK_S, s.held_back_s);
     }
 
     fn telemetry(&self) -> &Telemetry {
