@@ -73,6 +73,11 @@ fn betaflight_arms_hovers_steps_and_answers_a_rate_step() {
     let first_armed = log.time_s[armed.iter().position(|a| *a > 0.5).expect("it never armed")];
     println!("armed at t = {first_armed:.2} s (AUX1 high at {ARM_S} s)");
     assert!(first_armed < ARM_S + 1.0);
+    assert_eq!(
+        disarmed_with_the_switch_on(&log),
+        None,
+        "the firmware disarmed itself with the arming switch on, in each of three starts"
+    );
 
     check_the_flight(&log);
 }
@@ -82,7 +87,9 @@ fn betaflight_arms_hovers_steps_and_answers_a_rate_step() {
 /// most, as `quadsim sitl betaflight` does. A host that cannot run the pair at real time flies
 /// it slower: the firmware rescales its clock to the packets, and the link's pacing keeps that
 /// clock from leaping (`BetaflightLink::exchange`; docs/firmware-in-the-loop.md has the runs on
-/// a starved host, before and after).
+/// a starved host, before and after). A flight in which the firmware still disarmed itself with
+/// the switch on is flown again within the same three starts: the host, not quadsim, set it off,
+/// and three in a row fail the test.
 fn fly(
     binary: &std::path::Path,
     workdir: &std::path::Path,
@@ -130,11 +137,31 @@ fn fly(
             summary.outcome,
             quadsim_core::Outcome::FirmwareSilent { time_s, .. } if time_s < 1.0
         );
-        if !stalled || start == 3 {
+        let disarmed_at_s = disarmed_with_the_switch_on(&log);
+        if let Some(t) = disarmed_at_s {
+            println!(
+                "betaflight (start {start}): the firmware disarmed itself at t = {t:.2} s with \
+                 the arming switch on{}",
+                if start < 3 { ": flown again" } else { "" }
+            );
+        }
+        if !(stalled || disarmed_at_s.is_some()) || start == 3 {
             return (summary, log);
         }
     }
     unreachable!("the last start returns")
+}
+
+/// When the firmware stopped its motors after arming while the pilot held the arming switch on
+/// (AUX1 at 1500 µs): Betaflight's own disarm, which a starved host can still set off through
+/// the firmware's clock (docs/firmware-in-the-loop.md, *A starved host*); `None` if it did not.
+fn disarmed_with_the_switch_on(log: &Recording) -> Option<f64> {
+    let armed = log.telemetry(telemetry_keys::ARMED)?;
+    let switch_us = log.telemetry(telemetry_keys::STICK_US[4])?;
+    let first_armed = armed.iter().position(|a| *a > 0.5)?;
+    (first_armed..armed.len())
+        .find(|&k| armed[k] < 0.5 && switch_us[k] > 1300.0)
+        .map(|k| log.time_s[k])
 }
 
 /// The hover, the 1 m step and the roll-rate step, measured on quadsim's log of the truth.
