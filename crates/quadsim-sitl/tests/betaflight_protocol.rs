@@ -176,3 +176,37 @@ fn a_world_with_sensors_sends_the_imu_s_readings() {
     let accel_z: Vec<f64> = seen.fdm.iter().map(|p| p[6]).collect();
     assert!(accel_z.windows(2).any(|w| w[0] != w[1]));
 }
+
+/// A firmware that never answers: the link sends the packet, again after its resend time, and
+/// reports no answer once its wait is over — with a wait of zero too (taken as 1 ms; a socket's
+/// read timeout cannot be zero).
+#[test]
+fn an_unanswered_packet_is_no_answer_even_with_no_wait() {
+    for wait in [Duration::ZERO, Duration::from_millis(7)] {
+        let state_socket = UdpSocket::bind("127.0.0.1:0").unwrap();
+        let rc_socket = UdpSocket::bind("127.0.0.1:0").unwrap();
+        let ports = [
+            0,
+            state_socket.local_addr().unwrap().port(),
+            rc_socket.local_addr().unwrap().port(),
+        ];
+        let mut link =
+            BetaflightLink::bind_ports(std::net::Ipv4Addr::LOCALHOST.into(), ports, wait).unwrap();
+        let answer = link.exchange(&FdmPacket::default()).unwrap();
+        assert!(answer.is_none(), "{answer:?}");
+        let stats = *link.stats();
+        assert_eq!((stats.sent, stats.answered), (1, 0), "{stats:?}");
+        // 7 ms at 2 ms a resend: sent again three times; no wait: not sent again.
+        let again = if wait.is_zero() { 0 } else { 3 };
+        assert_eq!(stats.resent, again, "{stats:?}");
+        // What reached the silent firmware: the packet and each resend, all the same.
+        state_socket.set_nonblocking(true).unwrap();
+        let mut datagram = [0u8; 256];
+        let mut got = 0;
+        while let Ok(n) = state_socket.recv(&mut datagram) {
+            assert_eq!(n, FdmPacket::BYTES);
+            got += 1;
+        }
+        assert_eq!(got, 1 + again);
+    }
+}

@@ -71,11 +71,13 @@ impl BetaflightLink {
 
     /// Binds the motor port `ports[0]` on `host` and sends the flight dynamics to `ports[1]` and
     /// the RC to `ports[2]` (a firmware built with other ports, or a test playing the firmware;
-    /// port 0 for the motor port takes any free one, see [`Self::motor_address`]).
+    /// port 0 for the motor port takes any free one, see [`Self::motor_address`]). A `wait`
+    /// under 1 ms is taken as 1 ms (a socket's read timeout cannot be zero).
     ///
     /// # Errors
     /// When a port cannot be bound.
     pub fn bind_ports(host: IpAddr, ports: [u16; 3], wait: Duration) -> io::Result<Self> {
+        let wait = wait.max(Duration::from_millis(1));
         let [motor_port, state_port, rc_port] = ports;
         let motors = UdpSocket::bind(SocketAddr::new(host, motor_port))?;
         motors.set_read_timeout(Some(RESEND_AFTER_MIN))?;
