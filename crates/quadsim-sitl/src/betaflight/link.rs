@@ -5,7 +5,7 @@ use std::io;
 use std::net::{IpAddr, Ipv4Addr, SocketAddr, UdpSocket};
 use std::time::Duration;
 
-use super::pacing::{RESEND_AFTER_MIN, SendPacing};
+use super::pacing::SendPacing;
 use super::packets::{FdmPacket, MotorPacket, RcPacket};
 
 /// The firmware's ports (fixed in its SITL target): it sends its motors to 9002 and reads the
@@ -80,7 +80,6 @@ impl BetaflightLink {
         let wait = wait.max(Duration::from_millis(1));
         let [motor_port, state_port, rc_port] = ports;
         let motors = UdpSocket::bind(SocketAddr::new(host, motor_port))?;
-        motors.set_read_timeout(Some(RESEND_AFTER_MIN))?;
         let out = UdpSocket::bind(SocketAddr::new(host, 0))?;
         Ok(Self {
             motors,
@@ -125,8 +124,8 @@ impl BetaflightLink {
     /// the wait: the firmware takes a packet of the same timestamp as no time passed, so its
     /// clock is not slowed down by the wait. A new packet never follows the previous datagram by
     /// less than half the usual interval: the firmware rates its clock by that gap, and a gap of
-    /// microseconds (a late answer arriving just after a packet went again) made its clock leap
-    /// and its failsafe disarm the vehicle in the air (the `pacing` module says more).
+    /// microseconds (a late answer arriving just after a packet went again) made its clock leap,
+    /// and the firmware disarmed the vehicle in the air (the `pacing` module says more).
     ///
     /// # Errors
     /// When a socket fails.

@@ -23,7 +23,7 @@
 use std::time::{Duration, Instant};
 
 /// The shortest wait before a packet is sent again (a host at real time answers in about 1 ms).
-pub(crate) const RESEND_AFTER_MIN: Duration = Duration::from_millis(2);
+const RESEND_AFTER_MIN: Duration = Duration::from_millis(2);
 
 /// The weight of the newest interval in the usual interval (an exponential mean over about 16
 /// packets).
