@@ -82,9 +82,10 @@ fn betaflight_arms_hovers_steps_and_answers_a_rate_step() {
     check_the_flight(&log);
 }
 
-/// Starts the firmware and flies the world; a firmware silent within its first second (the
-/// start-up stall of Betaflight's SITL, about one start in ten here) is started again, twice at
-/// most, as `quadsim sitl betaflight` does. A host that cannot run the pair at real time flies
+/// Starts the firmware and flies the world; a firmware silent within its first second (its
+/// flight loop stopped by the SITL scheduler's stall, which `BetaflightSitl::start` already
+/// catches at boot and starts again for: docs/firmware-in-the-loop.md) is started again, twice
+/// at most, as `quadsim sitl betaflight` does. A host that cannot run the pair at real time flies
 /// it slower: the firmware rescales its clock to the packets, and the link's pacing keeps that
 /// clock from leaping (`BetaflightLink::exchange`; docs/firmware-in-the-loop.md has the runs on
 /// a starved host, before and after). A flight in which the firmware still disarmed itself with
@@ -97,7 +98,14 @@ fn fly(
 ) -> (quadsim_sim::RunSummary, Recording) {
     for start in 1..=3 {
         let link = BetaflightLink::bind_loopback(Duration::from_millis(20)).unwrap();
-        let _sitl = BetaflightSitl::start(binary, workdir).unwrap();
+        let sitl = BetaflightSitl::start(binary, workdir).unwrap();
+        if sitl.boots() > 1 {
+            println!(
+                "betaflight (start {start}): its flight loop ran at boot {} (the SITL scheduler's \
+                 stall before)",
+                sitl.boots()
+            );
+        }
         let mut stack = BetaflightStack::for_model(
             link,
             scenario.model(),

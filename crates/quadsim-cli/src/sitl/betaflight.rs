@@ -79,8 +79,9 @@ pub(super) fn betaflight(args: &BetaflightArgs) -> Result<(), Failure> {
 const STARTS: usize = 3;
 
 /// Starts the firmware and flies the world; a firmware that goes silent within its first
-/// second of flight (a start-up stall of Betaflight's SITL: about one start in ten here) is
-/// started again, up to [`STARTS`] times. The flight, its rate step and the starts it took.
+/// second of flight (its flight loop stopped by the SITL scheduler's stall, which
+/// `BetaflightSitl::start` already catches at boot: docs/firmware-in-the-loop.md) is started
+/// again, up to [`STARTS`] times. The flight, its rate step and the starts it took.
 fn fly_firmware(
     args: &BetaflightArgs,
     binary: &Path,

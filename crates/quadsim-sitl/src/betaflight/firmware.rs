@@ -10,6 +10,10 @@ use std::time::{Duration, Instant};
 /// The firmware's CLI and MSP port (its UART1).
 pub const CLI_PORT: u16 = 5761;
 
+/// Starts of the firmware [`BetaflightSitl::start`] makes before it gives up on a flight loop
+/// that never runs.
+const BOOTS: u32 = 3;
+
 /// Why the firmware could not be started or configured.
 #[derive(Debug, thiserror::Error)]
 pub enum FirmwareError {
@@ -57,19 +61,47 @@ pub enum FirmwareError {
 pub struct BetaflightSitl {
     binary: PathBuf,
     child: Child,
+    boots: u32,
 }
 
 impl BetaflightSitl {
-    /// Starts `binary` in `workdir` and waits (up to 10 s) until its CLI port accepts a
-    /// connection: the firmware has initialised its receiver then, so RC sent from now on is
-    /// taken.
+    /// Starts `binary` in `workdir` and waits until its flight loop runs: its CLI port accepts
+    /// a connection (up to 10 s) and its `MSP_STATUS` reports a PID period (up to 5 s). A
+    /// firmware whose flight loop never started (a race in the SITL's scheduler at boot, about
+    /// one start in twenty here: docs/firmware-in-the-loop.md) is killed and started again, up
+    /// to three starts in all ([`Self::boots`]).
     ///
     /// # Errors
     /// [`FirmwareError::Spawn`] or [`FirmwareError::Unresponsive`].
     pub fn start(binary: &Path, workdir: &Path) -> Result<Self, FirmwareError> {
-        let mut sitl = Self::spawn(binary, workdir)?;
-        drop(sitl.connect(Duration::from_secs(10))?);
-        Ok(sitl)
+        let within = Duration::from_secs(5);
+        for boot in 1..=BOOTS {
+            let mut sitl = Self::spawn(binary, workdir)?;
+            let mut port = sitl.connect(Duration::from_secs(10))?;
+            match super::msp::flight_loop_period_us(&mut port, within) {
+                Ok(Some(_)) => {
+                    sitl.boots = boot;
+                    return Ok(sitl);
+                }
+                // This side closes first (its port waits out TIME_WAIT, not the firmware's),
+                // then the firmware is killed and started again.
+                Ok(None) if boot < BOOTS => drop(port),
+                Ok(None) => {
+                    return Err(sitl.unresponsive(format!(
+                        "its flight loop never ran (MSP_STATUS reported no PID period within \
+                         {within:?}) in {BOOTS} starts"
+                    )));
+                }
+                Err(e) => return Err(sitl.unresponsive(format!("its MSP port {CLI_PORT}: {e}"))),
+            }
+        }
+        unreachable!("the last start returns")
+    }
+
+    /// How many starts it took until the firmware's flight loop ran (1 unless it stalled at
+    /// boot).
+    pub fn boots(&self) -> u32 {
+        self.boots
     }
 
     fn spawn(binary: &Path, workdir: &Path) -> Result<Self, FirmwareError> {
@@ -92,6 +124,7 @@ impl BetaflightSitl {
         Ok(Self {
             binary: binary.to_path_buf(),
             child,
+            boots: 1,
         })
     }
 

@@ -6,6 +6,7 @@
 mod firmware;
 pub mod frames;
 mod link;
+mod msp;
 mod pacing;
 mod packets;
 mod pilot;
