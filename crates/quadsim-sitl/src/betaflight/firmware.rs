@@ -68,7 +68,7 @@ impl BetaflightSitl {
     /// Starts `binary` in `workdir` and waits until its flight loop runs: its CLI port accepts
     /// a connection (up to 10 s) and its `MSP_STATUS` reports a PID period (up to 5 s). A
     /// firmware whose flight loop never started (a race in the SITL's scheduler at boot, about
-    /// one start in twenty here: docs/firmware-in-the-loop.md) is killed and started again, up
+    /// one start in fifteen here: docs/firmware-in-the-loop.md) is killed and started again, up
     /// to three starts in all ([`Self::boots`]).
     ///
     /// # Errors
