@@ -22,6 +22,7 @@ mod output;
 mod plot;
 mod progress;
 mod robustness;
+mod ros2;
 mod run;
 mod sitl;
 mod sweep;
@@ -77,6 +78,10 @@ enum Command {
     /// Real flight firmware in the loop: `quadsim sitl ardupilot <world>` flies the world's plant
     /// for ArduPilot's SITL over its JSON backend, in lockstep.
     Sitl(sitl::SitlArgs),
+    /// The world on ROS 2, quadsim the clock: `quadsim ros2 <world> --input wrench` publishes
+    /// /clock, odom, imu and /tf in sim time and flies the commands of a ROS 2 node, in lockstep
+    /// by default (docs/ros2.md).
+    Ros2(ros2::Ros2Args),
 }
 
 /// An error and the exit code it deserves.
@@ -151,6 +156,7 @@ pub fn main() -> ExitCode {
         Command::Export(args) => export::export(&args),
         Command::Plot(args) => plot::plot(&args),
         Command::Sitl(args) => sitl::sitl(&args),
+        Command::Ros2(args) => ros2::ros2(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -53,6 +53,16 @@ pub enum Outcome {
         /// The frame count the restarted firmware sent.
         frame_count: u32,
     },
+    /// A controller node in lockstep (a ROS 2 node flying the vehicle) sent no command stamped
+    /// with the control period's time for `waited_s` of wall-clock time.
+    NodeSilent {
+        /// When (simulated time), s.
+        time_s: f64,
+        /// How long the bridge waited, wall-clock s.
+        waited_s: f64,
+        /// The topic the command was awaited on.
+        topic: String,
+    },
 }
 
 impl Outcome {
@@ -66,6 +76,7 @@ impl Outcome {
             Outcome::Interrupted { .. } => "interrupted",
             Outcome::FirmwareSilent { .. } => "firmware_silent",
             Outcome::FirmwareRestarted { .. } => "firmware_restarted",
+            Outcome::NodeSilent { .. } => "node_silent",
         }
     }
 
@@ -104,6 +115,14 @@ impl std::fmt::Display for Outcome {
             } => write!(
                 f,
                 "firmware_restarted: the firmware restarted (frame {frame_count}) at t = {time_s:.3} s"
+            ),
+            Outcome::NodeSilent {
+                time_s,
+                waited_s,
+                topic,
+            } => write!(
+                f,
+                "node_silent: no command on {topic} for {waited_s:.1} s (wall clock) at t = {time_s:.3} s"
             ),
             Outcome::FlyAway {
                 time_s,

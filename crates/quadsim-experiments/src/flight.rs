@@ -7,7 +7,7 @@ use quadsim_core::{Controller, EventLevel, LogEvent, LogSink, Tee};
 use quadsim_log::Recording;
 use quadsim_mcap::{McapOptions, McapSink, MessageTee};
 use quadsim_metrics::{MetricsDefinition, PaperMetrics};
-use quadsim_sim::{SimError, StepStatus};
+use quadsim_sim::{SimError, SimulationBuilder, StepStatus};
 use quadsim_world::Scenario;
 
 use crate::{ExperimentError, Hooks};
@@ -52,6 +52,9 @@ pub struct FlightOptions<'a> {
     /// This flight stack (an autopilot in the loop) instead of the world's controller, sensors
     /// and estimator; the world's plant, obstacles and reference stay.
     pub flight_stack: Option<Box<dyn quadsim_sim::FlightStack>>,
+    /// A last change to the world's builder before the run is built (a bridge that wraps the
+    /// flight stack: quadsim-ros2's `Ros2Attachment::apply`).
+    pub prepare: Option<Box<dyn FnOnce(SimulationBuilder) -> SimulationBuilder + 'a>>,
 }
 
 /// Flies `scenario` as `options` say, recording in memory. The log is finished whatever
@@ -67,11 +70,16 @@ pub fn fly(
     hooks: &dyn Hooks,
 ) -> Result<Flight, ExperimentError> {
     let stack_name = options.flight_stack.as_ref().map(|s| s.name().to_string());
-    let mut sim = match (options.flight_stack, options.controller) {
-        (Some(stack), _) => scenario.located(scenario.builder().flight_stack_boxed(stack).build()),
-        (None, Some(c)) => scenario.simulation_with(c),
-        (None, None) => scenario.simulation(),
-    }?;
+    let builder = match (options.flight_stack, options.controller) {
+        (Some(stack), _) => scenario.builder().flight_stack_boxed(stack),
+        (None, Some(c)) => scenario.builder().controller(c),
+        (None, None) => scenario.builder(),
+    };
+    let builder = match options.prepare {
+        Some(prepare) => prepare(builder),
+        None => builder,
+    };
+    let mut sim = scenario.located(builder.build())?;
     let controller = sim.controller_name().to_string();
     let mut recording = Recording::with_capacity(scenario.config().total_steps() as usize + 1);
     let mut mcap = match options.log {

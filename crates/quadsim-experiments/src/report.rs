@@ -276,6 +276,7 @@ pub fn run(
             warnings: &preflight.warnings,
             tee: options.tee,
             flight_stack: None,
+            prepare: None,
         },
         hooks,
     )?;

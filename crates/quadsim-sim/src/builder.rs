@@ -46,8 +46,14 @@ pub struct SimulationBuilder {
     disturbances: Vec<Box<dyn Disturbance>>,
     /// A flight stack of the caller's instead of quadsim's own.
     stack: Option<Box<dyn crate::FlightStack>>,
+    /// Wraps the flight stack once it is made (a bridge around quadsim's own stack).
+    wrapper: Option<StackWrapper>,
     shared: bool,
 }
+
+/// What [`SimulationBuilder::wrap_flight_stack`] takes: the stack as made, the stack to fly.
+pub type StackWrapper =
+    Box<dyn FnOnce(Box<dyn crate::FlightStack>) -> Box<dyn crate::FlightStack> + Send>;
 
 impl std::fmt::Debug for SimulationBuilder {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -58,6 +64,7 @@ impl std::fmt::Debug for SimulationBuilder {
             .field("trajectory", &self.trajectory.as_ref().map(|t| t.name()))
             .field("disturbances", &self.disturbances.len())
             .field("flight_stack", &self.stack.as_ref().map(|s| s.name()))
+            .field("wrapped", &self.wrapper.is_some())
             .field("shared", &self.shared)
             .finish()
     }
@@ -88,6 +95,7 @@ impl Simulation {
             trajectory: None,
             disturbances: Vec::new(),
             stack: None,
+            wrapper: None,
             shared: false,
         }
     }
@@ -219,6 +227,19 @@ impl SimulationBuilder {
         self
     }
 
+    /// Wraps the flight stack this builder makes (quadsim's own, or the one given to
+    /// [`Self::flight_stack`]) once it is made and checked against the start: `wrap` gets it and
+    /// returns the stack the run flies — a bridge that publishes what the stack sees and steers
+    /// it from outside (quadsim-ros2's `Ros2Stack`), say. The monitor and the reference of the
+    /// run are then the wrapper's.
+    pub fn wrap_flight_stack(
+        mut self,
+        wrap: impl FnOnce(Box<dyn crate::FlightStack>) -> Box<dyn crate::FlightStack> + Send + 'static,
+    ) -> Self {
+        self.wrapper = Some(Box::new(wrap));
+        self
+    }
+
     /// Injected faults (default: none).
     pub fn faults(mut self, faults: Faults) -> Self {
         self.config.faults = faults;
@@ -286,6 +307,7 @@ impl SimulationBuilder {
                     trajectory,
                 },
             },
+            wrapper: self.wrapper,
             shared: self.shared,
         })
     }

@@ -41,7 +41,7 @@ mod vision;
 
 pub use actuators::Actuators;
 pub use backend::BackendKind;
-pub use builder::SimulationBuilder;
+pub use builder::{SimulationBuilder, StackWrapper};
 pub use clearance::{ClearanceReport, ObstacleClearance, TubeContact, sweep_clearance};
 pub use config::{Bounds, SimulationConfig, Turbulence};
 pub use environment::{CollisionPolicy, Contact, Environment, RangeFinder};

@@ -48,7 +48,7 @@ mod ardupilot_stack;
 pub mod betaflight;
 mod fdm_reply;
 pub mod frames;
-mod imu_truth;
+
 mod json_link;
 mod json_session;
 mod lockstep;
@@ -58,10 +58,11 @@ mod servo_packet;
 
 pub use ardupilot_stack::{ArduPilotStack, telemetry_keys};
 pub use fdm_reply::{FdmReply, FlightDynamics};
-pub use imu_truth::ImuTruth;
 pub use json_link::{DEFAULT_SILENCE, Frame, JsonLink, LinkError, LinkStats};
 pub use json_session::fly_json;
 pub use lockstep::{FrameAction, Lockstep};
 pub use mission::Mission;
 pub use pwm_motors::PwmMotors;
+/// What a firmware's IMU reads, from the truth (quadsim-sensors' [`quadsim_sensors::ImuTruth`]).
+pub use quadsim_sensors::ImuTruth;
 pub use servo_packet::{MAGIC_16, MAGIC_32, PacketError, ServoPacket};

@@ -18,6 +18,8 @@ pub(crate) struct Parts {
     pub(crate) disturbances: Vec<Box<dyn quadsim_core::Disturbance>>,
     /// The flight stack, made once the plant's start is known.
     pub(crate) stack: StackSource,
+    /// Wraps the stack once it is made.
+    pub(crate) wrapper: Option<crate::StackWrapper>,
     /// A body of a fleet's shared rapier world instead of a world of its own.
     pub(crate) shared: bool,
 }
@@ -43,6 +45,7 @@ impl Simulation {
             config,
             disturbances,
             stack,
+            wrapper,
             shared,
         } = parts;
         config.validate()?;
@@ -62,6 +65,10 @@ impl Simulation {
                 &plant.ranges_m(),
             )?),
             StackSource::Given(stack) => stack,
+        };
+        let stack = match wrapper {
+            Some(wrap) => wrap(stack),
+            None => stack,
         };
         let monitor = Monitor::new(
             config.total_steps(),
