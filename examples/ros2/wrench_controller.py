@@ -77,10 +77,11 @@ class GeometricLaw:
 class WrenchController(Node):
     """Answers each odometry with the wrench of :class:`GeometricLaw`, stamped alike."""
 
-    def __init__(self, namespace, target_world, yaw_rad, mass_kg, inertia):
+    def __init__(self, namespace, target_world, yaw_rad, mass_kg, inertia, context=None):
         super().__init__(
             "wrench_controller",
             namespace=namespace,
+            context=context,
             parameter_overrides=[Parameter("use_sim_time", Parameter.Type.BOOL, True)],
         )
         self.law = GeometricLaw(mass_kg, inertia)

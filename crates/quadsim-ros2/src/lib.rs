@@ -30,6 +30,7 @@
 
 mod bridge;
 mod clock;
+mod controller_node;
 mod error;
 pub mod frames;
 mod input;
@@ -47,6 +48,7 @@ pub use bridge::{
     domain_id_from_env, latched_qos, reliable_qos, sensor_qos, tf_qos,
 };
 pub use clock::ClockMode;
+pub use controller_node::{ControllerNode, state_of};
 pub use error::Ros2Error;
 pub use frames::VehicleFrames;
 pub use input::{InputLevel, NodeCommand, Refusal, Setpoint};
