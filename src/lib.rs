@@ -61,6 +61,9 @@ pub use quadsim_metrics as metrics;
 pub use quadsim_model as model;
 #[cfg(feature = "plot")]
 pub use quadsim_plot as plot;
+/// quadsim on ROS 2 (feature `ros2`): see docs/ros2.md.
+#[cfg(feature = "ros2")]
+pub use quadsim_ros2 as ros2;
 pub use quadsim_sensors as sensors;
 pub use quadsim_sim as sim;
 pub use quadsim_sitl as sitl;

@@ -2,6 +2,7 @@
 # Every test: the Rust workspace's, then the Python package's (built from python/ and installed
 # into a virtual environment of its own, target/python-venv, with its test dependencies).
 #   QUADSIM_TEST_RAY=0 bash tests/run.sh   skips installing Ray and its sweep test.
+#   QUADSIM_TEST_ROS2=0 bash tests/run.sh  skips installing ROS 2's wheels and the ROS 2 tests.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -28,6 +29,11 @@ if [ "${QUADSIM_TEST_RAY:-1}" != "0" ]; then
   deps+=(ray)
 fi
 "$py" -m pip install --quiet "${deps[@]}"
+# ROS 2 (rclpy and the message packages, pinned): python/tests/test_ros2.py flies quadsim's ROS 2
+# bridge against them. QUADSIM_TEST_ROS2=0 leaves them out (the test then skips).
+if [ "${QUADSIM_TEST_ROS2:-1}" != "0" ]; then
+  "$py" -m pip install --quiet -r python/tests/requirements-ros2.txt
+fi
 # The test build's profile, whose dependencies cargo test has just built (a plain
 # `pip install ./python` builds the optimised release wheel instead).
 echo "-- the wheel ($(date +%T))"

@@ -17,14 +17,21 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+# Fast DDS with a receive buffer for large data (docs/ros2.md, "Large messages"): Fast DDS reads
+# its profiles once, when this process makes its first participant, so it is set for the module.
+os.environ["FASTDDS_DEFAULT_PROFILES_FILE"] = str(
+    Path(__file__).resolve().parents[2] / "docs" / "ros2" / "fastdds-large-data.xml"
+)
 rclpy = pytest.importorskip("rclpy")
 
-from geometry_msgs.msg import WrenchStamped  # noqa: E402
+from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
+from geometry_msgs.msg import PoseStamped, WrenchStamped  # noqa: E402
 from nav_msgs.msg import Odometry  # noqa: E402
 from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data  # noqa: E402
 from rosgraph_msgs.msg import Clock  # noqa: E402
-from sensor_msgs.msg import Imu  # noqa: E402
+from sensor_msgs.msg import CameraInfo, Image, Imu, PointCloud2  # noqa: E402
+import rclpy.node  # noqa: E402
 
 from conftest import REPO, quadsim_cli  # noqa: E402
 
@@ -199,3 +206,135 @@ def test_a_wrong_frame_is_refused_and_a_nan_ends_the_run_non_finite(tmp_path):
     outcome = summary["run"]["outcome_detail"]
     assert outcome["type"] == "non_finite" and outcome["time_s"] == pytest.approx(1.0), outcome
     assert "ROS 2 wrench" in outcome["what"]
+
+
+def test_the_funnel_controller_flies_rclpy_position_setpoints_through_the_gates(tmp_path):
+    from setpoint_course import SetpointPlanner, course_of_world
+
+    flight = Flight(tmp_path, "gates.toml", "--input", "pose")
+    course = course_of_world(REPO / "worlds" / "gates.toml", 1.2)
+    flight.add(SetpointPlanner("quad", course, context=flight.context))
+    summary = flight.fly()
+    run = summary["run"]
+    assert run["outcome"] == "completed", run["outcome_message"]
+    assert run["controller"] == "funnel"
+    # Set-points at 50 Hz (the default for set-points): 33 s of them.
+    assert summary["ros2"]["exchanges"] == 1650
+    assert run["contacts"] == []
+    # Inside the funnel's final width (0.15 m) all the way, and at the course's last waypoint.
+    assert run["max_position_error_m"] < 0.15, run["max_position_error_m"]
+    assert np.linalg.norm(np.array(run["final_position_world"]) - course.points[-1]) < 0.05
+
+
+class HoldsStill(rclpy.node.Node):
+    """Answers each odometry with its own pose as the set-point (the world's controller holds)."""
+
+    def __init__(self, context):
+        super().__init__("holds_still", namespace="quad", context=context)
+        self.publisher = self.create_publisher(PoseStamped, "cmd_pose", RELIABLE)
+        self.create_subscription(Odometry, "odom", self.answer, RELIABLE)
+
+    def answer(self, odometry):
+        message = PoseStamped()
+        message.header = odometry.header
+        message.pose = odometry.pose.pose
+        self.publisher.publish(message)
+
+
+def vision_world(tmp_path: Path, width: int, height: int, channels: int, samples: int) -> Path:
+    """forest_vision.toml with its camera and lidar resized, both at 5 Hz."""
+    text = (REPO / "worlds" / "forest_vision.toml").read_text()
+    for old, new in (
+        ("width = 64", f"width = {width}"),
+        ("height = 48", f"height = {height}"),
+        ("channels = 16", f"channels = {channels}"),
+        ("samples = 360", f"samples = {samples}"),
+        ("vertical_fov_deg = [-15.0, 15.0]", "vertical_fov_deg = [-45.0, 5.0]"),
+        ("rate_hz = 30.0", "rate_hz = 5.0"),
+        ("rate_hz = 10.0", "rate_hz = 5.0"),
+        ('"../models/', f'"{REPO}/models/'),
+    ):
+        assert old in text, old
+        text = text.replace(old, new)
+    path = tmp_path / "vision.toml"
+    path.write_text(text)
+    return path
+
+
+def test_a_depth_image_and_a_lidar_cloud_of_a_megabyte_arrive_whole(tmp_path):
+    world = vision_world(tmp_path, 640, 480, 128, 2048)
+    flight = Flight(tmp_path, str(world), "--input", "pose", "--duration-s", "2")
+    listener = flight.add(HoldsStill(flight.context))
+    images, clouds, infos, diagnostics = [], [], [], []
+    large = QoSProfile(reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST, depth=5)
+    listener.create_subscription(Image, "front/depth", images.append, large)
+    listener.create_subscription(CameraInfo, "front/camera_info", infos.append, large)
+    listener.create_subscription(PointCloud2, "top/points", clouds.append, large)
+    listener.create_subscription(DiagnosticArray, "diagnostics", diagnostics.append, RELIABLE)
+    summary = flight.fly()
+    assert summary["run"]["outcome"] == "completed", summary["run"]["outcome_message"]
+    # 2 s at 5 Hz: images and scans at t = 0, 0.2, …, 1.8 s, every one whole.
+    assert [stamp_ns(m.header.stamp) for m in images] == [k * 200_000_000 for k in range(10)]
+    image = images[-1]
+    assert (image.width, image.height, image.encoding, image.step) == (640, 480, "32FC1", 2560)
+    assert len(image.data) == 640 * 480 * 4 >= 1_000_000
+    assert image.header.frame_id == "front_optical"
+    depth = np.frombuffer(bytes(image.data), dtype="<f4").reshape(480, 640)
+    # REP 117: +inf where nothing is within the camera's range, NaN where a pixel dropped out.
+    seen = depth[np.isfinite(depth)]
+    assert seen.size > 0.5 * depth.size and np.all((seen > 0.05) & (seen < 21.0))
+    assert np.isposinf(depth).any() and np.isnan(depth).any()
+    assert len(infos) == 10 and infos[0].k[0] == pytest.approx(320.0)
+    assert len(clouds) == 10
+    cloud = clouds[-1]
+    assert cloud.header.frame_id == "base_link" and cloud.point_step == 12
+    assert len(cloud.data) == 12 * cloud.width >= 1_000_000
+    points = np.frombuffer(bytes(cloud.data), dtype="<f4").reshape(-1, 3)
+    assert np.all(np.linalg.norm(points, axis=1) <= 30.5)
+    # The run's state: diagnostics at 10 Hz, and the outcome last.
+    assert len(diagnostics) >= 20
+    last = diagnostics[-1].status[0]
+    assert last.name == "quadsim/outcome" and last.level == b"\x00"  # OK
+    assert {v.key: v.value for v in last.values}["outcome"] == "completed"
+
+
+def test_a_cyclone_dds_reader_gets_tf_and_the_latched_tf_static(tmp_path):
+    from cyclonedds.core import Policy, Qos
+    from cyclonedds.domain import DomainParticipant
+    from cyclonedds.sub import DataReader
+    from cyclonedds.topic import Topic
+
+    from cyclone_tf import TFMessage
+
+    world = vision_world(tmp_path, 64, 48, 16, 360)
+    flight = Flight(tmp_path, str(world), "--input", "pose", "--duration-s", "1")
+    participant = DomainParticipant(flight.domain)
+    tf = DataReader(
+        participant, Topic(participant, "rt/tf", TFMessage), qos=Qos(Policy.Reliability.Reliable(1), Policy.History.KeepLast(100))
+    )
+    latched = Qos(Policy.Reliability.Reliable(1), Policy.Durability.TransientLocal, Policy.History.KeepLast(1))
+    tf_static = DataReader(participant, Topic(participant, "rt/tf_static", TFMessage), qos=latched)
+    flight.add(HoldsStill(flight.context))
+    transforms, statics = [], []
+
+    def take():
+        transforms.extend(s for s in tf.take(N=100) if isinstance(s, TFMessage))
+        statics.extend(s for s in tf_static.take(N=10) if isinstance(s, TFMessage))
+
+    timer = threading.Thread(target=lambda: [take() or time.sleep(0.002) for _ in iter(lambda: flight.process.poll() is None, False)])
+    timer.start()
+    flight.fly()
+    timer.join()
+    take()
+    # 1 s at 50 Hz (set-points' default rate): odom → base_link at every exchange, in order.
+    stamps = [t.transforms[0].header.stamp.sec * 10**9 + t.transforms[0].header.stamp.nanosec for t in transforms]
+    assert stamps == [k * 20_000_000 for k in range(50)]
+    first = transforms[0].transforms[0]
+    assert (first.header.frame_id, first.child_frame_id) == ("odom", "base_link")
+    assert first.transform.translation.z == pytest.approx(1.5)
+    # The sensors' frames, latched: the camera's mount and its optical frame, the lidar's.
+    frames = {(t.header.frame_id, t.child_frame_id): t.transform for t in statics[-1].transforms}
+    assert set(frames) == {("base_link", "front"), ("front", "front_optical"), ("base_link", "top")}
+    optical = frames[("front", "front_optical")].rotation
+    assert (optical.x, optical.y, optical.z, optical.w) == pytest.approx((-0.5, 0.5, -0.5, 0.5))
+    assert frames[("base_link", "top")].translation.z == pytest.approx(0.08)

@@ -118,9 +118,10 @@ pub(crate) fn ros2(args: &Ros2Args) -> Result<(), Failure> {
     for w in &preflight.warnings {
         eprintln!("{w}");
     }
-    let attachment = Ros2Attachment::new(&options, scenario.config(), scenario.model().clone())
+    let mut attachment = Ros2Attachment::new(&options, scenario.config(), scenario.model().clone())
         .map_err(|e| Failure::bad_input(anyhow::anyhow!("{}: {e}", args.world.display())))?;
     let stats = attachment.stats();
+    let mut sink = attachment.take_sink();
     let folder =
         (!args.no_log).then(|| crate::output::run_folder(scenario.name(), args.out.as_deref()));
     let log_path = folder.as_ref().map(|d| d.join("run.mcap"));
@@ -146,6 +147,7 @@ pub(crate) fn ros2(args: &Ros2Args) -> Result<(), Failure> {
             log: log_path.as_deref().map(|p| (p, McapOptions::default())),
             warnings: &preflight.warnings,
             prepare: Some(Box::new(move |b| attachment.apply(b))),
+            sink: sink.as_mut().map(|s| s as &mut dyn quadsim_core::LogSink),
             ..FlightOptions::default()
         },
         &hooks,

@@ -55,6 +55,9 @@ pub struct FlightOptions<'a> {
     /// A last change to the world's builder before the run is built (a bridge that wraps the
     /// flight stack: quadsim-ros2's `Ros2Attachment::apply`).
     pub prepare: Option<Box<dyn FnOnce(SimulationBuilder) -> SimulationBuilder + 'a>>,
+    /// One more sink fed every record and event beside the recording and the log (a bridge's:
+    /// quadsim-ros2's `Ros2Sink`); finished with them.
+    pub sink: Option<&'a mut dyn LogSink>,
 }
 
 /// Flies `scenario` as `options` say, recording in memory. The log is finished whatever
@@ -94,7 +97,7 @@ pub fn fly(
     if let (Some(tee), Some(sink)) = (options.tee, mcap.as_mut()) {
         sink.set_tee(tee);
     }
-    let mut sink = Tee(&mut recording, mcap);
+    let mut sink = Tee(Tee(&mut recording, mcap), options.sink);
     let started = Instant::now();
     let result = fly_steps(&mut sim, &mut sink, options.warnings, hooks);
     let finished = sink.finish();

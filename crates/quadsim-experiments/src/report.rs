@@ -277,6 +277,7 @@ pub fn run(
             tee: options.tee,
             flight_stack: None,
             prepare: None,
+            sink: None,
         },
         hooks,
     )?;

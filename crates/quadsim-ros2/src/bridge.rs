@@ -11,7 +11,6 @@ use serde::de::DeserializeOwned;
 use crate::error::Ros2Error;
 use crate::input::InputLevel;
 use crate::msg::RosMessage;
-use crate::msg::diagnostic_msgs::DiagnosticArray;
 use crate::msg::geometry_msgs::{PoseStamped, TwistStamped, WrenchStamped};
 use crate::msg::nav_msgs::Odometry;
 use crate::msg::rosgraph_msgs::Clock;
@@ -159,8 +158,6 @@ pub struct VehiclePublishers {
     pub tf: TopicPublisher<TFMessage>,
     /// `rotor_speeds`.
     pub rotor_speeds: TopicPublisher<Float64MultiArray>,
-    /// `diagnostics`.
-    pub diagnostics: TopicPublisher<DiagnosticArray>,
 }
 
 /// quadsim on the ROS graph: one DDS participant, one node, the vehicle's publishers and the
@@ -192,7 +189,7 @@ fn name(namespace: &str, base: &str) -> Result<Name, Ros2Error> {
     })
 }
 
-fn publisher<M: RosMessage>(
+pub(crate) fn publisher<M: RosMessage>(
     node: &mut Node,
     namespace: &str,
     base: &str,
@@ -265,7 +262,6 @@ impl Ros2Bridge {
             imu: publisher(&mut node, &ns, "imu", sensor_qos())?,
             tf: publisher(&mut node, "/", "tf", tf_qos())?,
             rotor_speeds: publisher(&mut node, &ns, "rotor_speeds", sensor_qos())?,
-            diagnostics: publisher(&mut node, &ns, "diagnostics", reliable_qos())?,
         };
         let topic = input.topic();
         let qos = reliable_qos();
@@ -304,6 +300,18 @@ impl Ros2Bridge {
             namespace: ns,
             _context: context,
         })
+    }
+
+    /// The publishers of what the monitor writes for `ray_sensors` (a [`crate::Ros2Sink`]'s).
+    ///
+    /// # Errors
+    /// [`Ros2Error`] when a sensor's name is not a ROS name or a publisher cannot be made.
+    pub fn sensor_publishers(
+        &mut self,
+        ray_sensors: &[quadsim_sim::RaySensor],
+    ) -> Result<crate::sink::SensorPublishers, Ros2Error> {
+        let ns = self.namespace.clone();
+        crate::sink::SensorPublishers::new(&mut self.node, &ns, ray_sensors)
     }
 
     /// The command topic's full name.

@@ -165,9 +165,7 @@ impl ControllerNode {
 
     fn answer(&mut self, odometry: &Odometry) -> Result<(), Ros2Error> {
         let stamp_s = crate::msg::s_from_time(&odometry.header.stamp);
-        let dt_s = self
-            .last_stamp_s
-            .map_or(0.0, |t| (stamp_s - t).max(0.0));
+        let dt_s = self.last_stamp_s.map_or(0.0, |t| (stamp_s - t).max(0.0));
         self.last_stamp_s = Some(stamp_s);
         let measurement = Measurement {
             time_s: stamp_s,
@@ -217,8 +215,7 @@ impl ControllerNode {
 pub fn state_of(odometry: &Odometry) -> VehicleState {
     let p = odometry.pose.pose.position;
     let q = odometry.pose.pose.orientation;
-    let attitude =
-        UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q.w, q.x, q.y, q.z));
+    let attitude = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q.w, q.x, q.y, q.z));
     let velocity_body: nalgebra::Vector3<f64> = odometry.twist.twist.linear.into();
     VehicleState {
         position_world: p.into(),

@@ -36,6 +36,7 @@ pub mod frames;
 mod input;
 pub mod msg;
 mod setpoint;
+mod sink;
 mod stack;
 
 use std::sync::Arc;
@@ -53,6 +54,7 @@ pub use error::Ros2Error;
 pub use frames::VehicleFrames;
 pub use input::{InputLevel, NodeCommand, Refusal, Setpoint};
 pub use setpoint::{SetpointHandle, SetpointTrajectory};
+pub use sink::{Ros2Sink, SensorPublishers};
 pub use stack::{ExchangeStats, Ros2Stack, Ros2StackOptions, SharedStats, check, telemetry_keys};
 
 /// How a run goes onto the ROS graph.
@@ -109,6 +111,7 @@ pub struct Ros2Attachment {
     stack_options: Ros2StackOptions,
     start: FlatOutput,
     stats: SharedStats,
+    sink: Option<Ros2Sink>,
 }
 
 impl std::fmt::Debug for Ros2Attachment {
@@ -144,13 +147,22 @@ impl Ros2Attachment {
         };
         stack::check(&stack_options, &model)?;
         let initial = config.initial_state;
+        let mut bridge = Ros2Bridge::new(&options.bridge, options.input)?;
+        let sensors = bridge.sensor_publishers(&config.environment.ray_sensors)?;
         Ok(Self {
-            bridge: Ros2Bridge::new(&options.bridge, options.input)?,
+            sink: Some(Ros2Sink::new(sensors, options.frames.clone(), &model.name)),
+            bridge,
             model,
             stack_options,
             start: FlatOutput::stationary(initial.position_world, initial.euler_rpy().z),
             stats: SharedStats::default(),
         })
+    }
+
+    /// The sink that publishes what the run's monitor writes (images, clouds, `/tf_static`,
+    /// diagnostics): hand it to the run beside its log. `None` once taken.
+    pub fn take_sink(&mut self) -> Option<Ros2Sink> {
+        self.sink.take()
     }
 
     /// The exchanges' stats, read during and after the run.

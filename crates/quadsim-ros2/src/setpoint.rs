@@ -45,7 +45,9 @@ impl Stream {
             + p2 * (-3.0 * u3 + 3.0 * u2 + 3.0 * u + 1.0)
             + p3 * u3)
             / 6.0;
-        let v = (p0 * (-3.0 * w * w) + p1 * (9.0 * u2 - 12.0 * u) + p2 * (-9.0 * u2 + 6.0 * u + 3.0)
+        let v = (p0 * (-3.0 * w * w)
+            + p1 * (9.0 * u2 - 12.0 * u)
+            + p2 * (-9.0 * u2 + 6.0 * u + 3.0)
             + p3 * (3.0 * u2))
             / (6.0 * h);
         if u_raw > 1.0 {
@@ -207,7 +209,10 @@ mod tests {
         }
         // −3.0 rad is 0.28 rad the other way round from 3.0, not 6 rad.
         let r = trajectory.sample(0.18);
-        assert!((r.yaw_rad - (-3.0 + std::f64::consts::TAU)).abs() < 1e-9, "{r:?}");
+        assert!(
+            (r.yaw_rad - (-3.0 + std::f64::consts::TAU)).abs() < 1e-9,
+            "{r:?}"
+        );
         let velocity = Setpoint::Velocity {
             velocity_world: Vector3::new(0.0, 2.0, 0.0),
             yaw_rate_rad_s: 0.0,

@@ -42,7 +42,8 @@ fn fly(domain: u16) -> (VehicleState, u64, u64) {
             reference,
         )
         .expect("the controller node");
-        node.spin(Duration::from_secs(3)).expect("the node's answers")
+        node.spin(Duration::from_secs(3))
+            .expect("the node's answers")
     });
     let attachment =
         Ros2Attachment::new(&options, scenario.config(), scenario.model().clone()).unwrap();
@@ -63,7 +64,10 @@ fn a_rust_node_flies_hover_in_lockstep_and_the_same_twice() {
     assert_eq!(exchanges, 750);
     assert_eq!(answered, 750);
     let error = (first.position_world - Vector3::new(0.0, 0.0, 1.0)).norm();
-    assert!(error < 0.25, "the node did not fly toward its set-point: {first:?}");
+    assert!(
+        error < 0.25,
+        "the node did not fly toward its set-point: {first:?}"
+    );
     let (second, _, _) = fly(72);
     assert_eq!(
         first, second,

@@ -83,13 +83,15 @@ impl Default for Quaternion {
     }
 }
 
+/// The rotation's quaternion with `w ≥ 0` (of the two that give it).
 impl From<nalgebra::UnitQuaternion<f64>> for Quaternion {
     fn from(q: nalgebra::UnitQuaternion<f64>) -> Self {
+        let s = if q.w < 0.0 { -1.0 } else { 1.0 };
         Self {
-            x: q.i,
-            y: q.j,
-            z: q.k,
-            w: q.w,
+            x: s * q.i,
+            y: s * q.j,
+            z: s * q.k,
+            w: s * q.w,
         }
     }
 }
