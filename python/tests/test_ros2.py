@@ -338,3 +338,68 @@ def test_a_cyclone_dds_reader_gets_tf_and_the_latched_tf_static(tmp_path):
     optical = frames[("front", "front_optical")].rotation
     assert (optical.x, optical.y, optical.z, optical.w) == pytest.approx((-0.5, 0.5, -0.5, 0.5))
     assert frames[("base_link", "top")].translation.z == pytest.approx(0.08)
+
+
+def test_the_bag_of_forest_vision_reads_back_in_rosbags_with_every_topic(tmp_path):
+    """``quadsim run --bag``: no ROS 2 node, the same topics recorded; read by ``rosbags``."""
+    from mcap.reader import make_reader
+    from rosbags.highlevel import AnyReader
+
+    out = tmp_path / "run"
+    subprocess.run(
+        [quadsim_cli(), "run", str(REPO / "worlds" / "forest_vision.toml"), "--bag", "--out", str(out), "--no-plots", "--quiet"],
+        check=True,
+        cwd=REPO,
+        capture_output=True,
+    )
+    # The protobuf log of the same run: its image and scan counts are the bag's.
+    with open(out / "run.mcap", "rb") as f:
+        summary = make_reader(f).get_summary()
+    logged = {c.topic: summary.statistics.channel_message_counts.get(i, 0) for i, c in summary.channels.items()}
+    # 25 s, the state at 100 Hz (t = 0 to 25 s), diagnostics at 10 Hz and the outcome.
+    expected = {
+        "/clock": ("rosgraph_msgs/msg/Clock", 2501),
+        "/quad/odom": ("nav_msgs/msg/Odometry", 2501),
+        "/quad/pose": ("geometry_msgs/msg/PoseStamped", 2501),
+        "/quad/imu": ("sensor_msgs/msg/Imu", 2501),
+        "/tf": ("tf2_msgs/msg/TFMessage", 2501),
+        "/quad/rotor_speeds": ("std_msgs/msg/Float64MultiArray", 2501),
+        "/quad/diagnostics": ("diagnostic_msgs/msg/DiagnosticArray", 252),
+        "/tf_static": ("tf2_msgs/msg/TFMessage", 2),
+        "/quad/front/depth": ("sensor_msgs/msg/Image", logged["/camera/front/depth"]),
+        "/quad/front/camera_info": ("sensor_msgs/msg/CameraInfo", logged["/camera/front/calibration"]),
+        "/quad/top/points": ("sensor_msgs/msg/PointCloud2", logged["/lidar/top"]),
+    }
+    counted = {}
+    with AnyReader([out / "bag"]) as reader:
+        assert {c.topic: (c.msgtype, c.msgcount) for c in reader.connections} == expected
+        for connection, timestamp, raw in reader.messages():
+            message = reader.deserialize(raw, connection.msgtype)
+            counted[connection.topic] = counted.get(connection.topic, 0) + 1
+            if connection.topic == "/quad/odom":
+                # Each message's log time is its stamp (sim time).
+                assert timestamp == message.header.stamp.sec * 10**9 + message.header.stamp.nanosec
+                last_odom = message
+            if connection.topic == "/quad/imu":
+                last_imu = message
+            if connection.topic == "/quad/front/depth":
+                assert (message.width, message.height, message.encoding) == (64, 48, "32FC1")
+    assert counted == {topic: count for topic, (_, count) in expected.items()}
+    assert last_odom.child_frame_id == "base_link" and last_odom.header.frame_id == "odom"
+    # The sensors' IMU in the world's suite: +g up on average, in base_link.
+    assert abs(last_imu.linear_acceleration.z - 9.8) < 1.5 and last_imu.header.frame_id == "base_link"
+    # Foxglove's reader for ROS 2 MCAP (mcap-ros2-support) decodes every message too.
+    from mcap_ros2.decoder import DecoderFactory
+
+    with open(out / "bag" / "bag_0.mcap", "rb") as f:
+        reader = make_reader(f, decoder_factories=[DecoderFactory()])
+        assert reader.get_header().profile == "ros2"
+        assert [m.name for m in reader.iter_metadata()] == ["rosbag2"]
+        decoded = {}
+        for _, channel, _, _ in reader.iter_decoded_messages():
+            decoded[channel.topic] = decoded.get(channel.topic, 0) + 1
+    assert decoded == counted
+    # The run's end position, the same in the bag as in the run's summary.
+    final = json.loads((out / "summary.json").read_text())["final_position_world"]
+    p = last_odom.pose.pose.position
+    assert (p.x, p.y, p.z) == pytest.approx(tuple(final), abs=0.05)

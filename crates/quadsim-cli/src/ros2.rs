@@ -56,6 +56,9 @@ pub struct Ros2Args {
     /// Write no files.
     #[arg(long)]
     no_log: bool,
+    /// Also record the run as a ROS 2 bag of the topics published: `bag/` in the run's folder.
+    #[arg(long)]
+    bag: bool,
     /// Print JSON instead of the human summary.
     #[arg(long)]
     json: bool,
@@ -125,6 +128,20 @@ pub(crate) fn ros2(args: &Ros2Args) -> Result<(), Failure> {
     let folder =
         (!args.no_log).then(|| crate::output::run_folder(scenario.name(), args.out.as_deref()));
     let log_path = folder.as_ref().map(|d| d.join("run.mcap"));
+    let mut bag = match (&folder, args.bag) {
+        (Some(dir), true) => Some(create_bag(
+            &scenario,
+            &dir.join("bag"),
+            100.0,
+            &args.namespace,
+        )?),
+        (None, true) => {
+            return Err(Failure::bad_input(anyhow::anyhow!(
+                "--bag with --no-log: the bag goes into the run's folder; allowed: --bag without --no-log"
+            )));
+        }
+        _ => None,
+    };
     let quiet = args.quiet || args.json;
     if !quiet {
         eprintln!(
@@ -147,7 +164,7 @@ pub(crate) fn ros2(args: &Ros2Args) -> Result<(), Failure> {
             log: log_path.as_deref().map(|p| (p, McapOptions::default())),
             warnings: &preflight.warnings,
             prepare: Some(Box::new(move |b| attachment.apply(b))),
-            sink: sink.as_mut().map(|s| s as &mut dyn quadsim_core::LogSink),
+            sink: Some(&mut quadsim_core::Tee(sink.as_mut(), bag.as_mut())),
             ..FlightOptions::default()
         },
         &hooks,
@@ -155,7 +172,8 @@ pub(crate) fn ros2(args: &Ros2Args) -> Result<(), Failure> {
     hooks.finish();
     let flight = flight?;
     let wall_s = started.elapsed().as_secs_f64();
-    let files = log_path.iter().cloned().collect();
+    let mut files: Vec<PathBuf> = log_path.iter().cloned().collect();
+    files.extend(bag.as_ref().map(|b| b.folder().to_path_buf()));
     let report = RunReport::new(
         &scenario,
         &flight,
@@ -193,6 +211,27 @@ pub(crate) fn ros2(args: &Ros2Args) -> Result<(), Failure> {
         println!("last refused command: {r}");
     }
     Ok(())
+}
+
+/// A ROS 2 bag of `scenario`'s run in `folder`, its state topics at `rate_hz`.
+pub(crate) fn create_bag(
+    scenario: &Scenario,
+    folder: &std::path::Path,
+    rate_hz: f64,
+    namespace: &str,
+) -> Result<quadsim_ros2::BagSink, Failure> {
+    quadsim_ros2::BagSink::create(
+        folder,
+        scenario.model().clone(),
+        &scenario.config().environment.ray_sensors,
+        1.0 / scenario.config().physics_rate_hz,
+        quadsim_ros2::BagOptions {
+            namespace: namespace.to_string(),
+            state_rate_hz: rate_hz,
+            ..quadsim_ros2::BagOptions::default()
+        },
+    )
+    .map_err(|e| Failure::bad_input(anyhow::anyhow!("--bag: {e}")))
 }
 
 /// The exchanges' counts and timing, for the summary.

@@ -237,6 +237,8 @@ pub struct RunOptions<'a> {
     pub controller: Option<Box<dyn Controller>>,
     /// A copy of every message of the main run's log (the live view).
     pub tee: Option<Box<dyn MessageTee>>,
+    /// One more sink for the main run (a ROS 2 bag: quadsim-ros2's `BagSink`).
+    pub sink: Option<&'a mut dyn quadsim_core::LogSink>,
 }
 
 /// A world flown with its variants: the report and the flights behind it.
@@ -277,7 +279,7 @@ pub fn run(
             tee: options.tee,
             flight_stack: None,
             prepare: None,
-            sink: None,
+            sink: options.sink.map(|s| s as &mut dyn quadsim_core::LogSink),
         },
         hooks,
     )?;

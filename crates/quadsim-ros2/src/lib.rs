@@ -28,12 +28,14 @@
 //! ```
 #![warn(missing_docs)]
 
+mod bag;
 mod bridge;
 mod clock;
 mod controller_node;
 mod error;
 pub mod frames;
 mod input;
+pub mod messages;
 pub mod msg;
 mod setpoint;
 mod sink;
@@ -44,6 +46,7 @@ use std::sync::Arc;
 use quadsim_core::FlatOutput;
 use quadsim_sim::{SimulationBuilder, SimulationConfig};
 
+pub use bag::{BagOptions, BagSink};
 pub use bridge::{
     BridgeOptions, CommandSubscription, Received, Ros2Bridge, TopicPublisher, VehiclePublishers,
     domain_id_from_env, latched_qos, reliable_qos, sensor_qos, tf_qos,

@@ -3,21 +3,19 @@
 
 use quadsim_core::{
     DepthImageFrame, LogError, LogEvent, LogSink, Outcome, PointCloudFrame, StepRecord,
-    telemetry_keys,
 };
 use quadsim_sim::RaySensor;
 
 use crate::bridge::{TopicPublisher, latched_qos, publisher};
 use crate::error::Ros2Error;
 use crate::frames::VehicleFrames;
-use crate::msg::diagnostic_msgs::{DiagnosticArray, DiagnosticStatus, KeyValue};
-use crate::msg::geometry_msgs::{Quaternion, Transform, TransformStamped};
-use crate::msg::sensor_msgs::{
-    Bytes, CameraInfo, Image, PointCloud2, PointField, Projection, RegionOfInterest,
-};
+use crate::messages;
+use crate::msg::diagnostic_msgs::{DiagnosticArray, DiagnosticStatus};
+use crate::msg::geometry_msgs::TransformStamped;
+use crate::msg::sensor_msgs::{CameraInfo, Image, PointCloud2};
 use crate::msg::std_msgs::Header;
 use crate::msg::tf2_msgs::TFMessage;
-use crate::msg::{Covariance3, Time, time_from_s};
+use crate::msg::time_from_s;
 
 /// A depth camera's publishers.
 struct CameraPublishers {
@@ -142,58 +140,26 @@ impl Ros2Sink {
         }
     }
 
-    /// Adds `child`'s transforms to `/tf_static` the first time it reports.
+    /// Adds `name`'s frames to `/tf_static` the first time it reports.
     fn add_static(
         &mut self,
-        child: &str,
+        name: &str,
         mount: &quadsim_core::SensorMount,
         optical: bool,
     ) -> Result<(), Ros2Error> {
-        if self
-            .static_transforms
-            .iter()
-            .any(|t| t.child_frame_id == child)
-        {
+        if !messages::add_sensor_frames(
+            &mut self.static_transforms,
+            name,
+            mount,
+            optical,
+            &self.frames,
+        ) {
             return Ok(());
-        }
-        self.static_transforms.push(TransformStamped {
-            header: Header::new(Time::ZERO, &self.frames.base_link),
-            child_frame_id: child.to_string(),
-            transform: Transform {
-                translation: mount.position_body.into(),
-                rotation: Quaternion::from(mount.rotation_body),
-            },
-        });
-        if optical {
-            self.static_transforms.push(TransformStamped {
-                header: Header::new(Time::ZERO, child),
-                child_frame_id: format!("{child}_optical"),
-                transform: Transform {
-                    translation: nalgebra::Vector3::zeros().into(),
-                    rotation: Quaternion::from(quadsim_core::optical_to_link()),
-                },
-            });
         }
         // Latched, the last message only: each one carries every static transform so far.
         self.publishers.tf_static.publish(TFMessage {
             transforms: self.static_transforms.clone(),
         })
-    }
-
-    fn status(
-        &self,
-        level: u8,
-        name: &str,
-        message: String,
-        values: Vec<KeyValue>,
-    ) -> DiagnosticStatus {
-        DiagnosticStatus {
-            level,
-            name: name.to_string(),
-            message,
-            hardware_id: self.hardware_id.clone(),
-            values,
-        }
     }
 
     fn diagnostics(&self, time_s: f64, status: DiagnosticStatus) -> Result<(), LogError> {
@@ -207,71 +173,31 @@ impl Ros2Sink {
     }
 }
 
-fn kv(key: &str, value: String) -> KeyValue {
-    KeyValue {
-        key: key.to_string(),
-        value,
-    }
-}
-
 impl LogSink for Ros2Sink {
     fn record(&mut self, record: &StepRecord<'_>) -> Result<(), LogError> {
         if record.time_s + 1e-9 < self.next_diagnostics_s {
             return Ok(());
         }
         self.next_diagnostics_s = record.time_s + 1.0 / DIAGNOSTICS_HZ;
-        let error = record.state.position_world - record.reference.position_world;
-        let mut values = vec![kv("position_error_m", format!("{:.6}", error.norm()))];
-        let mut outside = false;
-        for (i, axis) in ["x", "y", "z"].iter().enumerate() {
-            if let Some(bound) = record.telemetry.get(telemetry_keys::FUNNEL_BOUND_M[i]) {
-                let margin = bound - error[i].abs();
-                outside |= margin <= 0.0;
-                values.push(kv(
-                    &format!("funnel_margin_{axis}_m"),
-                    format!("{margin:.6}"),
-                ));
-            }
-        }
-        let (level, message) = if outside {
-            (
-                1,
-                "the error is at or beyond the funnel's bound".to_string(),
-            )
-        } else {
-            (0, "flying".to_string())
-        };
-        let status = self.status(level, "quadsim/run", message, values);
-        self.diagnostics(record.time_s, status)
+        self.diagnostics(
+            record.time_s,
+            messages::run_status(record, &self.hardware_id),
+        )
     }
 
     fn event(&mut self, event: &LogEvent<'_>) -> Result<(), LogError> {
         if event.kind != "contact" {
             return Ok(());
         }
-        let status = self.status(1, "quadsim/contact", event.message.to_string(), Vec::new());
-        self.diagnostics(event.time_s, status)
+        self.diagnostics(
+            event.time_s,
+            messages::contact_status(event.message, &self.hardware_id),
+        )
     }
 
     fn outcome(&mut self, outcome: &Outcome) -> Result<(), LogError> {
-        let level = if outcome.is_completed() { 0 } else { 2 };
-        let time_s = match outcome {
-            Outcome::NonFinite { time_s, .. }
-            | Outcome::Collision { time_s, .. }
-            | Outcome::Interrupted { time_s }
-            | Outcome::FlyAway { time_s, .. }
-            | Outcome::FirmwareSilent { time_s, .. }
-            | Outcome::FirmwareRestarted { time_s, .. }
-            | Outcome::NodeSilent { time_s, .. } => *time_s,
-            _ => self.next_diagnostics_s,
-        };
-        let status = self.status(
-            level,
-            "quadsim/outcome",
-            outcome.to_string(),
-            vec![kv("outcome", outcome.kind().to_string())],
-        );
-        self.diagnostics(time_s, status)
+        let time_s = messages::outcome_time_s(outcome).unwrap_or(self.next_diagnostics_s);
+        self.diagnostics(time_s, messages::outcome_status(outcome, &self.hardware_id))
     }
 
     fn depth_image(&mut self, image: &DepthImageFrame<'_>) -> Result<(), LogError> {
@@ -283,44 +209,12 @@ impl LogSink for Ros2Sink {
         else {
             return Ok(());
         };
-        let name = self.publishers.cameras[i].name.clone();
-        self.add_static(&name, image.mount, true).map_err(encode)?;
-        let optical = format!("{name}_optical");
-        let stamp = time_from_s(image.time_s);
-        let k = image.intrinsics;
-        let mut data = Vec::with_capacity(image.depth_m.len() * 4);
-        for d in image.depth_m {
-            data.extend_from_slice(&d.to_le_bytes());
-        }
-        let camera = &self.publishers.cameras[i];
-        camera
-            .image
-            .publish(Image {
-                header: Header::new(stamp, &optical),
-                height: k.height,
-                width: k.width,
-                encoding: "32FC1".into(),
-                is_bigendian: 0,
-                step: k.width * 4,
-                data: Bytes(data),
-            })
+        self.add_static(image.name, image.mount, true)
             .map_err(encode)?;
-        camera
-            .info
-            .publish(CameraInfo {
-                header: Header::new(stamp, &optical),
-                height: k.height,
-                width: k.width,
-                distortion_model: "plumb_bob".into(),
-                d: vec![0.0; 5],
-                k: Covariance3(k.k()),
-                r: Covariance3::diagonal([1.0; 3]),
-                p: Projection(k.p()),
-                binning_x: 0,
-                binning_y: 0,
-                roi: RegionOfInterest::default(),
-            })
-            .map_err(encode)
+        let (message, info) = messages::depth_image(image);
+        let camera = &self.publishers.cameras[i];
+        camera.image.publish(message).map_err(encode)?;
+        camera.info.publish(info).map_err(encode)
     }
 
     fn point_cloud(&mut self, cloud: &PointCloudFrame<'_>) -> Result<(), LogError> {
@@ -332,34 +226,11 @@ impl LogSink for Ros2Sink {
         else {
             return Ok(());
         };
-        let name = self.publishers.lidars[i].name.clone();
-        self.add_static(&name, cloud.mount, false).map_err(encode)?;
-        let mut data = Vec::with_capacity(cloud.points_body.len() * 12);
-        for p in cloud.points_body {
-            for c in p {
-                data.extend_from_slice(&c.to_le_bytes());
-            }
-        }
-        let field = |name: &str, offset: u32| PointField {
-            name: name.into(),
-            offset,
-            datatype: 7,
-            count: 1,
-        };
-        let n = cloud.points_body.len() as u32;
+        self.add_static(cloud.name, cloud.mount, false)
+            .map_err(encode)?;
         self.publishers.lidars[i]
             .points
-            .publish(PointCloud2 {
-                header: Header::new(time_from_s(cloud.time_s), &self.frames.base_link),
-                height: 1,
-                width: n,
-                fields: vec![field("x", 0), field("y", 4), field("z", 8)],
-                is_bigendian: false,
-                point_step: 12,
-                row_step: 12 * n,
-                data: Bytes(data),
-                is_dense: true,
-            })
+            .publish(messages::point_cloud(cloud, &self.frames))
             .map_err(encode)
     }
 

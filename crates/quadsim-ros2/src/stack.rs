@@ -12,12 +12,10 @@ use crate::clock::ClockMode;
 use crate::error::Ros2Error;
 use crate::frames::{self, VehicleFrames};
 use crate::input::{self, InputLevel, NodeCommand, Refusal};
-use crate::msg::geometry_msgs::Quaternion;
+use crate::messages;
 use crate::msg::rosgraph_msgs::Clock;
-use crate::msg::sensor_msgs::Imu;
-use crate::msg::std_msgs::{Float64MultiArray, Header};
 use crate::msg::tf2_msgs::TFMessage;
-use crate::msg::{Covariance3, Time, time_from_s};
+use crate::msg::{Time, time_from_s};
 use crate::setpoint::SetpointHandle;
 
 /// Telemetry keys of [`Ros2Stack`] (after the inner stack's own).
@@ -199,56 +197,19 @@ impl Ros2Stack {
         p.tf.publish(TFMessage {
             transforms: vec![frames::odom_to_base_link(plant.state, stamp, f)],
         })?;
-        let imu = self.imu_message(plant.state, stamp);
+        let imu = messages::imu(
+            plant.state,
+            self.inner.sensors(),
+            self.imu.specific_force_body(plant.state),
+            stamp,
+            f,
+        );
         self.bridge.publishers.imu.publish(imu)?;
-        self.rotor_speeds.clear();
-        for (rotor, thrust) in self
-            .model
-            .rotors()
-            .iter()
-            .zip(plant.applied.rotor_thrusts_n.iter())
-        {
-            self.rotor_speeds.push(
-                rotor
-                    .motor
-                    .as_ref()
-                    .map_or(f64::NAN, |m| m.speed_for(*thrust)),
-            );
-        }
+        messages::rotor_speeds(&self.model, plant.applied, &mut self.rotor_speeds);
         self.bridge
             .publishers
             .rotor_speeds
-            .publish(Float64MultiArray::vector(
-                "rotors",
-                self.rotor_speeds.clone(),
-            ))
-    }
-
-    /// The IMU's reading: quadsim's IMU model when the world has sensors (its noise as the
-    /// covariances), else the truth (covariances unknown). The orientation is the true one,
-    /// its covariance unknown (quadsim's IMU gives none).
-    fn imu_message(&self, state: &VehicleState, stamp: Time) -> Imu {
-        let header = Header::new(stamp, &self.options.frames.base_link);
-        match self.inner.sensors() {
-            Some(s) => Imu {
-                header,
-                orientation: Quaternion::from(state.attitude),
-                orientation_covariance: Covariance3::unknown(),
-                angular_velocity: s.gyro_rates_body.into(),
-                angular_velocity_covariance: Covariance3::default(),
-                linear_acceleration: s.accel_specific_force_body.into(),
-                linear_acceleration_covariance: Covariance3::default(),
-            },
-            None => Imu {
-                header,
-                orientation: Quaternion::from(state.attitude),
-                orientation_covariance: Covariance3::unknown(),
-                angular_velocity: state.rates_body.into(),
-                angular_velocity_covariance: Covariance3::unknown(),
-                linear_acceleration: self.imu.specific_force_body(state).into(),
-                linear_acceleration_covariance: Covariance3::unknown(),
-            },
-        }
+            .publish(messages::rotor_speeds_message(&self.rotor_speeds))
     }
 
     /// Holds the wall clock back to sim time (real-time runs).

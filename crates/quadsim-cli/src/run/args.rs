@@ -65,6 +65,14 @@ pub struct RunArgs {
     /// and compresses it on a machine with more than one core).
     #[arg(long)]
     log_inline: bool,
+    /// Also record the run as a ROS 2 bag, the topics `quadsim ros2` publishes (rosbag2's MCAP
+    /// storage, CDR): the folder `bag/` of the run's folder (docs/ros2.md).
+    #[arg(long)]
+    pub(super) bag: bool,
+    /// The bag's state topics (/clock, odom, pose, imu, /tf, rotor_speeds) per second of sim
+    /// time.
+    #[arg(long, value_name = "HZ", default_value_t = 100.0, requires = "bag")]
+    pub(super) bag_rate: f64,
     /// Serve the run live to the Foxglove app (Foxglove WebSocket on 127.0.0.1) while it flies.
     #[arg(long)]
     pub(super) live: bool,

@@ -44,6 +44,7 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
             scenario.name(),
         )?),
     };
+    let mut bag = open_bag(args, &scenario, folder.as_deref())?;
     let progress = Progress::new(scenario.name(), scenario.config().duration_s, quiet);
     let hooks = CliHooks::new(progress, live.as_ref().map(|l| &l.pace));
     let options = RunOptions {
@@ -51,6 +52,7 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
         mcap,
         controller: None,
         tee: live.as_ref().map(|l| l.view.tee()),
+        sink: bag.as_mut().map(|b| b as &mut dyn quadsim_core::LogSink),
     };
     let flown = quadsim_experiments::run(&scenario, &preflight, options, &hooks);
     hooks.finish();
@@ -59,6 +61,9 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
     }
     let flown = flown?;
     let mut report = flown.report;
+    if let Some(bag) = &bag {
+        report.files.push(bag.folder().display().to_string());
+    }
     let plot_dir = args.plots.clone().or_else(|| folder.clone());
     if let Some(dir) = plot_dir.filter(|_| !args.no_plots && !flown.main.recording.is_empty()) {
         let figures = draw(&dir, &scenario, &flown.main, &flown.variants)?;
@@ -90,6 +95,29 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
         });
     }
     Ok(())
+}
+
+/// The run's ROS 2 bag (`--bag`): `bag/` in the run's folder.
+pub(crate) fn open_bag(
+    args: &RunArgs,
+    scenario: &quadsim_world::Scenario,
+    folder: Option<&std::path::Path>,
+) -> Result<Option<quadsim_ros2::BagSink>, Failure> {
+    if !args.bag {
+        return Ok(None);
+    }
+    let Some(folder) = folder else {
+        return Err(Failure::bad_input(anyhow::anyhow!(
+            "--bag with --no-log: the bag goes into the run's folder; allowed: --bag without --no-log"
+        )));
+    };
+    if !(args.bag_rate.is_finite() && args.bag_rate > 0.0) {
+        return Err(Failure::bad_input(anyhow::anyhow!(
+            "--bag-rate {}: allowed: a finite number > 0 (Hz)",
+            args.bag_rate
+        )));
+    }
+    crate::ros2::create_bag(scenario, &folder.join("bag"), args.bag_rate, "quad").map(Some)
 }
 
 /// A run's report as `quadsim run` prints it.

@@ -3,6 +3,7 @@
 //! their ROS packages.
 
 mod covariance;
+pub mod definitions;
 pub mod diagnostic_msgs;
 pub mod geometry_msgs;
 pub mod nav_msgs;

@@ -1,0 +1,242 @@
+//! quadsim's records as ROS messages: what the bridge publishes and a bag records, made in one
+//! place.
+
+use quadsim_core::{
+    AppliedInput, DepthImageFrame, Outcome, PointCloudFrame, SensorMount, SensorRecord, StepRecord,
+    VehicleState, telemetry_keys,
+};
+use quadsim_model::VehicleModel;
+
+use crate::frames::VehicleFrames;
+use crate::msg::diagnostic_msgs::{DiagnosticStatus, KeyValue};
+use crate::msg::geometry_msgs::{Quaternion, Transform, TransformStamped};
+use crate::msg::sensor_msgs::{
+    Bytes, CameraInfo, Image, Imu, PointCloud2, PointField, Projection, RegionOfInterest,
+};
+use crate::msg::std_msgs::{Float64MultiArray, Header};
+use crate::msg::{Covariance3, Time, time_from_s};
+
+/// The IMU's reading at `state`: quadsim's IMU model's latest (`sensors`, when the world has
+/// sensors; covariances zero: its noise is in the values, see docs/ros2.md) or the truth
+/// (`specific_force_body` from the velocity's change, covariances unknown). The orientation is
+/// the true one, its covariance unknown.
+pub fn imu(
+    state: &VehicleState,
+    sensors: Option<&SensorRecord>,
+    specific_force_body: nalgebra::Vector3<f64>,
+    stamp: Time,
+    frames: &VehicleFrames,
+) -> Imu {
+    let header = Header::new(stamp, &frames.base_link);
+    match sensors {
+        Some(s) => Imu {
+            header,
+            orientation: Quaternion::from(state.attitude),
+            orientation_covariance: Covariance3::unknown(),
+            angular_velocity: s.gyro_rates_body.into(),
+            angular_velocity_covariance: Covariance3::default(),
+            linear_acceleration: s.accel_specific_force_body.into(),
+            linear_acceleration_covariance: Covariance3::default(),
+        },
+        None => Imu {
+            header,
+            orientation: Quaternion::from(state.attitude),
+            orientation_covariance: Covariance3::unknown(),
+            angular_velocity: state.rates_body.into(),
+            angular_velocity_covariance: Covariance3::unknown(),
+            linear_acceleration: specific_force_body.into(),
+            linear_acceleration_covariance: Covariance3::unknown(),
+        },
+    }
+}
+
+/// Each rotor's speed, rad/s, from the thrust it applied (NaN for a rotor without a motor
+/// model), into `speeds` (cleared first).
+pub fn rotor_speeds(model: &VehicleModel, applied: &AppliedInput, speeds: &mut Vec<f64>) {
+    speeds.clear();
+    for (rotor, thrust) in model.rotors().iter().zip(applied.rotor_thrusts_n.iter()) {
+        speeds.push(
+            rotor
+                .motor
+                .as_ref()
+                .map_or(f64::NAN, |m| m.speed_for(*thrust)),
+        );
+    }
+}
+
+/// `rotor_speeds` as its message.
+pub fn rotor_speeds_message(speeds: &[f64]) -> Float64MultiArray {
+    Float64MultiArray::vector("rotors", speeds.to_vec())
+}
+
+/// A depth image (`32FC1`, in `<camera>_optical`) and its camera info.
+pub fn depth_image(image: &DepthImageFrame<'_>) -> (Image, CameraInfo) {
+    let optical = format!("{}_optical", image.name);
+    let stamp = time_from_s(image.time_s);
+    let k = image.intrinsics;
+    let mut data = Vec::with_capacity(image.depth_m.len() * 4);
+    for d in image.depth_m {
+        data.extend_from_slice(&d.to_le_bytes());
+    }
+    (
+        Image {
+            header: Header::new(stamp, &optical),
+            height: k.height,
+            width: k.width,
+            encoding: "32FC1".into(),
+            is_bigendian: 0,
+            step: k.width * 4,
+            data: Bytes(data),
+        },
+        CameraInfo {
+            header: Header::new(stamp, &optical),
+            height: k.height,
+            width: k.width,
+            distortion_model: "plumb_bob".into(),
+            d: vec![0.0; 5],
+            k: Covariance3(k.k()),
+            r: Covariance3::diagonal([1.0; 3]),
+            p: Projection(k.p()),
+            binning_x: 0,
+            binning_y: 0,
+            roi: RegionOfInterest::default(),
+        },
+    )
+}
+
+/// A lidar scan (`x y z` as `f32`, in `base_link`).
+pub fn point_cloud(cloud: &PointCloudFrame<'_>, frames: &VehicleFrames) -> PointCloud2 {
+    let mut data = Vec::with_capacity(cloud.points_body.len() * 12);
+    for p in cloud.points_body {
+        for c in p {
+            data.extend_from_slice(&c.to_le_bytes());
+        }
+    }
+    let field = |name: &str, offset: u32| PointField {
+        name: name.into(),
+        offset,
+        datatype: 7,
+        count: 1,
+    };
+    let n = cloud.points_body.len() as u32;
+    PointCloud2 {
+        header: Header::new(time_from_s(cloud.time_s), &frames.base_link),
+        height: 1,
+        width: n,
+        fields: vec![field("x", 0), field("y", 4), field("z", 8)],
+        is_bigendian: false,
+        point_step: 12,
+        row_step: 12 * n,
+        data: Bytes(data),
+        is_dense: true,
+    }
+}
+
+/// The static transforms of a sensor named `name` on `mount`: `base_link → name` and, for a
+/// camera (`optical`), `name → name_optical` (REP 103's optical frame); added to `transforms`
+/// unless there. Whether any was added.
+pub fn add_sensor_frames(
+    transforms: &mut Vec<TransformStamped>,
+    name: &str,
+    mount: &SensorMount,
+    optical: bool,
+    frames: &VehicleFrames,
+) -> bool {
+    if transforms.iter().any(|t| t.child_frame_id == name) {
+        return false;
+    }
+    transforms.push(TransformStamped {
+        header: Header::new(Time::ZERO, &frames.base_link),
+        child_frame_id: name.to_string(),
+        transform: Transform {
+            translation: mount.position_body.into(),
+            rotation: Quaternion::from(mount.rotation_body),
+        },
+    });
+    if optical {
+        transforms.push(TransformStamped {
+            header: Header::new(Time::ZERO, name),
+            child_frame_id: format!("{name}_optical"),
+            transform: Transform {
+                translation: nalgebra::Vector3::zeros().into(),
+                rotation: Quaternion::from(quadsim_core::optical_to_link()),
+            },
+        });
+    }
+    true
+}
+
+fn kv(key: &str, value: String) -> KeyValue {
+    KeyValue {
+        key: key.to_string(),
+        value,
+    }
+}
+
+/// The run's status at `record`: `quadsim/run`, level 0 (OK), or 1 (WARN) with the error at or
+/// beyond the funnel's bound; the position error and, with a funnel, each axis's margin
+/// `B_i − |e_i|`, m.
+pub fn run_status(record: &StepRecord<'_>, hardware_id: &str) -> DiagnosticStatus {
+    let error = record.state.position_world - record.reference.position_world;
+    let mut values = vec![kv("position_error_m", format!("{:.6}", error.norm()))];
+    let mut outside = false;
+    for (i, axis) in ["x", "y", "z"].iter().enumerate() {
+        if let Some(bound) = record.telemetry.get(telemetry_keys::FUNNEL_BOUND_M[i]) {
+            let margin = bound - error[i].abs();
+            outside |= margin <= 0.0;
+            values.push(kv(
+                &format!("funnel_margin_{axis}_m"),
+                format!("{margin:.6}"),
+            ));
+        }
+    }
+    let (level, message) = if outside {
+        (1, "the error is at or beyond the funnel's bound")
+    } else {
+        (0, "flying")
+    };
+    DiagnosticStatus {
+        level,
+        name: "quadsim/run".into(),
+        message: message.into(),
+        hardware_id: hardware_id.into(),
+        values,
+    }
+}
+
+/// A contact that began: `quadsim/contact`, level 1 (WARN).
+pub fn contact_status(message: &str, hardware_id: &str) -> DiagnosticStatus {
+    DiagnosticStatus {
+        level: 1,
+        name: "quadsim/contact".into(),
+        message: message.into(),
+        hardware_id: hardware_id.into(),
+        values: Vec::new(),
+    }
+}
+
+/// The run's outcome: `quadsim/outcome`, level 0 (OK) when completed, else 2 (ERROR), the
+/// outcome's kind as the value `outcome`.
+pub fn outcome_status(outcome: &Outcome, hardware_id: &str) -> DiagnosticStatus {
+    DiagnosticStatus {
+        level: if outcome.is_completed() { 0 } else { 2 },
+        name: "quadsim/outcome".into(),
+        message: outcome.to_string(),
+        hardware_id: hardware_id.into(),
+        values: vec![kv("outcome", outcome.kind().to_string())],
+    }
+}
+
+/// When `outcome` happened, s (`None` for a completed run: at its end).
+pub fn outcome_time_s(outcome: &Outcome) -> Option<f64> {
+    match outcome {
+        Outcome::NonFinite { time_s, .. }
+        | Outcome::Collision { time_s, .. }
+        | Outcome::Interrupted { time_s }
+        | Outcome::FlyAway { time_s, .. }
+        | Outcome::FirmwareSilent { time_s, .. }
+        | Outcome::FirmwareRestarted { time_s, .. }
+        | Outcome::NodeSilent { time_s, .. } => Some(*time_s),
+        _ => None,
+    }
+}
