@@ -25,12 +25,13 @@ os.environ["FASTDDS_DEFAULT_PROFILES_FILE"] = str(
 rclpy = pytest.importorskip("rclpy")
 
 from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
-from geometry_msgs.msg import PoseStamped, WrenchStamped  # noqa: E402
+from geometry_msgs.msg import PoseStamped, TwistStamped, WrenchStamped  # noqa: E402
 from nav_msgs.msg import Odometry  # noqa: E402
 from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data  # noqa: E402
 from rosgraph_msgs.msg import Clock  # noqa: E402
 from sensor_msgs.msg import CameraInfo, Image, Imu, PointCloud2  # noqa: E402
+from std_msgs.msg import Float64MultiArray  # noqa: E402
 import rclpy.node  # noqa: E402
 
 from conftest import REPO, quadsim_cli  # noqa: E402
@@ -403,3 +404,100 @@ def test_the_bag_of_forest_vision_reads_back_in_rosbags_with_every_topic(tmp_pat
     final = json.loads((out / "summary.json").read_text())["final_position_world"]
     p = last_odom.pose.pose.position
     assert (p.x, p.y, p.z) == pytest.approx(tuple(final), abs=0.05)
+
+
+class RotorSpeeds(rclpy.node.Node):
+    """Answers each odometry with all four rotors at 2 % over the iris's hover speed."""
+
+    def __init__(self, context, speed_rad_s):
+        super().__init__("rotor_speeds", namespace="quad", context=context)
+        self.speed = speed_rad_s
+        self.publisher = self.create_publisher(Float64MultiArray, "cmd_rotor_speeds", RELIABLE)
+        self.create_subscription(Odometry, "odom", self.answer, RELIABLE)
+        self.odom, self.speeds = [], []
+        self.create_subscription(Float64MultiArray, "rotor_speeds", lambda m: self.speeds.append(list(m.data)), qos_profile_sensor_data)
+
+    def answer(self, odometry):
+        self.odom.append(odometry)
+        self.publisher.publish(Float64MultiArray(data=[self.speed] * 4))
+
+
+def test_rotor_speeds_fly_through_the_motor_model(tmp_path):
+    import re
+
+    urdf = (REPO / "models" / "iris.urdf").read_text()
+    mass = float(re.search(r'<mass value="([0-9.]+)"', urdf).group(1))
+    k_f = float(re.search(r'motor_constant="([0-9.e-]+)"', urdf).group(1))
+    hover = math.sqrt(mass * 9.80665 / 4 / k_f)
+    flight = Flight(tmp_path, "iris_hover.toml", "--input", "rotor_speeds", "--rate-hz", "250", "--duration-s", "1")
+    node = flight.add(RotorSpeeds(flight.context, 1.02 * hover))
+    summary = flight.fly()
+    assert summary["run"]["outcome"] == "completed", summary["run"]["outcome_message"]
+    # The motors spun up to the command (spin-up 12.5 ms), and 4 % more thrust lifted the vehicle:
+    # 0.04 g for about a second, z up by about 0.2 m.
+    assert node.speeds[-1] == pytest.approx([1.02 * hover] * 4, rel=1e-3)
+    rise = node.odom[-1].pose.pose.position.z - node.odom[0].pose.pose.position.z
+    assert 0.1 < rise < 0.25, rise
+
+
+class Velocity(rclpy.node.Node):
+    """0.5 m/s east in odom for 2 s, then a stop."""
+
+    def __init__(self, context):
+        super().__init__("velocity", namespace="quad", context=context)
+        self.publisher = self.create_publisher(TwistStamped, "cmd_vel", RELIABLE)
+        self.create_subscription(Odometry, "odom", self.answer, RELIABLE)
+
+    def answer(self, odometry):
+        message = TwistStamped()
+        message.header = odometry.header
+        message.twist.linear.x = 0.5 if stamp_ns(odometry.header.stamp) < 2_000_000_000 else 0.0
+        self.publisher.publish(message)
+
+
+def test_velocity_setpoints_move_the_world_controllers_reference(tmp_path):
+    flight = Flight(tmp_path, "hover.toml", "--input", "velocity", "--duration-s", "6")
+    flight.add(Velocity(flight.context))
+    summary = flight.fly()
+    run = summary["run"]
+    assert run["outcome"] == "completed", run["outcome_message"]
+    assert run["controller"] == "geometric"
+    # From the start (0.5, −0.3, 0.6) m, 2 s at 0.5 m/s east: 1 m further, then held.
+    assert run["final_position_world"] == pytest.approx([1.5, -0.3, 0.6], abs=0.03)
+
+
+def test_without_lockstep_nobody_is_waited_for(tmp_path):
+    out = tmp_path / "fast"
+    common = ["--input", "pose", "--duration-s", "1", "--json", "--quiet", "--domain-id", str(next(_DOMAINS))]
+    fast = json.loads(
+        subprocess.run(
+            [quadsim_cli(), "ros2", str(REPO / "worlds" / "hover.toml"), "--clock", "fast", "--out", str(out), *common],
+            check=True, capture_output=True, text=True, cwd=REPO,
+        ).stdout
+    )
+    # No node: the world's controller holds the start, every exchange published, none awaited.
+    assert fast["run"]["outcome"] == "completed" and fast["ros2"]["exchanges"] == 50
+    assert fast["run"]["final_position_error_m"] < 1e-3
+    real = json.loads(
+        subprocess.run(
+            [quadsim_cli(), "ros2", str(REPO / "worlds" / "hover.toml"), "--clock", "real_time", "--no-log", *common],
+            check=True, capture_output=True, text=True, cwd=REPO,
+        ).stdout
+    )
+    # Real time: a second of flight takes a second of wall clock.
+    assert real["ros2"]["wall_s"] >= 0.98 and fast["ros2"]["wall_s"] < real["ros2"]["wall_s"]
+
+
+def test_bad_ros2_options_are_refused_with_what_is_allowed():
+    for args, message in (
+        (["--input", "thrust"], "--input thrust: allowed: wrench, rotor_speeds, pose, velocity"),
+        (["--clock", "slow"], "--clock slow: allowed: lockstep, real_time, fast"),
+        (["--rate-hz", "333"], "ros2 rate_hz = 333 Hz (physics at 1000 Hz): positive, at most the physics rate"),
+        (["--input", "rotor_speeds"], "rotor speeds need a vehicle whose rotors have a motor model"),
+    ):
+        done = subprocess.run(
+            [quadsim_cli(), "ros2", str(REPO / "worlds" / "hover.toml"), "--no-log", "--domain-id", "231", *args],
+            capture_output=True, text=True, cwd=REPO,
+        )
+        assert done.returncode == 2, (args, done.stderr)
+        assert message in done.stderr, done.stderr
