@@ -139,6 +139,19 @@ impl ControllerNode {
         self.answered
     }
 
+    /// Answers odometries until none has come for `idle` since the last one (the run is over),
+    /// waiting at most `first` for the first one.
+    ///
+    /// # Errors
+    /// As [`Self::spin`].
+    pub fn spin_until_idle(&mut self, idle: Duration, first: Duration) -> Result<u64, Ros2Error> {
+        let started = Instant::now();
+        while self.answered == 0 && started.elapsed() < first {
+            self.spin(Duration::from_millis(100))?;
+        }
+        self.spin(idle)
+    }
+
     /// Answers odometries until none has come for `idle` (the run is over).
     ///
     /// # Errors
