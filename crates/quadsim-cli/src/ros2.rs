@@ -106,8 +106,9 @@ fn options(args: &Ros2Args) -> Result<Ros2Options, Failure> {
     })
 }
 
-pub(crate) fn ros2(args: &Ros2Args) -> Result<(), Failure> {
-    let options = options(args)?;
+/// The world of `args`, its duration as `--duration-s` says, and its preflight check (the
+/// warnings printed).
+fn load_world(args: &Ros2Args) -> Result<(Scenario, Preflight), Failure> {
     let mut scenario = Scenario::load(&args.world).map_err(Failure::bad_input)?;
     if let Some(d) = args.duration_s {
         if !(d.is_finite() && d > 0.0) {
@@ -121,6 +122,42 @@ pub(crate) fn ros2(args: &Ros2Args) -> Result<(), Failure> {
     for w in &preflight.warnings {
         eprintln!("{w}");
     }
+    Ok((scenario, preflight))
+}
+
+/// The bag of `--bag` in the run's folder.
+fn open_bag(
+    args: &Ros2Args,
+    scenario: &Scenario,
+    folder: Option<&std::path::Path>,
+) -> Result<Option<quadsim_ros2::BagSink>, Failure> {
+    match (folder, args.bag) {
+        (Some(dir), true) => {
+            create_bag(scenario, &dir.join("bag"), 100.0, &args.namespace).map(Some)
+        }
+        (None, true) => Err(Failure::bad_input(anyhow::anyhow!(
+            "--bag with --no-log: the bag goes into the run's folder; allowed: --bag without --no-log"
+        ))),
+        _ => Ok(None),
+    }
+}
+
+fn announce(args: &Ros2Args, options: &Ros2Options) {
+    eprintln!(
+        "quadsim on ROS 2 (domain {}): /clock, /tf, /{ns}/odom, /{ns}/pose, /{ns}/imu, \
+         /{ns}/rotor_speeds; commands on /{ns}/{} ({}, {})",
+        args.domain_id
+            .unwrap_or_else(|| quadsim_ros2::domain_id_from_env().unwrap_or(0)),
+        options.input.topic(),
+        options.input.name(),
+        options.clock.name(),
+        ns = args.namespace.trim_matches('/'),
+    );
+}
+
+pub(crate) fn ros2(args: &Ros2Args) -> Result<(), Failure> {
+    let options = options(args)?;
+    let (scenario, preflight) = load_world(args)?;
     let mut attachment = Ros2Attachment::new(&options, scenario.config(), scenario.model().clone())
         .map_err(|e| Failure::bad_input(anyhow::anyhow!("{}: {e}", args.world.display())))?;
     let stats = attachment.stats();
@@ -128,32 +165,10 @@ pub(crate) fn ros2(args: &Ros2Args) -> Result<(), Failure> {
     let folder =
         (!args.no_log).then(|| crate::output::run_folder(scenario.name(), args.out.as_deref()));
     let log_path = folder.as_ref().map(|d| d.join("run.mcap"));
-    let mut bag = match (&folder, args.bag) {
-        (Some(dir), true) => Some(create_bag(
-            &scenario,
-            &dir.join("bag"),
-            100.0,
-            &args.namespace,
-        )?),
-        (None, true) => {
-            return Err(Failure::bad_input(anyhow::anyhow!(
-                "--bag with --no-log: the bag goes into the run's folder; allowed: --bag without --no-log"
-            )));
-        }
-        _ => None,
-    };
+    let mut bag = open_bag(args, &scenario, folder.as_deref())?;
     let quiet = args.quiet || args.json;
     if !quiet {
-        eprintln!(
-            "quadsim on ROS 2 (domain {}): /clock, /tf, /{ns}/odom, /{ns}/pose, /{ns}/imu, \
-             /{ns}/rotor_speeds; commands on /{ns}/{} ({}, {})",
-            args.domain_id
-                .unwrap_or_else(|| quadsim_ros2::domain_id_from_env().unwrap_or(0)),
-            options.input.topic(),
-            options.input.name(),
-            options.clock.name(),
-            ns = args.namespace.trim_matches('/'),
-        );
+        announce(args, &options);
     }
     let progress = Progress::new(scenario.name(), scenario.config().duration_s, quiet);
     let hooks = CliHooks::new(progress, None);
@@ -193,9 +208,14 @@ pub(crate) fn ros2(args: &Ros2Args) -> Result<(), Failure> {
     }
     if args.json {
         println!("{json}");
-        return Ok(());
+    } else {
+        print_summary(&report, &exchanges, wall_s);
     }
-    crate::run::print_report(&report);
+    Ok(())
+}
+
+fn print_summary(report: &RunReport, exchanges: &serde_json::Value, wall_s: f64) {
+    crate::run::print_report(report);
     println!();
     println!(
         "ROS 2: {} exchanges ({} refused, {} stale) in {wall_s:.2} s wall, {:.0} control periods \
@@ -210,7 +230,6 @@ pub(crate) fn ros2(args: &Ros2Args) -> Result<(), Failure> {
     if let Some(r) = exchanges["last_refusal"].as_str() {
         println!("last refused command: {r}");
     }
-    Ok(())
 }
 
 /// A ROS 2 bag of `scenario`'s run in `folder`, its state topics at `rate_hz`.
