@@ -28,9 +28,16 @@ from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
 from geometry_msgs.msg import PoseStamped, TwistStamped, WrenchStamped  # noqa: E402
 from nav_msgs.msg import Odometry  # noqa: E402
 from rclpy.executors import SingleThreadedExecutor  # noqa: E402
-from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data  # noqa: E402
+from rclpy.qos import (  # noqa: E402
+    DurabilityPolicy,
+    HistoryPolicy,
+    QoSProfile,
+    ReliabilityPolicy,
+    qos_profile_sensor_data,
+)
 from rosgraph_msgs.msg import Clock  # noqa: E402
-from sensor_msgs.msg import CameraInfo, Image, Imu, PointCloud2  # noqa: E402
+from sensor_msgs.msg import CameraInfo, Image, Imu, PointCloud2, Range  # noqa: E402
+from visualization_msgs.msg import MarkerArray  # noqa: E402
 from std_msgs.msg import Float64MultiArray  # noqa: E402
 import rclpy.node  # noqa: E402
 
@@ -272,6 +279,16 @@ def test_a_depth_image_and_a_lidar_cloud_of_a_megabyte_arrive_whole(tmp_path):
     listener.create_subscription(CameraInfo, "front/camera_info", infos.append, large)
     listener.create_subscription(PointCloud2, "top/points", clouds.append, large)
     listener.create_subscription(DiagnosticArray, "diagnostics", diagnostics.append, RELIABLE)
+    markers, ranges, odom = [], [], []
+    latched = QoSProfile(
+        reliability=ReliabilityPolicy.RELIABLE,
+        durability=DurabilityPolicy.TRANSIENT_LOCAL,
+        history=HistoryPolicy.KEEP_LAST,
+        depth=1,
+    )
+    listener.create_subscription(MarkerArray, "/obstacles", markers.append, latched)
+    listener.create_subscription(Range, "range_3", ranges.append, qos_profile_sensor_data)
+    listener.create_subscription(Odometry, "odom", odom.append, RELIABLE)
     summary = flight.fly()
     assert summary["run"]["outcome"] == "completed", summary["run"]["outcome_message"]
     # 2 s at 5 Hz: images and scans at t = 0, 0.2, …, 1.8 s, every one whole.
@@ -292,6 +309,13 @@ def test_a_depth_image_and_a_lidar_cloud_of_a_megabyte_arrive_whole(tmp_path):
     assert len(cloud.data) == 12 * cloud.width >= 1_000_000
     points = np.frombuffer(bytes(cloud.data), dtype="<f4").reshape(-1, 3)
     assert np.all(np.linalg.norm(points, axis=1) <= 30.5)
+    # The world's obstacles, latched: the ground and 60 trees (cylinders, named).
+    assert len(markers) == 1 and len(markers[0].markers) == 61
+    ground, tree = markers[0].markers[0], markers[0].markers[1]
+    assert (ground.type, tree.type, tree.text, tree.header.frame_id) == (1, 3, "tree[0]", "odom")
+    # The range finder's downward beam reads the height above the ground (the truth).
+    assert len(ranges) >= 90 and ranges[-1].header.frame_id == "range_3"
+    assert ranges[-1].range == pytest.approx(odom[-1].pose.pose.position.z, abs=1e-3)
     # The run's state: diagnostics at 10 Hz, and the outcome last.
     assert len(diagnostics) >= 20
     last = diagnostics[-1].status[0]
@@ -335,7 +359,12 @@ def test_a_cyclone_dds_reader_gets_tf_and_the_latched_tf_static(tmp_path):
     assert first.transform.translation.z == pytest.approx(1.5)
     # The sensors' frames, latched: the camera's mount and its optical frame, the lidar's.
     frames = {(t.header.frame_id, t.child_frame_id): t.transform for t in statics[-1].transforms}
-    assert set(frames) == {("base_link", "front"), ("front", "front_optical"), ("base_link", "top")}
+    beams = {("base_link", f"range_{i}") for i in range(4)}
+    assert set(frames) == {("base_link", "front"), ("front", "front_optical"), ("base_link", "top")} | beams
+    # The range finder's beam 3 looks down: its frame's x axis turned onto −z (a quarter turn
+    # about y).
+    down = frames[("base_link", "range_3")].rotation
+    assert (down.x, down.y, down.z, down.w) == pytest.approx((0.0, math.sqrt(0.5), 0.0, math.sqrt(0.5)))
     optical = frames[("front", "front_optical")].rotation
     assert (optical.x, optical.y, optical.z, optical.w) == pytest.approx((-0.5, 0.5, -0.5, 0.5))
     assert frames[("base_link", "top")].translation.z == pytest.approx(0.08)
@@ -366,7 +395,11 @@ def test_the_bag_of_forest_vision_reads_back_in_rosbags_with_every_topic(tmp_pat
         "/tf": ("tf2_msgs/msg/TFMessage", 2501),
         "/quad/rotor_speeds": ("std_msgs/msg/Float64MultiArray", 2501),
         "/quad/diagnostics": ("diagnostic_msgs/msg/DiagnosticArray", 252),
-        "/tf_static": ("tf2_msgs/msg/TFMessage", 2),
+        # The range finder's frames at the first state, the camera's and the lidar's as they
+        # first report.
+        "/tf_static": ("tf2_msgs/msg/TFMessage", 3),
+        "/obstacles": ("visualization_msgs/msg/MarkerArray", 1),
+        **{f"/quad/range_{i}": ("sensor_msgs/msg/Range", 2501) for i in range(4)},
         "/quad/front/depth": ("sensor_msgs/msg/Image", logged["/camera/front/depth"]),
         "/quad/front/camera_info": ("sensor_msgs/msg/CameraInfo", logged["/camera/front/calibration"]),
         "/quad/top/points": ("sensor_msgs/msg/PointCloud2", logged["/lidar/top"]),

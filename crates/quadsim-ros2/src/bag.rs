@@ -22,9 +22,10 @@ use crate::msg::diagnostic_msgs::{DiagnosticArray, DiagnosticStatus};
 use crate::msg::geometry_msgs::{PoseStamped, TransformStamped};
 use crate::msg::nav_msgs::Odometry;
 use crate::msg::rosgraph_msgs::Clock;
-use crate::msg::sensor_msgs::{CameraInfo, Image, Imu, PointCloud2};
+use crate::msg::sensor_msgs::{CameraInfo, Image, Imu, PointCloud2, Range};
 use crate::msg::std_msgs::{Float64MultiArray, Header};
 use crate::msg::tf2_msgs::TFMessage;
+use crate::msg::visualization_msgs::MarkerArray;
 use crate::msg::{RosMessage, definitions, time_from_s};
 
 /// How a bag is written.
@@ -87,6 +88,10 @@ pub struct BagSink {
     last_ns: u64,
     static_transforms: Vec<TransformStamped>,
     rotor_speeds: Vec<f64>,
+    /// The range finder's first topic (0: none), its range, its beams' frames (until recorded).
+    ranges_first: usize,
+    max_range_m: f64,
+    range_frames: Vec<TransformStamped>,
     buffer: Vec<u8>,
     finished: bool,
 }
@@ -109,6 +114,7 @@ const TF: usize = 4;
 const TF_STATIC: usize = 5;
 const ROTOR_SPEEDS: usize = 6;
 const DIAGNOSTICS: usize = 7;
+const OBSTACLES: usize = 8;
 
 fn io_error(path: &Path, e: impl std::fmt::Display) -> LogError {
     LogError::Io {
@@ -119,14 +125,15 @@ fn io_error(path: &Path, e: impl std::fmt::Display) -> LogError {
 
 impl BagSink {
     /// Creates the bag folder `folder` (it must not hold a bag already) for a run of `model`
-    /// with `ray_sensors`.
+    /// in `environment` (its cameras, lidars, range finder and obstacles), at a physics step of
+    /// `dt_s`; the obstacles are recorded at once (`/obstacles`, at t = 0).
     ///
     /// # Errors
     /// [`LogError::Io`] when the folder or its MCAP file cannot be made.
     pub fn create(
         folder: &Path,
         model: std::sync::Arc<VehicleModel>,
-        ray_sensors: &[quadsim_sim::RaySensor],
+        environment: &quadsim_sim::Environment,
         dt_s: f64,
         options: BagOptions,
     ) -> Result<Self, LogError> {
@@ -164,6 +171,9 @@ impl BagSink {
             last_ns: 0,
             static_transforms: Vec::new(),
             rotor_speeds: Vec::new(),
+            ranges_first: 0,
+            max_range_m: 0.0,
+            range_frames: Vec::new(),
             buffer: Vec::new(),
             finished: false,
             options,
@@ -177,7 +187,16 @@ impl BagSink {
         bag.add_topic::<TFMessage>("/tf_static".into(), true)?;
         bag.add_topic::<Float64MultiArray>(format!("{ns}/rotor_speeds"), false)?;
         bag.add_topic::<DiagnosticArray>(format!("{ns}/diagnostics"), false)?;
-        for sensor in ray_sensors {
+        bag.add_topic::<MarkerArray>("/obstacles".into(), true)?;
+        if let Some(r) = &environment.range_finder {
+            bag.ranges_first = bag.topics.len();
+            bag.max_range_m = r.max_range_m;
+            for i in 0..r.directions_body.len() {
+                bag.add_topic::<Range>(format!("{ns}/{}", messages::range_frame(i)), false)?;
+            }
+            bag.range_frames = messages::range_frames(r, &bag.options.frames);
+        }
+        for sensor in &environment.ray_sensors {
             let first = bag.topics.len();
             let base = format!("{ns}/{}", sensor.name);
             let topics = SensorTopics {
@@ -196,6 +215,8 @@ impl BagSink {
                 }
             }
         }
+        let markers = messages::obstacle_markers(&environment.obstacles, &bag.options.frames);
+        bag.write(OBSTACLES, 0.0, &markers)?;
         Ok(bag)
     }
 
@@ -284,7 +305,22 @@ impl BagSink {
         self.write(TF, t, &tf)?;
         messages::rotor_speeds(&self.model, record.applied, &mut self.rotor_speeds);
         let speeds = messages::rotor_speeds_message(&self.rotor_speeds);
-        self.write(ROTOR_SPEEDS, t, &speeds)
+        self.write(ROTOR_SPEEDS, t, &speeds)?;
+        if self.ranges_first == 0 {
+            return Ok(());
+        }
+        if !self.range_frames.is_empty() {
+            self.static_transforms.append(&mut self.range_frames);
+            let message = TFMessage {
+                transforms: self.static_transforms.clone(),
+            };
+            self.write(TF_STATIC, t, &message)?;
+        }
+        for (i, r) in record.ranges_m.iter().enumerate() {
+            let message = messages::range(i, *r, self.max_range_m, stamp);
+            self.write(self.ranges_first + i, t, &message)?;
+        }
+        Ok(())
     }
 
     fn diagnostics(&mut self, time_s: f64, status: DiagnosticStatus) -> Result<(), LogError> {

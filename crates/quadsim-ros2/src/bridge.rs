@@ -302,16 +302,17 @@ impl Ros2Bridge {
         })
     }
 
-    /// The publishers of what the monitor writes for `ray_sensors` (a [`crate::Ros2Sink`]'s).
+    /// The publishers of what the monitor writes for a run in `environment` (a
+    /// [`crate::Ros2Sink`]'s).
     ///
     /// # Errors
     /// [`Ros2Error`] when a sensor's name is not a ROS name or a publisher cannot be made.
     pub fn sensor_publishers(
         &mut self,
-        ray_sensors: &[quadsim_sim::RaySensor],
+        environment: &quadsim_sim::Environment,
     ) -> Result<crate::sink::SensorPublishers, Ros2Error> {
         let ns = self.namespace.clone();
-        crate::sink::SensorPublishers::new(&mut self.node, &ns, ray_sensors)
+        crate::sink::SensorPublishers::new(&mut self.node, &ns, environment)
     }
 
     /// The command topic's full name.

@@ -151,9 +151,17 @@ impl Ros2Attachment {
         stack::check(&stack_options, &model)?;
         let initial = config.initial_state;
         let mut bridge = Ros2Bridge::new(&options.bridge, options.input)?;
-        let sensors = bridge.sensor_publishers(&config.environment.ray_sensors)?;
+        let sensors = bridge.sensor_publishers(&config.environment)?;
+        let exchange_hz = config.physics_rate_hz / stack_options.exchange_divider as f64;
+        let sink = Ros2Sink::new(
+            sensors,
+            options.frames.clone(),
+            &model.name,
+            &config.environment,
+            exchange_hz,
+        )?;
         Ok(Self {
-            sink: Some(Ros2Sink::new(sensors, options.frames.clone(), &model.name)),
+            sink: Some(sink),
             bridge,
             model,
             stack_options,

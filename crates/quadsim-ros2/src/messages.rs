@@ -240,3 +240,201 @@ pub fn outcome_time_s(outcome: &Outcome) -> Option<f64> {
         _ => None,
     }
 }
+
+/// The world's obstacles as markers in `odom` (namespace `obstacles`, the obstacle's name as
+/// each marker's `text`): a box as a `CUBE`, a sphere a `SPHERE`, a cylinder a `CYLINDER`
+/// (axis z, as quadsim's), a capsule a cylinder and two spheres, a mesh a `TRIANGLE_LIST`, the
+/// ground a thin 200 m square.
+pub fn obstacle_markers(
+    obstacles: &[quadsim_core::Obstacle],
+    frames: &VehicleFrames,
+) -> crate::msg::visualization_msgs::MarkerArray {
+    use crate::msg::geometry_msgs::{Point, Pose, Vector3 as V3};
+    use crate::msg::visualization_msgs::{ColorRgba, Marker, MarkerArray};
+    use quadsim_core::{ObstacleShape, Primitive};
+
+    const OBSTACLE: ColorRgba = ColorRgba {
+        r: 0.55,
+        g: 0.55,
+        b: 0.6,
+        a: 1.0,
+    };
+    const GROUND: ColorRgba = ColorRgba {
+        r: 0.3,
+        g: 0.45,
+        b: 0.3,
+        a: 1.0,
+    };
+    let pose_of = |iso: &nalgebra::Isometry3<f64>| Pose {
+        position: iso.translation.vector.into(),
+        orientation: Quaternion::from(iso.rotation),
+    };
+    let mut markers = Vec::new();
+    let mut add =
+        |name: &str, kind: i32, pose: Pose, scale: [f64; 3], color, points: Vec<Point>| {
+            markers.push(Marker {
+                header: Header::new(Time::ZERO, &frames.odom),
+                ns: "obstacles".into(),
+                id: markers.len() as i32,
+                kind,
+                action: 0,
+                pose,
+                scale: V3 {
+                    x: scale[0],
+                    y: scale[1],
+                    z: scale[2],
+                },
+                color,
+                lifetime: Default::default(),
+                frame_locked: false,
+                points,
+                colors: Vec::new(),
+                texture_resource: String::new(),
+                texture: crate::msg::visualization_msgs::CompressedImage {
+                    header: Header::new(Time::ZERO, ""),
+                    format: String::new(),
+                    data: Bytes::default(),
+                },
+                uv_coordinates: Vec::new(),
+                text: name.to_string(),
+                mesh_resource: String::new(),
+                mesh_file: Default::default(),
+                mesh_use_embedded_materials: false,
+            });
+        };
+    let (cube, sphere, cylinder, triangles) = (1, 2, 3, 11);
+    for o in obstacles {
+        let pose = pose_of(&o.pose_world);
+        match &o.shape {
+            ObstacleShape::Ground => {
+                let ground = nalgebra::Translation3::new(0.0, 0.0, -0.01) * o.pose_world;
+                add(
+                    &o.name,
+                    cube,
+                    pose_of(&ground),
+                    [200.0, 200.0, 0.02],
+                    GROUND,
+                    Vec::new(),
+                );
+            }
+            ObstacleShape::Primitive(Primitive::Box { half_extents: h }) => {
+                let size = [2.0 * h[0], 2.0 * h[1], 2.0 * h[2]];
+                add(&o.name, cube, pose, size, OBSTACLE, Vec::new());
+            }
+            ObstacleShape::Primitive(Primitive::Sphere { radius: r }) => {
+                add(&o.name, sphere, pose, [2.0 * r; 3], OBSTACLE, Vec::new());
+            }
+            ObstacleShape::Primitive(Primitive::Cylinder {
+                radius: r,
+                half_length: h,
+            }) => add(
+                &o.name,
+                cylinder,
+                pose,
+                [2.0 * r, 2.0 * r, 2.0 * h],
+                OBSTACLE,
+                Vec::new(),
+            ),
+            ObstacleShape::Primitive(Primitive::Capsule {
+                radius: r,
+                half_length: h,
+            }) => {
+                add(
+                    &o.name,
+                    cylinder,
+                    pose,
+                    [2.0 * r, 2.0 * r, 2.0 * h],
+                    OBSTACLE,
+                    Vec::new(),
+                );
+                for z in [*h, -h] {
+                    let cap = o.pose_world * nalgebra::Translation3::new(0.0, 0.0, z);
+                    add(
+                        &o.name,
+                        sphere,
+                        pose_of(&cap),
+                        [2.0 * r; 3],
+                        OBSTACLE,
+                        Vec::new(),
+                    );
+                }
+            }
+            ObstacleShape::TriMesh {
+                vertices,
+                triangles: faces,
+            } => {
+                let points = faces
+                    .iter()
+                    .flat_map(|f| f.iter().map(|&i| vertices[i as usize]))
+                    .map(|v| Point {
+                        x: v[0],
+                        y: v[1],
+                        z: v[2],
+                    })
+                    .collect();
+                add(&o.name, triangles, pose, [1.0; 3], OBSTACLE, points);
+            }
+        }
+    }
+    MarkerArray { markers }
+}
+
+/// The frame of the range finder's beam `i`: `range_<i>`.
+pub fn range_frame(i: usize) -> String {
+    format!("range_{i}")
+}
+
+/// The static transforms `base_link → range_<i>` of the range finder's beams: each frame's x
+/// axis along its beam (REP's `sensor_msgs/Range` convention), at the centre of mass where
+/// quadsim casts from.
+pub fn range_frames(
+    range_finder: &quadsim_sim::RangeFinder,
+    frames: &VehicleFrames,
+) -> Vec<TransformStamped> {
+    range_finder
+        .directions_body
+        .iter()
+        .enumerate()
+        .map(|(i, d)| {
+            let x = nalgebra::Vector3::x();
+            let rotation = nalgebra::UnitQuaternion::rotation_between(&x, d).unwrap_or_else(|| {
+                // Straight back: half a turn about z.
+                nalgebra::UnitQuaternion::from_axis_angle(
+                    &nalgebra::Vector3::z_axis(),
+                    std::f64::consts::PI,
+                )
+            });
+            TransformStamped {
+                header: Header::new(Time::ZERO, &frames.base_link),
+                child_frame_id: range_frame(i),
+                transform: Transform {
+                    translation: nalgebra::Vector3::zeros().into(),
+                    rotation: Quaternion::from(rotation),
+                },
+            }
+        })
+        .collect()
+}
+
+/// Beam `i`'s reading at `stamp`: the true range, `+inf` at or beyond `max_range_m` (nothing
+/// within range, REP 117).
+pub fn range(
+    i: usize,
+    range_m: f64,
+    max_range_m: f64,
+    stamp: Time,
+) -> crate::msg::sensor_msgs::Range {
+    crate::msg::sensor_msgs::Range {
+        header: Header::new(stamp, &range_frame(i)),
+        radiation_type: 1,
+        field_of_view: 0.0,
+        min_range: 0.0,
+        max_range: max_range_m as f32,
+        range: if range_m >= max_range_m {
+            f32::INFINITY
+        } else {
+            range_m as f32
+        },
+        variance: 0.0,
+    }
+}

@@ -4,7 +4,7 @@
 use quadsim_core::{
     DepthImageFrame, LogError, LogEvent, LogSink, Outcome, PointCloudFrame, StepRecord,
 };
-use quadsim_sim::RaySensor;
+use quadsim_sim::Environment;
 
 use crate::bridge::{TopicPublisher, latched_qos, publisher};
 use crate::error::Ros2Error;
@@ -12,10 +12,11 @@ use crate::frames::VehicleFrames;
 use crate::messages;
 use crate::msg::diagnostic_msgs::{DiagnosticArray, DiagnosticStatus};
 use crate::msg::geometry_msgs::TransformStamped;
-use crate::msg::sensor_msgs::{CameraInfo, Image, PointCloud2};
+use crate::msg::sensor_msgs::{CameraInfo, Image, PointCloud2, Range};
 use crate::msg::std_msgs::Header;
 use crate::msg::tf2_msgs::TFMessage;
 use crate::msg::time_from_s;
+use crate::msg::visualization_msgs::MarkerArray;
 
 /// A depth camera's publishers.
 struct CameraPublishers {
@@ -34,21 +35,38 @@ struct LidarPublisher {
 pub struct SensorPublishers {
     cameras: Vec<CameraPublishers>,
     lidars: Vec<LidarPublisher>,
+    ranges: Vec<TopicPublisher<Range>>,
     tf_static: TopicPublisher<TFMessage>,
+    obstacles: TopicPublisher<MarkerArray>,
     diagnostics: TopicPublisher<DiagnosticArray>,
 }
 
 impl SensorPublishers {
     /// `<ns>/<camera>/depth` and `<ns>/<camera>/camera_info` for each depth camera,
-    /// `<ns>/<lidar>/points` for each lidar, `/tf_static` and `<ns>/diagnostics`.
+    /// `<ns>/<lidar>/points` for each lidar, `<ns>/range_<i>` for each beam of the range finder,
+    /// `/tf_static`, `/obstacles` and `<ns>/diagnostics`.
     pub(crate) fn new(
         node: &mut ros2_client::Node,
         namespace: &str,
-        ray_sensors: &[RaySensor],
+        environment: &Environment,
     ) -> Result<Self, Ros2Error> {
         let mut cameras = Vec::new();
         let mut lidars = Vec::new();
-        for sensor in ray_sensors {
+        let beams = environment
+            .range_finder
+            .as_ref()
+            .map_or(0, |r| r.directions_body.len());
+        let ranges = (0..beams)
+            .map(|i| {
+                publisher(
+                    node,
+                    namespace,
+                    &messages::range_frame(i),
+                    crate::sensor_qos(),
+                )
+            })
+            .collect::<Result<_, _>>()?;
+        for sensor in &environment.ray_sensors {
             let ns = format!("{namespace}/{}", sensor.name);
             match sensor.kind {
                 quadsim_sim::RaySensorKind::DepthCamera(_) => cameras.push(CameraPublishers {
@@ -65,7 +83,9 @@ impl SensorPublishers {
         Ok(Self {
             cameras,
             lidars,
+            ranges,
             tf_static: publisher(node, "/", "tf_static", latched_qos())?,
+            obstacles: publisher(node, "/", "obstacles", latched_qos())?,
             diagnostics: publisher(node, namespace, "diagnostics", crate::reliable_qos())?,
         })
     }
@@ -105,8 +125,13 @@ pub struct Ros2Sink {
     frames: VehicleFrames,
     hardware_id: String,
     static_transforms: Vec<TransformStamped>,
-    /// The step of the last diagnostics.
+    /// Sim time of the next diagnostics and range readings, s.
     next_diagnostics_s: f64,
+    next_ranges_s: f64,
+    /// The range readings' period, s, and the range finder's range, m.
+    ranges_period_s: f64,
+    max_range_m: f64,
+    range_frames: Vec<TransformStamped>,
 }
 
 impl std::fmt::Debug for Ros2Sink {
@@ -126,18 +151,62 @@ fn encode(e: Ros2Error) -> LogError {
 }
 
 impl Ros2Sink {
+    /// The sink of `publishers` for a run in `environment`, its range readings at
+    /// `ranges_rate_hz`; publishes the obstacles (latched) now.
     pub(crate) fn new(
         publishers: SensorPublishers,
         frames: VehicleFrames,
         hardware_id: &str,
-    ) -> Self {
-        Self {
+        environment: &Environment,
+        ranges_rate_hz: f64,
+    ) -> Result<Self, Ros2Error> {
+        publishers
+            .obstacles
+            .publish(messages::obstacle_markers(&environment.obstacles, &frames))?;
+        let range_frames = environment
+            .range_finder
+            .as_ref()
+            .map_or_else(Vec::new, |r| messages::range_frames(r, &frames));
+        Ok(Self {
             publishers,
-            frames,
             hardware_id: hardware_id.to_string(),
             static_transforms: Vec::new(),
             next_diagnostics_s: 0.0,
+            next_ranges_s: 0.0,
+            ranges_period_s: 1.0 / ranges_rate_hz,
+            max_range_m: environment
+                .range_finder
+                .as_ref()
+                .map_or(0.0, |r| r.max_range_m),
+            range_frames,
+            frames,
+        })
+    }
+
+    /// The range finder's readings of `record`, due at its rate (its frames onto `/tf_static`
+    /// first).
+    fn ranges(&mut self, record: &StepRecord<'_>) -> Result<(), Ros2Error> {
+        if self.publishers.ranges.is_empty() || record.time_s + 1e-9 < self.next_ranges_s {
+            return Ok(());
         }
+        if !self.range_frames.is_empty() {
+            self.static_transforms.append(&mut self.range_frames);
+            self.publishers.tf_static.publish(TFMessage {
+                transforms: self.static_transforms.clone(),
+            })?;
+        }
+        self.next_ranges_s = record.time_s + self.ranges_period_s;
+        let stamp = time_from_s(record.time_s);
+        for (i, (p, r)) in self
+            .publishers
+            .ranges
+            .iter()
+            .zip(record.ranges_m.iter())
+            .enumerate()
+        {
+            p.publish(messages::range(i, *r, self.max_range_m, stamp))?;
+        }
+        Ok(())
     }
 
     /// Adds `name`'s frames to `/tf_static` the first time it reports.
@@ -175,6 +244,7 @@ impl Ros2Sink {
 
 impl LogSink for Ros2Sink {
     fn record(&mut self, record: &StepRecord<'_>) -> Result<(), LogError> {
+        self.ranges(record).map_err(encode)?;
         if record.time_s + 1e-9 < self.next_diagnostics_s {
             return Ok(());
         }

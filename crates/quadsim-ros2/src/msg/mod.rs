@@ -11,6 +11,7 @@ pub mod rosgraph_msgs;
 pub mod sensor_msgs;
 pub mod std_msgs;
 pub mod tf2_msgs;
+pub mod visualization_msgs;
 
 pub use covariance::{Covariance3, Covariance6};
 pub use ros2_client::builtin_interfaces::Time;

@@ -139,3 +139,25 @@ pub struct PointCloud2 {
 ros_message!(Image, "sensor_msgs", "Image");
 ros_message!(CameraInfo, "sensor_msgs", "CameraInfo");
 ros_message!(PointCloud2, "sensor_msgs", "PointCloud2");
+
+/// `sensor_msgs/Range`: one beam of the range finder, along the x axis of its frame
+/// (`range_<i>`); `+inf` when nothing is within its range (REP 117).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Range {
+    /// Stamp and the beam's frame.
+    pub header: Header,
+    /// `ULTRASOUND` 0, `INFRARED` 1 (quadsim: 1, a ray).
+    pub radiation_type: u8,
+    /// The beam's width, rad (0: a ray).
+    pub field_of_view: f32,
+    /// Shortest range, m.
+    pub min_range: f32,
+    /// Longest range, m.
+    pub max_range: f32,
+    /// The reading, m.
+    pub range: f32,
+    /// Its variance, m² (0: the truth).
+    pub variance: f32,
+}
+
+ros_message!(Range, "sensor_msgs", "Range");
