@@ -178,26 +178,35 @@ impl BagSink {
             finished: false,
             options,
         };
-        let ns = format!("/{}", bag.options.namespace.trim_matches('/'));
-        bag.add_topic::<Clock>("/clock".into(), false)?;
-        bag.add_topic::<Odometry>(format!("{ns}/odom"), false)?;
-        bag.add_topic::<PoseStamped>(format!("{ns}/pose"), false)?;
-        bag.add_topic::<Imu>(format!("{ns}/imu"), false)?;
-        bag.add_topic::<TFMessage>("/tf".into(), false)?;
-        bag.add_topic::<TFMessage>("/tf_static".into(), true)?;
-        bag.add_topic::<Float64MultiArray>(format!("{ns}/rotor_speeds"), false)?;
-        bag.add_topic::<DiagnosticArray>(format!("{ns}/diagnostics"), false)?;
-        bag.add_topic::<MarkerArray>("/obstacles".into(), true)?;
+        bag.add_topics(environment)?;
+        let markers = messages::obstacle_markers(&environment.obstacles, &bag.options.frames);
+        bag.write(OBSTACLES, 0.0, &markers)?;
+        Ok(bag)
+    }
+
+    /// Every topic of a run in `environment`, in the order of the indices above, then the
+    /// range finder's beams, then each sensor's.
+    fn add_topics(&mut self, environment: &quadsim_sim::Environment) -> Result<(), LogError> {
+        let ns = format!("/{}", self.options.namespace.trim_matches('/'));
+        self.add_topic::<Clock>("/clock".into(), false)?;
+        self.add_topic::<Odometry>(format!("{ns}/odom"), false)?;
+        self.add_topic::<PoseStamped>(format!("{ns}/pose"), false)?;
+        self.add_topic::<Imu>(format!("{ns}/imu"), false)?;
+        self.add_topic::<TFMessage>("/tf".into(), false)?;
+        self.add_topic::<TFMessage>("/tf_static".into(), true)?;
+        self.add_topic::<Float64MultiArray>(format!("{ns}/rotor_speeds"), false)?;
+        self.add_topic::<DiagnosticArray>(format!("{ns}/diagnostics"), false)?;
+        self.add_topic::<MarkerArray>("/obstacles".into(), true)?;
         if let Some(r) = &environment.range_finder {
-            bag.ranges_first = bag.topics.len();
-            bag.max_range_m = r.max_range_m;
+            self.ranges_first = self.topics.len();
+            self.max_range_m = r.max_range_m;
             for i in 0..r.directions_body.len() {
-                bag.add_topic::<Range>(format!("{ns}/{}", messages::range_frame(i)), false)?;
+                self.add_topic::<Range>(format!("{ns}/{}", messages::range_frame(i)), false)?;
             }
-            bag.range_frames = messages::range_frames(r, &bag.options.frames);
+            self.range_frames = messages::range_frames(r, &self.options.frames);
         }
         for sensor in &environment.ray_sensors {
-            let first = bag.topics.len();
+            let first = self.topics.len();
             let base = format!("{ns}/{}", sensor.name);
             let topics = SensorTopics {
                 name: sensor.name.clone(),
@@ -205,19 +214,17 @@ impl BagSink {
             };
             match sensor.kind {
                 quadsim_sim::RaySensorKind::DepthCamera(_) => {
-                    bag.add_topic::<Image>(format!("{base}/depth"), false)?;
-                    bag.add_topic::<CameraInfo>(format!("{base}/camera_info"), false)?;
-                    bag.cameras.push(topics);
+                    self.add_topic::<Image>(format!("{base}/depth"), false)?;
+                    self.add_topic::<CameraInfo>(format!("{base}/camera_info"), false)?;
+                    self.cameras.push(topics);
                 }
                 quadsim_sim::RaySensorKind::Lidar(_) => {
-                    bag.add_topic::<PointCloud2>(format!("{base}/points"), false)?;
-                    bag.lidars.push(topics);
+                    self.add_topic::<PointCloud2>(format!("{base}/points"), false)?;
+                    self.lidars.push(topics);
                 }
             }
         }
-        let markers = messages::obstacle_markers(&environment.obstacles, &bag.options.frames);
-        bag.write(OBSTACLES, 0.0, &markers)?;
-        Ok(bag)
+        Ok(())
     }
 
     /// The bag's folder.

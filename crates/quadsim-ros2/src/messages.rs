@@ -9,11 +9,12 @@ use quadsim_model::VehicleModel;
 
 use crate::frames::VehicleFrames;
 use crate::msg::diagnostic_msgs::{DiagnosticStatus, KeyValue};
-use crate::msg::geometry_msgs::{Quaternion, Transform, TransformStamped};
+use crate::msg::geometry_msgs::{Point, Pose, Quaternion, Transform, TransformStamped};
 use crate::msg::sensor_msgs::{
     Bytes, CameraInfo, Image, Imu, PointCloud2, PointField, Projection, RegionOfInterest,
 };
 use crate::msg::std_msgs::{Float64MultiArray, Header};
+use crate::msg::visualization_msgs::{ColorRgba, CompressedImage, Marker, MarkerArray};
 use crate::msg::{Covariance3, Time, time_from_s};
 
 /// The IMU's reading at `state`: quadsim's IMU model's latest (`sensors`, when the world has
@@ -241,138 +242,131 @@ pub fn outcome_time_s(outcome: &Outcome) -> Option<f64> {
     }
 }
 
+const OBSTACLE_COLOR: ColorRgba = ColorRgba {
+    r: 0.55,
+    g: 0.55,
+    b: 0.6,
+    a: 1.0,
+};
+const GROUND_COLOR: ColorRgba = ColorRgba {
+    r: 0.3,
+    g: 0.45,
+    b: 0.3,
+    a: 1.0,
+};
+/// Marker types.
+const CUBE: i32 = 1;
+const SPHERE: i32 = 2;
+const CYLINDER: i32 = 3;
+const TRIANGLE_LIST: i32 = 11;
+
+fn marker_pose(iso: &nalgebra::Isometry3<f64>) -> Pose {
+    Pose {
+        position: iso.translation.vector.into(),
+        orientation: Quaternion::from(iso.rotation),
+    }
+}
+
+/// One marker of obstacle `name`, in `odom`, added to `markers` (its id its index).
+fn push_marker(
+    markers: &mut Vec<Marker>,
+    name: &str,
+    kind: i32,
+    iso: &nalgebra::Isometry3<f64>,
+    scale: [f64; 3],
+    points: Vec<Point>,
+    frames: &VehicleFrames,
+) {
+    let color = if name.is_empty() {
+        GROUND_COLOR
+    } else {
+        OBSTACLE_COLOR
+    };
+    markers.push(Marker {
+        header: Header::new(Time::ZERO, &frames.odom),
+        ns: "obstacles".into(),
+        id: markers.len() as i32,
+        kind,
+        action: 0,
+        pose: marker_pose(iso),
+        scale: nalgebra::Vector3::from(scale).into(),
+        color,
+        lifetime: Default::default(),
+        frame_locked: false,
+        points,
+        colors: Vec::new(),
+        texture_resource: String::new(),
+        texture: CompressedImage {
+            header: Header::new(Time::ZERO, ""),
+            format: String::new(),
+            data: Bytes::default(),
+        },
+        uv_coordinates: Vec::new(),
+        text: name.to_string(),
+        mesh_resource: String::new(),
+        mesh_file: Default::default(),
+        mesh_use_embedded_materials: false,
+    });
+}
+
 /// The world's obstacles as markers in `odom` (namespace `obstacles`, the obstacle's name as
-/// each marker's `text`): a box as a `CUBE`, a sphere a `SPHERE`, a cylinder a `CYLINDER`
-/// (axis z, as quadsim's), a capsule a cylinder and two spheres, a mesh a `TRIANGLE_LIST`, the
-/// ground a thin 200 m square.
+/// each marker's `text`): a box as a `CUBE`, a sphere a `SPHERE`, a
+/// cylinder a `CYLINDER` (axis z, as quadsim's), a capsule a cylinder and two spheres, a mesh a
+/// `TRIANGLE_LIST`, the ground a thin 200 m square.
 pub fn obstacle_markers(
     obstacles: &[quadsim_core::Obstacle],
     frames: &VehicleFrames,
-) -> crate::msg::visualization_msgs::MarkerArray {
-    use crate::msg::geometry_msgs::{Point, Pose, Vector3 as V3};
-    use crate::msg::visualization_msgs::{ColorRgba, Marker, MarkerArray};
+) -> MarkerArray {
     use quadsim_core::{ObstacleShape, Primitive};
-
-    const OBSTACLE: ColorRgba = ColorRgba {
-        r: 0.55,
-        g: 0.55,
-        b: 0.6,
-        a: 1.0,
-    };
-    const GROUND: ColorRgba = ColorRgba {
-        r: 0.3,
-        g: 0.45,
-        b: 0.3,
-        a: 1.0,
-    };
-    let pose_of = |iso: &nalgebra::Isometry3<f64>| Pose {
-        position: iso.translation.vector.into(),
-        orientation: Quaternion::from(iso.rotation),
-    };
     let mut markers = Vec::new();
-    let mut add =
-        |name: &str, kind: i32, pose: Pose, scale: [f64; 3], color, points: Vec<Point>| {
-            markers.push(Marker {
-                header: Header::new(Time::ZERO, &frames.odom),
-                ns: "obstacles".into(),
-                id: markers.len() as i32,
-                kind,
-                action: 0,
-                pose,
-                scale: V3 {
-                    x: scale[0],
-                    y: scale[1],
-                    z: scale[2],
-                },
-                color,
-                lifetime: Default::default(),
-                frame_locked: false,
-                points,
-                colors: Vec::new(),
-                texture_resource: String::new(),
-                texture: crate::msg::visualization_msgs::CompressedImage {
-                    header: Header::new(Time::ZERO, ""),
-                    format: String::new(),
-                    data: Bytes::default(),
-                },
-                uv_coordinates: Vec::new(),
-                text: name.to_string(),
-                mesh_resource: String::new(),
-                mesh_file: Default::default(),
-                mesh_use_embedded_materials: false,
-            });
-        };
-    let (cube, sphere, cylinder, triangles) = (1, 2, 3, 11);
     for o in obstacles {
-        let pose = pose_of(&o.pose_world);
+        let (name, iso) = (o.name.as_str(), &o.pose_world);
+        let mut add = |kind, iso: &nalgebra::Isometry3<f64>, scale, points| {
+            push_marker(&mut markers, name, kind, iso, scale, points, frames);
+        };
         match &o.shape {
             ObstacleShape::Ground => {
-                let ground = nalgebra::Translation3::new(0.0, 0.0, -0.01) * o.pose_world;
-                add(
-                    &o.name,
-                    cube,
-                    pose_of(&ground),
+                let ground = nalgebra::Translation3::new(0.0, 0.0, -0.01) * iso;
+                push_marker(
+                    &mut markers,
+                    "",
+                    CUBE,
+                    &ground,
                     [200.0, 200.0, 0.02],
-                    GROUND,
                     Vec::new(),
+                    frames,
                 );
             }
             ObstacleShape::Primitive(Primitive::Box { half_extents: h }) => {
-                let size = [2.0 * h[0], 2.0 * h[1], 2.0 * h[2]];
-                add(&o.name, cube, pose, size, OBSTACLE, Vec::new());
+                add(CUBE, iso, [2.0 * h[0], 2.0 * h[1], 2.0 * h[2]], Vec::new());
             }
             ObstacleShape::Primitive(Primitive::Sphere { radius: r }) => {
-                add(&o.name, sphere, pose, [2.0 * r; 3], OBSTACLE, Vec::new());
+                add(SPHERE, iso, [2.0 * r; 3], Vec::new());
             }
             ObstacleShape::Primitive(Primitive::Cylinder {
                 radius: r,
                 half_length: h,
-            }) => add(
-                &o.name,
-                cylinder,
-                pose,
-                [2.0 * r, 2.0 * r, 2.0 * h],
-                OBSTACLE,
-                Vec::new(),
-            ),
+            }) => add(CYLINDER, iso, [2.0 * r, 2.0 * r, 2.0 * h], Vec::new()),
             ObstacleShape::Primitive(Primitive::Capsule {
                 radius: r,
                 half_length: h,
             }) => {
-                add(
-                    &o.name,
-                    cylinder,
-                    pose,
-                    [2.0 * r, 2.0 * r, 2.0 * h],
-                    OBSTACLE,
-                    Vec::new(),
-                );
+                add(CYLINDER, iso, [2.0 * r, 2.0 * r, 2.0 * h], Vec::new());
                 for z in [*h, -h] {
-                    let cap = o.pose_world * nalgebra::Translation3::new(0.0, 0.0, z);
-                    add(
-                        &o.name,
-                        sphere,
-                        pose_of(&cap),
-                        [2.0 * r; 3],
-                        OBSTACLE,
-                        Vec::new(),
-                    );
+                    let cap = iso * nalgebra::Translation3::new(0.0, 0.0, z);
+                    add(SPHERE, &cap, [2.0 * r; 3], Vec::new());
                 }
             }
             ObstacleShape::TriMesh {
                 vertices,
-                triangles: faces,
+                triangles,
             } => {
-                let points = faces
+                let points = triangles
                     .iter()
-                    .flat_map(|f| f.iter().map(|&i| vertices[i as usize]))
-                    .map(|v| Point {
-                        x: v[0],
-                        y: v[1],
-                        z: v[2],
-                    })
+                    .flat_map(|t| t.iter().map(|&i| vertices[i as usize]))
+                    .map(|v| nalgebra::Vector3::from(v).into())
                     .collect();
-                add(&o.name, triangles, pose, [1.0; 3], OBSTACLE, points);
+                add(TRIANGLE_LIST, iso, [1.0; 3], points);
             }
         }
     }
