@@ -151,7 +151,7 @@ impl std::fmt::Debug for Ros2Stack {
 impl Ros2Stack {
     /// The stack around `inner` for `model`, talking through `bridge`; `setpoints` feeds the
     /// trajectory `inner` was built with (set-point inputs only); the exchanges are counted
-    /// into `stats`. The options must have passed [`check`] ([`crate::attach`] does it).
+    /// into `stats`. The options must have passed [`check`] ([`crate::Ros2Attachment`] does it).
     pub fn new(
         bridge: Ros2Bridge,
         inner: Box<dyn FlightStack>,
