@@ -175,7 +175,7 @@ pub struct Ros2Bridge {
     _context: Context,
 }
 
-fn create_error(what: impl Into<String>, e: impl std::fmt::Debug) -> Ros2Error {
+pub(crate) fn create_error(what: impl Into<String>, e: impl std::fmt::Debug) -> Ros2Error {
     Ros2Error::Create {
         what: what.into(),
         message: format!("{e:?}"),
@@ -208,7 +208,7 @@ pub(crate) fn publisher<M: RosMessage>(
     })
 }
 
-fn subscription<M: RosMessage + DeserializeOwned + 'static>(
+pub(crate) fn subscription<M: RosMessage + DeserializeOwned + 'static>(
     node: &mut Node,
     namespace: &str,
     base: &str,
@@ -232,6 +232,29 @@ fn full_name(namespace: &str, base: &str) -> String {
 
 const COMMANDS: Token = Token(1);
 
+/// A DDS participant in `options`' domain (else `ROS_DOMAIN_ID`'s) and a node named
+/// `options.node_name` on it.
+///
+/// # Errors
+/// [`Ros2Error`] for a bad domain id or node name, or when RustDDS cannot make them.
+pub(crate) fn join_graph(options: &BridgeOptions) -> Result<(Context, Node), Ros2Error> {
+    let domain_id = match options.domain_id {
+        Some(id) => id,
+        None => domain_id_from_env()?,
+    };
+    let context =
+        Context::with_options(ros2_client::dds::ContextOptions::new().domain_id(domain_id))
+            .map_err(|e| create_error("the DDS participant", e))?;
+    let node_name = NodeName::new("/", &options.node_name).map_err(|e| Ros2Error::Name {
+        name: options.node_name.clone(),
+        message: format!("{e:?}"),
+    })?;
+    let node = context
+        .new_node(node_name, NodeOptions::new().enable_rosout(false))
+        .map_err(|e| create_error("the node", e))?;
+    Ok((context, node))
+}
+
 impl Ros2Bridge {
     /// Joins the ROS graph (DDS domain of `options`) with the vehicle's publishers and a
     /// subscription to the commands of `input`.
@@ -240,20 +263,7 @@ impl Ros2Bridge {
     /// [`Ros2Error`] when a name is not a ROS name, the domain id is bad, or RustDDS cannot make
     /// the participant or an entity.
     pub fn new(options: &BridgeOptions, input: InputLevel) -> Result<Self, Ros2Error> {
-        let domain_id = match options.domain_id {
-            Some(id) => id,
-            None => domain_id_from_env()?,
-        };
-        let context =
-            Context::with_options(ros2_client::dds::ContextOptions::new().domain_id(domain_id))
-                .map_err(|e| create_error("the DDS participant", e))?;
-        let node_name = NodeName::new("/", &options.node_name).map_err(|e| Ros2Error::Name {
-            name: options.node_name.clone(),
-            message: format!("{e:?}"),
-        })?;
-        let mut node = context
-            .new_node(node_name, NodeOptions::new().enable_rosout(false))
-            .map_err(|e| create_error("the node", e))?;
+        let (context, mut node) = join_graph(options)?;
         let ns = format!("/{}", options.namespace.trim_matches('/'));
         let publishers = VehiclePublishers {
             clock: publisher(&mut node, "/", "clock", reliable_qos())?,

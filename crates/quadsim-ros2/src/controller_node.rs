@@ -9,11 +9,12 @@ use quadsim_core::{
     VehicleParams, VehicleState,
 };
 use ros2_client::dds::rustdds::mio1::{Events, Interest, Poll, Token};
-use ros2_client::{Context, MessageTypeName, Name, Node, NodeName, NodeOptions};
+use ros2_client::{Context, Node};
 
-use crate::bridge::{BridgeOptions, domain_id_from_env, reliable_qos};
+use crate::bridge::{
+    BridgeOptions, TopicPublisher, create_error, join_graph, publisher, reliable_qos, subscription,
+};
 use crate::error::Ros2Error;
-use crate::msg::RosMessage;
 use crate::msg::geometry_msgs::{Wrench, WrenchStamped};
 use crate::msg::nav_msgs::Odometry;
 use crate::msg::std_msgs::Header;
@@ -26,7 +27,7 @@ pub struct ControllerNode {
     controller: Box<dyn Controller>,
     reference: FlatOutput,
     odom: ros2_client::dds::Subscription<Odometry>,
-    command: ros2_client::dds::Publisher<WrenchStamped>,
+    command: TopicPublisher<WrenchStamped>,
     poll: Poll,
     events: Events,
     last_stamp_s: Option<f64>,
@@ -47,13 +48,6 @@ impl std::fmt::Debug for ControllerNode {
 
 const ODOM: Token = Token(1);
 
-fn create_error(what: &str, e: impl std::fmt::Debug) -> Ros2Error {
-    Ros2Error::Create {
-        what: what.to_string(),
-        message: format!("{e:?}"),
-    }
-}
-
 impl ControllerNode {
     /// The node `options.node_name`, in the vehicle's namespace `options.namespace`, flying
     /// `controller` (reset for a vehicle of `params`) toward `reference`.
@@ -66,48 +60,10 @@ impl ControllerNode {
         params: VehicleParams,
         reference: FlatOutput,
     ) -> Result<Self, Ros2Error> {
-        let domain_id = match options.domain_id {
-            Some(id) => id,
-            None => domain_id_from_env()?,
-        };
-        let context =
-            Context::with_options(ros2_client::dds::ContextOptions::new().domain_id(domain_id))
-                .map_err(|e| create_error("the DDS participant", e))?;
-        let node_name = NodeName::new("/", &options.node_name).map_err(|e| Ros2Error::Name {
-            name: options.node_name.clone(),
-            message: format!("{e:?}"),
-        })?;
-        let mut node = context
-            .new_node(node_name, NodeOptions::new().enable_rosout(false))
-            .map_err(|e| create_error("the node", e))?;
+        let (context, mut node) = join_graph(options)?;
         let ns = format!("/{}", options.namespace.trim_matches('/'));
-        let name = |base: &str| {
-            Name::new(&ns, base).map_err(|e| Ros2Error::Name {
-                name: format!("{ns}/{base}"),
-                message: format!("{e:?}"),
-            })
-        };
-        let qos = reliable_qos();
-        let odom_topic = node
-            .create_topic(
-                &name("odom")?,
-                MessageTypeName::new(Odometry::PACKAGE, Odometry::NAME),
-                &qos,
-            )
-            .map_err(|e| create_error("the odom topic", e))?;
-        let mut odom = node
-            .create_subscription::<Odometry>(&odom_topic, Some(qos.clone()))
-            .map_err(|e| create_error("the odom subscription", e))?;
-        let command_topic = node
-            .create_topic(
-                &name("cmd_wrench")?,
-                MessageTypeName::new(WrenchStamped::PACKAGE, WrenchStamped::NAME),
-                &qos,
-            )
-            .map_err(|e| create_error("the cmd_wrench topic", e))?;
-        let command = node
-            .create_publisher::<WrenchStamped>(&command_topic, Some(qos))
-            .map_err(|e| create_error("the cmd_wrench publisher", e))?;
+        let mut odom = subscription::<Odometry>(&mut node, &ns, "odom", reliable_qos())?;
+        let command = publisher::<WrenchStamped>(&mut node, &ns, "cmd_wrench", reliable_qos())?;
         let poll = Poll::new().map_err(|e| create_error("a poll", e))?;
         poll.registry()
             .register(&mut odom, ODOM, Interest::READABLE)
@@ -207,18 +163,13 @@ impl ControllerNode {
         };
         self.applied.thrust_n = thrust_n;
         self.applied.torque_body = torque_body;
-        self.command
-            .publish(WrenchStamped {
-                header: Header::new(odometry.header.stamp, &odometry.child_frame_id),
-                wrench: Wrench {
-                    force: nalgebra::Vector3::new(0.0, 0.0, thrust_n).into(),
-                    torque: torque_body.into(),
-                },
-            })
-            .map_err(|e| Ros2Error::Publish {
-                topic: "cmd_wrench".into(),
-                message: format!("{e:?}"),
-            })?;
+        self.command.publish(WrenchStamped {
+            header: Header::new(odometry.header.stamp, &odometry.child_frame_id),
+            wrench: Wrench {
+                force: nalgebra::Vector3::new(0.0, 0.0, thrust_n).into(),
+                torque: torque_body.into(),
+            },
+        })?;
         self.answered += 1;
         Ok(())
     }
