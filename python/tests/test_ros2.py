@@ -155,6 +155,8 @@ def test_an_rclpy_controller_flies_hover_in_lockstep_with_clock_frames_and_imu_r
     assert len(imu) > 1500 and {m.header.frame_id for m in imu} == {"base_link"}
     az = np.mean([m.linear_acceleration.z for m in imu[-500:]])
     assert abs(az - 9.80665) < 0.2, az
+    # No IMU in this world: the truth, its covariances marked unknown.
+    assert imu[-1].linear_acceleration_covariance[0] == -1.0
 
 
 class GoesSilent(WrenchController):
@@ -534,3 +536,27 @@ def test_bad_ros2_options_are_refused_with_what_is_allowed():
         )
         assert done.returncode == 2, (args, done.stderr)
         assert message in done.stderr, done.stderr
+
+
+def test_the_imu_models_readings_carry_covariances_from_its_noise(tmp_path):
+    """hover_sensors' ADIS16448 (the RotorS/PX4 defaults) sampled at 1 kHz: per axis N² f_s + σ_b²."""
+    from rosbags.highlevel import AnyReader
+
+    out = tmp_path / "run"
+    subprocess.run(
+        [quadsim_cli(), "run", str(REPO / "worlds" / "hover_sensors.toml"), "--bag", "--out", str(out), "--no-plots", "--quiet"],
+        check=True, cwd=REPO, capture_output=True,
+    )
+    gyro = 3.39198e-4**2 * 1000 + math.radians(0.5) ** 2
+    accel = 4e-3**2 * 1000 + (0.020 * 9.8) ** 2  # 20 mg as the model takes it
+    with AnyReader([out / "bag"]) as reader:
+        imu = [
+            reader.deserialize(raw, c.msgtype)
+            for c, _, raw in reader.messages(connections=[c for c in reader.connections if c.topic == "/quad/imu"])
+        ]
+    last = imu[-1]
+    assert np.allclose(last.angular_velocity_covariance, np.diag([gyro] * 3).ravel(), rtol=1e-9)
+    assert np.allclose(last.linear_acceleration_covariance, np.diag([accel] * 3).ravel(), rtol=1e-9)
+    # The model's readings, not the truth: noisy about +g up.
+    accel_z = np.array([m.linear_acceleration.z for m in imu[200:]])
+    assert abs(accel_z.mean() - 9.80665) < 0.3 and accel_z.std() > 0.01

@@ -247,6 +247,9 @@ pub(crate) fn create_bag(
         quadsim_ros2::BagOptions {
             namespace: namespace.to_string(),
             state_rate_hz: rate_hz,
+            imu_covariances: scenario.config().sensing.as_ref().map(|s| {
+                quadsim_ros2::messages::imu_covariances(s, scenario.config().physics_rate_hz)
+            }),
             ..quadsim_ros2::BagOptions::default()
         },
     )

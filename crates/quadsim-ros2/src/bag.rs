@@ -39,6 +39,8 @@ pub struct BagOptions {
     /// physics step at most); images and clouds come at their sensors' rates, diagnostics at
     /// 10 Hz.
     pub state_rate_hz: f64,
+    /// The IMU model's covariances, for a world with sensors ([`messages::imu_covariances`]).
+    pub imu_covariances: Option<[crate::msg::Covariance3; 2]>,
 }
 
 impl Default for BagOptions {
@@ -47,6 +49,7 @@ impl Default for BagOptions {
             namespace: "quad".into(),
             frames: VehicleFrames::default(),
             state_rate_hz: 100.0,
+            imu_covariances: None,
         }
     }
 }
@@ -300,7 +303,7 @@ impl BagSink {
         self.write(POSE, t, &frames::pose_stamped(record.state, stamp, &f))?;
         let imu = messages::imu(
             record.state,
-            record.sensors,
+            record.sensors.zip(self.options.imu_covariances.as_ref()),
             self.imu.specific_force_body(record.state),
             stamp,
             &f,

@@ -147,6 +147,10 @@ impl Ros2Attachment {
             exchange_divider: exchange_divider(rate_hz, config.physics_rate_hz)?,
             dt_s: 1.0 / config.physics_rate_hz,
             frames: options.frames.clone(),
+            imu_covariances: config
+                .sensing
+                .as_ref()
+                .map(|s| messages::imu_covariances(s, config.physics_rate_hz)),
         };
         stack::check(&stack_options, &model)?;
         let initial = config.initial_state;

@@ -17,27 +17,45 @@ use crate::msg::std_msgs::{Float64MultiArray, Header};
 use crate::msg::visualization_msgs::{ColorRgba, CompressedImage, Marker, MarkerArray};
 use crate::msg::{Covariance3, Time, time_from_s};
 
+/// The covariances of quadsim's IMU model's readings (gyroscope, accelerometer), from its noise:
+/// on each axis the white noise of one sample, `N² f_s` (`N` the noise density, `f_s` the IMU's
+/// sample rate), plus the turn-on bias's variance `σ_b²` (the bias's random walk, which grows
+/// with time, is left out).
+pub fn imu_covariances(sensing: &quadsim_sim::Sensing, physics_rate_hz: f64) -> [Covariance3; 2] {
+    let params = &sensing.sensors;
+    let rate_hz = physics_rate_hz / params.imu_divider.max(1) as f64;
+    let variance = |axis: &quadsim_sensors::AxisNoise| {
+        let v = axis.noise_density * axis.noise_density * rate_hz
+            + axis.turn_on_bias_sigma * axis.turn_on_bias_sigma;
+        Covariance3::diagonal([v; 3])
+    };
+    [
+        variance(&params.imu.gyroscope),
+        variance(&params.imu.accelerometer),
+    ]
+}
+
 /// The IMU's reading at `state`: quadsim's IMU model's latest (`sensors`, when the world has
-/// sensors; covariances zero: its noise is in the values, see docs/ros2.md) or the truth
-/// (`specific_force_body` from the velocity's change, covariances unknown). The orientation is
-/// the true one, its covariance unknown.
+/// sensors, with `covariances` from [`imu_covariances`]) or the truth (`specific_force_body`
+/// from the velocity's change, covariances unknown). The orientation is the true one, its
+/// covariance unknown.
 pub fn imu(
     state: &VehicleState,
-    sensors: Option<&SensorRecord>,
+    sensors: Option<(&SensorRecord, &[Covariance3; 2])>,
     specific_force_body: nalgebra::Vector3<f64>,
     stamp: Time,
     frames: &VehicleFrames,
 ) -> Imu {
     let header = Header::new(stamp, &frames.base_link);
     match sensors {
-        Some(s) => Imu {
+        Some((s, [gyro, accel])) => Imu {
             header,
             orientation: Quaternion::from(state.attitude),
             orientation_covariance: Covariance3::unknown(),
             angular_velocity: s.gyro_rates_body.into(),
-            angular_velocity_covariance: Covariance3::default(),
+            angular_velocity_covariance: *gyro,
             linear_acceleration: s.accel_specific_force_body.into(),
-            linear_acceleration_covariance: Covariance3::default(),
+            linear_acceleration_covariance: *accel,
         },
         None => Imu {
             header,

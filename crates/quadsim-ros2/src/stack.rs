@@ -63,6 +63,9 @@ pub struct Ros2StackOptions {
     pub dt_s: f64,
     /// The vehicle's frames.
     pub frames: VehicleFrames,
+    /// The IMU model's covariances (gyroscope, accelerometer), for a world with sensors
+    /// ([`messages::imu_covariances`]).
+    pub imu_covariances: Option<[crate::msg::Covariance3; 2]>,
 }
 
 /// A ROS 2 node in quadsim's loop. Every exchange period (the node's control period), at the
@@ -199,7 +202,9 @@ impl Ros2Stack {
         })?;
         let imu = messages::imu(
             plant.state,
-            self.inner.sensors(),
+            self.inner
+                .sensors()
+                .zip(self.options.imu_covariances.as_ref()),
             self.imu.specific_force_body(plant.state),
             stamp,
             f,
