@@ -90,7 +90,6 @@ pub struct BagSink {
     first_ns: Option<u64>,
     last_ns: u64,
     static_transforms: Vec<TransformStamped>,
-    rotor_speeds: Vec<f64>,
     /// The range finder's first topic (0: none), its range, its beams' frames (until recorded).
     ranges_first: usize,
     max_range_m: f64,
@@ -173,7 +172,6 @@ impl BagSink {
             first_ns: None,
             last_ns: 0,
             static_transforms: Vec::new(),
-            rotor_speeds: Vec::new(),
             ranges_first: 0,
             max_range_m: 0.0,
             range_frames: Vec::new(),
@@ -313,8 +311,7 @@ impl BagSink {
             transforms: vec![frames::odom_to_base_link(record.state, stamp, &f)],
         };
         self.write(TF, t, &tf)?;
-        messages::rotor_speeds(&self.model, record.applied, &mut self.rotor_speeds);
-        let speeds = messages::rotor_speeds_message(&self.rotor_speeds);
+        let speeds = messages::rotor_speeds(&self.model, record.applied);
         self.write(ROTOR_SPEEDS, t, &speeds)?;
         if self.ranges_first == 0 {
             return Ok(());

@@ -70,22 +70,20 @@ pub fn imu(
 }
 
 /// Each rotor's speed, rad/s, from the thrust it applied (NaN for a rotor without a motor
-/// model), into `speeds` (cleared first).
-pub fn rotor_speeds(model: &VehicleModel, applied: &AppliedInput, speeds: &mut Vec<f64>) {
-    speeds.clear();
-    for (rotor, thrust) in model.rotors().iter().zip(applied.rotor_thrusts_n.iter()) {
-        speeds.push(
+/// model), as the `rotor_speeds` message.
+pub fn rotor_speeds(model: &VehicleModel, applied: &AppliedInput) -> Float64MultiArray {
+    let speeds = model
+        .rotors()
+        .iter()
+        .zip(applied.rotor_thrusts_n.iter())
+        .map(|(rotor, thrust)| {
             rotor
                 .motor
                 .as_ref()
-                .map_or(f64::NAN, |m| m.speed_for(*thrust)),
-        );
-    }
-}
-
-/// `rotor_speeds` as its message.
-pub fn rotor_speeds_message(speeds: &[f64]) -> Float64MultiArray {
-    Float64MultiArray::vector("rotors", speeds.to_vec())
+                .map_or(f64::NAN, |m| m.speed_for(*thrust))
+        })
+        .collect();
+    Float64MultiArray::vector("rotors", speeds)
 }
 
 /// A depth image (`32FC1`, in `<camera>_optical`) and its camera info.

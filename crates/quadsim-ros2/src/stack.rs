@@ -91,15 +91,10 @@ pub struct Ros2Stack {
     setpoints: Option<SetpointHandle>,
     imu: ImuTruth,
     wall_start: Option<Instant>,
-    stats: ExchangeStats,
-    shared: SharedStats,
+    /// The exchanges' counts, written at each exchange and read by the run's report.
+    stats: SharedStats,
     telemetry: Telemetry,
     last_wait_ms: f64,
-    /// The last lockstep exchange's round trip, µs, until shared.
-    last_round_trip_us: Option<u32>,
-    /// Rotor speeds, rad/s, for `rotor_speeds` (kept to publish without allocating a fresh
-    /// vector's capacity each time).
-    rotor_speeds: Vec<f64>,
 }
 
 /// [`ExchangeStats`] shared between a running [`Ros2Stack`] and whoever reads them (the run's
@@ -110,10 +105,13 @@ pub struct SharedStats(std::sync::Arc<std::sync::Mutex<ExchangeStats>>);
 impl SharedStats {
     /// A copy of the stats now.
     pub fn snapshot(&self) -> ExchangeStats {
+        self.lock().clone()
+    }
+
+    fn lock(&self) -> std::sync::MutexGuard<'_, ExchangeStats> {
         self.0
             .lock()
             .unwrap_or_else(std::sync::PoisonError::into_inner)
-            .clone()
     }
 }
 
@@ -168,21 +166,18 @@ impl Ros2Stack {
             inner,
             imu: ImuTruth::new(options.dt_s),
             options,
-            rotor_speeds: Vec::with_capacity(model.rotors().len()),
             model,
             setpoints,
             wall_start: None,
-            stats: ExchangeStats::default(),
-            shared: stats,
+            stats,
             telemetry: Telemetry::new(),
             last_wait_ms: 0.0,
-            last_round_trip_us: None,
         }
     }
 
     /// What the exchanges so far came to.
     pub fn stats(&self) -> ExchangeStats {
-        self.shared.snapshot()
+        self.stats.snapshot()
     }
 
     /// The bridge.
@@ -210,11 +205,8 @@ impl Ros2Stack {
             f,
         );
         self.bridge.publishers.imu.publish(imu)?;
-        messages::rotor_speeds(&self.model, plant.applied, &mut self.rotor_speeds);
-        self.bridge
-            .publishers
-            .rotor_speeds
-            .publish(messages::rotor_speeds_message(&self.rotor_speeds))
+        let speeds = messages::rotor_speeds(&self.model, plant.applied);
+        self.bridge.publishers.rotor_speeds.publish(speeds)
     }
 
     /// Holds the wall clock back to sim time (real-time runs).
@@ -248,10 +240,9 @@ impl Ros2Stack {
         stamp_ns: i64,
     ) -> Result<Option<NodeCommand>, Outcome> {
         let started = Instant::now();
+        let first = self.stats.lock().exchanges == 0;
         let timeout = match self.options.clock {
-            ClockMode::Lockstep { timeout } if self.stats.exchanges == 0 => {
-                timeout.max(FIRST_CONTACT)
-            }
+            ClockMode::Lockstep { timeout } if first => timeout.max(FIRST_CONTACT),
             ClockMode::Lockstep { timeout } => timeout,
             _ => Duration::ZERO,
         };
@@ -268,7 +259,7 @@ impl Ros2Stack {
             // Rotor speeds carry no stamp: in lockstep each answers the exchange awaited.
             let stamp = received.stamp_ns().unwrap_or(stamp_ns);
             if lockstep && stamp < stamp_ns {
-                self.stats.stale += 1;
+                self.stats.lock().stale += 1;
                 continue;
             }
             match self.decode(&received, plant.state) {
@@ -285,8 +276,9 @@ impl Ros2Stack {
                     });
                 }
                 Err(refusal) => {
-                    self.stats.refused += 1;
-                    self.stats.last_refusal = Some(format!(
+                    let mut stats = self.stats.lock();
+                    stats.refused += 1;
+                    stats.last_refusal = Some(format!(
                         "t = {:.3} s on {}: {refusal}",
                         plant.time_s,
                         self.bridge.command_topic()
@@ -303,8 +295,9 @@ impl Ros2Stack {
                 topic: self.bridge.command_topic().to_string(),
             });
         }
-        if lockstep && self.stats.exchanges > 0 {
-            self.last_round_trip_us = Some(waited.as_micros().min(u32::MAX as u128) as u32);
+        if lockstep && !first {
+            let round_trip_us = waited.as_micros().min(u32::MAX as u128) as u32;
+            self.stats.lock().round_trips_us.push(round_trip_us);
         }
         Ok(taken)
     }
@@ -313,7 +306,8 @@ impl Ros2Stack {
     fn exchange(&mut self, plant: &PlantOutput<'_>) -> Result<Option<NodeCommand>, Outcome> {
         self.pace(plant.time_s);
         let stamp = time_from_s(plant.time_s);
-        if self.stats.exchanges == 0 && matches!(self.options.clock, ClockMode::Lockstep { .. }) {
+        let first = self.stats.lock().exchanges == 0;
+        if first && matches!(self.options.clock, ClockMode::Lockstep { .. }) {
             self.wait_for_node();
         }
         if self.publish_state(plant, stamp).is_err() {
@@ -324,27 +318,8 @@ impl Ros2Stack {
             });
         }
         let command = self.take_command(plant, stamp.to_nanos());
-        self.stats.exchanges += 1;
-        self.share_stats();
+        self.stats.lock().exchanges += 1;
         command
-    }
-
-    /// Copies the counts (and the new round trip) into the shared stats.
-    fn share_stats(&mut self) {
-        let mut shared = self
-            .shared
-            .0
-            .lock()
-            .unwrap_or_else(std::sync::PoisonError::into_inner);
-        shared.exchanges = self.stats.exchanges;
-        shared.refused = self.stats.refused;
-        shared.stale = self.stats.stale;
-        if shared.last_refusal != self.stats.last_refusal {
-            shared.last_refusal.clone_from(&self.stats.last_refusal);
-        }
-        if let Some(rt) = self.last_round_trip_us.take() {
-            shared.round_trips_us.push(rt);
-        }
     }
 
     /// Waits (at most [`FIRST_CONTACT`]) until the node subscribes to the state and publishes
@@ -437,12 +412,14 @@ impl FlightStack for Ros2Stack {
         for (k, v) in self.inner.telemetry().entries() {
             self.telemetry.push(k, *v);
         }
+        let (exchanges, refused, stale) = {
+            let stats = self.stats.lock();
+            (stats.exchanges, stats.refused, stats.stale)
+        };
         self.telemetry
-            .push(telemetry_keys::EXCHANGES, self.stats.exchanges as f64);
-        self.telemetry
-            .push(telemetry_keys::REFUSED, self.stats.refused as f64);
-        self.telemetry
-            .push(telemetry_keys::STALE, self.stats.stale as f64);
+            .push(telemetry_keys::EXCHANGES, exchanges as f64);
+        self.telemetry.push(telemetry_keys::REFUSED, refused as f64);
+        self.telemetry.push(telemetry_keys::STALE, stale as f64);
         self.telemetry
             .push(telemetry_keys::WAIT_MS, self.last_wait_ms);
     }
