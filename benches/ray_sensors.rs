@@ -36,12 +36,21 @@ fn flown(world: &str) -> (Scenario, RayScene, Vec<VehicleState>) {
 }
 
 fn ray_sensors(c: &mut Criterion) {
+    let mut group = c.benchmark_group("ray_sensors/forest");
+    depth_cameras(&mut group);
+    lidar(&mut group);
+    group.finish();
+}
+
+type Group<'a> = criterion::BenchmarkGroup<'a, criterion::measurement::WallTime>;
+
+/// forest_depth's camera, with its noise and without, at 320 × 240, and cast ray by ray.
+fn depth_cameras(group: &mut Group) {
     let (scenario, scene, states) = flown("forest_depth.toml");
     let RaySensorKind::DepthCamera(params) = scenario.config().environment.ray_sensors[0].kind
     else {
         panic!("forest_depth's first sensor is its camera");
     };
-    let mut group = c.benchmark_group("ray_sensors/forest");
     let mut camera = DepthCamera::new(&params).expect("the camera builds");
     let mut k = 0;
     group.bench_function("depth_64x48", |b| {
@@ -99,7 +108,12 @@ fn ray_sensors(c: &mut Criterion) {
             black_box(image[0])
         })
     });
+}
+
+/// forest_vision's lidar.
+fn lidar(group: &mut Group) {
     let (scenario, scene, states) = flown("forest_vision.toml");
+    let mut k = 0;
     let Some(params) = scenario
         .config()
         .environment
@@ -120,7 +134,6 @@ fn ray_sensors(c: &mut Criterion) {
             black_box(lidar.ranges_m()[0])
         })
     });
-    group.finish();
 }
 
 criterion_group!(benches, ray_sensors);

@@ -131,28 +131,7 @@ impl Lidar {
         }
         let half_angle = (radius / distance).asin();
         let elevation = (center.z / distance).asin();
-        // Channels.
-        let (lo, hi) = (p.elevation_rad(0), p.elevation_rad(p.channels - 1));
-        let (e0, e1) = (elevation - half_angle, elevation + half_angle);
-        let step_e = if channels > 1 {
-            (hi - lo) / (channels - 1) as f64
-        } else {
-            0.0
-        };
-        let slack = 1e-9 + step_e;
-        if e1 < lo - slack || e0 > hi + slack {
-            return None;
-        }
-        let channel_span = if step_e > 0.0 {
-            let c0 = ((e0 - lo) / step_e).floor() - 1.0;
-            let c1 = ((e1 - lo) / step_e).ceil() + 1.0;
-            (
-                c0.max(0.0) as usize,
-                c1.min((channels - 1) as f64).max(0.0) as usize,
-            )
-        } else {
-            (0, channels - 1)
-        };
+        let channel_span = self.channel_span(elevation, half_angle)?;
         let (first, step) = p.azimuths_rad();
         let index = |a: f64| (a - first) / step;
         let (az0, az1) = match box_azimuths(corners) {
@@ -169,21 +148,57 @@ impl Lidar {
             }
         };
         let (k0, k1) = (index(az0).floor() - 1.0, index(az1).ceil() + 1.0);
+        self.sample_spans(k0, k1).map(|spans| (channel_span, spans))
+    }
+
+    /// The channels whose beams can meet a cone of `half_angle` about `elevation` (rad),
+    /// widened by a channel either side; `None` when the cone passes above or below them all.
+    fn channel_span(&self, elevation: f64, half_angle: f64) -> Option<(usize, usize)> {
+        let p = &self.params;
+        let channels = p.channels as usize;
+        let (lo, hi) = (p.elevation_rad(0), p.elevation_rad(p.channels - 1));
+        let (e0, e1) = (elevation - half_angle, elevation + half_angle);
+        let step_e = if channels > 1 {
+            (hi - lo) / (channels - 1) as f64
+        } else {
+            0.0
+        };
+        let slack = 1e-9 + step_e;
+        if e1 < lo - slack || e0 > hi + slack {
+            return None;
+        }
+        if step_e <= 0.0 {
+            return Some((0, channels - 1));
+        }
+        let c0 = ((e0 - lo) / step_e).floor() - 1.0;
+        let c1 = ((e1 - lo) / step_e).ceil() + 1.0;
+        Some((
+            c0.max(0.0) as usize,
+            c1.min((channels - 1) as f64).max(0.0) as usize,
+        ))
+    }
+
+    /// The sample intervals covering the fractional sample indices `k0..=k1` (which may run
+    /// past either end): split at the wrap of a full circle, clipped to a partial field (and
+    /// its copies a turn either way); `None` when no sample of a partial field is inside.
+    fn sample_spans(&self, k0: f64, k1: f64) -> Option<[Option<(usize, usize)>; 3]> {
+        let p = &self.params;
+        let samples = p.samples as usize;
         if p.is_full_circle() {
             if k1 - k0 + 1.0 >= samples as f64 {
-                return Some((channel_span, all_samples));
+                return Some([Some((0, samples - 1)), None, None]);
             }
             let (k0, k1) = (k0 as i64, k1 as i64);
             let n = samples as i64;
             let (a, b) = (k0.rem_euclid(n), k1.rem_euclid(n));
-            let spans = if a <= b {
+            return Some(if a <= b {
                 [Some((a as usize, b as usize)), None, None]
             } else {
                 [Some((a as usize, samples - 1)), Some((0, b as usize)), None]
-            };
-            return Some((channel_span, spans));
+            });
         }
         // A partial field: the interval and its copies a turn either way, each clipped to it.
+        let (_, step) = p.azimuths_rad();
         let turn = TAU / step;
         let last = (samples - 1) as f64;
         let mut spans = [None; 3];
@@ -196,7 +211,7 @@ impl Lidar {
         if spans.iter().all(Option::is_none) {
             return None;
         }
-        Some((channel_span, spans))
+        Some(spans)
     }
 
     /// The latest scan's ranges, m, channel-major (`c · samples + k`): `+∞` where nothing is
