@@ -1,5 +1,5 @@
 //! What the `mcap` crate's writer costs per message, against what compressing the same bytes
-//! costs: the measurement behind `docs/mcap-upstream-proposal.md`.
+//! costs: the measurement behind `docs/upstream/mcap.md`.
 //!
 //! A step of quadsim's log at the control rate is six messages of ~78 bytes (pose, state,
 //! reference, tracking error, control, disturbance). Each group writes 1 000 such steps (6 000

@@ -9,7 +9,7 @@
 //! rapier's own allocations are counted apart, on a bare rapier world of the same bodies whose
 //! forces are set every step as quadsim sets them: stock rapier 0.36.1 allocates in every step
 //! (its island solver's `StageSync::new`, and the list of modified bodies that every force
-//! application pushes into, dropped after each step; `docs/rapier-upstream-proposal.md` proposes
+//! application pushes into, dropped after each step; `docs/upstream/rapier.md` proposes
 //! the fix). On rapier the closed loop must allocate exactly as often as that bare world; on the
 //! model backend, never. Among obstacles, rapier's narrow phase meeting a new collider pair
 //! allocates the pair's contact manifold once: one allocation in thousands of steps.
@@ -62,7 +62,11 @@ fn allocations_per_bare_rapier_step(bodies: usize) -> f64 {
     let scenario = world("hover.toml");
     let hover = nalgebra::Vector3::new(0.0, 0.0, 2.0 * 9.81);
     if bodies == 1 {
-        let mut bare = RapierBackend::new(scenario.model(), &scenario.config().initial_state, 1e-3);
+        let mut bare = RapierBackend::new(
+            scenario.model(),
+            &scenario.config().plant.initial_state,
+            1e-3,
+        );
         return allocations_per_call(|| {
             bare.hold_force_world(&hover);
             bare.step_bare()
@@ -107,7 +111,7 @@ fn allocations_per_logged_step(writer_thread: bool) -> f64 {
     let mut sim = paper_world().backend(BackendKind::Model).build().unwrap();
     let info = RunInfo {
         physics_rate_hz: scenario.config().physics_rate_hz,
-        control_rate_hz: scenario.config().control_rate_hz,
+        control_rate_hz: scenario.config().stack.control_rate_hz,
         rotor_positions_body: vec![[0.2, 0.0, 0.0]; 4],
         ..RunInfo::default()
     };

@@ -6,7 +6,7 @@
 //! prefix out of `encoded_len`. These hand-written impls give the same schema (a message nested
 //! in the one that uses it, fields numbered in order, `Option` fields proto3 `optional`) and write
 //! the length prefix and the fields straight into the output. The proposal for the SDK is in
-//! `docs/foxglove-sdk-proposal.md`.
+//! `docs/upstream/foxglove-sdk.md`.
 //!
 //! A message of `f32` fields only (`Vec3`, `Quat`, most of a logged step) has a fixed size, so its
 //! key, length and fields are assembled on the stack and written with one `put_slice`
