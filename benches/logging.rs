@@ -19,7 +19,7 @@ fn logging(c: &mut Criterion) {
         world_name: scenario.name().to_string(),
         world_text: scenario.text().to_string(),
         physics_rate_hz: scenario.config().physics_rate_hz,
-        control_rate_hz: scenario.config().control_rate_hz,
+        control_rate_hz: scenario.config().stack.control_rate_hz,
         duration_s: scenario.config().duration_s,
         vehicle_radius_m: scenario.model().bounding_radius_m(),
         ..RunInfo::default()

@@ -48,7 +48,7 @@ fn time_steps(scenario: &Scenario, environment: &Arc<Environment>, iters: u64) -
 
 fn obstacle_world(c: &mut Criterion) {
     let forest = Scenario::load(path("forest.toml")).expect("worlds/forest.toml loads");
-    let all = forest.config().environment.clone();
+    let all = forest.config().plant.environment.clone();
     let mut bare = (*all).clone();
     bare.obstacles.clear();
     let bare = Arc::new(bare);

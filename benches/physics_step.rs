@@ -25,7 +25,7 @@ fn physics_step(c: &mut Criterion) {
         let s = scenario(world, BackendKind::Rapier);
         let mut bare = RapierBackend::new(
             s.model(),
-            &s.config().initial_state,
+            &s.config().plant.initial_state,
             1.0 / s.config().physics_rate_hz,
         );
         bare.add_obstacles(s.obstacles())

@@ -18,7 +18,8 @@ fn path(name: &str) -> String {
 /// The world, its scene and the states of a flight through it, one every 1/30 s.
 fn flown(world: &str) -> (Scenario, RayScene, Vec<VehicleState>) {
     let scenario = Scenario::load(path(world)).expect("the world loads");
-    let scene = RayScene::new(&scenario.config().environment.obstacles).expect("the scene builds");
+    let scene =
+        RayScene::new(&scenario.config().plant.environment.obstacles).expect("the scene builds");
     let mut sim = scenario
         .builder()
         .backend(quadsim::sim::BackendKind::Model)
@@ -47,7 +48,8 @@ type Group<'a> = criterion::BenchmarkGroup<'a, criterion::measurement::WallTime>
 /// forest_depth's camera, with its noise and without, at 320 × 240, and cast ray by ray.
 fn depth_cameras(group: &mut Group) {
     let (scenario, scene, states) = flown("forest_depth.toml");
-    let RaySensorKind::DepthCamera(params) = scenario.config().environment.ray_sensors[0].kind
+    let RaySensorKind::DepthCamera(params) =
+        scenario.config().plant.environment.ray_sensors[0].kind
     else {
         panic!("forest_depth's first sensor is its camera");
     };
@@ -116,6 +118,7 @@ fn lidar(group: &mut Group) {
     let mut k = 0;
     let Some(params) = scenario
         .config()
+        .plant
         .environment
         .ray_sensors
         .iter()

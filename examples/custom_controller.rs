@@ -69,7 +69,7 @@ fn main() -> Result<(), quadsim::Error> {
     println!(
         "{}: flown by `pd` on {}: {} after {} s; final error {:.2} mm, max {:.3} m",
         scenario.name(),
-        scenario.config().backend,
+        scenario.config().plant.backend,
         summary.outcome,
         summary.sim_time_s,
         final_error_m * 1e3,

@@ -8,7 +8,7 @@ use quadsim::prelude::*;
 fn main() -> Result<(), quadsim::Error> {
     let world = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/paper_case1.toml");
     let scenario = Scenario::load(world)?;
-    let start = scenario.config().initial_state;
+    let start = scenario.config().plant.initial_state;
     let run = |k: usize| {
         let mut initial = start;
         let a = k as f64;

@@ -58,7 +58,7 @@ pub fn world_file(bytes: &[u8], repo: &Path) {
         let _ = e.to_string();
     }
     let mut other = scenario.clone();
-    other.set_backend(match scenario.config().backend {
+    other.set_backend(match scenario.config().plant.backend {
         BackendKind::Rapier => BackendKind::Model,
         BackendKind::Model => BackendKind::Rapier,
     });

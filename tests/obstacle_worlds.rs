@@ -243,7 +243,7 @@ fn paper_obstacles_is_certified_and_its_run_never_collides() {
     let report = s.clearance(0.01).unwrap();
     assert!(report.certified(), "{:?}", report.first_contact);
     // Every obstacle is more than 6.5 m from the start.
-    let start = s.config().initial_state.position_world;
+    let start = s.config().plant.initial_state.position_world;
     for o in s.obstacles() {
         let d = o.min_distance_to_points_m(&[start]).unwrap();
         assert!(d > 6.5, "{} is {d} m from the start", o.name);

@@ -168,7 +168,7 @@ fn fig5_every_start_converges_within_the_appointed_time() {
     assert!(variants.len() >= 5);
     for v in &variants {
         let (_, m, _) = fly(v);
-        let p = v.config().initial_state.position_world;
+        let p = v.config().plant.initial_state.position_world;
         println!(
             "start ({:.1}, {:.1}, {:.1}): t_conv {:?} s",
             p.x, p.y, p.z, m.convergence_time_s

@@ -11,7 +11,9 @@
 mod common;
 
 use quadsim::control::{DerivativeKind, FunnelController, FunnelParams};
-use quadsim::sim::{Faults, RunSummary, SensorNoise, Simulation, SimulationBuilder, StepStatus};
+use quadsim::sim::{
+    RunSummary, SensorNoise, Simulation, SimulationBuilder, StackFaults, StepStatus,
+};
 use quadsim::world::{ControllerConfig, Scenario};
 
 fn scenario(name: &str) -> Scenario {
@@ -27,10 +29,10 @@ fn funnel_params(s: &Scenario) -> FunnelParams {
 
 /// The world's run with every seed of its sensing and turbulence set to `seed`.
 fn seeded(s: &Scenario, seed: u64) -> SimulationBuilder {
-    let mut sensing = s.config().sensing.expect("a sensor world");
+    let mut sensing = s.config().stack.sensing.expect("a sensor world");
     sensing.sensors.seed = seed;
     sensing.ekf.seed = seed;
-    let turbulence = s.config().turbulence.map(|mut t| {
+    let turbulence = s.config().plant.turbulence.map(|mut t| {
         t.seed = seed;
         t
     });
@@ -149,9 +151,9 @@ fn the_papers_dirty_derivative_on_raw_rtk_grade_measurements_loses_the_funnel() 
             .builder()
             .sensing(None)
             .controller(FunnelController::new(params).unwrap())
-            .faults(Faults {
+            .stack_faults(StackFaults {
                 noise: Some(raw(seed)),
-                ..Faults::default()
+                ..StackFaults::default()
             })
             .build()
             .unwrap();

@@ -358,19 +358,28 @@ impl PyVecEnv {
     fn new(
         py: Python<'_>,
         scenario: &PyScenario,
-        num_envs: usize,
+        num_envs: &Bound<'_, PyAny>,
         action: Option<&str>,
         backend: Option<&str>,
         initial_spread_m: Option<f64>,
         residual_scale: Option<f64>,
         reward: Option<(f64, f64, f64, f64)>,
     ) -> PyResult<Self> {
-        if num_envs == 0 {
-            return Err(errors::quadsim_error(
-                py,
-                "num_envs = 0: allowed: at least 1".into(),
-            ));
-        }
+        // Taken as any Python object, so that a negative or huge count gets quadsim's error
+        // naming the parameter and its range (not pyo3's OverflowError of an unsigned).
+        let num_envs = match num_envs
+            .extract::<u64>()
+            .ok()
+            .and_then(|n| usize::try_from(n).ok())
+        {
+            Some(n) if n > 0 => n,
+            _ => {
+                return Err(errors::quadsim_error(
+                    py,
+                    format!("num_envs = {num_envs}: allowed: at least 1"),
+                ));
+            }
+        };
         let options = options(
             py,
             action,

@@ -97,13 +97,13 @@ impl PyScenario {
     /// Control rate, Hz.
     #[getter]
     fn control_rate_hz(&self) -> f64 {
-        self.inner.config().control_rate_hz
+        self.inner.config().stack.control_rate_hz
     }
 
     /// `"rapier"` or `"model"`.
     #[getter]
     fn backend(&self) -> String {
-        self.inner.config().backend.to_string()
+        self.inner.config().plant.backend.to_string()
     }
 
     /// The world's controller's name.

@@ -49,11 +49,11 @@ fn build(
     };
     let mut builder = scenario.builder().controller(controller);
     if let Some(seed) = seed {
-        let mut faults = scenario.config().faults.clone();
+        let mut faults = scenario.config().stack.faults.clone();
         if let Some(noise) = &mut faults.noise {
             noise.seed = seed;
         }
-        builder = builder.faults(faults);
+        builder = builder.stack_faults(faults);
     }
     let sim = scenario
         .located(builder.build())

@@ -234,3 +234,9 @@ def test_a_nan_action_ends_non_finite_with_a_finite_reward_single_and_vector():
         if terminated[0]:
             break
     assert terminated[0] and not terminated[1]
+
+
+@pytest.mark.parametrize("count", [0, -1, -(1 << 70)])
+def test_a_count_below_one_names_num_envs_and_its_range(count):
+    with pytest.raises(quadsim.errors.QuadsimError, match=r"num_envs = -?\d+: allowed: at least 1"):
+        QuadsimVectorEnv("hover", num_envs=count)

@@ -107,11 +107,11 @@ pub fn crash_contact() -> CrashContact {
             _ => panic!("the paper quad's collision shape is its rotor disc"),
         })
         .fold(0.0, f64::max);
-    let start = s.config().initial_state.position_world.x;
-    let speed = s.config().initial_state.velocity_world.x;
+    let start = s.config().plant.initial_state.position_world.x;
+    let speed = s.config().plant.initial_state.velocity_world.x;
     CrashContact {
         time_s: (face_x_m - radius - start) / speed,
         face_x_m,
-        control_period_s: 1.0 / s.config().control_rate_hz,
+        control_period_s: 1.0 / s.config().stack.control_rate_hz,
     }
 }

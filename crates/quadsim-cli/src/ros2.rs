@@ -242,12 +242,12 @@ pub(crate) fn create_bag(
     quadsim_ros2::BagSink::create(
         folder,
         scenario.model().clone(),
-        &scenario.config().environment,
+        &scenario.config().plant.environment,
         1.0 / scenario.config().physics_rate_hz,
         quadsim_ros2::BagOptions {
             namespace: namespace.to_string(),
             state_rate_hz: rate_hz,
-            imu_covariances: scenario.config().sensing.as_ref().map(|s| {
+            imu_covariances: scenario.config().stack.sensing.as_ref().map(|s| {
                 quadsim_ros2::messages::imu_covariances(s, scenario.config().physics_rate_hz)
             }),
             ..quadsim_ros2::BagOptions::default()

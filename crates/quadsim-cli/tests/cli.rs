@@ -330,6 +330,56 @@ fn check_ratios(report: &serde_json::Value, rows: &[serde_json::Value], world: &
     let over_bare = ratios["closed_loop_over_bare_step"].as_f64().unwrap();
     let expected_ratio = row_us("closed loop, no logging") / row_us("bare rapier step");
     assert!((over_bare - expected_ratio).abs() < 1e-12, "{ratios}");
+    // The MCAP log in each compression on each backend: its ratio from its rows, and the
+    // compressed files smaller than the uncompressed one.
+    let mcap = ratios["mcap"].as_array().expect("mcap costs");
+    assert_eq!(mcap.len(), 6, "{ratios}");
+    let cost = |backend: &str, compression: &str| {
+        mcap.iter()
+            .find(|m| m["backend"] == backend && m["compression"] == compression)
+            .unwrap_or_else(|| panic!("no MCAP cost {backend} / {compression}: {ratios}"))
+    };
+    let unlogged = |backend: &str| {
+        rows.iter()
+            .find(|r| {
+                r["world"] == world
+                    && r["backend"] == backend
+                    && r["what"] == "closed loop, no logging"
+            })
+            .unwrap()["us_per_step"]
+            .as_f64()
+            .unwrap()
+    };
+    for backend in ["rapier", "model"] {
+        for compression in ["none", "lz4", "zstd"] {
+            let what = format!("closed loop, MCAP (control rate, {compression})");
+            let logged = rows
+                .iter()
+                .find(|r| {
+                    r["world"] == world && r["backend"] == backend && r["what"] == what.as_str()
+                })
+                .unwrap()["us_per_step"]
+                .as_f64()
+                .unwrap();
+            let over = cost(backend, compression)["over_closed_loop"]
+                .as_f64()
+                .unwrap();
+            assert!(
+                (over - logged / unlogged(backend)).abs() < 1e-12,
+                "{ratios}"
+            );
+        }
+        let bytes = |c: &str| {
+            cost(backend, c)["file_bytes_per_flight_s"]
+                .as_f64()
+                .unwrap()
+        };
+        assert!(bytes("none") > 0.0, "{ratios}");
+        assert!(
+            bytes("zstd") < bytes("none") && bytes("lz4") < bytes("none"),
+            "{ratios}"
+        );
+    }
     // rapier 0.36.1 allocates in every step; quadsim adds nothing to it, but once at the
     // end of a run (the outcome's and the contact's messages: the crash ends at 1.517 s).
     // Without a warm-up, rapier's own count moves by a few over a run's first steps
@@ -381,9 +431,13 @@ fn bench_reports_every_measurement_as_json() {
         ("rapier", "rapier step + forces, replaying the closed loop"),
         ("rapier", "closed loop, no logging"),
         ("rapier", "closed loop, in-memory recording"),
+        ("rapier", "closed loop, MCAP (control rate, none)"),
+        ("rapier", "closed loop, MCAP (control rate, lz4)"),
         ("rapier", "closed loop, MCAP (control rate, zstd)"),
         ("model", "closed loop, no logging"),
         ("model", "closed loop, in-memory recording"),
+        ("model", "closed loop, MCAP (control rate, none)"),
+        ("model", "closed loop, MCAP (control rate, lz4)"),
         ("model", "closed loop, MCAP (control rate, zstd)"),
     ];
     for world in ["paper_case1", "crash"] {

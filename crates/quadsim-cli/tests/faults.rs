@@ -120,7 +120,7 @@ fn a_weakened_rotor_is_absorbed_by_the_baseline_and_breaks_the_tight_funnel() {
     let steps = rec.telemetry("funnel_violation_steps").unwrap();
     assert!(*steps.last().unwrap() > 0.0);
     let seen = rec.time_s[steps.iter().position(|&n| n > 0.0).unwrap()];
-    let period = 1.0 / s.config().control_rate_hz;
+    let period = 1.0 / s.config().stack.control_rate_hz;
     assert!(
         seen >= t && seen - t <= period + 1e-9,
         "controller {seen} s, truth {t} s"
@@ -250,7 +250,11 @@ fn a_diverging_run_without_bounds_ends_fly_away() {
     let noisy =
         format!("{text}\n[[faults]]\ntype = \"sensor_noise\"\nposition_std_m = 0.001\nseed = 1\n");
     let s = Scenario::parse(&noisy, &path).unwrap();
-    let b = s.config().bounds.expect("every world has a fly-away rule");
+    let b = s
+        .config()
+        .monitor
+        .bounds
+        .expect("every world has a fly-away rule");
     let margin = quadsim::world::DEFAULT_FLY_AWAY_MARGIN_M;
     assert!(b.max_world.x - b.min_world.x > 2.0 * margin);
     let mut rec = Recording::new();
@@ -287,6 +291,7 @@ fn the_fly_away_rule_can_be_widened_or_turned_off() {
         Scenario::parse(&world("geometric", extra), &path)
             .unwrap_or_else(|e| panic!("{extra}: {e}"))
             .config()
+            .monitor
             .bounds
     };
     // The hover at (0, 0, 2) m from (0, 0, 2) m: a 20 m cube by default.

@@ -57,7 +57,8 @@ fn forest_counts_and_times(log: &McapLog) -> u64 {
     // forest.toml: 25 s, physics 1 kHz, control 500 Hz (the data rate), scene and telemetry
     // 30 Hz, a range finder, 61 obstacles.
     let data = 25_000 / 2 + 1;
-    let scene = 25 * 30 + 1;
+    // 30 Hz rounded to whole physics steps, as every rate: every 33 steps (30.3 Hz).
+    let scene = 25_000 / 33 + 1;
     let expected: &[(&str, u64)] = &[
         ("/tf", data),
         ("/vehicle/state", data),
@@ -288,11 +289,11 @@ fn a_non_finite_command_leaves_a_finished_log_ending_with_the_outcome() {
         .build()
         .unwrap();
     let config = sim.config().clone();
-    assert_eq!(config.backend, BackendKind::Rapier);
+    assert_eq!(config.plant.backend, BackendKind::Rapier);
     let info = RunInfo {
         world_name: "nan".into(),
         physics_rate_hz: config.physics_rate_hz,
-        control_rate_hz: config.control_rate_hz,
+        control_rate_hz: config.stack.control_rate_hz,
         duration_s: config.duration_s,
         ..RunInfo::default()
     };
@@ -940,13 +941,14 @@ fn a_vision_world_logs_its_depth_images_and_lidar_scans() {
     let scenario =
         quadsim::world::Scenario::load(common::repo().join("worlds/forest_vision.toml")).unwrap();
     let quadsim::sim::RaySensorKind::DepthCamera(params) =
-        scenario.config().environment.ray_sensors[0].kind
+        scenario.config().plant.environment.ray_sensors[0].kind
     else {
         panic!("the first sensor is the camera");
     };
-    let scene = quadsim::sim::RayScene::new(&scenario.config().environment.obstacles).unwrap();
+    let scene =
+        quadsim::sim::RayScene::new(&scenario.config().plant.environment.obstacles).unwrap();
     let mut camera = quadsim::sim::DepthCamera::new(&params).unwrap();
-    camera.render(&scene, &scenario.config().initial_state, 0.0);
+    camera.render(&scene, &scenario.config().plant.initial_state, 0.0);
     let logged: Vec<f32> = first
         .data
         .chunks(4)

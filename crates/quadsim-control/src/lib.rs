@@ -31,3 +31,8 @@ pub use observer::{
     UnknownInputObserver, position_known_acceleration,
 };
 pub use sliding_mode_controller::{SlidingModeController, SmcParams, SmcSurface};
+
+/// The README's example, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

@@ -34,6 +34,7 @@ mod sensor_mount;
 mod sensor_record;
 mod split_mix;
 mod state;
+pub mod stream_ids;
 mod telemetry;
 pub mod telemetry_keys;
 mod trajectory;
@@ -54,7 +55,7 @@ pub use observer::Observer;
 pub use obstacle::{Obstacle, ObstacleShape};
 pub use out_of_range::OutOfRange;
 pub use outcome::Outcome;
-pub use period_steps::PeriodSteps;
+pub use period_steps::{PeriodSteps, delay_steps};
 pub use pinhole::PinholeIntrinsics;
 pub use primitive::Primitive;
 pub use ray_frames::{DepthImageFrame, PointCloudFrame};
@@ -80,3 +81,8 @@ pub mod prelude {
     };
     pub use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 }
+
+/// The README's example, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

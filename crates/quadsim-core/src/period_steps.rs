@@ -44,6 +44,19 @@ impl PeriodSteps {
     }
 }
 
+/// A latency in whole physics steps of `dt_s`: the nearest, zero allowed (a reading delivered
+/// the step it is taken). What a delayed sensor holds its readings for.
+///
+/// ```
+/// use quadsim_core::delay_steps;
+///
+/// assert_eq!(delay_steps(0.0, 1e-3), 0);
+/// assert_eq!(delay_steps(0.0204, 1e-3), 20);
+/// ```
+pub fn delay_steps(latency_s: f64, dt_s: f64) -> u64 {
+    (latency_s / dt_s).round().max(0.0) as u64
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

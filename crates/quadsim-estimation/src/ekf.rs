@@ -220,7 +220,7 @@ impl Ekf {
             rates_body: Vector3::zeros(),
             rates_alpha,
             estimate: Estimate::at(Vector3::zeros()),
-            rng: SplitMix64::stream(params.seed, 0xe4f),
+            rng: SplitMix64::stream(params.seed, quadsim_core::stream_ids::EKF),
         })
     }
 
@@ -441,7 +441,7 @@ impl Estimator for Ekf {
     }
 
     fn reset(&mut self, initial: &VehicleState) {
-        self.rng = SplitMix64::stream(self.setup.params.seed, 0xe4f);
+        self.rng = SplitMix64::stream(self.setup.params.seed, quadsim_core::stream_ids::EKF);
         let dp = self.normal3(self.setup.params.initial_sigma_position_m);
         let dv = self.normal3(self.setup.params.initial_sigma_velocity_m_s);
         let dth = self.normal3(self.setup.params.initial_sigma_attitude_rad);

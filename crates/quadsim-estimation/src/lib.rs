@@ -41,3 +41,8 @@ mod ring;
 pub use ekf::{Ekf, EkfParams};
 pub use error::EstimatorError;
 pub use estimator::Estimator;
+
+/// The README's example, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

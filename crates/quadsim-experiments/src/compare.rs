@@ -125,7 +125,7 @@ pub fn compare(
     }
     Ok(Comparison {
         world: scenario.name().to_string(),
-        backend: scenario.config().backend,
+        backend: scenario.config().plant.backend,
         paper_world: scenario.is_paper_world(),
         controllers: flights,
     })

@@ -60,7 +60,7 @@ pub fn compare_observers(
         observers,
         scenario.model().params(),
         every,
-        1.0 / scenario.config().control_rate_hz,
+        1.0 / scenario.config().stack.control_rate_hz,
         warm_up_s,
     );
     let mut sim = scenario.simulation()?;
@@ -70,7 +70,7 @@ pub fn compare_observers(
     })?;
     Ok(ObserverComparison {
         world: scenario.name().to_string(),
-        backend: scenario.config().backend,
+        backend: scenario.config().plant.backend,
         controller: scenario.controller().name().to_string(),
         outcome: summary.outcome.to_string(),
         warm_up_s,

@@ -25,6 +25,7 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod bench;
 pub mod compare;
 pub mod compare_observers;
 mod error;
@@ -44,3 +45,8 @@ pub use preflight::{Preflight, tube_description, verdict};
 pub use report::{
     FunnelReport, PaperColumn, ReportMetrics, Run, RunOptions, RunReport, VariantRow, run,
 };
+
+/// The README's example, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

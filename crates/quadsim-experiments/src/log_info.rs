@@ -37,11 +37,11 @@ pub fn run_info(scenario: &Scenario) -> RunInfo {
         } else {
             seeds.join(",")
         },
-        backend: scenario.config().backend.to_string(),
+        backend: scenario.config().plant.backend.to_string(),
         controller: scenario.controller().name().to_string(),
         vehicle: scenario.model().name.clone(),
         physics_rate_hz: scenario.config().physics_rate_hz,
-        control_rate_hz: scenario.config().control_rate_hz,
+        control_rate_hz: scenario.config().stack.control_rate_hz,
         duration_s: duration,
         obstacles: scenario.obstacles().to_vec(),
         reference_path_world,
@@ -56,7 +56,7 @@ pub fn run_info(scenario: &Scenario) -> RunInfo {
             })
             .collect(),
         range_directions_body: range_directions(scenario),
-        has_estimator: scenario.config().sensing.is_some(),
+        has_estimator: scenario.config().stack.sensing.is_some(),
         ray_sensors: ray_sensors(scenario),
     }
 }
@@ -65,6 +65,7 @@ pub fn run_info(scenario: &Scenario) -> RunInfo {
 pub fn ray_sensors(scenario: &Scenario) -> Vec<RaySensorInfo> {
     scenario
         .config()
+        .plant
         .environment
         .ray_sensors
         .iter()
@@ -92,6 +93,7 @@ pub fn ray_sensors(scenario: &Scenario) -> Vec<RaySensorInfo> {
 pub fn range_directions(scenario: &Scenario) -> Vec<[f64; 3]> {
     scenario
         .config()
+        .plant
         .environment
         .range_finder
         .iter()

@@ -146,7 +146,7 @@ pub struct VariantRow {
 
 impl VariantRow {
     fn of(scenario: &Scenario, flight: &Flight) -> Self {
-        let p = scenario.config().initial_state.position_world;
+        let p = scenario.config().plant.initial_state.position_world;
         Self {
             name: scenario.name().to_string(),
             initial_position: [p.x, p.y, p.z],
@@ -193,7 +193,7 @@ impl RunReport {
                 "ideal"
             },
             controller: flight.controller.clone(),
-            backend: scenario.config().backend,
+            backend: scenario.config().plant.backend,
             outcome: summary.outcome.kind(),
             outcome_message: summary.outcome.to_string(),
             outcome_detail: summary.outcome.clone(),

@@ -187,7 +187,7 @@ fn fly(
         sensing.ekf.seed = seed;
         sensing
     });
-    let turbulence = s.config().turbulence.map(|mut t| {
+    let turbulence = s.config().plant.turbulence.map(|mut t| {
         t.seed = seed;
         t
     });
@@ -230,7 +230,7 @@ pub fn robustness(
     controllers: &[String],
     seeds: u64,
 ) -> Result<Robustness, ExperimentError> {
-    let Some(base_sensing) = scenario.config().sensing else {
+    let Some(base_sensing) = scenario.config().stack.sensing else {
         return Err(ExperimentError::Input {
             path: scenario.path().to_path_buf(),
             message: "robustness varies a sensor: the world needs [[sensors]]".into(),

@@ -95,6 +95,7 @@ impl EnvCore {
         let layout = ObservationLayout {
             beams: scenario
                 .config()
+                .plant
                 .environment
                 .range_finder
                 .as_ref()
@@ -110,7 +111,7 @@ impl EnvCore {
             map,
             layout,
             slot,
-            rng: SplitMix64::stream(0, 0),
+            rng: SplitMix64::stream(0, quadsim_core::stream_ids::GYM_EPISODE),
             ended: None,
         })
     }
@@ -123,7 +124,7 @@ impl EnvCore {
         shared: bool,
     ) -> Result<Simulation, EnvError> {
         if let Some(seed) = seed {
-            self.rng = SplitMix64::stream(seed, 0);
+            self.rng = SplitMix64::stream(seed, quadsim_core::stream_ids::GYM_EPISODE);
         }
         let spread = self.options.initial_spread_m;
         let offset = Vector3::new(
@@ -132,7 +133,7 @@ impl EnvCore {
             self.rng.uniform(-spread, spread),
         );
         let scenario = &self.scenario;
-        let mut initial = scenario.config().initial_state;
+        let mut initial = scenario.config().plant.initial_state;
         initial.position_world += offset;
         self.slot
             .lock()
@@ -230,6 +231,7 @@ impl EnvCore {
     pub(crate) fn max_range_m(&self) -> Option<f64> {
         self.scenario
             .config()
+            .plant
             .environment
             .range_finder
             .as_ref()

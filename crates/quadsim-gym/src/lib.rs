@@ -23,3 +23,8 @@ pub use images::{ImageLayout, ImageSensor};
 pub use observation::ObservationLayout;
 pub use reward::RewardWeights;
 pub use vec_env::VecEnv;
+
+/// The README's example, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

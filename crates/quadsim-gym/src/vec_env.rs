@@ -65,9 +65,10 @@ impl VecEnv {
         let num_envs = num_envs.max(1);
         let mut config = scenario.config().clone();
         if let Some(b) = options.backend {
-            config.backend = b;
+            config.plant.backend = b;
         }
-        let shared = config.backend == BackendKind::Rapier && config.check_shareable().is_ok();
+        let shared =
+            config.plant.backend == BackendKind::Rapier && config.check_shareable().is_ok();
         let engine = if shared {
             let batches = rayon::current_num_threads().clamp(1, num_envs);
             let per = num_envs.div_ceil(batches);

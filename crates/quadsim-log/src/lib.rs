@@ -7,3 +7,8 @@
 mod recording;
 
 pub use recording::Recording;
+
+/// The README's example, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

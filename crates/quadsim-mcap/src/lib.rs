@@ -37,7 +37,6 @@ mod sink;
 mod tee;
 mod telemetry_lookup;
 mod tf;
-mod ticker;
 pub mod views;
 mod writer;
 
@@ -51,3 +50,8 @@ pub use reader::{ChannelInfo, McapLog, ReadError};
 pub use sink::McapSink;
 pub use tee::MessageTee;
 pub use tf::TfMsg;
+
+/// The README's example, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

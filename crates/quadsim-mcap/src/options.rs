@@ -22,9 +22,10 @@ pub struct McapOptions {
     /// Rate of the data channels, Hz (`None`: the control rate). Rounded to a whole number of
     /// physics steps.
     pub data_rate_hz: Option<f64>,
-    /// Rate of `/scene/vehicle`, Hz (30 by default).
+    /// Rate of `/scene/vehicle`, Hz (30 by default). Rounded to a whole number of physics steps
+    /// (`PeriodSteps::nearest`: every 33 steps at 1 kHz), as every rate in quadsim.
     pub scene_rate_hz: f64,
-    /// Rate of `/controller/telemetry`, Hz (30 by default).
+    /// Rate of `/controller/telemetry`, Hz (30 by default), rounded as the scene's.
     pub telemetry_rate_hz: f64,
     /// Chunk compression.
     pub compression: LogCompression,

@@ -18,7 +18,6 @@ use crate::range_cloud::RangeCloud;
 use crate::ray_images::DepthImageMsg;
 use crate::scene::{self, VehicleScene};
 use crate::tee::MessageTee;
-use crate::ticker::Ticker;
 use crate::writer::McapWriter;
 
 struct Ids {
@@ -65,8 +64,10 @@ pub struct McapSink<W: Write + Seek + Send + 'static> {
     ids: Ids,
     specs: Vec<ChannelSpec>,
     data_every: u64,
-    scene: Ticker,
-    telemetry: Ticker,
+    /// `/scene/vehicle` and the reference pose every this many physics steps.
+    scene_every: u64,
+    /// `/controller/telemetry` every this many physics steps.
+    telemetry_every: u64,
     messages: DataMessages,
     vehicle_scene: VehicleScene,
     reference_pose: PoseInFrame,
@@ -225,8 +226,10 @@ impl<W: Write + Seek + Send + 'static> McapSink<W> {
         })
         .map_err(io)?;
         let data_rate = options.data_rate_hz.unwrap_or(info.control_rate_hz);
-        let data_every =
-            quadsim_core::PeriodSteps::of(data_rate, 1.0 / info.physics_rate_hz).nearest();
+        let every = |rate_hz: f64| {
+            quadsim_core::PeriodSteps::of(rate_hz, 1.0 / info.physics_rate_hz).nearest()
+        };
+        let data_every = every(data_rate);
         let writer = if options.writer_thread {
             McapWriter::threaded(w, path.to_path_buf())
         } else {
@@ -237,8 +240,8 @@ impl<W: Write + Seek + Send + 'static> McapSink<W> {
             ids,
             specs,
             data_every,
-            scene: Ticker::new(options.scene_rate_hz),
-            telemetry: Ticker::new(options.telemetry_rate_hz),
+            scene_every: every(options.scene_rate_hz),
+            telemetry_every: every(options.telemetry_rate_hz),
             messages: DataMessages::new(&info.rotor_positions_body, &info.ray_sensors),
             vehicle_scene: VehicleScene::new(info.vehicle_radius_m, &info.rotor_positions_body),
             reference_pose: scene::reference_pose(),
@@ -377,7 +380,7 @@ impl<W: Write + Seek + Send + 'static> LogSink for McapSink<W> {
         if let Some(b) = bound {
             self.check_funnel(r, b)?;
         }
-        if self.scene.due(r.time_s) {
+        if r.step.is_multiple_of(self.scene_every) {
             let update = self
                 .vehicle_scene
                 .at(r.time_s, r.reference.position_world.into(), bound);
@@ -387,7 +390,7 @@ impl<W: Write + Seek + Send + 'static> LogSink for McapSink<W> {
                 .put(self.ids.reference_pose, r.time_s, &self.reference_pose)?;
             self.rotor_frames_due = true;
         }
-        if self.telemetry.due(r.time_s) {
+        if r.step.is_multiple_of(self.telemetry_every) {
             self.telemetry_msg.fill_from(r.telemetry);
             self.out
                 .put(self.ids.telemetry, r.time_s, &self.telemetry_msg)?;

@@ -13,3 +13,8 @@ pub use observer_trial::{ObserverScore, ObserverTrial};
 pub use paper_metrics::{
     ControlEffort, EstimationError, FunnelViolations, MetricsDefinition, PaperMetrics,
 };
+
+/// The README's example, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

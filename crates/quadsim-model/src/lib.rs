@@ -30,3 +30,8 @@ pub use mixer::{Allocation, Mixer, MixerError};
 pub use rotor::{MotorSpeed, Rotor, Spin};
 pub use urdf::{LoadedVehicle, ModelWarning, load_urdf, parse_urdf};
 pub use vehicle_model::VehicleModel;
+
+/// The README's example, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

@@ -23,3 +23,8 @@ pub use paper_figures::write_figures;
 pub use plot_error::PlotError;
 pub use robustness::{RobustnessCurve, write_robustness_figure};
 pub use series::{FlightSeries, Outline, OutlineKind, outlines};
+
+/// The README's example, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

@@ -137,9 +137,9 @@ impl Ros2Attachment {
         model: Arc<quadsim_model::VehicleModel>,
     ) -> Result<Self, Ros2Error> {
         let rate_hz = options.rate_hz.unwrap_or(if options.input.is_direct() {
-            config.control_rate_hz
+            config.stack.control_rate_hz
         } else {
-            50.0_f64.min(config.control_rate_hz)
+            50.0_f64.min(config.stack.control_rate_hz)
         });
         let stack_options = Ros2StackOptions {
             input: options.input,
@@ -148,20 +148,21 @@ impl Ros2Attachment {
             dt_s: 1.0 / config.physics_rate_hz,
             frames: options.frames.clone(),
             imu_covariances: config
+                .stack
                 .sensing
                 .as_ref()
                 .map(|s| messages::imu_covariances(s, config.physics_rate_hz)),
         };
         stack::check(&stack_options, &model)?;
-        let initial = config.initial_state;
+        let initial = config.plant.initial_state;
         let mut bridge = Ros2Bridge::new(&options.bridge, options.input)?;
-        let sensors = bridge.sensor_publishers(&config.environment)?;
+        let sensors = bridge.sensor_publishers(&config.plant.environment)?;
         let exchange_hz = config.physics_rate_hz / stack_options.exchange_divider as f64;
         let sink = Ros2Sink::new(
             sensors,
             options.frames.clone(),
             &model.name,
-            &config.environment,
+            &config.plant.environment,
             exchange_hz,
         )?;
         Ok(Self {
@@ -220,3 +221,8 @@ impl Ros2Attachment {
         })
     }
 }
+
+/// The README's example, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

@@ -73,7 +73,7 @@ impl Barometer {
         params.validate()?;
         crate::checks::step(dt_s)?;
         let every = crate::steps_per_sample(params.rate_hz, dt_s);
-        let mut rng = SplitMix64::stream(params.seed, 0xba80);
+        let mut rng = SplitMix64::stream(params.seed, quadsim_core::stream_ids::BAROMETER);
         let bias_m = params.turn_on_bias_sigma_m * rng.normal();
         Ok(Self {
             params: *params,

@@ -161,7 +161,7 @@ impl DepthNoise {
     pub fn new(params: &DepthCameraParams) -> Self {
         Self {
             noise: RayNoise::new(
-                SplitMix64::stream(params.seed, 0xdea7),
+                SplitMix64::stream(params.seed, quadsim_core::stream_ids::DEPTH_CAMERA),
                 params.dropout_probability,
             ),
             std_fraction: params.noise_std_fraction,

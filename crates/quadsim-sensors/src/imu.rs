@@ -111,7 +111,7 @@ impl Imu {
     pub fn new(params: &ImuParams, dt_s: f64) -> Result<Self, OutOfRange> {
         params.validate()?;
         crate::checks::step(dt_s)?;
-        let mut rng = SplitMix64::stream(params.seed, 0x1a0);
+        let mut rng = SplitMix64::stream(params.seed, quadsim_core::stream_ids::IMU);
         let gyroscope = std::array::from_fn(|_| NoisyAxis::new(&params.gyroscope, dt_s, &mut rng));
         let accelerometer =
             std::array::from_fn(|_| NoisyAxis::new(&params.accelerometer, dt_s, &mut rng));

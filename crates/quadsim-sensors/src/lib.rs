@@ -47,3 +47,8 @@ pub use ziggurat::normal as ziggurat_normal;
 pub fn steps_per_sample(rate_hz: f64, dt_s: f64) -> u64 {
     quadsim_core::PeriodSteps::of(rate_hz, dt_s).nearest()
 }
+
+/// The README's example, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

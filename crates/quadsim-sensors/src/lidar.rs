@@ -172,7 +172,7 @@ impl LidarNoise {
     pub fn new(params: &LidarParams) -> Self {
         Self {
             noise: RayNoise::new(
-                SplitMix64::stream(params.seed, 0x11da),
+                SplitMix64::stream(params.seed, quadsim_core::stream_ids::LIDAR),
                 params.dropout_probability,
             ),
             std_m: params.noise_std_m,

@@ -92,7 +92,7 @@ impl Magnetometer {
             white_sigma: params.sigma_gauss(period),
             walk_sigma: params.bias_random_walk * period.sqrt(),
             bias_body: Vector3::zeros(),
-            rng: SplitMix64::stream(params.seed, 0x3a6),
+            rng: SplitMix64::stream(params.seed, quadsim_core::stream_ids::MAGNETOMETER),
         })
     }
 

@@ -128,7 +128,7 @@ impl PositionSensor {
         params.validate()?;
         crate::checks::step(dt_s)?;
         let every = crate::steps_per_sample(params.rate_hz, dt_s);
-        let delay_steps = (params.latency_s / dt_s).round() as u64;
+        let delay_steps = quadsim_core::delay_steps(params.latency_s, dt_s);
         let capacity = (delay_steps / every + 2) as usize;
         Ok(Self {
             params: *params,
@@ -150,7 +150,7 @@ impl PositionSensor {
             ],
             head: 0,
             len: 0,
-            rng: SplitMix64::stream(params.seed, 0x9a55),
+            rng: SplitMix64::stream(params.seed, quadsim_core::stream_ids::POSITION),
         })
     }
 

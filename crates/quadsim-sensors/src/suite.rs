@@ -68,7 +68,7 @@ impl SensorSuiteParams {
     /// estimator must look back over.
     pub fn max_latency_steps(&self, dt_s: f64) -> u64 {
         self.position
-            .map_or(0, |p| (p.latency_s / dt_s).round() as u64)
+            .map_or(0, |p| quadsim_core::delay_steps(p.latency_s, dt_s))
     }
 }
 
@@ -128,7 +128,7 @@ impl SensorSuite {
         let s = params.seed;
         let imu = Imu::new(
             &ImuParams {
-                seed: mixed(params.imu.seed, s, 1),
+                seed: mixed(params.imu.seed, s, quadsim_core::stream_ids::SUITE_IMU),
                 ..params.imu
             },
             dt_s * params.imu_divider as f64,
@@ -138,7 +138,7 @@ impl SensorSuite {
             .map(|p| {
                 PositionSensor::new(
                     &PositionSensorParams {
-                        seed: mixed(p.seed, s, 2),
+                        seed: mixed(p.seed, s, quadsim_core::stream_ids::SUITE_POSITION),
                         ..p
                     },
                     dt_s,
@@ -150,7 +150,7 @@ impl SensorSuite {
             .map(|b| {
                 Barometer::new(
                     &BarometerParams {
-                        seed: mixed(b.seed, s, 3),
+                        seed: mixed(b.seed, s, quadsim_core::stream_ids::SUITE_BAROMETER),
                         ..b
                     },
                     dt_s,
@@ -162,7 +162,7 @@ impl SensorSuite {
             .map(|m| {
                 Magnetometer::new(
                     &MagnetometerParams {
-                        seed: mixed(m.seed, s, 4),
+                        seed: mixed(m.seed, s, quadsim_core::stream_ids::SUITE_MAGNETOMETER),
                         ..m
                     },
                     dt_s,

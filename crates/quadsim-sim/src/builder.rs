@@ -8,8 +8,8 @@ use quadsim_model::VehicleModel;
 
 use crate::simulation::construction::{Parts, StackSource};
 use crate::{
-    BackendKind, Bounds, CollisionPolicy, Environment, Faults, Obstacle, RangeFinder, SimError,
-    Simulation, SimulationConfig,
+    BackendKind, Bounds, CollisionPolicy, Environment, Obstacle, RangeFinder, SimError, Simulation,
+    SimulationConfig,
 };
 
 /// Builds a [`Simulation`]: start from [`Simulation::builder`], replace what the run needs,
@@ -75,21 +75,7 @@ impl Simulation {
     pub fn builder(model: impl Into<Arc<VehicleModel>>) -> SimulationBuilder {
         SimulationBuilder {
             model: model.into(),
-            config: SimulationConfig {
-                physics_rate_hz: 1000.0,
-                control_rate_hz: 1000.0,
-                duration_s: 10.0,
-                backend: BackendKind::Rapier,
-                initial_state: VehicleState::at_rest(Vector3::zeros()),
-                bounds: None,
-                wind_world: Vector3::zeros(),
-                turbulence: None,
-                rotors_start_at_hover: true,
-                model_gyroscopic: false,
-                environment: Arc::new(Environment::default()),
-                faults: Faults::default(),
-                sensing: None,
-            },
+            config: SimulationConfig::default(),
             controller: None,
             estimator: None,
             trajectory: None,
@@ -128,7 +114,7 @@ impl SimulationBuilder {
 
     /// The true state at `t = 0` (default: at rest at the origin).
     pub fn initial_state(mut self, state: VehicleState) -> Self {
-        self.config.initial_state = state;
+        self.config.plant.initial_state = state;
         self
     }
 
@@ -146,64 +132,65 @@ impl SimulationBuilder {
 
     /// Controller rate, Hz; must divide the physics rate (default 1000).
     pub fn control_rate_hz(mut self, rate_hz: f64) -> Self {
-        self.config.control_rate_hz = rate_hz;
+        self.config.stack.control_rate_hz = rate_hz;
         self
     }
 
     /// Dynamics backend (default [`BackendKind::Rapier`]).
     pub fn backend(mut self, backend: BackendKind) -> Self {
-        self.config.backend = backend;
+        self.config.plant.backend = backend;
         self
     }
 
     /// Fixed obstacles, replacing any given before (default: none).
     pub fn obstacles(mut self, obstacles: impl IntoIterator<Item = Obstacle>) -> Self {
-        Arc::make_mut(&mut self.config.environment).obstacles = obstacles.into_iter().collect();
+        Arc::make_mut(&mut self.config.plant.environment).obstacles =
+            obstacles.into_iter().collect();
         self
     }
 
     /// What a contact with an obstacle does (default [`CollisionPolicy::Stop`]).
     pub fn on_collision(mut self, policy: CollisionPolicy) -> Self {
-        Arc::make_mut(&mut self.config.environment).on_collision = policy;
+        Arc::make_mut(&mut self.config.plant.environment).on_collision = policy;
         self
     }
 
     /// A range finder on the vehicle (default: none).
     pub fn range_finder(mut self, range_finder: RangeFinder) -> Self {
-        Arc::make_mut(&mut self.config.environment).range_finder = Some(range_finder);
+        Arc::make_mut(&mut self.config.plant.environment).range_finder = Some(range_finder);
         self
     }
 
     /// Obstacles, collision policy and range finder at once, shared with other runs (what
     /// [`Self::obstacles`], [`Self::on_collision`] and [`Self::range_finder`] set one by one).
     pub fn environment(mut self, environment: Arc<Environment>) -> Self {
-        self.config.environment = environment;
+        self.config.plant.environment = environment;
         self
     }
 
     /// A box the vehicle must stay inside, else the run ends with [`crate::Outcome::FlyAway`]
     /// (default: none).
     pub fn bounds(mut self, bounds: Option<Bounds>) -> Self {
-        self.config.bounds = bounds;
+        self.config.monitor.bounds = bounds;
         self
     }
 
     /// Dryden turbulence on top of the wind (default: none).
     pub fn turbulence(mut self, turbulence: Option<crate::Turbulence>) -> Self {
-        self.config.turbulence = turbulence;
+        self.config.plant.turbulence = turbulence;
         self
     }
 
     /// Constant wind, world frame, m/s (default: none).
     pub fn wind_world(mut self, wind_world: Vector3<f64>) -> Self {
-        self.config.wind_world = wind_world;
+        self.config.plant.wind_world = wind_world;
         self
     }
 
     /// Sensors and the estimator the controller flies on (default: none, the controller sees the
     /// true state).
     pub fn sensing(mut self, sensing: Option<crate::Sensing>) -> Self {
-        self.config.sensing = sensing;
+        self.config.stack.sensing = sensing;
         self
     }
 
@@ -240,23 +227,37 @@ impl SimulationBuilder {
         self
     }
 
-    /// Injected faults (default: none).
-    pub fn faults(mut self, faults: Faults) -> Self {
-        self.config.faults = faults;
+    /// Every setting at once: the run's clock and its plant's, stack's and monitor's settings
+    /// (a world's, say), replacing what was set before.
+    pub fn with_config(mut self, config: SimulationConfig) -> Self {
+        self.config = config;
+        self
+    }
+
+    /// Rotors that fail or weaken (default: none): the plant's faults.
+    pub fn rotor_faults(mut self, faults: impl IntoIterator<Item = crate::RotorFault>) -> Self {
+        self.config.plant.rotor_faults = faults.into_iter().collect();
+        self
+    }
+
+    /// Measurement noise and dropouts, a controller's NaN (default: none): the flight stack's
+    /// faults.
+    pub fn stack_faults(mut self, faults: crate::StackFaults) -> Self {
+        self.config.stack.faults = faults;
         self
     }
 
     /// Whether the rotors start at the hover thrust, as on a vehicle already flying (default), or
     /// at 0.
     pub fn rotors_start_at_hover(mut self, at_hover: bool) -> Self {
-        self.config.rotors_start_at_hover = at_hover;
+        self.config.plant.rotors_start_at_hover = at_hover;
         self
     }
 
     /// Adds the gyroscopic term to the model backend (model (1) omits it; rapier always has it;
     /// default: off).
     pub fn model_gyroscopic(mut self, on: bool) -> Self {
-        self.config.model_gyroscopic = on;
+        self.config.plant.model_gyroscopic = on;
         self
     }
 
@@ -282,7 +283,7 @@ impl SimulationBuilder {
 
     /// Validates the settings, resets the controller and returns the ready run.
     pub fn build(self) -> Result<Simulation, SimError> {
-        let initial = self.config.initial_state;
+        let initial = self.config.plant.initial_state;
         let trajectory = self.trajectory.unwrap_or_else(|| {
             Box::new(FlatOutput::stationary(
                 initial.position_world,
@@ -292,7 +293,7 @@ impl SimulationBuilder {
         if self.shared {
             self.config.check_shareable()?;
         }
-        if self.estimator.is_some() && self.config.sensing.is_none() {
+        if self.estimator.is_some() && self.config.stack.sensing.is_none() {
             return Err(SimError::EstimatorWithoutSensors);
         }
         Simulation::from_parts(Parts {

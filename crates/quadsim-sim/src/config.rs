@@ -3,7 +3,8 @@ use std::sync::Arc;
 use nalgebra::Vector3;
 use quadsim_core::{OutOfRange, VehicleState};
 
-use crate::faults::Faults;
+use crate::RotorFault;
+use crate::stack::faults::StackFaults;
 use crate::{BackendKind, Environment, SimError};
 
 /// An axis-aligned box the vehicle must stay inside; leaving it ends the run with
@@ -23,22 +24,50 @@ impl Bounds {
     }
 }
 
-/// How to run: rates, duration, backend, initial state, world limits and wind (set through
+/// The physics rate a run takes when none is given, Hz (the builder's and the world files').
+pub const DEFAULT_PHYSICS_RATE_HZ: f64 = 1000.0;
+/// The control rate a run takes when none is given, Hz.
+pub const DEFAULT_CONTROL_RATE_HZ: f64 = 1000.0;
+/// The builder's duration when none is given, s (a world file must give its own).
+pub const DEFAULT_DURATION_S: f64 = 10.0;
+
+/// How to run, in the three parts of the step: the run's clock (physics rate and duration), the
+/// plant's, the flight stack's and the monitor's settings (set through
 /// [`crate::SimulationBuilder`], read back with [`crate::Simulation::config`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimulationConfig {
     /// Physics rate, Hz.
     pub physics_rate_hz: f64,
-    /// Controller rate, Hz; must divide the physics rate.
-    pub control_rate_hz: f64,
     /// Simulated duration, s.
     pub duration_s: f64,
+    /// The true world.
+    pub plant: PlantConfig,
+    /// What flies it.
+    pub stack: StackConfig,
+    /// What watches it.
+    pub monitor: MonitorConfig,
+}
+
+impl Default for SimulationConfig {
+    fn default() -> Self {
+        Self {
+            physics_rate_hz: DEFAULT_PHYSICS_RATE_HZ,
+            duration_s: DEFAULT_DURATION_S,
+            plant: PlantConfig::default(),
+            stack: StackConfig::default(),
+            monitor: MonitorConfig::default(),
+        }
+    }
+}
+
+/// The plant's settings: its dynamics, where it starts, the air, the surroundings, the rotors'
+/// faults.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlantConfig {
     /// Dynamics backend.
     pub backend: BackendKind,
     /// State at `t = 0`.
     pub initial_state: VehicleState,
-    /// Where the vehicle may fly (`None`: anywhere).
-    pub bounds: Option<Bounds>,
     /// Constant wind, world frame, m/s.
     pub wind_world: Vector3<f64>,
     /// Dryden turbulence on top of the wind (none by default).
@@ -50,11 +79,53 @@ pub struct SimulationConfig {
     pub model_gyroscopic: bool,
     /// Obstacles, collision policy and sensors (shared between runs).
     pub environment: Arc<Environment>,
-    /// Injected faults (none by default).
-    pub faults: Faults,
+    /// Rotors that fail or weaken (none by default).
+    pub rotor_faults: Vec<RotorFault>,
+}
+
+impl Default for PlantConfig {
+    fn default() -> Self {
+        Self {
+            backend: BackendKind::Rapier,
+            initial_state: VehicleState::at_rest(Vector3::zeros()),
+            wind_world: Vector3::zeros(),
+            turbulence: None,
+            rotors_start_at_hover: true,
+            model_gyroscopic: false,
+            environment: Arc::new(Environment::default()),
+            rotor_faults: Vec::new(),
+        }
+    }
+}
+
+/// The flight stack's settings: the control rate, the sensors and estimator it flies on, the
+/// faults of what it sees and does.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StackConfig {
+    /// Controller rate, Hz; must divide the physics rate.
+    pub control_rate_hz: f64,
     /// Sensors and the estimator the controller flies on (`None`, the default: the controller
     /// sees the true state).
     pub sensing: Option<crate::Sensing>,
+    /// Measurement noise and dropouts, a controller's NaN (none by default).
+    pub faults: StackFaults,
+}
+
+impl Default for StackConfig {
+    fn default() -> Self {
+        Self {
+            control_rate_hz: DEFAULT_CONTROL_RATE_HZ,
+            sensing: None,
+            faults: StackFaults::default(),
+        }
+    }
+}
+
+/// The monitor's settings: where the vehicle may fly.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct MonitorConfig {
+    /// Where the vehicle may fly (`None`: anywhere).
+    pub bounds: Option<Bounds>,
 }
 
 /// Dryden turbulence of a run (see [`crate::Dryden`]): its severity, the altitude its intensities
@@ -97,11 +168,11 @@ impl SimulationConfig {
     /// Physics steps per control update; an error unless the control rate divides the physics
     /// rate exactly.
     pub fn control_divider(&self) -> Result<u64, SimError> {
-        quadsim_core::PeriodSteps::of(self.control_rate_hz, 1.0 / self.physics_rate_hz)
+        quadsim_core::PeriodSteps::of(self.stack.control_rate_hz, 1.0 / self.physics_rate_hz)
             .exact()
             .ok_or(SimError::ControlRateDoesNotDivide {
                 physics_rate_hz: self.physics_rate_hz,
-                control_rate_hz: self.control_rate_hz,
+                control_rate_hz: self.stack.control_rate_hz,
             })
     }
 
@@ -114,13 +185,13 @@ impl SimulationConfig {
     /// the rapier backend and, among obstacles, `on_collision = "stop"` (a shared world has no
     /// contact response).
     pub fn check_shareable(&self) -> Result<(), SimError> {
-        if self.backend != BackendKind::Rapier {
+        if self.plant.backend != BackendKind::Rapier {
             return Err(SimError::NotShareable {
-                reason: format!("backend {}; allowed: rapier", self.backend),
+                reason: format!("backend {}; allowed: rapier", self.plant.backend),
             });
         }
-        if !self.environment.obstacles.is_empty()
-            && self.environment.on_collision != crate::CollisionPolicy::Stop
+        if !self.plant.environment.obstacles.is_empty()
+            && self.plant.environment.on_collision != crate::CollisionPolicy::Stop
         {
             return Err(SimError::NotShareable {
                 reason: "on_collision = \"continue\" among obstacles (a shared world has no \
@@ -131,8 +202,9 @@ impl SimulationConfig {
         Ok(())
     }
 
-    /// Checks every number; see [`SimError`] for what is rejected.
-    pub fn validate(&self) -> Result<(), SimError> {
+    /// Checks the rates and the duration alone (what sampling the reference over the run needs
+    /// before the rest of the configuration exists); [`Self::validate`] includes it.
+    pub fn validate_timing(&self) -> Result<(), SimError> {
         let positive = |field: &str, value: f64, max: f64| {
             OutOfRange::check(
                 field,
@@ -142,7 +214,7 @@ impl SimulationConfig {
             )
         };
         positive("physics_rate_hz", self.physics_rate_hz, 1.0e6)?;
-        positive("control_rate_hz", self.control_rate_hz, 1.0e6)?;
+        positive("control_rate_hz", self.stack.control_rate_hz, 1.0e6)?;
         positive("duration_s", self.duration_s, 1.0e6)?;
         self.control_divider()?;
         if self.total_steps() > 1_000_000_000 {
@@ -155,26 +227,32 @@ impl SimulationConfig {
                 ),
             )));
         }
-        if !self.initial_state.is_finite() {
+        Ok(())
+    }
+
+    /// Checks every number; see [`SimError`] for what is rejected.
+    pub fn validate(&self) -> Result<(), SimError> {
+        self.validate_timing()?;
+        if !self.plant.initial_state.is_finite() {
             return Err(SimError::NonFiniteInitialState);
         }
-        if !self.wind_world.iter().all(|x| x.is_finite()) {
-            let w = self.wind_world;
+        if !self.plant.wind_world.iter().all(|x| x.is_finite()) {
+            let w = self.plant.wind_world;
             return Err(SimError::OutOfRange(OutOfRange::new(
                 "wind_world",
                 format!("[{}, {}, {}]", w.x, w.y, w.z),
                 "finite numbers (m/s)",
             )));
         }
-        if let Some(b) = &self.bounds
-            && !b.contains(&self.initial_state.position_world)
+        if let Some(b) = &self.monitor.bounds
+            && !b.contains(&self.plant.initial_state.position_world)
         {
             return Err(SimError::StartsOutOfBounds);
         }
-        if let Some(n) = &self.faults.noise {
+        if let Some(n) = &self.stack.faults.noise {
             n.validate().map_err(|e| e.within("faults.noise"))?;
         }
-        if let Some(s) = &self.sensing {
+        if let Some(s) = &self.stack.sensing {
             s.validate().map_err(|e| e.within("sensing"))?;
         }
         Ok(())

@@ -1,6 +1,6 @@
 //! nalgebra ⇄ glam at the boundary with rapier. The rest of quadsim speaks nalgebra.
 
-use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Quaternion, UnitQuaternion, Vector3};
 use rapier3d_f64::math::{Pose, Rotation, Vector};
 use rapier3d_f64::prelude::SharedShape;
 
@@ -24,14 +24,6 @@ pub(crate) fn pose_to_glam(p: &Isometry3<f64>) -> Pose {
     Pose::from_parts(
         to_glam(&p.translation.vector),
         rotation_to_glam(&p.rotation),
-    )
-}
-
-#[allow(dead_code)]
-pub(crate) fn pose_from_glam(p: &Pose) -> Isometry3<f64> {
-    Isometry3::from_parts(
-        Translation3::from(from_glam(p.translation)),
-        rotation_from_glam(p.rotation),
     )
 }
 

@@ -3,7 +3,7 @@
 use quadsim_core::{LogSink, NullSink, VehicleState};
 use rapier3d_f64::prelude::*;
 
-use crate::rapier_backend::{
+use crate::plant::rapier_backend::{
     BodyForces, body_for_forces, body_state, insert_vehicle_without_collisions,
 };
 use crate::{RunSummary, SimError, Simulation, StepStatus};

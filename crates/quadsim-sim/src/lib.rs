@@ -11,56 +11,53 @@
 //! A run ends with a typed [`Outcome`]; a diverging controller is an outcome, not an error.
 #![warn(missing_docs)]
 
-mod actuators;
+// The three parts of the step, each in its folder.
+mod monitor;
+mod plant;
+mod stack;
+
+// What the parts share: the run's configuration and errors, its assembly, fleets, clearance.
 mod backend;
 mod builder;
 mod clearance;
 mod config;
 mod convert;
-mod dynamics;
 mod environment;
 mod error;
-mod faults;
 mod fleet;
-mod flight_stack;
-mod forces;
-mod model_backend;
-mod monitor;
-mod obstacle;
-mod obstacle_world;
-mod onboard_stack;
-mod outcome;
-mod plant;
-mod rapier_backend;
-mod ray_cylinder;
-mod sensing;
 mod simulation;
-mod surroundings;
-mod turbulence;
-mod vision;
 
-pub use actuators::Actuators;
 pub use backend::BackendKind;
 pub use builder::{SimulationBuilder, StackWrapper};
 pub use clearance::{ClearanceReport, ObstacleClearance, TubeContact, sweep_clearance};
-pub use config::{Bounds, SimulationConfig, Turbulence};
+pub use config::{
+    Bounds, DEFAULT_CONTROL_RATE_HZ, DEFAULT_DURATION_S, DEFAULT_PHYSICS_RATE_HZ, MonitorConfig,
+    PlantConfig, SimulationConfig, StackConfig, Turbulence,
+};
 pub use environment::{CollisionPolicy, Contact, Environment, RangeFinder};
 pub use error::SimError;
-pub use faults::{Dropout, Faults, RotorFault, SensorNoise};
 pub use fleet::Fleet;
-pub use flight_stack::{FlightStack, PlantOutput, StackCommand};
-pub use forces::ExternalForces;
-pub use model_backend::ModelBackend;
-pub use obstacle::ObstacleGeometry;
-pub use obstacle_world::{ObstacleWorld, Reach};
-pub use onboard_stack::OnboardStack;
-pub use outcome::RunSummary;
+pub use monitor::run_summary::RunSummary;
 pub use plant::Plant;
+pub use plant::actuators::Actuators;
+pub use plant::forces::ExternalForces;
+pub use plant::model_backend::ModelBackend;
+pub use plant::obstacle::ObstacleGeometry;
+pub use plant::obstacle_world::{ObstacleWorld, Reach};
+pub use plant::rotor_fault::RotorFault;
+pub use stack::faults::{Dropout, SensorNoise, StackFaults};
+pub use stack::flight_stack::{FlightStack, PlantOutput, StackCommand};
+pub use stack::onboard_stack::OnboardStack;
 // Used throughout the crate; not re-exported (their one path is their own crate's).
+pub use plant::rapier_backend::RapierBackend;
+pub use plant::turbulence::{Dryden, DrydenParams, TurbulenceSeverity};
+pub use plant::vision::{DepthCamera, Lidar, RayScene, RaySensor, RaySensorKind};
 use quadsim_core::{Obstacle, Outcome};
 use quadsim_estimation::Estimator;
-pub use rapier_backend::RapierBackend;
-pub use sensing::{EstimationSummary, Sensing};
 pub use simulation::{Simulation, StepStatus};
-pub use turbulence::{Dryden, DrydenParams, TurbulenceSeverity};
-pub use vision::{DepthCamera, Lidar, RayScene, RaySensor, RaySensorKind};
+pub use stack::sensing::{EstimationSummary, Sensing};
+
+/// The README's example, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

@@ -16,7 +16,7 @@ fn world(name: &str) -> Scenario {
 /// `paper_case1` cut to `duration_s`, started from `offset` m away from the paper's start.
 fn case1(duration_s: f64, offset: [f64; 3]) -> SimulationBuilder {
     let s = world("paper_case1.toml");
-    let mut initial = s.config().initial_state;
+    let mut initial = s.config().plant.initial_state;
     for (i, o) in offset.iter().enumerate() {
         initial.position_world[i] += o;
     }

@@ -66,3 +66,8 @@ pub use pwm_motors::PwmMotors;
 /// What a firmware's IMU reads, from the truth (quadsim-sensors' [`quadsim_sensors::ImuTruth`]).
 pub use quadsim_sensors::ImuTruth;
 pub use servo_packet::{MAGIC_16, MAGIC_32, PacketError, ServoPacket};
+
+/// The README's example, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

@@ -98,6 +98,7 @@ fn fly(steps: usize, output: f32, sensors: bool) -> Seen {
     if sensors {
         let sensing = scenario
             .config()
+            .stack
             .sensing
             .expect("hover_sensors has sensors");
         stack = stack.with_sensors(&sensing.sensors).unwrap();

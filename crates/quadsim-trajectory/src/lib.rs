@@ -20,3 +20,8 @@ pub use line::Line;
 pub use paper_reference::PaperReference;
 pub use setpoints::{SetpointError, Setpoints};
 pub use waypoints::{Timing, WaypointError, Waypoints};
+
+/// The README's example, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

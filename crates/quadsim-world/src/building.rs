@@ -70,14 +70,16 @@ pub(crate) fn vector(a: &[f64; 3]) -> Vector3<f64> {
     Vector3::new(a[0], a[1], a[2])
 }
 
-/// The `[[faults]]` of a world, checked.
+/// The `[[faults]]` of a world, checked, split by where they act: the rotors' (the plant's)
+/// and the measurements' and the controller's (the flight stack's).
 pub(crate) fn build_faults(
     file: &WorldFile,
     rotor_count: usize,
     invalid: &Invalid,
-) -> Result<quadsim_sim::Faults, WorldError> {
+) -> Result<(Vec<quadsim_sim::RotorFault>, quadsim_sim::StackFaults), WorldError> {
     use crate::file::FaultConfig;
-    let mut faults = quadsim_sim::Faults::default();
+    let mut rotors = Vec::new();
+    let mut faults = quadsim_sim::StackFaults::default();
     for (i, f) in file.faults.iter().enumerate() {
         let at = |k: &str| format!("faults[{i}].{k}");
         let time = |k: &str, t: f64| {
@@ -99,7 +101,7 @@ pub(crate) fn build_faults(
             } => {
                 time("time_s", *time_s)?;
                 let fault = rotor_fault(*rotor, *time_s, *efficiency, rotor_count, &at, invalid)?;
-                faults.rotors.push(fault);
+                rotors.push(fault);
             }
             FaultConfig::SensorNoise(noise) => {
                 noise
@@ -127,7 +129,7 @@ pub(crate) fn build_faults(
             }
         }
     }
-    Ok(faults)
+    Ok((rotors, faults))
 }
 
 /// A `rotor_failure` fault: a rotor of the vehicle, an efficiency in [0, 1].

@@ -158,16 +158,16 @@ pub struct RunConfig {
     /// Simulated duration, s.
     pub duration_s: f64,
     /// Physics rate, Hz (default 1000).
-    #[serde(default = "default_rate")]
+    #[serde(default = "default_physics_rate")]
     pub physics_rate_hz: f64,
     /// Control rate, Hz (default 1000); must divide the physics rate.
-    #[serde(default = "default_rate")]
+    #[serde(default = "default_control_rate")]
     pub control_rate_hz: f64,
     /// `"rapier"` (default) or `"model"`.
     #[serde(default)]
     pub backend: BackendKind,
     /// Rotors start at the hover thrust (default true).
-    #[serde(default = "default_true")]
+    #[serde(default = "default_rotors_start_at_hover")]
     pub rotors_start_at_hover: bool,
     /// Adds the gyroscopic term to the model backend (default false, as model (1)).
     #[serde(default)]
@@ -178,12 +178,17 @@ pub struct RunConfig {
     pub on_collision: CollisionPolicy,
 }
 
-fn default_rate() -> f64 {
-    1000.0
+// The defaults are the simulator's own, set once in quadsim-sim's configuration.
+fn default_physics_rate() -> f64 {
+    quadsim_sim::DEFAULT_PHYSICS_RATE_HZ
 }
 
-fn default_true() -> bool {
-    true
+fn default_control_rate() -> f64 {
+    quadsim_sim::DEFAULT_CONTROL_RATE_HZ
+}
+
+fn default_rotors_start_at_hover() -> bool {
+    quadsim_sim::PlantConfig::default().rotors_start_at_hover
 }
 
 /// `[bounds]`: the fly-away rule. Leaving the box ends the run with `fly_away`. Without

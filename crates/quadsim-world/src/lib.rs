@@ -40,3 +40,8 @@ pub use sensors_config::{
 pub use variation::{
     BadVariationRange, UnknownVariation, Variation, VariationRange, sample_values,
 };
+
+/// The README's example, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

@@ -7,8 +7,8 @@ use quadsim_core::disturbance::{ConstantWrench, PaperSinusoids, StepGust};
 use quadsim_core::{Controller, Disturbance, Obstacle, Trajectory, VehicleState, Wrench, euler};
 use quadsim_model::{ModelWarning, VehicleModel};
 use quadsim_sim::{
-    BackendKind, ClearanceReport, Environment, SimError, Simulation, SimulationBuilder,
-    SimulationConfig,
+    BackendKind, ClearanceReport, Environment, MonitorConfig, PlantConfig, SimError, Simulation,
+    SimulationBuilder, SimulationConfig, StackConfig,
 };
 
 use crate::building::{
@@ -149,34 +149,42 @@ impl Scenario {
             attitude: euler::quaternion_from_rpy(&vector(&file.initial.rpy)),
             rates_body: vector(&file.initial.rates_body),
         };
+        let (rotor_faults, stack_faults) = build_faults(&file, model.rotors().len(), &invalid)?;
         let config = SimulationConfig {
             physics_rate_hz: file.run.physics_rate_hz,
-            control_rate_hz: file.run.control_rate_hz,
             duration_s: file.run.duration_s,
-            backend: file.run.backend,
-            initial_state: initial,
-            bounds: None,
-            wind_world: vector(&file.wind.velocity_world),
-            turbulence: file.wind.turbulence.map(|level| quadsim_sim::Turbulence {
-                severity: level,
-                altitude_m: file
-                    .wind
-                    .turbulence_altitude_m
-                    .unwrap_or(initial.position_world.z),
-                seed: file.wind.turbulence_seed,
-            }),
-            rotors_start_at_hover: file.run.rotors_start_at_hover,
-            model_gyroscopic: file.run.model_gyroscopic,
-            environment: Arc::new(Environment::default()),
-            faults: build_faults(&file, model.rotors().len(), &invalid)?,
-            sensing: crate::sensors_config::build_sensing(&file, &invalid)?,
+            plant: PlantConfig {
+                backend: file.run.backend,
+                initial_state: initial,
+                wind_world: vector(&file.wind.velocity_world),
+                turbulence: file.wind.turbulence.map(|level| quadsim_sim::Turbulence {
+                    severity: level,
+                    altitude_m: file
+                        .wind
+                        .turbulence_altitude_m
+                        .unwrap_or(initial.position_world.z),
+                    seed: file.wind.turbulence_seed,
+                }),
+                rotors_start_at_hover: file.run.rotors_start_at_hover,
+                model_gyroscopic: file.run.model_gyroscopic,
+                environment: Arc::new(Environment::default()),
+                rotor_faults,
+            },
+            stack: StackConfig {
+                control_rate_hz: file.run.control_rate_hz,
+                sensing: crate::sensors_config::build_sensing(&file, &invalid)?,
+                faults: stack_faults,
+            },
+            monitor: MonitorConfig::default(),
         };
         // The rates and the duration first: the fly-away box samples the reference over the run.
-        config.validate().map_err(|e| sim_error(path, &file, e))?;
+        config
+            .validate_timing()
+            .map_err(|e| sim_error(path, &file, e))?;
         let trajectory = build_trajectory(&file.trajectory)
             .map_err(|reason| invalid("trajectory", format!("{:?}", file.trajectory), &reason))?;
         let mut config = config;
-        config.bounds = crate::fly_away::fly_away_bounds(
+        config.monitor.bounds = crate::fly_away::fly_away_bounds(
             file.bounds.as_ref(),
             trajectory.as_ref(),
             &trajectory_type(&file.trajectory),
@@ -185,7 +193,8 @@ impl Scenario {
             &invalid,
         )?;
         config.validate().map_err(|e| sim_error(path, &file, e))?;
-        config.environment = Arc::new(environment(&file, dir, trajectory.as_ref(), &invalid)?);
+        config.plant.environment =
+            Arc::new(environment(&file, dir, trajectory.as_ref(), &invalid)?);
         let name = file.name.clone().unwrap_or_else(|| {
             path.file_stem()
                 .map(|s| s.to_string_lossy().into_owned())
@@ -218,11 +227,11 @@ impl Scenario {
             s.name = v.name.clone().unwrap_or_else(|| format!("variant{i}"));
             if let Some(p) = &v.initial_position {
                 finite3("initial_position", p, &invalid)?;
-                s.config.initial_state.position_world = vector(p);
+                s.config.plant.initial_state.position_world = vector(p);
             }
             if let Some(rpy) = &v.initial_rpy {
                 finite3("initial_rpy", rpy, &invalid)?;
-                s.config.initial_state.attitude = euler::quaternion_from_rpy(&vector(rpy));
+                s.config.plant.initial_state.attitude = euler::quaternion_from_rpy(&vector(rpy));
             }
             s.config.validate().map_err(|e| {
                 invalid(
@@ -256,28 +265,28 @@ impl Scenario {
 
     /// Switches the dynamics backend (the CLI's `--backend`).
     pub fn set_backend(&mut self, backend: BackendKind) {
-        self.config.backend = backend;
+        self.config.plant.backend = backend;
     }
 
     /// Replaces the world's sensors and estimator (`None`: the controller sees the true state;
     /// `quadsim bench` times a sensor world both ways).
     pub fn set_sensing(&mut self, sensing: Option<quadsim_sim::Sensing>) {
-        self.config.sensing = sensing;
+        self.config.stack.sensing = sensing;
     }
 
     /// Replaces the world's Dryden turbulence (`None`: the constant wind alone; `quadsim bench`
     /// replays a closed loop's forces on a bare body, which knows the constant wind only).
     pub fn set_turbulence(&mut self, turbulence: Option<quadsim_sim::Turbulence>) {
-        self.config.turbulence = turbulence;
+        self.config.plant.turbulence = turbulence;
     }
 
     /// Takes the depth cameras and lidars off the vehicle (what they cost is then measured
     /// against the same flight without them; the flight itself does not change).
     pub fn remove_ray_sensors(&mut self) {
-        if !self.config.environment.ray_sensors.is_empty() {
-            let mut environment = (*self.config.environment).clone();
+        if !self.config.plant.environment.ray_sensors.is_empty() {
+            let mut environment = (*self.config.plant.environment).clone();
             environment.ray_sensors.clear();
-            self.config.environment = std::sync::Arc::new(environment);
+            self.config.plant.environment = std::sync::Arc::new(environment);
         }
     }
 
@@ -368,7 +377,7 @@ impl Scenario {
 
     /// The world's obstacles, expanded (gates into bars, grids and scatters into copies).
     pub fn obstacles(&self) -> &[Obstacle] {
-        &self.config.environment.obstacles
+        &self.config.plant.environment.obstacles
     }
 
     /// The per-axis bound on the position error the controller guarantees at `t_s`, m: the funnel
@@ -447,23 +456,10 @@ impl Scenario {
     /// disturbances, rates, duration, backend, initial state, bounds, wind, obstacles, sensors,
     /// faults): replace any part, then build.
     pub fn builder(&self) -> SimulationBuilder {
-        let c = &self.config;
         let mut builder = Simulation::builder(self.model.clone())
             .controller(self.controller())
             .trajectory(self.trajectory())
-            .initial_state(c.initial_state)
-            .duration_s(c.duration_s)
-            .physics_rate_hz(c.physics_rate_hz)
-            .control_rate_hz(c.control_rate_hz)
-            .backend(c.backend)
-            .environment(c.environment.clone())
-            .bounds(c.bounds)
-            .wind_world(c.wind_world)
-            .turbulence(c.turbulence)
-            .faults(c.faults.clone())
-            .sensing(c.sensing)
-            .rotors_start_at_hover(c.rotors_start_at_hover)
-            .model_gyroscopic(c.model_gyroscopic);
+            .with_config(self.config.clone());
         for d in self.disturbances() {
             builder = builder.disturbance(d);
         }
@@ -487,7 +483,7 @@ impl Scenario {
     pub fn located(&self, built: Result<Simulation, SimError>) -> Result<Simulation, WorldError> {
         built.map_err(|e| {
             let mut file = self.file.clone();
-            let p = self.config.initial_state.position_world;
+            let p = self.config.plant.initial_state.position_world;
             file.initial.position = [p.x, p.y, p.z];
             sim_error(&self.path, &file, e).located(&self.text)
         })

@@ -192,14 +192,14 @@ impl Scenario {
             return Err(invalid("allowed: a finite number".into()));
         }
         let config = s.config_mut();
-        let p = &mut config.initial_state.position_world;
+        let p = &mut config.plant.initial_state.position_world;
         match variation {
             Variation::InitialPositionX => p.x = value,
             Variation::InitialPositionY => p.y = value,
             Variation::InitialPositionZ => p.z = value,
-            Variation::WindX => config.wind_world.x = value,
-            Variation::WindY => config.wind_world.y = value,
-            Variation::WindZ => config.wind_world.z = value,
+            Variation::WindX => config.plant.wind_world.x = value,
+            Variation::WindY => config.plant.wind_world.y = value,
+            Variation::WindZ => config.plant.wind_world.z = value,
             Variation::MassScale | Variation::InertiaScale => {
                 if value <= 0.0 {
                     return Err(invalid("allowed: a multiplier > 0".into()));

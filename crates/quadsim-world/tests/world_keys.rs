@@ -55,7 +55,7 @@ fn a_sensor_entry_is_its_parts_figures_under_the_keys_given() {
          [estimator]\ncovariance_rate_hz = 50.0\nseed = 7\n"
     ))
     .unwrap();
-    let sensing = s.config().sensing.as_ref().unwrap();
+    let sensing = s.config().stack.sensing.as_ref().unwrap();
     let imu = sensing.sensors.imu;
     let adis = ImuParams::ADIS16448;
     assert_eq!(imu.gyroscope.noise_density, 1e-4);

@@ -138,7 +138,7 @@ fn stack(
     });
     stack.pilot_mut().rate_step = rate_step;
     // A world with [[sensors]]: the firmware reads quadsim's IMU and barometer, not the truth.
-    if let Some(sensing) = scenario.config().sensing {
+    if let Some(sensing) = scenario.config().stack.sensing {
         stack = stack.with_sensors(&sensing.sensors).map_err(|e| {
             Failure::bad_input(anyhow::anyhow!(
                 "{}: sensors.{e}",

@@ -2,10 +2,12 @@
 //! collision and fly-away checks, the outcome — and the only part of it that writes to a
 //! [`LogSink`].
 
+pub(crate) mod run_summary;
+
 use quadsim_core::{EventLevel, FlatOutput, LogEvent, LogSink, Outcome, StepRecord, VehicleState};
 
-use crate::flight_stack::FlightStack;
 use crate::plant::Plant;
+use crate::stack::flight_stack::FlightStack;
 use crate::{Bounds, RunSummary, SimError};
 
 /// Running statistics of `|p − r|`.
@@ -148,6 +150,22 @@ impl Monitor {
             estimate: stack.estimate(),
             sensors: stack.sensors(),
         })?;
+        Ok(())
+    }
+
+    /// Writes the images and scans the plant's cameras and lidars rendered at this step.
+    pub(crate) fn record_ray_frames<'a>(
+        &self,
+        frames: impl Iterator<Item = crate::plant::vision::RayFrame<'a>>,
+        sink: &mut dyn LogSink,
+    ) -> Result<(), SimError> {
+        use crate::plant::vision::RayFrame;
+        for frame in frames {
+            match frame {
+                RayFrame::Depth(image) => sink.depth_image(&image)?,
+                RayFrame::Cloud(cloud) => sink.point_cloud(&cloud)?,
+            }
+        }
         Ok(())
     }
 

@@ -18,11 +18,12 @@ impl Air {
     /// The air of `config`, its first gust drawn.
     pub(crate) fn new(config: &SimulationConfig, dt_s: f64) -> Self {
         let mut air = Self {
-            mean_world: config.wind_world,
-            now_world: config.wind_world,
+            mean_world: config.plant.wind_world,
+            now_world: config.plant.wind_world,
             gusts: config
+                .plant
                 .turbulence
-                .map(|t| t.process(&config.wind_world, dt_s)),
+                .map(|t| t.process(&config.plant.wind_world, dt_s)),
         };
         air.step();
         air

@@ -2,8 +2,20 @@
 //! faults, the air (wind and gusts), the loads on it (disturbances, drag, ground effect) and its
 //! surroundings (obstacles, contacts, range readings) — stepped with a command.
 
+pub(crate) mod actuators;
 mod air;
+pub(crate) mod dynamics;
+pub(crate) mod forces;
 mod loads;
+pub(crate) mod model_backend;
+pub(crate) mod obstacle;
+pub(crate) mod obstacle_world;
+pub(crate) mod rapier_backend;
+pub(crate) mod ray_cylinder;
+pub(crate) mod rotor_fault;
+pub(crate) mod surroundings;
+pub(crate) mod turbulence;
+pub(crate) mod vision;
 
 use std::sync::Arc;
 
@@ -13,8 +25,8 @@ use quadsim_core::{
 };
 use quadsim_model::VehicleModel;
 
-use crate::dynamics::{Dynamics, SharedBody};
-use crate::surroundings::Surroundings;
+use crate::plant::dynamics::{Dynamics, SharedBody};
+use crate::plant::surroundings::Surroundings;
 use crate::{
     Actuators, BackendKind, Contact, ExternalForces, ModelBackend, RapierBackend, RotorFault,
     SimError, SimulationConfig,
@@ -43,10 +55,16 @@ pub struct Plant {
     applied: AppliedInput,
     /// What the rotors make over the current step (ground effect included): the dynamics' input.
     thrusts_n: RotorVec,
+    ranges: RangeReadings,
+}
+
+/// The range finder's true readings of the current state, cast when they are read (a controller
+/// slower than the physics, or no range finder reader at all, skips the rays).
+struct RangeReadings {
+    /// Whether `ranges_m` is of the current state.
+    fresh: bool,
+    /// The readings, m.
     ranges_m: RangeVec,
-    /// Whether `ranges_m` is of the current state (the readings are cast when they are read:
-    /// a controller slower than the physics, or no range finder reader at all, skips the rays).
-    ranges_fresh: bool,
 }
 
 impl Plant {
@@ -66,23 +84,24 @@ impl Plant {
         let dt_s = 1.0 / config.physics_rate_hz;
         let mut dynamics = dynamics(&model, config, dt_s, shared)?;
         let state = dynamics.state();
-        let surroundings = Surroundings::new(&config.environment, &model, &mut dynamics)?;
+        let surroundings = Surroundings::new(&config.plant.environment, &model, &mut dynamics)?;
         let mut ranges_m = RangeVec::new();
         surroundings.read_ranges(&state, &mut ranges_m);
         let mut actuators = Actuators::new(&model, dt_s);
-        if config.rotors_start_at_hover {
+        if config.plant.rotors_start_at_hover {
             let hover = model.mixer().allocate(
                 model.mass_kg() * model.gravity_m_s2,
                 &nalgebra::Vector3::zeros(),
             );
             actuators.set_thrusts(&hover.rotor_thrusts_n);
         }
-        let gyroscopic = match config.backend {
+        let gyroscopic = match config.plant.backend {
             BackendKind::Rapier => true,
-            BackendKind::Model => config.model_gyroscopic,
+            BackendKind::Model => config.plant.model_gyroscopic,
         };
         let ground_height_m = if model.ground_effect.is_some() {
             config
+                .plant
                 .environment
                 .obstacles
                 .iter()
@@ -99,14 +118,16 @@ impl Plant {
             model,
             dynamics,
             actuators,
-            rotor_faults: config.faults.rotors.clone(),
+            rotor_faults: config.plant.rotor_faults.clone(),
             air: Air::new(config, dt_s),
             loads: Loads::new(disturbances, gyroscopic, ground_height_m),
             surroundings,
             state,
             applied,
-            ranges_m,
-            ranges_fresh: true,
+            ranges: RangeReadings {
+                fresh: true,
+                ranges_m,
+            },
         };
         plant.evaluate_loads(0.0);
         Ok(plant)
@@ -147,8 +168,8 @@ impl Plant {
     /// The range finder's true readings at the current state, m (cast now unless
     /// [`Self::refresh_ranges`] already did).
     pub fn ranges_m(&self) -> RangeVec {
-        if self.ranges_fresh {
-            return self.ranges_m;
+        if self.ranges.fresh {
+            return self.ranges.ranges_m;
         }
         let mut ranges_m = RangeVec::new();
         self.surroundings.read_ranges(&self.state, &mut ranges_m);
@@ -158,15 +179,15 @@ impl Plant {
     /// The readings [`Self::refresh_ranges`] cast last: those of the current state right after
     /// it.
     pub(crate) fn refreshed_ranges_m(&self) -> &RangeVec {
-        &self.ranges_m
+        &self.ranges.ranges_m
     }
 
     /// Casts the range finder's rays from the current state, unless they already were.
     pub fn refresh_ranges(&mut self) {
-        if !self.ranges_fresh {
+        if !self.ranges.fresh {
             self.surroundings
-                .read_ranges(&self.state, &mut self.ranges_m);
-            self.ranges_fresh = true;
+                .read_ranges(&self.state, &mut self.ranges.ranges_m);
+            self.ranges.fresh = true;
         }
     }
 
@@ -239,7 +260,7 @@ impl Plant {
     pub fn settle(&mut self, t_s: f64) -> Option<Outcome> {
         self.air.step();
         self.evaluate_loads(t_s);
-        self.ranges_fresh = false;
+        self.ranges.fresh = false;
         self.surroundings
             .check_contacts(&self.dynamics, &self.state, t_s)
     }
@@ -266,14 +287,14 @@ fn dynamics(
     dt_s: f64,
     shared: bool,
 ) -> Result<Dynamics, SimError> {
-    let initial = config.initial_state;
-    Ok(match config.backend {
+    let initial = config.plant.initial_state;
+    Ok(match config.plant.backend {
         BackendKind::Rapier if shared => Dynamics::Shared(Box::new(SharedBody {
             state: initial,
             forces: ExternalForces {
                 rotor_thrusts_n: RotorVec::zeros(model.rotors().len()),
                 disturbance: Wrench::zero(),
-                wind_world: config.wind_world,
+                wind_world: config.plant.wind_world,
             },
         })),
         BackendKind::Rapier => {
@@ -287,7 +308,7 @@ fn dynamics(
                 model,
                 &initial,
                 dt_s,
-                config.model_gyroscopic,
+                config.plant.model_gyroscopic,
             )))
         }
     })

@@ -11,7 +11,7 @@ use rapier3d_f64::prelude::{Pose, SharedShape};
 
 use crate::Obstacle;
 use crate::convert::{from_glam, to_glam};
-use crate::ray_cylinder::cast_local_ray_on_cylinder;
+use crate::plant::ray_cylinder::cast_local_ray_on_cylinder;
 use crate::{ObstacleGeometry, SimError};
 
 /// Obstacles as parry shapes in world poses.

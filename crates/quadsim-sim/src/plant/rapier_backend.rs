@@ -8,7 +8,7 @@ use rapier3d_f64::parry::query;
 use rapier3d_f64::prelude::*;
 
 use crate::convert::{from_glam, pose_to_glam, rotation_from_glam, rotation_to_glam, to_glam};
-use crate::obstacle_world::Reach;
+use crate::plant::obstacle_world::Reach;
 use crate::{ExternalForces, Obstacle, ObstacleGeometry, SimError};
 
 /// The vehicle as a rapier rigid body in a rapier world.
@@ -93,7 +93,7 @@ impl BodyForces {
 /// A vehicle's body, for replacing its forces. rapier marks it modified (every mutable access
 /// does), which makes its next step re-register the body with the island manager and rebuild
 /// the solver's layouts: measured in `quadsim bench`, and the upstream change that would spare
-/// it is proposed in `docs/rapier-upstream-proposal.md`.
+/// it is proposed in `docs/upstream/rapier.md`.
 pub(crate) fn body_for_forces(
     bodies: &mut RigidBodySet,
     handle: RigidBodyHandle,

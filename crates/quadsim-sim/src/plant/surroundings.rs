@@ -6,9 +6,9 @@ use quadsim_model::VehicleModel;
 use rapier3d_f64::prelude::{Pose, SharedShape};
 
 use crate::convert::{pose_to_glam, to_glam};
-use crate::dynamics::Dynamics;
-use crate::obstacle_world::Reach;
-use crate::rapier_backend::collider_for;
+use crate::plant::dynamics::Dynamics;
+use crate::plant::obstacle_world::Reach;
+use crate::plant::rapier_backend::collider_for;
 use crate::{CollisionPolicy, Contact, Environment, ObstacleWorld, Outcome, SimError};
 
 /// Contacts closer than this at `t = 0` are "resting" contacts (standing on the ground before

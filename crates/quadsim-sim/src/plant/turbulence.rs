@@ -121,7 +121,7 @@ impl Dryden {
     /// The gusts of `params`, stepped every `dt_s`, from `seed`; the processes start in their
     /// stationary distribution.
     pub fn new(params: DrydenParams, dt_s: f64, seed: u64) -> Self {
-        let mut rng = SplitMix64::stream(seed, 0xd7d3);
+        let mut rng = SplitMix64::stream(seed, quadsim_core::stream_ids::TURBULENCE);
         let axes = std::array::from_fn(|i| {
             let a = (-params.airspeed_m_s * dt_s / params.length_m[i]).exp();
             let y1 = rng.normal();

@@ -6,8 +6,8 @@ use quadsim_core::{AppliedInput, FlatOutput, Telemetry, VehicleState};
 use quadsim_model::VehicleModel;
 
 use super::Simulation;
-use crate::flight_stack::FlightStack;
 use crate::plant::Plant;
+use crate::stack::flight_stack::FlightStack;
 use crate::{Outcome, RapierBackend, SimulationConfig};
 
 impl Simulation {

@@ -6,9 +6,9 @@ use std::sync::Arc;
 use quadsim_model::VehicleModel;
 
 use super::Simulation;
-use crate::flight_stack::FlightStack;
 use crate::monitor::Monitor;
 use crate::plant::Plant;
+use crate::stack::flight_stack::FlightStack;
 use crate::{SimError, SimulationConfig};
 
 /// What a run is made of, as [`crate::SimulationBuilder`] gathers it.
@@ -72,12 +72,12 @@ impl Simulation {
         };
         let monitor = Monitor::new(
             config.total_steps(),
-            config.bounds,
+            config.monitor.bounds,
             plant.state(),
             stack.reference(),
         );
-        let vision = crate::vision::Vision::new(
-            &config.environment,
+        let vision = crate::plant::vision::Vision::new(
+            &config.plant.environment,
             1.0 / config.physics_rate_hz,
             plant.state(),
         )?;

@@ -5,9 +5,9 @@ use quadsim_core::{LogSink, LumpedDisturbance};
 mod accessors;
 pub(crate) mod construction;
 
-use crate::flight_stack::{FlightStack, PlantOutput, StackCommand};
 use crate::monitor::Monitor;
 use crate::plant::Plant;
+use crate::stack::flight_stack::{FlightStack, PlantOutput, StackCommand};
 use crate::{Outcome, RunSummary, SimError, SimulationConfig};
 
 /// Whether a run goes on after a step.
@@ -65,7 +65,7 @@ pub struct Simulation {
     stack: Box<dyn FlightStack>,
     monitor: Monitor,
     /// The depth cameras and lidars (runs with any).
-    vision: Option<crate::vision::Vision>,
+    vision: Option<crate::plant::vision::Vision>,
 }
 
 impl std::fmt::Debug for Simulation {
@@ -202,7 +202,8 @@ impl Simulation {
         if let Some(vision) = &self.vision
             && sink.takes_records()
         {
-            vision.log(self.step_index, sink)?;
+            self.monitor
+                .record_ray_frames(vision.rendered_at(self.step_index), sink)?;
         }
         Ok(None)
     }

@@ -6,9 +6,9 @@ use quadsim_core::{
     Trajectory, VehicleParams, VehicleState,
 };
 
-use crate::faults::MeasurementFaults;
-use crate::flight_stack::{FlightStack, PlantOutput, StackCommand};
-use crate::sensing::SensingState;
+use crate::stack::faults::MeasurementFaults;
+use crate::stack::flight_stack::{FlightStack, PlantOutput, StackCommand};
+use crate::stack::sensing::SensingState;
 use crate::{EstimationSummary, Estimator, SimError, SimulationConfig};
 
 /// The sensors, the estimator, the measurement faults, the trajectory and the controller of a
@@ -33,7 +33,7 @@ pub struct OnboardStack {
 }
 
 impl OnboardStack {
-    /// The stack of `config` around `controller` and `trajectory` (the EKF of `config.sensing`
+    /// The stack of `config` around `controller` and `trajectory` (the EKF of `config.stack.sensing`
     /// unless `estimator` is given), for a vehicle of `params` starting from `initial` with the
     /// range readings `ranges_m`: the controller is checked against the start and reset.
     ///
@@ -52,6 +52,7 @@ impl OnboardStack {
         let dt_s = 1.0 / config.physics_rate_hz;
         let control_divider = config.control_divider()?;
         let sensing = config
+            .stack
             .sensing
             .as_ref()
             .map(|s| SensingState::new(s, estimator, dt_s, initial))
@@ -69,12 +70,13 @@ impl OnboardStack {
             trajectory,
             reference,
             sensing,
-            faults: MeasurementFaults::new(&config.faults),
+            faults: MeasurementFaults::new(&config.stack.faults),
             telemetry: Telemetry::new(),
             telemetry_due: true,
             control_divider,
             dt_control_s: dt_s * control_divider as f64,
             max_range_m: config
+                .plant
                 .environment
                 .range_finder
                 .as_ref()

@@ -14,7 +14,7 @@ use crate::SimError;
 /// the range finder's noise.
 ///
 /// Without a `Sensing` (the paper's worlds), the controller sees the true state (the "truth
-/// estimator"), plus whatever [`crate::Faults`] inject.
+/// estimator"), plus whatever [`crate::StackFaults`] inject.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sensing {
     /// The sensors.
@@ -123,7 +123,10 @@ impl SensingState {
             estimator_name: name,
             previous: None,
             truth: vec![*initial; history],
-            range_rng: SplitMix64::stream(sensing.sensors.seed, 0x7a9),
+            range_rng: SplitMix64::stream(
+                sensing.sensors.seed,
+                quadsim_core::stream_ids::RANGE_FINDER,
+            ),
             dt_s,
             stats: Stats::default(),
             readings: quadsim_core::SensorRecord::default(),

@@ -166,8 +166,8 @@ fn funnel_world() -> Scenario {
 fn every_variation_changes_what_it_names_and_nothing_else() {
     let base = funnel_world();
     let v = |variation, value| base.varied(variation, value).unwrap();
-    let p = |s: &Scenario| s.config().initial_state.position_world;
-    let w = |s: &Scenario| s.config().wind_world;
+    let p = |s: &Scenario| s.config().plant.initial_state.position_world;
+    let w = |s: &Scenario| s.config().plant.wind_world;
     let p0 = p(&base);
     assert_eq!(
         p(&v(Variation::InitialPositionX, 0.7)),

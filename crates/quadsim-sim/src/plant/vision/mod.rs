@@ -9,10 +9,18 @@ pub use camera::DepthCamera;
 pub use lidar::Lidar;
 pub use scene::RayScene;
 
-use quadsim_core::{LogError, LogSink, OutOfRange, PeriodSteps, VehicleState};
+use quadsim_core::{DepthImageFrame, OutOfRange, PeriodSteps, PointCloudFrame, VehicleState};
 use quadsim_sensors::{DepthCameraParams, LidarParams};
 
 use crate::{Environment, SimError};
+
+/// One image or scan rendered at a step, as the sink takes it.
+pub(crate) enum RayFrame<'a> {
+    /// A depth camera's image.
+    Depth(DepthImageFrame<'a>),
+    /// A lidar's scan.
+    Cloud(PointCloudFrame<'a>),
+}
 
 /// A ray-cast sensor of a run: its name (unique in the run) and what it is.
 #[derive(Debug, Clone, PartialEq)]
@@ -114,15 +122,15 @@ impl Vision {
         }
     }
 
-    /// Hands `sink` the images and scans rendered at `step`.
-    pub(crate) fn log(&self, step: u64, sink: &mut dyn LogSink) -> Result<(), LogError> {
-        for slot in self.slots.iter().filter(|s| s.rendered_at == Some(step)) {
-            match &slot.renderer {
-                Renderer::Camera(c) => sink.depth_image(&c.frame(&slot.name))?,
-                Renderer::Lidar(l) => sink.point_cloud(&l.frame(&slot.name))?,
-            }
-        }
-        Ok(())
+    /// The images and scans rendered at `step`, for the monitor to record.
+    pub(crate) fn rendered_at(&self, step: u64) -> impl Iterator<Item = RayFrame<'_>> {
+        self.slots
+            .iter()
+            .filter(move |s| s.rendered_at == Some(step))
+            .map(|slot| match &slot.renderer {
+                Renderer::Camera(c) => RayFrame::Depth(c.frame(&slot.name)),
+                Renderer::Lidar(l) => RayFrame::Cloud(l.frame(&slot.name)),
+            })
     }
 
     /// The camera called `name`.

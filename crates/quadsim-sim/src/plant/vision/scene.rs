@@ -9,7 +9,7 @@ use rapier3d_f64::parry::shape::Cylinder;
 use rapier3d_f64::prelude::SharedShape;
 
 use crate::convert::{from_glam, rotation_from_glam, to_glam};
-use crate::ray_cylinder::cast_local_ray_on_cylinder;
+use crate::plant::ray_cylinder::cast_local_ray_on_cylinder;
 use crate::{Obstacle, ObstacleWorld, SimError};
 
 /// What a ray meets in an obstacle's own frame.
