@@ -5,7 +5,7 @@ one (``examples/ros2/wrench_controller.py``), one after the other in this run, e
 exchange rate: control periods per second and the round trip (observation published → its
 command taken) at p50 and p99. Prints a JSON report on stdout.
 
-    cargo build -p quadsim-cli -p quadsim-ros2 --example rust_controller
+    cargo build -p quadsim-cli --features quadsim-cli/ros2 -p quadsim-ros2 --example rust_controller
     target/python-venv/bin/python benches/ros2_lockstep.py [--rate-hz 500] [--duration-s 10]
 
 It needs rclpy (python/tests/requirements-ros2.txt). Each flight uses a domain of its own.

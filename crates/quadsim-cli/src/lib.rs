@@ -22,6 +22,10 @@ mod output;
 mod plot;
 mod progress;
 mod robustness;
+#[cfg(feature = "ros2")]
+mod ros2;
+#[cfg(not(feature = "ros2"))]
+#[path = "ros2_absent.rs"]
 mod ros2;
 mod run;
 mod sitl;

@@ -97,12 +97,19 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
     Ok(())
 }
 
+/// A ROS 2 bag (none can be made in a tool built without the `ros2` feature).
+#[cfg(feature = "ros2")]
+pub(crate) type Bag = quadsim_ros2::BagSink;
+/// A ROS 2 bag (none can be made in a tool built without the `ros2` feature).
+#[cfg(not(feature = "ros2"))]
+pub(crate) type Bag = crate::ros2::NoBag;
+
 /// The run's ROS 2 bag (`--bag`): `bag/` in the run's folder.
 pub(crate) fn open_bag(
     args: &RunArgs,
     scenario: &quadsim_world::Scenario,
     folder: Option<&std::path::Path>,
-) -> Result<Option<quadsim_ros2::BagSink>, Failure> {
+) -> Result<Option<Bag>, Failure> {
     if !args.bag {
         return Ok(None);
     }
