@@ -148,4 +148,12 @@ def sweep_csv(
     vary: List[str],
     shard: Tuple[int, int] = (1, 1),
     threads: Optional[int] = None,
+    skip: List[int] = ...,
 ) -> str: ...
+
+def sweep_resumable(
+    path: Union[str, PathLike[str]],
+    world: Union[str, PathLike[str]],
+    vary: List[str],
+) -> Tuple[str, List[int]]: ...
+def sweep_merge(texts: List[str], names: List[str]) -> str: ...

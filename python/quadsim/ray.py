@@ -40,34 +40,6 @@ def _shard(
     return _quadsim.sweep_csv(world, samples, seed, vary, (k, n), threads, skip)
 
 
-def _complete_rows(path: str) -> Tuple[Optional[List[str]], List[List[str]]]:
-    """The header and the complete rows of a partial sweep CSV (a row cut short by a killed
-    sweep is left out: it is flown again)."""
-    if not os.path.exists(path):
-        return None, []
-    with open(path, newline="") as f:
-        text = f.read()
-    text = text[: text.rfind("\n") + 1]
-    reader = csv.reader(io.StringIO(text))
-    header = next(reader, None)
-    rows: List[List[str]] = []
-    try:
-        for row in reader:
-            if header is None or len(row) != len(header):
-                break
-            rows.append(row)
-    except csv.Error:
-        pass
-    return header, rows
-
-
-def _write(path: str, header: List[str], rows: List[List[str]]) -> None:
-    with open(path, "w", newline="") as f:
-        writer = csv.writer(f, lineterminator="\n")
-        writer.writerow(header)
-        writer.writerows(sorted(rows, key=lambda r: int(r[0])))
-
-
 def sweep_csv(
     world: Union[str, "os.PathLike[str]"],
     samples: int,
@@ -96,33 +68,31 @@ def sweep_csv(
     keys = _vary(vary)
     world = os.fspath(world)
     path = None if csv_path is None else os.fspath(csv_path)
-    header: Optional[List[str]] = None
-    rows: List[List[str]] = []
+    # The resume and the merge are Rust's (``quadsim sweep --resume`` and ``quadsim merge``):
+    # the complete rows of a partial file, and the shards' rows merged with them in sample order.
+    texts: List[str] = []
+    names: List[str] = []
+    skip: List[int] = []
     if path is not None:
-        header, rows = _complete_rows(path)
-    skip = sorted({int(r[0]) for r in rows})
+        held, skip = _quadsim.sweep_resumable(path, world, keys)
+        texts.append(held)
+        names.append(path)
     pending = [
         task.remote(
             world, int(samples), int(seed), keys, k, int(shards), int(threads_per_shard), skip
         )
         for k in range(1, shards + 1)
     ]
+    merged = texts[0] if texts else ""
     while pending:
         done, pending = ray.wait(pending, num_returns=1)
-        reader = csv.reader(io.StringIO(ray.get(done[0])))
-        h = next(reader)
-        if header is not None and h != header:
-            raise ValueError(f"{path}: its header is not this sweep's: {','.join(header)}")
-        header = h
-        rows.extend(reader)
+        texts.append(ray.get(done[0]))
+        names.append(f"shard {len(names) + 1}")
+        merged = _quadsim.sweep_merge(texts, names)
         if path is not None:
-            _write(path, header, rows)
-    rows.sort(key=lambda r: int(r[0]))
-    out = io.StringIO()
-    writer = csv.writer(out, lineterminator="\n")
-    writer.writerow(header or [])
-    writer.writerows(rows)
-    return out.getvalue()
+            with open(path, "w", newline="") as f:
+                f.write(merged)
+    return merged
 
 
 def sweep(

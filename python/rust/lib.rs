@@ -19,6 +19,8 @@ fn _quadsim(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<gym::PyEnv>()?;
     m.add_class::<gym::PyVecEnv>()?;
     m.add_function(wrap_pyfunction!(scenario::sweep_csv, m)?)?;
+    m.add_function(wrap_pyfunction!(scenario::sweep_resumable, m)?)?;
+    m.add_function(wrap_pyfunction!(scenario::sweep_merge, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

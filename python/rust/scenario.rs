@@ -188,6 +188,32 @@ fn report_json(
     Ok((json, flown.main.recording))
 }
 
+/// The rows a partial sweep CSV at `path` already holds, as CSV text with its header, and their
+/// sample indices (Rust's resume: a row cut short is left out, another sweep's header refused).
+#[pyfunction]
+pub(crate) fn sweep_resumable(
+    py: Python<'_>,
+    path: PathBuf,
+    world: PathBuf,
+    vary: Vec<String>,
+) -> PyResult<(String, Vec<u64>)> {
+    let plan = SweepPlan::new(world, 0, &vary).map_err(|e| errors::experiment_error(py, e))?;
+    quadsim_experiments::sweep::resumable(&path, &plan.vary)
+        .map_err(|e| errors::experiment_error(py, e))
+}
+
+/// Sweep CSV texts (shards, a resumed file) merged into one sweep's CSV text in sample order
+/// (Rust's merge: one header, duplicates refused); `names` name the texts in errors.
+#[pyfunction]
+pub(crate) fn sweep_merge(
+    py: Python<'_>,
+    texts: Vec<String>,
+    names: Vec<PathBuf>,
+) -> PyResult<String> {
+    let named: Vec<(PathBuf, String)> = names.into_iter().zip(texts).collect();
+    quadsim_experiments::sweep::merge_texts(&named).map_err(|e| errors::experiment_error(py, e))
+}
+
 /// The CSV text `quadsim sweep` writes for shard `(k, n)` of a sweep, without the samples in
 /// `skip` (those a partial CSV already holds).
 #[pyfunction]

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use clap::Args;
-use quadsim_experiments::compare::{ComparedFlight, Comparison};
+use quadsim_experiments::compare::Comparison;
 use quadsim_metrics::table3;
 use quadsim_sim::BackendKind;
 use quadsim_world::Scenario;
@@ -92,68 +92,25 @@ fn metrics_table(out: &Comparison) -> TextTable {
         header.push("paper: proposed".into());
         header.push("paper: CSMC [43]".into());
     }
-    let mut rows: Vec<Vec<String>> = Vec::new();
-    let mut add = |metric: &str,
-                   axis: &str,
-                   value: &dyn Fn(&ComparedFlight) -> f64,
-                   paper: Option<(f64, f64)>,
-                   digits: usize| {
-        let mut row = vec![metric.to_string(), axis.to_string()];
-        row.extend(
-            out.controllers
-                .iter()
-                .map(|e| format!("{:.digits$}", value(e))),
-        );
-        if out.paper_world {
-            let (a, b) = paper.map_or(("—".into(), "—".into()), |(a, b)| {
-                (format!("{a}"), format!("{b}"))
-            });
-            row.extend([a, b]);
-        }
-        rows.push(row);
-    };
-    for (i, axis) in ["e_x", "e_y", "e_z"].into_iter().enumerate() {
-        let paper = (
-            table3::PROPOSED_CONVERGENCE_TIME_S[i],
-            table3::CSMC_CONVERGENCE_TIME_S[i],
-        );
-        add(
-            "convergence time (s)",
-            axis,
-            &|e| e.convergence_time_s[i],
-            Some(paper),
-            3,
-        );
-    }
-    for (i, axis) in ["e_x", "e_y", "e_z"].into_iter().enumerate() {
-        let paper = (
-            table3::PROPOSED_TRACKING_STD_M[i],
-            table3::CSMC_TRACKING_STD_M[i],
-        );
-        add(
-            "tracking std (m)",
-            axis,
-            &|e| e.tracking_std_m[i],
-            Some(paper),
-            4,
-        );
-    }
-    for (i, axis) in ["e_x", "e_y", "e_z"].into_iter().enumerate() {
-        let metric = "tracking std w/o [8.9, 12] s (m)";
-        add(metric, axis, &|e| e.tracking_std_no_transient_m[i], None, 4);
-    }
-    let q = |i: usize| {
-        (
-            table3::PROPOSED_CONTROL_EFFORT[i],
-            table3::CSMC_CONTROL_EFFORT[i],
-        )
-    };
-    add("∫|u| dt", "Q_phi", &|e| e.q_phi, Some(q(0)), 2);
-    add("∫|u| dt", "Q_theta", &|e| e.q_theta, Some(q(1)), 2);
-    add("∫|u| dt", "Q_psi", &|e| e.q_psi, Some(q(2)), 2);
-    add("∫|u_T − mg| dt", "Q_T", &|e| e.q_thrust, None, 2);
-    let violations = |e: &ComparedFlight| e.funnel_violations as f64;
-    add("funnel violations (steps)", "", &violations, None, 0);
+    let rows = table3::ROWS
+        .iter()
+        .map(|r| {
+            let digits = r.digits;
+            let mut row = vec![r.metric.to_string(), r.axis.to_string()];
+            row.extend(
+                out.controllers
+                    .iter()
+                    .map(|e| format!("{:.digits$}", (r.value)(&e.metrics))),
+            );
+            if out.paper_world {
+                let [a, b] = r.paper.map_or(["—".to_string(), "—".to_string()], |p| {
+                    p.map(|v| v.to_string())
+                });
+                row.extend([a, b]);
+            }
+            row
+        })
+        .collect();
     TextTable {
         header,
         rows,

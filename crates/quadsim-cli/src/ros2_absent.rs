@@ -19,7 +19,9 @@ pub struct Ros2Args {
 }
 
 pub(crate) fn ros2(_args: &Ros2Args) -> Result<(), Failure> {
-    Err(Failure::bad_input(anyhow::anyhow!("quadsim ros2: {REBUILD}")))
+    Err(Failure::bad_input(anyhow::anyhow!(
+        "quadsim ros2: {REBUILD}"
+    )))
 }
 
 /// No bag can be made: the type a bag would have, with no value.

@@ -162,7 +162,12 @@ fn run_paper_case1_reports_table3_metrics_in_json_and_text() {
         );
     }
 
-    // The text table shows what was computed (the JSON's numbers), beside the paper's.
+    check_text_table(convergence[0]);
+}
+
+/// `quadsim run`'s text table shows what was computed (the JSON's numbers: `convergence_x`, x's
+/// convergence time), beside the paper's.
+fn check_text_table(convergence_x: f64) {
     let (code, stdout, _) = quadsim(&["run", "worlds/paper_case1.toml", "--backend", "model"]);
     assert_eq!(code, 0);
     assert!(stdout.contains("funnel     held"), "{stdout}");
@@ -170,12 +175,17 @@ fn run_paper_case1_reports_table3_metrics_in_json_and_text() {
         .lines()
         .find(|l| l.starts_with("convergence time (s)"))
         .unwrap_or_else(|| panic!("no convergence row: {stdout}"));
-    let computed = format!("{:.4}", convergence[0]);
+    // Table 3's layout (quadsim_metrics::table3::ROWS, the comparison's too): the paper's
+    // three decimals.
+    let computed = format!("{convergence_x:.3}");
     assert!(
-        row.contains(&computed) && row.contains("1.7010"),
+        row.contains(&computed) && row.contains("1.701"),
         "{row} (computed {computed})"
     );
-    assert!(stdout.contains("[1] last time before 9 s"), "{stdout}");
+    assert!(
+        stdout.contains("convergence time: the last time before 9 s"),
+        "{stdout}"
+    );
 }
 
 #[test]
@@ -311,27 +321,9 @@ fn an_output_folder_that_cannot_be_made_is_refused_before_flying() {
     assert!(!stdout.contains("outcome"), "nothing was flown: {stdout}");
 }
 
-/// The ratios `quadsim bench --json` reports for `world`: the closed loop over the bare step as
-/// its rows say, and the allocations per step.
-fn check_ratios(report: &serde_json::Value, rows: &[serde_json::Value], world: &str, stdout: &str) {
-    let ratios = report["ratios"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|r| r["world"] == world)
-        .unwrap_or_else(|| panic!("no ratios for {world}: {stdout}"));
-    let row_us = |what: &str| {
-        rows.iter()
-            .find(|r| r["world"] == world && r["backend"] == "rapier" && r["what"] == what)
-            .unwrap()["us_per_step"]
-            .as_f64()
-            .unwrap()
-    };
-    let over_bare = ratios["closed_loop_over_bare_step"].as_f64().unwrap();
-    let expected_ratio = row_us("closed loop, no logging") / row_us("bare rapier step");
-    assert!((over_bare - expected_ratio).abs() < 1e-12, "{ratios}");
-    // The MCAP log in each compression on each backend: its ratio from its rows, and the
-    // compressed files smaller than the uncompressed one.
+/// The MCAP log's costs in `ratios`, in each compression on each backend: each ratio from its
+/// rows, and the compressed files smaller than the uncompressed one.
+fn check_mcap_costs(ratios: &serde_json::Value, rows: &[serde_json::Value], world: &str) {
     let mcap = ratios["mcap"].as_array().expect("mcap costs");
     assert_eq!(mcap.len(), 6, "{ratios}");
     let cost = |backend: &str, compression: &str| {
@@ -380,6 +372,28 @@ fn check_ratios(report: &serde_json::Value, rows: &[serde_json::Value], world: &
             "{ratios}"
         );
     }
+}
+
+/// The ratios `quadsim bench --json` reports for `world`: the closed loop over the bare step as
+/// its rows say, and the allocations per step.
+fn check_ratios(report: &serde_json::Value, rows: &[serde_json::Value], world: &str, stdout: &str) {
+    let ratios = report["ratios"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|r| r["world"] == world)
+        .unwrap_or_else(|| panic!("no ratios for {world}: {stdout}"));
+    let row_us = |what: &str| {
+        rows.iter()
+            .find(|r| r["world"] == world && r["backend"] == "rapier" && r["what"] == what)
+            .unwrap()["us_per_step"]
+            .as_f64()
+            .unwrap()
+    };
+    let over_bare = ratios["closed_loop_over_bare_step"].as_f64().unwrap();
+    let expected_ratio = row_us("closed loop, no logging") / row_us("bare rapier step");
+    assert!((over_bare - expected_ratio).abs() < 1e-12, "{ratios}");
+    check_mcap_costs(ratios, rows, world);
     // rapier 0.36.1 allocates in every step; quadsim adds nothing to it, but once at the
     // end of a run (the outcome's and the contact's messages: the crash ends at 1.517 s).
     // Without a warm-up, rapier's own count moves by a few over a run's first steps

@@ -58,7 +58,7 @@ fn on_case1_the_smc_spends_at_least_five_times_the_funnel_controllers_roll_pitch
             .clone()
     };
     let (funnel, smc) = (entry("funnel"), entry("smc"));
-    let q = |e: &serde_json::Value, k: &str| e[k].as_f64().unwrap();
+    let q = |e: &serde_json::Value, k: &str| e["control_effort"][k].as_f64().unwrap();
     println!(
         "Q_phi funnel {:.2} smc {:.2}; Q_theta funnel {:.2} smc {:.2}; convergence smc {}",
         q(&funnel, "q_phi"),

@@ -3,6 +3,7 @@
 
 use quadsim_control::{FunnelParams, GeometricGains, SmcParams};
 use quadsim_log::Recording;
+use quadsim_metrics::PaperMetrics;
 use quadsim_sim::BackendKind;
 use quadsim_world::{ControllerConfig, Scenario};
 use serde::Serialize;
@@ -20,22 +21,9 @@ pub struct ComparedFlight {
     pub controller: String,
     /// The outcome in words.
     pub outcome: String,
-    /// Convergence time per axis, s.
-    pub convergence_time_s: [f64; 3],
-    /// Tracking standard deviation per axis, m.
-    pub tracking_std_m: [f64; 3],
-    /// The same without the t = 9 s transient, m.
-    pub tracking_std_no_transient_m: [f64; 3],
-    /// `∫|u_φ| dt`, N·m·s.
-    pub q_phi: f64,
-    /// `∫|u_θ| dt`, N·m·s.
-    pub q_theta: f64,
-    /// `∫|u_ψ| dt`, N·m·s.
-    pub q_psi: f64,
-    /// `∫|u_T − mg| dt`, N·s.
-    pub q_thrust: f64,
-    /// Steps with the error outside the funnel.
-    pub funnel_violations: u64,
+    /// The paper's metrics of the flight (its fields beside `controller` in the JSON).
+    #[serde(flatten)]
+    pub metrics: PaperMetrics,
     /// Wall-clock time of the flight, s.
     pub wall_time_s: f64,
     /// The flight, step by step (for figures; not serialised).
@@ -111,14 +99,7 @@ pub fn compare(
         flights.push(ComparedFlight {
             controller: name.to_string(),
             outcome: summary.outcome.to_string(),
-            convergence_time_s: m.convergence_time_s,
-            tracking_std_m: m.tracking_std_m,
-            tracking_std_no_transient_m: m.tracking_std_no_transient_m,
-            q_phi: m.control_effort.q_phi,
-            q_theta: m.control_effort.q_theta,
-            q_psi: m.control_effort.q_psi,
-            q_thrust: m.control_effort.q_thrust,
-            funnel_violations: m.funnel_violations.count,
+            metrics: m,
             wall_time_s: summary.wall_time_s,
             recording: rec,
         });

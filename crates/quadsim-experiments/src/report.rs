@@ -9,7 +9,7 @@ use quadsim_core::Controller;
 use quadsim_core::Outcome;
 use quadsim_mcap::{McapOptions, MessageTee};
 use quadsim_metrics::PaperMetrics;
-use quadsim_sim::{BackendKind, Contact};
+use quadsim_sim::{BackendKind, Contact, RunSummary};
 use quadsim_world::{ControllerConfig, Scenario};
 use serde::Serialize;
 
@@ -48,31 +48,15 @@ pub struct RunReport {
     pub backend: BackendKind,
     /// The outcome's kind (`completed`, `collision`, …).
     pub outcome: &'static str,
-    /// The outcome with its details.
-    pub outcome_detail: Outcome,
     /// The outcome in words.
     pub outcome_message: String,
-    /// Simulated time, s.
-    pub sim_time_s: f64,
-    /// Physics steps flown.
-    pub steps: u64,
-    /// Wall-clock time of the flight, s.
-    pub wall_time_s: f64,
+    /// The simulation's own summary (its fields beside these in the JSON: `outcome_detail`,
+    /// `sim_time_s`, `steps`, `wall_time_s`, the position errors, `saturated_steps`,
+    /// `final_position_world`, `estimation`).
+    #[serde(flatten)]
+    pub summary: RunSummary,
     /// Simulated time over wall-clock time.
     pub real_time_factor: f64,
-    /// `|p − r|` at the end, m.
-    pub final_position_error_m: f64,
-    /// The largest `|p − r|`, m.
-    pub max_position_error_m: f64,
-    /// The RMS of `|p − r|`, m.
-    pub rms_position_error_m: f64,
-    /// Steps with a rotor at its thrust limit.
-    pub saturated_steps: u64,
-    /// The last position, world frame, m.
-    pub final_position_world: [f64; 3],
-    /// How well the estimator did (worlds with `[[sensors]]`).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub estimation: Option<quadsim_sim::EstimationSummary>,
     /// The paper's metrics.
     pub metrics: ReportMetrics,
     /// The column of the paper's Table 3 that the metrics compare with, on a paper world.
@@ -196,17 +180,8 @@ impl RunReport {
             backend: scenario.config().plant.backend,
             outcome: summary.outcome.kind(),
             outcome_message: summary.outcome.to_string(),
-            outcome_detail: summary.outcome.clone(),
-            sim_time_s: summary.sim_time_s,
-            steps: summary.steps,
-            wall_time_s: summary.wall_time_s,
             real_time_factor: summary.sim_time_s / summary.wall_time_s.max(1e-9),
-            final_position_error_m: summary.final_position_error_m,
-            max_position_error_m: summary.max_position_error_m,
-            rms_position_error_m: summary.rms_position_error_m,
-            saturated_steps: summary.saturated_steps,
-            final_position_world: summary.final_position_world,
-            estimation: summary.estimation,
+            summary: summary.clone(),
             metrics: flight.metrics.clone().into(),
             paper_column,
             funnel,
@@ -221,7 +196,7 @@ impl RunReport {
 
     /// Whether the run was stopped before its end (Ctrl-C).
     pub fn interrupted(&self) -> bool {
-        matches!(self.outcome_detail, Outcome::Interrupted { .. })
+        matches!(self.summary.outcome, Outcome::Interrupted { .. })
     }
 }
 

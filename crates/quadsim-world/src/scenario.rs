@@ -143,40 +143,8 @@ impl Scenario {
         let dir = path.parent().unwrap_or_else(|| Path::new("."));
         let (model, warnings) = load_vehicle(&file, path)?;
 
-        let initial = VehicleState {
-            position_world: vector(&file.initial.position),
-            velocity_world: vector(&file.initial.velocity),
-            attitude: euler::quaternion_from_rpy(&vector(&file.initial.rpy)),
-            rates_body: vector(&file.initial.rates_body),
-        };
-        let (rotor_faults, stack_faults) = build_faults(&file, model.rotors().len(), &invalid)?;
-        let config = SimulationConfig {
-            physics_rate_hz: file.run.physics_rate_hz,
-            duration_s: file.run.duration_s,
-            plant: PlantConfig {
-                backend: file.run.backend,
-                initial_state: initial,
-                wind_world: vector(&file.wind.velocity_world),
-                turbulence: file.wind.turbulence.map(|level| quadsim_sim::Turbulence {
-                    severity: level,
-                    altitude_m: file
-                        .wind
-                        .turbulence_altitude_m
-                        .unwrap_or(initial.position_world.z),
-                    seed: file.wind.turbulence_seed,
-                }),
-                rotors_start_at_hover: file.run.rotors_start_at_hover,
-                model_gyroscopic: file.run.model_gyroscopic,
-                environment: Arc::new(Environment::default()),
-                rotor_faults,
-            },
-            stack: StackConfig {
-                control_rate_hz: file.run.control_rate_hz,
-                sensing: crate::sensors_config::build_sensing(&file, &invalid)?,
-                faults: stack_faults,
-            },
-            monitor: MonitorConfig::default(),
-        };
+        let config = simulation_config(&file, model.rotors().len(), &invalid)?;
+        let initial = config.plant.initial_state;
         // The rates and the duration first: the fly-away box samples the reference over the run.
         config
             .validate_timing()
@@ -488,4 +456,47 @@ impl Scenario {
             sim_error(&self.path, &file, e).located(&self.text)
         })
     }
+}
+
+/// The world file's run, plant and stack settings (its bounds and its environment come after:
+/// they need the trajectory and the files beside the world).
+fn simulation_config(
+    file: &WorldFile,
+    rotor_count: usize,
+    invalid: &crate::validation::Invalid,
+) -> Result<SimulationConfig, WorldError> {
+    let initial = VehicleState {
+        position_world: vector(&file.initial.position),
+        velocity_world: vector(&file.initial.velocity),
+        attitude: euler::quaternion_from_rpy(&vector(&file.initial.rpy)),
+        rates_body: vector(&file.initial.rates_body),
+    };
+    let (rotor_faults, stack_faults) = build_faults(file, rotor_count, invalid)?;
+    Ok(SimulationConfig {
+        physics_rate_hz: file.run.physics_rate_hz,
+        duration_s: file.run.duration_s,
+        plant: PlantConfig {
+            backend: file.run.backend,
+            initial_state: initial,
+            wind_world: vector(&file.wind.velocity_world),
+            turbulence: file.wind.turbulence.map(|level| quadsim_sim::Turbulence {
+                severity: level,
+                altitude_m: file
+                    .wind
+                    .turbulence_altitude_m
+                    .unwrap_or(initial.position_world.z),
+                seed: file.wind.turbulence_seed,
+            }),
+            rotors_start_at_hover: file.run.rotors_start_at_hover,
+            model_gyroscopic: file.run.model_gyroscopic,
+            environment: Arc::new(Environment::default()),
+            rotor_faults,
+        },
+        stack: StackConfig {
+            control_rate_hz: file.run.control_rate_hz,
+            sensing: crate::sensors_config::build_sensing(file, invalid)?,
+            faults: stack_faults,
+        },
+        monitor: MonitorConfig::default(),
+    })
 }

@@ -47,13 +47,15 @@ fn print_header(r: &RunReport) {
 fn print_flight(r: &RunReport) {
     println!(
         "flown      {:.3} s in {} steps, {:.3} s wall ({:.0}× real time)",
-        r.sim_time_s, r.steps, r.wall_time_s, r.real_time_factor
+        r.summary.sim_time_s, r.summary.steps, r.summary.wall_time_s, r.real_time_factor
     );
     println!(
         "position error: final {:.4} m, max {:.4} m, rms {:.4} m",
-        r.final_position_error_m, r.max_position_error_m, r.rms_position_error_m
+        r.summary.final_position_error_m,
+        r.summary.max_position_error_m,
+        r.summary.rms_position_error_m
     );
-    if let Some(e) = &r.estimation {
+    if let Some(e) = &r.summary.estimation {
         println!(
             "estimator  {}: what the controller saw was off by {:.1} mm rms, {:.1} mm at most (velocity {:.1} mm/s rms); mean NEES position {:.2}, velocity {:.2} (3 when consistent)",
             e.estimator,
@@ -80,10 +82,10 @@ fn print_flight(r: &RunReport) {
             ),
         }
     }
-    if r.saturated_steps > 0 {
+    if r.summary.saturated_steps > 0 {
         println!(
             "rotor limits: the command did not fit during {} steps (desaturated: thrust, then roll/pitch, then yaw)",
-            r.saturated_steps
+            r.summary.saturated_steps
         );
     }
 }

@@ -135,22 +135,40 @@ fn parse_row(record: &csv::StringRecord, keys: usize) -> Result<SampleResult, St
     })
 }
 
-/// Combines the CSVs of the shards of one sweep into the CSV the unsharded sweep writes, at
-/// `output`.
+/// The rows a partial sweep CSV at `path` already holds, to resume it from another front end
+/// (Python's Ray sweep): their CSV text, header included, and their sample indices. A file that
+/// does not exist holds none.
 ///
 /// # Errors
-/// [`ExperimentError::Input`] for a file that is not a sweep CSV, headers that differ, or a
-/// sample in two shards; [`ExperimentError::Write`] when `output` cannot be written.
-pub fn merge(inputs: &[PathBuf], output: &Path) -> Result<(), ExperimentError> {
+/// [`ExperimentError::Input`] for a file that is not a CSV of a sweep over `vary`.
+pub fn resumable(
+    path: &Path,
+    vary: &[VariationRange],
+) -> Result<(String, Vec<u64>), ExperimentError> {
+    if !path.exists() {
+        return Ok((csv_text(vary, &[]), Vec::new()));
+    }
+    let rows = read_rows(path, vary)?;
+    let indices = rows.iter().map(|r| r.index).collect();
+    Ok((csv_text(vary, &rows), indices))
+}
+
+/// Sweep CSV texts — a sweep's shards, a partial file resumed — merged into the CSV the
+/// unsharded sweep writes: one header, the rows in sample order. Each text is named by its
+/// path in errors.
+///
+/// # Errors
+/// [`ExperimentError::Input`] for a text that is not a sweep CSV, headers that differ, or a
+/// sample in two texts.
+pub fn merge_texts(texts: &[(PathBuf, String)]) -> Result<String, ExperimentError> {
     let mut header: Option<csv::StringRecord> = None;
     let mut rows: Vec<(u64, csv::StringRecord)> = Vec::new();
-    for path in inputs {
+    for (path, text) in texts {
         let bad = |message: String| ExperimentError::Input {
             path: path.clone(),
             message,
         };
-        let mut reader =
-            csv::Reader::from_path(path).map_err(|e| bad(format!("cannot read it: {e}")))?;
+        let mut reader = csv::Reader::from_reader(text.as_bytes());
         let h = reader
             .headers()
             .map_err(|e| bad(format!("not a sweep CSV: {e}")))?
@@ -160,7 +178,7 @@ pub fn merge(inputs: &[PathBuf], output: &Path) -> Result<(), ExperimentError> {
             Some(first) if *first != h => {
                 return Err(bad(format!(
                     "its header differs from {}'s: not shards of one sweep",
-                    inputs[0].display()
+                    texts[0].0.display()
                 )));
             }
             Some(_) => {}
@@ -177,22 +195,49 @@ pub fn merge(inputs: &[PathBuf], output: &Path) -> Result<(), ExperimentError> {
     rows.sort_by_key(|(i, _)| *i);
     if let Some(w) = rows.windows(2).find(|w| w[0].0 == w[1].0) {
         return Err(ExperimentError::Input {
-            path: output.to_path_buf(),
+            path: texts.last().map(|(p, _)| p.clone()).unwrap_or_default(),
             message: format!("sample {} appears twice: overlapping shards", w[0].0),
         });
     }
-    let write = || -> Result<(), csv::Error> {
-        let mut out = csv::Writer::from_path(output)?;
-        if let Some(h) = &header {
-            out.write_record(h)?;
+    let mut out = csv::Writer::from_writer(Vec::new());
+    if let Some(h) = &header {
+        out.write_record(h).expect("writing to memory");
+    }
+    for (_, r) in &rows {
+        out.write_record(r).expect("writing to memory");
+    }
+    Ok(String::from_utf8(out.into_inner().expect("writing to memory")).expect("UTF-8 fields"))
+}
+
+/// Combines the CSVs of the shards of one sweep into the CSV the unsharded sweep writes, at
+/// `output` ([`merge_texts`] of the files).
+///
+/// # Errors
+/// [`ExperimentError::Input`] for a file that cannot be read or is not a sweep CSV, headers that
+/// differ, or a sample in two shards; [`ExperimentError::Write`] when `output` cannot be written.
+pub fn merge(inputs: &[PathBuf], output: &Path) -> Result<(), ExperimentError> {
+    let texts = inputs
+        .iter()
+        .map(|path| {
+            std::fs::read_to_string(path)
+                .map(|text| (path.clone(), text))
+                .map_err(|e| ExperimentError::Input {
+                    path: path.clone(),
+                    message: format!("cannot read it: {e}"),
+                })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let merged = merge_texts(&texts).map_err(|e| match e {
+        ExperimentError::Input { message, .. } if message.contains("appears twice") => {
+            ExperimentError::Input {
+                path: output.to_path_buf(),
+                message,
+            }
         }
-        for (_, r) in &rows {
-            out.write_record(r)?;
-        }
-        out.flush()?;
-        Ok(())
-    };
-    write().map_err(|e| ExperimentError::write(format!("writing {}", output.display()), e))
+        other => other,
+    })?;
+    std::fs::write(output, merged)
+        .map_err(|e| ExperimentError::write(format!("writing {}", output.display()), e))
 }
 
 #[cfg(test)]

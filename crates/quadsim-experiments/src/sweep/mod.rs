@@ -19,7 +19,7 @@ use std::sync::Mutex;
 use quadsim_world::{ControllerConfig, Scenario, Variation, VariationRange};
 use rayon::prelude::*;
 
-pub use csv_table::{csv_text, merge};
+pub use csv_table::{csv_text, merge, merge_texts, resumable};
 pub use sample::{METRIC_NAMES, SampleResult};
 
 use crate::{ExperimentError, Hooks};

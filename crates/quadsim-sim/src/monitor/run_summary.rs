@@ -4,7 +4,9 @@ use serde::Serialize;
 /// What a run did, in numbers.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RunSummary {
-    /// How it ended.
+    /// How it ended (`outcome_detail` in JSON, where a report that extends this summary puts
+    /// the outcome's kind as `outcome`).
+    #[serde(rename = "outcome_detail")]
     pub outcome: Outcome,
     /// Simulated time flown, s.
     pub sim_time_s: f64,

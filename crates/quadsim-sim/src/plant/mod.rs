@@ -165,6 +165,12 @@ impl Plant {
         self.loads.lumped(&self.state, &self.model)
     }
 
+    /// The run's one ray scene (the obstacles as the range finder, the cameras and the lidars
+    /// see them), `None` when nothing casts rays.
+    pub(crate) fn ray_scene(&self) -> Option<&Arc<crate::RayScene>> {
+        self.surroundings.ray_scene()
+    }
+
     /// The range finder's true readings at the current state, m (cast now unless
     /// [`Self::refresh_ranges`] already did).
     pub fn ranges_m(&self) -> RangeVec {

@@ -1,5 +1,7 @@
 //! The vehicle's surroundings during a run: contacts with obstacles and range readings.
 
+use std::sync::Arc;
+
 use nalgebra::Vector3;
 use quadsim_core::{RangeVec, VehicleState};
 use quadsim_model::VehicleModel;
@@ -9,7 +11,7 @@ use crate::convert::{pose_to_glam, to_glam};
 use crate::plant::dynamics::Dynamics;
 use crate::plant::obstacle_world::Reach;
 use crate::plant::rapier_backend::collider_for;
-use crate::{CollisionPolicy, Contact, Environment, ObstacleWorld, Outcome, SimError};
+use crate::{CollisionPolicy, Contact, Environment, ObstacleWorld, Outcome, RayScene, SimError};
 
 /// Contacts closer than this at `t = 0` are "resting" contacts (standing on the ground before
 /// take-off), m.
@@ -31,9 +33,10 @@ pub(crate) struct Surroundings {
     policy: CollisionPolicy,
     /// On the model backend: the obstacles as parry shapes and the vehicle's parts.
     geometric: Option<GeometricContacts>,
-    /// The obstacles for the range finder's rays, on both backends (static shapes with a box
-    /// test first: cheaper than rapier's query pipeline for a few beams).
-    rays: Option<ObstacleWorld>,
+    /// The run's one ray scene, on both backends, when anything casts rays (the range finder,
+    /// a camera, a lidar): the range finder's beams go through its bounding-volume tree (cheaper
+    /// than rapier's query pipeline for a few beams), the cameras and lidars share it.
+    rays: Option<Arc<RayScene>>,
     com_body: Vector3<f64>,
     directions_body: Vec<Vector3<f64>>,
     max_range_m: f64,
@@ -113,11 +116,14 @@ impl Surroundings {
                 vehicle_parts(model),
             )),
         };
-        let rays = match (&geometric, &env.range_finder) {
-            (_, None) => None,
-            (Some(g), Some(_)) => Some(g.world.clone()),
-            (None, Some(_)) if env.obstacles.is_empty() => None,
-            (None, Some(_)) => Some(ObstacleWorld::new(&env.obstacles)?),
+        // Built once: the model backend's contact shapes are the scene's, not made again.
+        let casts_rays = env.range_finder.is_some() || !env.ray_sensors.is_empty();
+        let rays = match &geometric {
+            _ if !casts_rays => None,
+            // A range finder among no obstacles reads its maximum: nothing to cast at.
+            None if env.obstacles.is_empty() && env.ray_sensors.is_empty() => None,
+            Some(g) => Some(Arc::new(RayScene::of_world(g.world.clone()))),
+            None => Some(Arc::new(RayScene::new(&env.obstacles)?)),
         };
         let (directions_body, max_range_m) = match &env.range_finder {
             Some(r) => (
@@ -263,12 +269,17 @@ impl Surroundings {
     }
 
     /// Reads the range finder at `state` into `out`.
+    /// The run's ray scene (`None` when nothing casts rays).
+    pub(crate) fn ray_scene(&self) -> Option<&Arc<RayScene>> {
+        self.rays.as_ref()
+    }
+
     pub(crate) fn read_ranges(&self, state: &VehicleState, out: &mut RangeVec) {
         *out = RangeVec::zeros(self.directions_body.len());
         for (k, d) in self.directions_body.iter().enumerate() {
             let direction = state.attitude * d;
             out[k] = match &self.rays {
-                Some(world) => world.cast_ray(&state.position_world, &direction, self.max_range_m),
+                Some(scene) => scene.cast_beam(&state.position_world, &direction, self.max_range_m),
                 None => self.max_range_m,
             };
         }

@@ -78,6 +78,7 @@ impl Simulation {
         );
         let vision = crate::plant::vision::Vision::new(
             &config.plant.environment,
+            plant.ray_scene(),
             1.0 / config.physics_rate_hz,
             plant.state(),
         )?;

@@ -60,7 +60,8 @@ struct Slot {
 /// steps of its rate (step 0 first) from the true state, and its image is logged then.
 #[derive(Debug, Clone)]
 pub(crate) struct Vision {
-    scene: RayScene,
+    /// The plant's ray scene, shared with its range finder.
+    scene: std::sync::Arc<RayScene>,
     slots: Vec<Slot>,
 }
 
@@ -69,13 +70,14 @@ impl Vision {
     /// first image taken at `t = 0` from `initial` (what an observation of the start shows).
     pub(crate) fn new(
         env: &Environment,
+        scene: Option<&std::sync::Arc<RayScene>>,
         dt_s: f64,
         initial: &VehicleState,
     ) -> Result<Option<Self>, SimError> {
-        if env.ray_sensors.is_empty() {
+        let Some(scene) = scene.filter(|_| !env.ray_sensors.is_empty()) else {
             return Ok(None);
-        }
-        let scene = RayScene::new(&env.obstacles)?;
+        };
+        let scene = std::sync::Arc::clone(scene);
         let mut slots: Vec<Slot> = Vec::with_capacity(env.ray_sensors.len());
         for (i, sensor) in env.ray_sensors.iter().enumerate() {
             let field = format!("environment.ray_sensors[{i}]");

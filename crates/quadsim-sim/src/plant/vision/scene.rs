@@ -1,6 +1,8 @@
-//! [`RayScene`]: a world's obstacles prepared for the ray-cast sensors — each with a bounding
-//! ball (to find the pixels or beams that can see it) and the cheapest exact ray test its shape
-//! has (a plane, the closed-form cylinder, parry's cast for the rest).
+//! [`RayScene`]: a world's obstacles prepared for every ray the plant casts, built once per run
+//! — the range finder's beams one by one through the obstacles' bounding-volume tree
+//! ([`RayScene::cast_beam`]), the cameras' and lidars' rays obstacle by obstacle: each with a
+//! bounding ball (to find the pixels or beams that can see it) and the cheapest exact ray test
+//! its shape has (a plane, the closed-form cylinder, parry's cast for the rest).
 
 use nalgebra::{Matrix3, Vector3};
 use rapier3d_f64::parry::bounding_volume::BoundingVolume;
@@ -41,10 +43,14 @@ pub(crate) struct Item {
     pub(crate) corners_world: [Vector3<f64>; 8],
 }
 
-/// The obstacles of a world for the depth camera and the lidar: built once per run, read by
-/// every sensor at every frame.
-#[derive(Clone, Default)]
+/// The obstacles of a world for every ray the plant casts: built once per run (by the plant,
+/// from its obstacles), read by the range finder at every step it is read and by every camera
+/// and lidar at every frame.
+#[derive(Clone)]
 pub struct RayScene {
+    /// The obstacles' parry shapes and their bounding-volume tree: single beams.
+    world: ObstacleWorld,
+    /// The same obstacles, each ready for a sensor's bundle of rays.
     items: Vec<Item>,
 }
 
@@ -191,10 +197,11 @@ impl Item {
 impl RayScene {
     /// The scene of `obstacles`; an error names an obstacle whose mesh parry rejects.
     pub fn new(obstacles: &[Obstacle]) -> Result<Self, SimError> {
-        Ok(Self::of_world(&ObstacleWorld::new(obstacles)?))
+        Ok(Self::of_world(ObstacleWorld::new(obstacles)?))
     }
 
-    pub(crate) fn of_world(world: &ObstacleWorld) -> Self {
+    /// The scene of the obstacles of `world` (its shapes, not built again).
+    pub(crate) fn of_world(world: ObstacleWorld) -> Self {
         let items = world
             .shapes()
             .map(|(shape, pose)| {
@@ -243,7 +250,20 @@ impl RayScene {
                 }
             })
             .collect();
-        Self { items }
+        Self { world, items }
+    }
+
+    /// The length along the beam from `origin_world` in `direction_world` (unit) to the nearest
+    /// obstacle, `max_range_m` when nothing is nearer: the range finder's reading, through the
+    /// obstacles' bounding-volume tree.
+    pub fn cast_beam(
+        &self,
+        origin_world: &Vector3<f64>,
+        direction_world: &Vector3<f64>,
+        max_range_m: f64,
+    ) -> f64 {
+        self.world
+            .cast_ray(origin_world, direction_world, max_range_m)
     }
 
     /// Number of obstacles.
