@@ -3,16 +3,21 @@
 
 use quadsim_core::{Obstacle, PinholeIntrinsics, SensorMount};
 
-/// Chunk compression of the MCAP file.
+/// Chunk compression of the MCAP file (compressed on the log's writer thread when the machine
+/// has more than one core: [`McapOptions::writer_thread`]).
+///
+/// The default, LZ4, was chosen by measurement (`quadsim bench`'s MCAP rows and instruction
+/// counts of whole runs, docs/performance.md): on `paper_case1` (40 s at 1 kHz, rapier) the log's
+/// work over the unlogged run was 0.65 G instructions uncompressed (31.0 MB), 1.56 G with LZ4
+/// (20.8 MB) and 1.84 G with Zstandard (18.0 MB).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum LogCompression {
-    /// None: the fastest to write, the largest file.
+    /// None: the cheapest to write, the largest file.
     None,
-    /// LZ4.
-    Lz4,
-    /// Zstandard at level 1 (the default): small files, compressed on the log's writer thread
-    /// when the machine has more than one core ([`McapOptions::writer_thread`]).
+    /// LZ4 (the default).
     #[default]
+    Lz4,
+    /// Zstandard at level 1: files about 14 % smaller than LZ4's, for about 18 % more work.
     Zstd,
 }
 
@@ -44,7 +49,7 @@ impl Default for McapOptions {
             data_rate_hz: None,
             scene_rate_hz: 30.0,
             telemetry_rate_hz: 30.0,
-            compression: LogCompression::Zstd,
+            compression: LogCompression::default(),
             writer_thread: std::thread::available_parallelism().is_ok_and(|n| n.get() > 1),
             compression_threads: 0,
         }

@@ -13,9 +13,9 @@ use crate::Failure;
 pub enum CompressionArg {
     /// No compression.
     None,
-    /// LZ4.
+    /// LZ4 (the default: the cheapest compressed log, docs/performance.md).
     Lz4,
-    /// Zstandard.
+    /// Zstandard, level 1 (files about 14 % smaller than LZ4's, its work about 18 % more).
     Zstd,
 }
 
@@ -56,7 +56,7 @@ pub struct RunArgs {
     #[arg(long, value_name = "HZ", default_value_t = 30.0)]
     telemetry_rate: f64,
     /// MCAP chunk compression.
-    #[arg(long, value_enum, default_value_t = CompressionArg::Zstd)]
+    #[arg(long, value_enum, default_value_t = CompressionArg::Lz4)]
     compression: CompressionArg,
     /// Zstandard's own worker threads, besides the log's writer thread (0: none).
     #[arg(long, value_name = "N", default_value_t = 0)]
