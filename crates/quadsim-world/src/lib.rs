@@ -29,8 +29,9 @@ pub use file::{
 pub use fly_away::DEFAULT_FLY_AWAY_MARGIN_M;
 pub use mesh_file::{MeshData, MeshError, read_mesh};
 pub use obstacle_config::{
-    BoxConfig, CapsuleConfig, CylinderConfig, GateConfig, GridConfig, GroundConfig, MeshConfig,
-    ObstacleConfig, PrimitiveConfig, RangeFinderConfig, ScatterConfig, SphereConfig,
+    BoxConfig, CapsuleConfig, CylinderConfig, DEFAULT_FRICTION, DEFAULT_RESTITUTION, GateConfig,
+    GridConfig, GroundConfig, MeshConfig, ObstacleConfig, PrimitiveConfig, RangeFinderConfig,
+    ScatterConfig, SphereConfig,
 };
 pub use obstacle_patterns::MAX_OBSTACLES_PER_ENTRY;
 pub use scenario::Scenario;

@@ -87,11 +87,9 @@ impl Checker<'_> {
 
     pub(crate) fn surface(
         &self,
-        friction: Option<f64>,
-        restitution: Option<f64>,
+        friction: f64,
+        restitution: f64,
     ) -> Result<(f64, f64), WorldError> {
-        let friction = friction.unwrap_or(0.5);
-        let restitution = restitution.unwrap_or(0.0);
         self.non_negative("friction", friction)?;
         if !(0.0..=1.0).contains(&restitution) {
             return Err((self.invalid)(

@@ -45,12 +45,12 @@ pub struct GroundConfig {
     /// Height of the plane, m (default 0).
     #[serde(default)]
     pub height_m: f64,
-    /// Friction coefficient (default 0.5).
-    #[serde(default)]
-    pub friction: Option<f64>,
-    /// Restitution coefficient (default 0).
-    #[serde(default)]
-    pub restitution: Option<f64>,
+    /// Friction coefficient (default [`DEFAULT_FRICTION`]).
+    #[serde(default = "default_friction")]
+    pub friction: f64,
+    /// Restitution coefficient (default [`DEFAULT_RESTITUTION`]).
+    #[serde(default = "default_restitution")]
+    pub restitution: f64,
 }
 
 /// A box.
@@ -66,12 +66,12 @@ pub struct BoxConfig {
     pub rpy: [f64; 3],
     /// Full size along the box's x, y, z, m.
     pub size: [f64; 3],
-    /// Friction coefficient (default 0.5).
-    #[serde(default)]
-    pub friction: Option<f64>,
-    /// Restitution coefficient (default 0).
-    #[serde(default)]
-    pub restitution: Option<f64>,
+    /// Friction coefficient (default [`DEFAULT_FRICTION`]).
+    #[serde(default = "default_friction")]
+    pub friction: f64,
+    /// Restitution coefficient (default [`DEFAULT_RESTITUTION`]).
+    #[serde(default = "default_restitution")]
+    pub restitution: f64,
 }
 
 /// A sphere.
@@ -84,12 +84,12 @@ pub struct SphereConfig {
     pub xyz: [f64; 3],
     /// Radius, m.
     pub radius: f64,
-    /// Friction coefficient (default 0.5).
-    #[serde(default)]
-    pub friction: Option<f64>,
-    /// Restitution coefficient (default 0).
-    #[serde(default)]
-    pub restitution: Option<f64>,
+    /// Friction coefficient (default [`DEFAULT_FRICTION`]).
+    #[serde(default = "default_friction")]
+    pub friction: f64,
+    /// Restitution coefficient (default [`DEFAULT_RESTITUTION`]).
+    #[serde(default = "default_restitution")]
+    pub restitution: f64,
 }
 
 /// A cylinder along its own z axis.
@@ -107,12 +107,12 @@ pub struct CylinderConfig {
     pub radius: f64,
     /// Full length, m.
     pub length: f64,
-    /// Friction coefficient (default 0.5).
-    #[serde(default)]
-    pub friction: Option<f64>,
-    /// Restitution coefficient (default 0).
-    #[serde(default)]
-    pub restitution: Option<f64>,
+    /// Friction coefficient (default [`DEFAULT_FRICTION`]).
+    #[serde(default = "default_friction")]
+    pub friction: f64,
+    /// Restitution coefficient (default [`DEFAULT_RESTITUTION`]).
+    #[serde(default = "default_restitution")]
+    pub restitution: f64,
 }
 
 /// A capsule along its own z axis.
@@ -130,12 +130,12 @@ pub struct CapsuleConfig {
     pub radius: f64,
     /// Length of the straight part (between the cap centres), m.
     pub length: f64,
-    /// Friction coefficient (default 0.5).
-    #[serde(default)]
-    pub friction: Option<f64>,
-    /// Restitution coefficient (default 0).
-    #[serde(default)]
-    pub restitution: Option<f64>,
+    /// Friction coefficient (default [`DEFAULT_FRICTION`]).
+    #[serde(default = "default_friction")]
+    pub friction: f64,
+    /// Restitution coefficient (default [`DEFAULT_RESTITUTION`]).
+    #[serde(default = "default_restitution")]
+    pub restitution: f64,
 }
 
 /// A triangle mesh from a Wavefront OBJ or an STL file (ASCII or binary).
@@ -155,12 +155,12 @@ pub struct MeshConfig {
     /// Scale applied to the file's coordinates (default 1: the file is in metres).
     #[serde(default = "one")]
     pub scale: f64,
-    /// Friction coefficient (default 0.5).
-    #[serde(default)]
-    pub friction: Option<f64>,
-    /// Restitution coefficient (default 0).
-    #[serde(default)]
-    pub restitution: Option<f64>,
+    /// Friction coefficient (default [`DEFAULT_FRICTION`]).
+    #[serde(default = "default_friction")]
+    pub friction: f64,
+    /// Restitution coefficient (default [`DEFAULT_RESTITUTION`]).
+    #[serde(default = "default_restitution")]
+    pub restitution: f64,
 }
 
 /// A racing gate: a rectangular frame of four square bars around an opening, flown through
@@ -183,12 +183,12 @@ pub struct GateConfig {
     /// Side of the bars' square cross-section, m (default 0.1).
     #[serde(default = "default_bar")]
     pub bar: f64,
-    /// Friction coefficient (default 0.5).
-    #[serde(default)]
-    pub friction: Option<f64>,
-    /// Restitution coefficient (default 0).
-    #[serde(default)]
-    pub restitution: Option<f64>,
+    /// Friction coefficient (default [`DEFAULT_FRICTION`]).
+    #[serde(default = "default_friction")]
+    pub friction: f64,
+    /// Restitution coefficient (default [`DEFAULT_RESTITUTION`]).
+    #[serde(default = "default_restitution")]
+    pub restitution: f64,
 }
 
 /// A regular grid of one shape: `count[i]` copies `spacing[i]` apart along each world axis,
@@ -209,12 +209,12 @@ pub struct GridConfig {
     /// Roll, pitch, yaw of every copy, rad (default 0).
     #[serde(default)]
     pub rpy: [f64; 3],
-    /// Friction coefficient (default 0.5).
-    #[serde(default)]
-    pub friction: Option<f64>,
-    /// Restitution coefficient (default 0).
-    #[serde(default)]
-    pub restitution: Option<f64>,
+    /// Friction coefficient (default [`DEFAULT_FRICTION`]).
+    #[serde(default = "default_friction")]
+    pub friction: f64,
+    /// Restitution coefficient (default [`DEFAULT_RESTITUTION`]).
+    #[serde(default = "default_restitution")]
+    pub restitution: f64,
 }
 
 /// A seeded random scatter of one shape (a forest): centres drawn uniformly in the box
@@ -242,12 +242,12 @@ pub struct ScatterConfig {
     /// Smallest distance from a copy's surface to the reference path, m (default 0: none).
     #[serde(default)]
     pub keep_clear_m: f64,
-    /// Friction coefficient (default 0.5).
-    #[serde(default)]
-    pub friction: Option<f64>,
-    /// Restitution coefficient (default 0).
-    #[serde(default)]
-    pub restitution: Option<f64>,
+    /// Friction coefficient (default [`DEFAULT_FRICTION`]).
+    #[serde(default = "default_friction")]
+    pub friction: f64,
+    /// Restitution coefficient (default [`DEFAULT_RESTITUTION`]).
+    #[serde(default = "default_restitution")]
+    pub restitution: f64,
 }
 
 /// The shape of each copy of a `grid` or `scatter`, chosen by `type`: a world file's way of
@@ -301,7 +301,7 @@ impl ObstacleConfig {
     }
 
     /// The entry's `(friction, restitution)` as written (`None`: the default).
-    pub fn surface(&self) -> (Option<f64>, Option<f64>) {
+    pub fn surface(&self) -> (f64, f64) {
         match self {
             Self::Ground(c) => (c.friction, c.restitution),
             Self::Box(c) => (c.friction, c.restitution),
@@ -314,6 +314,19 @@ impl ObstacleConfig {
             Self::Scatter(c) => (c.friction, c.restitution),
         }
     }
+}
+
+/// An obstacle's friction coefficient when its entry gives none.
+pub const DEFAULT_FRICTION: f64 = 0.5;
+/// An obstacle's restitution coefficient when its entry gives none.
+pub const DEFAULT_RESTITUTION: f64 = 0.0;
+
+fn default_friction() -> f64 {
+    DEFAULT_FRICTION
+}
+
+fn default_restitution() -> f64 {
+    DEFAULT_RESTITUTION
 }
 
 fn ground_name() -> String {

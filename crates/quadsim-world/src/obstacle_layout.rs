@@ -121,7 +121,7 @@ fn ground(
     check: &Checker,
     name: String,
     height_m: f64,
-    (friction, restitution): (Option<f64>, Option<f64>),
+    (friction, restitution): (f64, f64),
 ) -> Result<Obstacle, WorldError> {
     if !height_m.is_finite() {
         return Err(check.refuse(
@@ -141,7 +141,7 @@ fn place(
     name: String,
     (xyz, rpy): (&[f64; 3], &[f64; 3]),
     primitive: PrimitiveConfig,
-    (friction, restitution): (Option<f64>, Option<f64>),
+    (friction, restitution): (f64, f64),
 ) -> Result<Obstacle, WorldError> {
     check.finite3("xyz", xyz)?;
     check.finite3("rpy", rpy)?;
