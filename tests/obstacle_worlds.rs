@@ -758,3 +758,102 @@ fn an_obstacle_world_flies_bit_identically_twice() {
     assert_eq!(a.position_world, b.position_world);
     assert_eq!(a.attitude, b.attitude);
 }
+
+/// What a controller that flies by sight was shown: per frame, the sensor, the time, and the
+/// depth image's pixels or the scan's points.
+#[derive(Default)]
+struct Seen {
+    images: Vec<(String, f64, Vec<f32>)>,
+    scans: Vec<(String, f64, Vec<[f32; 3]>)>,
+}
+
+/// Wraps a controller and keeps every image and scan it is shown.
+struct Seer {
+    inner: Box<dyn quadsim::core::Controller>,
+    seen: std::sync::Arc<std::sync::Mutex<Seen>>,
+}
+
+impl quadsim::core::Controller for Seer {
+    fn name(&self) -> &str {
+        "seer"
+    }
+    fn reset(
+        &mut self,
+        vehicle: &quadsim::core::VehicleParams,
+        initial: &quadsim::core::Measurement,
+    ) {
+        self.inner.reset(vehicle, initial);
+    }
+    fn update(&mut self, input: &quadsim::core::ControlInput<'_>) -> quadsim::core::Command {
+        self.inner.update(input)
+    }
+    fn observe(&mut self, frame: &quadsim::core::SensorFrame<'_>) {
+        let mut seen = self.seen.lock().unwrap();
+        match frame {
+            quadsim::core::SensorFrame::Depth(f) => {
+                seen.images
+                    .push((f.name.to_string(), f.time_s, f.depth_m.to_vec()));
+            }
+            quadsim::core::SensorFrame::Cloud(c) => {
+                seen.scans
+                    .push((c.name.to_string(), c.time_s, c.points_body.to_vec()));
+            }
+        }
+    }
+}
+
+/// A Rust controller sees the cameras' images and the lidars' scans (`Controller::observe`), each
+/// the step it is taken and the same to the bit as the simulation's own buffers: forest_vision's
+/// 64 × 48 camera at 30 Hz and 16 × 360 lidar at 10 Hz over its first 2 s, on both backends.
+#[test]
+fn a_controller_is_shown_every_image_and_scan_as_taken() {
+    let scenario = Scenario::load(world("forest_vision.toml")).unwrap();
+    for backend in [BackendKind::Rapier, BackendKind::Model] {
+        let seen = std::sync::Arc::new(std::sync::Mutex::new(Seen::default()));
+        let seer = Seer {
+            inner: scenario.controller(),
+            seen: seen.clone(),
+        };
+        let mut s = scenario.clone();
+        s.set_backend(backend);
+        let mut sim = s.simulation_with(seer).unwrap();
+        let (camera, lidar) = ("front".to_string(), "top".to_string());
+        let mut last_image_time = -1.0;
+        let mut last_scan_time = -1.0;
+        for _ in 0..2000 {
+            assert_eq!(sim.step(), quadsim::sim::StepStatus::Running);
+            let seen = seen.lock().unwrap();
+            let cam = sim.camera(&camera).unwrap();
+            if cam.time_s() != last_image_time {
+                // A new image since the last step: the controller was shown that very image.
+                let (name, time_s, depth) = seen.images.last().expect("an image shown");
+                assert_eq!((name, *time_s), (&camera, cam.time_s()), "{backend}");
+                assert!(
+                    depth
+                        .iter()
+                        .zip(cam.depth_m())
+                        .all(|(a, b)| a.to_bits() == b.to_bits()),
+                    "{backend}: the image shown is the camera's"
+                );
+                last_image_time = cam.time_s();
+            }
+            let lid = sim.lidar(&lidar).unwrap();
+            if lid.time_s() != last_scan_time {
+                let (name, time_s, points) = seen.scans.last().expect("a scan shown");
+                assert_eq!((name, *time_s), (&lidar, lid.time_s()), "{backend}");
+                assert_eq!(points.as_slice(), lid.points_body(), "{backend}");
+                last_scan_time = lid.time_s();
+            }
+        }
+        let seen = seen.lock().unwrap();
+        // Every frame taken was shown once, the first (taken when the run is built) at step 0.
+        let cam = sim.camera(&camera).unwrap();
+        let lid = sim.lidar(&lidar).unwrap();
+        assert_eq!(seen.images.len() as u64, cam.frames(), "{backend}");
+        assert_eq!(seen.scans.len() as u64, lid.scans(), "{backend}");
+        assert!(
+            seen.images.len() >= 60 && seen.scans.len() >= 20,
+            "{backend}"
+        );
+    }
+}

@@ -237,4 +237,8 @@ impl Controller for Overridable {
     fn telemetry(&self, out: &mut Telemetry) {
         self.inner.telemetry(out);
     }
+
+    fn observe(&mut self, frame: &quadsim_core::SensorFrame<'_>) {
+        self.inner.observe(frame);
+    }
 }

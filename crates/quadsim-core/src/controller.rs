@@ -1,4 +1,6 @@
-use crate::{AppliedInput, Command, FlatOutput, Measurement, Telemetry, VehicleParams};
+use crate::{
+    AppliedInput, Command, FlatOutput, Measurement, SensorFrame, Telemetry, VehicleParams,
+};
 
 /// Everything a controller is given at one update.
 #[derive(Debug, Clone, Copy)]
@@ -55,6 +57,12 @@ pub trait Controller: Send {
 
     /// Reports internal signals (funnel bounds, estimates, surfaces) for logging. Read-only.
     fn telemetry(&self, _out: &mut Telemetry) {}
+
+    /// Shown each image and scan of the vehicle's depth cameras and lidars at the physics step
+    /// it is taken, before that step's update (if one is due): a controller that flies by what
+    /// it sees keeps what it needs of it (the frame is borrowed for the call). Ignored by
+    /// default.
+    fn observe(&mut self, _frame: &SensorFrame<'_>) {}
 
     /// Whether [`Self::update`] reads the range finder (`input.measurement.ranges_m`). The
     /// default says yes; a controller that never looks at the ranges says no, and then the

@@ -58,7 +58,7 @@ pub use outcome::Outcome;
 pub use period_steps::{PeriodSteps, delay_steps};
 pub use pinhole::PinholeIntrinsics;
 pub use primitive::Primitive;
-pub use ray_frames::{DepthImageFrame, PointCloudFrame};
+pub use ray_frames::{DepthImageFrame, PointCloudFrame, SensorFrame};
 pub use rotor_vec::{FixedVec, MAX_RANGES, MAX_ROTORS, RangeVec, RotorVec};
 pub use sensor_mount::{SensorMount, optical_to_link};
 pub use sensor_record::SensorRecord;

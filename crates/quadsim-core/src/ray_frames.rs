@@ -33,3 +33,13 @@ pub struct PointCloudFrame<'a> {
     /// The returns, body frame, m (beams that returned nothing are left out).
     pub points_body: &'a [[f32; 3]],
 }
+
+/// An image or a scan, as the vehicle's cameras and lidars take them: what a log records and
+/// what a controller that flies by sight is shown ([`crate::Controller::observe`]).
+#[derive(Debug, Clone, Copy)]
+pub enum SensorFrame<'a> {
+    /// A depth camera's image.
+    Depth(DepthImageFrame<'a>),
+    /// A lidar's scan.
+    Cloud(PointCloudFrame<'a>),
+}

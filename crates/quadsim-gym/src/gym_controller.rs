@@ -75,4 +75,10 @@ impl Controller for GymController {
             c.telemetry(out);
         }
     }
+
+    fn observe(&mut self, frame: &quadsim_core::SensorFrame<'_>) {
+        if let Some(c) = &mut self.inner {
+            c.observe(frame);
+        }
+    }
 }

@@ -51,7 +51,7 @@ pub use stack::onboard_stack::OnboardStack;
 // Used throughout the crate; not re-exported (their one path is their own crate's).
 pub use plant::rapier_backend::RapierBackend;
 pub use plant::turbulence::{Dryden, DrydenParams, TurbulenceSeverity};
-pub use plant::vision::{DepthCamera, Lidar, RayScene, RaySensor, RaySensorKind};
+pub use plant::vision::{DepthCamera, Lidar, RayFrames, RayScene, RaySensor, RaySensorKind};
 use quadsim_core::{Obstacle, Outcome};
 use quadsim_estimation::Estimator;
 pub use simulation::{Simulation, StepStatus};

@@ -154,16 +154,15 @@ impl Monitor {
     }
 
     /// Writes the images and scans the plant's cameras and lidars rendered at this step.
-    pub(crate) fn record_ray_frames<'a>(
+    pub(crate) fn record_ray_frames(
         &self,
-        frames: impl Iterator<Item = crate::plant::vision::RayFrame<'a>>,
+        frames: crate::RayFrames<'_>,
         sink: &mut dyn LogSink,
     ) -> Result<(), SimError> {
-        use crate::plant::vision::RayFrame;
-        for frame in frames {
+        for frame in frames.iter() {
             match frame {
-                RayFrame::Depth(image) => sink.depth_image(&image)?,
-                RayFrame::Cloud(cloud) => sink.point_cloud(&cloud)?,
+                quadsim_core::SensorFrame::Depth(image) => sink.depth_image(&image)?,
+                quadsim_core::SensorFrame::Cloud(cloud) => sink.point_cloud(&cloud)?,
             }
         }
         Ok(())

@@ -182,6 +182,7 @@ impl Simulation {
             state: self.plant.state(),
             ranges_m: self.plant.refreshed_ranges_m(),
             applied: self.plant.applied(),
+            frames: crate::RayFrames::of(self.vision.as_ref(), self.step_index),
         };
         match self.stack.step(&plant) {
             StackCommand::Hold => {}
@@ -199,11 +200,9 @@ impl Simulation {
         self.plant.actuate(t);
         self.monitor.saturated(self.plant.saturated());
         self.record(sink)?;
-        if let Some(vision) = &self.vision
-            && sink.takes_records()
-        {
-            self.monitor
-                .record_ray_frames(vision.rendered_at(self.step_index), sink)?;
+        if self.vision.is_some() && sink.takes_records() {
+            let frames = crate::RayFrames::of(self.vision.as_ref(), self.step_index);
+            self.monitor.record_ray_frames(frames, sink)?;
         }
         Ok(None)
     }

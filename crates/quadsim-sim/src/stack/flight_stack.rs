@@ -23,6 +23,9 @@ pub struct PlantOutput<'a> {
     pub ranges_m: &'a RangeVec,
     /// The input the rotors applied over the previous step.
     pub applied: &'a AppliedInput,
+    /// The images and scans the cameras and lidars took at this step (their truth and their
+    /// noise; what a stack's controller may be shown).
+    pub frames: crate::RayFrames<'a>,
 }
 
 /// What a flight stack makes of a physics step.

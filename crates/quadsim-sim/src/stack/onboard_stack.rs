@@ -94,6 +94,9 @@ impl FlightStack for OnboardStack {
         if let Some(s) = self.sensing.as_mut() {
             s.step(plant.step, plant.state);
         }
+        for frame in plant.frames.iter() {
+            self.controller.observe(&frame);
+        }
         if !plant.step.is_multiple_of(self.control_divider) {
             return StackCommand::Hold;
         }

@@ -9,17 +9,40 @@ pub use camera::DepthCamera;
 pub use lidar::Lidar;
 pub use scene::RayScene;
 
-use quadsim_core::{DepthImageFrame, OutOfRange, PeriodSteps, PointCloudFrame, VehicleState};
+use quadsim_core::{OutOfRange, PeriodSteps, SensorFrame, VehicleState};
 use quadsim_sensors::{DepthCameraParams, LidarParams};
 
 use crate::{Environment, SimError};
 
-/// One image or scan rendered at a step, as the sink takes it.
-pub(crate) enum RayFrame<'a> {
-    /// A depth camera's image.
-    Depth(DepthImageFrame<'a>),
-    /// A lidar's scan.
-    Cloud(PointCloudFrame<'a>),
+/// The images and scans the plant's cameras and lidars took at one physics step: handed to the
+/// flight stack with the plant's truth ([`crate::PlantOutput::frames`]), and recorded by the
+/// monitor.
+#[derive(Debug, Clone, Copy)]
+pub struct RayFrames<'a> {
+    vision: Option<&'a Vision>,
+    step: u64,
+}
+
+impl<'a> RayFrames<'a> {
+    /// No frames (a run without cameras or lidars, or a step none of them is due).
+    pub fn none() -> Self {
+        Self {
+            vision: None,
+            step: 0,
+        }
+    }
+
+    pub(crate) fn of(vision: Option<&'a Vision>, step: u64) -> Self {
+        Self { vision, step }
+    }
+
+    /// Each image and scan taken at the step.
+    pub fn iter(&self) -> impl Iterator<Item = SensorFrame<'a>> + 'a {
+        let step = self.step;
+        self.vision
+            .into_iter()
+            .flat_map(move |v| v.rendered_at(step))
+    }
 }
 
 /// A ray-cast sensor of a run: its name (unique in the run) and what it is.
@@ -125,13 +148,13 @@ impl Vision {
     }
 
     /// The images and scans rendered at `step`, for the monitor to record.
-    pub(crate) fn rendered_at(&self, step: u64) -> impl Iterator<Item = RayFrame<'_>> {
+    pub(crate) fn rendered_at(&self, step: u64) -> impl Iterator<Item = SensorFrame<'_>> {
         self.slots
             .iter()
             .filter(move |s| s.rendered_at == Some(step))
             .map(|slot| match &slot.renderer {
-                Renderer::Camera(c) => RayFrame::Depth(c.frame(&slot.name)),
-                Renderer::Lidar(l) => RayFrame::Cloud(l.frame(&slot.name)),
+                Renderer::Camera(c) => SensorFrame::Depth(c.frame(&slot.name)),
+                Renderer::Lidar(l) => SensorFrame::Cloud(l.frame(&slot.name)),
             })
     }
 
