@@ -26,7 +26,7 @@ use timing::{
 
 use crate::ExperimentError;
 
-/// How [`bench`] measures.
+/// How [`bench()`] measures.
 #[derive(Debug, Clone, Copy)]
 pub struct BenchOptions {
     /// Physics steps timed per measurement (at most the run's own).
@@ -112,7 +112,7 @@ pub struct WorldRatios {
     pub lidar_scan_us: Option<f64>,
 }
 
-/// Every row and ratio of one run of [`bench`].
+/// Every row and ratio of one run of [`bench()`].
 #[derive(Debug, Clone, Serialize)]
 pub struct BenchReport {
     /// Times each measurement was taken.
