@@ -376,16 +376,27 @@ fn a_range_finder_facing_a_wall_reads_its_distance_within_a_millimetre() {
     }
 }
 
-/// Wraps a controller and keeps, at every update, the down beam's range it was given and the
-/// height it was flying at.
-struct RangeReader {
+/// Wraps a controller and keeps what it is given: at every update, the down beam's range and the
+/// height it was flying at; every image and scan it is shown.
+struct Probe {
     inner: Box<dyn quadsim::core::Controller>,
-    seen: std::sync::Arc<std::sync::Mutex<Vec<(f64, f64)>>>,
+    ranges: std::sync::Arc<std::sync::Mutex<Vec<(f64, f64)>>>,
+    frames: std::sync::Arc<std::sync::Mutex<Seen>>,
 }
 
-impl quadsim::core::Controller for RangeReader {
+impl Probe {
+    fn new(inner: Box<dyn quadsim::core::Controller>) -> Self {
+        Self {
+            inner,
+            ranges: Default::default(),
+            frames: Default::default(),
+        }
+    }
+}
+
+impl quadsim::core::Controller for Probe {
     fn name(&self) -> &str {
-        "range_reader"
+        "probe"
     }
     fn reset(
         &mut self,
@@ -396,10 +407,23 @@ impl quadsim::core::Controller for RangeReader {
     }
     fn update(&mut self, input: &quadsim::core::ControlInput<'_>) -> quadsim::core::Command {
         let m = input.measurement;
-        if let Ok(mut seen) = self.seen.lock() {
+        if let Ok(mut seen) = self.ranges.lock() {
             seen.push((m.ranges_m[1], m.state.position_world.z));
         }
         self.inner.update(input)
+    }
+    fn observe(&mut self, frame: &quadsim::core::SensorFrame<'_>) {
+        let mut seen = self.frames.lock().unwrap();
+        match frame {
+            quadsim::core::SensorFrame::Depth(f) => {
+                seen.images
+                    .push((f.name.to_string(), f.time_s, f.depth_m.to_vec()));
+            }
+            quadsim::core::SensorFrame::Cloud(c) => {
+                seen.scans
+                    .push((c.name.to_string(), c.time_s, c.points_body.to_vec()));
+            }
+        }
     }
 }
 
@@ -420,11 +444,8 @@ fn a_controller_that_reads_the_ranges_gets_them_fresh_at_every_update() {
             .replace("phi0_m = [0.5, 0.5, 0.5]", "phi0_m = [0.8, 0.8, 0.8]");
         let s = Scenario::parse(&text, &path).unwrap();
         assert!(!s.controller().reads_ranges());
-        let seen = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
-        let reader = RangeReader {
-            inner: s.controller(),
-            seen: seen.clone(),
-        };
+        let reader = Probe::new(s.controller());
+        let seen = reader.ranges.clone();
         let mut sim = s.builder().controller(reader).build().unwrap();
         let summary = sim.run(&mut quadsim::core::NullSink).unwrap();
         assert_eq!(summary.outcome, Outcome::Completed, "{backend}");
@@ -767,41 +788,6 @@ struct Seen {
     scans: Vec<(String, f64, Vec<[f32; 3]>)>,
 }
 
-/// Wraps a controller and keeps every image and scan it is shown.
-struct Seer {
-    inner: Box<dyn quadsim::core::Controller>,
-    seen: std::sync::Arc<std::sync::Mutex<Seen>>,
-}
-
-impl quadsim::core::Controller for Seer {
-    fn name(&self) -> &str {
-        "seer"
-    }
-    fn reset(
-        &mut self,
-        vehicle: &quadsim::core::VehicleParams,
-        initial: &quadsim::core::Measurement,
-    ) {
-        self.inner.reset(vehicle, initial);
-    }
-    fn update(&mut self, input: &quadsim::core::ControlInput<'_>) -> quadsim::core::Command {
-        self.inner.update(input)
-    }
-    fn observe(&mut self, frame: &quadsim::core::SensorFrame<'_>) {
-        let mut seen = self.seen.lock().unwrap();
-        match frame {
-            quadsim::core::SensorFrame::Depth(f) => {
-                seen.images
-                    .push((f.name.to_string(), f.time_s, f.depth_m.to_vec()));
-            }
-            quadsim::core::SensorFrame::Cloud(c) => {
-                seen.scans
-                    .push((c.name.to_string(), c.time_s, c.points_body.to_vec()));
-            }
-        }
-    }
-}
-
 /// A Rust controller sees the cameras' images and the lidars' scans (`Controller::observe`), each
 /// the step it is taken and the same to the bit as the simulation's own buffers: forest_vision's
 /// 64 × 48 camera at 30 Hz and 16 × 360 lidar at 10 Hz over its first 2 s, on both backends.
@@ -809,11 +795,8 @@ impl quadsim::core::Controller for Seer {
 fn a_controller_is_shown_every_image_and_scan_as_taken() {
     let scenario = Scenario::load(world("forest_vision.toml")).unwrap();
     for backend in [BackendKind::Rapier, BackendKind::Model] {
-        let seen = std::sync::Arc::new(std::sync::Mutex::new(Seen::default()));
-        let seer = Seer {
-            inner: scenario.controller(),
-            seen: seen.clone(),
-        };
+        let seer = Probe::new(scenario.controller());
+        let seen = seer.frames.clone();
         let mut s = scenario.clone();
         s.set_backend(backend);
         let mut sim = s.simulation_with(seer).unwrap();

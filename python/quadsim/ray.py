@@ -88,7 +88,7 @@ def sweep_csv(
         done, pending = ray.wait(pending, num_returns=1)
         texts.append(ray.get(done[0]))
         names.append(f"shard {len(names) + 1}")
-        merged = _quadsim.sweep_merge(texts, names)
+        merged = _quadsim.sweep_merge(texts, names, path if path is not None else "the merged sweep")
         if path is not None:
             with open(path, "w", newline="") as f:
                 f.write(merged)

@@ -203,15 +203,18 @@ pub(crate) fn sweep_resumable(
 }
 
 /// Sweep CSV texts (shards, a resumed file) merged into one sweep's CSV text in sample order
-/// (Rust's merge: one header, duplicates refused); `names` name the texts in errors.
+/// (Rust's merge: one header, duplicates refused); `names` name the texts in errors, `merged`
+/// the result.
 #[pyfunction]
 pub(crate) fn sweep_merge(
     py: Python<'_>,
     texts: Vec<String>,
     names: Vec<PathBuf>,
+    merged: PathBuf,
 ) -> PyResult<String> {
     let named: Vec<(PathBuf, String)> = names.into_iter().zip(texts).collect();
-    quadsim_experiments::sweep::merge_texts(&named).map_err(|e| errors::experiment_error(py, e))
+    quadsim_experiments::sweep::merge_texts(&named, &merged)
+        .map_err(|e| errors::experiment_error(py, e))
 }
 
 /// The CSV text `quadsim sweep` writes for shard `(k, n)` of a sweep, without the samples in

@@ -155,12 +155,12 @@ pub fn resumable(
 
 /// Sweep CSV texts — a sweep's shards, a partial file resumed — merged into the CSV the
 /// unsharded sweep writes: one header, the rows in sample order. Each text is named by its
-/// path in errors.
+/// path in errors; `merged` names the result (where a sample found in two texts is reported).
 ///
 /// # Errors
 /// [`ExperimentError::Input`] for a text that is not a sweep CSV, headers that differ, or a
 /// sample in two texts.
-pub fn merge_texts(texts: &[(PathBuf, String)]) -> Result<String, ExperimentError> {
+pub fn merge_texts(texts: &[(PathBuf, String)], merged: &Path) -> Result<String, ExperimentError> {
     let mut header: Option<csv::StringRecord> = None;
     let mut rows: Vec<(u64, csv::StringRecord)> = Vec::new();
     for (path, text) in texts {
@@ -195,7 +195,7 @@ pub fn merge_texts(texts: &[(PathBuf, String)]) -> Result<String, ExperimentErro
     rows.sort_by_key(|(i, _)| *i);
     if let Some(w) = rows.windows(2).find(|w| w[0].0 == w[1].0) {
         return Err(ExperimentError::Input {
-            path: texts.last().map(|(p, _)| p.clone()).unwrap_or_default(),
+            path: merged.to_path_buf(),
             message: format!("sample {} appears twice: overlapping shards", w[0].0),
         });
     }
@@ -227,15 +227,7 @@ pub fn merge(inputs: &[PathBuf], output: &Path) -> Result<(), ExperimentError> {
                 })
         })
         .collect::<Result<Vec<_>, _>>()?;
-    let merged = merge_texts(&texts).map_err(|e| match e {
-        ExperimentError::Input { message, .. } if message.contains("appears twice") => {
-            ExperimentError::Input {
-                path: output.to_path_buf(),
-                message,
-            }
-        }
-        other => other,
-    })?;
+    let merged = merge_texts(&texts, output)?;
     std::fs::write(output, merged)
         .map_err(|e| ExperimentError::write(format!("writing {}", output.display()), e))
 }
