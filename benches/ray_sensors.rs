@@ -8,7 +8,9 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use quadsim::core::VehicleState;
-use quadsim::sim::{DepthCamera, Lidar, RayScene, RaySensorKind, StepStatus};
+use quadsim::sim::{
+    DepthCamera, DepthImage, Lidar, LidarScan, RayScene, RaySensorKind, StepStatus,
+};
 use quadsim::world::Scenario;
 
 fn path(name: &str) -> String {
@@ -45,7 +47,8 @@ fn ray_sensors(c: &mut Criterion) {
 
 type Group<'a> = criterion::BenchmarkGroup<'a, criterion::measurement::WallTime>;
 
-/// forest_depth's camera, with its noise and without, at 320 × 240, and cast ray by ray.
+/// forest_depth's camera: its true image with the stack's read (noise) and without, at
+/// 320 × 240, and cast ray by ray.
 fn depth_cameras(group: &mut Group) {
     let (scenario, scene, states) = flown("forest_depth.toml");
     let RaySensorKind::DepthCamera(params) =
@@ -54,25 +57,22 @@ fn depth_cameras(group: &mut Group) {
         panic!("forest_depth's first sensor is its camera");
     };
     let mut camera = DepthCamera::new(&params).expect("the camera builds");
+    let mut image = DepthImage::new(&params);
     let mut k = 0;
     group.bench_function("depth_64x48", |b| {
         b.iter(|| {
             k = (k + 1) % states.len();
             camera.render(&scene, &states[k], 0.0);
-            black_box(camera.depth_m()[0])
+            image.read(&camera);
+            black_box(image.depth_m()[0])
         })
     });
-    let mut exact = DepthCamera::new(&quadsim::sensors::DepthCameraParams {
-        noise_std_fraction: 0.0,
-        dropout_probability: 0.0,
-        ..params
-    })
-    .expect("the camera builds");
+    // The plant's true image alone (the stack's read, with its noise, left out).
     group.bench_function("depth_64x48_without_noise", |b| {
         b.iter(|| {
             k = (k + 1) % states.len();
-            exact.render(&scene, &states[k], 0.0);
-            black_box(exact.depth_m()[0])
+            camera.render(&scene, &states[k], 0.0);
+            black_box(camera.exact_depth_m()[0])
         })
     });
     // A 320 × 240 image: cast in bands of rows, one per core.
@@ -86,7 +86,7 @@ fn depth_cameras(group: &mut Group) {
         b.iter(|| {
             k = (k + 1) % states.len();
             large.render(&scene, &states[k], 0.0);
-            black_box(large.depth_m()[0])
+            black_box(large.exact_depth_m()[0])
         })
     });
     // The reference: every pixel's ray cast on every obstacle.
@@ -130,11 +130,13 @@ fn lidar(group: &mut Group) {
         panic!("forest_vision has a lidar");
     };
     let mut lidar = Lidar::new(&params).expect("the lidar builds");
+    let mut scan = LidarScan::new(&params);
     group.bench_function("lidar_16x360", |b| {
         b.iter(|| {
             k = (k + 1) % states.len();
             lidar.render(&scene, &states[k], 0.0);
-            black_box(lidar.ranges_m()[0])
+            scan.read(&lidar);
+            black_box(scan.ranges_m()[0])
         })
     });
 }

@@ -789,7 +789,8 @@ struct Seen {
 }
 
 /// A Rust controller sees the cameras' images and the lidars' scans (`Controller::observe`), each
-/// the step it is taken and the same to the bit as the simulation's own buffers: forest_vision's
+/// the step it is taken and the same to the bit as the stack's reading of it (the plant's true
+/// image with the sensor's noise, as `sim.depth_image` and `sim.lidar_scan` give it): forest_vision's
 /// 64 × 48 camera at 30 Hz and 16 × 360 lidar at 10 Hz over its first 2 s, on both backends.
 #[test]
 fn a_controller_is_shown_every_image_and_scan_as_taken() {
@@ -806,26 +807,28 @@ fn a_controller_is_shown_every_image_and_scan_as_taken() {
         for _ in 0..2000 {
             assert_eq!(sim.step(), quadsim::sim::StepStatus::Running);
             let seen = seen.lock().unwrap();
-            let cam = sim.camera(&camera).unwrap();
-            if cam.time_s() != last_image_time {
+            let image = sim.depth_image(&camera).unwrap();
+            assert_eq!(image.time_s(), sim.camera(&camera).unwrap().time_s());
+            if image.time_s() != last_image_time {
                 // A new image since the last step: the controller was shown that very image.
                 let (name, time_s, depth) = seen.images.last().expect("an image shown");
-                assert_eq!((name, *time_s), (&camera, cam.time_s()), "{backend}");
+                assert_eq!((name, *time_s), (&camera, image.time_s()), "{backend}");
                 assert!(
                     depth
                         .iter()
-                        .zip(cam.depth_m())
+                        .zip(image.depth_m())
                         .all(|(a, b)| a.to_bits() == b.to_bits()),
                     "{backend}: the image shown is the camera's"
                 );
-                last_image_time = cam.time_s();
+                last_image_time = image.time_s();
             }
-            let lid = sim.lidar(&lidar).unwrap();
-            if lid.time_s() != last_scan_time {
+            let scan = sim.lidar_scan(&lidar).unwrap();
+            assert_eq!(scan.time_s(), sim.lidar(&lidar).unwrap().time_s());
+            if scan.time_s() != last_scan_time {
                 let (name, time_s, points) = seen.scans.last().expect("a scan shown");
-                assert_eq!((name, *time_s), (&lidar, lid.time_s()), "{backend}");
-                assert_eq!(points.as_slice(), lid.points_body(), "{backend}");
-                last_scan_time = lid.time_s();
+                assert_eq!((name, *time_s), (&lidar, scan.time_s()), "{backend}");
+                assert_eq!(points.as_slice(), scan.points_body(), "{backend}");
+                last_scan_time = scan.time_s();
             }
         }
         let seen = seen.lock().unwrap();

@@ -186,14 +186,14 @@ impl PySimulation {
         let run = self.lock();
         let d = PyDict::new(py);
         for name in run.sim.ray_sensor_names() {
-            if let Some(c) = run.sim.camera(name) {
+            if let (Some(c), Some(image)) = (run.sim.camera(name), run.sim.depth_image(name)) {
                 let k = c.intrinsics();
-                let image = PyArray1::from_slice(py, c.depth_m())
+                let image = PyArray1::from_slice(py, image.depth_m())
                     .reshape([k.height as usize, k.width as usize])?;
                 d.set_item(name, image)?;
-            } else if let Some(l) = run.sim.lidar(name) {
+            } else if let (Some(l), Some(scan)) = (run.sim.lidar(name), run.sim.lidar_scan(name)) {
                 let p = l.params();
-                let ranges = PyArray1::from_slice(py, l.ranges_m())
+                let ranges = PyArray1::from_slice(py, scan.ranges_m())
                     .reshape([p.channels as usize, p.samples as usize])?;
                 d.set_item(name, ranges)?;
             }
@@ -210,11 +210,11 @@ impl PySimulation {
     ) -> PyResult<Option<Bound<'py, numpy::PyArray2<f32>>>> {
         use numpy::{PyArray1, PyArrayMethods};
         let run = self.lock();
-        let Some(l) = run.sim.lidar(name) else {
+        let Some(scan) = run.sim.lidar_scan(name) else {
             return Ok(None);
         };
-        let flat: Vec<f32> = l.points_body().iter().flatten().copied().collect();
-        let n = l.points_body().len();
+        let flat: Vec<f32> = scan.points_body().iter().flatten().copied().collect();
+        let n = scan.points_body().len();
         Ok(Some(PyArray1::from_vec(py, flat).reshape([n, 3])?))
     }
 

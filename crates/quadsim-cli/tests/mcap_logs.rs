@@ -949,16 +949,18 @@ fn a_vision_world_logs_its_depth_images_and_lidar_scans() {
         quadsim::sim::RayScene::new(&scenario.config().plant.environment.obstacles).unwrap();
     let mut camera = quadsim::sim::DepthCamera::new(&params).unwrap();
     camera.render(&scene, &scenario.config().plant.initial_state, 0.0);
+    let mut image = quadsim::sim::DepthImage::new(&params);
+    image.read(&camera);
     let logged: Vec<f32> = first
         .data
         .chunks(4)
         .map(|c| f32::from_le_bytes(c.try_into().unwrap()))
         .collect();
-    assert_eq!(logged.len(), camera.depth_m().len());
+    assert_eq!(logged.len(), image.depth_m().len());
     assert!(
         logged
             .iter()
-            .zip(camera.depth_m())
+            .zip(image.depth_m())
             .all(|(a, b)| a.to_bits() == b.to_bits())
     );
     // The ground fills the lower rows, trees some of the upper ones; far sky reads +∞.

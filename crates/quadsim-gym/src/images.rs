@@ -84,15 +84,15 @@ impl ImageLayout {
     pub fn write(&self, sim: &Simulation, depth: &mut [f32], lidar: &mut [f32]) {
         if let Some(d) = &self.depth
             && !depth.is_empty()
-            && let Some(camera) = sim.camera(&d.name)
+            && let Some(image) = sim.depth_image(&d.name)
         {
-            clip_into(camera.depth_m(), d.max_m as f32, depth);
+            clip_into(image.depth_m(), d.max_m as f32, depth);
         }
         if let Some(l) = &self.lidar
             && !lidar.is_empty()
-            && let Some(scanner) = sim.lidar(&l.name)
+            && let Some(scan) = sim.lidar_scan(&l.name)
         {
-            clip_into(scanner.ranges_m(), l.max_m as f32, lidar);
+            clip_into(scan.ranges_m(), l.max_m as f32, lidar);
         }
     }
 }

@@ -48,6 +48,7 @@ pub use plant::rotor_fault::RotorFault;
 pub use stack::faults::{Dropout, SensorNoise, StackFaults};
 pub use stack::flight_stack::{FlightStack, PlantOutput, StackCommand};
 pub use stack::onboard_stack::OnboardStack;
+pub use stack::ray_readouts::{DepthImage, LidarScan, RayReadouts};
 // Used throughout the crate; not re-exported (their one path is their own crate's).
 pub use plant::rapier_backend::RapierBackend;
 pub use plant::turbulence::{Dryden, DrydenParams, TurbulenceSeverity};

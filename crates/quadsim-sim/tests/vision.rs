@@ -5,7 +5,7 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use proptest::prelude::*;
 use quadsim_core::{Obstacle, ObstacleShape, Primitive, VehicleState};
 use quadsim_sensors::{DepthCameraParams, LidarParams};
-use quadsim_sim::{DepthCamera, Lidar, RayScene};
+use quadsim_sim::{DepthCamera, DepthImage, Lidar, LidarScan, RayScene};
 
 fn obstacle(name: &str, pose_world: Isometry3<f64>, shape: ObstacleShape) -> Obstacle {
     Obstacle {
@@ -55,6 +55,9 @@ fn a_tilted_plane_reads_its_closed_form_depth_on_every_pixel() {
     let mut camera = DepthCamera::new(&params).unwrap();
     let state = vehicle([1.0, 2.0, 3.0], [0.1, 0.2, -0.5]);
     camera.render(&scene, &state, 0.0);
+    // Without noise, the image the stack reads is the true one in f32.
+    let mut image = DepthImage::new(&params);
+    image.read(&camera);
     let normal = tilt * Vector3::z();
     let offset = normal.dot(&pose.translation.vector);
     let mut hits = 0;
@@ -72,7 +75,7 @@ fn a_tilted_plane_reads_its_closed_form_depth_on_every_pixel() {
                 (depth - expected).abs() < 1e-9,
                 "pixel {i}: {depth} vs {expected}"
             );
-            assert_eq!(camera.depth_m()[i], depth as f32);
+            assert_eq!(image.depth_m()[i], depth as f32);
         } else {
             assert_eq!(depth, f64::INFINITY, "pixel {i}");
         }
@@ -232,15 +235,20 @@ fn surfaces_outside_the_depth_limits_read_infinities() {
     };
     let state = vehicle([0.0, 0.0, 0.0], [0.0; 3]);
     let mut camera = DepthCamera::new(&params).unwrap();
-    for (x, expected) in [(0.3, f32::NEG_INFINITY), (12.0, f32::INFINITY)] {
+    for (x, expected) in [(0.3, f64::NEG_INFINITY), (12.0, f64::INFINITY)] {
         camera.render(&RayScene::new(&[wall(x)]).unwrap(), &state, 0.0);
         assert!(
-            camera.depth_m().iter().all(|&d| d == expected),
+            camera.exact_depth_m().iter().all(|&d| d == expected),
             "wall at {x} m"
         );
     }
     camera.render(&RayScene::new(&[wall(3.01)]).unwrap(), &state, 0.0);
-    assert!(camera.depth_m().iter().all(|&d| (d - 3.0).abs() < 1e-6));
+    assert!(
+        camera
+            .exact_depth_m()
+            .iter()
+            .all(|&d| (d - 3.0).abs() < 1e-6)
+    );
 }
 
 fn forest(seed: u64) -> Vec<Obstacle> {
@@ -341,7 +349,10 @@ fn lidar_points_lie_on_the_surfaces_in_the_body_frame() {
     let state = vehicle([0.0, 0.0, 1.0], [0.0, 0.0, 0.7]);
     lidar.render(&scene, &state, 0.5);
     assert_eq!(lidar.time_s(), 0.5);
-    let points = lidar.points_body();
+    let mut scan = LidarScan::new(&params);
+    scan.read(&lidar);
+    assert_eq!(scan.time_s(), 0.5);
+    let points = scan.points_body();
     let finite = lidar.ranges_m().iter().filter(|r| r.is_finite()).count();
     assert_eq!(points.len(), finite);
     let (mut on_ball, mut on_ground) = (0, 0);
@@ -385,7 +396,9 @@ fn depth_noise_has_its_statistics_and_seeds_reproduce_images() {
     let render = |p: &DepthCameraParams| {
         let mut c = DepthCamera::new(p).unwrap();
         c.render(&scene, &state, 0.0);
-        (c.depth_m().to_vec(), c.exact_depth_m().to_vec())
+        let mut image = DepthImage::new(p);
+        image.read(&c);
+        (image.depth_m().to_vec(), c.exact_depth_m().to_vec())
     };
     let (noisy, exact) = render(&params);
     let dropped = noisy.iter().filter(|d| d.is_nan()).count() as f64 / noisy.len() as f64;
@@ -435,15 +448,10 @@ fn lidar_noise_has_its_statistics() {
         ..Default::default()
     };
     let state = vehicle([0.0, 0.0, 2.0], [0.0; 3]);
-    let mut exact = Lidar::new(&LidarParams {
-        noise_std_m: 0.0,
-        dropout_probability: 0.0,
-        ..params
-    })
-    .unwrap();
+    let mut exact = Lidar::new(&params).unwrap();
     exact.render(&scene, &state, 0.0);
-    let mut noisy = Lidar::new(&params).unwrap();
-    noisy.render(&scene, &state, 0.0);
+    let mut noisy = LidarScan::new(&params);
+    noisy.read(&exact);
     let pairs: Vec<(f32, f32)> = noisy
         .ranges_m()
         .iter()

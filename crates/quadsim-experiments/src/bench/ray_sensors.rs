@@ -3,7 +3,9 @@
 use std::time::Instant;
 
 use quadsim_core::VehicleState;
-use quadsim_sim::{BackendKind, DepthCamera, Lidar, RayScene, RaySensorKind, StepStatus};
+use quadsim_sim::{
+    BackendKind, DepthCamera, DepthImage, Lidar, LidarScan, RayScene, RaySensorKind, StepStatus,
+};
 use quadsim_world::Scenario;
 
 use super::timing::world_error;
@@ -66,14 +68,18 @@ pub(super) fn time_ray_sensors(
         match &sensor.kind {
             RaySensorKind::DepthCamera(p) if depth.is_none() => {
                 let mut camera = DepthCamera::new(p).map_err(|e| world_error(base, e))?;
+                let mut image = DepthImage::new(p);
                 depth = Some(median_render_us(&states, repeat, &mut |state| {
-                    camera.render(&scene, state, 0.0)
+                    camera.render(&scene, state, 0.0);
+                    image.read(&camera);
                 }));
             }
             RaySensorKind::Lidar(p) if lidar.is_none() => {
                 let mut scanner = Lidar::new(p).map_err(|e| world_error(base, e))?;
+                let mut scan = LidarScan::new(p);
                 lidar = Some(median_render_us(&states, repeat, &mut |state| {
-                    scanner.render(&scene, state, 0.0)
+                    scanner.render(&scene, state, 0.0);
+                    scan.read(&scanner);
                 }));
             }
             _ => {}

@@ -153,13 +153,13 @@ impl Monitor {
         Ok(())
     }
 
-    /// Writes the images and scans the plant's cameras and lidars rendered at this step.
-    pub(crate) fn record_ray_frames(
+    /// Writes the images and scans the stack's sensors read at this step.
+    pub(crate) fn record_ray_frames<'a>(
         &self,
-        frames: crate::RayFrames<'_>,
+        frames: impl Iterator<Item = quadsim_core::SensorFrame<'a>>,
         sink: &mut dyn LogSink,
     ) -> Result<(), SimError> {
-        for frame in frames.iter() {
+        for frame in frames {
             match frame {
                 quadsim_core::SensorFrame::Depth(image) => sink.depth_image(&image)?,
                 quadsim_core::SensorFrame::Cloud(cloud) => sink.point_cloud(&cloud)?,

@@ -55,16 +55,20 @@ pub struct Plant {
     applied: AppliedInput,
     /// What the rotors make over the current step (ground effect included): the dynamics' input.
     thrusts_n: RotorVec,
-    ranges: RangeReadings,
+    rays: TrueRays,
 }
 
-/// The range finder's true readings of the current state, cast when they are read (a controller
-/// slower than the physics, or no range finder reader at all, skips the rays).
-struct RangeReadings {
+/// What the plant's ray-cast sensors truly see: the range finder's readings of the current state,
+/// cast when they are read (a controller slower than the physics, or no range finder reader at
+/// all, skips the rays), and the cameras' and lidars' images, each at its own rate. Their noise
+/// is the stack's.
+struct TrueRays {
     /// Whether `ranges_m` is of the current state.
     fresh: bool,
     /// The readings, m.
     ranges_m: RangeVec,
+    /// The depth cameras and lidars (runs with any).
+    vision: Option<vision::Vision>,
 }
 
 impl Plant {
@@ -112,6 +116,12 @@ impl Plant {
             None
         };
         let applied = actuators.applied(&model);
+        let vision = vision::Vision::new(
+            &config.plant.environment,
+            surroundings.ray_scene(),
+            dt_s,
+            &state,
+        )?;
         let mut plant = Self {
             params: model.params(),
             thrusts_n: RotorVec::zeros(model.rotors().len()),
@@ -124,9 +134,10 @@ impl Plant {
             surroundings,
             state,
             applied,
-            ranges: RangeReadings {
+            rays: TrueRays {
                 fresh: true,
                 ranges_m,
+                vision,
             },
         };
         plant.evaluate_loads(0.0);
@@ -165,17 +176,29 @@ impl Plant {
         self.loads.lumped(&self.state, &self.model)
     }
 
-    /// The run's one ray scene (the obstacles as the range finder, the cameras and the lidars
-    /// see them), `None` when nothing casts rays.
-    pub(crate) fn ray_scene(&self) -> Option<&Arc<crate::RayScene>> {
-        self.surroundings.ray_scene()
+    /// Renders the cameras and lidars due at physics step `step` (time `time_s`) from the
+    /// current state (once per step).
+    pub(crate) fn render_vision(&mut self, step: u64, time_s: f64) {
+        if let Some(vision) = &mut self.rays.vision {
+            vision.step(step, time_s, &self.state);
+        }
+    }
+
+    /// The true images and scans of the cameras and lidars due at `step`.
+    pub fn frames(&self, step: u64) -> crate::RayFrames<'_> {
+        crate::RayFrames::of(self.rays.vision.as_ref(), step)
+    }
+
+    /// The cameras and lidars (runs with any).
+    pub(crate) fn vision(&self) -> Option<&vision::Vision> {
+        self.rays.vision.as_ref()
     }
 
     /// The range finder's true readings at the current state, m (cast now unless
     /// [`Self::refresh_ranges`] already did).
     pub fn ranges_m(&self) -> RangeVec {
-        if self.ranges.fresh {
-            return self.ranges.ranges_m;
+        if self.rays.fresh {
+            return self.rays.ranges_m;
         }
         let mut ranges_m = RangeVec::new();
         self.surroundings.read_ranges(&self.state, &mut ranges_m);
@@ -185,15 +208,15 @@ impl Plant {
     /// The readings [`Self::refresh_ranges`] cast last: those of the current state right after
     /// it.
     pub(crate) fn refreshed_ranges_m(&self) -> &RangeVec {
-        &self.ranges.ranges_m
+        &self.rays.ranges_m
     }
 
     /// Casts the range finder's rays from the current state, unless they already were.
     pub fn refresh_ranges(&mut self) {
-        if !self.ranges.fresh {
+        if !self.rays.fresh {
             self.surroundings
-                .read_ranges(&self.state, &mut self.ranges.ranges_m);
-            self.ranges.fresh = true;
+                .read_ranges(&self.state, &mut self.rays.ranges_m);
+            self.rays.fresh = true;
         }
     }
 
@@ -266,7 +289,7 @@ impl Plant {
     pub fn settle(&mut self, t_s: f64) -> Option<Outcome> {
         self.air.step();
         self.evaluate_loads(t_s);
-        self.ranges.fresh = false;
+        self.rays.fresh = false;
         self.surroundings
             .check_contacts(&self.dynamics, &self.state, t_s)
     }

@@ -11,13 +11,15 @@ use rapier3d_f64::prelude::{Pose, SharedShape};
 
 use crate::Obstacle;
 use crate::convert::{from_glam, to_glam};
-use crate::plant::ray_cylinder::cast_local_ray_on_cylinder;
+use crate::plant::ray_cylinder::SolidSurface;
 use crate::{ObstacleGeometry, SimError};
 
 /// Obstacles as parry shapes in world poses.
 #[derive(Clone)]
 pub struct ObstacleWorld {
     entries: Vec<(SharedShape, Pose)>,
+    /// Each entry's shape as a ray meets it.
+    surfaces: Vec<SolidSurface>,
     aabbs: Vec<Aabb>,
     /// The bounded obstacles' boxes in a tree, for the range finder's rays (leaf `k` is entry
     /// `bounded[k]`).
@@ -129,6 +131,7 @@ impl ObstacleWorld {
         let aabbs_len = aabbs.len();
         let bvh = Bvh::from_leaves(BvhBuildStrategy::Binned, &leaves);
         Ok(Self {
+            surfaces: entries.iter().map(|(s, _)| SolidSurface::of(s)).collect(),
             entries,
             aabbs,
             bvh,
@@ -293,17 +296,8 @@ impl ObstacleWorld {
 
     /// Time of impact of `ray` on obstacle `i` within `max_toi` (solid: 0 from inside).
     fn cast_ray_on(&self, i: usize, ray: &Ray, max_toi: f64) -> Option<f64> {
-        let (s, p) = &self.entries[i];
-        match s.as_cylinder() {
-            Some(cylinder) => {
-                let local = Ray::new(
-                    p.inverse_transform_point(ray.origin),
-                    p.inverse_transform_vector(ray.dir),
-                );
-                cast_local_ray_on_cylinder(cylinder, &local, max_toi)
-            }
-            None => s.cast_ray(p, ray, max_toi, true),
-        }
+        let (_, pose) = &self.entries[i];
+        self.surfaces[i].cast_local(&ray.inverse_transform_by(pose), max_toi)
     }
 }
 

@@ -7,6 +7,38 @@
 
 use rapier3d_f64::parry::query::Ray;
 use rapier3d_f64::parry::shape::Cylinder;
+use rapier3d_f64::prelude::SharedShape;
+
+/// A bounded obstacle's shape as a ray meets it, in its own frame: the one place a cast chooses
+/// the closed-form cylinder over parry's general cast (the range finder's beams through
+/// [`crate::ObstacleWorld`] and the cameras' and lidars' rays through [`crate::RayScene`] alike).
+#[derive(Clone)]
+pub(crate) enum SolidSurface {
+    /// parry's cylinder (axis local y), in closed form.
+    Cylinder(Cylinder),
+    /// Anything else, by parry's ray cast.
+    Shape(SharedShape),
+}
+
+impl SolidSurface {
+    /// The surface of `shape`.
+    pub(crate) fn of(shape: &SharedShape) -> Self {
+        match shape.as_cylinder() {
+            Some(c) => Self::Cylinder(*c),
+            None => Self::Shape(shape.clone()),
+        }
+    }
+
+    /// Time of impact of `ray` (in the shape's local frame) within `max_toi`, solid: 0 from
+    /// inside, `None` when it misses.
+    #[inline]
+    pub(crate) fn cast_local(&self, ray: &Ray, max_toi: f64) -> Option<f64> {
+        match self {
+            Self::Cylinder(c) => cast_local_ray_on_cylinder(c, ray, max_toi),
+            Self::Shape(s) => s.cast_local_ray(ray, max_toi, true),
+        }
+    }
+}
 
 /// Time of impact of `ray` (in the cylinder's local frame, where its axis is local y) on the solid
 /// cylinder: the smallest `t ∈ [0, max_toi]` with `origin + t·dir` inside or on it; 0 when the ray

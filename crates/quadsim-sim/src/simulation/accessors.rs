@@ -16,20 +16,36 @@ impl Simulation {
         self.step_index as f64 * self.dt_s
     }
 
-    /// The depth camera called `name` (its latest image: [`crate::DepthCamera::depth_m`]).
+    /// The depth camera called `name`, as the plant renders it (its latest true image:
+    /// [`crate::DepthCamera::exact_depth_m`]).
     pub fn camera(&self, name: &str) -> Option<&crate::DepthCamera> {
-        self.vision.as_ref()?.camera(name)
+        self.plant.vision()?.camera(name)
     }
 
-    /// The lidar called `name` (its latest scan: [`crate::Lidar::ranges_m`]).
+    /// The lidar called `name`, as the plant renders it (its latest true scan:
+    /// [`crate::Lidar::ranges_m`]).
     pub fn lidar(&self, name: &str) -> Option<&crate::Lidar> {
-        self.vision.as_ref()?.lidar(name)
+        self.plant.vision()?.lidar(name)
+    }
+
+    /// The latest image of the depth camera called `name` as the flight stack's sensors read it,
+    /// noise included (`None` for another name, or a stack that reads no cameras).
+    pub fn depth_image(&self, name: &str) -> Option<&crate::DepthImage> {
+        let i = self.plant.vision()?.index_of(name)?;
+        self.stack.ray_readouts()?.image(i)
+    }
+
+    /// The latest scan of the lidar called `name` as the flight stack's sensors read it, noise
+    /// included (`None` for another name, or a stack that reads no lidars).
+    pub fn lidar_scan(&self, name: &str) -> Option<&crate::LidarScan> {
+        let i = self.plant.vision()?.index_of(name)?;
+        self.stack.ray_readouts()?.scan(i)
     }
 
     /// The names of the run's depth cameras and lidars, in the environment's order.
     pub fn ray_sensor_names(&self) -> Vec<&str> {
-        self.vision
-            .as_ref()
+        self.plant
+            .vision()
             .map_or_else(Vec::new, |v| v.names().collect())
     }
 

@@ -56,13 +56,7 @@ impl Simulation {
                 estimator,
                 trajectory,
             } => Box::new(crate::OnboardStack::new(
-                &config,
-                controller,
-                estimator,
-                trajectory,
-                plant.params(),
-                plant.state(),
-                &plant.ranges_m(),
+                &config, controller, estimator, trajectory, &plant,
             )?),
             StackSource::Given(stack) => stack,
         };
@@ -76,14 +70,7 @@ impl Simulation {
             plant.state(),
             stack.reference(),
         );
-        let vision = crate::plant::vision::Vision::new(
-            &config.plant.environment,
-            plant.ray_scene(),
-            1.0 / config.physics_rate_hz,
-            plant.state(),
-        )?;
         Ok(Self {
-            vision,
             dt_s: 1.0 / config.physics_rate_hz,
             step_index: 0,
             config,

@@ -64,8 +64,6 @@ pub struct Simulation {
     plant: Plant,
     stack: Box<dyn FlightStack>,
     monitor: Monitor,
-    /// The depth cameras and lidars (runs with any).
-    vision: Option<crate::plant::vision::Vision>,
 }
 
 impl std::fmt::Debug for Simulation {
@@ -170,9 +168,7 @@ impl Simulation {
     /// step's start. `Some` when the run ends here.
     fn before_physics(&mut self, sink: &mut dyn LogSink) -> Result<Option<StepStatus>, SimError> {
         let t = self.time_s();
-        if let Some(vision) = &mut self.vision {
-            vision.step(self.step_index, t, self.plant.state());
-        }
+        self.plant.render_vision(self.step_index, t);
         if sink.takes_records() || self.stack.reads_ranges(self.step_index) {
             self.plant.refresh_ranges();
         }
@@ -182,7 +178,7 @@ impl Simulation {
             state: self.plant.state(),
             ranges_m: self.plant.refreshed_ranges_m(),
             applied: self.plant.applied(),
-            frames: crate::RayFrames::of(self.vision.as_ref(), self.step_index),
+            frames: self.plant.frames(self.step_index),
         };
         match self.stack.step(&plant) {
             StackCommand::Hold => {}
@@ -200,8 +196,10 @@ impl Simulation {
         self.plant.actuate(t);
         self.monitor.saturated(self.plant.saturated());
         self.record(sink)?;
-        if self.vision.is_some() && sink.takes_records() {
-            let frames = crate::RayFrames::of(self.vision.as_ref(), self.step_index);
+        if sink.takes_records()
+            && let (Some(vision), Some(readouts)) = (self.plant.vision(), self.stack.ray_readouts())
+        {
+            let frames = readouts.frames_at(vision, self.step_index);
             self.monitor.record_ray_frames(frames, sink)?;
         }
         Ok(None)

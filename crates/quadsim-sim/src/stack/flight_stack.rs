@@ -23,8 +23,8 @@ pub struct PlantOutput<'a> {
     pub ranges_m: &'a RangeVec,
     /// The input the rotors applied over the previous step.
     pub applied: &'a AppliedInput,
-    /// The images and scans the cameras and lidars took at this step (their truth and their
-    /// noise; what a stack's controller may be shown).
+    /// The true images and scans the cameras and lidars took at this step (a stack's sensors
+    /// add their noise: [`crate::RayReadouts`]).
     pub frames: crate::RayFrames<'a>,
 }
 
@@ -92,6 +92,12 @@ pub trait FlightStack: Send {
 
     /// How well the estimator did so far (stacks with an estimator).
     fn estimation(&self) -> Option<EstimationSummary> {
+        None
+    }
+
+    /// The cameras' and lidars' images and scans as the stack's sensors read them, noise
+    /// included (stacks that read them): what the monitor records and a controller is shown.
+    fn ray_readouts(&self) -> Option<&crate::RayReadouts> {
         None
     }
 }

@@ -9,4 +9,5 @@
 pub(crate) mod faults;
 pub(crate) mod flight_stack;
 pub(crate) mod onboard_stack;
+pub(crate) mod ray_readouts;
 pub(crate) mod sensing;

@@ -1,10 +1,14 @@
 //! [`OnboardStack`]: quadsim's own flight stack — the sensors and the estimator (or the truth),
-//! measurement faults, range-finder noise, the trajectory and a [`Controller`] at its own rate.
+//! measurement faults, range-finder noise, the cameras' and lidars' noise, the trajectory and a
+//! [`Controller`] at its own rate.
 
 use quadsim_core::{
     Command, ControlInput, Controller, Estimate, FlatOutput, Measurement, SensorRecord, Telemetry,
-    Trajectory, VehicleParams, VehicleState,
+    Trajectory, VehicleState,
 };
+
+use crate::plant::Plant;
+use crate::stack::ray_readouts::RayReadouts;
 
 use crate::stack::faults::MeasurementFaults;
 use crate::stack::flight_stack::{FlightStack, PlantOutput, StackCommand};
@@ -30,6 +34,8 @@ pub struct OnboardStack {
     dt_control_s: f64,
     /// The range finder's range (for its noise's clamp), m.
     max_range_m: f64,
+    /// The cameras' and lidars' images as read (runs with any).
+    readouts: Option<RayReadouts>,
 }
 
 impl OnboardStack {
@@ -45,10 +51,9 @@ impl OnboardStack {
         mut controller: Box<dyn Controller>,
         estimator: Option<Box<dyn Estimator>>,
         trajectory: Box<dyn Trajectory>,
-        params: &VehicleParams,
-        initial: &VehicleState,
-        ranges_m: &quadsim_core::RangeVec,
+        plant: &Plant,
     ) -> Result<Self, SimError> {
+        let (params, initial, ranges_m) = (plant.params(), plant.state(), &plant.ranges_m());
         let dt_s = 1.0 / config.physics_rate_hz;
         let control_divider = config.control_divider()?;
         let sensing = config
@@ -81,6 +86,7 @@ impl OnboardStack {
                 .range_finder
                 .as_ref()
                 .map_or(0.0, |r| r.max_range_m),
+            readouts: plant.vision().map(RayReadouts::new),
         })
     }
 }
@@ -94,8 +100,11 @@ impl FlightStack for OnboardStack {
         if let Some(s) = self.sensing.as_mut() {
             s.step(plant.step, plant.state);
         }
-        for frame in plant.frames.iter() {
-            self.controller.observe(&frame);
+        if let (Some(readouts), Some(vision)) = (self.readouts.as_mut(), plant.frames.vision()) {
+            readouts.read(vision, plant.step);
+            for frame in readouts.frames_at(vision, plant.step) {
+                self.controller.observe(&frame);
+            }
         }
         if !plant.step.is_multiple_of(self.control_divider) {
             return StackCommand::Hold;
@@ -174,5 +183,9 @@ impl FlightStack for OnboardStack {
 
     fn estimation(&self) -> Option<EstimationSummary> {
         self.sensing.as_ref().map(|s| s.summary())
+    }
+
+    fn ray_readouts(&self) -> Option<&RayReadouts> {
+        self.readouts.as_ref()
     }
 }

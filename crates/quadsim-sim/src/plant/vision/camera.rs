@@ -2,13 +2,15 @@
 //! pixels its bounding ball covers.
 
 use nalgebra::{UnitQuaternion, Vector3};
-use quadsim_core::{DepthImageFrame, OutOfRange, PinholeIntrinsics, SensorMount, VehicleState};
-use quadsim_sensors::{DepthCameraParams, DepthNoise};
+use quadsim_core::{OutOfRange, PinholeIntrinsics, SensorMount, VehicleState};
+use quadsim_sensors::DepthCameraParams;
 
 use super::scene::RayScene;
 
-/// A depth camera fixed to the vehicle: metric depth along the optical axis per pixel (REP 118),
-/// cast against a [`RayScene`] from the vehicle's true pose, then the camera's noise.
+/// A depth camera fixed to the vehicle, as the plant renders it: the true metric depth along the
+/// optical axis per pixel (REP 118), cast against a [`RayScene`] from the vehicle's true pose.
+/// The image the vehicle reads, with the camera's noise, is the stack's
+/// ([`crate::DepthImage`]).
 ///
 /// Every buffer is allocated here, at construction: a render allocates nothing. A render tests
 /// each obstacle only on the pixels inside the projection of its bounding ball (the ground, a
@@ -51,8 +53,6 @@ pub struct DepthCamera {
     /// The nearest depth found so far per pixel.
     best_depth: Vec<f64>,
     exact_depth_m: Vec<f64>,
-    depth_m: Vec<f32>,
-    noise: DepthNoise,
     time_s: f64,
     frames: u64,
 }
@@ -83,8 +83,6 @@ impl DepthCamera {
             best_depth: vec![params.max_depth_m; n],
             longest_toi,
             exact_depth_m: vec![f64::INFINITY; n],
-            depth_m: vec![f32::INFINITY; n],
-            noise: DepthNoise::new(params),
             time_s: 0.0,
             frames: 0,
         })
@@ -134,47 +132,23 @@ impl DepthCamera {
             });
         }
         let min = self.params.min_depth_m;
-        for ((exact, out), &d) in self
-            .exact_depth_m
-            .iter_mut()
-            .zip(self.depth_m.iter_mut())
-            .zip(&self.best_depth)
-        {
-            let depth = if d >= max {
+        for (exact, &d) in self.exact_depth_m.iter_mut().zip(&self.best_depth) {
+            *exact = if d >= max {
                 f64::INFINITY
             } else if d < min {
                 f64::NEG_INFINITY
             } else {
                 d
             };
-            *exact = depth;
-            *out = depth as f32;
         }
-        self.noise.apply(&mut self.depth_m);
         self.time_s = time_s;
         self.frames += 1;
     }
 
-    /// The latest image: depth per pixel (f32, m), row-major from the top-left pixel; `+∞`
-    /// beyond the maximum depth, `−∞` nearer than the minimum, NaN where a pixel dropped out.
-    pub fn depth_m(&self) -> &[f32] {
-        &self.depth_m
-    }
-
-    /// The latest image as cast, before the noise and in f64: the geometry's exact depth.
+    /// The latest image as cast: the geometry's exact depth per pixel (f64, m), row-major from
+    /// the top-left pixel; `+∞` beyond the maximum depth, `−∞` nearer than the minimum.
     pub fn exact_depth_m(&self) -> &[f64] {
         &self.exact_depth_m
-    }
-
-    /// The latest image, borrowed for a log.
-    pub fn frame<'a>(&'a self, name: &'a str) -> DepthImageFrame<'a> {
-        DepthImageFrame {
-            name,
-            time_s: self.time_s,
-            intrinsics: &self.intrinsics,
-            mount: &self.mount,
-            depth_m: &self.depth_m,
-        }
     }
 
     /// The camera's parameters.

@@ -4,13 +4,15 @@
 use std::f64::consts::{FRAC_PI_2, TAU};
 
 use nalgebra::{Matrix3, Vector3};
-use quadsim_core::{OutOfRange, PointCloudFrame, SensorMount, VehicleState};
-use quadsim_sensors::{LidarNoise, LidarParams};
+use quadsim_core::{OutOfRange, SensorMount, VehicleState};
+use quadsim_sensors::LidarParams;
 
 use super::scene::RayScene;
 
-/// A lidar fixed to the vehicle: a whole scan taken at once from the vehicle's true pose (no
-/// motion distortion), ranges per beam and the returns as a point cloud in the body frame.
+/// A lidar fixed to the vehicle, as the plant renders it: a whole scan taken at once from the
+/// vehicle's true pose (no motion distortion), the true range per beam. The scan the vehicle
+/// reads, with the lidar's noise and its returns as a point cloud, is the stack's
+/// ([`crate::LidarScan`]).
 ///
 /// Every buffer is allocated here: a scan allocates nothing.
 #[derive(Debug, Clone)]
@@ -23,8 +25,6 @@ pub struct Lidar {
     directions: Vec<Vector3<f64>>,
     best_toi: Vec<f64>,
     ranges_m: Vec<f32>,
-    points_body: Vec<[f32; 3]>,
-    noise: LidarNoise,
     time_s: f64,
     scans: u64,
 }
@@ -47,8 +47,6 @@ impl Lidar {
             directions,
             best_toi: vec![params.max_range_m; params.beams()],
             ranges_m: vec![f32::INFINITY; params.beams()],
-            points_body: Vec::with_capacity(params.beams()),
-            noise: LidarNoise::new(params),
             time_s: 0.0,
             scans: 0,
         })
@@ -94,14 +92,6 @@ impl Lidar {
             } else {
                 toi as f32
             };
-        }
-        self.noise.apply(&mut self.ranges_m);
-        self.points_body.clear();
-        for (d, &r) in self.directions.iter().zip(&self.ranges_m) {
-            if r.is_finite() {
-                let p = self.mount.position_body + self.rotation_body * (d * r as f64);
-                self.points_body.push([p.x as f32, p.y as f32, p.z as f32]);
-            }
         }
         self.time_s = time_s;
         self.scans += 1;
@@ -214,25 +204,17 @@ impl Lidar {
         Some(spans)
     }
 
-    /// The latest scan's ranges, m, channel-major (`c · samples + k`): `+∞` where nothing is
-    /// within the maximum range, `−∞` nearer than the minimum, NaN where the return dropped out.
+    /// The latest scan's true ranges, m, channel-major (`c · samples + k`): `+∞` where nothing
+    /// is within the maximum range, `−∞` nearer than the minimum.
     pub fn ranges_m(&self) -> &[f32] {
         &self.ranges_m
     }
 
-    /// The latest scan's returns, body frame, m.
-    pub fn points_body(&self) -> &[[f32; 3]] {
-        &self.points_body
-    }
-
-    /// The latest scan, borrowed for a log.
-    pub fn frame<'a>(&'a self, name: &'a str) -> PointCloudFrame<'a> {
-        PointCloudFrame {
-            name,
-            time_s: self.time_s,
-            mount: &self.mount,
-            points_body: &self.points_body,
-        }
+    /// Where beam `beam` returns at `range_m`, body frame, m.
+    pub fn point_body(&self, beam: usize, range_m: f32) -> [f32; 3] {
+        let p = self.mount.position_body
+            + self.rotation_body * (self.directions[beam] * range_m as f64);
+        [p.x as f32, p.y as f32, p.z as f32]
     }
 
     /// The lidar's parameters.

@@ -1,5 +1,6 @@
-//! What the vehicle sees: ray-cast sensors ([`DepthCamera`], [`Lidar`]) against the world's
-//! obstacles ([`RayScene`]), each at its own rate, and the run's set of them ([`Vision`]).
+//! What the vehicle's cameras and lidars truly see: ray-cast sensors ([`DepthCamera`], [`Lidar`])
+//! against the world's obstacles ([`RayScene`]), each at its own rate, and the run's set of them
+//! ([`Vision`]). Their noise is the stack's (`stack/ray_readouts.rs`).
 
 mod camera;
 mod lidar;
@@ -9,14 +10,14 @@ pub use camera::DepthCamera;
 pub use lidar::Lidar;
 pub use scene::RayScene;
 
-use quadsim_core::{OutOfRange, PeriodSteps, SensorFrame, VehicleState};
+use quadsim_core::{OutOfRange, PeriodSteps, VehicleState};
 use quadsim_sensors::{DepthCameraParams, LidarParams};
 
 use crate::{Environment, SimError};
 
-/// The images and scans the plant's cameras and lidars took at one physics step: handed to the
-/// flight stack with the plant's truth ([`crate::PlantOutput::frames`]), and recorded by the
-/// monitor.
+/// The true images and scans the plant's cameras and lidars took at one physics step: handed to
+/// the flight stack with the rest of the plant's truth ([`crate::PlantOutput::frames`]); the
+/// stack's sensors read them with their noise ([`crate::RayReadouts`]).
 #[derive(Debug, Clone, Copy)]
 pub struct RayFrames<'a> {
     vision: Option<&'a Vision>,
@@ -36,13 +37,48 @@ impl<'a> RayFrames<'a> {
         Self { vision, step }
     }
 
-    /// Each image and scan taken at the step.
-    pub fn iter(&self) -> impl Iterator<Item = SensorFrame<'a>> + 'a {
-        let step = self.step;
-        self.vision
-            .into_iter()
-            .flat_map(move |v| v.rendered_at(step))
+    /// The physics step they were taken at.
+    pub fn step(&self) -> u64 {
+        self.step
     }
+
+    /// The cameras that took an image at the step, by name.
+    pub fn cameras(&self) -> impl Iterator<Item = (&'a str, &'a DepthCamera)> + 'a {
+        self.taken().filter_map(|(name, r)| match r {
+            Rendered::Camera(c) => Some((name, c)),
+            Rendered::Lidar(_) => None,
+        })
+    }
+
+    /// The lidars that took a scan at the step, by name.
+    pub fn lidars(&self) -> impl Iterator<Item = (&'a str, &'a Lidar)> + 'a {
+        self.taken().filter_map(|(name, r)| match r {
+            Rendered::Lidar(l) => Some((name, l)),
+            Rendered::Camera(_) => None,
+        })
+    }
+
+    fn taken(&self) -> impl Iterator<Item = (&'a str, Rendered<'a>)> + 'a {
+        let step = self.step;
+        self.vision.into_iter().flat_map(move |v| {
+            v.slots
+                .iter()
+                .filter(move |s| s.rendered_at == Some(step))
+                .map(|s| (s.name.as_str(), s.renderer.as_rendered()))
+        })
+    }
+
+    /// The run's cameras and lidars, `None` without any.
+    pub(crate) fn vision(&self) -> Option<&'a Vision> {
+        self.vision
+    }
+}
+
+/// One of the plant's ray-cast sensors, borrowed.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Rendered<'a> {
+    Camera(&'a DepthCamera),
+    Lidar(&'a Lidar),
 }
 
 /// A ray-cast sensor of a run: its name (unique in the run) and what it is.
@@ -70,6 +106,15 @@ enum Renderer {
     Lidar(Lidar),
 }
 
+impl Renderer {
+    fn as_rendered(&self) -> Rendered<'_> {
+        match self {
+            Self::Camera(c) => Rendered::Camera(c),
+            Self::Lidar(l) => Rendered::Lidar(l),
+        }
+    }
+}
+
 #[derive(Debug, Clone)]
 struct Slot {
     name: String,
@@ -80,7 +125,7 @@ struct Slot {
 }
 
 /// The run's ray-cast sensors and the scene they see: each renders at the start of the physics
-/// steps of its rate (step 0 first) from the true state, and its image is logged then.
+/// steps of its rate (step 0 first) from the true state.
 #[derive(Debug, Clone)]
 pub(crate) struct Vision {
     /// The plant's ray scene, shared with its range finder.
@@ -147,15 +192,23 @@ impl Vision {
         }
     }
 
-    /// The images and scans rendered at `step`, for the monitor to record.
-    pub(crate) fn rendered_at(&self, step: u64) -> impl Iterator<Item = SensorFrame<'_>> {
+    /// Each sensor, in order: the physics step of its latest render and the sensor.
+    pub(crate) fn renders(&self) -> impl Iterator<Item = (Option<u64>, Rendered<'_>)> {
         self.slots
             .iter()
-            .filter(move |s| s.rendered_at == Some(step))
-            .map(|slot| match &slot.renderer {
-                Renderer::Camera(c) => SensorFrame::Depth(c.frame(&slot.name)),
-                Renderer::Lidar(l) => SensorFrame::Cloud(l.frame(&slot.name)),
-            })
+            .map(|s| (s.rendered_at, s.renderer.as_rendered()))
+    }
+
+    /// Each sensor, in order, with its name.
+    pub(crate) fn named_renders(&self) -> impl Iterator<Item = (&str, Rendered<'_>)> {
+        self.slots
+            .iter()
+            .map(|s| (s.name.as_str(), s.renderer.as_rendered()))
+    }
+
+    /// The index of the sensor called `name`.
+    pub(crate) fn index_of(&self, name: &str) -> Option<usize> {
+        self.slots.iter().position(|s| s.name == name)
     }
 
     /// The camera called `name`.

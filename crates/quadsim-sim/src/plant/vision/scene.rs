@@ -7,11 +7,9 @@
 use nalgebra::{Matrix3, Vector3};
 use rapier3d_f64::parry::bounding_volume::BoundingVolume;
 use rapier3d_f64::parry::query::Ray;
-use rapier3d_f64::parry::shape::Cylinder;
-use rapier3d_f64::prelude::SharedShape;
 
 use crate::convert::{from_glam, rotation_from_glam, to_glam};
-use crate::plant::ray_cylinder::cast_local_ray_on_cylinder;
+use crate::plant::ray_cylinder::SolidSurface;
 use crate::{Obstacle, ObstacleWorld, SimError};
 
 /// What a ray meets in an obstacle's own frame.
@@ -22,10 +20,8 @@ enum Surface {
         normal_world: Vector3<f64>,
         offset_m: f64,
     },
-    /// parry's cylinder (axis local y), in closed form.
-    Cylinder(Cylinder),
-    /// Anything else, by parry's ray cast.
-    Shape(SharedShape),
+    /// A bounded shape: the closed-form cylinder or parry's cast.
+    Solid(SolidSurface),
 }
 
 /// One obstacle, ready for rays.
@@ -91,15 +87,10 @@ impl LocalRays<'_> {
                 let toi = -height / along;
                 (toi <= max_toi).then_some(toi)
             }
-            Surface::Cylinder(c) => {
+            Surface::Solid(solid) => {
                 let d = self.rotation * direction_sensor;
                 let ray = Ray::new(to_glam(&self.origin_local), to_glam(&d));
-                cast_local_ray_on_cylinder(c, &ray, max_toi)
-            }
-            Surface::Shape(s) => {
-                let d = self.rotation * direction_sensor;
-                let ray = Ray::new(to_glam(&self.origin_local), to_glam(&d));
-                s.cast_local_ray(&ray, max_toi, true)
+                solid.cast_local(&ray, max_toi)
             }
         }
     }
@@ -137,22 +128,12 @@ impl LocalRays<'_> {
                     }
                 }
             }
-            Surface::Cylinder(c) => {
+            Surface::Solid(solid) => {
                 let origin = to_glam(&self.origin_local);
                 for (d, b) in directions.iter().zip(best.iter_mut()) {
                     let local = self.rotation * d;
                     let ray = Ray::new(origin, to_glam(&local));
-                    if let Some(t) = cast_local_ray_on_cylinder(c, &ray, *b) {
-                        *b = t.min(*b);
-                    }
-                }
-            }
-            Surface::Shape(shape) => {
-                let origin = to_glam(&self.origin_local);
-                for (d, b) in directions.iter().zip(best.iter_mut()) {
-                    let local = self.rotation * d;
-                    let ray = Ray::new(origin, to_glam(&local));
-                    if let Some(t) = shape.cast_local_ray(&ray, *b, true) {
+                    if let Some(t) = solid.cast_local(&ray, *b) {
                         *b = t.min(*b);
                     }
                 }
@@ -234,11 +215,11 @@ impl RayScene {
                     let ball = shape.compute_bounding_sphere(pose);
                     // Widened a little over the rounding of the ball and of the rays.
                     let radius = ball.radius() * (1.0 + 1e-9) + 1e-9;
-                    let surface = match shape.as_cylinder() {
-                        Some(c) => Surface::Cylinder(*c),
-                        None => Surface::Shape(shape.clone()),
-                    };
-                    (surface, from_glam(ball.center()), radius)
+                    (
+                        Surface::Solid(SolidSurface::of(shape)),
+                        from_glam(ball.center()),
+                        radius,
+                    )
                 };
                 Item {
                     surface,
