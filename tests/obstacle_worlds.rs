@@ -841,5 +841,25 @@ fn a_controller_is_shown_every_image_and_scan_as_taken() {
             seen.images.len() >= 60 && seen.scans.len() >= 20,
             "{backend}"
         );
+        // The plant's image is the truth; the stack's reading of it carries the camera's noise
+        // (forest_vision's: 1 % of the depth, 1 % of the pixels dropped), and nothing else.
+        let truth = sim.camera(&camera).unwrap().exact_depth_m();
+        let read = sim.depth_image(&camera).unwrap().depth_m();
+        let (mut noisy, mut dropped) = (0, 0);
+        for (&t, &r) in truth.iter().zip(read) {
+            if !t.is_finite() {
+                assert_eq!(r, t as f32, "{backend}");
+            } else if r.is_nan() {
+                dropped += 1;
+            } else {
+                assert!(
+                    (r as f64 / t - 1.0).abs() < 0.06,
+                    "{backend}: {r} read of {t}"
+                );
+                noisy += usize::from(r != t as f32);
+            }
+        }
+        assert!(noisy > 100, "{backend}: {noisy} pixels with noise");
+        assert!(dropped < 100, "{backend}: {dropped} pixels dropped");
     }
 }
