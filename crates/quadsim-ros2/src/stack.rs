@@ -443,4 +443,8 @@ impl FlightStack for Ros2Stack {
     fn estimation(&self) -> Option<EstimationSummary> {
         self.inner.estimation()
     }
+
+    fn ray_readouts(&self) -> Option<&quadsim_sim::RayReadouts> {
+        self.inner.ray_readouts()
+    }
 }

@@ -62,6 +62,8 @@ pub struct ArduPilotStack {
     wall_started: Option<Instant>,
     time_s: f64,
     telemetry: Telemetry,
+    /// The cameras' and lidars' images as read (runs with any): what the log records.
+    readouts: Option<quadsim_sim::RayReadouts>,
 }
 
 impl std::fmt::Debug for ArduPilotStack {
@@ -97,6 +99,7 @@ impl ArduPilotStack {
             wall_started: None,
             time_s: 0.0,
             telemetry: Telemetry::new(),
+            readouts: None,
         }
     }
 
@@ -147,6 +150,7 @@ impl FlightStack for ArduPilotStack {
     }
 
     fn step(&mut self, plant: &PlantOutput<'_>) -> StackCommand {
+        quadsim_sim::RayReadouts::update(&mut self.readouts, &plant.frames);
         let due = self.frame_end_step.is_none_or(|end| plant.step >= end);
         if !due {
             self.imu.observe(plant.state);
@@ -234,5 +238,9 @@ impl FlightStack for ArduPilotStack {
 
     fn telemetry(&self) -> &Telemetry {
         &self.telemetry
+    }
+
+    fn ray_readouts(&self) -> Option<&quadsim_sim::RayReadouts> {
+        self.readouts.as_ref()
     }
 }

@@ -6,7 +6,7 @@ use quadsim_core::{DepthImageFrame, PointCloudFrame, SensorFrame};
 use quadsim_sensors::{DepthCameraParams, DepthNoise, LidarNoise, LidarParams};
 
 use crate::plant::vision::{Rendered, Vision};
-use crate::{DepthCamera, Lidar};
+use crate::{DepthCamera, Lidar, RayFrames};
 
 /// A depth camera's image as the vehicle reads it: the plant's true depth in f32 with the
 /// camera's noise (dropouts as NaN). Its buffer is allocated at construction: a read allocates
@@ -162,6 +162,11 @@ enum Readout {
 
 /// What the vehicle reads of the run's cameras and lidars, one reading per sensor in the plant's
 /// order: each read at the physics step its sensor rendered (step 0 at construction).
+///
+/// Every [`crate::FlightStack`] that flies a vehicle with cameras or lidars keeps one, so that its
+/// runs' logs hold the images as read ([`crate::FlightStack::ray_readouts`]): quadsim's own
+/// stack builds it with the run; another keeps an `Option<RayReadouts>` and hands it every step's
+/// frames ([`Self::update`]).
 #[derive(Debug, Clone)]
 pub struct RayReadouts {
     readouts: Vec<Readout>,
@@ -185,6 +190,17 @@ impl RayReadouts {
         };
         out.read(vision, 0);
         out
+    }
+
+    /// Reads the images and scans of `frames` into `readouts`, built at the first frames of a
+    /// run with cameras or lidars (its buffers allocated then, once); each frame is read once.
+    pub fn update(readouts: &mut Option<Self>, frames: &RayFrames<'_>) {
+        let Some(vision) = frames.vision() else {
+            return;
+        };
+        readouts
+            .get_or_insert_with(|| Self::new(vision))
+            .read(vision, frames.step());
     }
 
     /// Reads each sensor `vision` rendered at physics step `step` (once per step).

@@ -76,6 +76,8 @@ pub struct BetaflightStack {
     started: Instant,
     time_s: f64,
     telemetry: Telemetry,
+    /// The cameras' and lidars' images as read (runs with any): what the log records.
+    readouts: Option<quadsim_sim::RayReadouts>,
 }
 
 impl std::fmt::Debug for BetaflightStack {
@@ -113,6 +115,7 @@ impl BetaflightStack {
             started: Instant::now(),
             time_s: 0.0,
             telemetry: Telemetry::new(),
+            readouts: None,
         }
     }
 
@@ -208,6 +211,7 @@ impl FlightStack for BetaflightStack {
     }
 
     fn step(&mut self, plant: &PlantOutput<'_>) -> StackCommand {
+        quadsim_sim::RayReadouts::update(&mut self.readouts, &plant.frames);
         let t = plant.time_s;
         if let Some(sensors) = &mut self.sensors {
             // The sensors sample every physics step, whether a packet goes now or not.
@@ -315,5 +319,9 @@ impl FlightStack for BetaflightStack {
 
     fn telemetry(&self) -> &Telemetry {
         &self.telemetry
+    }
+
+    fn ray_readouts(&self) -> Option<&quadsim_sim::RayReadouts> {
+        self.readouts.as_ref()
     }
 }
