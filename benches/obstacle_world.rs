@@ -14,13 +14,24 @@ fn path(name: &str) -> String {
     format!("{}/worlds/{name}", env!("CARGO_MANIFEST_DIR"))
 }
 
-/// Times `iters` steps of fresh runs of `scenario` among `environment`, rebuilding the run
-/// (untimed) when one ends, so every step measured is a step along the course.
-fn time_steps(scenario: &Scenario, environment: &Arc<Environment>, iters: u64) -> Duration {
+/// Times `iters` steps of fresh runs of `scenario` among `environment`, with its range finder or
+/// without, rebuilding the run (untimed) when one ends, so every step measured is a step along
+/// the course.
+fn time_steps(
+    scenario: &Scenario,
+    environment: &Arc<Environment>,
+    beams: bool,
+    iters: u64,
+) -> Duration {
+    let mut config = scenario.config().clone();
+    config.plant.environment = environment.clone();
+    if !beams {
+        config.plant.range_finder = None;
+    }
     let build = || {
         scenario
             .builder()
-            .environment(environment.clone())
+            .with_config(config.clone())
             .build()
             .expect("the world builds")
     };
@@ -49,26 +60,20 @@ fn time_steps(scenario: &Scenario, environment: &Arc<Environment>, iters: u64) -
 fn obstacle_world(c: &mut Criterion) {
     let forest = Scenario::load(path("forest.toml")).expect("worlds/forest.toml loads");
     let all = forest.config().plant.environment.clone();
-    let mut bare = (*all).clone();
-    bare.obstacles.clear();
-    let bare = Arc::new(bare);
-    let mut blind = (*all).clone();
-    blind.range_finder = None;
-    let blind = Arc::new(blind);
-    let nothing = Arc::new(Environment::default());
+    let bare = Arc::new(Environment::default());
 
     let mut group = c.benchmark_group("physics_step/forest");
     group.bench_function("61_obstacles_4_beams", |b| {
-        b.iter_custom(|iters| time_steps(&forest, &all, iters))
+        b.iter_custom(|iters| time_steps(&forest, &all, true, iters))
     });
     group.bench_function("61_obstacles_no_beams", |b| {
-        b.iter_custom(|iters| time_steps(&forest, &blind, iters))
+        b.iter_custom(|iters| time_steps(&forest, &all, false, iters))
     });
     group.bench_function("no_obstacles_4_beams", |b| {
-        b.iter_custom(|iters| time_steps(&forest, &bare, iters))
+        b.iter_custom(|iters| time_steps(&forest, &bare, true, iters))
     });
     group.bench_function("no_obstacles_no_beams", |b| {
-        b.iter_custom(|iters| time_steps(&forest, &nothing, iters))
+        b.iter_custom(|iters| time_steps(&forest, &bare, false, iters))
     });
     group.finish();
 

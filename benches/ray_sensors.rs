@@ -51,9 +51,7 @@ type Group<'a> = criterion::BenchmarkGroup<'a, criterion::measurement::WallTime>
 /// 320 × 240, and cast ray by ray.
 fn depth_cameras(group: &mut Group) {
     let (scenario, scene, states) = flown("forest_depth.toml");
-    let RaySensorKind::DepthCamera(params) =
-        scenario.config().plant.environment.ray_sensors[0].kind
-    else {
+    let RaySensorKind::DepthCamera(params) = scenario.config().plant.ray_sensors[0].kind else {
         panic!("forest_depth's first sensor is its camera");
     };
     let mut camera = DepthCamera::new(&params).expect("the camera builds");
@@ -119,7 +117,6 @@ fn lidar(group: &mut Group) {
     let Some(params) = scenario
         .config()
         .plant
-        .environment
         .ray_sensors
         .iter()
         .find_map(|s| match s.kind {

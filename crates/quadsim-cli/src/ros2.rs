@@ -242,7 +242,7 @@ pub(crate) fn create_bag(
     quadsim_ros2::BagSink::create(
         folder,
         scenario.model().clone(),
-        &scenario.config().plant.environment,
+        &scenario.config().plant,
         1.0 / scenario.config().physics_rate_hz,
         quadsim_ros2::BagOptions {
             namespace: namespace.to_string(),

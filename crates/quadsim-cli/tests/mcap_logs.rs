@@ -941,7 +941,7 @@ fn a_vision_world_logs_its_depth_images_and_lidar_scans() {
     let scenario =
         quadsim::world::Scenario::load(common::repo().join("worlds/forest_vision.toml")).unwrap();
     let quadsim::sim::RaySensorKind::DepthCamera(params) =
-        scenario.config().plant.environment.ray_sensors[0].kind
+        scenario.config().plant.ray_sensors[0].kind
     else {
         panic!("the first sensor is the camera");
     };

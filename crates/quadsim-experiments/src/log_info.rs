@@ -66,7 +66,6 @@ pub fn ray_sensors(scenario: &Scenario) -> Vec<RaySensorInfo> {
     scenario
         .config()
         .plant
-        .environment
         .ray_sensors
         .iter()
         .map(|s| match &s.kind {
@@ -94,7 +93,6 @@ pub fn range_directions(scenario: &Scenario) -> Vec<[f64; 3]> {
     scenario
         .config()
         .plant
-        .environment
         .range_finder
         .iter()
         .flat_map(|f| f.directions_body.iter().map(|d| [d.x, d.y, d.z]))

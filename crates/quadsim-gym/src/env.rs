@@ -96,7 +96,6 @@ impl EnvCore {
             beams: scenario
                 .config()
                 .plant
-                .environment
                 .range_finder
                 .as_ref()
                 .map_or(0, |r| r.directions_body.len()),
@@ -232,7 +231,6 @@ impl EnvCore {
         self.scenario
             .config()
             .plant
-            .environment
             .range_finder
             .as_ref()
             .map(|r| r.max_range_m)

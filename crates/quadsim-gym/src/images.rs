@@ -45,7 +45,7 @@ impl ImageLayout {
     /// The layout of `scenario`'s sensors.
     pub fn of(scenario: &Scenario) -> Self {
         let mut layout = Self::default();
-        for sensor in &scenario.config().plant.environment.ray_sensors {
+        for sensor in &scenario.config().plant.ray_sensors {
             match &sensor.kind {
                 RaySensorKind::DepthCamera(p) if layout.depth.is_none() => {
                     layout.depth = Some(ImageSensor {

@@ -127,7 +127,7 @@ fn io_error(path: &Path, e: impl std::fmt::Display) -> LogError {
 
 impl BagSink {
     /// Creates the bag folder `folder` (it must not hold a bag already) for a run of `model`
-    /// in `environment` (its cameras, lidars, range finder and obstacles), at a physics step of
+    /// of `plant` (its cameras, lidars, range finder and obstacles), at a physics step of
     /// `dt_s`; the obstacles are recorded at once (`/obstacles`, at t = 0).
     ///
     /// # Errors
@@ -135,7 +135,7 @@ impl BagSink {
     pub fn create(
         folder: &Path,
         model: std::sync::Arc<VehicleModel>,
-        environment: &quadsim_sim::Environment,
+        plant: &quadsim_sim::PlantConfig,
         dt_s: f64,
         options: BagOptions,
     ) -> Result<Self, LogError> {
@@ -179,15 +179,15 @@ impl BagSink {
             finished: false,
             options,
         };
-        bag.add_topics(environment)?;
-        let markers = messages::obstacle_markers(&environment.obstacles, &bag.options.frames);
+        bag.add_topics(plant)?;
+        let markers = messages::obstacle_markers(&plant.environment.obstacles, &bag.options.frames);
         bag.write(OBSTACLES, 0.0, &markers)?;
         Ok(bag)
     }
 
-    /// Every topic of a run in `environment`, in the order of the indices above, then the
+    /// Every topic of a run of `plant`, in the order of the indices above, then the
     /// range finder's beams, then each sensor's.
-    fn add_topics(&mut self, environment: &quadsim_sim::Environment) -> Result<(), LogError> {
+    fn add_topics(&mut self, plant: &quadsim_sim::PlantConfig) -> Result<(), LogError> {
         let ns = format!("/{}", self.options.namespace.trim_matches('/'));
         self.add_topic::<Clock>("/clock".into(), false)?;
         self.add_topic::<Odometry>(format!("{ns}/odom"), false)?;
@@ -198,7 +198,7 @@ impl BagSink {
         self.add_topic::<Float64MultiArray>(format!("{ns}/rotor_speeds"), false)?;
         self.add_topic::<DiagnosticArray>(format!("{ns}/diagnostics"), false)?;
         self.add_topic::<MarkerArray>("/obstacles".into(), true)?;
-        if let Some(r) = &environment.range_finder {
+        if let Some(r) = &plant.range_finder {
             self.ranges_first = self.topics.len();
             self.max_range_m = r.max_range_m;
             for i in 0..r.directions_body.len() {
@@ -206,7 +206,7 @@ impl BagSink {
             }
             self.range_frames = messages::range_frames(r, &self.options.frames);
         }
-        for sensor in &environment.ray_sensors {
+        for sensor in &plant.ray_sensors {
             let first = self.topics.len();
             let base = format!("{ns}/{}", sensor.name);
             let topics = SensorTopics {

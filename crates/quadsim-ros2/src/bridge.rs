@@ -312,17 +312,17 @@ impl Ros2Bridge {
         })
     }
 
-    /// The publishers of what the monitor writes for a run in `environment` (a
+    /// The publishers of what the monitor writes for a run of `plant` (a
     /// [`crate::Ros2Sink`]'s).
     ///
     /// # Errors
     /// [`Ros2Error`] when a sensor's name is not a ROS name or a publisher cannot be made.
     pub fn sensor_publishers(
         &mut self,
-        environment: &quadsim_sim::Environment,
+        plant: &quadsim_sim::PlantConfig,
     ) -> Result<crate::sink::SensorPublishers, Ros2Error> {
         let ns = self.namespace.clone();
-        crate::sink::SensorPublishers::new(&mut self.node, &ns, environment)
+        crate::sink::SensorPublishers::new(&mut self.node, &ns, plant)
     }
 
     /// The command topic's full name.

@@ -156,13 +156,13 @@ impl Ros2Attachment {
         stack::check(&stack_options, &model)?;
         let initial = config.plant.initial_state;
         let mut bridge = Ros2Bridge::new(&options.bridge, options.input)?;
-        let sensors = bridge.sensor_publishers(&config.plant.environment)?;
+        let sensors = bridge.sensor_publishers(&config.plant)?;
         let exchange_hz = config.physics_rate_hz / stack_options.exchange_divider as f64;
         let sink = Ros2Sink::new(
             sensors,
             options.frames.clone(),
             &model.name,
-            &config.plant.environment,
+            &config.plant,
             exchange_hz,
         )?;
         Ok(Self {

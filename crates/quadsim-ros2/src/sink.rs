@@ -4,7 +4,7 @@
 use quadsim_core::{
     DepthImageFrame, LogError, LogEvent, LogSink, Outcome, PointCloudFrame, StepRecord,
 };
-use quadsim_sim::Environment;
+use quadsim_sim::PlantConfig;
 
 use crate::bridge::{TopicPublisher, latched_qos, publisher};
 use crate::error::Ros2Error;
@@ -48,11 +48,11 @@ impl SensorPublishers {
     pub(crate) fn new(
         node: &mut ros2_client::Node,
         namespace: &str,
-        environment: &Environment,
+        plant: &PlantConfig,
     ) -> Result<Self, Ros2Error> {
         let mut cameras = Vec::new();
         let mut lidars = Vec::new();
-        let beams = environment
+        let beams = plant
             .range_finder
             .as_ref()
             .map_or(0, |r| r.directions_body.len());
@@ -66,7 +66,7 @@ impl SensorPublishers {
                 )
             })
             .collect::<Result<_, _>>()?;
-        for sensor in &environment.ray_sensors {
+        for sensor in &plant.ray_sensors {
             let ns = format!("{namespace}/{}", sensor.name);
             match sensor.kind {
                 quadsim_sim::RaySensorKind::DepthCamera(_) => cameras.push(CameraPublishers {
@@ -151,19 +151,20 @@ fn encode(e: Ros2Error) -> LogError {
 }
 
 impl Ros2Sink {
-    /// The sink of `publishers` for a run in `environment`, its range readings at
+    /// The sink of `publishers` for a run of `plant`, its range readings at
     /// `ranges_rate_hz`; publishes the obstacles (latched) now.
     pub(crate) fn new(
         publishers: SensorPublishers,
         frames: VehicleFrames,
         hardware_id: &str,
-        environment: &Environment,
+        plant: &PlantConfig,
         ranges_rate_hz: f64,
     ) -> Result<Self, Ros2Error> {
-        publishers
-            .obstacles
-            .publish(messages::obstacle_markers(&environment.obstacles, &frames))?;
-        let range_frames = environment
+        publishers.obstacles.publish(messages::obstacle_markers(
+            &plant.environment.obstacles,
+            &frames,
+        ))?;
+        let range_frames = plant
             .range_finder
             .as_ref()
             .map_or_else(Vec::new, |r| messages::range_frames(r, &frames));
@@ -174,10 +175,7 @@ impl Ros2Sink {
             next_diagnostics_s: 0.0,
             next_ranges_s: 0.0,
             ranges_period_s: 1.0 / ranges_rate_hz,
-            max_range_m: environment
-                .range_finder
-                .as_ref()
-                .map_or(0.0, |r| r.max_range_m),
+            max_range_m: plant.range_finder.as_ref().map_or(0.0, |r| r.max_range_m),
             range_frames,
             frames,
         })

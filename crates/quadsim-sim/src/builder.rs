@@ -157,12 +157,18 @@ impl SimulationBuilder {
 
     /// A range finder on the vehicle (default: none).
     pub fn range_finder(mut self, range_finder: RangeFinder) -> Self {
-        Arc::make_mut(&mut self.config.plant.environment).range_finder = Some(range_finder);
+        self.config.plant.range_finder = Some(range_finder);
         self
     }
 
-    /// Obstacles, collision policy and range finder at once, shared with other runs (what
-    /// [`Self::obstacles`], [`Self::on_collision`] and [`Self::range_finder`] set one by one).
+    /// Depth cameras and lidars on the vehicle, replacing any given before (default: none).
+    pub fn ray_sensors(mut self, sensors: impl IntoIterator<Item = crate::RaySensor>) -> Self {
+        self.config.plant.ray_sensors = sensors.into_iter().collect();
+        self
+    }
+
+    /// Obstacles and collision policy at once, shared with other runs (what [`Self::obstacles`]
+    /// and [`Self::on_collision`] set one by one).
     pub fn environment(mut self, environment: Arc<Environment>) -> Self {
         self.config.plant.environment = environment;
         self

@@ -60,8 +60,8 @@ impl Default for SimulationConfig {
     }
 }
 
-/// The plant's settings: its dynamics, where it starts, the air, the surroundings, the rotors'
-/// faults.
+/// The plant's settings: its dynamics, where it starts, the air, the surroundings, the ray-cast
+/// sensors it carries (their true readings; their noise is the stack's), the rotors' faults.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlantConfig {
     /// Dynamics backend.
@@ -77,8 +77,12 @@ pub struct PlantConfig {
     /// Adds the gyroscopic term `−J⁻¹(ω × Jω)` to the model backend (model (1) omits it; rapier
     /// always has it).
     pub model_gyroscopic: bool,
-    /// Obstacles, collision policy and sensors (shared between runs).
+    /// Obstacles and the collision policy (shared between runs).
     pub environment: Arc<Environment>,
+    /// A range finder on the vehicle (none by default).
+    pub range_finder: Option<crate::RangeFinder>,
+    /// Depth cameras and lidars on the vehicle, cast against the obstacles (none by default).
+    pub ray_sensors: Vec<crate::RaySensor>,
     /// Rotors that fail or weaken (none by default).
     pub rotor_faults: Vec<RotorFault>,
 }
@@ -93,6 +97,8 @@ impl Default for PlantConfig {
             rotors_start_at_hover: true,
             model_gyroscopic: false,
             environment: Arc::new(Environment::default()),
+            range_finder: None,
+            ray_sensors: Vec::new(),
             rotor_faults: Vec::new(),
         }
     }

@@ -24,17 +24,15 @@ pub struct RangeFinder {
     pub max_range_m: f64,
 }
 
-/// Everything around the vehicle: obstacles, the collision policy, sensors.
+/// Everything around the vehicle: its obstacles and what a contact with them does (shared
+/// between runs; the sensors the vehicle carries are the plant's own settings:
+/// [`crate::PlantConfig::range_finder`], [`crate::PlantConfig::ray_sensors`]).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Environment {
     /// Fixed obstacles (the ground among them, if any).
     pub obstacles: Vec<Obstacle>,
     /// What a contact does.
     pub on_collision: CollisionPolicy,
-    /// An optional range finder.
-    pub range_finder: Option<RangeFinder>,
-    /// Depth cameras and lidars, cast against the obstacles.
-    pub ray_sensors: Vec<crate::RaySensor>,
 }
 
 /// One contact between the vehicle and an obstacle.

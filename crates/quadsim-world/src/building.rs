@@ -37,7 +37,7 @@ pub(crate) fn load_vehicle(
     Ok((model, loaded.warnings))
 }
 
-/// The world's obstacles (laid out around `trajectory`), collision policy and range finder.
+/// The world's obstacles (laid out around `trajectory`) and collision policy.
 pub(crate) fn environment(
     file: &WorldFile,
     dir: &Path,
@@ -53,15 +53,9 @@ pub(crate) fn environment(
             invalid,
         },
     )?;
-    let range_finder = match &file.range_finder {
-        None => None,
-        Some(r) => Some(range_finder(r, invalid)?),
-    };
     Ok(Environment {
         obstacles,
         on_collision: file.run.on_collision,
-        range_finder,
-        ray_sensors: crate::sensors_config::build_ray_sensors(file, invalid)?,
     })
 }
 

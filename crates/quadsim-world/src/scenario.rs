@@ -251,11 +251,7 @@ impl Scenario {
     /// Takes the depth cameras and lidars off the vehicle (what they cost is then measured
     /// against the same flight without them; the flight itself does not change).
     pub fn remove_ray_sensors(&mut self) {
-        if !self.config.plant.environment.ray_sensors.is_empty() {
-            let mut environment = (*self.config.plant.environment).clone();
-            environment.ray_sensors.clear();
-            self.config.plant.environment = std::sync::Arc::new(environment);
-        }
+        self.config.plant.ray_sensors.clear();
     }
 
     /// A fresh controller as the world configures it.
@@ -490,6 +486,12 @@ fn simulation_config(
             rotors_start_at_hover: file.run.rotors_start_at_hover,
             model_gyroscopic: file.run.model_gyroscopic,
             environment: Arc::new(Environment::default()),
+            range_finder: file
+                .range_finder
+                .as_ref()
+                .map(|r| crate::building::range_finder(r, invalid))
+                .transpose()?,
+            ray_sensors: crate::sensors_config::build_ray_sensors(file, invalid)?,
             rotor_faults,
         },
         stack: StackConfig {

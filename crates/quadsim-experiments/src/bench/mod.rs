@@ -214,7 +214,7 @@ fn measure_closed_loop(
             time_run(count, &truth, steps, &mut NullSink)?,
         ));
     }
-    if !s.config().plant.environment.ray_sensors.is_empty() {
+    if !s.config().plant.ray_sensors.is_empty() {
         let mut blind = s.clone();
         blind.remove_ray_sensors();
         out.push((

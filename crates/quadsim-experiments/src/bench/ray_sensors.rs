@@ -56,15 +56,15 @@ pub(super) fn time_ray_sensors(
     base: &Scenario,
     repeat: u64,
 ) -> Result<(Option<f64>, Option<f64>), ExperimentError> {
-    let environment = &base.config().plant.environment;
-    if environment.ray_sensors.is_empty() {
+    let plant = &base.config().plant;
+    if plant.ray_sensors.is_empty() {
         return Ok((None, None));
     }
-    let scene = RayScene::new(&environment.obstacles).map_err(|e| world_error(base, e))?;
+    let scene = RayScene::new(&plant.environment.obstacles).map_err(|e| world_error(base, e))?;
     let states = flown_states(base)?;
     let mut depth = None;
     let mut lidar = None;
-    for sensor in &environment.ray_sensors {
+    for sensor in &plant.ray_sensors {
         match &sensor.kind {
             RaySensorKind::DepthCamera(p) if depth.is_none() => {
                 let mut camera = DepthCamera::new(p).map_err(|e| world_error(base, e))?;

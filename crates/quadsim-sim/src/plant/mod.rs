@@ -88,7 +88,7 @@ impl Plant {
         let dt_s = 1.0 / config.physics_rate_hz;
         let mut dynamics = dynamics(&model, config, dt_s, shared)?;
         let state = dynamics.state();
-        let surroundings = Surroundings::new(&config.plant.environment, &model, &mut dynamics)?;
+        let surroundings = Surroundings::new(&config.plant, &model, &mut dynamics)?;
         let mut ranges_m = RangeVec::new();
         surroundings.read_ranges(&state, &mut ranges_m);
         let mut actuators = Actuators::new(&model, dt_s);
@@ -117,7 +117,7 @@ impl Plant {
         };
         let applied = actuators.applied(&model);
         let vision = vision::Vision::new(
-            &config.plant.environment,
+            &config.plant.ray_sensors,
             surroundings.ray_scene(),
             dt_s,
             &state,

@@ -11,7 +11,7 @@ use crate::convert::{pose_to_glam, to_glam};
 use crate::plant::dynamics::Dynamics;
 use crate::plant::obstacle_world::Reach;
 use crate::plant::rapier_backend::collider_for;
-use crate::{CollisionPolicy, Contact, Environment, ObstacleWorld, Outcome, RayScene, SimError};
+use crate::{CollisionPolicy, Contact, ObstacleWorld, Outcome, RayScene, SimError};
 
 /// Contacts closer than this at `t = 0` are "resting" contacts (standing on the ground before
 /// take-off), m.
@@ -100,11 +100,14 @@ fn vehicle_parts(model: &VehicleModel) -> Vec<(Pose, SharedShape)> {
 }
 
 impl Surroundings {
+    /// The surroundings of `plant`'s obstacles and range finder (its cameras and lidars cast at
+    /// the same scene).
     pub(crate) fn new(
-        env: &Environment,
+        plant: &crate::PlantConfig,
         model: &VehicleModel,
         dynamics: &mut Dynamics,
     ) -> Result<Self, SimError> {
+        let env = &*plant.environment;
         let geometric = match dynamics {
             Dynamics::Rapier(b) => {
                 b.add_obstacles(&env.obstacles)?;
@@ -117,15 +120,15 @@ impl Surroundings {
             )),
         };
         // Built once: the model backend's contact shapes are the scene's, not made again.
-        let casts_rays = env.range_finder.is_some() || !env.ray_sensors.is_empty();
+        let casts_rays = plant.range_finder.is_some() || !plant.ray_sensors.is_empty();
         let rays = match &geometric {
             _ if !casts_rays => None,
             // A range finder among no obstacles reads its maximum: nothing to cast at.
-            None if env.obstacles.is_empty() && env.ray_sensors.is_empty() => None,
+            None if env.obstacles.is_empty() && plant.ray_sensors.is_empty() => None,
             Some(g) => Some(Arc::new(RayScene::of_world(g.world.clone()))),
             None => Some(Arc::new(RayScene::new(&env.obstacles)?)),
         };
-        let (directions_body, max_range_m) = match &env.range_finder {
+        let (directions_body, max_range_m) = match &plant.range_finder {
             Some(r) => (
                 r.directions_body.iter().map(|d| d.normalize()).collect(),
                 r.max_range_m,
@@ -134,7 +137,7 @@ impl Surroundings {
         };
         if directions_body.len() > quadsim_core::MAX_RANGES {
             return Err(SimError::OutOfRange(quadsim_core::OutOfRange::new(
-                "environment.range_finder.directions_body",
+                "plant.range_finder.directions_body",
                 format!("{} beams", directions_body.len()),
                 format!("at most {} beams", quadsim_core::MAX_RANGES),
             )));

@@ -82,7 +82,6 @@ impl OnboardStack {
             dt_control_s: dt_s * control_divider as f64,
             max_range_m: config
                 .plant
-                .environment
                 .range_finder
                 .as_ref()
                 .map_or(0.0, |r| r.max_range_m),

@@ -13,7 +13,7 @@ pub use scene::RayScene;
 use quadsim_core::{OutOfRange, PeriodSteps, VehicleState};
 use quadsim_sensors::{DepthCameraParams, LidarParams};
 
-use crate::{Environment, SimError};
+use crate::SimError;
 
 /// The true images and scans the plant's cameras and lidars took at one physics step: handed to
 /// the flight stack with the rest of the plant's truth ([`crate::PlantOutput::frames`]); the
@@ -134,21 +134,21 @@ pub(crate) struct Vision {
 }
 
 impl Vision {
-    /// The sensors of `env` on a run stepped every `dt_s` (`None` without any), each with its
+    /// The `sensors` of a run stepped every `dt_s` (`None` without any), each with its
     /// first image taken at `t = 0` from `initial` (what an observation of the start shows).
     pub(crate) fn new(
-        env: &Environment,
+        sensors: &[RaySensor],
         scene: Option<&std::sync::Arc<RayScene>>,
         dt_s: f64,
         initial: &VehicleState,
     ) -> Result<Option<Self>, SimError> {
-        let Some(scene) = scene.filter(|_| !env.ray_sensors.is_empty()) else {
+        let Some(scene) = scene.filter(|_| !sensors.is_empty()) else {
             return Ok(None);
         };
         let scene = std::sync::Arc::clone(scene);
-        let mut slots: Vec<Slot> = Vec::with_capacity(env.ray_sensors.len());
-        for (i, sensor) in env.ray_sensors.iter().enumerate() {
-            let field = format!("environment.ray_sensors[{i}]");
+        let mut slots: Vec<Slot> = Vec::with_capacity(sensors.len());
+        for (i, sensor) in sensors.iter().enumerate() {
+            let field = format!("plant.ray_sensors[{i}]");
             if sensor.name.is_empty() || slots.iter().any(|s| s.name == sensor.name) {
                 return Err(SimError::OutOfRange(OutOfRange::new(
                     format!("{field}.name"),
