@@ -8,7 +8,7 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use quadsim::sim::{BackendKind, RapierBackend, StepStatus};
+use quadsim::sim::{BackendKind, StepStatus, plant::RapierBackend};
 use quadsim::world::Scenario;
 
 fn scenario(world: &str, backend: BackendKind) -> Scenario {

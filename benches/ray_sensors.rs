@@ -9,7 +9,8 @@ use std::hint::black_box;
 use criterion::{Criterion, criterion_group, criterion_main};
 use quadsim::core::VehicleState;
 use quadsim::sim::{
-    DepthCamera, DepthImage, Lidar, LidarScan, RayScene, RaySensorKind, StepStatus,
+    StepStatus, plant::DepthCamera, plant::Lidar, plant::RayScene, plant::RaySensorKind,
+    stack::DepthImage, stack::LidarScan,
 };
 use quadsim::world::Scenario;
 

@@ -11,7 +11,9 @@ use std::path::Path;
 
 use quadsim::core::{Measurement, NullSink, RotorVec, VehicleState, Wrench};
 use quadsim::model::parse_urdf;
-use quadsim::sim::{BackendKind, ExternalForces, ModelBackend, RapierBackend, StepStatus};
+use quadsim::sim::{
+    BackendKind, StepStatus, plant::ExternalForces, plant::ModelBackend, plant::RapierBackend,
+};
 use quadsim::world::Scenario;
 
 /// Where a fuzzed world file pretends to live: `worlds/` of the repository at `repo`, so that its

@@ -89,8 +89,8 @@ pub mod prelude {
     pub use quadsim_log::Recording;
     pub use quadsim_model::VehicleModel;
     pub use quadsim_sim::{
-        BackendKind, CollisionPolicy, Fleet, ObstacleGeometry, RunSummary, Simulation,
-        SimulationBuilder,
+        BackendKind, CollisionPolicy, Fleet, RunSummary, Simulation, SimulationBuilder,
+        plant::ObstacleGeometry,
     };
     pub use quadsim_trajectory::{Circle, Hover, Line};
     pub use quadsim_world::Scenario;

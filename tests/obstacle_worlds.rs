@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 use nalgebra::Vector3;
 use quadsim::core::{ObstacleShape, Outcome};
 use quadsim::log::Recording;
-use quadsim::sim::{BackendKind, ObstacleGeometry};
+use quadsim::sim::{BackendKind, plant::ObstacleGeometry};
 use quadsim::world::Scenario;
 
 fn world(name: &str) -> PathBuf {

@@ -12,7 +12,7 @@ mod common;
 
 use quadsim::control::{DerivativeKind, FunnelController, FunnelParams};
 use quadsim::sim::{
-    RunSummary, SensorNoise, Simulation, SimulationBuilder, StackFaults, StepStatus,
+    RunSummary, Simulation, SimulationBuilder, StepStatus, stack::SensorNoise, stack::StackFaults,
 };
 use quadsim::world::{ControllerConfig, Scenario};
 
@@ -79,7 +79,7 @@ const NEES_BOUNDS_50: (f64, f64) = (117.98 / 50.0, 185.80 / 50.0);
 
 fn check_consistency(world: &str, runs: &[(RunSummary, u64)]) {
     let n = runs.len() as f64;
-    let est = |f: &dyn Fn(&quadsim::sim::EstimationSummary) -> f64| {
+    let est = |f: &dyn Fn(&quadsim::sim::stack::EstimationSummary) -> f64| {
         runs.iter()
             .map(|(s, _)| f(s.estimation.as_ref().unwrap()))
             .sum::<f64>()

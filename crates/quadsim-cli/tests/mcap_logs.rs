@@ -940,16 +940,16 @@ fn a_vision_world_logs_its_depth_images_and_lidar_scans() {
     assert_eq!(calibration["K"][2].as_f64(), Some(31.5));
     let scenario =
         quadsim::world::Scenario::load(common::repo().join("worlds/forest_vision.toml")).unwrap();
-    let quadsim::sim::RaySensorKind::DepthCamera(params) =
+    let quadsim::sim::plant::RaySensorKind::DepthCamera(params) =
         scenario.config().plant.ray_sensors[0].kind
     else {
         panic!("the first sensor is the camera");
     };
     let scene =
-        quadsim::sim::RayScene::new(&scenario.config().plant.environment.obstacles).unwrap();
-    let mut camera = quadsim::sim::DepthCamera::new(&params).unwrap();
+        quadsim::sim::plant::RayScene::new(&scenario.config().plant.environment.obstacles).unwrap();
+    let mut camera = quadsim::sim::plant::DepthCamera::new(&params).unwrap();
     camera.render(&scene, &scenario.config().plant.initial_state, 0.0);
-    let mut image = quadsim::sim::DepthImage::new(&params);
+    let mut image = quadsim::sim::stack::DepthImage::new(&params);
     image.read(&camera);
     let logged: Vec<f32> = first
         .data

@@ -14,7 +14,7 @@
 //! model backend, never. Among obstacles, rapier's narrow phase meeting a new collider pair
 //! allocates the pair's contact manifold once: one allocation in thousands of steps.
 
-use quadsim::sim::{BackendKind, RapierBackend, SimulationBuilder};
+use quadsim::sim::{BackendKind, SimulationBuilder, plant::RapierBackend};
 use quadsim::world::Scenario;
 use quadsim_cli::CountingAllocator;
 use rapier3d_f64::prelude::*;

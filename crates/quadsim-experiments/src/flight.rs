@@ -51,7 +51,7 @@ pub struct FlightOptions<'a> {
     pub tee: Option<Box<dyn MessageTee>>,
     /// This flight stack (an autopilot in the loop) instead of the world's controller, sensors
     /// and estimator; the world's plant, obstacles and reference stay.
-    pub flight_stack: Option<Box<dyn quadsim_sim::FlightStack>>,
+    pub flight_stack: Option<Box<dyn quadsim_sim::stack::FlightStack>>,
     /// A last change to the world's builder before the run is built (a bridge that wraps the
     /// flight stack: quadsim-ros2's `Ros2Attachment::apply`).
     pub prepare: Option<Box<dyn FnOnce(SimulationBuilder) -> SimulationBuilder + 'a>>,

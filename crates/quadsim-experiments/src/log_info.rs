@@ -1,7 +1,7 @@
 //! [`run_info`]: what a run's MCAP log says about its world.
 
 use quadsim_mcap::{RaySensorInfo, RunInfo};
-use quadsim_sim::RaySensorKind;
+use quadsim_sim::plant::RaySensorKind;
 use quadsim_world::{ObstacleConfig, Scenario};
 
 /// Samples of the reference path drawn in the scene.

@@ -3,7 +3,7 @@
 //! time and whether the true error stayed inside the world's funnel.
 
 use quadsim_control::{DerivativeKind, FunnelBoundary, FunnelParams};
-use quadsim_sim::{Sensing, StepStatus};
+use quadsim_sim::{StepStatus, stack::Sensing};
 use quadsim_world::{ControllerConfig, Scenario};
 use rayon::prelude::*;
 use serde::Serialize;

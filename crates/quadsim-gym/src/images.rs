@@ -1,7 +1,7 @@
 //! [`ImageLayout`]: the depth image and the lidar scan an environment's observation may carry
 //! beside its state, and how they are written into a batch.
 
-use quadsim_sim::{RaySensorKind, Simulation};
+use quadsim_sim::{Simulation, plant::RaySensorKind};
 use quadsim_world::Scenario;
 
 /// One ray-cast sensor in an observation: its name, its shape (rows × columns: a camera's height

@@ -214,12 +214,12 @@ impl BagSink {
                 first,
             };
             match sensor.kind {
-                quadsim_sim::RaySensorKind::DepthCamera(_) => {
+                quadsim_sim::plant::RaySensorKind::DepthCamera(_) => {
                     self.add_topic::<Image>(format!("{base}/depth"), false)?;
                     self.add_topic::<CameraInfo>(format!("{base}/camera_info"), false)?;
                     self.cameras.push(topics);
                 }
-                quadsim_sim::RaySensorKind::Lidar(_) => {
+                quadsim_sim::plant::RaySensorKind::Lidar(_) => {
                     self.add_topic::<PointCloud2>(format!("{base}/points"), false)?;
                     self.lidars.push(topics);
                 }

@@ -21,7 +21,10 @@ use crate::msg::{Covariance3, Time, time_from_s};
 /// on each axis the white noise of one sample, `N² f_s` (`N` the noise density, `f_s` the IMU's
 /// sample rate), plus the turn-on bias's variance `σ_b²` (the bias's random walk, which grows
 /// with time, is left out).
-pub fn imu_covariances(sensing: &quadsim_sim::Sensing, physics_rate_hz: f64) -> [Covariance3; 2] {
+pub fn imu_covariances(
+    sensing: &quadsim_sim::stack::Sensing,
+    physics_rate_hz: f64,
+) -> [Covariance3; 2] {
     let params = &sensing.sensors;
     let rate_hz = physics_rate_hz / params.imu_divider.max(1) as f64;
     let variance = |axis: &quadsim_sensors::AxisNoise| {

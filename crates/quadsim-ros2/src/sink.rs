@@ -69,12 +69,14 @@ impl SensorPublishers {
         for sensor in &plant.ray_sensors {
             let ns = format!("{namespace}/{}", sensor.name);
             match sensor.kind {
-                quadsim_sim::RaySensorKind::DepthCamera(_) => cameras.push(CameraPublishers {
-                    name: sensor.name.clone(),
-                    image: publisher(node, &ns, "depth", image_qos())?,
-                    info: publisher(node, &ns, "camera_info", image_qos())?,
-                }),
-                quadsim_sim::RaySensorKind::Lidar(_) => lidars.push(LidarPublisher {
+                quadsim_sim::plant::RaySensorKind::DepthCamera(_) => {
+                    cameras.push(CameraPublishers {
+                        name: sensor.name.clone(),
+                        image: publisher(node, &ns, "depth", image_qos())?,
+                        info: publisher(node, &ns, "camera_info", image_qos())?,
+                    })
+                }
+                quadsim_sim::plant::RaySensorKind::Lidar(_) => lidars.push(LidarPublisher {
                     name: sensor.name.clone(),
                     points: publisher(node, &ns, "points", image_qos())?,
                 }),

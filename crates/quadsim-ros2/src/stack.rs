@@ -5,7 +5,9 @@ use std::time::{Duration, Instant};
 use quadsim_core::{Estimate, FlatOutput, Outcome, SensorRecord, Telemetry, VehicleState};
 use quadsim_model::VehicleModel;
 use quadsim_sensors::ImuTruth;
-use quadsim_sim::{EstimationSummary, FlightStack, PlantOutput, StackCommand};
+use quadsim_sim::{
+    stack::EstimationSummary, stack::FlightStack, stack::PlantOutput, stack::StackCommand,
+};
 
 use crate::bridge::{Received, Ros2Bridge};
 use crate::clock::ClockMode;
@@ -444,7 +446,7 @@ impl FlightStack for Ros2Stack {
         self.inner.estimation()
     }
 
-    fn ray_readouts(&self) -> Option<&quadsim_sim::RayReadouts> {
+    fn ray_readouts(&self) -> Option<&quadsim_sim::stack::RayReadouts> {
         self.inner.ray_readouts()
     }
 }

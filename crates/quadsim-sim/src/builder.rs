@@ -15,7 +15,7 @@ use crate::{
 /// Builds a [`Simulation`]: start from [`Simulation::builder`], replace what the run needs,
 /// then [`SimulationBuilder::build`].
 ///
-/// A controller is the one thing to give (or a whole [`crate::FlightStack`] instead). The rest
+/// A controller is the one thing to give (or a whole [`crate::stack::FlightStack`] instead). The rest
 /// has defaults: hovering at the initial position (and yaw), from rest at the origin, for 10 s,
 /// physics and control at 1 kHz, on rapier, rotors spinning at hover thrust, no obstacles, no
 /// wind, no disturbance, no faults, no bounds.
@@ -208,7 +208,7 @@ impl SimulationBuilder {
     }
 
     /// A flight stack of your own (an autopilot in the loop, say) in place of quadsim's
-    /// [`crate::OnboardStack`]: it replaces the controller, the trajectory, the estimator and the
+    /// [`crate::stack::OnboardStack`]: it replaces the controller, the trajectory, the estimator and the
     /// sensing of this builder, which are then not used. The plant is the same.
     pub fn flight_stack(self, stack: impl crate::FlightStack + 'static) -> Self {
         self.flight_stack_boxed(Box::new(stack))

@@ -134,7 +134,7 @@ pub struct MonitorConfig {
     pub bounds: Option<Bounds>,
 }
 
-/// Dryden turbulence of a run (see [`crate::Dryden`]): its severity, the altitude its intensities
+/// Dryden turbulence of a run (see [`crate::plant::Dryden`]): its severity, the altitude its intensities
 /// and scale lengths are taken at, and its seed. The airspeed of the frozen-turbulence hypothesis
 /// is the mean wind's speed (at least 1 m/s); the longitudinal gust blows along the mean wind's
 /// horizontal direction (world x in still air).

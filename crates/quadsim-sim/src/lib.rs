@@ -11,10 +11,12 @@
 //! A run ends with a typed [`Outcome`]; a diverging controller is an outcome, not an error.
 #![warn(missing_docs)]
 
-// The three parts of the step, each in its folder.
+// The three parts of the step, each in its folder: the plant's and the stack's public types
+// under their part's path (`quadsim_sim::plant::DepthCamera`, `quadsim_sim::stack::FlightStack`),
+// what a run is made of and gives back at the root.
 mod monitor;
-mod plant;
-mod stack;
+pub mod plant;
+pub mod stack;
 
 // What the parts share: the run's configuration and errors, its assembly, fleets, clearance.
 mod backend;
@@ -38,25 +40,20 @@ pub use environment::{CollisionPolicy, Contact, Environment, RangeFinder};
 pub use error::SimError;
 pub use fleet::Fleet;
 pub use monitor::run_summary::RunSummary;
-pub use plant::Plant;
-pub use plant::actuators::Actuators;
-pub use plant::forces::ExternalForces;
-pub use plant::model_backend::ModelBackend;
-pub use plant::obstacle::ObstacleGeometry;
-pub use plant::obstacle_world::{ObstacleWorld, Reach};
-pub use plant::rotor_fault::RotorFault;
-pub use stack::faults::{Dropout, SensorNoise, StackFaults};
-pub use stack::flight_stack::{FlightStack, PlantOutput, StackCommand};
-pub use stack::onboard_stack::OnboardStack;
-pub use stack::ray_readouts::{DepthImage, LidarScan, RayReadouts};
+pub use simulation::{Simulation, StepStatus};
+
+// The parts' types by the short path inside the crate (their public path is their part's).
+use plant::{
+    DepthCamera, Dryden, DrydenParams, ExternalForces, Lidar, ModelBackend, ObstacleGeometry,
+    ObstacleWorld, RapierBackend, RayFrames, RayScene, RaySensor, RotorFault, TurbulenceSeverity,
+};
 // Used throughout the crate; not re-exported (their one path is their own crate's).
-pub use plant::rapier_backend::RapierBackend;
-pub use plant::turbulence::{Dryden, DrydenParams, TurbulenceSeverity};
-pub use plant::vision::{DepthCamera, Lidar, RayFrames, RayScene, RaySensor, RaySensorKind};
 use quadsim_core::{Obstacle, Outcome};
 use quadsim_estimation::Estimator;
-pub use simulation::{Simulation, StepStatus};
-pub use stack::sensing::{EstimationSummary, Sensing};
+use stack::{
+    DepthImage, EstimationSummary, FlightStack, LidarScan, OnboardStack, RayReadouts, Sensing,
+    StackFaults,
+};
 
 /// The README's example, compiled and run as a doctest.
 #[cfg(doctest)]

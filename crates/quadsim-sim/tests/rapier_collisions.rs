@@ -4,7 +4,7 @@
 
 use nalgebra::{UnitQuaternion, Vector3};
 use quadsim_core::{RotorVec, VehicleState, Wrench};
-use quadsim_sim::{ExternalForces, RapierBackend};
+use quadsim_sim::{plant::ExternalForces, plant::RapierBackend};
 use rapier3d_f64::prelude::{ColliderBuilder, Vector};
 
 fn start() -> VehicleState {

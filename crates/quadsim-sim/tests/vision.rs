@@ -5,7 +5,9 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use proptest::prelude::*;
 use quadsim_core::{Obstacle, ObstacleShape, Primitive, VehicleState};
 use quadsim_sensors::{DepthCameraParams, LidarParams};
-use quadsim_sim::{DepthCamera, DepthImage, Lidar, LidarScan, RayScene};
+use quadsim_sim::{
+    plant::DepthCamera, plant::Lidar, plant::RayScene, stack::DepthImage, stack::LidarScan,
+};
 
 fn obstacle(name: &str, pose_world: Isometry3<f64>, shape: ObstacleShape) -> Obstacle {
     Obstacle {

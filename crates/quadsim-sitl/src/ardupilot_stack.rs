@@ -4,7 +4,7 @@ use std::sync::{Arc, Mutex, PoisonError};
 use std::time::Instant;
 
 use quadsim_core::{Command, FlatOutput, Outcome, RotorVec, Telemetry, Trajectory};
-use quadsim_sim::{FlightStack, PlantOutput, StackCommand};
+use quadsim_sim::{stack::FlightStack, stack::PlantOutput, stack::StackCommand};
 
 use crate::{
     FlightDynamics, Frame, ImuTruth, JsonLink, LinkError, Mission, PwmMotors, ServoPacket,
@@ -63,7 +63,7 @@ pub struct ArduPilotStack {
     time_s: f64,
     telemetry: Telemetry,
     /// The cameras' and lidars' images as read (runs with any): what the log records.
-    readouts: Option<quadsim_sim::RayReadouts>,
+    readouts: Option<quadsim_sim::stack::RayReadouts>,
 }
 
 impl std::fmt::Debug for ArduPilotStack {
@@ -150,7 +150,7 @@ impl FlightStack for ArduPilotStack {
     }
 
     fn step(&mut self, plant: &PlantOutput<'_>) -> StackCommand {
-        quadsim_sim::RayReadouts::update(&mut self.readouts, &plant.frames);
+        quadsim_sim::stack::RayReadouts::update(&mut self.readouts, &plant.frames);
         let due = self.frame_end_step.is_none_or(|end| plant.step >= end);
         if !due {
             self.imu.observe(plant.state);
@@ -240,7 +240,7 @@ impl FlightStack for ArduPilotStack {
         &self.telemetry
     }
 
-    fn ray_readouts(&self) -> Option<&quadsim_sim::RayReadouts> {
+    fn ray_readouts(&self) -> Option<&quadsim_sim::stack::RayReadouts> {
         self.readouts.as_ref()
     }
 }

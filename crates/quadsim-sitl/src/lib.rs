@@ -12,7 +12,7 @@
 //! - [`Lockstep`]: what a frame asks for — a step, the same reply again, or a reset;
 //! - [`JsonLink`]: quadsim's end of the backend, a UDP socket in lockstep with the firmware
 //!   (repeats answered with the same line, foreign datagrams counted and dropped, silence timed);
-//! - [`ArduPilotStack`]: the firmware as quadsim's [`quadsim_sim::FlightStack`] (its servo
+//! - [`ArduPilotStack`]: the firmware as quadsim's [`quadsim_sim::stack::FlightStack`] (its servo
 //!   outputs as rotor thrusts through [`PwmMotors`]; the truth as its flight dynamics);
 //! - [`fly_json`]: a world flown run after run while the firmware restarts;
 //! - [`betaflight`]: Betaflight's SITL (its simulator protocol, frames, process and CLI

@@ -11,7 +11,7 @@ use std::time::Duration;
 
 use nalgebra::Vector3;
 use quadsim_core::{FlatOutput, VehicleState};
-use quadsim_sim::{BackendKind, FlightStack, Simulation, StepStatus};
+use quadsim_sim::{BackendKind, Simulation, StepStatus, stack::FlightStack};
 use quadsim_sitl::{ArduPilotStack, JsonLink, ServoPacket};
 
 thread_local! {

@@ -70,10 +70,16 @@ pub(crate) fn build_faults(
     file: &WorldFile,
     rotor_count: usize,
     invalid: &Invalid,
-) -> Result<(Vec<quadsim_sim::RotorFault>, quadsim_sim::StackFaults), WorldError> {
+) -> Result<
+    (
+        Vec<quadsim_sim::plant::RotorFault>,
+        quadsim_sim::stack::StackFaults,
+    ),
+    WorldError,
+> {
     use crate::file::FaultConfig;
     let mut rotors = Vec::new();
-    let mut faults = quadsim_sim::StackFaults::default();
+    let mut faults = quadsim_sim::stack::StackFaults::default();
     for (i, f) in file.faults.iter().enumerate() {
         let at = |k: &str| format!("faults[{i}].{k}");
         let time = |k: &str, t: f64| {
@@ -112,7 +118,7 @@ pub(crate) fn build_faults(
                         "allowed: a finite number > start_s (s)",
                     ));
                 }
-                faults.dropouts.push(quadsim_sim::Dropout {
+                faults.dropouts.push(quadsim_sim::stack::Dropout {
                     start_s: *start_s,
                     end_s: *end_s,
                 });
@@ -134,7 +140,7 @@ fn rotor_fault(
     rotor_count: usize,
     at: &dyn Fn(&str) -> String,
     invalid: &Invalid,
-) -> Result<quadsim_sim::RotorFault, WorldError> {
+) -> Result<quadsim_sim::plant::RotorFault, WorldError> {
     if rotor >= rotor_count {
         return Err(invalid(
             &at("rotor"),
@@ -149,7 +155,7 @@ fn rotor_fault(
             "allowed: 0 to 1",
         ));
     }
-    Ok(quadsim_sim::RotorFault {
+    Ok(quadsim_sim::plant::RotorFault {
         rotor,
         start_s,
         efficiency,

@@ -72,9 +72,9 @@ pub enum FaultConfig {
         #[serde(default)]
         efficiency: f64,
     },
-    /// Noise on the measurements the controller sees (its keys: [`quadsim_sim::SensorNoise`]'s
+    /// Noise on the measurements the controller sees (its keys: [`quadsim_sim::stack::SensorNoise`]'s
     /// fields, each 0 unless given).
-    SensorNoise(quadsim_sim::SensorNoise),
+    SensorNoise(quadsim_sim::stack::SensorNoise),
     /// No new measurement between `start_s` and `end_s` (the last one is held).
     Dropout {
         /// Start, s.
@@ -222,7 +222,7 @@ pub struct WindConfig {
     pub velocity_world: [f64; 3],
     /// Dryden turbulence on top of it (MIL-F-8785C, low altitude): none by default.
     #[serde(default)]
-    pub turbulence: Option<quadsim_sim::TurbulenceSeverity>,
+    pub turbulence: Option<quadsim_sim::plant::TurbulenceSeverity>,
     /// Seed of the turbulence.
     #[serde(default)]
     pub turbulence_seed: u64,

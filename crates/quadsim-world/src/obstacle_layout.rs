@@ -7,7 +7,7 @@ use std::sync::Arc;
 use nalgebra::Vector3;
 use quadsim_core::Trajectory;
 use quadsim_core::{Obstacle, ObstacleShape};
-use quadsim_sim::ObstacleGeometry;
+use quadsim_sim::plant::ObstacleGeometry;
 
 use crate::mesh_file::read_mesh;
 use crate::obstacle_check::{Checker, pose};

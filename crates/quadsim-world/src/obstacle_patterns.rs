@@ -4,7 +4,7 @@
 use nalgebra::{Isometry3, Translation3, Vector3};
 use quadsim_core::{Obstacle, ObstacleShape, Primitive};
 use quadsim_core::{SplitMix64, Trajectory};
-use quadsim_sim::ObstacleGeometry;
+use quadsim_sim::plant::ObstacleGeometry;
 
 use crate::WorldError;
 use crate::obstacle_check::{Checker, pose, vector};

@@ -238,7 +238,7 @@ impl Scenario {
 
     /// Replaces the world's sensors and estimator (`None`: the controller sees the true state;
     /// `quadsim bench` times a sensor world both ways).
-    pub fn set_sensing(&mut self, sensing: Option<quadsim_sim::Sensing>) {
+    pub fn set_sensing(&mut self, sensing: Option<quadsim_sim::stack::Sensing>) {
         self.config.stack.sensing = sensing;
     }
 

@@ -1,7 +1,7 @@
 //! `[[sensors]]` and `[estimator]`: what the vehicle carries and what fuses it. Serde reads each
 //! entry straight into the sensors' and the filter's own parameter structs (a key left out keeps
 //! its part's or class's value, an unknown key is refused), and [`build_sensing`] checks them
-//! and makes the run's [`quadsim_sim::Sensing`].
+//! and makes the run's [`quadsim_sim::stack::Sensing`].
 
 use quadsim_core::OutOfRange;
 use quadsim_estimation::EkfParams;
@@ -9,7 +9,7 @@ use quadsim_sensors::{
     BarometerParams, DepthCameraParams, ImuParams, LidarParams, MagnetometerParams,
     PositionSensorParams, SensorSuiteParams,
 };
-use quadsim_sim::{RaySensor, RaySensorKind, Sensing};
+use quadsim_sim::{plant::RaySensor, plant::RaySensorKind, stack::Sensing};
 use serde::de::{DeserializeOwned, Error as _};
 use serde::{Deserialize, Deserializer, Serialize};
 

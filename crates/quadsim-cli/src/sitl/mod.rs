@@ -11,7 +11,7 @@ use anyhow::Context;
 use clap::{Args, Subcommand};
 use quadsim_experiments::{Flight, FlightOptions, Preflight};
 use quadsim_mcap::McapOptions;
-use quadsim_sim::FlightStack;
+use quadsim_sim::stack::FlightStack;
 use quadsim_world::Scenario;
 
 use crate::Failure;

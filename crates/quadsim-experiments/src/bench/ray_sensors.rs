@@ -4,7 +4,8 @@ use std::time::Instant;
 
 use quadsim_core::VehicleState;
 use quadsim_sim::{
-    BackendKind, DepthCamera, DepthImage, Lidar, LidarScan, RayScene, RaySensorKind, StepStatus,
+    BackendKind, StepStatus, plant::DepthCamera, plant::Lidar, plant::RayScene,
+    plant::RaySensorKind, stack::DepthImage, stack::LidarScan,
 };
 use quadsim_world::Scenario;
 

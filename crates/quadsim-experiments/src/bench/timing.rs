@@ -6,7 +6,7 @@ use std::time::Instant;
 use nalgebra::Vector3;
 use quadsim_core::{LogSink, Wrench};
 use quadsim_log::Recording;
-use quadsim_sim::{BackendKind, ExternalForces, RapierBackend, StepStatus};
+use quadsim_sim::{BackendKind, StepStatus, plant::ExternalForces, plant::RapierBackend};
 use quadsim_world::Scenario;
 
 use crate::ExperimentError;

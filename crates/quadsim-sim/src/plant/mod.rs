@@ -1,6 +1,7 @@
 //! [`Plant`]: the true world of a run — the vehicle's dynamics, its actuators and motors, rotor
 //! faults, the air (wind and gusts), the loads on it (disturbances, drag, ground effect) and its
-//! surroundings (obstacles, contacts, range readings) — stepped with a command.
+//! surroundings (obstacles, contacts, range readings) — stepped with a command; and the true
+//! images of its cameras and lidars ([`DepthCamera`], [`Lidar`] in the one [`RayScene`]).
 
 pub(crate) mod actuators;
 mod air;
@@ -17,6 +18,16 @@ pub(crate) mod surroundings;
 pub(crate) mod turbulence;
 pub(crate) mod vision;
 
+pub use actuators::Actuators;
+pub use forces::ExternalForces;
+pub use model_backend::ModelBackend;
+pub use obstacle::ObstacleGeometry;
+pub use obstacle_world::{ObstacleWorld, Reach};
+pub use rapier_backend::RapierBackend;
+pub use rotor_fault::RotorFault;
+pub use turbulence::{Dryden, DrydenParams, TurbulenceSeverity};
+pub use vision::{DepthCamera, Lidar, RayFrames, RayScene, RaySensor, RaySensorKind};
+
 use std::sync::Arc;
 
 use quadsim_core::{
@@ -27,10 +38,7 @@ use quadsim_model::VehicleModel;
 
 use crate::plant::dynamics::{Dynamics, SharedBody};
 use crate::plant::surroundings::Surroundings;
-use crate::{
-    Actuators, BackendKind, Contact, ExternalForces, ModelBackend, RapierBackend, RotorFault,
-    SimError, SimulationConfig,
-};
+use crate::{BackendKind, Contact, SimError, SimulationConfig};
 use air::Air;
 use loads::Loads;
 

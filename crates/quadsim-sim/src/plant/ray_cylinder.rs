@@ -11,7 +11,7 @@ use rapier3d_f64::prelude::SharedShape;
 
 /// A bounded obstacle's shape as a ray meets it, in its own frame: the one place a cast chooses
 /// the closed-form cylinder over parry's general cast (the range finder's beams through
-/// [`crate::ObstacleWorld`] and the cameras' and lidars' rays through [`crate::RayScene`] alike).
+/// [`crate::plant::ObstacleWorld`] and the cameras' and lidars' rays through [`crate::plant::RayScene`] alike).
 #[derive(Clone)]
 pub(crate) enum SolidSurface {
     /// parry's cylinder (axis local y), in closed form.

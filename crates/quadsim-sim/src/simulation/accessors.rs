@@ -17,13 +17,13 @@ impl Simulation {
     }
 
     /// The depth camera called `name`, as the plant renders it (its latest true image:
-    /// [`crate::DepthCamera::exact_depth_m`]).
+    /// [`crate::plant::DepthCamera::exact_depth_m`]).
     pub fn camera(&self, name: &str) -> Option<&crate::DepthCamera> {
         self.plant.vision()?.camera(name)
     }
 
     /// The lidar called `name`, as the plant renders it (its latest true scan:
-    /// [`crate::Lidar::ranges_m`]).
+    /// [`crate::plant::Lidar::ranges_m`]).
     pub fn lidar(&self, name: &str) -> Option<&crate::Lidar> {
         self.plant.vision()?.lidar(name)
     }

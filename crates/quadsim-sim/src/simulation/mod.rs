@@ -20,7 +20,7 @@ pub enum StepStatus {
 }
 
 /// One vehicle, one flight stack, flown for a fixed duration: a [`Plant`] (the true world), a
-/// [`FlightStack`] (what the controller sees and does: [`crate::OnboardStack`] unless the
+/// [`FlightStack`] (what the controller sees and does: [`crate::stack::OnboardStack`] unless the
 /// builder is given another) and a monitor (the checks, the statistics, the outcome, the sink),
 /// composed.
 ///

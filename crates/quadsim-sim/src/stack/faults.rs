@@ -1,6 +1,6 @@
 //! The flight stack's faults: noisy and dropped-out measurements, a controller that returns
 //! NaN ([`StackFaults`], configured in [`crate::StackConfig::faults`]), and their running state.
-//! (A rotor that fails is the plant's: [`crate::RotorFault`].)
+//! (A rotor that fails is the plant's: [`crate::plant::RotorFault`].)
 
 use nalgebra::{UnitQuaternion, Vector3};
 use quadsim_core::{Measurement, OutOfRange, SplitMix64};

@@ -1,5 +1,5 @@
 //! [`FlightStack`]: everything between the plant's truth and the command the plant gets — what
-//! the controller sees and does. quadsim's own is [`crate::OnboardStack`] (sensors, measurement
+//! the controller sees and does. quadsim's own is [`crate::stack::OnboardStack`] (sensors, measurement
 //! faults, estimator, range-finder noise, trajectory, controller); an autopilot in the loop
 //! (software-in-the-loop firmware) is another implementation, and the plant does not change.
 
@@ -24,7 +24,7 @@ pub struct PlantOutput<'a> {
     /// The input the rotors applied over the previous step.
     pub applied: &'a AppliedInput,
     /// The true images and scans the cameras and lidars took at this step (a stack's sensors
-    /// add their noise: [`crate::RayReadouts`]).
+    /// add their noise: [`crate::stack::RayReadouts`]).
     pub frames: crate::RayFrames<'a>,
 }
 

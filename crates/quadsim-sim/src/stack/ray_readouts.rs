@@ -1,5 +1,5 @@
 //! What the vehicle reads of its cameras and lidars: the plant's true images and scans
-//! ([`crate::DepthCamera`], [`crate::Lidar`]) with each sensor's noise, the one place it is
+//! ([`crate::plant::DepthCamera`], [`crate::plant::Lidar`]) with each sensor's noise, the one place it is
 //! added ([`DepthImage`], [`LidarScan`], the run's set of them [`RayReadouts`]).
 
 use quadsim_core::{DepthImageFrame, PointCloudFrame, SensorFrame};
@@ -16,7 +16,7 @@ use crate::{DepthCamera, Lidar, RayFrames};
 /// use nalgebra::Vector3;
 /// use quadsim_core::{Obstacle, ObstacleShape, VehicleState};
 /// use quadsim_sensors::DepthCameraParams;
-/// use quadsim_sim::{DepthCamera, DepthImage, RayScene};
+/// use quadsim_sim::{plant::DepthCamera, stack::DepthImage, plant::RayScene};
 ///
 /// let ground = Obstacle {
 ///     name: "ground".into(),
@@ -163,8 +163,8 @@ enum Readout {
 /// What the vehicle reads of the run's cameras and lidars, one reading per sensor in the plant's
 /// order: each read at the physics step its sensor rendered (step 0 at construction).
 ///
-/// Every [`crate::FlightStack`] that flies a vehicle with cameras or lidars keeps one, so that its
-/// runs' logs hold the images as read ([`crate::FlightStack::ray_readouts`]): quadsim's own
+/// Every [`crate::stack::FlightStack`] that flies a vehicle with cameras or lidars keeps one, so that its
+/// runs' logs hold the images as read ([`crate::stack::FlightStack::ray_readouts`]): quadsim's own
 /// stack builds it with the run; another keeps an `Option<RayReadouts>` and hands it every step's
 /// frames ([`Self::update`]).
 #[derive(Debug, Clone)]

@@ -14,7 +14,7 @@ use crate::SimError;
 /// the range finder's noise.
 ///
 /// Without a `Sensing` (the paper's worlds), the controller sees the true state (the "truth
-/// estimator"), plus whatever [`crate::StackFaults`] inject.
+/// estimator"), plus whatever [`crate::stack::StackFaults`] inject.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sensing {
     /// The sensors.

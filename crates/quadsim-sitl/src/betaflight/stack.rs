@@ -5,7 +5,7 @@ use std::time::{Duration, Instant};
 
 use quadsim_core::{Command, FlatOutput, OutOfRange, Outcome, RotorVec, Telemetry, Trajectory};
 use quadsim_sensors::{ImuReading, SensorSuite, SensorSuiteParams};
-use quadsim_sim::{FlightStack, PlantOutput, StackCommand};
+use quadsim_sim::{stack::FlightStack, stack::PlantOutput, stack::StackCommand};
 
 use super::frames as bf;
 use super::packets::{FdmPacket, RcPacket};
@@ -77,7 +77,7 @@ pub struct BetaflightStack {
     time_s: f64,
     telemetry: Telemetry,
     /// The cameras' and lidars' images as read (runs with any): what the log records.
-    readouts: Option<quadsim_sim::RayReadouts>,
+    readouts: Option<quadsim_sim::stack::RayReadouts>,
 }
 
 impl std::fmt::Debug for BetaflightStack {
@@ -211,7 +211,7 @@ impl FlightStack for BetaflightStack {
     }
 
     fn step(&mut self, plant: &PlantOutput<'_>) -> StackCommand {
-        quadsim_sim::RayReadouts::update(&mut self.readouts, &plant.frames);
+        quadsim_sim::stack::RayReadouts::update(&mut self.readouts, &plant.frames);
         let t = plant.time_s;
         if let Some(sensors) = &mut self.sensors {
             // The sensors sample every physics step, whether a packet goes now or not.
@@ -321,7 +321,7 @@ impl FlightStack for BetaflightStack {
         &self.telemetry
     }
 
-    fn ray_readouts(&self) -> Option<&quadsim_sim::RayReadouts> {
+    fn ray_readouts(&self) -> Option<&quadsim_sim::stack::RayReadouts> {
         self.readouts.as_ref()
     }
 }

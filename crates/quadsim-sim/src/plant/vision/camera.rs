@@ -10,7 +10,7 @@ use super::scene::RayScene;
 /// A depth camera fixed to the vehicle, as the plant renders it: the true metric depth along the
 /// optical axis per pixel (REP 118), cast against a [`RayScene`] from the vehicle's true pose.
 /// The image the vehicle reads, with the camera's noise, is the stack's
-/// ([`crate::DepthImage`]).
+/// ([`crate::stack::DepthImage`]).
 ///
 /// Every buffer is allocated here, at construction: a render allocates nothing. A render tests
 /// each obstacle only on the pixels inside the projection of its bounding ball (the ground, a
@@ -21,7 +21,7 @@ use super::scene::RayScene;
 /// use nalgebra::Vector3;
 /// use quadsim_core::{Obstacle, ObstacleShape, VehicleState};
 /// use quadsim_sensors::DepthCameraParams;
-/// use quadsim_sim::{DepthCamera, RayScene};
+/// use quadsim_sim::{plant::DepthCamera, plant::RayScene};
 ///
 /// let ground = Obstacle {
 ///     name: "ground".into(),

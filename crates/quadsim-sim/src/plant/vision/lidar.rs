@@ -12,7 +12,7 @@ use super::scene::RayScene;
 /// A lidar fixed to the vehicle, as the plant renders it: a whole scan taken at once from the
 /// vehicle's true pose (no motion distortion), the true range per beam. The scan the vehicle
 /// reads, with the lidar's noise and its returns as a point cloud, is the stack's
-/// ([`crate::LidarScan`]).
+/// ([`crate::stack::LidarScan`]).
 ///
 /// Every buffer is allocated here: a scan allocates nothing.
 #[derive(Debug, Clone)]

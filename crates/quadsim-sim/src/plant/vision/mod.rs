@@ -16,8 +16,8 @@ use quadsim_sensors::{DepthCameraParams, LidarParams};
 use crate::SimError;
 
 /// The true images and scans the plant's cameras and lidars took at one physics step: handed to
-/// the flight stack with the rest of the plant's truth ([`crate::PlantOutput::frames`]); the
-/// stack's sensors read them with their noise ([`crate::RayReadouts`]).
+/// the flight stack with the rest of the plant's truth ([`crate::stack::PlantOutput::frames`]); the
+/// stack's sensors read them with their noise ([`crate::stack::RayReadouts`]).
 #[derive(Debug, Clone, Copy)]
 pub struct RayFrames<'a> {
     vision: Option<&'a Vision>,
