@@ -567,6 +567,12 @@ fn the_run_folder_holds_the_log_the_summary_and_the_figures() {
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["outcome"], "completed");
+    // The configuration as flown, every default written out: it reads back as the world's.
+    let config: quadsim::sim::SimulationConfig =
+        toml::from_str(&std::fs::read_to_string(dir.join("config.toml")).unwrap()).unwrap();
+    let world = quadsim::world::Scenario::load(common::repo().join("worlds/hover.toml")).unwrap();
+    assert_eq!(&config, world.config());
+    assert!(summary["files"].to_string().contains("config.toml"));
 }
 
 /// What a crash or a full disk leaves: the log of a run cut at 1 %, 5 %, 20 % and 90 % of its

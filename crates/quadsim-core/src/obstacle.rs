@@ -8,7 +8,8 @@ use nalgebra::Isometry3;
 use crate::Primitive;
 
 /// The geometry of an obstacle, in its own frame.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum ObstacleShape {
     /// The half-space below the plane `z = 0` of the obstacle's frame (the ground).
     Ground,
@@ -24,7 +25,8 @@ pub enum ObstacleShape {
 }
 
 /// A fixed obstacle of a world.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Obstacle {
     /// Unique name (reported on collision).
     pub name: String,

@@ -3,7 +3,8 @@
 /// A convex primitive in its own frame, centred on its origin: a vehicle's collision shape (from
 /// its URDF) and an obstacle's ([`crate::ObstacleShape::Primitive`]) alike. Cylinders and
 /// capsules run along z, as in URDF and in world files.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum Primitive {
     /// A box.
     Box {

@@ -4,7 +4,8 @@ use crate::euler;
 
 /// The rigid-body state of a vehicle: where it is, how fast it moves, how it is oriented and how
 /// fast it turns.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct VehicleState {
     /// Position of the centre of mass in the world frame, m.
     pub position_world: Vector3<f64>,

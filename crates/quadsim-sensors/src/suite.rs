@@ -11,7 +11,8 @@ use crate::{
 /// What a vehicle carries: an IMU, and optionally a position sensor, a barometer and a
 /// magnetometer, each with its own parameters and seed, plus a seed for the whole suite (mixed
 /// into each sensor's, so that one number draws a new realisation of every sensor).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct SensorSuiteParams {
     /// The IMU (sampled every `imu_divider` physics steps).
     pub imu: ImuParams,

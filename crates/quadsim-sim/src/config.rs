@@ -9,7 +9,8 @@ use crate::{BackendKind, Environment, SimError};
 
 /// An axis-aligned box the vehicle must stay inside; leaving it ends the run with
 /// [`crate::Outcome::FlyAway`].
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Bounds {
     /// Lower corner, world frame, m.
     pub min_world: Vector3<f64>,
@@ -34,7 +35,8 @@ pub const DEFAULT_DURATION_S: f64 = 10.0;
 /// How to run, in the three parts of the step: the run's clock (physics rate and duration), the
 /// plant's, the flight stack's and the monitor's settings (set through
 /// [`crate::SimulationBuilder`], read back with [`crate::Simulation::config`]).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct SimulationConfig {
     /// Physics rate, Hz.
     pub physics_rate_hz: f64,
@@ -62,7 +64,8 @@ impl Default for SimulationConfig {
 
 /// The plant's settings: its dynamics, where it starts, the air, the surroundings, the ray-cast
 /// sensors it carries (their true readings; their noise is the stack's), the rotors' faults.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct PlantConfig {
     /// Dynamics backend.
     pub backend: BackendKind,
@@ -106,7 +109,8 @@ impl Default for PlantConfig {
 
 /// The flight stack's settings: the control rate, the sensors and estimator it flies on, the
 /// faults of what it sees and does.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct StackConfig {
     /// Controller rate, Hz; must divide the physics rate.
     pub control_rate_hz: f64,
@@ -128,7 +132,8 @@ impl Default for StackConfig {
 }
 
 /// The monitor's settings: where the vehicle may fly.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct MonitorConfig {
     /// Where the vehicle may fly (`None`: anywhere).
     pub bounds: Option<Bounds>,
@@ -138,7 +143,8 @@ pub struct MonitorConfig {
 /// and scale lengths are taken at, and its seed. The airspeed of the frozen-turbulence hypothesis
 /// is the mean wind's speed (at least 1 m/s); the longitudinal gust blows along the mean wind's
 /// horizontal direction (world x in still air).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Turbulence {
     /// MIL-F-8785C's level.
     pub severity: crate::TurbulenceSeverity,

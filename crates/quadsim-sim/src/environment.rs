@@ -16,7 +16,8 @@ pub enum CollisionPolicy {
 
 /// A ray-cast range finder fixed to the vehicle: beams from the centre of mass along body-frame
 /// directions, read every physics step.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct RangeFinder {
     /// Unit beam directions in the body frame (at most `MAX_RANGES`).
     pub directions_body: Vec<Vector3<f64>>,
@@ -27,7 +28,8 @@ pub struct RangeFinder {
 /// Everything around the vehicle: its obstacles and what a contact with them does (shared
 /// between runs; the sensors the vehicle carries are the plant's own settings:
 /// [`crate::PlantConfig::range_finder`], [`crate::PlantConfig::ray_sensors`]).
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct Environment {
     /// Fixed obstacles (the ground among them, if any).
     pub obstacles: Vec<Obstacle>,

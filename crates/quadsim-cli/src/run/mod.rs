@@ -71,15 +71,7 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
             .files
             .extend(figures.iter().map(|p| p.display().to_string()));
     }
-    let summary_path = folder.as_ref().map(|d| d.join("summary.json"));
-    report
-        .files
-        .extend(summary_path.iter().map(|p| p.display().to_string()));
-    let json = serde_json::to_string_pretty(&report).context("encoding the summary")?;
-    if let Some(path) = &summary_path {
-        std::fs::write(path, format!("{json}\n"))
-            .with_context(|| format!("writing {}", path.display()))?;
-    }
+    let json = write_summary(folder.as_deref(), &mut report, &scenario)?;
     if args.json {
         println!("{json}");
     } else {
@@ -95,6 +87,31 @@ pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
         });
     }
     Ok(())
+}
+
+/// The report as JSON, written as `summary.json` into `folder` (when the run has one) beside
+/// `config.toml`: the run's configuration as it was flown, every default written out (what
+/// `toml::from_str::<quadsim::sim::SimulationConfig>` reads back, to fly it again from Rust).
+fn write_summary(
+    folder: Option<&std::path::Path>,
+    report: &mut quadsim_experiments::RunReport,
+    scenario: &Scenario,
+) -> Result<String, Failure> {
+    let Some(dir) = folder else {
+        return Ok(serde_json::to_string_pretty(report).context("encoding the summary")?);
+    };
+    let (summary, config) = (dir.join("summary.json"), dir.join("config.toml"));
+    report.files.extend(
+        [&config, &summary]
+            .into_iter()
+            .map(|p| p.display().to_string()),
+    );
+    let text = toml::to_string(scenario.config()).context("encoding the configuration")?;
+    std::fs::write(&config, text).with_context(|| format!("writing {}", config.display()))?;
+    let json = serde_json::to_string_pretty(report).context("encoding the summary")?;
+    std::fs::write(&summary, format!("{json}\n"))
+        .with_context(|| format!("writing {}", summary.display()))?;
+    Ok(json)
 }
 
 /// A ROS 2 bag (none can be made in a tool built without the `ros2` feature).

@@ -2,7 +2,8 @@
 //! what the rotors make; the measurement faults are the flight stack's, `stack/faults.rs`).
 
 /// A rotor that fails (efficiency 0) or loses efficiency from a time on.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct RotorFault {
     /// The rotor's index in the vehicle's rotor list.
     pub rotor: usize,

@@ -43,7 +43,8 @@ impl SensorNoise {
 }
 
 /// An interval during which the controller gets no new measurement (it keeps the last one).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Dropout {
     /// Start, s.
     pub start_s: f64,
@@ -52,7 +53,8 @@ pub struct Dropout {
 }
 
 /// The faults of what the controller sees and does.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct StackFaults {
     /// Measurement noise.
     pub noise: Option<SensorNoise>,

@@ -15,7 +15,8 @@ use crate::SimError;
 ///
 /// Without a `Sensing` (the paper's worlds), the controller sees the true state (the "truth
 /// estimator"), plus whatever [`crate::stack::StackFaults`] inject.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Sensing {
     /// The sensors.
     pub sensors: SensorSuiteParams,

@@ -82,7 +82,8 @@ pub(crate) enum Rendered<'a> {
 }
 
 /// A ray-cast sensor of a run: its name (unique in the run) and what it is.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct RaySensor {
     /// The name (logs, Python's `sim.sensors[name]`).
     pub name: String,
@@ -91,7 +92,8 @@ pub struct RaySensor {
 }
 
 /// What a [`RaySensor`] is.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum RaySensorKind {
     /// A depth camera.
     DepthCamera(DepthCameraParams),
