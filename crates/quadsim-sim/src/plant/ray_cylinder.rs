@@ -34,9 +34,30 @@ impl SolidSurface {
     #[inline]
     pub(crate) fn cast_local(&self, ray: &Ray, max_toi: f64) -> Option<f64> {
         match self {
-            Self::Cylinder(c) => cast_local_ray_on_cylinder(c, ray, max_toi),
-            Self::Shape(s) => s.cast_local_ray(ray, max_toi, true),
+            Self::Cylinder(c) => c.toi(ray, max_toi),
+            Self::Shape(s) => s.toi(ray, max_toi),
         }
+    }
+}
+
+/// A solid shape's ray test in its own frame: what a loop over many rays is generic over, so
+/// that it tests one kind of shape in straight code (the kind chosen once, outside the loop).
+pub(crate) trait LocalCast {
+    /// Time of impact of `ray` within `max_toi`, solid (0 from inside).
+    fn toi(&self, ray: &Ray, max_toi: f64) -> Option<f64>;
+}
+
+impl LocalCast for Cylinder {
+    #[inline]
+    fn toi(&self, ray: &Ray, max_toi: f64) -> Option<f64> {
+        cast_local_ray_on_cylinder(self, ray, max_toi)
+    }
+}
+
+impl LocalCast for SharedShape {
+    #[inline]
+    fn toi(&self, ray: &Ray, max_toi: f64) -> Option<f64> {
+        self.cast_local_ray(ray, max_toi, true)
     }
 }
 

@@ -9,7 +9,7 @@ use rapier3d_f64::parry::bounding_volume::BoundingVolume;
 use rapier3d_f64::parry::query::Ray;
 
 use crate::convert::{from_glam, rotation_from_glam, to_glam};
-use crate::plant::ray_cylinder::SolidSurface;
+use crate::plant::ray_cylinder::{LocalCast, SolidSurface};
 use crate::{Obstacle, ObstacleWorld, SimError};
 
 /// What a ray meets in an obstacle's own frame.
@@ -128,15 +128,20 @@ impl LocalRays<'_> {
                     }
                 }
             }
-            Surface::Solid(solid) => {
-                let origin = to_glam(&self.origin_local);
-                for (d, b) in directions.iter().zip(best.iter_mut()) {
-                    let local = self.rotation * d;
-                    let ray = Ray::new(origin, to_glam(&local));
-                    if let Some(t) = solid.cast_local(&ray, *b) {
-                        *b = t.min(*b);
-                    }
-                }
+            Surface::Solid(SolidSurface::Cylinder(c)) => self.lower_solid(c, directions, best),
+            Surface::Solid(SolidSurface::Shape(s)) => self.lower_solid(s, directions, best),
+        }
+    }
+
+    /// `lower` on a bounded shape: one loop of `cast`'s straight code.
+    #[inline]
+    fn lower_solid<C: LocalCast>(&self, cast: &C, directions: &[Vector3<f64>], best: &mut [f64]) {
+        let origin = to_glam(&self.origin_local);
+        for (d, b) in directions.iter().zip(best.iter_mut()) {
+            let local = self.rotation * d;
+            let ray = Ray::new(origin, to_glam(&local));
+            if let Some(t) = cast.toi(&ray, *b) {
+                *b = t.min(*b);
             }
         }
     }
