@@ -25,6 +25,23 @@ pub enum Outcome {
         /// A contact point, world frame, m.
         point_world: [f64; 3],
     },
+    /// The vehicle touched another vehicle of its swarm.
+    VehicleCollision {
+        /// When, s.
+        time_s: f64,
+        /// The other vehicle's name.
+        other_vehicle: String,
+        /// A contact point, world frame, m.
+        point_world: [f64; 3],
+    },
+    /// The swarm's run ended at another vehicle's contact (a swarm whose first contact stops
+    /// every vehicle).
+    SwarmStopped {
+        /// When, s.
+        time_s: f64,
+        /// The contact that stopped it: `"<vehicle> and <vehicle or obstacle>"`.
+        contact: String,
+    },
     /// The run was stopped from outside (Ctrl-C) before its end.
     Interrupted {
         /// When, s.
@@ -73,10 +90,28 @@ impl Outcome {
             Outcome::NonFinite { .. } => "non_finite",
             Outcome::FlyAway { .. } => "fly_away",
             Outcome::Collision { .. } => "collision",
+            Outcome::VehicleCollision { .. } => "vehicle_collision",
+            Outcome::SwarmStopped { .. } => "swarm_stopped",
             Outcome::Interrupted { .. } => "interrupted",
             Outcome::FirmwareSilent { .. } => "firmware_silent",
             Outcome::FirmwareRestarted { .. } => "firmware_restarted",
             Outcome::NodeSilent { .. } => "node_silent",
+        }
+    }
+
+    /// When it happened, s (`None` for a completed run: at its end).
+    pub fn time_s(&self) -> Option<f64> {
+        match self {
+            Outcome::Completed => None,
+            Outcome::NonFinite { time_s, .. }
+            | Outcome::Collision { time_s, .. }
+            | Outcome::VehicleCollision { time_s, .. }
+            | Outcome::SwarmStopped { time_s, .. }
+            | Outcome::Interrupted { time_s }
+            | Outcome::FlyAway { time_s, .. }
+            | Outcome::FirmwareSilent { time_s, .. }
+            | Outcome::FirmwareRestarted { time_s, .. }
+            | Outcome::NodeSilent { time_s, .. } => Some(*time_s),
         }
     }
 
@@ -101,6 +136,20 @@ impl std::fmt::Display for Outcome {
                 f,
                 "collision: hit {obstacle} at t = {time_s:.3} s at ({:.2}, {:.2}, {:.2}) m",
                 p[0], p[1], p[2]
+            ),
+            Outcome::VehicleCollision {
+                time_s,
+                other_vehicle,
+                point_world: p,
+            } => write!(
+                f,
+                "vehicle_collision: hit vehicle {other_vehicle} at t = {time_s:.3} s at ({:.2}, \
+                 {:.2}, {:.2}) m",
+                p[0], p[1], p[2]
+            ),
+            Outcome::SwarmStopped { time_s, contact } => write!(
+                f,
+                "swarm_stopped: the swarm stopped at t = {time_s:.3} s at the contact of {contact}"
             ),
             Outcome::Interrupted { time_s } => {
                 write!(f, "interrupted: stopped at t = {time_s:.3} s")

@@ -11,6 +11,7 @@
 
 mod builtin;
 mod collision;
+mod downwash;
 mod drag;
 mod error;
 mod ground_effect;
@@ -22,6 +23,7 @@ mod vehicle_model;
 
 pub use builtin::{PAPER_QUAD_URDF, paper_quadrotor};
 pub use collision::CollisionShape;
+pub use downwash::{DOWNWASH_MAX_HORIZONTAL_M, Downwash};
 pub use drag::Drag;
 pub use error::ModelError;
 pub use ground_effect::GroundEffect;

@@ -76,16 +76,21 @@ pub fn parse_urdf(text: &str, file: &Path) -> Result<LoadedVehicle, ModelError> 
     let mut warnings = Vec::new();
     let body = links::weld(&ctx, &robot, &mut warnings)?;
     let root = doc.root_element();
-    let (rotors, drag, ground_effect, rotor_element) =
+    let (rotors, drag, (ground_effect, downwash), rotor_element) =
         if let Some(ext) = root.children().find(|n| n.has_tag_name("quadsim")) {
             let parsed = extension::parse(&ctx, ext)?;
-            (parsed.rotors, parsed.drag, parsed.ground_effect, "quadsim")
-        } else if let Some(props) = root.children().find(|n| n.has_tag_name("properties")) {
-            let parsed = gym::parse(&ctx, props, &robot, &body, &mut warnings)?;
             (
                 parsed.rotors,
                 parsed.drag,
-                parsed.ground_effect,
+                (parsed.ground_effect, parsed.downwash),
+                "quadsim",
+            )
+        } else if let Some(props) = root.children().find(|n| n.has_tag_name("properties")) {
+            let parsed = gym::parse(&ctx, props, &robot, &body)?;
+            (
+                parsed.rotors,
+                parsed.drag,
+                (parsed.ground_effect, parsed.downwash),
                 "properties",
             )
         } else {
@@ -109,6 +114,7 @@ pub fn parse_urdf(text: &str, file: &Path) -> Result<LoadedVehicle, ModelError> 
     match VehicleModel::new(name, body.mass, rotors.clone(), drag, body.collision) {
         Ok(mut model) => {
             model.ground_effect = ground_effect;
+            model.downwash = downwash;
             Ok(LoadedVehicle { model, warnings })
         }
         Err(_) => Err(ModelError::Uncontrollable {

@@ -28,6 +28,8 @@ pub struct VehicleModel {
     pub gravity_m_s2: f64,
     /// How the rotors' thrust grows near the ground (`None`: it does not).
     pub ground_effect: Option<crate::GroundEffect>,
+    /// The push down its wake gives a vehicle below it (`None`: not modelled).
+    pub downwash: Option<crate::Downwash>,
     mixer: Mixer,
 }
 
@@ -55,6 +57,7 @@ impl VehicleModel {
             collision,
             gravity_m_s2: STANDARD_GRAVITY_M_S2,
             ground_effect: None,
+            downwash: None,
             mixer,
         })
     }

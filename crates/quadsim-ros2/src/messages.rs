@@ -249,16 +249,7 @@ pub fn outcome_status(outcome: &Outcome, hardware_id: &str) -> DiagnosticStatus 
 
 /// When `outcome` happened, s (`None` for a completed run: at its end).
 pub fn outcome_time_s(outcome: &Outcome) -> Option<f64> {
-    match outcome {
-        Outcome::NonFinite { time_s, .. }
-        | Outcome::Collision { time_s, .. }
-        | Outcome::Interrupted { time_s }
-        | Outcome::FlyAway { time_s, .. }
-        | Outcome::FirmwareSilent { time_s, .. }
-        | Outcome::FirmwareRestarted { time_s, .. }
-        | Outcome::NodeSilent { time_s, .. } => Some(*time_s),
-        _ => None,
-    }
+    outcome.time_s()
 }
 
 const OBSTACLE_COLOR: ColorRgba = ColorRgba {

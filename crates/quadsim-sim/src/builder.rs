@@ -6,6 +6,7 @@ use nalgebra::Vector3;
 use quadsim_core::{Controller, Disturbance, FlatOutput, Trajectory, VehicleState};
 use quadsim_model::VehicleModel;
 
+use crate::plant::dynamics::Sharing;
 use crate::simulation::construction::{Parts, StackSource};
 use crate::{
     BackendKind, Bounds, CollisionPolicy, Environment, Obstacle, RangeFinder, SimError, Simulation,
@@ -48,7 +49,7 @@ pub struct SimulationBuilder {
     stack: Option<Box<dyn crate::FlightStack>>,
     /// Wraps the flight stack once it is made (a bridge around quadsim's own stack).
     wrapper: Option<StackWrapper>,
-    shared: bool,
+    sharing: Sharing,
 }
 
 /// What [`SimulationBuilder::wrap_flight_stack`] takes: the stack as made, the stack to fly.
@@ -65,7 +66,7 @@ impl std::fmt::Debug for SimulationBuilder {
             .field("disturbances", &self.disturbances.len())
             .field("flight_stack", &self.stack.as_ref().map(|s| s.name()))
             .field("wrapped", &self.wrapper.is_some())
-            .field("shared", &self.shared)
+            .field("sharing", &self.sharing)
             .finish()
     }
 }
@@ -82,7 +83,7 @@ impl Simulation {
             disturbances: Vec::new(),
             stack: None,
             wrapper: None,
-            shared: false,
+            sharing: Sharing::Alone,
         }
     }
 }
@@ -273,7 +274,13 @@ impl SimulationBuilder {
     /// contact is detected and ends the run, but has no physical response. Hence the run must use
     /// the rapier backend and, among obstacles, [`CollisionPolicy::Stop`].
     pub fn shared(mut self) -> Self {
-        self.shared = true;
+        self.sharing = Sharing::Fleet;
+        self
+    }
+
+    /// Builds the run as a vehicle of a [`crate::Swarm`] (its builder's doing).
+    pub(crate) fn swarm_member(mut self) -> Self {
+        self.sharing = Sharing::Swarm;
         self
     }
 
@@ -296,8 +303,10 @@ impl SimulationBuilder {
                 initial.euler_rpy().z,
             ))
         });
-        if self.shared {
-            self.config.check_shareable()?;
+        match self.sharing {
+            Sharing::Alone => {}
+            Sharing::Fleet => self.config.check_shareable()?,
+            Sharing::Swarm => self.config.check_swarmable()?,
         }
         if self.estimator.is_some() && self.config.stack.sensing.is_none() {
             return Err(SimError::EstimatorWithoutSensors);
@@ -315,7 +324,7 @@ impl SimulationBuilder {
                 },
             },
             wrapper: self.wrapper,
-            shared: self.shared,
+            sharing: self.sharing,
         })
     }
 }

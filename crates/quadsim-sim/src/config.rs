@@ -214,6 +214,17 @@ impl SimulationConfig {
         Ok(())
     }
 
+    /// Whether a run of these settings can be a vehicle of a [`crate::Swarm`]: the rapier
+    /// backend (the swarm's world detects the contacts and answers them by its own policy).
+    pub fn check_swarmable(&self) -> Result<(), SimError> {
+        if self.plant.backend != BackendKind::Rapier {
+            return Err(SimError::NotShareable {
+                reason: format!("backend {}; allowed in a swarm: rapier", self.plant.backend),
+            });
+        }
+        Ok(())
+    }
+
     /// Checks the rates and the duration alone (what sampling the reference over the run needs
     /// before the rest of the configuration exists); [`Self::validate`] includes it.
     pub fn validate_timing(&self) -> Result<(), SimError> {

@@ -69,6 +69,38 @@ pub enum SimError {
     /// An estimator was given without sensors to feed it.
     #[error("an estimator needs sensors: set the sensing as well")]
     EstimatorWithoutSensors,
+    /// A vehicle of a swarm could not be built or started (the vehicle named, then why).
+    #[error("vehicle {vehicle}: {source}")]
+    InVehicle {
+        /// The vehicle's name.
+        vehicle: String,
+        /// Why.
+        source: Box<SimError>,
+    },
+    /// Two vehicles of a swarm have the same name.
+    #[error("two vehicles are named {name}; allowed: a different name for each")]
+    DuplicateVehicle {
+        /// The name.
+        name: String,
+    },
+    /// Two vehicles of a swarm start touching or overlapping.
+    #[error(
+        "vehicles {first} and {second} start {depth_m:.3} m into each other; allowed: apart          (more than 0.001 m)"
+    )]
+    VehiclesOverlap {
+        /// The one listed first.
+        first: String,
+        /// The other.
+        second: String,
+        /// Penetration depth, m (0: touching).
+        depth_m: f64,
+    },
+    /// A swarm without vehicles, or with a setting its vehicles cannot meet.
+    #[error("swarm: {reason}")]
+    BadSwarm {
+        /// Why.
+        reason: String,
+    },
     /// A log sink failed.
     #[error(transparent)]
     Log(#[from] LogError),

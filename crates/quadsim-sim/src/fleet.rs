@@ -257,8 +257,8 @@ impl Fleet {
     }
 }
 
-/// Where run `i` of a fleet records a step.
-trait Sinks {
+/// Where run `i` of a fleet (or vehicle `i` of a swarm) records a step.
+pub(crate) trait Sinks {
     fn sink(&mut self, i: usize) -> &mut dyn LogSink;
 }
 

@@ -18,7 +18,8 @@ mod monitor;
 pub mod plant;
 pub mod stack;
 
-// What the parts share: the run's configuration and errors, its assembly, fleets, clearance.
+// What the parts share: the run's configuration and errors, its assembly, fleets, swarms,
+// clearance.
 mod backend;
 mod builder;
 mod clearance;
@@ -28,6 +29,7 @@ mod environment;
 mod error;
 mod fleet;
 mod simulation;
+mod swarm;
 
 pub use backend::BackendKind;
 pub use builder::{SimulationBuilder, StackWrapper};
@@ -41,6 +43,10 @@ pub use error::SimError;
 pub use fleet::Fleet;
 pub use monitor::run_summary::RunSummary;
 pub use simulation::{Simulation, StepStatus};
+pub use swarm::{
+    Party, Separation, Swarm, SwarmBuilder, SwarmContact, SwarmContactPolicy, SwarmSummary,
+    VehicleSummary,
+};
 
 // The parts' types by the short path inside the crate (their public path is their part's).
 use plant::{

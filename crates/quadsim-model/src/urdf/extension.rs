@@ -28,6 +28,9 @@ pub struct Extension {
     pub drag: Drag,
     /// `<ground_effect rotor_radius="…"/>`: Cheeseman–Bennett's.
     pub ground_effect: Option<crate::GroundEffect>,
+    /// `<downwash coeff_1="…" coeff_2="…" coeff_3="…" rotor_radius="…"/>`: the empirical model's
+    /// coefficients ([`crate::Downwash`]).
+    pub downwash: Option<crate::Downwash>,
 }
 
 /// The value of `attribute` on `rotor`, or else on its `<rotors>` parent, or `default`.
@@ -77,10 +80,33 @@ pub(crate) fn parse(ctx: &Context, ext: Node) -> Result<Extension, ModelError> {
         }),
         None => None,
     };
+    let downwash = match ext.children().find(|n| n.has_tag_name("downwash")) {
+        Some(d) => Some(parse_downwash(ctx, d)?),
+        None => None,
+    };
     Ok(Extension {
         rotors,
         drag,
         ground_effect,
+        downwash,
+    })
+}
+
+/// `<downwash coeff_1="…" coeff_2="…" coeff_3="…" rotor_radius="…"/>`, every attribute needed.
+fn parse_downwash(ctx: &Context, d: Node) -> Result<crate::Downwash, ModelError> {
+    let inf = f64::INFINITY;
+    Ok(crate::Downwash {
+        coeff_1_n: ctx.number_in(d, "coeff_1", 0.0, inf, ">= 0 N", None)?,
+        coeff_2: ctx.number_in(d, "coeff_2", -inf, inf, "a number", None)?,
+        coeff_3_m: ctx.number_in(d, "coeff_3", -inf, inf, "a number (m)", None)?,
+        rotor_radius_m: ctx.number_in(
+            d,
+            "rotor_radius",
+            f64::MIN_POSITIVE,
+            10.0,
+            "> 0 m, at most 10",
+            None,
+        )?,
     })
 }
 

@@ -17,12 +17,12 @@
 //!   no angular drag.
 //! - ground effect from `gnd_eff_coeff` and `prop_radius` (both, or neither): gym-pybullet-drones'
 //!   empirical form, [`crate::GroundEffect::Empirical`];
-//! - downwash (`dw_coeff_*`) is not modelled (a warning says so).
+//! - downwash from `dw_coeff_1`, `dw_coeff_2`, `dw_coeff_3` and `prop_radius` (all, or no
+//!   `dw_coeff_*`): [`crate::Downwash`], felt by the vehicles below it in a swarm that asks for it.
 
 use nalgebra::{Point3, Vector3};
 use roxmltree::Node;
 
-use super::ModelWarning;
 use super::links::WeldedBody;
 use super::xml::Context;
 use crate::{Drag, ModelError, Rotor, Spin};
@@ -36,6 +36,8 @@ pub struct GymProperties {
     pub drag: Drag,
     /// Ground effect (`gnd_eff_coeff` with `prop_radius`).
     pub ground_effect: Option<crate::GroundEffect>,
+    /// Downwash (`dw_coeff_1..3` with `prop_radius`).
+    pub downwash: Option<crate::Downwash>,
 }
 
 /// The rotors' hubs: the inertial origins of `prop0_link`, `prop1_link`, … in the body frame,
@@ -76,12 +78,36 @@ fn ground_effect(ctx: &Context, props: Node) -> Result<Option<crate::GroundEffec
     })
 }
 
+/// Downwash from `dw_coeff_1`, `dw_coeff_2`, `dw_coeff_3` with `prop_radius`, when any
+/// `dw_coeff_*` is declared (then all four are needed).
+fn downwash(ctx: &Context, props: Node) -> Result<Option<crate::Downwash>, ModelError> {
+    let declared = ["dw_coeff_1", "dw_coeff_2", "dw_coeff_3"]
+        .iter()
+        .any(|a| props.has_attribute(*a));
+    if !declared {
+        return Ok(None);
+    }
+    let inf = f64::INFINITY;
+    Ok(Some(crate::Downwash {
+        coeff_1_n: ctx.number_in(props, "dw_coeff_1", 0.0, inf, ">= 0 N", None)?,
+        coeff_2: ctx.number_in(props, "dw_coeff_2", -inf, inf, "a number", None)?,
+        coeff_3_m: ctx.number_in(props, "dw_coeff_3", -inf, inf, "a number (m)", None)?,
+        rotor_radius_m: ctx.number_in(
+            props,
+            "prop_radius",
+            f64::MIN_POSITIVE,
+            inf,
+            "> 0 m",
+            None,
+        )?,
+    }))
+}
+
 pub(crate) fn parse(
     ctx: &Context,
     props: Node,
     robot: &urdf_rs::Robot,
     body: &WeldedBody,
-    warnings: &mut Vec<ModelWarning>,
 ) -> Result<GymProperties, ModelError> {
     let inf = f64::INFINITY;
     let kf = ctx.number_in(props, "kf", f64::MIN_POSITIVE, inf, "> 0 N/rpm²", None)?;
@@ -98,6 +124,7 @@ pub(crate) fn parse(
             rotors: Vec::new(),
             drag: Drag::none(),
             ground_effect: None,
+            downwash: None,
         });
     }
     let mass = body.mass.mass_kg;
@@ -132,16 +159,12 @@ pub(crate) fn parse(
         linear_per_s: Vector3::new(drag_xy * per_coeff, drag_xy * per_coeff, drag_z * per_coeff),
         angular_per_s: Vector3::zeros(),
     };
-    if props.has_attribute("dw_coeff_1") {
-        warnings.push(ModelWarning {
-            file: ctx.file.to_path_buf(),
-            message: "<properties>: downwash coefficients (dw_coeff_*) are not modelled".into(),
-        });
-    }
     let ground_effect = ground_effect(ctx, props)?;
+    let downwash = downwash(ctx, props)?;
     Ok(GymProperties {
         rotors,
         drag,
         ground_effect,
+        downwash,
     })
 }

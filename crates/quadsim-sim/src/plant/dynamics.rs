@@ -11,10 +11,25 @@ pub(crate) enum Dynamics {
     Shared(Box<SharedBody>),
 }
 
+/// Whether a run has a world of its own or is a body of a shared one.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Sharing {
+    /// Its own world (rapier) or its own integrator (model).
+    Alone,
+    /// A body of a [`crate::Fleet`]'s world: colliders off, obstacles met through quadsim's own
+    /// obstacle world.
+    Fleet,
+    /// A vehicle of a [`crate::Swarm`]: colliders live in the swarm's world, which detects every
+    /// contact (with obstacles and with the other vehicles).
+    Swarm,
+}
+
 /// What a run in a fleet exchanges with the fleet's world every step.
 pub(crate) struct SharedBody {
     pub(crate) state: VehicleState,
     pub(crate) forces: ExternalForces,
+    /// Whether the shared world detects the contacts (a swarm's) rather than the run.
+    pub(crate) contacts_in_world: bool,
 }
 
 impl Dynamics {

@@ -36,7 +36,7 @@ use quadsim_core::{
 };
 use quadsim_model::VehicleModel;
 
-use crate::plant::dynamics::{Dynamics, SharedBody};
+use crate::plant::dynamics::{Dynamics, SharedBody, Sharing};
 use crate::plant::surroundings::Surroundings;
 use crate::{BackendKind, Contact, SimError, SimulationConfig};
 use air::Air;
@@ -80,8 +80,8 @@ struct TrueRays {
 }
 
 impl Plant {
-    /// The plant of `config` for `model` (a body of a fleet's shared rapier world with
-    /// `shared`), the disturbances `disturbances` acting on it, its loads evaluated for the
+    /// The plant of `config` for `model` (a body of a fleet's or a swarm's shared rapier world
+    /// as `sharing` says), the disturbances `disturbances` acting on it, its loads evaluated for the
     /// first step.
     ///
     /// # Errors
@@ -91,10 +91,10 @@ impl Plant {
         model: Arc<VehicleModel>,
         config: &SimulationConfig,
         disturbances: Vec<Box<dyn quadsim_core::Disturbance>>,
-        shared: bool,
+        sharing: Sharing,
     ) -> Result<Self, SimError> {
         let dt_s = 1.0 / config.physics_rate_hz;
-        let mut dynamics = dynamics(&model, config, dt_s, shared)?;
+        let mut dynamics = dynamics(&model, config, dt_s, sharing)?;
         let state = dynamics.state();
         let surroundings = Surroundings::new(&config.plant, &model, &mut dynamics)?;
         let mut ranges_m = RangeVec::new();
@@ -322,18 +322,21 @@ fn dynamics(
     model: &VehicleModel,
     config: &SimulationConfig,
     dt_s: f64,
-    shared: bool,
+    sharing: Sharing,
 ) -> Result<Dynamics, SimError> {
     let initial = config.plant.initial_state;
     Ok(match config.plant.backend {
-        BackendKind::Rapier if shared => Dynamics::Shared(Box::new(SharedBody {
-            state: initial,
-            forces: ExternalForces {
-                rotor_thrusts_n: RotorVec::zeros(model.rotors().len()),
-                disturbance: Wrench::zero(),
-                wind_world: config.plant.wind_world,
-            },
-        })),
+        BackendKind::Rapier if sharing != Sharing::Alone => {
+            Dynamics::Shared(Box::new(SharedBody {
+                contacts_in_world: sharing == Sharing::Swarm,
+                state: initial,
+                forces: ExternalForces {
+                    rotor_thrusts_n: RotorVec::zeros(model.rotors().len()),
+                    disturbance: Wrench::zero(),
+                    wind_world: config.plant.wind_world,
+                },
+            }))
+        }
         BackendKind::Rapier => {
             Dynamics::Rapier(Box::new(RapierBackend::new(model, &initial, dt_s)))
         }

@@ -114,6 +114,8 @@ impl Surroundings {
                 None
             }
             Dynamics::Model(_) | Dynamics::Shared(_) if env.obstacles.is_empty() => None,
+            // A swarm's world holds the obstacles and detects every contact.
+            Dynamics::Shared(b) if b.contacts_in_world => None,
             Dynamics::Model(_) | Dynamics::Shared(_) => Some(GeometricContacts::new(
                 ObstacleWorld::new(&env.obstacles)?,
                 vehicle_parts(model),

@@ -20,8 +20,8 @@ pub(crate) struct Parts {
     pub(crate) stack: StackSource,
     /// Wraps the stack once it is made.
     pub(crate) wrapper: Option<crate::StackWrapper>,
-    /// A body of a fleet's shared rapier world instead of a world of its own.
-    pub(crate) shared: bool,
+    /// A world of its own, or a body of a fleet's or a swarm's.
+    pub(crate) sharing: crate::plant::dynamics::Sharing,
 }
 
 /// Where the flight stack comes from.
@@ -46,10 +46,10 @@ impl Simulation {
             disturbances,
             stack,
             wrapper,
-            shared,
+            sharing,
         } = parts;
         config.validate()?;
-        let plant = Plant::new(model, &config, disturbances, shared)?;
+        let plant = Plant::new(model, &config, disturbances, sharing)?;
         let stack: Box<dyn FlightStack> = match stack {
             StackSource::Onboard {
                 controller,

@@ -114,12 +114,21 @@ impl Simulation {
     /// Ends the run now with [`Outcome::Interrupted`] (Ctrl-C): records the current state, reports
     /// the outcome, and leaves the sink to be finished. Does nothing to a run that has ended.
     pub fn interrupt(&mut self, sink: &mut dyn LogSink) -> Result<(), SimError> {
+        let time_s = self.time_s();
+        self.end_with(Outcome::Interrupted { time_s }, sink)
+    }
+
+    /// Ends the run now with `outcome` (decided outside it: a swarm's contact): records the
+    /// current state and reports the outcome. Does nothing to a run that has ended.
+    pub(crate) fn end_with(
+        &mut self,
+        outcome: Outcome,
+        sink: &mut dyn LogSink,
+    ) -> Result<(), SimError> {
         if self.monitor.outcome().is_some() {
             return Ok(());
         }
-        self.finish(Outcome::Interrupted {
-            time_s: self.time_s(),
-        });
+        self.finish(outcome);
         self.record(sink)?;
         self.report_events(sink)
     }
