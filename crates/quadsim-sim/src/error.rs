@@ -85,7 +85,7 @@ pub enum SimError {
     },
     /// Two vehicles of a swarm start touching or overlapping.
     #[error(
-        "vehicles {first} and {second} start {depth_m:.3} m into each other; allowed: apart          (more than 0.001 m)"
+        "vehicles {first} and {second} start {depth_m:.3} m into each other; allowed: apart (more than 0.001 m)"
     )]
     VehiclesOverlap {
         /// The one listed first.

@@ -48,6 +48,35 @@ pub enum WorldError {
         /// What the model loader said (it names the URDF file).
         error: Box<quadsim_model::ModelError>,
     },
+    /// A vehicle of a swarm world: the vehicle named, then what is wrong (with its key and line
+    /// in the file).
+    #[error("{}", in_vehicle_message(vehicle, error))]
+    InVehicle {
+        /// The vehicle's name.
+        vehicle: String,
+        /// What is wrong.
+        error: Box<WorldError>,
+    },
+}
+
+/// `file:line: vehicle <name>: …`: the inner error's message with the vehicle named after its
+/// place.
+fn in_vehicle_message(vehicle: &str, error: &WorldError) -> String {
+    let message = error.to_string();
+    let place = match error {
+        WorldError::Io { path, .. } => path.display().to_string(),
+        WorldError::Parse {
+            path, line, column, ..
+        } => format!("{}:{line}:{column}", path.display()),
+        WorldError::Invalid { path, line, .. } | WorldError::Vehicle { path, line, .. } => {
+            format!("{}{}", path.display(), at_line(*line))
+        }
+        WorldError::InVehicle { .. } => return format!("vehicle {vehicle}: {message}"),
+    };
+    match message.strip_prefix(&place) {
+        Some(rest) => format!("{place}: vehicle {vehicle}{rest}"),
+        None => format!("vehicle {vehicle}: {message}"),
+    }
 }
 
 fn at_line(line: Option<usize>) -> String {

@@ -18,6 +18,7 @@ mod obstacle_layout;
 mod obstacle_patterns;
 mod scenario;
 mod sensors_config;
+mod swarm_world;
 mod validation;
 mod variation;
 
@@ -38,6 +39,7 @@ pub use scenario::Scenario;
 pub use sensors_config::{
     EstimatorConfig, EstimatorKind, ImuEntry, PositionClass, PositionEntry, SensorConfig,
 };
+pub use swarm_world::{SwarmConfig, SwarmWorld, VEHICLE_KEYS};
 pub use variation::{
     BadVariationRange, UnknownVariation, Variation, VariationRange, sample_values,
 };

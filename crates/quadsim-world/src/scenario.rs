@@ -126,7 +126,24 @@ impl Scenario {
 
     /// Parses and validates world-file text; `path` names it and anchors relative paths.
     pub fn parse(text: &str, path: &Path) -> Result<Self, WorldError> {
+        if crate::SwarmWorld::is_swarm(text) {
+            return Err(WorldError::Invalid {
+                path: path.to_path_buf(),
+                line: crate::locate::line_of(text, "vehicles"),
+                field: "vehicles".into(),
+                value: String::new(),
+                reason: "a world of several vehicles ([[vehicles]]): read it as a \
+                         quadsim_world::SwarmWorld (`quadsim run` flies either kind)"
+                    .into(),
+            });
+        }
         Self::parse_unlocated(text, path).map_err(|e| e.located(text))
+    }
+
+    /// Parses one vehicle's world of a swarm file (the world's tables with the vehicle's merged
+    /// in): its errors are located in the swarm file by the caller.
+    pub(crate) fn parse_merged(text: &str, path: &Path) -> Result<Self, WorldError> {
+        Self::parse_unlocated(text, path)
     }
 
     fn parse_unlocated(text: &str, path: &Path) -> Result<Self, WorldError> {
