@@ -170,7 +170,7 @@ fn fly_steps(
     Ok(())
 }
 
-fn open_log(
+pub(crate) fn open_log(
     scenario: &Scenario,
     path: &Path,
     options: McapOptions,

@@ -8,6 +8,7 @@
 //! |---|---|---|
 //! | a world and its variants flown into one report | [`run`], [`RunReport`] | `quadsim run` |
 //! | one scenario flown, logged and recorded | [`fly`] | |
+//! | a swarm world flown, each vehicle logged | [`fly_swarm`], [`SwarmReport`] | `quadsim run` |
 //! | seeded Monte Carlo sweeps, written row by row, resumable | [`sweep::sweep`] | `quadsim sweep` |
 //! | a world flown by several controllers (Table 3) | [`compare::compare`] | `quadsim compare` |
 //! | UIO, SMO and RBFNN on one flight (Case 3) | [`compare_observers::compare_observers`] | `quadsim compare-observers` |
@@ -35,6 +36,7 @@ mod log_info;
 mod preflight;
 mod report;
 pub mod robustness;
+mod swarm_flight;
 pub mod sweep;
 
 pub use error::ExperimentError;
@@ -45,6 +47,7 @@ pub use preflight::{Preflight, tube_description, verdict};
 pub use report::{
     FunnelReport, PaperColumn, ReportMetrics, Run, RunOptions, RunReport, VariantRow, run,
 };
+pub use swarm_flight::{SwarmReport, fly_swarm};
 
 /// The README's example, compiled and run as a doctest.
 #[cfg(doctest)]

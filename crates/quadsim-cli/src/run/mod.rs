@@ -1,8 +1,10 @@
 //! `quadsim run`: flies a world and its variants ([`quadsim_experiments::run`]), draws the
-//! figures, and reports the run as text or JSON (and into `summary.json`).
+//! figures, and reports the run as text or JSON (and into `summary.json`); a swarm world
+//! (`[[vehicles]]`) is flown by [`quadsim_experiments::fly_swarm`].
 
 mod args;
 mod live;
+mod swarm;
 mod text;
 
 use std::path::{Path, PathBuf};
@@ -19,6 +21,9 @@ use crate::hooks::CliHooks;
 use crate::progress::Progress;
 
 pub(crate) fn run(args: &RunArgs) -> Result<(), Failure> {
+    if std::fs::read_to_string(&args.world).is_ok_and(|t| quadsim_world::SwarmWorld::is_swarm(&t)) {
+        return swarm::run(args);
+    }
     let mut scenario = Scenario::load(&args.world).map_err(Failure::bad_input)?;
     if let Some(b) = args.backend {
         scenario.set_backend(b);

@@ -32,6 +32,16 @@ pub enum SwarmContactPolicy {
     Continue,
 }
 
+impl std::fmt::Display for SwarmContactPolicy {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Self::Stop => "stop",
+            Self::DropOut => "drop_out",
+            Self::Continue => "continue",
+        })
+    }
+}
+
 /// The other party of a contact.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
 #[serde(tag = "kind", content = "name", rename_all = "snake_case")]

@@ -308,6 +308,19 @@ impl Swarm {
         }
     }
 
+    /// Ends every vehicle still flying with [`Outcome::Interrupted`] (Ctrl-C), recording its
+    /// state into `sinks[i]`; the sinks are left to be finished.
+    pub fn interrupt(&mut self, sinks: &mut [&mut dyn LogSink]) -> Result<(), SimError> {
+        assert_eq!(sinks.len(), self.vehicles.len(), "one sink per vehicle");
+        for (v, sink) in self.vehicles.iter_mut().zip(sinks.iter_mut()) {
+            if v.running {
+                v.sim.interrupt(&mut **sink)?;
+                v.running = false;
+            }
+        }
+        Ok(())
+    }
+
     /// Flies every vehicle to its end, recording vehicle `i` into `sinks[i]`, and finishes the
     /// sinks whatever happens.
     pub fn run_recorded(

@@ -1,0 +1,133 @@
+//! `quadsim run` of a swarm world (`[[vehicles]]`): every vehicle in one world, a row each, a log
+//! each (`<name>.mcap`), the contacts and the smallest separation.
+
+use anyhow::Context;
+use quadsim_experiments::SwarmReport;
+use quadsim_world::SwarmWorld;
+
+use super::RunArgs;
+use crate::Failure;
+use crate::hooks::CliHooks;
+use crate::progress::Progress;
+use crate::text_table::TextTable;
+
+pub(super) fn run(args: &RunArgs) -> Result<(), Failure> {
+    let world = SwarmWorld::load(&args.world).map_err(Failure::bad_input)?;
+    for (flag, given) in [
+        ("--backend", args.backend.is_some()),
+        ("--live", args.live),
+        ("--bag", args.bag),
+        ("--plots", args.plots.is_some()),
+    ] {
+        if given {
+            return Err(Failure::bad_input(anyhow::anyhow!(
+                "{}: {flag} is not available for a swarm world yet ([[vehicles]]: rapier, one \
+                 log per vehicle, no figures); allowed: without {flag}",
+                args.world.display()
+            )));
+        }
+    }
+    let mcap = args.mcap_options()?;
+    let folder =
+        (!args.no_log).then(|| crate::output::run_folder(world.name(), args.out.as_deref()));
+    let duration_s = world
+        .vehicles()
+        .iter()
+        .map(|(_, s)| s.config().duration_s)
+        .fold(0.0, f64::max);
+    let quiet = args.quiet || args.json;
+    let hooks = CliHooks::new(Progress::new(world.name(), duration_s, quiet), None);
+    let flown = quadsim_experiments::fly_swarm(&world, folder.as_deref(), mcap, &hooks);
+    hooks.finish();
+    let mut report = flown?;
+    let json = match &folder {
+        Some(dir) => {
+            let path = dir.join("summary.json");
+            report.files.push(path.display().to_string());
+            let json = serde_json::to_string_pretty(&report).context("encoding the summary")?;
+            std::fs::write(&path, format!("{json}\n"))
+                .with_context(|| format!("writing {}", path.display()))?;
+            json
+        }
+        None => serde_json::to_string_pretty(&report).context("encoding the summary")?,
+    };
+    if args.json {
+        println!("{json}");
+    } else {
+        print(&report);
+    }
+    if report.interrupted() {
+        return Err(Failure {
+            code: 130,
+            error: anyhow::anyhow!("interrupted (the logs and summary are written)"),
+        });
+    }
+    Ok(())
+}
+
+/// The report as text: a row per vehicle, then the contacts and the smallest separation.
+fn print(r: &SwarmReport) {
+    println!("world      {} ({})", r.world, r.path);
+    println!(
+        "swarm      {} vehicles, on contact: {}, downwash {}",
+        r.summary.vehicles.len(),
+        r.on_contact,
+        if r.downwash { "on" } else { "off" }
+    );
+    println!();
+    let table = TextTable {
+        header: [
+            "vehicle",
+            "outcome",
+            "max |e| (m)",
+            "rms |e| (m)",
+            "time (s)",
+        ]
+        .map(String::from)
+        .to_vec(),
+        rows: r
+            .summary
+            .vehicles
+            .iter()
+            .map(|v| {
+                vec![
+                    v.name.clone(),
+                    v.summary.outcome.to_string(),
+                    format!("{:.3}", v.summary.max_position_error_m),
+                    format!("{:.3}", v.summary.rms_position_error_m),
+                    format!("{:.3}", v.summary.sim_time_s),
+                ]
+            })
+            .collect(),
+        label_columns: 2,
+    };
+    print!("{}", table.aligned());
+    println!();
+    if r.summary.contacts.is_empty() {
+        println!("contacts   none");
+    }
+    for c in &r.summary.contacts {
+        println!(
+            "contact    {} and {} at t = {:.3} s at ({:.2}, {:.2}, {:.2}) m",
+            c.vehicle, c.other, c.time_s, c.point_world[0], c.point_world[1], c.point_world[2]
+        );
+    }
+    if let Some(s) = &r.summary.smallest_separation {
+        println!(
+            "closest    {} and {}: {:.3} m between centres ({:.3} m clear of their bounding \
+             balls) at t = {:.3} s",
+            s.vehicles[0], s.vehicles[1], s.distance_m, s.clearance_m, s.time_s
+        );
+    }
+    println!(
+        "speed      {:.1} s of flight in {:.2} s of wall time",
+        r.summary.sim_time_s, r.summary.wall_time_s
+    );
+    if !r.files.is_empty() {
+        println!();
+        println!("files:");
+        for f in &r.files {
+            println!("  {f}");
+        }
+    }
+}

@@ -1,0 +1,73 @@
+//! `quadsim run` of a swarm world: a row per vehicle, the contact named by both vehicles, a log
+//! per vehicle that reads back with its outcome; a bad vehicle table refused naming the file, the
+//! vehicle and the key.
+
+#[path = "../../../tests/common/mod.rs"]
+mod common;
+mod tool;
+
+#[test]
+fn a_swarm_world_runs_with_a_row_and_a_log_per_vehicle() {
+    let out = std::env::temp_dir().join(format!("quadsim-swarm-{}", std::process::id()));
+    let out_arg = out.to_string_lossy().into_owned();
+    let (code, stdout, stderr) = tool::quadsim(&[
+        "run",
+        "worlds/swarms/cross.toml",
+        "--json",
+        "--out",
+        &out_arg,
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let v: serde_json::Value = serde_json::from_str(&stdout).expect("one JSON object");
+    assert_eq!(v["on_contact"], "drop_out");
+    let rows = v["vehicles"].as_array().unwrap();
+    let names: Vec<_> = rows.iter().map(|r| r["name"].as_str().unwrap()).collect();
+    assert_eq!(names, ["east", "north", "bystander"]);
+    assert_eq!(rows[0]["outcome_detail"]["type"], "vehicle_collision");
+    assert_eq!(rows[0]["outcome_detail"]["other_vehicle"], "north");
+    assert_eq!(rows[1]["outcome_detail"]["other_vehicle"], "east");
+    assert_eq!(rows[2]["outcome_detail"]["type"], "completed");
+    assert_eq!(v["contacts"][0]["other"]["name"], "north");
+    let t = v["contacts"][0]["time_s"].as_f64().unwrap();
+    assert!((3.0..4.0).contains(&t), "{t}");
+    // Each vehicle's log reads back, ending where its run did.
+    for (name, outcome) in [("east", "vehicle_collision"), ("bystander", "completed")] {
+        let log = out.join(format!("{name}.mcap"));
+        let log_arg = log.to_string_lossy().into_owned();
+        let (code, stdout, stderr) = tool::quadsim(&["inspect", &log_arg]);
+        assert_eq!(code, 0, "{stderr}");
+        assert!(
+            stdout.contains(&format!("summary    outcome = {outcome}")),
+            "{name}: {stdout}"
+        );
+    }
+    let written: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(written["vehicles"], v["vehicles"]);
+    std::fs::remove_dir_all(&out).ok();
+}
+
+#[test]
+fn a_bad_vehicle_table_is_refused_naming_the_file_the_vehicle_and_the_key() {
+    let dir = std::env::temp_dir().join(format!("quadsim-bad-swarm-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string(common::repo().join("worlds/swarms/cross.toml"))
+        .unwrap()
+        .replace(
+            "../../models/",
+            &format!("{}/models/", common::repo().display()),
+        )
+        .replace("name = \"bystander\"", "name = \"bystander\"\nspeed = 3.0");
+    let world = dir.join("bad.toml");
+    std::fs::write(&world, text).unwrap();
+    let world_arg = world.to_string_lossy().into_owned();
+    let (code, _, stderr) = tool::quadsim(&["run", &world_arg, "--no-log"]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("bad.toml:"), "{stderr}");
+    assert!(stderr.contains("vehicles[2].speed"), "{stderr}");
+    assert!(
+        stderr.contains("vehicle bystander: unknown key speed"),
+        "{stderr}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

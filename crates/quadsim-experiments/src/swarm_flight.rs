@@ -1,0 +1,121 @@
+//! [`fly_swarm`]: a swarm world flown to its end, each vehicle logged to an MCAP file of its own.
+
+use std::path::{Path, PathBuf};
+
+use quadsim_core::{LogSink, NullSink};
+use quadsim_mcap::McapOptions;
+use quadsim_sim::{SwarmContactPolicy, SwarmSummary};
+use quadsim_world::SwarmWorld;
+use serde::Serialize;
+
+use crate::{ExperimentError, Hooks};
+
+/// What `quadsim run` reports of a swarm world: the world, its settings, a row per vehicle, the
+/// contacts, the smallest separation, the files written.
+#[derive(Debug, Clone, Serialize)]
+pub struct SwarmReport {
+    /// The world's name.
+    pub world: String,
+    /// The world file.
+    pub path: String,
+    /// What a contact does.
+    pub on_contact: SwarmContactPolicy,
+    /// Whether the vehicles' wakes acted.
+    pub downwash: bool,
+    /// The run: a row per vehicle, the contacts, the smallest separation.
+    #[serde(flatten)]
+    pub summary: SwarmSummary,
+    /// Files written (the vehicles' logs; the front end adds its own).
+    pub files: Vec<String>,
+}
+
+impl SwarmReport {
+    /// Whether the run was stopped from outside (Ctrl-C).
+    pub fn interrupted(&self) -> bool {
+        self.summary
+            .vehicles
+            .iter()
+            .any(|v| matches!(v.summary.outcome, quadsim_core::Outcome::Interrupted { .. }))
+    }
+}
+
+/// Flies `world` to its end; with `log_dir`, vehicle `<name>` is logged to `<log_dir>/<name>.mcap`
+/// (every log finished whatever happens). `hooks` see the run's steps and may stop it (every
+/// vehicle still flying then ends `interrupted`).
+///
+/// # Errors
+/// [`ExperimentError::World`] for a swarm that cannot be built, [`ExperimentError::Output`] for
+/// a log that cannot be created (before flying), [`ExperimentError::Flight`] for a log that could
+/// not be written on the way.
+pub fn fly_swarm(
+    world: &SwarmWorld,
+    log_dir: Option<&Path>,
+    mcap: McapOptions,
+    hooks: &dyn Hooks,
+) -> Result<SwarmReport, ExperimentError> {
+    let mut swarm = world.swarm()?;
+    let mut files = Vec::new();
+    let mut logs: Vec<Box<dyn LogSink>> = Vec::with_capacity(swarm.len());
+    for (name, scenario) in world.vehicles() {
+        match log_dir {
+            Some(dir) => {
+                let path: PathBuf = dir.join(format!("{name}.mcap"));
+                logs.push(Box::new(crate::flight::open_log(
+                    scenario, &path, mcap, None,
+                )?));
+                files.push(path.display().to_string());
+            }
+            None => logs.push(Box::new(NullSink)),
+        }
+    }
+    let started = std::time::Instant::now();
+    let mut sinks: Vec<&mut dyn LogSink> = logs
+        .iter_mut()
+        .map(|s| {
+            // The box's `'static` object shortened to the borrow's (no coercion in `collect`).
+            let sink: &mut dyn LogSink = &mut **s;
+            sink
+        })
+        .collect();
+    let mut step = 0u64;
+    let result = (|| {
+        while swarm.running() {
+            if hooks.stop_requested() {
+                swarm.interrupt(&mut sinks)?;
+                break;
+            }
+            swarm.step_recorded(&mut sinks)?;
+            step += 1;
+            hooks.stepped(step, swarm.time_s());
+        }
+        Ok::<(), quadsim_sim::SimError>(())
+    })();
+    let mut finished = Ok(());
+    for s in sinks.iter_mut() {
+        if let Err(e) = s.finish() {
+            finished = Err(e);
+        }
+    }
+    result.map_err(|e| ExperimentError::Flight {
+        context: format!(
+            "running {}: the run stopped at t = {:.3} s",
+            world.path().display(),
+            swarm.time_s()
+        ),
+        source: Box::new(e),
+    })?;
+    finished.map_err(|e| {
+        ExperimentError::write(
+            format!("finishing the logs of {}", world.path().display()),
+            e,
+        )
+    })?;
+    Ok(SwarmReport {
+        world: world.name().to_string(),
+        path: world.path().display().to_string(),
+        on_contact: world.config().on_contact,
+        downwash: world.config().downwash,
+        summary: swarm.summary(started.elapsed().as_secs_f64()),
+        files,
+    })
+}
