@@ -179,6 +179,16 @@ fn the_simulation_loop_does_not_allocate_per_step() {
     )
     .unwrap();
     let fleet_step = allocations_per_call(|| fleet.step().unwrap());
+    // Four vehicles in one world with live colliders, the ground, the funnel controller.
+    let mut swarm = quadsim::world::SwarmWorld::load(format!(
+        "{}/../../worlds/swarms/formation.toml",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap()
+    .swarm()
+    .unwrap();
+    let swarm_step = allocations_per_call(|| swarm.step().unwrap());
+    println!("swarm of 4 (formation.toml): {swarm_step} per swarm step");
     println!("rapier's own, per step: one body {bare}, ten bodies {bare_10}");
     println!("fleet of 10 paper_case1 runs in one rapier world: {fleet_step} per fleet step");
     println!("paper_case1 (funnel + UIOs): model backend {paper_model}, rapier {paper_rapier}");
@@ -219,6 +229,10 @@ fn the_simulation_loop_does_not_allocate_per_step() {
     }
     // Contact queries and four beams every step among 61 obstacles: beyond rapier's own, only its
     // narrow phase's new pairs allocate (a few in 10 000 steps).
+    assert!(
+        swarm_step - bare < 0.001,
+        "a swarm of 4 allocates {swarm_step} times per step, rapier {bare} for one body"
+    );
     assert!(
         forest_rapier - bare < 0.001,
         "rapier among obstacles allocates {forest_rapier} times per step, {bare} in free flight"

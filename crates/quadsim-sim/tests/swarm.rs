@@ -328,3 +328,112 @@ fn the_thrust_lost_below_another_vehicle_is_the_downwash_formulas() {
         assert!(upper.abs() < 1e-9 && lower.abs() < 1e-9, "{upper} {lower}");
     }
 }
+
+/// A vehicle holding its hover thrust at `position` (its attitude stays level: no torque).
+fn holding_still(position: Vector3<f64>) -> SimulationBuilder {
+    let model = common::paper_quad();
+    let hover_n = model.mass_kg() * model.gravity_m_s2;
+    Simulation::builder(model)
+        .initial_state(VehicleState::at_rest(position))
+        .controller(FnController::new(
+            "hover_thrust",
+            move |_: &ControlInput<'_>| Command::ThrustTorque {
+                thrust_n: hover_n,
+                torque_body: Vector3::zeros(),
+            },
+        ))
+        .duration_s(1.0)
+}
+
+/// The depth along the optical axis at which the ray of body-frame direction `(1, y, z)` from a
+/// point meets the paper quadrotor's collision cylinder (radius 0.45 m, 0.08 m high, axis z)
+/// whose centre is at `(ahead, 0, 0)` from it; `None` when it misses.
+fn cylinder_depth(ahead: f64, y: f64, z: f64) -> Option<f64> {
+    let (r, half) = (0.45, 0.04);
+    let a = 1.0 + y * y;
+    let disc = ahead * ahead - a * (ahead * ahead - r * r);
+    let t = (ahead - disc.sqrt()) / a;
+    (disc >= 0.0 && (z * t).abs() <= half).then_some(t)
+}
+
+#[test]
+fn a_camera_and_a_range_finder_see_another_vehicle_at_the_analytic_depth() {
+    let camera = quadsim_sim::plant::RaySensor {
+        name: "front".into(),
+        kind: quadsim_sim::plant::RaySensorKind::DepthCamera(quadsim_sensors::DepthCameraParams {
+            width: 81,
+            height: 61,
+            ..Default::default()
+        }),
+    };
+    let looking = holding_still(Vector3::new(0.0, 0.0, 2.0))
+        .ray_sensors([camera])
+        .range_finder(quadsim_sim::RangeFinder {
+            directions_body: vec![Vector3::x(), -Vector3::x()],
+            max_range_m: 10.0,
+        });
+    // The other vehicle drifts away along the camera's axis at 0.5 m/s.
+    let mut moving_away = VehicleState::at_rest(Vector3::new(2.0, 0.0, 2.0));
+    moving_away.velocity_world.x = 0.5;
+    let mut swarm = Swarm::builder()
+        .vehicle("looking", looking)
+        .vehicle(
+            "seen",
+            holding_still(Vector3::new(2.0, 0.0, 2.0)).initial_state(moving_away),
+        )
+        .build()
+        .unwrap();
+    let check = |swarm: &Swarm, ahead: f64| {
+        let cam = swarm.vehicle(0).camera("front").unwrap();
+        let (mut hits, mut misses) = (0, 0);
+        for v in 0..cam.intrinsics().height {
+            for u in 0..cam.intrinsics().width {
+                // Optical (x right, y down, z forward) to body (x forward, y left, z up).
+                let d = cam.intrinsics().ray_optical(u as f64, v as f64);
+                let got = cam.exact_depth_m()[(v * cam.intrinsics().width + u) as usize];
+                match cylinder_depth(ahead, -d.x / d.z, -d.y / d.z) {
+                    Some(want) => {
+                        assert!(
+                            (got - want).abs() < 1e-9,
+                            "pixel ({u}, {v}): {got} against {want}"
+                        );
+                        hits += 1;
+                    }
+                    None => {
+                        assert_eq!(got, f64::INFINITY, "pixel ({u}, {v})");
+                        misses += 1;
+                    }
+                }
+            }
+        }
+        assert!(
+            hits >= 20 && misses > hits,
+            "{hits} pixels see the vehicle, {misses} nothing"
+        );
+        // The range finder reads at the current state (the camera at its latest frame's).
+        let now = (swarm.body_state(1).position_world - swarm.body_state(0).position_world).x;
+        let ranges = swarm.vehicle(0).ranges_m();
+        assert!(
+            (ranges[0] - (now - 0.45)).abs() < 1e-9,
+            "{ranges:?} at {now} m"
+        );
+        assert_eq!(ranges[1], 10.0, "nothing behind");
+    };
+    // The image of t = 0.
+    check(&swarm, 2.0);
+    // Later images see the other vehicle where it is then: the camera renders at step 33 from
+    // the poses after the 33rd step.
+    for _ in 0..33 {
+        swarm.step().unwrap();
+    }
+    let ahead = swarm.body_state(1).position_world - swarm.body_state(0).position_world;
+    swarm.step().unwrap();
+    assert_eq!(
+        swarm.vehicle(0).camera("front").unwrap().frames(),
+        3,
+        "t = 0 twice, then step 33"
+    );
+    assert!(ahead.y.abs() < 1e-12 && ahead.z.abs() < 1e-12, "{ahead:?}");
+    assert!(ahead.x > 2.01, "it moved: {ahead:?}");
+    check(&swarm, ahead.x);
+}

@@ -307,6 +307,22 @@ impl Plant {
         self.loads.evaluate(t_s, &self.state, &self.params, &wind);
     }
 
+    /// Sees the other vehicles of a swarm (`sighting`) from now on: the range finder, the
+    /// cameras and the lidars (the images of `t = 0` are taken again).
+    pub(crate) fn see_others(&mut self, sighting: vision::Sighting) {
+        if let Some(vision) = &mut self.rays.vision {
+            vision.see_others(sighting.clone(), &self.state);
+        }
+        self.surroundings.see_others(sighting);
+        self.rays.fresh = false;
+        self.refresh_ranges();
+    }
+
+    /// Whether the plant casts any ray (a range finder, a camera, a lidar).
+    pub(crate) fn casts_rays(&self) -> bool {
+        self.rays.vision.is_some() || !self.rays.ranges_m.is_empty()
+    }
+
     /// The state and forces exchanged with a fleet's world (`None` for a plant of its own).
     pub(crate) fn shared_body(&mut self) -> Option<&mut SharedBody> {
         match &mut self.dynamics {

@@ -37,6 +37,8 @@ pub(crate) struct Surroundings {
     /// a camera, a lidar): the range finder's beams go through its bounding-volume tree (cheaper
     /// than rapier's query pipeline for a few beams), the cameras and lidars share it.
     rays: Option<Arc<RayScene>>,
+    /// In a swarm: the other vehicles, seen by the range finder at their current poses.
+    sighting: Option<crate::plant::vision::Sighting>,
     com_body: Vector3<f64>,
     directions_body: Vec<Vector3<f64>>,
     max_range_m: f64,
@@ -123,8 +125,11 @@ impl Surroundings {
         };
         // Built once: the model backend's contact shapes are the scene's, not made again.
         let casts_rays = plant.range_finder.is_some() || !plant.ray_sensors.is_empty();
+        // A swarm's vehicle casts at the other vehicles even among no obstacles.
+        let in_swarm = matches!(dynamics, Dynamics::Shared(b) if b.contacts_in_world);
         let rays = match &geometric {
             _ if !casts_rays => None,
+            None if in_swarm => Some(Arc::new(RayScene::new(&env.obstacles)?)),
             // A range finder among no obstacles reads its maximum: nothing to cast at.
             None if env.obstacles.is_empty() && plant.ray_sensors.is_empty() => None,
             Some(g) => Some(Arc::new(RayScene::of_world(g.world.clone()))),
@@ -149,6 +154,7 @@ impl Surroundings {
             policy: env.on_collision,
             geometric,
             rays,
+            sighting: None,
             com_body: model.mass().com_body,
             directions_body,
             max_range_m,
@@ -281,12 +287,26 @@ impl Surroundings {
 
     pub(crate) fn read_ranges(&self, state: &VehicleState, out: &mut RangeVec) {
         *out = RangeVec::zeros(self.directions_body.len());
+        let moving = self.sighting.as_ref().map(|s| s.read());
+        let moving = moving.as_deref().map_or(&[][..], |m| m.as_slice());
+        let own = self.sighting.as_ref().map_or(usize::MAX, |s| s.own);
+        let identity = nalgebra::Matrix3::identity();
         for (k, d) in self.directions_body.iter().enumerate() {
             let direction = state.attitude * d;
-            out[k] = match &self.rays {
+            let fixed = match &self.rays {
                 Some(scene) => scene.cast_beam(&state.position_world, &direction, self.max_range_m),
                 None => self.max_range_m,
             };
+            out[k] = crate::plant::vision::others(moving, own).fold(fixed, |best, item| {
+                item.rays_from(&state.position_world, &identity)
+                    .toi(&direction, best)
+                    .map_or(best, |t| t.min(best))
+            });
         }
+    }
+
+    /// Sees the other vehicles of a swarm from now on.
+    pub(crate) fn see_others(&mut self, sighting: crate::plant::vision::Sighting) {
+        self.sighting = Some(sighting);
     }
 }

@@ -8,6 +8,7 @@ use super::contacts::{ContactWatch, Owner, StartContact, SwarmContactPolicy};
 use super::separation::SeparationWatch;
 use super::{Swarm, SwarmVehicle};
 use crate::plant::rapier_backend::{BodyForces, vehicle_body, vehicle_colliders};
+use crate::plant::vision::MovingBodies;
 use crate::{Environment, Obstacle, ObstacleGeometry, SimError, SimulationBuilder};
 
 /// Builds a [`Swarm`]: its vehicles, each a [`SimulationBuilder`] under a name of its own (its
@@ -163,7 +164,8 @@ impl SwarmBuilder {
             },
         })?;
         let n = vehicles.len();
-        Ok(Swarm {
+        let sees = vehicles.iter_mut().any(|v| v.sim.plant_mut().casts_rays());
+        let mut swarm = Swarm {
             world,
             obstacle_names: self
                 .environment
@@ -178,8 +180,13 @@ impl SwarmBuilder {
             positions_world: vec![nalgebra::Vector3::zeros(); n],
             downwash_world: vec![nalgebra::Vector3::zeros(); n],
             vehicles,
+            moving: sees.then(|| Arc::new(MovingBodies::default())),
             step: 0,
-        })
+        };
+        // Where the vehicles start, then the first images and ranges with the others in view.
+        swarm.place_moving();
+        swarm.let_vehicles_see();
+        Ok(swarm)
     }
 }
 

@@ -109,7 +109,7 @@ pub(crate) type Touch = (usize, Owner, Vector3<f64>, f64);
 
 /// A collider's pose now: its body's pose times its place on it (rapier moves colliders to their
 /// bodies only inside a step).
-fn pose_now(world: &PhysicsWorld, collider: &Collider) -> Pose {
+pub(crate) fn pose_now(world: &PhysicsWorld, collider: &Collider) -> Pose {
     match collider.parent() {
         Some(body) => {
             *world.bodies[body].position()

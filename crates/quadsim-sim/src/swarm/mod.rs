@@ -16,8 +16,11 @@ use quadsim_core::{LogSink, NullSink, Outcome};
 use quadsim_model::Downwash;
 use rapier3d_f64::prelude::*;
 
+use std::sync::Arc;
+
 use crate::fleet::Sinks;
 use crate::plant::rapier_backend::{BodyForces, body_for_forces, body_state};
+use crate::plant::vision::{Item, MovingBodies};
 use crate::{SimError, Simulation, StepStatus};
 use contacts::{ContactWatch, Owner};
 use separation::SeparationWatch;
@@ -66,6 +69,9 @@ pub struct Swarm {
     /// Scratch, one per vehicle: centres of mass, m; downwash forces, N.
     positions_world: Vec<Vector3<f64>>,
     downwash_world: Vec<Vector3<f64>>,
+    /// The vehicles' shapes at their current poses, for the sensors of the others (when any
+    /// vehicle casts rays).
+    moving: Option<Arc<MovingBodies>>,
     step: u64,
 }
 
@@ -186,6 +192,7 @@ impl Swarm {
         }
         self.world.step();
         self.step += 1;
+        self.place_moving();
         for (i, v) in self.vehicles.iter_mut().enumerate() {
             if !v.running {
                 continue;
@@ -213,6 +220,40 @@ impl Swarm {
     /// Simulated time, s.
     pub fn time_s(&self) -> f64 {
         self.step as f64 * self.world.integration_parameters.dt
+    }
+
+    /// The flying vehicles' shapes where they are now, for the others' sensors.
+    pub(crate) fn place_moving(&mut self) {
+        let Some(moving) = &self.moving else {
+            return;
+        };
+        moving.update(|items| {
+            for (i, v) in self.vehicles.iter().enumerate().filter(|(_, v)| v.running) {
+                for &c in &v.colliders {
+                    let collider = &self.world.colliders[c];
+                    let pose = contacts::pose_now(&self.world, collider);
+                    items.push((i, Item::of(collider.shared_shape(), &pose)));
+                }
+            }
+        });
+    }
+
+    /// Every vehicle whose plant casts rays sees the others from now on (its images of `t = 0`
+    /// taken again with them in view).
+    pub(crate) fn let_vehicles_see(&mut self) {
+        let Some(bodies) = &self.moving else {
+            return;
+        };
+        for (own, v) in self.vehicles.iter_mut().enumerate() {
+            if v.sim.plant_mut().casts_rays() {
+                v.sim
+                    .plant_mut()
+                    .see_others(crate::plant::vision::Sighting {
+                        bodies: Arc::clone(bodies),
+                        own,
+                    });
+            }
+        }
     }
 
     /// Every vehicle's centre of mass as its run holds it.

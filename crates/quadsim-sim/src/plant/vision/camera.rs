@@ -91,6 +91,23 @@ impl DepthCamera {
     /// Renders the image the camera takes at `time_s` with the vehicle in `state` (position of
     /// the centre of mass and attitude).
     pub fn render(&mut self, scene: &RayScene, state: &VehicleState, time_s: f64) {
+        self.render_among(scene, None, state, time_s);
+    }
+
+    /// [`Self::render`] among the scene's obstacles and, with `sighting`, the other vehicles
+    /// of a swarm at their current poses.
+    pub(crate) fn render_among(
+        &mut self,
+        scene: &RayScene,
+        sighting: Option<&super::scene::Sighting>,
+        state: &VehicleState,
+        time_s: f64,
+    ) {
+        let moving = sighting.map(|s| s.read());
+        let moving: Moving<'_> = (
+            moving.as_deref().map_or(&[], |m| m.as_slice()),
+            sighting.map_or(usize::MAX, |s| s.own),
+        );
         let origin_world = state.position_world + state.attitude * self.mount.position_body;
         let rotation = *(state.attitude * self.optical_body)
             .to_rotation_matrix()
@@ -113,7 +130,7 @@ impl DepthCamera {
             1
         };
         if threads <= 1 {
-            view.cast_rows(scene, 0..h, &self.directions, &mut self.best_depth);
+            view.cast_rows(scene, moving, 0..h, &self.directions, &mut self.best_depth);
         } else {
             // Bands of whole rows, one per core: each pixel's depth is the same sequence of
             // tests as on one thread, so the image is the same bit for bit.
@@ -127,7 +144,7 @@ impl DepthCamera {
                 {
                     let rows = k * band_rows..(k * band_rows + best.len() / w);
                     let view = &view;
-                    s.spawn(move || view.cast_rows(scene, rows, directions, best));
+                    s.spawn(move || view.cast_rows(scene, moving, rows, directions, best));
                 }
             });
         }
@@ -181,6 +198,9 @@ impl DepthCamera {
 /// tens of µs to start: a 64 × 48 image, about 70 µs on one core, does not pay for it).
 const PARALLEL_PIXELS: usize = 320 * 240;
 
+/// The moving bodies of a swarm and the index of the vehicle that looks (its own are left out).
+type Moving<'a> = (&'a [(usize, super::scene::Item)], usize);
+
 /// Where a camera looks from, for one image.
 struct View<'a> {
     intrinsics: &'a PinholeIntrinsics,
@@ -196,6 +216,7 @@ impl View<'_> {
     fn cast_rows(
         &self,
         scene: &RayScene,
+        (moving, own): Moving<'_>,
         rows: std::ops::Range<usize>,
         directions: &[Vector3<f64>],
         best: &mut [f64],
@@ -205,7 +226,11 @@ impl View<'_> {
             self.intrinsics.height as usize,
         );
         let first = rows.start;
-        for item in scene.items() {
+        for item in scene
+            .items()
+            .iter()
+            .chain(super::scene::others(moving, own))
+        {
             let rect = if item.is_unbounded() {
                 Some((0, w - 1, 0, h - 1))
             } else {

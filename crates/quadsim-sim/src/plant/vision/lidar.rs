@@ -54,12 +54,31 @@ impl Lidar {
 
     /// Takes the scan at `time_s` with the vehicle in `state`.
     pub fn render(&mut self, scene: &RayScene, state: &VehicleState, time_s: f64) {
+        self.render_among(scene, None, state, time_s);
+    }
+
+    /// [`Self::render`] among the scene's obstacles and, with `sighting`, the other vehicles
+    /// of a swarm at their current poses.
+    pub(crate) fn render_among(
+        &mut self,
+        scene: &RayScene,
+        sighting: Option<&super::scene::Sighting>,
+        state: &VehicleState,
+        time_s: f64,
+    ) {
+        let moving = sighting.map(|s| s.read());
+        let moving = moving.as_deref().map_or(&[][..], |m| m.as_slice());
+        let own = sighting.map_or(usize::MAX, |s| s.own);
         let origin_world = state.position_world + state.attitude * self.mount.position_body;
         let rotation = state.attitude.to_rotation_matrix().matrix() * self.rotation_body;
         let max = self.params.max_range_m;
         self.best_toi.fill(max);
         let samples = self.params.samples as usize;
-        for item in scene.items() {
+        for item in scene
+            .items()
+            .iter()
+            .chain(super::scene::others(moving, own))
+        {
             let rays = item.rays_from(&origin_world, &rotation);
             if item.is_unbounded() {
                 rays.lower(

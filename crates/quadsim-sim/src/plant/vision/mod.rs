@@ -9,6 +9,7 @@ mod scene;
 pub use camera::DepthCamera;
 pub use lidar::Lidar;
 pub use scene::RayScene;
+pub(crate) use scene::{Item, MovingBodies, Sighting, others};
 
 use quadsim_core::{OutOfRange, PeriodSteps, VehicleState};
 use quadsim_sensors::{DepthCameraParams, LidarParams};
@@ -132,6 +133,8 @@ struct Slot {
 pub(crate) struct Vision {
     /// The plant's ray scene, shared with its range finder.
     scene: std::sync::Arc<RayScene>,
+    /// In a swarm: the other vehicles, seen at their current poses.
+    sighting: Option<scene::Sighting>,
     slots: Vec<Slot>,
 }
 
@@ -175,7 +178,11 @@ impl Vision {
                 rendered_at: None,
             });
         }
-        let mut vision = Self { scene, slots };
+        let mut vision = Self {
+            scene,
+            sighting: None,
+            slots,
+        };
         vision.step(0, 0.0, initial);
         Ok(Some(vision))
     }
@@ -185,13 +192,24 @@ impl Vision {
     pub(crate) fn step(&mut self, step: u64, time_s: f64, state: &VehicleState) {
         for slot in &mut self.slots {
             if step.is_multiple_of(slot.every) && slot.rendered_at != Some(step) {
+                let sighting = self.sighting.as_ref();
                 match &mut slot.renderer {
-                    Renderer::Camera(c) => c.render(&self.scene, state, time_s),
-                    Renderer::Lidar(l) => l.render(&self.scene, state, time_s),
+                    Renderer::Camera(c) => c.render_among(&self.scene, sighting, state, time_s),
+                    Renderer::Lidar(l) => l.render_among(&self.scene, sighting, state, time_s),
                 }
                 slot.rendered_at = Some(step);
             }
         }
+    }
+
+    /// Sees the other vehicles of a swarm from now on, the images of `t = 0` taken again from
+    /// `initial` with them in view.
+    pub(crate) fn see_others(&mut self, sighting: scene::Sighting, initial: &VehicleState) {
+        self.sighting = Some(sighting);
+        for slot in &mut self.slots {
+            slot.rendered_at = None;
+        }
+        self.step(0, 0.0, initial);
     }
 
     /// Each sensor, in order: the physics step of its latest render and the sensor.

@@ -148,6 +148,56 @@ impl LocalRays<'_> {
 }
 
 impl Item {
+    /// `shape` at `pose` (world frame), ready for rays.
+    pub(crate) fn of(
+        shape: &rapier3d_f64::prelude::SharedShape,
+        pose: &rapier3d_f64::prelude::Pose,
+    ) -> Self {
+        let rotation_world = *rotation_from_glam(pose.rotation)
+            .to_rotation_matrix()
+            .matrix();
+        let translation_world = from_glam(pose.translation);
+        let corners_world = if shape.as_halfspace().is_some() {
+            [translation_world; 8]
+        } else {
+            let local = shape.compute_local_aabb();
+            // Widened a little over the rounding of the box and of the rays.
+            let margin = 1e-9 * (1.0 + local.extents().max_element());
+            local
+                .loosened(margin)
+                .vertices()
+                .map(|v| rotation_world * from_glam(v) + translation_world)
+        };
+        let (surface, center_world, radius_m) = if let Some(h) = shape.as_halfspace() {
+            let normal_world = rotation_world * from_glam(h.normal);
+            (
+                Surface::HalfSpace {
+                    normal_world,
+                    offset_m: normal_world.dot(&translation_world),
+                },
+                translation_world,
+                f64::INFINITY,
+            )
+        } else {
+            let ball = shape.compute_bounding_sphere(pose);
+            // Widened a little over the rounding of the ball and of the rays.
+            let radius = ball.radius() * (1.0 + 1e-9) + 1e-9;
+            (
+                Surface::Solid(SolidSurface::of(shape)),
+                from_glam(ball.center()),
+                radius,
+            )
+        };
+        Item {
+            surface,
+            rotation_world,
+            translation_world,
+            center_world,
+            radius_m,
+            corners_world,
+        }
+    }
+
     /// Whether it is unbounded (a half-space: every ray may meet it).
     pub(crate) fn is_unbounded(&self) -> bool {
         !self.radius_m.is_finite()
@@ -190,51 +240,7 @@ impl RayScene {
     pub(crate) fn of_world(world: ObstacleWorld) -> Self {
         let items = world
             .shapes()
-            .map(|(shape, pose)| {
-                let rotation_world = *rotation_from_glam(pose.rotation)
-                    .to_rotation_matrix()
-                    .matrix();
-                let translation_world = from_glam(pose.translation);
-                let corners_world = if shape.as_halfspace().is_some() {
-                    [translation_world; 8]
-                } else {
-                    let local = shape.compute_local_aabb();
-                    // Widened a little over the rounding of the box and of the rays.
-                    let margin = 1e-9 * (1.0 + local.extents().max_element());
-                    local
-                        .loosened(margin)
-                        .vertices()
-                        .map(|v| rotation_world * from_glam(v) + translation_world)
-                };
-                let (surface, center_world, radius_m) = if let Some(h) = shape.as_halfspace() {
-                    let normal_world = rotation_world * from_glam(h.normal);
-                    (
-                        Surface::HalfSpace {
-                            normal_world,
-                            offset_m: normal_world.dot(&translation_world),
-                        },
-                        translation_world,
-                        f64::INFINITY,
-                    )
-                } else {
-                    let ball = shape.compute_bounding_sphere(pose);
-                    // Widened a little over the rounding of the ball and of the rays.
-                    let radius = ball.radius() * (1.0 + 1e-9) + 1e-9;
-                    (
-                        Surface::Solid(SolidSurface::of(shape)),
-                        from_glam(ball.center()),
-                        radius,
-                    )
-                };
-                Item {
-                    surface,
-                    rotation_world,
-                    translation_world,
-                    center_world,
-                    radius_m,
-                    corners_world,
-                }
-            })
+            .map(|(shape, pose)| Item::of(shape, pose))
             .collect();
         Self { world, items }
     }
@@ -288,4 +294,53 @@ impl RayScene {
         }
         best
     }
+}
+
+/// Bodies that move, seen by every sensor besides the scene's fixed obstacles: a swarm's vehicles
+/// at their current poses, each item with the index of the vehicle it belongs to. The swarm
+/// writes them once per step; each vehicle's sensors read them, leaving out their own.
+#[derive(Debug, Default)]
+pub(crate) struct MovingBodies {
+    items: std::sync::RwLock<Vec<(usize, Item)>>,
+}
+
+impl std::fmt::Debug for Item {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Item")
+            .field("center_world", &self.center_world)
+            .field("radius_m", &self.radius_m)
+            .finish_non_exhaustive()
+    }
+}
+
+impl MovingBodies {
+    /// Replaces the items by what `fill` pushes into the (cleared) list.
+    pub(crate) fn update(&self, fill: impl FnOnce(&mut Vec<(usize, Item)>)) {
+        let mut items = self.items.write().unwrap_or_else(|e| e.into_inner());
+        items.clear();
+        fill(&mut items);
+    }
+}
+
+/// What one vehicle's sensors see of the moving bodies: all but its own.
+#[derive(Debug, Clone)]
+pub(crate) struct Sighting {
+    pub(crate) bodies: std::sync::Arc<MovingBodies>,
+    /// The index of the vehicle that looks.
+    pub(crate) own: usize,
+}
+
+impl Sighting {
+    /// The moving bodies now (every vehicle's: leave out [`Self::own`]'s).
+    pub(crate) fn read(&self) -> std::sync::RwLockReadGuard<'_, Vec<(usize, Item)>> {
+        self.bodies.items.read().unwrap_or_else(|e| e.into_inner())
+    }
+}
+
+/// The items a sensor of vehicle `own` sees among `moving`: the other vehicles'.
+pub(crate) fn others(moving: &[(usize, Item)], own: usize) -> impl Iterator<Item = &Item> {
+    moving
+        .iter()
+        .filter(move |(o, _)| *o != own)
+        .map(|(_, i)| i)
 }
