@@ -95,6 +95,18 @@ fn allocations_per_bare_rapier_step(bodies: usize) -> f64 {
     })
 }
 
+/// Four vehicles in one world with live colliders, the ground, the funnel controller.
+fn allocations_per_swarm_step() -> f64 {
+    let mut swarm = quadsim::world::SwarmWorld::load(format!(
+        "{}/../../worlds/swarms/formation.toml",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap()
+    .swarm()
+    .unwrap();
+    allocations_per_call(|| swarm.step().unwrap())
+}
+
 fn paper_world() -> SimulationBuilder {
     world("paper_case1.toml").builder()
 }
@@ -179,15 +191,7 @@ fn the_simulation_loop_does_not_allocate_per_step() {
     )
     .unwrap();
     let fleet_step = allocations_per_call(|| fleet.step().unwrap());
-    // Four vehicles in one world with live colliders, the ground, the funnel controller.
-    let mut swarm = quadsim::world::SwarmWorld::load(format!(
-        "{}/../../worlds/swarms/formation.toml",
-        env!("CARGO_MANIFEST_DIR")
-    ))
-    .unwrap()
-    .swarm()
-    .unwrap();
-    let swarm_step = allocations_per_call(|| swarm.step().unwrap());
+    let swarm_step = allocations_per_swarm_step();
     println!("swarm of 4 (formation.toml): {swarm_step} per swarm step");
     println!("rapier's own, per step: one body {bare}, ten bodies {bare_10}");
     println!("fleet of 10 paper_case1 runs in one rapier world: {fleet_step} per fleet step");

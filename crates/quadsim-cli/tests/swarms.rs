@@ -71,3 +71,28 @@ fn a_bad_vehicle_table_is_refused_naming_the_file_the_vehicle_and_the_key() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn check_certifies_the_formation_and_refuses_the_tight_one_with_its_pair_and_time() {
+    let (code, stdout, stderr) =
+        tool::quadsim(&["check", "worlds/swarms/formation.toml", "--json"]);
+    assert_eq!(code, 0, "{stderr}");
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(v["certified"], true);
+    assert_eq!(v["vehicles"].as_array().unwrap().len(), 4);
+    let pairs = v["separation"]["report"]["pairs"].as_array().unwrap();
+    assert_eq!(pairs.len(), 6);
+    assert!(
+        pairs
+            .iter()
+            .all(|p| p["min_margin_m"].as_f64().unwrap() > 0.5)
+    );
+
+    let (code, stdout, stderr) = tool::quadsim(&["check", "worlds/swarms/formation_tight.toml"]);
+    assert_eq!(code, 1, "{stdout}{stderr}");
+    assert!(
+        stderr.contains("not certified: vehicles q0 and q1 may touch at t = 0.00 s"),
+        "{stderr}"
+    );
+    assert!(stdout.contains("sufficient, not necessary"), "{stdout}");
+}

@@ -22,6 +22,11 @@ pub struct SwarmReport {
     pub on_contact: SwarmContactPolicy,
     /// Whether the vehicles' wakes acted.
     pub downwash: bool,
+    /// Whether the separation certificate holds (no two vehicles can touch: `quadsim check`).
+    pub separation_certified: bool,
+    /// The certificate's smallest margin, its pair and time (beside the flown
+    /// `smallest_separation`, whose `clearance_m` it bounds from below while it holds).
+    pub certified_margin: Option<quadsim_sim::PairMargin>,
     /// The run: a row per vehicle, the contacts, the smallest separation.
     #[serde(flatten)]
     pub summary: SwarmSummary,
@@ -54,6 +59,7 @@ pub fn fly_swarm(
     hooks: &dyn Hooks,
 ) -> Result<SwarmReport, ExperimentError> {
     let mut swarm = world.swarm()?;
+    let certificate = world.separation(0.01)?;
     let mut files = Vec::new();
     let mut logs: Vec<Box<dyn LogSink>> = Vec::with_capacity(swarm.len());
     for (name, scenario) in world.vehicles() {
@@ -115,6 +121,8 @@ pub fn fly_swarm(
         path: world.path().display().to_string(),
         on_contact: world.config().on_contact,
         downwash: world.config().downwash,
+        separation_certified: certificate.certified(),
+        certified_margin: certificate.tightest().cloned(),
         summary: swarm.summary(started.elapsed().as_secs_f64()),
         files,
     })

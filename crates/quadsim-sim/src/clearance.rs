@@ -21,7 +21,7 @@
 //! flown run reports it.
 
 use nalgebra::Vector3;
-use quadsim_core::Trajectory;
+use quadsim_core::{FlatOutput, Trajectory};
 use rapier3d_f64::prelude::{Pose, SharedShape};
 
 use crate::convert::to_glam;
@@ -82,6 +82,23 @@ fn abs(v: Vector3<f64>) -> Vector3<f64> {
     v.map(f64::abs)
 }
 
+/// The box that holds the tube over one sampling interval of length `h` between the reference
+/// samples `previous` and `next` with the error bounds `previous_width`, `next_width` (see the
+/// module's "Between samples"): its centre and half extents, world frame, m.
+pub(crate) fn tube_interval(
+    previous: &FlatOutput,
+    next: &FlatOutput,
+    previous_width: &Vector3<f64>,
+    next_width: &Vector3<f64>,
+    h: f64,
+) -> (Vector3<f64>, Vector3<f64>) {
+    let chord = next.position_world - previous.position_world;
+    let accel = abs(previous.acceleration_world).sup(&abs(next.acceleration_world))
+        + abs(previous.jerk_world).sup(&abs(next.jerk_world)) * h;
+    let half_extents = previous_width.sup(next_width) + abs(chord) / 2.0 + accel * h * h / 8.0;
+    (previous.position_world + chord / 2.0, half_extents)
+}
+
 /// Sweeps the tube `r(t) ± half_width(t)`, grown by `bounding_radius_m`, over `[0, duration_s]` in
 /// steps of `step_s`, and measures its clearance to each obstacle.
 ///
@@ -120,11 +137,8 @@ pub fn sweep_clearance(
         let h = t1 - t0;
         let next = trajectory.sample(t1);
         let next_width = half_width(t1);
-        let chord = next.position_world - previous.position_world;
-        let accel = abs(previous.acceleration_world).sup(&abs(next.acceleration_world))
-            + abs(previous.jerk_world).sup(&abs(next.jerk_world)) * h;
-        let half_extents = previous_width.sup(&next_width) + abs(chord) / 2.0 + accel * h * h / 8.0;
-        let centre = previous.position_world + chord / 2.0;
+        let (centre, half_extents) =
+            tube_interval(&previous, &next, &previous_width, &next_width, h);
         let tube = SharedShape::round_cuboid(
             half_extents.x.max(0.0),
             half_extents.y.max(0.0),

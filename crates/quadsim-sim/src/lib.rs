@@ -28,6 +28,7 @@ mod convert;
 mod environment;
 mod error;
 mod fleet;
+mod separation_certificate;
 mod simulation;
 mod swarm;
 
@@ -42,6 +43,9 @@ pub use environment::{CollisionPolicy, Contact, Environment, RangeFinder};
 pub use error::SimError;
 pub use fleet::Fleet;
 pub use monitor::run_summary::RunSummary;
+pub use separation_certificate::{
+    CertifiedVehicle, PairMargin, SeparationReport, sweep_separation,
+};
 pub use simulation::{Simulation, StepStatus};
 pub use swarm::{
     Party, Separation, Swarm, SwarmBuilder, SwarmContact, SwarmContactPolicy, SwarmSummary,

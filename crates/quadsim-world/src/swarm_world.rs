@@ -179,6 +179,46 @@ impl SwarmWorld {
         &self.environment
     }
 
+    /// The separation certificate (`quadsim check`): every pair of vehicles swept with its
+    /// references, funnels (for funnel-controlled vehicles; the reference alone otherwise) and
+    /// bounding radii, sampled every `step_s` over the longest vehicle's run.
+    pub fn separation(&self, step_s: f64) -> Result<quadsim_sim::SeparationReport, WorldError> {
+        let trajectories: Vec<_> = self.vehicles.iter().map(|(_, s)| s.trajectory()).collect();
+        let zero = |_: f64| nalgebra::Vector3::zeros();
+        let bounds: Vec<Option<_>> = self.vehicles.iter().map(|(_, s)| s.error_bound()).collect();
+        let vehicles: Vec<quadsim_sim::CertifiedVehicle<'_>> = self
+            .vehicles
+            .iter()
+            .zip(&trajectories)
+            .zip(&bounds)
+            .map(
+                |(((name, scenario), trajectory), bound)| quadsim_sim::CertifiedVehicle {
+                    name,
+                    trajectory: trajectory.as_ref(),
+                    half_width: match bound {
+                        Some(b) => b,
+                        None => &zero,
+                    },
+                    bounding_radius_m: scenario.model().bounding_radius_m(),
+                },
+            )
+            .collect();
+        let duration_s = self
+            .vehicles
+            .iter()
+            .map(|(_, s)| s.config().duration_s)
+            .fold(0.0, f64::max);
+        quadsim_sim::sweep_separation(&vehicles, duration_s, step_s).map_err(|e| {
+            WorldError::Invalid {
+                path: self.path.clone(),
+                line: None,
+                field: "step_s".into(),
+                value: step_s.to_string(),
+                reason: e.to_string(),
+            }
+        })
+    }
+
     /// A builder pre-filled with every vehicle and the world's settings.
     pub fn builder(&self) -> SwarmBuilder {
         let mut builder = Swarm::builder()

@@ -149,3 +149,51 @@ fn bad_vehicle_tables_are_refused_with_the_file_the_vehicle_and_the_key() {
         }),
     };
 }
+
+#[test]
+fn the_certified_formation_keeps_apart_by_more_than_its_certified_margin() {
+    let w = world("swarms/formation.toml");
+    let certificate = w.separation(0.01).unwrap();
+    assert!(certificate.certified(), "{:?}", certificate.first_violation);
+    let margin = certificate.tightest().unwrap().min_margin_m;
+    // 2.5 m apart less two funnels of 0.3 m per axis at the start and two bounding radii.
+    let radius = w.vehicles()[0].1.model().bounding_radius_m();
+    let want = 2.5 - 2.0 * (3.0f64 * 0.3 * 0.3).sqrt() - 2.0 * radius;
+    // The sampled interval is a little wider than the instant (the reference moves within it).
+    assert!(
+        (0.0..1e-6).contains(&(want - margin)),
+        "{margin} against {want}"
+    );
+    let flown = w.swarm().unwrap().run().unwrap();
+    let s = flown.smallest_separation.unwrap();
+    assert!(
+        s.clearance_m >= margin,
+        "flown {} m clear of the bounding balls, certified {margin} m",
+        s.clearance_m
+    );
+}
+
+#[test]
+fn a_refused_formation_is_shown_why_it_still_flies_clean() {
+    // The certificate is sufficient, not necessary: the tight square is refused ...
+    let w = world("swarms/formation_tight.toml");
+    let certificate = w.separation(0.01).unwrap();
+    let v = certificate.first_violation.as_ref().expect("refused");
+    assert_eq!(v.vehicles, ["q0".to_string(), "q1".to_string()]);
+    assert_eq!(v.time_s, 0.0);
+    // ... because its references keep 1.2 m apart, more than the two sizes but less than the
+    // sizes and the funnels; flown, every error stays far inside its funnel (0.15 m from the
+    // appointed time), so no two vehicles come closer than their sizes.
+    let radius = w.vehicles()[0].1.model().bounding_radius_m();
+    let flown = w.swarm().unwrap().run().unwrap();
+    assert!(flown.contacts.is_empty(), "{:?}", flown.contacts);
+    let worst = flown
+        .vehicles
+        .iter()
+        .map(|v| v.summary.max_position_error_m)
+        .fold(0.0, f64::max);
+    assert!(worst < 0.01, "{worst} m");
+    let s = flown.smallest_separation.unwrap();
+    assert!(s.distance_m > 2.0 * radius, "{s:?}");
+    assert!((s.distance_m - 1.2).abs() <= 2.0 * worst + 1e-9, "{s:?}");
+}

@@ -93,8 +93,8 @@ fn print(r: &SwarmReport) {
                 vec![
                     v.name.clone(),
                     v.summary.outcome.to_string(),
-                    format!("{:.3}", v.summary.max_position_error_m),
-                    format!("{:.3}", v.summary.rms_position_error_m),
+                    format!("{:.4}", v.summary.max_position_error_m),
+                    format!("{:.4}", v.summary.rms_position_error_m),
                     format!("{:.3}", v.summary.sim_time_s),
                 ]
             })
@@ -117,6 +117,17 @@ fn print(r: &SwarmReport) {
             "closest    {} and {}: {:.3} m between centres ({:.3} m clear of their bounding \
              balls) at t = {:.3} s",
             s.vehicles[0], s.vehicles[1], s.distance_m, s.clearance_m, s.time_s
+        );
+    }
+    if let Some(m) = &r.certified_margin {
+        let verdict = if r.separation_certified {
+            "certified"
+        } else {
+            "not certified (sufficient, not necessary)"
+        };
+        println!(
+            "certified  {verdict}: smallest margin {:.3} m between {} and {} at t = {:.2} s",
+            m.min_margin_m, m.vehicles[0], m.vehicles[1], m.time_s
         );
     }
     println!(

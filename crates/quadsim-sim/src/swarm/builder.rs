@@ -114,55 +114,16 @@ impl SwarmBuilder {
                     ),
                 }));
             }
-            let model = Arc::clone(sim.model());
-            if self.downwash && model.downwash.is_none() {
-                return Err(in_vehicle(SimError::BadSwarm {
-                    reason: format!(
-                        "downwash is on but the vehicle model {} declares no downwash \
-                         coefficients (gym-pybullet-drones' dw_coeff_1..3 with prop_radius, or \
-                         quadsim's <downwash …/>)",
-                        model.name
-                    ),
-                }));
-            }
-            let body = world.insert_body(vehicle_body(&model, &sim.config().plant.initial_state));
-            let colliders = vehicle_colliders(&model)
-                .into_iter()
-                .map(|mut c| {
-                    c.user_data = Owner::Vehicle(i).user_data();
-                    world.insert_collider(c, Some(body))
-                })
-                .collect();
-            vehicles.push(SwarmVehicle {
-                name,
-                forces: BodyForces::new(&model),
-                downwash: if self.downwash { model.downwash } else { None },
-                radius_m: model.bounding_radius_m(),
-                sim,
-                body,
-                colliders,
-                running: true,
-            });
+            let vehicle = insert_vehicle(&mut world, i, name.clone(), sim, self.downwash);
+            vehicles.push(vehicle.map_err(in_vehicle)?);
         }
         let (rate_hz, gravity) = rate.expect("at least one vehicle");
         world.gravity = Vector::new(0.0, 0.0, -gravity);
         world.integration_parameters.dt = 1.0 / rate_hz;
         add_obstacles(&mut world, &self.environment.obstacles)?;
         world.detect_collisions(&(), &());
-        let contacts = ContactWatch::start(&world).map_err(|refused| match refused {
-            StartContact::Vehicles(i, j, depth_m) => SimError::VehiclesOverlap {
-                first: vehicles[i].name.clone(),
-                second: vehicles[j].name.clone(),
-                depth_m,
-            },
-            StartContact::Obstacle(i, k, depth_m) => SimError::InVehicle {
-                vehicle: vehicles[i].name.clone(),
-                source: Box::new(SimError::StartsInsideObstacle {
-                    obstacle: self.environment.obstacles[k].name.clone(),
-                    depth_m,
-                }),
-            },
-        })?;
+        let contacts = ContactWatch::start(&world)
+            .map_err(|refused| start_refused(refused, &vehicles, &self.environment.obstacles))?;
         let n = vehicles.len();
         let sees = vehicles.iter_mut().any(|v| v.sim.plant_mut().casts_rays());
         let mut swarm = Swarm {
@@ -187,6 +148,68 @@ impl SwarmBuilder {
         swarm.place_moving();
         swarm.let_vehicles_see();
         Ok(swarm)
+    }
+}
+
+/// Vehicle `i` (`name`, flown as `sim`) as a body of `world` with its colliders live (user data:
+/// [`Owner::Vehicle`]); with `downwash`, its model must declare the coefficients.
+fn insert_vehicle(
+    world: &mut PhysicsWorld,
+    i: usize,
+    name: String,
+    sim: crate::Simulation,
+    downwash: bool,
+) -> Result<SwarmVehicle, SimError> {
+    let model = Arc::clone(sim.model());
+    if downwash && model.downwash.is_none() {
+        return Err(SimError::BadSwarm {
+            reason: format!(
+                "downwash is on but the vehicle model {} declares no downwash coefficients \
+                 (gym-pybullet-drones' dw_coeff_1..3 with prop_radius, or quadsim's \
+                 <downwash …/>)",
+                model.name
+            ),
+        });
+    }
+    let body = world.insert_body(vehicle_body(&model, &sim.config().plant.initial_state));
+    let colliders = vehicle_colliders(&model)
+        .into_iter()
+        .map(|mut c| {
+            c.user_data = Owner::Vehicle(i).user_data();
+            world.insert_collider(c, Some(body))
+        })
+        .collect();
+    Ok(SwarmVehicle {
+        name,
+        forces: BodyForces::new(&model),
+        downwash: if downwash { model.downwash } else { None },
+        radius_m: model.bounding_radius_m(),
+        sim,
+        body,
+        colliders,
+        running: true,
+    })
+}
+
+/// Why the swarm cannot start, by name.
+fn start_refused(
+    refused: StartContact,
+    vehicles: &[SwarmVehicle],
+    obstacles: &[Obstacle],
+) -> SimError {
+    match refused {
+        StartContact::Vehicles(i, j, depth_m) => SimError::VehiclesOverlap {
+            first: vehicles[i].name.clone(),
+            second: vehicles[j].name.clone(),
+            depth_m,
+        },
+        StartContact::Obstacle(i, k, depth_m) => SimError::InVehicle {
+            vehicle: vehicles[i].name.clone(),
+            source: Box::new(SimError::StartsInsideObstacle {
+                obstacle: obstacles[k].name.clone(),
+                depth_m,
+            }),
+        },
     }
 }
 
