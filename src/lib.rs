@@ -105,3 +105,8 @@ struct ReadmeDoctests;
 #[cfg(doctest)]
 #[doc = include_str!("../docs/rust.md")]
 struct RustGuideDoctests;
+
+/// The swarm guide's examples (`docs/swarms.md`), compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../docs/swarms.md")]
+struct SwarmGuideDoctests;

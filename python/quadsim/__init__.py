@@ -30,6 +30,7 @@ __version__ = _quadsim.__version__
 
 __all__ = [
     "Scenario",
+    "SwarmScenario",
     "Run",
     "Simulation",
     "WorldError",
@@ -79,7 +80,10 @@ class Scenario:
 
     @classmethod
     def load(cls, path: Union[str, "os.PathLike[str]"]) -> "Scenario":
-        """Loads the world file at ``path``."""
+        """Loads the world file at ``path`` (a world with ``[[vehicles]]`` is a
+        :class:`SwarmScenario`)."""
+        if _quadsim.is_swarm_world(os.fspath(path)):
+            return SwarmScenario(_quadsim.SwarmWorld.load(os.fspath(path)))
         return cls(_quadsim.Scenario.load(os.fspath(path)))
 
     @property
@@ -133,6 +137,60 @@ class Scenario:
 
     def __repr__(self) -> str:
         return f"Scenario({self.path!r})"
+
+
+class SwarmScenario(Scenario):
+    """A world of several vehicles (``[[vehicles]]``, ``worlds/swarms/``), loaded and checked: what
+    :meth:`Scenario.load` returns for one. :meth:`run` flies it as ``quadsim run`` does; its
+    summary has a row per vehicle (``summary["vehicles"]``), every contact with both parties, the
+    smallest separation and the certified margin."""
+
+    def __init__(self, inner: "_quadsim.SwarmWorld") -> None:  # type: ignore[override]
+        self._inner = inner  # type: ignore[assignment]
+
+    @property
+    def vehicles(self) -> list:
+        """The vehicles' names, in order."""
+        return list(self._inner.vehicles)
+
+    @property
+    def control_rate_hz(self) -> float:
+        raise QuadsimError(f"{self.path}: each vehicle of a swarm has its own control rate")
+
+    @property
+    def backend(self) -> str:
+        return "rapier"
+
+    @property
+    def controller(self) -> str:
+        raise QuadsimError(f"{self.path}: each vehicle of a swarm has its own controller")
+
+    def run(  # type: ignore[override]
+        self,
+        backend: Optional[str] = None,
+        log_dir: Optional[Union[str, "os.PathLike[str]"]] = None,
+        controller: Any = None,
+    ) -> Run:
+        """Flies every vehicle to its end (on rapier: a swarm has no other backend); with
+        ``log_dir``, one MCAP log per vehicle (``<name>.mcap``) there. The recording is empty: the
+        vehicles' logs hold their steps."""
+        if backend not in (None, "rapier"):
+            raise QuadsimError(f"{self.path}: backend {backend!r}: allowed for a swarm: 'rapier'")
+        if controller is not None:
+            raise QuadsimError(f"{self.path}: controller: a swarm's vehicles fly their own controllers")
+        summary = self._inner.run(None if log_dir is None else os.fspath(log_dir))
+        return Run(summary=summary, recording={})
+
+    def separation(self, step_s: float = 0.01) -> Dict[str, Any]:
+        """The separation certificate (``quadsim check``'s): every pair's smallest margin, m, and
+        the first violation (``None``: certified)."""
+        return self._inner.separation(step_s)
+
+    def simulation(self, controller: Any = None, backend: Optional[str] = None) -> "Simulation":
+        raise QuadsimError(f"{self.path}: a swarm world is flown whole: SwarmScenario.run")
+
+    def __repr__(self) -> str:
+        return f"SwarmScenario({self.path!r})"
 
 
 from . import gym as _gym  # noqa: E402  (registers the environments)

@@ -12,6 +12,29 @@ Command = Union[Dict[str, Any], Sequence[float]]
 """``{"thrust_n": T, "torque_body": [x, y, z]}``, ``{"rotor_thrusts_n": [...]}`` or four
 numbers (thrust N, torque x, y, z N·m)."""
 
+def is_swarm_world(path: Union[str, PathLike[str]]) -> bool:
+    """Whether the world file at ``path`` has ``[[vehicles]]``."""
+
+class SwarmWorld:
+    """A swarm world file (``[[vehicles]]``), loaded and checked."""
+
+    @staticmethod
+    def load(path: Union[str, PathLike[str]]) -> SwarmWorld: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def path(self) -> str: ...
+    @property
+    def vehicles(self) -> List[str]: ...
+    @property
+    def duration_s(self) -> float: ...
+    @property
+    def physics_rate_hz(self) -> float: ...
+    @property
+    def obstacles(self) -> int: ...
+    def run(self, log_dir: Optional[str] = None) -> Dict[str, Any]: ...
+    def separation(self, step_s: float = 0.01) -> Dict[str, Any]: ...
+
 class Scenario:
     """A world file, loaded and checked."""
 

@@ -9,6 +9,7 @@ mod py_controller;
 mod recording;
 mod scenario;
 mod simulation;
+mod swarm;
 
 use pyo3::prelude::*;
 
@@ -18,6 +19,8 @@ fn _quadsim(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<simulation::PySimulation>()?;
     m.add_class::<gym::PyEnv>()?;
     m.add_class::<gym::PyVecEnv>()?;
+    m.add_class::<swarm::PySwarmWorld>()?;
+    m.add_function(wrap_pyfunction!(swarm::is_swarm_world, m)?)?;
     m.add_function(wrap_pyfunction!(scenario::sweep_csv, m)?)?;
     m.add_function(wrap_pyfunction!(scenario::sweep_resumable, m)?)?;
     m.add_function(wrap_pyfunction!(scenario::sweep_merge, m)?)?;

@@ -273,19 +273,7 @@ fn first_step_climbs(
     beside_m: f64,
     downwash: bool,
 ) -> [f64; 2] {
-    let hover_n = model.mass_kg() * model.gravity_m_s2;
-    let holding = |position: Vector3<f64>| {
-        Simulation::builder(Arc::clone(model))
-            .initial_state(VehicleState::at_rest(position))
-            .controller(FnController::new(
-                "hover_thrust",
-                move |_: &ControlInput<'_>| Command::ThrustTorque {
-                    thrust_n: hover_n,
-                    torque_body: Vector3::zeros(),
-                },
-            ))
-            .duration_s(0.01)
-    };
+    let holding = |position| holding_still(model, position).duration_s(0.01);
     let mut swarm = Swarm::builder()
         .vehicle("upper", holding(Vector3::new(0.0, 0.0, 2.0 + above_m)))
         .vehicle("lower", holding(Vector3::new(beside_m, 0.0, 2.0)))
@@ -329,11 +317,11 @@ fn the_thrust_lost_below_another_vehicle_is_the_downwash_formulas() {
     }
 }
 
-/// A vehicle holding its hover thrust at `position` (its attitude stays level: no torque).
-fn holding_still(position: Vector3<f64>) -> SimulationBuilder {
-    let model = common::paper_quad();
+/// A vehicle of `model` holding its hover thrust at `position` for 1 s (its attitude stays
+/// level: no torque).
+fn holding_still(model: &Arc<VehicleModel>, position: Vector3<f64>) -> SimulationBuilder {
     let hover_n = model.mass_kg() * model.gravity_m_s2;
-    Simulation::builder(model)
+    Simulation::builder(Arc::clone(model))
         .initial_state(VehicleState::at_rest(position))
         .controller(FnController::new(
             "hover_thrust",
@@ -356,6 +344,45 @@ fn cylinder_depth(ahead: f64, y: f64, z: f64) -> Option<f64> {
     (disc >= 0.0 && (z * t).abs() <= half).then_some(t)
 }
 
+/// Every pixel of vehicle 0's camera `front` sees vehicle 1's cylinder `ahead` m ahead at its
+/// analytic depth (1e-9 m) or nothing; its range finder reads the range to it now.
+fn assert_sees_the_other_vehicle(swarm: &Swarm, ahead: f64) {
+    let cam = swarm.vehicle(0).camera("front").unwrap();
+    let (mut hits, mut misses) = (0, 0);
+    for v in 0..cam.intrinsics().height {
+        for u in 0..cam.intrinsics().width {
+            // Optical (x right, y down, z forward) to body (x forward, y left, z up).
+            let d = cam.intrinsics().ray_optical(u as f64, v as f64);
+            let got = cam.exact_depth_m()[(v * cam.intrinsics().width + u) as usize];
+            match cylinder_depth(ahead, -d.x / d.z, -d.y / d.z) {
+                Some(want) => {
+                    assert!(
+                        (got - want).abs() < 1e-9,
+                        "pixel ({u}, {v}): {got} against {want}"
+                    );
+                    hits += 1;
+                }
+                None => {
+                    assert_eq!(got, f64::INFINITY, "pixel ({u}, {v})");
+                    misses += 1;
+                }
+            }
+        }
+    }
+    assert!(
+        hits >= 20 && misses > hits,
+        "{hits} pixels see the vehicle, {misses} nothing"
+    );
+    // The range finder reads at the current state (the camera at its latest frame's).
+    let now = (swarm.body_state(1).position_world - swarm.body_state(0).position_world).x;
+    let ranges = swarm.vehicle(0).ranges_m();
+    assert!(
+        (ranges[0] - (now - 0.45)).abs() < 1e-9,
+        "{ranges:?} at {now} m"
+    );
+    assert_eq!(ranges[1], 10.0, "nothing behind");
+}
+
 #[test]
 fn a_camera_and_a_range_finder_see_another_vehicle_at_the_analytic_depth() {
     let camera = quadsim_sim::plant::RaySensor {
@@ -366,7 +393,8 @@ fn a_camera_and_a_range_finder_see_another_vehicle_at_the_analytic_depth() {
             ..Default::default()
         }),
     };
-    let looking = holding_still(Vector3::new(0.0, 0.0, 2.0))
+    let paper = common::paper_quad();
+    let looking = holding_still(&paper, Vector3::new(0.0, 0.0, 2.0))
         .ray_sensors([camera])
         .range_finder(quadsim_sim::RangeFinder {
             directions_body: vec![Vector3::x(), -Vector3::x()],
@@ -379,48 +407,12 @@ fn a_camera_and_a_range_finder_see_another_vehicle_at_the_analytic_depth() {
         .vehicle("looking", looking)
         .vehicle(
             "seen",
-            holding_still(Vector3::new(2.0, 0.0, 2.0)).initial_state(moving_away),
+            holding_still(&paper, Vector3::new(2.0, 0.0, 2.0)).initial_state(moving_away),
         )
         .build()
         .unwrap();
-    let check = |swarm: &Swarm, ahead: f64| {
-        let cam = swarm.vehicle(0).camera("front").unwrap();
-        let (mut hits, mut misses) = (0, 0);
-        for v in 0..cam.intrinsics().height {
-            for u in 0..cam.intrinsics().width {
-                // Optical (x right, y down, z forward) to body (x forward, y left, z up).
-                let d = cam.intrinsics().ray_optical(u as f64, v as f64);
-                let got = cam.exact_depth_m()[(v * cam.intrinsics().width + u) as usize];
-                match cylinder_depth(ahead, -d.x / d.z, -d.y / d.z) {
-                    Some(want) => {
-                        assert!(
-                            (got - want).abs() < 1e-9,
-                            "pixel ({u}, {v}): {got} against {want}"
-                        );
-                        hits += 1;
-                    }
-                    None => {
-                        assert_eq!(got, f64::INFINITY, "pixel ({u}, {v})");
-                        misses += 1;
-                    }
-                }
-            }
-        }
-        assert!(
-            hits >= 20 && misses > hits,
-            "{hits} pixels see the vehicle, {misses} nothing"
-        );
-        // The range finder reads at the current state (the camera at its latest frame's).
-        let now = (swarm.body_state(1).position_world - swarm.body_state(0).position_world).x;
-        let ranges = swarm.vehicle(0).ranges_m();
-        assert!(
-            (ranges[0] - (now - 0.45)).abs() < 1e-9,
-            "{ranges:?} at {now} m"
-        );
-        assert_eq!(ranges[1], 10.0, "nothing behind");
-    };
     // The image of t = 0.
-    check(&swarm, 2.0);
+    assert_sees_the_other_vehicle(&swarm, 2.0);
     // Later images see the other vehicle where it is then: the camera renders at step 33 from
     // the poses after the 33rd step.
     for _ in 0..33 {
@@ -435,5 +427,5 @@ fn a_camera_and_a_range_finder_see_another_vehicle_at_the_analytic_depth() {
     );
     assert!(ahead.y.abs() < 1e-12 && ahead.z.abs() < 1e-12, "{ahead:?}");
     assert!(ahead.x > 2.01, "it moved: {ahead:?}");
-    check(&swarm, ahead.x);
+    assert_sees_the_other_vehicle(&swarm, ahead.x);
 }

@@ -1,0 +1,120 @@
+//! `SwarmWorld`: a world file with `[[vehicles]]`, loaded and checked; its run and its
+//! separation certificate.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use pyo3::prelude::*;
+use quadsim_experiments::{ExperimentError, NoHooks};
+use quadsim_world::SwarmWorld;
+
+use crate::errors;
+use crate::scenario::json;
+
+/// A swarm world file, loaded and checked.
+#[pyclass(name = "SwarmWorld", module = "quadsim._quadsim", frozen)]
+pub struct PySwarmWorld {
+    inner: Arc<SwarmWorld>,
+}
+
+/// Whether the world file at `path` is a swarm world (it has `[[vehicles]]`).
+#[pyfunction]
+pub(crate) fn is_swarm_world(path: PathBuf) -> bool {
+    std::fs::read_to_string(path).is_ok_and(|t| SwarmWorld::is_swarm(&t))
+}
+
+#[pymethods]
+impl PySwarmWorld {
+    /// Loads and checks a swarm world file.
+    #[staticmethod]
+    fn load(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
+        let world = py
+            .detach(|| SwarmWorld::load(&path))
+            .map_err(|e| errors::world_error(py, &e))?;
+        Ok(Self {
+            inner: Arc::new(world),
+        })
+    }
+
+    /// The world's name.
+    #[getter]
+    fn name(&self) -> String {
+        self.inner.name().to_string()
+    }
+
+    /// The world file's path.
+    #[getter]
+    fn path(&self) -> PathBuf {
+        self.inner.path().to_path_buf()
+    }
+
+    /// The vehicles' names, in order.
+    #[getter]
+    fn vehicles(&self) -> Vec<String> {
+        self.inner
+            .vehicles()
+            .iter()
+            .map(|(n, _)| n.clone())
+            .collect()
+    }
+
+    /// The longest vehicle's run, s.
+    #[getter]
+    fn duration_s(&self) -> f64 {
+        self.inner
+            .vehicles()
+            .iter()
+            .map(|(_, s)| s.config().duration_s)
+            .fold(0.0, f64::max)
+    }
+
+    /// The physics rate every vehicle shares, Hz.
+    #[getter]
+    fn physics_rate_hz(&self) -> f64 {
+        self.inner.vehicles()[0].1.config().physics_rate_hz
+    }
+
+    /// The obstacles the vehicles share.
+    #[getter]
+    fn obstacles(&self) -> usize {
+        self.inner.environment().obstacles.len()
+    }
+
+    /// Flies every vehicle to its end: returns the summary (`quadsim run --json`'s: a row per
+    /// vehicle, the contacts, the smallest separation, the certified margin); with `log_dir`, one
+    /// MCAP log per vehicle there.
+    #[pyo3(signature = (log_dir=None))]
+    fn run<'py>(&self, py: Python<'py>, log_dir: Option<PathBuf>) -> PyResult<Bound<'py, PyAny>> {
+        let world = Arc::clone(&self.inner);
+        let text = py
+            .detach(|| {
+                let report = quadsim_experiments::fly_swarm(
+                    &world,
+                    log_dir.as_deref(),
+                    quadsim_mcap::McapOptions::default(),
+                    &NoHooks,
+                )?;
+                serde_json::to_string(&report)
+                    .map_err(|e| ExperimentError::write("encoding the summary", e))
+            })
+            .map_err(|e| errors::experiment_error(py, e))?;
+        json(py, &text)
+    }
+
+    /// The separation certificate (`quadsim check`'s, sampled every `step_s`): every pair's
+    /// smallest margin and the first violation (`None`: certified).
+    #[pyo3(signature = (step_s=0.01))]
+    fn separation<'py>(&self, py: Python<'py>, step_s: f64) -> PyResult<Bound<'py, PyAny>> {
+        let report = self
+            .inner
+            .separation(step_s)
+            .map_err(|e| errors::world_error(py, &e))?;
+        let text = serde_json::to_string(&report)
+            .map_err(|e| errors::quadsim_error(py, format!("encoding the report: {e}")))?;
+        json(py, &text)
+    }
+
+    fn __repr__(&self) -> String {
+        format!("SwarmWorld({:?})", self.inner.path().display().to_string())
+    }
+}
