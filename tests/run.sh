@@ -24,8 +24,9 @@ fi
 py="$venv/bin/python"
 "$py" -m pip install --quiet --upgrade pip
 # mcap + mcap-protobuf-support and websockets: the third-party readers of the logs and the live view;
-# moviepy: gymnasium's RecordVideo writes the rendered frames with it.
-deps=(numpy gymnasium pytest mcap mcap-protobuf-support websockets moviepy)
+# moviepy: gymnasium's RecordVideo writes the rendered frames with it; pettingzoo: the swarm
+# environment's API test.
+deps=(numpy gymnasium pettingzoo pytest mcap mcap-protobuf-support websockets moviepy)
 if [ "${QUADSIM_TEST_RAY:-1}" != "0" ]; then
   deps+=(ray)
 fi

@@ -13,6 +13,8 @@
   ``quadsim/PaperCase1-v0``, ``quadsim/Forest-v0``, ``quadsim/ForestDepth-v0``) and a vector
   environment; :attr:`Simulation.sensors` holds a run's depth images and lidar scans.
 * :mod:`quadsim.ray` -- Monte Carlo sweeps as Ray tasks, row for row those of ``quadsim sweep``.
+* :class:`SwarmScenario` -- what :meth:`Scenario.load` gives for a world of several vehicles;
+  :mod:`quadsim.pettingzoo` -- a swarm world as a PettingZoo parallel environment.
 """
 
 from __future__ import annotations

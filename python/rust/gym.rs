@@ -15,7 +15,7 @@ use crate::scenario::{PyScenario, backend};
 
 /// The options of an environment: each one not given (`None`) is [`EnvOptions::default`]'s, the
 /// one place the defaults live.
-fn options(
+pub(crate) fn options(
     py: Python<'_>,
     action: Option<&str>,
     backend_name: Option<&str>,

@@ -20,6 +20,7 @@ fn _quadsim(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<gym::PyEnv>()?;
     m.add_class::<gym::PyVecEnv>()?;
     m.add_class::<swarm::PySwarmWorld>()?;
+    m.add_class::<swarm::PySwarmEnv>()?;
     m.add_function(wrap_pyfunction!(swarm::is_swarm_world, m)?)?;
     m.add_function(wrap_pyfunction!(scenario::sweep_csv, m)?)?;
     m.add_function(wrap_pyfunction!(scenario::sweep_resumable, m)?)?;

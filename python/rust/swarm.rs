@@ -118,3 +118,123 @@ impl PySwarmWorld {
         format!("SwarmWorld({:?})", self.inner.path().display().to_string())
     }
 }
+
+/// A swarm world as a multi-agent environment (wrapped by `quadsim.pettingzoo`).
+#[pyclass(name = "SwarmEnv", module = "quadsim._quadsim")]
+pub struct PySwarmEnv {
+    env: std::sync::Mutex<quadsim_gym::SwarmEnv>,
+    obs: std::sync::Mutex<Vec<Vec<f64>>>,
+}
+
+/// One agent's result of a step: `(observation, reward, terminated, truncated, outcome)`.
+type AgentStep<'py> = (
+    Bound<'py, numpy::PyArray1<f64>>,
+    f64,
+    bool,
+    bool,
+    Option<&'static str>,
+);
+
+impl PySwarmEnv {
+    fn env(&self) -> std::sync::MutexGuard<'_, quadsim_gym::SwarmEnv> {
+        self.env.lock().unwrap_or_else(|p| p.into_inner())
+    }
+}
+
+#[pymethods]
+impl PySwarmEnv {
+    #[new]
+    #[pyo3(signature = (world, action=None, initial_spread_m=None))]
+    fn new(
+        py: Python<'_>,
+        world: &PySwarmWorld,
+        action: Option<&str>,
+        initial_spread_m: Option<f64>,
+    ) -> PyResult<Self> {
+        let options = crate::gym::options(py, action, None, initial_spread_m, None, None)?;
+        let env = quadsim_gym::SwarmEnv::new(Arc::clone(&world.inner), options)
+            .map_err(|e| errors::env_error(py, e))?;
+        let obs = (0..env.agents().len())
+            .map(|i| vec![0.0; env.observation_len(i)])
+            .collect();
+        Ok(Self {
+            env: std::sync::Mutex::new(env),
+            obs: std::sync::Mutex::new(obs),
+        })
+    }
+
+    /// The agents' names, in order.
+    #[getter]
+    fn agents(&self) -> Vec<String> {
+        self.env().agents()
+    }
+
+    /// Numbers in agent `i`'s observation.
+    fn observation_len(&self, i: usize) -> usize {
+        self.env().observation_len(i)
+    }
+
+    /// Numbers in agent `i`'s action.
+    fn action_len(&self, i: usize) -> usize {
+        self.env().action_len(i)
+    }
+
+    /// Control periods in a whole episode.
+    #[getter]
+    fn max_episode_steps(&self) -> u64 {
+        self.env().max_episode_steps()
+    }
+
+    /// Starts an episode; returns each agent's first observation.
+    #[pyo3(signature = (seed=None))]
+    fn reset<'py>(
+        &self,
+        py: Python<'py>,
+        seed: Option<u64>,
+    ) -> PyResult<Vec<Bound<'py, numpy::PyArray1<f64>>>> {
+        let mut env = self.env();
+        let mut obs = self.obs.lock().unwrap_or_else(|p| p.into_inner());
+        env.reset(seed, &mut obs)
+            .map_err(|e| errors::env_error(py, e))?;
+        Ok(obs
+            .iter()
+            .map(|o| numpy::PyArray1::from_slice(py, o))
+            .collect())
+    }
+
+    /// One control period with each active agent's action (`None` for the others): each
+    /// agent's `(observation, reward, terminated, truncated, outcome)`, `None` for an agent that
+    /// had ended before.
+    fn step<'py>(
+        &self,
+        py: Python<'py>,
+        actions: Vec<Option<Vec<f64>>>,
+    ) -> PyResult<Vec<Option<AgentStep<'py>>>> {
+        let mut env = self.env();
+        let mut obs = self.obs.lock().unwrap_or_else(|p| p.into_inner());
+        let actions: Vec<Vec<f64>> = actions
+            .into_iter()
+            .enumerate()
+            .map(|(i, a)| a.unwrap_or_else(|| vec![0.0; env.action_len(i)]))
+            .collect();
+        let (env, obs) = (&mut *env, &mut *obs);
+        let results = py
+            .detach(|| env.step(&actions, obs))
+            .map_err(|e| errors::env_error(py, e))?;
+        Ok(results
+            .into_iter()
+            .zip(obs.iter())
+            .map(|(r, o)| {
+                r.map(|r| {
+                    (
+                        numpy::PyArray1::from_slice(py, o),
+                        r.reward,
+                        r.terminated,
+                        r.truncated,
+                        r.outcome.as_ref().map(|o| o.kind()),
+                    )
+                })
+            })
+            .collect())
+    }
+}

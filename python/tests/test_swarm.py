@@ -6,6 +6,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import quadsim
@@ -55,3 +56,50 @@ def test_a_bad_vehicle_table_is_refused_by_name(tmp_path: Path) -> None:
     assert "vehicle north: unknown key wings" in message
     with pytest.raises(quadsim.QuadsimError):
         quadsim.Scenario.load(REPO / "worlds" / "swarms" / "cross.toml").run(backend="model")
+
+
+def test_the_swarm_environment_passes_pettingzoos_parallel_api_test() -> None:
+    from pettingzoo.test import parallel_api_test
+
+    from quadsim.pettingzoo import parallel_env
+
+    env = parallel_env("formation")
+    assert env.possible_agents == ["q0", "q1", "q2", "q3"]
+    parallel_api_test(env, num_cycles=200)
+
+
+def test_each_agent_sees_its_neighbours_and_a_crossing_ends_both_agents_in_it() -> None:
+    from quadsim.pettingzoo import parallel_env
+
+    # Residual actions of zero: each vehicle flies its own controller along its line.
+    env = parallel_env("cross", action="residual", initial_spread_m=0.0)
+    observations, _ = env.reset(seed=1)
+    east, north = observations["east"], observations["north"]
+    own = env.observation_space("east").shape[0] - 12
+    # Each agent's neighbours in the swarm's order: north starts 4 m east and 4 m south of east.
+    assert np.allclose(east[own : own + 3], [4.0, -4.0, 0.0], atol=1e-9), east[own:]
+    assert np.allclose(north[own : own + 3], [-4.0, 4.0, 0.0], atol=1e-9), north[own:]
+    assert np.allclose(east[own + 3 : own + 6], [-1.0, 1.0, 0.0], atol=1e-9), "relative velocity"
+    ended = {}
+    steps = 0
+    while env.agents:
+        actions = {a: np.zeros(env.action_space(a).shape) for a in env.agents}
+        _, rewards, terminations, truncations, infos = env.step(actions)
+        steps += 1
+        for a in terminations:
+            if terminations[a] or truncations[a]:
+                ended[a] = (terminations[a], infos[a].get("outcome"), steps)
+    # The crossing ends east and north together (terminated, vehicle_collision) just before 4 s;
+    # the bystander flies its whole run (truncated at its end, completed).
+    assert ended["east"][:2] == (True, "vehicle_collision")
+    assert ended["north"][:2] == (True, "vehicle_collision")
+    assert ended["east"][2] == ended["north"][2] < env.max_episode_steps // 2
+    assert ended["bystander"][:2] == (False, "completed")
+
+
+def test_the_packaged_swarm_worlds_are_the_repositorys() -> None:
+    from quadsim.pettingzoo import SWARM_WORLDS, swarm_world_path
+
+    for name in SWARM_WORLDS:
+        packaged = Path(swarm_world_path(name)).read_bytes()
+        assert packaged == (REPO / "worlds" / "swarms" / f"{name}.toml").read_bytes(), name

@@ -122,6 +122,16 @@ impl EnvCore {
         seed: Option<u64>,
         shared: bool,
     ) -> Result<Simulation, EnvError> {
+        let mut builder = self.episode_builder(seed);
+        if shared {
+            builder = builder.shared();
+        }
+        Ok(self.scenario.located(builder.build())?)
+    }
+
+    /// The builder of a new episode's run (see [`Self::episode`]), its controller reading the
+    /// action slot.
+    pub(crate) fn episode_builder(&mut self, seed: Option<u64>) -> quadsim_sim::SimulationBuilder {
         if let Some(seed) = seed {
             self.rng = SplitMix64::stream(seed, quadsim_core::stream_ids::GYM_EPISODE);
         }
@@ -151,11 +161,8 @@ impl EnvCore {
         if let Some(backend) = self.options.backend {
             builder = builder.backend(backend);
         }
-        if shared {
-            builder = builder.shared();
-        }
         self.ended = None;
-        Ok(scenario.located(builder.build())?)
+        builder
     }
 
     /// Hands `action` to the controller for the next control period.

@@ -14,6 +14,7 @@ mod gym_controller;
 mod images;
 mod observation;
 mod reward;
+mod swarm_env;
 mod vec_env;
 
 pub use action::{ActionKind, ActionMap};
@@ -22,6 +23,7 @@ pub use error::EnvError;
 pub use images::{ImageLayout, ImageSensor};
 pub use observation::ObservationLayout;
 pub use reward::RewardWeights;
+pub use swarm_env::SwarmEnv;
 pub use vec_env::VecEnv;
 
 /// The README's example, compiled and run as a doctest.

@@ -219,12 +219,18 @@ impl SwarmWorld {
         })
     }
 
-    /// A builder pre-filled with every vehicle and the world's settings.
-    pub fn builder(&self) -> SwarmBuilder {
-        let mut builder = Swarm::builder()
+    /// A builder with the world's obstacles and `[swarm]` settings and no vehicles (add them
+    /// with [`SwarmBuilder::vehicle`]: an environment builds each vehicle's run its own way).
+    pub fn builder_without_vehicles(&self) -> SwarmBuilder {
+        Swarm::builder()
             .environment(Arc::clone(&self.environment))
             .on_contact(self.config.on_contact)
-            .downwash(self.config.downwash);
+            .downwash(self.config.downwash)
+    }
+
+    /// A builder pre-filled with every vehicle and the world's settings.
+    pub fn builder(&self) -> SwarmBuilder {
+        let mut builder = self.builder_without_vehicles();
         for (name, scenario) in &self.vehicles {
             builder = builder.vehicle(name.clone(), scenario.builder());
         }
