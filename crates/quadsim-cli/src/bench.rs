@@ -28,6 +28,10 @@ pub struct BenchArgs {
     /// Print one JSON object.
     #[arg(long)]
     json: bool,
+    /// Also swarms of the first world's vehicle of these sizes (`10,100,1000`): µs per
+    /// vehicle-step with every collider live against the contact-free fleet.
+    #[arg(long, value_delimiter = ',', value_name = "N,…")]
+    swarm: Vec<usize>,
 }
 
 pub(crate) fn bench(args: &BenchArgs) -> Result<(), Failure> {
@@ -37,12 +41,25 @@ pub(crate) fn bench(args: &BenchArgs) -> Result<(), Failure> {
         .map(Scenario::load)
         .collect::<Result<Vec<_>, _>>()
         .map_err(Failure::bad_input)?;
+    if let Some(&n) = args.swarm.iter().find(|&&n| n == 0 || n > 100_000) {
+        return Err(Failure::bad_input(anyhow::anyhow!(
+            "--swarm {n}: allowed: sizes from 1 to 100000 vehicles"
+        )));
+    }
     let options = BenchOptions {
         steps: args.steps,
         repeat: args.repeat,
         allocations: crate::allocations::count,
     };
-    let report = measure(&worlds, &options).map_err(Failure::from)?;
+    let mut report = measure(&worlds, &options).map_err(Failure::from)?;
+    report.swarm = quadsim_experiments::bench::swarm_costs(
+        crate::allocations::count,
+        &worlds[0],
+        &args.swarm,
+        args.steps,
+        args.repeat,
+    )
+    .map_err(Failure::from)?;
     if args.json {
         println!(
             "{}",
@@ -51,7 +68,32 @@ pub(crate) fn bench(args: &BenchArgs) -> Result<(), Failure> {
         return Ok(());
     }
     print_text(&report);
+    print_swarm(&report);
     Ok(())
+}
+
+/// The swarm rows and the growth of the cost per vehicle-step from the smallest to the largest.
+fn print_swarm(report: &BenchReport) {
+    for s in &report.swarm {
+        println!(
+            "swarm of {}: {:.3} µs a vehicle-step with contacts on, {:.3} contact-free (the fleet): \
+             {:.2}×",
+            s.vehicles,
+            s.contacts_on_us_per_vehicle_step,
+            s.fleet_us_per_vehicle_step,
+            s.contacts_on_us_per_vehicle_step / s.fleet_us_per_vehicle_step
+        );
+    }
+    if let (Some(small), Some(large)) = (report.swarm.first(), report.swarm.last())
+        && report.swarm.len() > 1
+    {
+        println!(
+            "swarm: the cost per vehicle-step grows {:.2}× from {} to {} vehicles",
+            large.contacts_on_us_per_vehicle_step / small.contacts_on_us_per_vehicle_step,
+            small.vehicles,
+            large.vehicles
+        );
+    }
 }
 
 fn print_text(report: &BenchReport) {

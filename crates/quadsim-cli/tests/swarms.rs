@@ -96,3 +96,47 @@ fn check_certifies_the_formation_and_refuses_the_tight_one_with_its_pair_and_tim
     );
     assert!(stdout.contains("sufficient, not necessary"), "{stdout}");
 }
+
+#[test]
+fn bench_measures_swarms_beside_the_contact_free_fleet() {
+    let (code, stdout, stderr) = tool::quadsim(&[
+        "bench",
+        "worlds/hover.toml",
+        "--steps",
+        "200",
+        "--repeat",
+        "1",
+        "--swarm",
+        "4,9",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    let rows = v["swarm"].as_array().unwrap();
+    let sizes: Vec<_> = rows
+        .iter()
+        .map(|r| r["vehicles"].as_u64().unwrap())
+        .collect();
+    assert_eq!(sizes, [4, 9]);
+    for r in rows {
+        for key in [
+            "contacts_on_us_per_vehicle_step",
+            "fleet_us_per_vehicle_step",
+        ] {
+            let us = r[key].as_f64().unwrap();
+            assert!(us.is_finite() && us > 0.0, "{key}: {r}");
+        }
+        // A swarm step allocates what rapier's step does, nothing of quadsim's.
+        assert!(r["allocations_per_step"].as_f64().unwrap() < 8.0, "{r}");
+    }
+    let (code, _, stderr) = tool::quadsim(&[
+        "bench",
+        "worlds/hover.toml",
+        "--swarm",
+        "0",
+        "--steps",
+        "10",
+    ]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("--swarm 0: allowed"), "{stderr}");
+}

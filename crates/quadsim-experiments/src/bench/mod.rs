@@ -7,6 +7,7 @@
 
 mod log_cost;
 mod ray_sensors;
+mod swarm_cost;
 mod timing;
 
 use nalgebra::Vector3;
@@ -18,6 +19,7 @@ use quadsim_world::Scenario;
 use serde::Serialize;
 
 pub use log_cost::{COMPRESSIONS, LogSize, compression_name};
+pub use swarm_cost::{SwarmCost, grid_fleet, grid_swarm, grid_vehicle, swarm_costs};
 pub use timing::AllocationCounter;
 
 use timing::{
@@ -121,6 +123,9 @@ pub struct BenchReport {
     pub rows: Vec<BenchRow>,
     /// One per world.
     pub ratios: Vec<WorldRatios>,
+    /// Swarms of the first world's vehicle, one per size asked for ([`swarm_costs`]; empty
+    /// unless asked).
+    pub swarm: Vec<SwarmCost>,
 }
 
 /// The bare step with the vehicle's force left as set once.
@@ -376,5 +381,6 @@ pub fn bench(worlds: &[Scenario], options: &BenchOptions) -> Result<BenchReport,
         repeat: options.repeat,
         rows,
         ratios: all_ratios,
+        swarm: Vec::new(),
     })
 }
