@@ -213,10 +213,25 @@ fn start_refused(
     }
 }
 
-/// The obstacles as fixed colliders of `world` (user data: [`Owner::Obstacle`]).
+/// Half the side of the box that stands for a half-space (the ground) in a swarm's world, m.
+const GROUND_BOX_HALF_M: f64 = 1.0e5;
+
+/// The obstacles as fixed colliders of `world` (user data: [`Owner::Obstacle`]). A half-space
+/// (the ground) becomes a box 200 km wide whose top face is its plane: a half-space's bounding box
+/// is all space, so rapier's broad phase would pair it with every vehicle at every step (a
+/// narrow-phase test per vehicle-step, ~13 % of a hovering swarm's step); the box's is finite and
+/// meets only the vehicles near it. Within 100 km of the ground's origin the two are the same
+/// surface.
 fn add_obstacles(world: &mut PhysicsWorld, obstacles: &[Obstacle]) -> Result<(), SimError> {
     for (k, o) in obstacles.iter().enumerate() {
         let (shape, pose) = o.parry_shape()?;
+        let (shape, pose) = if shape.as_halfspace().is_some() {
+            let l = GROUND_BOX_HALF_M;
+            let below = Pose::from_translation(Vector::new(0.0, 0.0, -l));
+            (SharedShape::cuboid(l, l, l), pose * below)
+        } else {
+            (shape, pose)
+        };
         let collider = ColliderBuilder::new(shape)
             .position(pose)
             .friction(o.friction)
