@@ -37,16 +37,21 @@ pub(crate) struct Surroundings {
     /// a camera, a lidar): the range finder's beams go through its bounding-volume tree (cheaper
     /// than rapier's query pipeline for a few beams), the cameras and lidars share it.
     rays: Option<Arc<RayScene>>,
-    /// In a swarm: the other vehicles, seen by the range finder at their current poses.
-    sighting: Option<crate::plant::vision::Sighting>,
     com_body: Vector3<f64>,
-    directions_body: Vec<Vector3<f64>>,
-    max_range_m: f64,
+    beams: Beams,
     exempt: Vec<usize>,
     near: Vec<usize>,
     touching: Vec<(usize, Vector3<f64>, f64)>,
     touching_before: Vec<(usize, Vector3<f64>, f64)>,
     contacts: Vec<Contact>,
+}
+
+/// The range finder's beams: unit directions in the body frame, the longest range, and in a
+/// swarm the other vehicles, seen at their current poses.
+struct Beams {
+    directions_body: Vec<Vector3<f64>>,
+    max_range_m: f64,
+    sighting: Option<crate::plant::vision::Sighting>,
 }
 
 /// The model backend's contact test: the obstacles as parry shapes, the vehicle's parts, and a
@@ -154,10 +159,12 @@ impl Surroundings {
             policy: env.on_collision,
             geometric,
             rays,
-            sighting: None,
             com_body: model.mass().com_body,
-            directions_body,
-            max_range_m,
+            beams: Beams {
+                directions_body,
+                max_range_m,
+                sighting: None,
+            },
             exempt: Vec::with_capacity(8),
             near: Vec::with_capacity(8),
             touching: Vec::with_capacity(16),
@@ -286,16 +293,18 @@ impl Surroundings {
     }
 
     pub(crate) fn read_ranges(&self, state: &VehicleState, out: &mut RangeVec) {
-        *out = RangeVec::zeros(self.directions_body.len());
-        let moving = self.sighting.as_ref().map(|s| s.read());
+        *out = RangeVec::zeros(self.beams.directions_body.len());
+        let moving = self.beams.sighting.as_ref().map(|s| s.read());
         let moving = moving.as_deref().map_or(&[][..], |m| m.as_slice());
-        let own = self.sighting.as_ref().map_or(usize::MAX, |s| s.own);
+        let own = self.beams.sighting.as_ref().map_or(usize::MAX, |s| s.own);
         let identity = nalgebra::Matrix3::identity();
-        for (k, d) in self.directions_body.iter().enumerate() {
+        for (k, d) in self.beams.directions_body.iter().enumerate() {
             let direction = state.attitude * d;
             let fixed = match &self.rays {
-                Some(scene) => scene.cast_beam(&state.position_world, &direction, self.max_range_m),
-                None => self.max_range_m,
+                Some(scene) => {
+                    scene.cast_beam(&state.position_world, &direction, self.beams.max_range_m)
+                }
+                None => self.beams.max_range_m,
             };
             out[k] = crate::plant::vision::others(moving, own).fold(fixed, |best, item| {
                 item.rays_from(&state.position_world, &identity)
@@ -307,6 +316,6 @@ impl Surroundings {
 
     /// Sees the other vehicles of a swarm from now on.
     pub(crate) fn see_others(&mut self, sighting: crate::plant::vision::Sighting) {
-        self.sighting = Some(sighting);
+        self.beams.sighting = Some(sighting);
     }
 }
