@@ -54,6 +54,31 @@ struct Beams {
     sighting: Option<crate::plant::vision::Sighting>,
 }
 
+impl Beams {
+    /// The beams of `range_finder` (none without one), at most `MAX_RANGES`.
+    fn of(range_finder: Option<&crate::RangeFinder>) -> Result<Self, SimError> {
+        let (directions_body, max_range_m): (Vec<_>, _) = match range_finder {
+            Some(r) => (
+                r.directions_body.iter().map(|d| d.normalize()).collect(),
+                r.max_range_m,
+            ),
+            None => (Vec::new(), 0.0),
+        };
+        if directions_body.len() > quadsim_core::MAX_RANGES {
+            return Err(SimError::OutOfRange(quadsim_core::OutOfRange::new(
+                "plant.range_finder.directions_body",
+                format!("{} beams", directions_body.len()),
+                format!("at most {} beams", quadsim_core::MAX_RANGES),
+            )));
+        }
+        Ok(Self {
+            directions_body,
+            max_range_m,
+            sighting: None,
+        })
+    }
+}
+
 /// The model backend's contact test: the obstacles as parry shapes, the vehicle's parts, and a
 /// ball around the body-frame origin that holds every part (a box around it is the broad phase
 /// that most steps end with: nothing near).
@@ -140,31 +165,14 @@ impl Surroundings {
             Some(g) => Some(Arc::new(RayScene::of_world(g.world.clone()))),
             None => Some(Arc::new(RayScene::new(&env.obstacles)?)),
         };
-        let (directions_body, max_range_m) = match &plant.range_finder {
-            Some(r) => (
-                r.directions_body.iter().map(|d| d.normalize()).collect(),
-                r.max_range_m,
-            ),
-            None => (Vec::new(), 0.0),
-        };
-        if directions_body.len() > quadsim_core::MAX_RANGES {
-            return Err(SimError::OutOfRange(quadsim_core::OutOfRange::new(
-                "plant.range_finder.directions_body",
-                format!("{} beams", directions_body.len()),
-                format!("at most {} beams", quadsim_core::MAX_RANGES),
-            )));
-        }
+        let beams = Beams::of(plant.range_finder.as_ref())?;
         let mut s = Self {
             names: env.obstacles.iter().map(|o| o.name.clone()).collect(),
             policy: env.on_collision,
             geometric,
             rays,
             com_body: model.mass().com_body,
-            beams: Beams {
-                directions_body,
-                max_range_m,
-                sighting: None,
-            },
+            beams,
             exempt: Vec::with_capacity(8),
             near: Vec::with_capacity(8),
             touching: Vec::with_capacity(16),
