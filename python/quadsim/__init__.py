@@ -174,8 +174,9 @@ class SwarmScenario(Scenario):
         controller: Any = None,
     ) -> Run:
         """Flies every vehicle to its end (on rapier: a swarm has no other backend); with
-        ``log_dir``, one MCAP log per vehicle (``<name>.mcap``) there. The recording is empty: the
-        vehicles' logs hold their steps."""
+        ``log_dir``, the swarm's MCAP log ``run.mcap`` there (every vehicle under its name:
+        ``/<name>/vehicle/state``, frame ``<name>/base_link``). The recording is empty: the log
+        holds the steps."""
         if backend not in (None, "rapier"):
             raise QuadsimError(f"{self.path}: backend {backend!r}: allowed for a swarm: 'rapier'")
         if controller is not None:

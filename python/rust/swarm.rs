@@ -81,8 +81,8 @@ impl PySwarmWorld {
     }
 
     /// Flies every vehicle to its end: returns the summary (`quadsim run --json`'s: a row per
-    /// vehicle, the contacts, the smallest separation, the certified margin); with `log_dir`, one
-    /// MCAP log per vehicle there.
+    /// vehicle, the contacts, the smallest separation, the certified margin); with `log_dir`, the
+    /// swarm's MCAP log `run.mcap` there (every vehicle under its name).
     #[pyo3(signature = (log_dir=None))]
     fn run<'py>(&self, py: Python<'py>, log_dir: Option<PathBuf>) -> PyResult<Bound<'py, PyAny>> {
         let world = Arc::clone(&self.inner);
@@ -92,6 +92,7 @@ impl PySwarmWorld {
                     &world,
                     log_dir.as_deref(),
                     quadsim_mcap::McapOptions::default(),
+                    None,
                     &NoHooks,
                 )?;
                 serde_json::to_string(&report)

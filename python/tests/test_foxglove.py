@@ -149,3 +149,23 @@ def test_the_live_view_serves_tf_and_tracking_error_to_a_websocket_client(tmp_pa
     with_client = {k: v for k, v in json.loads(stdout).items() if k not in VOLATILE}
     alone = json.loads(run_cli(*args, "--out", str(tmp_path / "alone")))
     assert with_client == {k: v for k, v in alone.items() if k not in VOLATILE}
+
+
+def test_the_live_view_serves_a_swarm_with_every_vehicle_under_its_name(tmp_path):
+    world = str(REPO / "worlds" / "swarms" / "formation.toml")
+    port = free_port()
+    live = subprocess.Popen(
+        [quadsim_cli(), "run", world, "--json", "--quiet", "--out", str(tmp_path / "live"),
+         "--live", "--port", str(port), "--speed", "10"],
+        cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )
+    try:
+        received = asyncio.run(watch(port, ["/tf", "/q3/tracking_error"], 20))
+    finally:
+        stdout, stderr = live.communicate(timeout=120)
+    assert live.returncode == 0, stderr
+    frames = {t.child_frame_id for _, m in received["/tf"] for t in m.transforms}
+    assert {f"q{i}/base_link" for i in range(4)} <= frames, frames
+    assert all(abs(m.error_m.z) < 0.5 for _, m in received["/q3/tracking_error"])
+    rows = json.loads(stdout)["vehicles"]
+    assert [r["name"] for r in rows] == ["q0", "q1", "q2", "q3"]

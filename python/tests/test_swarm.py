@@ -29,7 +29,7 @@ def test_a_swarm_world_runs_with_a_row_per_vehicle_and_its_contact(tmp_path: Pat
     (contact,) = run.summary["contacts"]
     assert contact["vehicle"] == "east" and contact["other"] == {"kind": "vehicle", "name": "north"}
     assert 3.0 < contact["time_s"] < 4.0
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["bystander.mcap", "east.mcap", "north.mcap"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run.mcap"]
 
 
 def test_the_separation_certificate_from_python() -> None:

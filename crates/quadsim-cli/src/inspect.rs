@@ -49,6 +49,23 @@ pub(crate) fn inspect(args: &InspectArgs) -> Result<(), Failure> {
             println!("summary    {k} = {v}");
         }
     }
+    // A swarm's log: each vehicle's run under its name.
+    for name in log.vehicles() {
+        let vehicle = quadsim_mcap::vehicle_metadata_name(name);
+        if let Some(m) = log.metadata.get(&vehicle) {
+            let get = |k: &str| m.get(k).map_or("?", String::as_str);
+            println!(
+                "vehicle    {name}: controller {}   vehicle {}   frames {name}/base_link   topics /{name}/…",
+                get("controller"),
+                get("vehicle")
+            );
+        }
+        if let Some(s) = log.metadata.get(&quadsim_mcap::vehicle_summary_name(name)) {
+            for (k, v) in s {
+                println!("summary    {name}: {k} = {v}");
+            }
+        }
+    }
     println!();
     println!("{:<24} {:<26} {:>10}", "channel", "schema", "messages");
     for c in log.channels.values() {

@@ -755,33 +755,42 @@ fn the_writer_thread_writes_the_same_file_as_the_simulating_thread() {
 /// `docs/foxglove-layout.json` in `forest.toml`'s (which has every channel of a world without
 /// sensors), `docs/foxglove-layout-sensors.json` in `forest_sensors.toml`'s (the same and the
 /// sensor channels), `docs/foxglove-layout-vision.json` in `forest_vision.toml`'s (the depth
-/// camera's image and calibration, the lidar's cloud, the optical frame): the topic is a channel,
-/// and the fields resolve to a number in its first message (a modifier such as `.@negative`
-/// aside).
+/// camera's image and calibration, the lidar's cloud, the optical frame),
+/// `docs/foxglove-layout-swarm.json` in `swarms/formation.toml`'s (every vehicle's channels and
+/// frames under its name): the topic is a channel, and the fields resolve to a number in its
+/// first message (a modifier such as `.@negative` aside).
 #[test]
 fn the_shipped_foxglove_layouts_name_what_the_log_holds() {
-    for (layout, world) in [
-        ("docs/foxglove-layout.json", "worlds/forest.toml"),
+    let single = ["--no-plots", "--backend", "model", "--data-rate", "20"];
+    for (layout, world, args) in [
+        (
+            "docs/foxglove-layout.json",
+            "worlds/forest.toml",
+            &single[..],
+        ),
         (
             "docs/foxglove-layout-sensors.json",
             "worlds/forest_sensors.toml",
+            &single[..],
         ),
         (
             "docs/foxglove-layout-vision.json",
             "worlds/forest_vision.toml",
+            &single[..],
+        ),
+        (
+            "docs/foxglove-layout-swarm.json",
+            "worlds/swarms/formation.toml",
+            &["--data-rate", "20"][..],
         ),
     ] {
-        check_layout(layout, world);
+        check_layout(layout, world, args);
     }
 }
 
-fn check_layout(layout_file: &str, world: &str) {
+fn check_layout(layout_file: &str, world: &str, args: &[&str]) {
     let dir = scratch(&format!("layout_{}", world.replace('/', "_")));
-    let log = run_to(
-        world,
-        &dir,
-        &["--no-plots", "--backend", "model", "--data-rate", "20"],
-    );
+    let log = run_to(world, &dir, args);
     let text = std::fs::read_to_string(common::repo().join(layout_file)).unwrap();
     let layout: serde_json::Value = serde_json::from_str(&text).unwrap();
     let panels = layout["configById"].as_object().unwrap();
@@ -822,21 +831,19 @@ fn check_layout(layout_file: &str, world: &str) {
             assert!(log.channels.contains_key(topic), "{id}: {topic}");
             checked += 1;
         }
-        if let Some(frame) = config.get("followTf").and_then(|f| f.as_str()) {
-            assert_eq!(frame, quadsim::mcap::channels::BODY_FRAME, "{id}");
-        }
-        // Every frame the layout shows is one `/tf` names.
+        // Every frame the layout shows or follows is one `/tf` names.
         for frame in config["transforms"]
             .as_object()
             .into_iter()
             .flat_map(|t| t.keys())
             .filter_map(|k| k.strip_prefix("frame:"))
+            .chain(config.get("followTf").and_then(|f| f.as_str()))
         {
             let named = log
                 .json("/tf")
                 .unwrap_or_default()
                 .iter()
-                .take(3)
+                .take(8)
                 .any(|(_, m)| {
                     m["transforms"]
                         .as_array()

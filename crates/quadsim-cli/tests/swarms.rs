@@ -1,5 +1,5 @@
-//! `quadsim run` of a swarm world: a row per vehicle, the contact named by both vehicles, a log
-//! per vehicle that reads back with its outcome; a bad vehicle table refused naming the file, the
+//! `quadsim run` of a swarm world: a row per vehicle, the contact named by both vehicles, one
+//! log with every vehicle under its name that reads back with each one's outcome; a bad vehicle table refused naming the file, the
 //! vehicle and the key.
 
 #[path = "../../../tests/common/mod.rs"]
@@ -30,17 +30,57 @@ fn a_swarm_world_runs_with_a_row_and_a_log_per_vehicle() {
     assert_eq!(v["contacts"][0]["other"]["name"], "north");
     let t = v["contacts"][0]["time_s"].as_f64().unwrap();
     assert!((3.0..4.0).contains(&t), "{t}");
-    // Each vehicle's log reads back, ending where its run did.
-    for (name, outcome) in [("east", "vehicle_collision"), ("bystander", "completed")] {
-        let log = out.join(format!("{name}.mcap"));
-        let log_arg = log.to_string_lossy().into_owned();
-        let (code, stdout, stderr) = tool::quadsim(&["inspect", &log_arg]);
-        assert_eq!(code, 0, "{stderr}");
+    // One log: each vehicle under its own name, its own frames in the shared `/tf`, ending
+    // where its run did.
+    let log = out.join("run.mcap");
+    let log_arg = log.to_string_lossy().into_owned();
+    let (code, stdout, stderr) = tool::quadsim(&["inspect", &log_arg]);
+    assert_eq!(code, 0, "{stderr}");
+    for (name, outcome) in [
+        ("east", "vehicle_collision"),
+        ("north", "vehicle_collision"),
+        ("bystander", "completed"),
+    ] {
         assert!(
-            stdout.contains(&format!("summary    outcome = {outcome}")),
+            stdout.contains(&format!("summary    {name}: outcome = {outcome}")),
             "{name}: {stdout}"
         );
     }
+    let log = quadsim::mcap::McapLog::open(&log).unwrap();
+    assert_eq!(log.vehicles(), ["east", "north", "bystander"]);
+    let states = |name: &str| {
+        log.decode_timed::<quadsim::mcap::StateMsg>(&format!("/{name}/vehicle/state"))
+            .unwrap()
+    };
+    let (east, bystander) = (states("east"), states("bystander"));
+    let end_s = |s: &[(u64, quadsim::mcap::StateMsg)]| s.last().unwrap().0 as f64 * 1e-9;
+    assert!((end_s(&east) - t).abs() < 0.01, "east ends at its contact");
+    assert!(end_s(&bystander) > t + 1.0, "the bystander flies on");
+    let frames: std::collections::BTreeSet<String> = log
+        .json("/tf")
+        .unwrap()
+        .iter()
+        .flat_map(|(_, m)| m["transforms"].as_array().cloned().unwrap_or_default())
+        .map(|t| t["child_frame_id"].as_str().unwrap().to_string())
+        .collect();
+    for frame in ["east/base_link", "north/base_link", "bystander/rotor_0"] {
+        assert!(frames.contains(frame), "{frame}: {frames:?}");
+    }
+    // Each vehicle's pose in `/tf` is the one in its own state channel.
+    let first_east = log
+        .json("/tf")
+        .unwrap()
+        .into_iter()
+        .find_map(|(_, m)| {
+            m["transforms"]
+                .as_array()?
+                .iter()
+                .find(|t| t["child_frame_id"] == "east/base_link")
+                .map(|t| t["translation"]["x"].as_f64().unwrap_or(0.0))
+        })
+        .unwrap();
+    assert!((first_east - f64::from(east[0].1.position_world.x)).abs() < 1e-5);
+    assert!(!log.channels.contains_key("/vehicle/state"));
     let written: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(written["vehicles"], v["vehicles"]);

@@ -170,12 +170,8 @@ fn fly_steps(
     Ok(())
 }
 
-pub(crate) fn open_log(
-    scenario: &Scenario,
-    path: &Path,
-    options: McapOptions,
-    stack_name: Option<&str>,
-) -> Result<McapSink<std::io::BufWriter<std::fs::File>>, ExperimentError> {
+/// Creates the folder `path` is to be written in.
+pub(crate) fn create_run_folder(path: &Path) -> Result<(), ExperimentError> {
     if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir).map_err(|source| ExperimentError::Output {
             context: format!(
@@ -185,6 +181,16 @@ pub(crate) fn open_log(
             source: source.into(),
         })?;
     }
+    Ok(())
+}
+
+pub(crate) fn open_log(
+    scenario: &Scenario,
+    path: &Path,
+    options: McapOptions,
+    stack_name: Option<&str>,
+) -> Result<McapSink<std::io::BufWriter<std::fs::File>>, ExperimentError> {
+    create_run_folder(path)?;
     let mut info = crate::log_info::run_info(scenario);
     if let Some(name) = stack_name {
         // An autopilot in the loop flies, not the world's controller.

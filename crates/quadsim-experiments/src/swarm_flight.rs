@@ -1,14 +1,50 @@
-//! [`fly_swarm`]: a swarm world flown to its end, each vehicle logged to an MCAP file of its own.
+//! [`fly_swarm`]: a swarm world flown to its end, logged to one MCAP file, every vehicle under
+//! its name.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use quadsim_core::{LogSink, NullSink};
-use quadsim_mcap::McapOptions;
+use quadsim_mcap::{McapOptions, MessageTee, RunInfo, SwarmMcap};
 use quadsim_sim::{SwarmContactPolicy, SwarmSummary};
 use quadsim_world::SwarmWorld;
 use serde::Serialize;
 
 use crate::{ExperimentError, Hooks};
+
+/// The swarm's log at `path`: the world's obstacles and metadata, every vehicle's run under its
+/// name.
+fn open_swarm_log(
+    world: &SwarmWorld,
+    path: &Path,
+    mcap: McapOptions,
+) -> Result<SwarmMcap<std::io::BufWriter<std::fs::File>>, ExperimentError> {
+    crate::flight::create_run_folder(path)?;
+    let vehicles: Vec<(String, RunInfo)> = world
+        .vehicles()
+        .iter()
+        .map(|(name, scenario)| (name.clone(), crate::log_info::run_info(scenario)))
+        .collect();
+    let mut swarm_info = vehicles
+        .first()
+        .map(|(_, info)| info.clone())
+        .unwrap_or_default();
+    swarm_info.world_name = world.name().to_string();
+    swarm_info.world_path = world.path().display().to_string();
+    let distinct = |f: fn(&RunInfo) -> &str| {
+        let mut names: Vec<&str> = vehicles.iter().map(|(_, i)| f(i)).collect();
+        names.sort_unstable();
+        names.dedup();
+        names.join(",")
+    };
+    swarm_info.controller = distinct(|i| &i.controller);
+    swarm_info.vehicle = distinct(|i| &i.vehicle);
+    SwarmMcap::create(path, &swarm_info, &vehicles, mcap).map_err(|source| {
+        ExperimentError::Output {
+            context: format!("--out: cannot create {}", path.display()),
+            source: source.into(),
+        }
+    })
+}
 
 /// What `quadsim run` reports of a swarm world: the world, its settings, a row per vehicle, the
 /// contacts, the smallest separation, the files written.
@@ -44,8 +80,10 @@ impl SwarmReport {
     }
 }
 
-/// Flies `world` to its end; with `log_dir`, vehicle `<name>` is logged to `<log_dir>/<name>.mcap`
-/// (every log finished whatever happens). `hooks` see the run's steps and may stop it (every
+/// Flies `world` to its end; with `log_dir`, the swarm is logged to `<log_dir>/run.mcap`
+/// ([`quadsim_mcap::SwarmMcap`]: vehicle `<name>` under `/<name>/…` and `<name>/base_link`;
+/// finished whatever happens), every message handed to `tee` too (the live view; with a log).
+/// `hooks` see the run's steps and may stop it (every
 /// vehicle still flying then ends `interrupted`).
 ///
 /// # Errors
@@ -56,29 +94,38 @@ pub fn fly_swarm(
     world: &SwarmWorld,
     log_dir: Option<&Path>,
     mcap: McapOptions,
+    tee: Option<Box<dyn MessageTee>>,
     hooks: &dyn Hooks,
 ) -> Result<SwarmReport, ExperimentError> {
     let mut swarm = world.swarm()?;
     let certificate = world.separation(0.01)?;
     let mut files = Vec::new();
-    let mut logs: Vec<Box<dyn LogSink>> = Vec::with_capacity(swarm.len());
-    for (name, scenario) in world.vehicles() {
-        match log_dir {
-            Some(dir) => {
-                let path: PathBuf = dir.join(format!("{name}.mcap"));
-                logs.push(Box::new(crate::flight::open_log(
-                    scenario, &path, mcap, None,
-                )?));
-                files.push(path.display().to_string());
-            }
-            None => logs.push(Box::new(NullSink)),
+    let log = match log_dir {
+        Some(dir) => {
+            let path = dir.join("run.mcap");
+            files.push(path.display().to_string());
+            Some(open_swarm_log(world, &path, mcap)?)
         }
+        None => None,
+    };
+    if let (Some(log), Some(tee)) = (&log, tee) {
+        log.set_tee(tee);
     }
+    let mut logs: Vec<Box<dyn LogSink + '_>> = match &log {
+        Some(log) => log
+            .sinks()
+            .into_iter()
+            .map(|s| Box::new(s) as Box<dyn LogSink + '_>)
+            .collect(),
+        None => (0..swarm.len())
+            .map(|_| Box::new(NullSink) as Box<dyn LogSink>)
+            .collect(),
+    };
     let started = std::time::Instant::now();
     let mut sinks: Vec<&mut dyn LogSink> = logs
         .iter_mut()
         .map(|s| {
-            // The box's `'static` object shortened to the borrow's (no coercion in `collect`).
+            // The box's object shortened to the borrow's (no coercion in `collect`).
             let sink: &mut dyn LogSink = &mut **s;
             sink
         })

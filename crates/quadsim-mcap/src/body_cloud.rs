@@ -9,8 +9,6 @@ use foxglove::messages::packed_element_field::NumericType;
 use foxglove::messages::{PackedElementField, Pose, Quaternion, Timestamp, Vector3};
 use prost::encoding::{bytes as pb_bytes, fixed32, message, string};
 
-use crate::channels::BODY_FRAME;
-
 /// Bytes per point: x, y, z as `float32`.
 const STRIDE: u32 = 12;
 
@@ -25,8 +23,9 @@ pub(crate) struct BodyCloud {
 }
 
 impl BodyCloud {
-    /// A cloud of up to `points` points before its buffer grows.
-    pub(crate) fn new(points: usize) -> Self {
+    /// A cloud in `frame_id` (the vehicle's `base_link`) of up to `points` points before its
+    /// buffer grows.
+    pub(crate) fn new(frame_id: String, points: usize) -> Self {
         let field = |name: &str, offset: u32| PackedElementField {
             name: name.into(),
             offset,
@@ -34,7 +33,7 @@ impl BodyCloud {
         };
         Self {
             timestamp: Timestamp::new(0, 0),
-            frame_id: BODY_FRAME.into(),
+            frame_id,
             pose: Pose {
                 position: Some(Vector3::default()),
                 orientation: Some(Quaternion {
@@ -88,7 +87,7 @@ mod tests {
 
     #[test]
     fn the_cloud_decodes_with_its_points_in_base_link() {
-        let mut msg = BodyCloud::new(4);
+        let mut msg = BodyCloud::new(crate::channels::BODY_FRAME.into(), 4);
         let points = [[1.0f32, 2.0, 3.0], [-4.0, 0.5, 0.0]];
         msg.set(Timestamp::new(1, 0), points.iter().copied());
         let mut buf = Vec::new();

@@ -66,6 +66,14 @@ impl ChannelSpec {
     pub fn schema(&self) -> foxglove::Schema {
         (self.schema)()
     }
+
+    /// The same channel on `topic` (a swarm vehicle's `/q0/vehicle/state`).
+    pub fn renamed(&self, topic: &str) -> ChannelSpec {
+        ChannelSpec {
+            topic: interned(topic.to_string()),
+            ..*self
+        }
+    }
 }
 
 fn standard<T: Encode>() -> foxglove::Schema {

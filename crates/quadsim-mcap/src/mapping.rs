@@ -5,11 +5,12 @@ use foxglove::messages::{FrameTransform, FrameTransforms, Quaternion};
 use quadsim_core::StepRecord;
 use quadsim_core::telemetry_keys as key;
 
-use crate::channels::{BODY_FRAME, WORLD_FRAME, rotor_frame};
+use crate::channels::{WORLD_FRAME, rotor_frame};
 use crate::messages::{
     ControlMsg, DisturbanceMsg, RangesMsg, ReferenceMsg, StateMsg, TrackingErrorMsg,
     TrueVsEstimated, Vec3,
 };
+use crate::naming::Naming;
 use crate::scene::{timestamp, vector3};
 use crate::telemetry_lookup::TelemetryLookup;
 use crate::tf::TfMsg;
@@ -87,12 +88,17 @@ fn transform(parent: &str, child: &str) -> FrameTransform {
 impl DataMessages {
     /// The messages of a vehicle with rotor hubs at `rotors_body` (body frame, m) and the
     /// ray-cast sensors `sensors` (each a frame under `base_link`; a camera's optical frame under
-    /// that).
-    pub(crate) fn new(rotors_body: &[[f64; 3]], sensors: &[crate::RaySensorInfo]) -> Self {
-        let body = transform(WORLD_FRAME, BODY_FRAME);
+    /// that), every frame but `world` named by `naming`.
+    pub(crate) fn new(
+        rotors_body: &[[f64; 3]],
+        sensors: &[crate::RaySensorInfo],
+        naming: &Naming,
+    ) -> Self {
+        let body_frame = naming.body();
+        let body = transform(WORLD_FRAME, &body_frame);
         let mut all = vec![body.clone()];
         for (i, p) in rotors_body.iter().enumerate() {
-            let mut rotor = transform(BODY_FRAME, &rotor_frame(i));
+            let mut rotor = transform(&body_frame, &naming.frame(&rotor_frame(i)));
             rotor.translation = Some(vector3(*p));
             all.push(rotor);
         }
@@ -103,12 +109,14 @@ impl DataMessages {
             w: q.w,
         };
         for sensor in sensors {
-            let mut link = transform(BODY_FRAME, &sensor.name);
+            let link_frame = naming.frame(&sensor.name);
+            let mut link = transform(&body_frame, &link_frame);
             link.translation = Some(vector3(sensor.mount.position_body.into()));
             link.rotation = Some(quaternion(&sensor.mount.rotation_body));
             all.push(link);
             if sensor.camera.is_some() {
-                let mut optical = transform(&sensor.name, &crate::optical_frame(&sensor.name));
+                let optical_frame = naming.frame(&crate::optical_frame(&sensor.name));
+                let mut optical = transform(&link_frame, &optical_frame);
                 optical.rotation = Some(quaternion(&quadsim_core::optical_to_link()));
                 all.push(optical);
             }

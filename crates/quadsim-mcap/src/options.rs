@@ -97,6 +97,30 @@ pub struct RunInfo {
     pub ray_sensors: Vec<RaySensorInfo>,
 }
 
+impl RunInfo {
+    /// The `quadsim` metadata record: the world, its file verbatim, seeds, backend, rates,
+    /// version.
+    pub(crate) fn metadata(&self) -> std::collections::BTreeMap<String, String> {
+        [
+            ("world", self.world_name.clone()),
+            ("world_path", self.world_path.clone()),
+            ("world_file", self.world_text.clone()),
+            ("seed", self.seed.clone()),
+            ("backend", self.backend.clone()),
+            ("controller", self.controller.clone()),
+            ("vehicle", self.vehicle.clone()),
+            ("physics_rate_hz", self.physics_rate_hz.to_string()),
+            ("control_rate_hz", self.control_rate_hz.to_string()),
+            ("duration_s", self.duration_s.to_string()),
+            ("quadsim_version", env!("CARGO_PKG_VERSION").to_string()),
+            ("message_encoding", "protobuf".to_string()),
+        ]
+        .into_iter()
+        .map(|(k, v)| (k.to_string(), v))
+        .collect()
+    }
+}
+
 /// A depth camera or a lidar, as the log needs it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RaySensorInfo {

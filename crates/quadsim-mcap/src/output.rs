@@ -58,6 +58,18 @@ impl<W: Write + Seek + Send + 'static> Output<W> {
         }
     }
 
+    /// Hands `message` on `channel` at `time_s` to the tee alone (what the file already holds,
+    /// for a tee set after it was written: the static scene).
+    pub(crate) fn tee_only<T: Encode>(&mut self, channel: Channel, time_s: f64, message: &T) {
+        let Some(tee) = self.tee.as_deref_mut() else {
+            return;
+        };
+        let mut data = Vec::new();
+        if message.encode(&mut data).is_ok() {
+            tee.message(channel.topic, nanos(time_s), &data);
+        }
+    }
+
     /// Encodes `message` and writes it on `channel` at `time_s` (and hands it to the tee).
     pub(crate) fn put<T: Encode>(
         &mut self,

@@ -14,11 +14,11 @@ pub(crate) struct RangeCloud {
 }
 
 impl RangeCloud {
-    /// The cloud of beams along `directions_body` (unit vectors, body frame).
-    pub(crate) fn new(directions_body: &[[f64; 3]]) -> Self {
+    /// The cloud of beams along `directions_body` (unit vectors, body frame), in `body_frame`.
+    pub(crate) fn new(body_frame: String, directions_body: &[[f64; 3]]) -> Self {
         Self {
             directions_body: directions_body.to_vec(),
-            cloud: BodyCloud::new(directions_body.len()),
+            cloud: BodyCloud::new(body_frame, directions_body.len()),
         }
     }
 
@@ -43,7 +43,10 @@ mod tests {
 
     #[test]
     fn the_cloud_decodes_as_foxgloves_point_cloud_with_one_point_per_beam() {
-        let mut cloud = RangeCloud::new(&[[1.0, 0.0, 0.0], [0.0, 0.0, -1.0]]);
+        let mut cloud = RangeCloud::new(
+            crate::channels::BODY_FRAME.into(),
+            &[[1.0, 0.0, 0.0], [0.0, 0.0, -1.0]],
+        );
         let msg = cloud.set(Timestamp::new(3, 500), &[2.5, 0.75]);
         let mut buf = Vec::new();
         msg.encode(&mut buf).unwrap();

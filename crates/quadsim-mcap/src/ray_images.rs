@@ -29,10 +29,11 @@ pub(crate) struct DepthImageMsg {
 }
 
 impl DepthImageMsg {
-    pub(crate) fn new(name: &str, k: &PinholeIntrinsics) -> Self {
+    /// The image of a camera of intrinsics `k` in its optical frame `frame_id`.
+    pub(crate) fn new(frame_id: String, k: &PinholeIntrinsics) -> Self {
         Self {
             timestamp: Timestamp::new(0, 0),
-            frame_id: optical_frame(name),
+            frame_id,
             width: k.width,
             height: k.height,
             encoding: "32FC1".into(),
@@ -72,11 +73,12 @@ impl DepthImageMsg {
 
 crate::hand_encoded::hand_encoded!(DepthImageMsg, foxglove::messages::RawImage);
 
-/// The calibration of camera `name` (no distortion; `R` the identity, `P = [K | 0]`).
-pub(crate) fn calibration(name: &str, k: &PinholeIntrinsics) -> CameraCalibration {
+/// The calibration of a camera of intrinsics `k` in its optical frame `frame_id` (no
+/// distortion; `R` the identity, `P = [K | 0]`).
+pub(crate) fn calibration(frame_id: String, k: &PinholeIntrinsics) -> CameraCalibration {
     CameraCalibration {
         timestamp: Some(Timestamp::new(0, 0)),
-        frame_id: optical_frame(name),
+        frame_id,
         width: k.width,
         height: k.height,
         distortion_model: "plumb_bob".into(),
@@ -98,7 +100,7 @@ mod tests {
     #[test]
     fn the_image_decodes_as_foxgloves_raw_image_with_the_depths() {
         let k = PinholeIntrinsics::from_horizontal_fov(3, 2, 1.0);
-        let mut msg = DepthImageMsg::new("front", &k);
+        let mut msg = DepthImageMsg::new(optical_frame("front"), &k);
         let depth = [1.5f32, 2.0, f32::INFINITY, f32::NAN, 0.25, 7.0];
         let mount = SensorMount::default();
         msg.set(

@@ -285,6 +285,24 @@ impl McapLog {
             .map(String::as_str)
     }
 
+    /// The vehicles of a swarm's log ([`crate::SwarmMcap`]), in the swarm's order; none for a
+    /// run's.
+    pub fn vehicles(&self) -> Vec<&str> {
+        self.metadata
+            .get("quadsim")
+            .and_then(|m| m.get("vehicles"))
+            .map(|v| v.split(',').filter(|n| !n.is_empty()).collect())
+            .unwrap_or_default()
+    }
+
+    /// Vehicle `name`'s outcome in a swarm's log, if the log has it.
+    pub fn vehicle_outcome(&self, name: &str) -> Option<&str> {
+        self.metadata
+            .get(&crate::vehicle_summary_name(name))
+            .and_then(|m| m.get("outcome"))
+            .map(String::as_str)
+    }
+
     /// Writes one CSV file per channel into `dir` (`vehicle_state.csv` for `/vehicle/state`):
     /// a header row of dotted field names (`position_world.x`, `rotor_thrusts_n.0`) after
     /// `log_time_s`, then one row per message. Returns the files written.

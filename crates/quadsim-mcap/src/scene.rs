@@ -8,7 +8,7 @@ use foxglove::messages::{
 };
 use quadsim_core::{Obstacle, ObstacleShape, Primitive};
 
-use crate::channels::{BODY_FRAME, WORLD_FRAME};
+use crate::channels::WORLD_FRAME;
 use crate::options::RunInfo;
 
 const fn rgba(r: f64, g: f64, b: f64, a: f64) -> Color {
@@ -69,7 +69,29 @@ fn entity(frame_id: &str, id: &str) -> SceneEntity {
 
 /// The static scene: every obstacle and the reference path, in the `world` frame.
 pub(crate) fn static_scene(info: &RunInfo) -> SceneUpdate {
-    let mut entities: Vec<SceneEntity> = info.obstacles.iter().map(obstacle_entity).collect();
+    let mut scene = obstacle_scene(&info.obstacles);
+    scene.entities.push(reference_path(info));
+    scene
+}
+
+/// The obstacles, in the `world` frame (a swarm's shared `/scene/world`).
+pub(crate) fn obstacle_scene(obstacles: &[Obstacle]) -> SceneUpdate {
+    SceneUpdate {
+        deletions: Vec::new(),
+        entities: obstacles.iter().map(obstacle_entity).collect(),
+    }
+}
+
+/// The reference path alone (a swarm vehicle's `/<name>/scene/world`).
+pub(crate) fn reference_scene(info: &RunInfo) -> SceneUpdate {
+    SceneUpdate {
+        deletions: Vec::new(),
+        entities: vec![reference_path(info)],
+    }
+}
+
+/// The reference path, sampled, as a line strip in `world`.
+fn reference_path(info: &RunInfo) -> SceneEntity {
     let points = info
         .reference_path_world
         .iter()
@@ -88,11 +110,7 @@ pub(crate) fn static_scene(info: &RunInfo) -> SceneUpdate {
         color: Some(REFERENCE_COLOR),
         ..LinePrimitive::default()
     }];
-    entities.push(reference);
-    SceneUpdate {
-        deletions: Vec::new(),
-        entities,
-    }
+    reference
 }
 
 /// `/scene/vehicle`, built once and updated in place at every scene tick (nothing allocated
@@ -103,9 +121,10 @@ pub(crate) struct VehicleScene {
 }
 
 impl VehicleScene {
-    /// The vehicle of `radius_m` with hubs at `rotors_body` (body frame, m).
-    pub(crate) fn new(radius_m: f64, rotors_body: &[[f64; 3]]) -> Self {
-        let mut vehicle = entity(BODY_FRAME, "vehicle");
+    /// The vehicle of `radius_m` with hubs at `rotors_body` (body frame, m), drawn in
+    /// `body_frame` (its `base_link`).
+    pub(crate) fn new(radius_m: f64, rotors_body: &[[f64; 3]], body_frame: &str) -> Self {
+        let mut vehicle = entity(body_frame, "vehicle");
         vehicle.frame_locked = true;
         vehicle.cylinders = vec![CylinderPrimitive {
             pose: at([0.0; 3]),

@@ -46,8 +46,8 @@ impl Batch {
 
 enum Job {
     Write(Batch),
-    /// Write this metadata record, then the summary and footer.
-    Finish(mcap::records::Metadata),
+    /// Write these metadata records, then the summary and footer.
+    Finish(Vec<mcap::records::Metadata>),
 }
 
 struct Worker<W> {
@@ -72,7 +72,42 @@ pub(crate) struct McapWriter<W: Write + Seek + Send + 'static> {
     path: PathBuf,
 }
 
+/// The MCAP file on `writer` (named `path` in errors): its header, written with `options`'
+/// compression.
+pub(crate) fn create_mcap<W: Write + Seek>(
+    writer: W,
+    path: &std::path::Path,
+    options: &crate::McapOptions,
+) -> Result<mcap::Writer<W>, LogError> {
+    let compression = match options.compression {
+        crate::LogCompression::None => None,
+        crate::LogCompression::Lz4 => Some(mcap::Compression::Lz4),
+        crate::LogCompression::Zstd => Some(mcap::Compression::Zstd),
+    };
+    mcap::WriteOptions::new()
+        .compression(compression)
+        .compression_level(1)
+        .compression_threads(options.compression_threads)
+        .profile("")
+        .library(concat!("quadsim ", env!("CARGO_PKG_VERSION")))
+        .create(writer)
+        .map_err(|e| write_error(path, e))
+}
+
 impl<W: Write + Seek + Send + 'static> McapWriter<W> {
+    /// Writes `writer`'s messages on a thread of its own when `options` say so, else inline.
+    pub(crate) fn start(
+        writer: mcap::Writer<W>,
+        path: PathBuf,
+        options: &crate::McapOptions,
+    ) -> Self {
+        if options.writer_thread {
+            Self::threaded(writer, path)
+        } else {
+            Self::inline(writer, path)
+        }
+    }
+
     /// Writes on the calling thread.
     pub(crate) fn inline(writer: mcap::Writer<W>, path: PathBuf) -> Self {
         Self {
@@ -156,18 +191,21 @@ impl<W: Write + Seek + Send + 'static> McapWriter<W> {
         }
     }
 
-    /// Writes `metadata`, the summary and the footer, flushes, and gives the writer back.
+    /// Writes the `metadata` records, the summary and the footer, flushes, and gives the
+    /// writer back.
     pub(crate) fn finish(
         &mut self,
-        metadata: mcap::records::Metadata,
+        metadata: Vec<mcap::records::Metadata>,
     ) -> Result<Option<W>, LogError> {
         let path = self.path.clone();
         match self.mode.take() {
             None => Ok(None),
             Some(Mode::Inline { mut writer, .. }) => {
-                writer
-                    .write_metadata(&metadata)
-                    .map_err(|e| write_error(&path, e))?;
+                for record in &metadata {
+                    writer
+                        .write_metadata(record)
+                        .map_err(|e| write_error(&path, e))?;
+                }
                 writer.finish().map_err(|e| write_error(&path, e))?;
                 Ok(Some(writer.into_inner()))
             }
@@ -260,7 +298,9 @@ fn work<W: Write + Seek>(
                 if broken {
                     break;
                 }
-                writer.write_metadata(&metadata).map_err(io)?;
+                for record in &metadata {
+                    writer.write_metadata(record).map_err(io)?;
+                }
                 writer.finish().map_err(io)?;
                 return Ok(writer.into_inner());
             }

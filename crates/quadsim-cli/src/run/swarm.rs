@@ -1,5 +1,5 @@
 //! `quadsim run` of a swarm world (`[[vehicles]]`): every vehicle in one world, a row each, a log
-//! each (`<name>.mcap`), the contacts and the smallest separation.
+//! one log (`run.mcap`, every vehicle under its name), the contacts and the smallest separation.
 
 use anyhow::Context;
 use quadsim_experiments::SwarmReport;
@@ -13,16 +13,20 @@ use crate::text_table::TextTable;
 
 pub(super) fn run(args: &RunArgs) -> Result<(), Failure> {
     let world = SwarmWorld::load(&args.world).map_err(Failure::bad_input)?;
-    for (flag, given) in [
-        ("--backend", args.backend.is_some()),
-        ("--live", args.live),
-        ("--bag", args.bag),
-        ("--plots", args.plots.is_some()),
-    ] {
+    if let Some(backend) = args.backend
+        && backend != quadsim_sim::BackendKind::Rapier
+    {
+        return Err(Failure::bad_input(anyhow::anyhow!(
+            "{}: --backend {backend}: a swarm flies in one rapier world, where its vehicles \
+             touch; allowed: --backend rapier",
+            args.world.display()
+        )));
+    }
+    for (flag, given) in [("--bag", args.bag), ("--plots", args.plots.is_some())] {
         if given {
             return Err(Failure::bad_input(anyhow::anyhow!(
-                "{}: {flag} is not available for a swarm world yet ([[vehicles]]: rapier, one \
-                 log per vehicle, no figures); allowed: without {flag}",
+                "{}: {flag} is not available for a swarm world yet ([[vehicles]]: one MCAP log \
+                 with every vehicle under its name, no figures); allowed: without {flag}",
                 args.world.display()
             )));
         }
@@ -30,15 +34,29 @@ pub(super) fn run(args: &RunArgs) -> Result<(), Failure> {
     let mcap = args.mcap_options()?;
     let folder =
         (!args.no_log).then(|| crate::output::run_folder(world.name(), args.out.as_deref()));
+    let live = match (args.live, &folder) {
+        (false, _) => None,
+        (true, None) => {
+            return Err(Failure::bad_input(anyhow::anyhow!(
+                "--live with --no-log: the live view is fed by the log; allowed: --live without --no-log"
+            )));
+        }
+        (true, Some(_)) => Some(super::LiveRun::start(args.port, args.speed, world.name())?),
+    };
     let duration_s = world
         .vehicles()
         .iter()
         .map(|(_, s)| s.config().duration_s)
         .fold(0.0, f64::max);
     let quiet = args.quiet || args.json;
-    let hooks = CliHooks::new(Progress::new(world.name(), duration_s, quiet), None);
-    let flown = quadsim_experiments::fly_swarm(&world, folder.as_deref(), mcap, &hooks);
+    let progress = Progress::new(world.name(), duration_s, quiet);
+    let hooks = CliHooks::new(progress, live.as_ref().map(|l| &l.pace));
+    let tee = live.as_ref().map(|l| l.view.tee());
+    let flown = quadsim_experiments::fly_swarm(&world, folder.as_deref(), mcap, tee, &hooks);
     hooks.finish();
+    if let Some(live) = live {
+        live.view.stop();
+    }
     let mut report = flown?;
     let json = match &folder {
         Some(dir) => {
