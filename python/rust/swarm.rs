@@ -88,13 +88,11 @@ impl PySwarmWorld {
         let world = Arc::clone(&self.inner);
         let text = py
             .detach(|| {
-                let report = quadsim_experiments::fly_swarm(
-                    &world,
-                    log_dir.as_deref(),
-                    quadsim_mcap::McapOptions::default(),
-                    None,
-                    &NoHooks,
-                )?;
+                let options = quadsim_experiments::SwarmFlightOptions {
+                    log_dir: log_dir.as_deref(),
+                    ..Default::default()
+                };
+                let report = quadsim_experiments::fly_swarm(&world, options, &NoHooks)?;
                 serde_json::to_string(&report)
                     .map_err(|e| ExperimentError::write("encoding the summary", e))
             })

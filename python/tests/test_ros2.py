@@ -159,6 +159,46 @@ def test_an_rclpy_controller_flies_hover_in_lockstep_with_clock_frames_and_imu_r
     assert imu[-1].linear_acceleration_covariance[0] == -1.0
 
 
+def test_a_swarm_flies_one_rclpy_controller_per_vehicle_each_under_its_namespace(tmp_path):
+    flight = Flight(tmp_path, "swarms/formation.toml", "--input", "wrench", "--rate-hz", "100", "--duration-s", "4")
+    starts = {"q0": (0.0, 0.0, 2.0), "q1": (2.5, 0.0, 2.0), "q2": (0.0, 2.5, 2.0), "q3": (2.5, 2.5, 2.0)}
+    # Each node holds its own vehicle where it starts, but q1's climbs half a metre: only the
+    # node under q1's namespace can move q1.
+    targets = {n: np.array(p) + (np.array([0.0, 0.0, 0.5]) if n == "q1" else 0.0) for n, p in starts.items()}
+    for name, target in targets.items():
+        node = WrenchController(name, list(target), 0.0, 2.0, [0.16, 0.16, 0.32], context=flight.context)
+        flight.add(node)
+    recorders = {}
+    listener = flight.add(rclpy.create_node("recorder", context=flight.context))
+    for name in starts:
+        recorders[name] = Recorder(listener, f"/{name}") if name != "q0" else None
+    clock_and_q0 = Recorder(listener, "/q0")
+    summary = flight.fly()
+    rows = {v["name"]: v for v in summary["run"]["vehicles"]}
+    assert all(r["outcome_detail"]["type"] == "completed" for r in rows.values()), rows
+    # The run's certificate is of the world's own controllers, not of the nodes.
+    assert summary["run"]["separation_certified"] is False
+    for name, target in targets.items():
+        assert summary["ros2"][name]["exchanges"] == 400, summary["ros2"][name]
+        final = np.array(rows[name]["final_position_world"])
+        assert np.linalg.norm(final - target) < 0.05, (name, final)
+    # One clock for the swarm: strictly increasing, never repeated by the other vehicles.
+    clock = clock_and_q0.clock
+    assert len(clock) == 400 and all(b > a for a, b in zip(clock, clock[1:]))
+    for name, recorder in {**recorders, "q0": clock_and_q0}.items():
+        odom = recorder.odom
+        assert len(odom) == 400, name
+        assert {m.header.frame_id for m in odom} == {"odom"}
+        assert {m.child_frame_id for m in odom} == {f"{name}/base_link"}
+        assert {m.header.frame_id for m in recorder.imu} == {f"{name}/base_link"}
+    # The swarm's one log has every vehicle under its name.
+    from mcap.reader import make_reader
+
+    with open(flight.out / "run.mcap", "rb") as f:
+        topics = {c.topic for c in make_reader(f).get_summary().channels.values()}
+    assert {f"/{n}/vehicle/state" for n in starts} <= topics
+
+
 class GoesSilent(WrenchController):
     """Answers until t = 1 s of sim time, then nothing."""
 

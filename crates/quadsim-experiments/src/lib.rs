@@ -8,7 +8,7 @@
 //! |---|---|---|
 //! | a world and its variants flown into one report | [`run`], [`RunReport`] | `quadsim run` |
 //! | one scenario flown, logged and recorded | [`fly`] | |
-//! | a swarm world flown, each vehicle logged | [`fly_swarm`], [`SwarmReport`] | `quadsim run` |
+//! | a swarm world flown, logged in one file | [`fly_swarm`], [`SwarmFlightOptions`], [`SwarmReport`] | `quadsim run` |
 //! | seeded Monte Carlo sweeps, written row by row, resumable | [`sweep::sweep`] | `quadsim sweep` |
 //! | a world flown by several controllers (Table 3) | [`compare::compare`] | `quadsim compare` |
 //! | UIO, SMO and RBFNN on one flight (Case 3) | [`compare_observers::compare_observers`] | `quadsim compare-observers` |
@@ -47,7 +47,7 @@ pub use preflight::{Preflight, tube_description, verdict};
 pub use report::{
     FunnelReport, PaperColumn, ReportMetrics, Run, RunOptions, RunReport, VariantRow, run,
 };
-pub use swarm_flight::{SwarmReport, fly_swarm};
+pub use swarm_flight::{SwarmFlightOptions, SwarmReport, fly_swarm};
 
 /// The README's example, compiled and run as a doctest.
 #[cfg(doctest)]

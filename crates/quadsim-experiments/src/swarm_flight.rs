@@ -5,7 +5,7 @@ use std::path::Path;
 
 use quadsim_core::{LogSink, NullSink};
 use quadsim_mcap::{McapOptions, MessageTee, RunInfo, SwarmMcap};
-use quadsim_sim::{SwarmContactPolicy, SwarmSummary};
+use quadsim_sim::{SimulationBuilder, SwarmContactPolicy, SwarmSummary};
 use quadsim_world::SwarmWorld;
 use serde::Serialize;
 
@@ -80,64 +80,71 @@ impl SwarmReport {
     }
 }
 
-/// Flies `world` to its end; with `log_dir`, the swarm is logged to `<log_dir>/run.mcap`
-/// ([`quadsim_mcap::SwarmMcap`]: vehicle `<name>` under `/<name>/…` and `<name>/base_link`;
-/// finished whatever happens), every message handed to `tee` too (the live view; with a log).
-/// `hooks` see the run's steps and may stop it (every
-/// vehicle still flying then ends `interrupted`).
-///
-/// # Errors
-/// [`ExperimentError::World`] for a swarm that cannot be built, [`ExperimentError::Output`] for
-/// a log that cannot be created (before flying), [`ExperimentError::Flight`] for a log that could
-/// not be written on the way.
-pub fn fly_swarm(
-    world: &SwarmWorld,
-    log_dir: Option<&Path>,
-    mcap: McapOptions,
-    tee: Option<Box<dyn MessageTee>>,
-    hooks: &dyn Hooks,
-) -> Result<SwarmReport, ExperimentError> {
-    let mut swarm = world.swarm()?;
-    let certificate = world.separation(0.01)?;
-    let mut files = Vec::new();
-    let log = match log_dir {
-        Some(dir) => {
-            let path = dir.join("run.mcap");
-            files.push(path.display().to_string());
-            Some(open_swarm_log(world, &path, mcap)?)
-        }
-        None => None,
-    };
-    if let (Some(log), Some(tee)) = (&log, tee) {
-        log.set_tee(tee);
+/// How [`fly_swarm`] flies a swarm world: its log, the live view, a bridge per vehicle.
+#[derive(Default)]
+pub struct SwarmFlightOptions<'a> {
+    /// Write the swarm's log `run.mcap` in this folder ([`quadsim_mcap::SwarmMcap`]: vehicle
+    /// `<name>` under `/<name>/…` and `<name>/base_link`; finished whatever happens).
+    pub log_dir: Option<&'a Path>,
+    /// How the log is written.
+    pub mcap: McapOptions,
+    /// A copy of every logged message (the live view); only with `log_dir`.
+    pub tee: Option<Box<dyn MessageTee>>,
+    /// A last change to vehicle `i`'s builder before the swarm is built (a bridge that wraps its
+    /// flight stack: quadsim-ros2's `Ros2Attachment::apply`).
+    pub prepare: Option<Box<dyn FnMut(usize, SimulationBuilder) -> SimulationBuilder + 'a>>,
+    /// None, or one more sink per vehicle fed its records and events beside the log (a
+    /// bridge's: quadsim-ros2's `Ros2Sink`); finished with it.
+    pub sinks: Vec<Box<dyn LogSink + 'a>>,
+}
+
+impl std::fmt::Debug for SwarmFlightOptions<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SwarmFlightOptions")
+            .field("log_dir", &self.log_dir)
+            .field("mcap", &self.mcap)
+            .field("tee", &self.tee.is_some())
+            .field("prepare", &self.prepare.is_some())
+            .field("sinks", &self.sinks.len())
+            .finish()
     }
-    let mut logs: Vec<Box<dyn LogSink + '_>> = match &log {
+}
+
+/// Each vehicle's part of `log`, or nothing.
+fn log_sinks<'a>(
+    log: Option<&'a SwarmMcap<std::io::BufWriter<std::fs::File>>>,
+    vehicles: usize,
+) -> Vec<Box<dyn LogSink + 'a>> {
+    match log {
         Some(log) => log
             .sinks()
             .into_iter()
-            .map(|s| Box::new(s) as Box<dyn LogSink + '_>)
+            .map(|s| Box::new(s) as Box<dyn LogSink + 'a>)
             .collect(),
-        None => (0..swarm.len())
-            .map(|_| Box::new(NullSink) as Box<dyn LogSink>)
+        None => (0..vehicles)
+            .map(|_| Box::new(NullSink) as Box<dyn LogSink + 'a>)
             .collect(),
-    };
-    let started = std::time::Instant::now();
-    let mut sinks: Vec<&mut dyn LogSink> = logs
-        .iter_mut()
-        .map(|s| {
-            // The box's object shortened to the borrow's (no coercion in `collect`).
-            let sink: &mut dyn LogSink = &mut **s;
-            sink
-        })
-        .collect();
+    }
+}
+
+/// Flies `swarm` to its end into `sinks` (one per vehicle), stopping when `hooks` ask, and
+/// finishes the sinks whatever happens: the flight's error first, then the sinks'.
+fn fly_steps(
+    swarm: &mut quadsim_sim::Swarm,
+    sinks: &mut [&mut dyn LogSink],
+    hooks: &dyn Hooks,
+) -> (
+    Result<(), quadsim_sim::SimError>,
+    Result<(), quadsim_core::LogError>,
+) {
     let mut step = 0u64;
-    let result = (|| {
+    let flown = (|| {
         while swarm.running() {
             if hooks.stop_requested() {
-                swarm.interrupt(&mut sinks)?;
+                swarm.interrupt(sinks)?;
                 break;
             }
-            swarm.step_recorded(&mut sinks)?;
+            swarm.step_recorded(sinks)?;
             step += 1;
             hooks.stepped(step, swarm.time_s());
         }
@@ -149,7 +156,58 @@ pub fn fly_swarm(
             finished = Err(e);
         }
     }
-    result.map_err(|e| ExperimentError::Flight {
+    (flown, finished)
+}
+
+/// Flies `world` to its end as `options` say. `hooks` see the run's steps and may stop it
+/// (every vehicle still flying then ends `interrupted`).
+///
+/// # Errors
+/// [`ExperimentError::World`] for a swarm that cannot be built, [`ExperimentError::Output`] for
+/// a log that cannot be created (before flying), [`ExperimentError::Flight`] for a log that could
+/// not be written on the way.
+pub fn fly_swarm(
+    world: &SwarmWorld,
+    options: SwarmFlightOptions<'_>,
+    hooks: &dyn Hooks,
+) -> Result<SwarmReport, ExperimentError> {
+    let mut swarm = match options.prepare {
+        Some(prepare) => world.swarm_with(prepare)?,
+        None => world.swarm()?,
+    };
+    let certificate = world.separation(0.01)?;
+    let mut files = Vec::new();
+    let log = match options.log_dir {
+        Some(dir) => {
+            let path = dir.join("run.mcap");
+            files.push(path.display().to_string());
+            Some(open_swarm_log(world, &path, options.mcap)?)
+        }
+        None => None,
+    };
+    if let (Some(log), Some(tee)) = (&log, options.tee) {
+        log.set_tee(tee);
+    }
+    let mut logs = log_sinks(log.as_ref(), swarm.len());
+    let mut extras = options.sinks;
+    let mut extra = extras.iter_mut();
+    // Each vehicle's log with its extra sink beside (the boxes' objects shortened to the
+    // borrows': no coercion in `collect`).
+    let mut tees: Vec<quadsim_core::Tee<&mut dyn LogSink, Option<&mut dyn LogSink>>> = logs
+        .iter_mut()
+        .map(|l| {
+            let log: &mut dyn LogSink = &mut **l;
+            let more = extra.next().map(|e| {
+                let e: &mut dyn LogSink = &mut **e;
+                e
+            });
+            quadsim_core::Tee(log, more)
+        })
+        .collect();
+    let started = std::time::Instant::now();
+    let mut sinks: Vec<&mut dyn LogSink> = tees.iter_mut().map(|t| t as &mut dyn LogSink).collect();
+    let (flown, finished) = fly_steps(&mut swarm, &mut sinks, hooks);
+    flown.map_err(|e| ExperimentError::Flight {
         context: format!(
             "running {}: the run stopped at t = {:.3} s",
             world.path().display(),

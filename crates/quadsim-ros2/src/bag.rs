@@ -324,7 +324,7 @@ impl BagSink {
             self.write(TF_STATIC, t, &message)?;
         }
         for (i, r) in record.ranges_m.iter().enumerate() {
-            let message = messages::range(i, *r, self.max_range_m, stamp);
+            let message = messages::range(i, *r, self.max_range_m, stamp, &self.options.frames);
             self.write(self.ranges_first + i, t, &message)?;
         }
         Ok(())
@@ -456,7 +456,7 @@ impl LogSink for BagSink {
             return Ok(());
         };
         self.add_static(image.name, image.mount, true, image.time_s)?;
-        let (message, info) = messages::depth_image(image);
+        let (message, info) = messages::depth_image(image, &self.options.frames);
         self.write(first, image.time_s, &message)?;
         self.write(first + 1, image.time_s, &info)
     }

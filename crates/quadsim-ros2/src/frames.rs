@@ -24,6 +24,26 @@ pub struct VehicleFrames {
     pub base_link: String,
 }
 
+impl VehicleFrames {
+    /// The frames of vehicle `name` of a swarm: its body `<name>/base_link` under the swarm's
+    /// shared `odom` (every vehicle's pose in one world-fixed frame, one `/tf` tree).
+    pub fn of_vehicle(name: &str) -> Self {
+        Self {
+            odom: "odom".to_string(),
+            base_link: format!("{name}/base_link"),
+        }
+    }
+
+    /// The frame of the vehicle's part `local` (a sensor, a beam: `front`, `range_0`), named as
+    /// its body frame is: `q0/front` for `q0/base_link`, `front` for `base_link`.
+    pub fn part(&self, local: &str) -> String {
+        match self.base_link.rsplit_once('/') {
+            Some((prefix, _)) => format!("{prefix}/{local}"),
+            None => local.to_string(),
+        }
+    }
+}
+
 impl Default for VehicleFrames {
     fn default() -> Self {
         Self {
@@ -115,5 +135,44 @@ mod tests {
         let q = odom.pose.pose.orientation;
         let half = std::f64::consts::FRAC_PI_4;
         assert!((q.w - half.cos()).abs() < 1e-12 && (q.z - half.sin()).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_swarm_vehicles_parts_are_named_under_its_name_in_the_shared_odom() {
+        let q0 = VehicleFrames::of_vehicle("q0");
+        assert_eq!(
+            (q0.odom.as_str(), q0.base_link.as_str()),
+            ("odom", "q0/base_link")
+        );
+        assert_eq!(q0.part("front"), "q0/front");
+        assert_eq!(VehicleFrames::default().part("range_0"), "range_0");
+        let mut transforms = Vec::new();
+        let mount = quadsim_core::SensorMount::default();
+        assert!(crate::messages::add_sensor_frames(
+            &mut transforms,
+            "front",
+            &mount,
+            true,
+            &q0
+        ));
+        let named: Vec<(&str, &str)> = transforms
+            .iter()
+            .map(|t| (t.header.frame_id.as_str(), t.child_frame_id.as_str()))
+            .collect();
+        assert_eq!(
+            named,
+            [
+                ("q0/base_link", "q0/front"),
+                ("q0/front", "q0/front_optical")
+            ]
+        );
+        // Once only.
+        assert!(!crate::messages::add_sensor_frames(
+            &mut transforms,
+            "front",
+            &mount,
+            true,
+            &q0
+        ));
     }
 }

@@ -74,6 +74,9 @@ pub struct Ros2Options {
     pub rate_hz: Option<f64>,
     /// The vehicle's frames.
     pub frames: VehicleFrames,
+    /// Whether this vehicle's stack publishes `/clock` (`true`; in a swarm only the first
+    /// vehicle's does, so that the clock has one publisher).
+    pub publishes_clock: bool,
 }
 
 impl Default for Ros2Options {
@@ -84,6 +87,7 @@ impl Default for Ros2Options {
             clock: ClockMode::LOCKSTEP,
             rate_hz: None,
             frames: VehicleFrames::default(),
+            publishes_clock: true,
         }
     }
 }
@@ -147,6 +151,7 @@ impl Ros2Attachment {
             exchange_divider: exchange_divider(rate_hz, config.physics_rate_hz)?,
             dt_s: 1.0 / config.physics_rate_hz,
             frames: options.frames.clone(),
+            publishes_clock: options.publishes_clock,
             imu_covariances: config
                 .stack
                 .sensing

@@ -89,9 +89,10 @@ pub fn rotor_speeds(model: &VehicleModel, applied: &AppliedInput) -> Float64Mult
     Float64MultiArray::vector("rotors", speeds)
 }
 
-/// A depth image (`32FC1`, in `<camera>_optical`) and its camera info.
-pub fn depth_image(image: &DepthImageFrame<'_>) -> (Image, CameraInfo) {
-    let optical = format!("{}_optical", image.name);
+/// A depth image (`32FC1`, in `<camera>_optical`, named as `frames` name the vehicle's parts)
+/// and its camera info.
+pub fn depth_image(image: &DepthImageFrame<'_>, frames: &VehicleFrames) -> (Image, CameraInfo) {
+    let optical = frames.part(&format!("{}_optical", image.name));
     let stamp = time_from_s(image.time_s);
     let k = image.intrinsics;
     let mut data = Vec::with_capacity(image.depth_m.len() * 4);
@@ -162,12 +163,13 @@ pub fn add_sensor_frames(
     optical: bool,
     frames: &VehicleFrames,
 ) -> bool {
-    if transforms.iter().any(|t| t.child_frame_id == name) {
+    let link = frames.part(name);
+    if transforms.iter().any(|t| t.child_frame_id == link) {
         return false;
     }
     transforms.push(TransformStamped {
         header: Header::new(Time::ZERO, &frames.base_link),
-        child_frame_id: name.to_string(),
+        child_frame_id: link.clone(),
         transform: Transform {
             translation: mount.position_body.into(),
             rotation: Quaternion::from(mount.rotation_body),
@@ -175,8 +177,8 @@ pub fn add_sensor_frames(
     });
     if optical {
         transforms.push(TransformStamped {
-            header: Header::new(Time::ZERO, name),
-            child_frame_id: format!("{name}_optical"),
+            header: Header::new(Time::ZERO, &link),
+            child_frame_id: frames.part(&format!("{name}_optical")),
             transform: Transform {
                 translation: nalgebra::Vector3::zeros().into(),
                 rotation: Quaternion::from(quadsim_core::optical_to_link()),
@@ -410,7 +412,7 @@ pub fn range_frames(
             });
             TransformStamped {
                 header: Header::new(Time::ZERO, &frames.base_link),
-                child_frame_id: range_frame(i),
+                child_frame_id: frames.part(&range_frame(i)),
                 transform: Transform {
                     translation: nalgebra::Vector3::zeros().into(),
                     rotation: Quaternion::from(rotation),
@@ -421,15 +423,16 @@ pub fn range_frames(
 }
 
 /// Beam `i`'s reading at `stamp`: the true range, `+inf` at or beyond `max_range_m` (nothing
-/// within range, REP 117).
+/// within range, REP 117), in the beam's frame as `frames` name it.
 pub fn range(
     i: usize,
     range_m: f64,
     max_range_m: f64,
     stamp: Time,
+    frames: &VehicleFrames,
 ) -> crate::msg::sensor_msgs::Range {
     crate::msg::sensor_msgs::Range {
-        header: Header::new(stamp, &range_frame(i)),
+        header: Header::new(stamp, &frames.part(&range_frame(i))),
         radiation_type: 1,
         field_of_view: 0.0,
         min_range: 0.0,

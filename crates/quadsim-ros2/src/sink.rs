@@ -204,7 +204,13 @@ impl Ros2Sink {
             .zip(record.ranges_m.iter())
             .enumerate()
         {
-            p.publish(messages::range(i, *r, self.max_range_m, stamp))?;
+            p.publish(messages::range(
+                i,
+                *r,
+                self.max_range_m,
+                stamp,
+                &self.frames,
+            ))?;
         }
         Ok(())
     }
@@ -281,7 +287,7 @@ impl LogSink for Ros2Sink {
         };
         self.add_static(image.name, image.mount, true)
             .map_err(encode)?;
-        let (message, info) = messages::depth_image(image);
+        let (message, info) = messages::depth_image(image, &self.frames);
         let camera = &self.publishers.cameras[i];
         camera.image.publish(message).map_err(encode)?;
         camera.info.publish(info).map_err(encode)

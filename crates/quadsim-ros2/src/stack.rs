@@ -65,6 +65,8 @@ pub struct Ros2StackOptions {
     pub dt_s: f64,
     /// The vehicle's frames.
     pub frames: VehicleFrames,
+    /// Whether the stack publishes `/clock` (in a swarm, the first vehicle's alone).
+    pub publishes_clock: bool,
     /// The IMU model's covariances (gyroscope, accelerometer), for a world with sensors
     /// ([`messages::imu_covariances`]).
     pub imu_covariances: Option<[crate::msg::Covariance3; 2]>,
@@ -190,7 +192,9 @@ impl Ros2Stack {
     fn publish_state(&mut self, plant: &PlantOutput<'_>, stamp: Time) -> Result<(), Ros2Error> {
         let p = &self.bridge.publishers;
         let f = &self.options.frames;
-        p.clock.publish(Clock { clock: stamp })?;
+        if self.options.publishes_clock {
+            p.clock.publish(Clock { clock: stamp })?;
+        }
         p.odom.publish(frames::odometry(plant.state, stamp, f))?;
         p.pose
             .publish(frames::pose_stamped(plant.state, stamp, f))?;

@@ -4,7 +4,9 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use quadsim_sim::{Environment, SimError, Swarm, SwarmBuilder, SwarmContactPolicy};
+use quadsim_sim::{
+    Environment, SimError, SimulationBuilder, Swarm, SwarmBuilder, SwarmContactPolicy,
+};
 use serde::{Deserialize, Serialize};
 
 use crate::{Scenario, WorldError};
@@ -230,16 +232,43 @@ impl SwarmWorld {
 
     /// A builder pre-filled with every vehicle and the world's settings.
     pub fn builder(&self) -> SwarmBuilder {
+        self.builder_with(|_, builder| builder)
+    }
+
+    /// A builder pre-filled with every vehicle, vehicle `i`'s builder changed by `prepare(i, …)`
+    /// last (a bridge that wraps its flight stack: quadsim-ros2's `Ros2Attachment::apply`).
+    pub fn builder_with(
+        &self,
+        mut prepare: impl FnMut(usize, SimulationBuilder) -> SimulationBuilder,
+    ) -> SwarmBuilder {
         let mut builder = self.builder_without_vehicles();
-        for (name, scenario) in &self.vehicles {
-            builder = builder.vehicle(name.clone(), scenario.builder());
+        for (i, (name, scenario)) in self.vehicles.iter().enumerate() {
+            builder = builder.vehicle(name.clone(), prepare(i, scenario.builder()));
         }
         builder
     }
 
     /// A ready swarm of this world; a refusal names the vehicle and its key.
     pub fn swarm(&self) -> Result<Swarm, WorldError> {
-        self.builder().build().map_err(|e| self.swarm_error(e))
+        self.swarm_with(|_, builder| builder)
+    }
+
+    /// A ready swarm of this world, vehicle `i`'s builder changed by `prepare(i, …)` last (see
+    /// [`SwarmWorld::builder_with`]).
+    pub fn swarm_with(
+        &self,
+        prepare: impl FnMut(usize, SimulationBuilder) -> SimulationBuilder,
+    ) -> Result<Swarm, WorldError> {
+        self.builder_with(prepare)
+            .build()
+            .map_err(|e| self.swarm_error(e))
+    }
+
+    /// Every vehicle flies `duration_s` instead of its world's duration.
+    pub fn set_duration_s(&mut self, duration_s: f64) {
+        for (_, scenario) in &mut self.vehicles {
+            scenario.set_duration_s(duration_s);
+        }
     }
 
     /// `e`, raised while building the swarm, as an error of this file.

@@ -4,7 +4,7 @@
 
 mod args;
 mod live;
-mod swarm;
+pub(crate) mod swarm;
 mod text;
 
 use std::path::{Path, PathBuf};

@@ -52,7 +52,13 @@ pub(super) fn run(args: &RunArgs) -> Result<(), Failure> {
     let progress = Progress::new(world.name(), duration_s, quiet);
     let hooks = CliHooks::new(progress, live.as_ref().map(|l| &l.pace));
     let tee = live.as_ref().map(|l| l.view.tee());
-    let flown = quadsim_experiments::fly_swarm(&world, folder.as_deref(), mcap, tee, &hooks);
+    let options = quadsim_experiments::SwarmFlightOptions {
+        log_dir: folder.as_deref(),
+        mcap,
+        tee,
+        ..Default::default()
+    };
+    let flown = quadsim_experiments::fly_swarm(&world, options, &hooks);
     hooks.finish();
     if let Some(live) = live {
         live.view.stop();
@@ -84,7 +90,7 @@ pub(super) fn run(args: &RunArgs) -> Result<(), Failure> {
 }
 
 /// The report as text: a row per vehicle, then the contacts and the smallest separation.
-fn print(r: &SwarmReport) {
+pub(crate) fn print(r: &SwarmReport) {
     println!("world      {} ({})", r.world, r.path);
     println!(
         "swarm      {} vehicles, on contact: {}, downwash {}",

@@ -17,6 +17,8 @@ use crate::Failure;
 use crate::hooks::CliHooks;
 use crate::progress::Progress;
 
+mod swarm;
+
 /// `quadsim ros2 <world>`.
 #[derive(Debug, Args)]
 pub struct Ros2Args {
@@ -43,9 +45,10 @@ pub struct Ros2Args {
     /// The DDS domain (default: $ROS_DOMAIN_ID, else 0).
     #[arg(long, value_name = "ID")]
     domain_id: Option<u16>,
-    /// The vehicle's namespace: its topics are /<namespace>/odom, …
-    #[arg(long, value_name = "NS", default_value = "quad")]
-    namespace: String,
+    /// The vehicle's namespace: its topics are /<namespace>/odom, … (default `quad`; a swarm's
+    /// vehicles are each under their own name)
+    #[arg(long, value_name = "NS")]
+    namespace: Option<String>,
     /// This duration instead of the world's, s.
     #[arg(long, value_name = "S")]
     duration_s: Option<f64>,
@@ -67,7 +70,12 @@ pub struct Ros2Args {
     quiet: bool,
 }
 
-fn options(args: &Ros2Args) -> Result<Ros2Options, Failure> {
+/// The vehicle's namespace: `--namespace`, else `quad`.
+fn namespace(args: &Ros2Args) -> &str {
+    args.namespace.as_deref().unwrap_or("quad")
+}
+
+pub(crate) fn options(args: &Ros2Args) -> Result<Ros2Options, Failure> {
     let input = InputLevel::from_name(&args.input).ok_or_else(|| {
         Failure::bad_input(anyhow::anyhow!(
             "--input {}: allowed: {}",
@@ -96,13 +104,14 @@ fn options(args: &Ros2Args) -> Result<Ros2Options, Failure> {
     Ok(Ros2Options {
         bridge: BridgeOptions {
             domain_id: args.domain_id,
-            namespace: args.namespace.clone(),
+            namespace: namespace(args).to_string(),
             ..BridgeOptions::default()
         },
         input,
         clock,
         rate_hz: args.rate_hz,
         frames: VehicleFrames::default(),
+        publishes_clock: true,
     })
 }
 
@@ -133,7 +142,7 @@ fn open_bag(
 ) -> Result<Option<quadsim_ros2::BagSink>, Failure> {
     match (folder, args.bag) {
         (Some(dir), true) => {
-            create_bag(scenario, &dir.join("bag"), 100.0, &args.namespace).map(Some)
+            create_bag(scenario, &dir.join("bag"), 100.0, namespace(args)).map(Some)
         }
         (None, true) => Err(Failure::bad_input(anyhow::anyhow!(
             "--bag with --no-log: the bag goes into the run's folder; allowed: --bag without --no-log"
@@ -151,12 +160,15 @@ fn announce(args: &Ros2Args, options: &Ros2Options) {
         options.input.topic(),
         options.input.name(),
         options.clock.name(),
-        ns = args.namespace.trim_matches('/'),
+        ns = namespace(args).trim_matches('/'),
     );
 }
 
 pub(crate) fn ros2(args: &Ros2Args) -> Result<(), Failure> {
     let options = options(args)?;
+    if std::fs::read_to_string(&args.world).is_ok_and(|t| quadsim_world::SwarmWorld::is_swarm(&t)) {
+        return swarm::ros2_swarm(args, &options);
+    }
     let (scenario, preflight) = load_world(args)?;
     let mut attachment = Ros2Attachment::new(&options, scenario.config(), scenario.model().clone())
         .map_err(|e| Failure::bad_input(anyhow::anyhow!("{}: {e}", args.world.display())))?;
@@ -217,8 +229,13 @@ pub(crate) fn ros2(args: &Ros2Args) -> Result<(), Failure> {
 fn print_summary(report: &RunReport, exchanges: &serde_json::Value, wall_s: f64) {
     crate::run::print_report(report);
     println!();
+    print_exchanges("ROS 2", exchanges, wall_s);
+}
+
+/// One line of the exchanges with the node(s) named `who`.
+pub(crate) fn print_exchanges(who: &str, exchanges: &serde_json::Value, wall_s: f64) {
     println!(
-        "ROS 2: {} exchanges ({} refused, {} stale) in {wall_s:.2} s wall, {:.0} control periods \
+        "{who}: {} exchanges ({} refused, {} stale) in {wall_s:.2} s wall, {:.0} control periods \
          a second; round trip p50 {:.2} ms, p99 {:.2} ms",
         exchanges["exchanges"],
         exchanges["refused"],
@@ -257,7 +274,7 @@ pub(crate) fn create_bag(
 }
 
 /// The exchanges' counts and timing, for the summary.
-fn exchange_report(stats: &ExchangeStats, sim_s: f64, wall_s: f64) -> serde_json::Value {
+pub(crate) fn exchange_report(stats: &ExchangeStats, sim_s: f64, wall_s: f64) -> serde_json::Value {
     let mut rt = stats.round_trips_us.clone();
     rt.sort_unstable();
     let quantile = |q: f64| -> Option<f64> {
