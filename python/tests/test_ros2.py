@@ -481,6 +481,41 @@ def test_the_bag_of_forest_vision_reads_back_in_rosbags_with_every_topic(tmp_pat
     assert (p.x, p.y, p.z) == pytest.approx(tuple(final), abs=0.05)
 
 
+def test_a_swarms_bag_holds_every_vehicle_under_its_namespace_and_one_clock(tmp_path):
+    """``quadsim run <swarm> --bag``: one bag, read by ``rosbags``."""
+    from rosbags.highlevel import AnyReader
+
+    out = tmp_path / "run"
+    world = REPO / "worlds" / "swarms" / "cross.toml"
+    subprocess.run([quadsim_cli(), "run", str(world), "--bag", "--out", str(out), "--quiet"], check=True, cwd=REPO, capture_output=True)
+    rows = {v["name"]: v for v in json.loads((out / "summary.json").read_text())["vehicles"]}
+    names = ["east", "north", "bystander"]
+    with AnyReader([out / "bag"]) as reader:
+        topics = {c.topic: c.msgcount for c in reader.connections}
+        odom = {n: [] for n in names}
+        clock, frames = [], set()
+        for connection, _, raw in reader.messages():
+            message = reader.deserialize(raw, connection.msgtype)
+            if connection.topic == "/clock":
+                clock.append(message.clock.sec * 10**9 + message.clock.nanosec)
+            elif connection.topic == "/tf":
+                frames |= {(t.header.frame_id, t.child_frame_id) for t in message.transforms}
+            elif connection.topic.endswith("/odom"):
+                odom[connection.topic.split("/")[1]].append(message)
+    for name in names:
+        assert f"/{name}/odom" in topics and f"/{name}/diagnostics" in topics
+        assert {m.child_frame_id for m in odom[name]} == {f"{name}/base_link"}
+        # Each vehicle's last state in the bag is where its run ended.
+        p = odom[name][-1].pose.pose.position
+        assert (p.x, p.y, p.z) == pytest.approx(tuple(rows[name]["final_position_world"]), abs=0.05)
+    assert frames == {("odom", f"{n}/base_link") for n in names}
+    # The two that collided drop out early; the bystander's states go on to the end, and so does
+    # the one clock: strictly increasing, once per state time, whoever still flies records it.
+    assert len(odom["bystander"]) > len(odom["east"]) + 100
+    assert all(b > a for a, b in zip(clock, clock[1:]))
+    assert len(clock) == len(odom["bystander"]) and topics["/obstacles"] == 1
+
+
 class RotorSpeeds(rclpy.node.Node):
     """Answers each odometry with all four rotors at 2 % over the iris's hover speed."""
 

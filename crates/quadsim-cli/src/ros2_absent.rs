@@ -50,3 +50,17 @@ pub(crate) fn create_bag(
 ) -> Result<NoBag, Failure> {
     Err(Failure::bad_input(anyhow::anyhow!("--bag: {REBUILD}")))
 }
+
+/// No swarm's bag can be made either.
+pub(crate) fn create_swarm_bag(
+    _world: &quadsim_world::SwarmWorld,
+    _folder: &std::path::Path,
+    _rate_hz: f64,
+) -> Result<NoBag, Failure> {
+    Err(Failure::bad_input(anyhow::anyhow!("--bag: {REBUILD}")))
+}
+
+/// The sinks of a bag that cannot be.
+pub(crate) fn swarm_bag_sinks(bag: &NoBag) -> Vec<Box<dyn quadsim_core::LogSink + '_>> {
+    match *bag {}
+}

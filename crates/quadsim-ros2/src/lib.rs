@@ -29,6 +29,8 @@
 #![warn(missing_docs)]
 
 mod bag;
+mod bag_file;
+mod bag_vehicle;
 mod bridge;
 mod clock;
 mod controller_node;
@@ -40,6 +42,7 @@ pub mod msg;
 mod setpoint;
 mod sink;
 mod stack;
+mod swarm_bag;
 
 use std::sync::Arc;
 
@@ -51,7 +54,7 @@ pub use bridge::{
     BridgeOptions, CommandSubscription, Received, Ros2Bridge, TopicPublisher, VehiclePublishers,
     domain_id_from_env, latched_qos, reliable_qos, sensor_qos, tf_qos,
 };
-pub use clock::ClockMode;
+pub use clock::{ClockMode, ClockPublisher};
 pub use controller_node::{ControllerNode, state_of};
 pub use error::Ros2Error;
 pub use frames::VehicleFrames;
@@ -59,6 +62,7 @@ pub use input::{InputLevel, NodeCommand, Refusal, Setpoint};
 pub use setpoint::{SetpointHandle, SetpointTrajectory};
 pub use sink::{Ros2Sink, SensorPublishers};
 pub use stack::{ExchangeStats, Ros2Stack, Ros2StackOptions, SharedStats, check, telemetry_keys};
+pub use swarm_bag::{SwarmBag, SwarmBagSink, SwarmBagVehicle};
 
 /// How a run goes onto the ROS graph.
 #[derive(Debug, Clone)]
@@ -74,9 +78,9 @@ pub struct Ros2Options {
     pub rate_hz: Option<f64>,
     /// The vehicle's frames.
     pub frames: VehicleFrames,
-    /// Whether this vehicle's stack publishes `/clock` (`true`; in a swarm only the first
-    /// vehicle's does, so that the clock has one publisher).
-    pub publishes_clock: bool,
+    /// Who publishes `/clock`: the run's own by default; in a swarm one shared by every vehicle,
+    /// so that `/clock` goes out once per time, from the first vehicle still flying.
+    pub clock_publisher: ClockPublisher,
 }
 
 impl Default for Ros2Options {
@@ -87,7 +91,7 @@ impl Default for Ros2Options {
             clock: ClockMode::LOCKSTEP,
             rate_hz: None,
             frames: VehicleFrames::default(),
-            publishes_clock: true,
+            clock_publisher: ClockPublisher::default(),
         }
     }
 }
@@ -151,7 +155,7 @@ impl Ros2Attachment {
             exchange_divider: exchange_divider(rate_hz, config.physics_rate_hz)?,
             dt_s: 1.0 / config.physics_rate_hz,
             frames: options.frames.clone(),
-            publishes_clock: options.publishes_clock,
+            clock_publisher: options.clock_publisher.clone(),
             imu_covariances: config
                 .stack
                 .sensing

@@ -65,8 +65,8 @@ pub struct Ros2StackOptions {
     pub dt_s: f64,
     /// The vehicle's frames.
     pub frames: VehicleFrames,
-    /// Whether the stack publishes `/clock` (in a swarm, the first vehicle's alone).
-    pub publishes_clock: bool,
+    /// Who publishes `/clock` (in a swarm, shared: once per time).
+    pub clock_publisher: crate::ClockPublisher,
     /// The IMU model's covariances (gyroscope, accelerometer), for a world with sensors
     /// ([`messages::imu_covariances`]).
     pub imu_covariances: Option<[crate::msg::Covariance3; 2]>,
@@ -192,7 +192,7 @@ impl Ros2Stack {
     fn publish_state(&mut self, plant: &PlantOutput<'_>, stamp: Time) -> Result<(), Ros2Error> {
         let p = &self.bridge.publishers;
         let f = &self.options.frames;
-        if self.options.publishes_clock {
+        if self.options.clock_publisher.take(stamp.to_nanos()) {
             p.clock.publish(Clock { clock: stamp })?;
         }
         p.odom.publish(frames::odometry(plant.state, stamp, f))?;

@@ -111,7 +111,7 @@ pub(crate) fn options(args: &Ros2Args) -> Result<Ros2Options, Failure> {
         clock,
         rate_hz: args.rate_hz,
         frames: VehicleFrames::default(),
-        publishes_clock: true,
+        clock_publisher: quadsim_ros2::ClockPublisher::default(),
     })
 }
 
@@ -271,6 +271,43 @@ pub(crate) fn create_bag(
         },
     )
     .map_err(|e| Failure::bad_input(anyhow::anyhow!("--bag: {e}")))
+}
+
+/// A ROS 2 bag of a swarm's run in `folder`: every vehicle under its name, the state topics at
+/// `rate_hz`.
+pub(crate) fn create_swarm_bag(
+    world: &quadsim_world::SwarmWorld,
+    folder: &std::path::Path,
+    rate_hz: f64,
+) -> Result<quadsim_ros2::SwarmBag, Failure> {
+    let vehicles: Vec<quadsim_ros2::SwarmBagVehicle<'_>> = world
+        .vehicles()
+        .iter()
+        .map(|(name, s)| {
+            let config = s.config();
+            quadsim_ros2::SwarmBagVehicle {
+                name,
+                model: s.model().clone(),
+                plant: &config.plant,
+                dt_s: 1.0 / config.physics_rate_hz,
+                imu_covariances: config.stack.sensing.as_ref().map(|sensing| {
+                    quadsim_ros2::messages::imu_covariances(sensing, config.physics_rate_hz)
+                }),
+            }
+        })
+        .collect();
+    quadsim_ros2::SwarmBag::create(folder, &vehicles, rate_hz)
+        .map_err(|e| Failure::bad_input(anyhow::anyhow!("--bag: {e}")))
+}
+
+/// Each vehicle's sink into `bag`.
+pub(crate) fn swarm_bag_sinks(
+    bag: &quadsim_ros2::SwarmBag,
+) -> Vec<Box<dyn quadsim_core::LogSink + '_>> {
+    bag.sinks()
+        .into_iter()
+        .map(|s| Box::new(s) as Box<dyn quadsim_core::LogSink + '_>)
+        .collect()
 }
 
 /// The exchanges' counts and timing, for the summary.

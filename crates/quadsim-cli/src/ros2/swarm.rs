@@ -6,7 +6,7 @@ use std::time::Instant;
 
 use anyhow::Context;
 use quadsim_core::LogSink;
-use quadsim_experiments::SwarmFlightOptions;
+use quadsim_experiments::{SwarmFlightOptions, SwarmReport};
 use quadsim_ros2::{Ros2Attachment, Ros2Options, SharedStats, VehicleFrames};
 use quadsim_world::SwarmWorld;
 
@@ -15,14 +15,13 @@ use crate::Failure;
 use crate::hooks::CliHooks;
 use crate::progress::Progress;
 
-/// Vehicle `name`'s way onto the graph: `options` under its name, the clock published by the
-/// first vehicle (`first`) alone.
-fn vehicle_options(options: &Ros2Options, name: &str, first: bool) -> Ros2Options {
+/// Vehicle `name`'s way onto the graph: `options` under its name, `/clock` published once per
+/// time by the first vehicle still flying (`options`' clock publisher is shared).
+fn vehicle_options(options: &Ros2Options, name: &str) -> Ros2Options {
     let mut options = options.clone();
     options.bridge.namespace = name.to_string();
     options.bridge.node_name = format!("quadsim_{name}");
     options.frames = VehicleFrames::of_vehicle(name);
-    options.publishes_clock = first;
     options
 }
 
@@ -33,12 +32,6 @@ fn load(args: &Ros2Args) -> Result<SwarmWorld, Failure> {
         return Err(Failure::bad_input(anyhow::anyhow!(
             "{path}: --namespace: a swarm's vehicles are each under their own name \
              (/<name>/odom, …); allowed: without --namespace"
-        )));
-    }
-    if args.bag {
-        return Err(Failure::bad_input(anyhow::anyhow!(
-            "{path}: --bag is not available for a swarm world yet (its run.mcap holds every \
-             vehicle); allowed: without --bag"
         )));
     }
     let mut world = SwarmWorld::load(&args.world).map_err(Failure::bad_input)?;
@@ -56,17 +49,17 @@ fn load(args: &Ros2Args) -> Result<SwarmWorld, Failure> {
 /// Each vehicle's attachment (to be applied to its builder), its sink and its stats.
 type Attached = (
     Vec<Option<Ros2Attachment>>,
-    Vec<Box<dyn LogSink>>,
+    Vec<Option<quadsim_ros2::Ros2Sink>>,
     Vec<(String, SharedStats)>,
 );
 
 /// Joins the graph once per vehicle.
 fn attach(world: &SwarmWorld, options: &Ros2Options) -> Result<Attached, Failure> {
     let mut attachments = Vec::new();
-    let mut sinks: Vec<Box<dyn LogSink>> = Vec::new();
+    let mut sinks = Vec::new();
     let mut stats = Vec::new();
-    for (i, (name, scenario)) in world.vehicles().iter().enumerate() {
-        let o = vehicle_options(options, name, i == 0);
+    for (name, scenario) in world.vehicles() {
+        let o = vehicle_options(options, name);
         let mut a =
             Ros2Attachment::new(&o, scenario.config(), scenario.model().clone()).map_err(|e| {
                 Failure::bad_input(anyhow::anyhow!(
@@ -75,10 +68,84 @@ fn attach(world: &SwarmWorld, options: &Ros2Options) -> Result<Attached, Failure
                 ))
             })?;
         stats.push((name.clone(), a.stats()));
-        sinks.push(Box::new(a.take_sink()));
+        sinks.push(a.take_sink());
         attachments.push(Some(a));
     }
     Ok((attachments, sinks, stats))
+}
+
+/// The swarm's bag of `--bag`, in the run's folder.
+fn open_bag(
+    args: &Ros2Args,
+    world: &SwarmWorld,
+    folder: Option<&std::path::Path>,
+) -> Result<Option<quadsim_ros2::SwarmBag>, Failure> {
+    match (folder, args.bag) {
+        (Some(dir), true) => Ok(Some(super::create_swarm_bag(
+            world,
+            &dir.join("bag"),
+            100.0,
+        )?)),
+        (None, true) => Err(Failure::bad_input(anyhow::anyhow!(
+            "--bag with --no-log: the bag goes into the run's folder; allowed: --bag without --no-log"
+        ))),
+        _ => Ok(None),
+    }
+}
+
+fn announce(world: &SwarmWorld, options: &Ros2Options) {
+    let names: Vec<&str> = world.vehicles().iter().map(|(n, _)| n.as_str()).collect();
+    eprintln!(
+        "quadsim on ROS 2: a swarm of {} ({}): /clock, /tf, /<name>/odom, /<name>/pose, \
+         /<name>/imu; commands on /<name>/{} ({}, {})",
+        names.len(),
+        names.join(", "),
+        options.input.topic(),
+        options.input.name(),
+        options.clock.name(),
+    );
+}
+
+/// Writes `summary.json` into the run's folder and prints the report (or the JSON).
+fn report(
+    args: &Ros2Args,
+    folder: Option<&std::path::Path>,
+    mut report: SwarmReport,
+    stats: &[(String, SharedStats)],
+    wall_s: f64,
+) -> Result<(), Failure> {
+    // The certificate is of the world's references and controllers; here the nodes fly.
+    report.separation_certified = false;
+    report.certified_margin = None;
+    let exchanges: serde_json::Map<String, serde_json::Value> = stats
+        .iter()
+        .zip(&report.summary.vehicles)
+        .map(|((name, s), v)| {
+            let sim_s = v.summary.sim_time_s;
+            let e = super::exchange_report(&s.snapshot(), sim_s, wall_s);
+            (name.clone(), e)
+        })
+        .collect();
+    let path = folder.map(|dir| dir.join("summary.json"));
+    report
+        .files
+        .extend(path.iter().map(|p| p.display().to_string()));
+    let summary = serde_json::json!({ "run": report, "ros2": exchanges });
+    let json = serde_json::to_string_pretty(&summary).context("encoding the summary")?;
+    if let Some(path) = &path {
+        std::fs::write(path, format!("{json}\n"))
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
+    if args.json {
+        println!("{json}");
+    } else {
+        crate::run::swarm::print(&report);
+        println!();
+        for (name, e) in &exchanges {
+            super::print_exchanges(&format!("ROS 2 {name}"), e, wall_s);
+        }
+    }
+    Ok(())
 }
 
 pub(crate) fn ros2_swarm(args: &Ros2Args, options: &Ros2Options) -> Result<(), Failure> {
@@ -86,18 +153,20 @@ pub(crate) fn ros2_swarm(args: &Ros2Args, options: &Ros2Options) -> Result<(), F
     let (mut attachments, sinks, stats) = attach(&world, options)?;
     let folder =
         (!args.no_log).then(|| crate::output::run_folder(world.name(), args.out.as_deref()));
+    let bag = open_bag(args, &world, folder.as_deref())?;
+    // Each vehicle's bridge sink, with its part of the bag beside.
+    let mut bag_sinks = bag
+        .as_ref()
+        .map(|b| b.sinks())
+        .unwrap_or_default()
+        .into_iter();
+    let sinks: Vec<Box<dyn LogSink + '_>> = sinks
+        .into_iter()
+        .map(|s| Box::new(quadsim_core::Tee(s, bag_sinks.next())) as Box<dyn LogSink + '_>)
+        .collect();
     let quiet = args.quiet || args.json;
     if !quiet {
-        let names: Vec<&str> = world.vehicles().iter().map(|(n, _)| n.as_str()).collect();
-        eprintln!(
-            "quadsim on ROS 2: a swarm of {} ({}): /clock, /tf, /<name>/odom, /<name>/pose, \
-             /<name>/imu; commands on /<name>/{} ({}, {})",
-            names.len(),
-            names.join(", "),
-            options.input.topic(),
-            options.input.name(),
-            options.clock.name(),
-        );
+        announce(&world, options);
     }
     let duration_s = world
         .vehicles()
@@ -122,42 +191,10 @@ pub(crate) fn ros2_swarm(args: &Ros2Args, options: &Ros2Options) -> Result<(), F
         &hooks,
     );
     hooks.finish();
-    let mut report = flown?;
+    let mut flown = flown?;
+    flown
+        .files
+        .extend(bag.as_ref().map(|b| b.folder().display().to_string()));
     let wall_s = started.elapsed().as_secs_f64();
-    // The certificate is of the world's references and controllers; here the nodes fly.
-    report.separation_certified = false;
-    report.certified_margin = None;
-    let exchanges: serde_json::Map<String, serde_json::Value> = stats
-        .iter()
-        .zip(&report.summary.vehicles)
-        .map(|((name, s), v)| {
-            let sim_s = v.summary.sim_time_s;
-            (
-                name.clone(),
-                super::exchange_report(&s.snapshot(), sim_s, wall_s),
-            )
-        })
-        .collect();
-    if let Some(dir) = &folder {
-        report
-            .files
-            .push(dir.join("summary.json").display().to_string());
-    }
-    let summary = serde_json::json!({ "run": report, "ros2": exchanges });
-    let json = serde_json::to_string_pretty(&summary).context("encoding the summary")?;
-    if let Some(dir) = &folder {
-        let path = dir.join("summary.json");
-        std::fs::write(&path, format!("{json}\n"))
-            .with_context(|| format!("writing {}", path.display()))?;
-    }
-    if args.json {
-        println!("{json}");
-    } else {
-        crate::run::swarm::print(&report);
-        println!();
-        for (name, e) in &exchanges {
-            super::print_exchanges(&format!("ROS 2 {name}"), e, wall_s);
-        }
-    }
-    Ok(())
+    report(args, folder.as_deref(), flown, &stats, wall_s)
 }

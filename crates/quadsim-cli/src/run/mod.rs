@@ -132,6 +132,17 @@ pub(crate) fn open_bag(
     scenario: &quadsim_world::Scenario,
     folder: Option<&std::path::Path>,
 ) -> Result<Option<Bag>, Failure> {
+    match bag_folder(args, folder)? {
+        Some(bag) => crate::ros2::create_bag(scenario, &bag, args.bag_rate, "quad").map(Some),
+        None => Ok(None),
+    }
+}
+
+/// Where `--bag` goes (`bag/` in the run's folder; none without `--bag`), its rate checked.
+pub(crate) fn bag_folder(
+    args: &RunArgs,
+    folder: Option<&std::path::Path>,
+) -> Result<Option<std::path::PathBuf>, Failure> {
     if !args.bag {
         return Ok(None);
     }
@@ -146,7 +157,7 @@ pub(crate) fn open_bag(
             args.bag_rate
         )));
     }
-    crate::ros2::create_bag(scenario, &folder.join("bag"), args.bag_rate, "quad").map(Some)
+    Ok(Some(folder.join("bag")))
 }
 
 /// A run's report as `quadsim run` prints it.

@@ -1,5 +1,6 @@
-//! `quadsim run` of a swarm world (`[[vehicles]]`): every vehicle in one world, a row each, a log
-//! one log (`run.mcap`, every vehicle under its name), the contacts and the smallest separation.
+//! `quadsim run` of a swarm world (`[[vehicles]]`): every vehicle in one world, a row each, one
+//! log (`run.mcap`, every vehicle under its name; with `--bag` a ROS 2 bag too), the contacts and
+//! the smallest separation.
 
 use anyhow::Context;
 use quadsim_experiments::SwarmReport;
@@ -11,26 +12,29 @@ use crate::hooks::CliHooks;
 use crate::progress::Progress;
 use crate::text_table::TextTable;
 
-pub(super) fn run(args: &RunArgs) -> Result<(), Failure> {
-    let world = SwarmWorld::load(&args.world).map_err(Failure::bad_input)?;
+/// Refuses what a swarm does not take (yet).
+fn refuse(args: &RunArgs) -> Result<(), Failure> {
+    let path = args.world.display();
     if let Some(backend) = args.backend
         && backend != quadsim_sim::BackendKind::Rapier
     {
         return Err(Failure::bad_input(anyhow::anyhow!(
-            "{}: --backend {backend}: a swarm flies in one rapier world, where its vehicles \
-             touch; allowed: --backend rapier",
-            args.world.display()
+            "{path}: --backend {backend}: a swarm flies in one rapier world, where its vehicles \
+             touch; allowed: --backend rapier"
         )));
     }
-    for (flag, given) in [("--bag", args.bag), ("--plots", args.plots.is_some())] {
-        if given {
-            return Err(Failure::bad_input(anyhow::anyhow!(
-                "{}: {flag} is not available for a swarm world yet ([[vehicles]]: one MCAP log \
-                 with every vehicle under its name, no figures); allowed: without {flag}",
-                args.world.display()
-            )));
-        }
+    if args.plots.is_some() {
+        return Err(Failure::bad_input(anyhow::anyhow!(
+            "{path}: --plots is not available for a swarm world yet (its run.mcap holds every \
+             vehicle); allowed: without --plots"
+        )));
     }
+    Ok(())
+}
+
+pub(super) fn run(args: &RunArgs) -> Result<(), Failure> {
+    let world = SwarmWorld::load(&args.world).map_err(Failure::bad_input)?;
+    refuse(args)?;
     let mcap = args.mcap_options()?;
     let folder =
         (!args.no_log).then(|| crate::output::run_folder(world.name(), args.out.as_deref()));
@@ -52,10 +56,18 @@ pub(super) fn run(args: &RunArgs) -> Result<(), Failure> {
     let progress = Progress::new(world.name(), duration_s, quiet);
     let hooks = CliHooks::new(progress, live.as_ref().map(|l| &l.pace));
     let tee = live.as_ref().map(|l| l.view.tee());
+    let bag = match super::bag_folder(args, folder.as_deref())? {
+        Some(dir) => Some(crate::ros2::create_swarm_bag(&world, &dir, args.bag_rate)?),
+        None => None,
+    };
     let options = quadsim_experiments::SwarmFlightOptions {
         log_dir: folder.as_deref(),
         mcap,
         tee,
+        sinks: bag
+            .as_ref()
+            .map(crate::ros2::swarm_bag_sinks)
+            .unwrap_or_default(),
         ..Default::default()
     };
     let flown = quadsim_experiments::fly_swarm(&world, options, &hooks);
@@ -64,6 +76,9 @@ pub(super) fn run(args: &RunArgs) -> Result<(), Failure> {
         live.view.stop();
     }
     let mut report = flown?;
+    if let Some(bag) = &bag {
+        report.files.push(bag.folder().display().to_string());
+    }
     let json = match &folder {
         Some(dir) => {
             let path = dir.join("summary.json");
