@@ -52,8 +52,50 @@ fn series(path: &PathBuf) -> Result<FlightSeries, Failure> {
     Ok(series)
 }
 
+/// A swarm's log (`quadsim run` of a `[[vehicles]]` world): its figures, every vehicle's flight
+/// read from its channels, its radius from its metadata.
+fn plot_swarm(args: &PlotArgs, log: &McapLog) -> Result<(), Failure> {
+    let first = &args.logs[0];
+    if args.logs.len() > 1 {
+        return Err(Failure::bad_input(anyhow::anyhow!(
+            "{}: a swarm's log is plotted alone; allowed: one swarm log",
+            first.display()
+        )));
+    }
+    let mut vehicles = Vec::new();
+    for name in log.vehicles() {
+        let flight = FlightSeries::from_swarm_mcap(log, name).map_err(Failure::bad_input)?;
+        let radius_m = log
+            .metadata
+            .get(&quadsim_mcap::vehicle_metadata_name(name))
+            .and_then(|m| m.get("vehicle_radius_m"))
+            .and_then(|r| r.parse().ok())
+            .unwrap_or(0.0);
+        vehicles.push(quadsim_plot::SwarmVehicleSeries { flight, radius_m });
+    }
+    let dir = figure_folder(args);
+    let files = quadsim_plot::write_swarm_figures(&dir, &vehicles, None)
+        .with_context(|| format!("drawing the figures into {}", dir.display()))?;
+    for f in files {
+        println!("{}", f.display());
+    }
+    Ok(())
+}
+
+/// Where the figures go: `--out`, else the first log's folder.
+fn figure_folder(args: &PlotArgs) -> PathBuf {
+    args.out
+        .clone()
+        .or_else(|| args.logs[0].parent().map(PathBuf::from))
+        .unwrap_or_else(|| PathBuf::from("."))
+}
+
 pub(crate) fn plot(args: &PlotArgs) -> Result<(), Failure> {
     let first = &args.logs[0];
+    let log = McapLog::open(first).map_err(Failure::bad_input)?;
+    if !log.vehicles().is_empty() {
+        return plot_swarm(args, &log);
+    }
     let main = series(first)?;
     let mut paths: Vec<PathBuf> = args.logs[1..].to_vec();
     if let Some(dir) = first.parent()
@@ -77,11 +119,7 @@ pub(crate) fn plot(args: &PlotArgs) -> Result<(), Failure> {
         paths.extend(siblings);
     }
     let others = paths.iter().map(series).collect::<Result<Vec<_>, _>>()?;
-    let dir = args
-        .out
-        .clone()
-        .or_else(|| first.parent().map(PathBuf::from))
-        .unwrap_or_else(|| PathBuf::from("."));
+    let dir = figure_folder(args);
     let files = quadsim_plot::write_figures(&dir, &main, &others)
         .with_context(|| format!("drawing the figures into {}", dir.display()))?;
     for f in files {

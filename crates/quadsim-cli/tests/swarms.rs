@@ -180,3 +180,60 @@ fn bench_measures_swarms_beside_the_contact_free_fleet() {
     assert_eq!(code, 2, "{stderr}");
     assert!(stderr.contains("--swarm 0: allowed"), "{stderr}");
 }
+
+/// The swarm's figures: its paths from above and its separation, whose smallest clearance
+/// (computed by the figure from the recorded positions) is the run's own (`SeparationWatch`'s).
+#[test]
+fn a_swarm_run_draws_its_paths_and_its_separation_beside_the_certified_margin() {
+    let out = std::env::temp_dir().join(format!("quadsim-swarm-figures-{}", std::process::id()));
+    let out_arg = out.to_string_lossy().into_owned();
+    let (code, _, stderr) = tool::quadsim(&[
+        "run",
+        "worlds/swarms/formation.toml",
+        "--quiet",
+        "--out",
+        &out_arg,
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    for f in [
+        "swarm_paths.svg",
+        "swarm_paths.png",
+        "swarm_separation.svg",
+        "swarm_separation.png",
+    ] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let flown = summary["smallest_separation"]["clearance_m"]
+        .as_f64()
+        .unwrap();
+    let svg = std::fs::read_to_string(out.join("swarm_separation.svg")).unwrap();
+    let title = "smallest clearance between any two vehicles: ";
+    let drawn: f64 = svg
+        .split(title)
+        .nth(1)
+        .and_then(|rest| rest.split(' ').next())
+        .and_then(|v| v.parse().ok())
+        .expect("the clearance in the figure's title");
+    assert!((drawn - flown).abs() < 6e-4, "{drawn} vs {flown}");
+    assert!(
+        svg.contains("certified margin"),
+        "the certificate holds for formation.toml"
+    );
+    // `quadsim plot` of the swarm's log draws them again, from the log's channels.
+    let figures = out.join("from_log");
+    let log_arg = out.join("run.mcap").to_string_lossy().into_owned();
+    let figures_arg = figures.to_string_lossy().into_owned();
+    let (code, _, stderr) = tool::quadsim(&["plot", &log_arg, "--out", &figures_arg]);
+    assert_eq!(code, 0, "{stderr}");
+    let svg = std::fs::read_to_string(figures.join("swarm_separation.svg")).unwrap();
+    let from_log: f64 = svg
+        .split(title)
+        .nth(1)
+        .and_then(|rest| rest.split(' ').next())
+        .and_then(|v| v.parse().ok())
+        .expect("the clearance in the figure's title");
+    assert!((from_log - flown).abs() < 2e-3, "{from_log} vs {flown}");
+    std::fs::remove_dir_all(&out).ok();
+}

@@ -171,29 +171,37 @@ impl<A: LogSink, B: LogSink> LogSink for Tee<A, B> {
     }
 }
 
-impl<S: LogSink + ?Sized> LogSink for &mut S {
-    fn record(&mut self, record: &StepRecord<'_>) -> Result<(), LogError> {
-        (**self).record(record)
-    }
-    fn takes_records(&self) -> bool {
-        (**self).takes_records()
-    }
-    fn event(&mut self, event: &LogEvent<'_>) -> Result<(), LogError> {
-        (**self).event(event)
-    }
-    fn outcome(&mut self, outcome: &Outcome) -> Result<(), LogError> {
-        (**self).outcome(outcome)
-    }
-    fn depth_image(&mut self, image: &DepthImageFrame<'_>) -> Result<(), LogError> {
-        (**self).depth_image(image)
-    }
-    fn point_cloud(&mut self, cloud: &PointCloudFrame<'_>) -> Result<(), LogError> {
-        (**self).point_cloud(cloud)
-    }
-    fn finish(&mut self) -> Result<(), LogError> {
-        (**self).finish()
-    }
+/// A sink behind a pointer (`&mut S`, `Box<S>`) is the sink it points to.
+macro_rules! pointer_sink {
+    ($pointer:ty) => {
+        impl<S: LogSink + ?Sized> LogSink for $pointer {
+            fn record(&mut self, record: &StepRecord<'_>) -> Result<(), LogError> {
+                (**self).record(record)
+            }
+            fn takes_records(&self) -> bool {
+                (**self).takes_records()
+            }
+            fn event(&mut self, event: &LogEvent<'_>) -> Result<(), LogError> {
+                (**self).event(event)
+            }
+            fn outcome(&mut self, outcome: &Outcome) -> Result<(), LogError> {
+                (**self).outcome(outcome)
+            }
+            fn depth_image(&mut self, image: &DepthImageFrame<'_>) -> Result<(), LogError> {
+                (**self).depth_image(image)
+            }
+            fn point_cloud(&mut self, cloud: &PointCloudFrame<'_>) -> Result<(), LogError> {
+                (**self).point_cloud(cloud)
+            }
+            fn finish(&mut self) -> Result<(), LogError> {
+                (**self).finish()
+            }
+        }
+    };
 }
+
+pointer_sink!(&mut S);
+pointer_sink!(Box<S>);
 
 impl<S: LogSink> LogSink for Option<S> {
     fn record(&mut self, record: &StepRecord<'_>) -> Result<(), LogError> {

@@ -112,6 +112,7 @@ impl RunInfo {
             ("physics_rate_hz", self.physics_rate_hz.to_string()),
             ("control_rate_hz", self.control_rate_hz.to_string()),
             ("duration_s", self.duration_s.to_string()),
+            ("vehicle_radius_m", self.vehicle_radius_m.to_string()),
             ("quadsim_version", env!("CARGO_PKG_VERSION").to_string()),
             ("message_encoding", "protobuf".to_string()),
         ]

@@ -16,6 +16,7 @@ mod paper_figures;
 mod plot_error;
 mod robustness;
 mod series;
+mod swarm_figures;
 mod toolkit;
 
 pub use comparison::write_comparison_figures;
@@ -23,6 +24,7 @@ pub use paper_figures::write_figures;
 pub use plot_error::PlotError;
 pub use robustness::{RobustnessCurve, write_robustness_figure};
 pub use series::{FlightSeries, Outline, OutlineKind, outlines};
+pub use swarm_figures::{Closest, SwarmVehicleSeries, smallest_clearance, write_swarm_figures};
 
 /// The README's example, compiled and run as a doctest.
 #[cfg(doctest)]

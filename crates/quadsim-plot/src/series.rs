@@ -259,11 +259,23 @@ impl FlightSeries {
 
     /// Read back from a quadsim MCAP log (its data channels and `/scene/world`).
     pub fn from_mcap(name: &str, log: &McapLog) -> Result<Self, ReadError> {
-        let states: Vec<(u64, StateMsg)> = log.decode_timed(channels::STATE.topic)?;
-        let refs: Vec<ReferenceMsg> = log.decode(channels::REFERENCE.topic)?;
-        let errors: Vec<TrackingErrorMsg> = log.decode(channels::TRACKING_ERROR.topic)?;
-        let controls: Vec<ControlMsg> = log.decode(channels::CONTROL.topic)?;
-        let disturbances: Vec<DisturbanceMsg> = log.decode(channels::DISTURBANCE.topic)?;
+        Self::from_mcap_under(name, log, "")
+    }
+
+    /// Vehicle `vehicle` of a swarm's MCAP log (its channels `/<vehicle>/…`; the obstacles of
+    /// the shared `/scene/world`), named `vehicle`.
+    pub fn from_swarm_mcap(log: &McapLog, vehicle: &str) -> Result<Self, ReadError> {
+        Self::from_mcap_under(vehicle, log, &format!("/{vehicle}"))
+    }
+
+    /// The data channels under `prefix` (`""`, or `/<vehicle>` in a swarm's log).
+    fn from_mcap_under(name: &str, log: &McapLog, prefix: &str) -> Result<Self, ReadError> {
+        let topic = |spec: channels::ChannelSpec| format!("{prefix}{}", spec.topic);
+        let states: Vec<(u64, StateMsg)> = log.decode_timed(&topic(channels::STATE))?;
+        let refs: Vec<ReferenceMsg> = log.decode(&topic(channels::REFERENCE))?;
+        let errors: Vec<TrackingErrorMsg> = log.decode(&topic(channels::TRACKING_ERROR))?;
+        let controls: Vec<ControlMsg> = log.decode(&topic(channels::CONTROL))?;
+        let disturbances: Vec<DisturbanceMsg> = log.decode(&topic(channels::DISTURBANCE))?;
         let scenes: Vec<SceneUpdateView> = log.decode(channels::SCENE_WORLD.topic)?;
         let all3 = |v: &[Option<Vec3>]| -> Option<Vec<[f64; 3]>> {
             v.iter().map(|o| o.as_ref().map(fox)).collect()

@@ -125,6 +125,12 @@ pub(crate) type Bag = quadsim_ros2::BagSink;
 /// A ROS 2 bag (none can be made in a tool built without the `ros2` feature).
 #[cfg(not(feature = "ros2"))]
 pub(crate) type Bag = crate::ros2::NoBag;
+/// A swarm's ROS 2 bag (none without the `ros2` feature).
+#[cfg(feature = "ros2")]
+pub(crate) type SwarmBag = quadsim_ros2::SwarmBag;
+/// A swarm's ROS 2 bag (none without the `ros2` feature).
+#[cfg(not(feature = "ros2"))]
+pub(crate) type SwarmBag = crate::ros2::NoBag;
 
 /// The run's ROS 2 bag (`--bag`): `bag/` in the run's folder.
 pub(crate) fn open_bag(

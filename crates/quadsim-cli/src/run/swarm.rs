@@ -3,7 +3,9 @@
 //! the smallest separation.
 
 use anyhow::Context;
+use quadsim_core::LogSink;
 use quadsim_experiments::SwarmReport;
+use quadsim_log::Recording;
 use quadsim_world::SwarmWorld;
 
 use super::RunArgs;
@@ -23,13 +25,89 @@ fn refuse(args: &RunArgs) -> Result<(), Failure> {
              touch; allowed: --backend rapier"
         )));
     }
-    if args.plots.is_some() {
-        return Err(Failure::bad_input(anyhow::anyhow!(
-            "{path}: --plots is not available for a swarm world yet (its run.mcap holds every \
-             vehicle); allowed: without --plots"
-        )));
-    }
     Ok(())
+}
+
+/// Each vehicle's extra sinks: its part of the bag, its recording (for the figures).
+fn vehicle_sinks<'a>(
+    bag: Option<&'a super::SwarmBag>,
+    recordings: &'a mut [Recording],
+) -> Vec<Box<dyn LogSink + 'a>> {
+    let mut bag_sinks = bag
+        .map(crate::ros2::swarm_bag_sinks)
+        .unwrap_or_default()
+        .into_iter();
+    let mut recordings = recordings.iter_mut();
+    let count = bag_sinks.len().max(recordings.len());
+    (0..count)
+        .map(|_| {
+            let sink = quadsim_core::Tee(bag_sinks.next(), recordings.next());
+            Box::new(sink) as Box<dyn LogSink + 'a>
+        })
+        .collect()
+}
+
+/// The swarm's figures into `dir`: paths from above, the smallest clearance beside the
+/// certified margin, each vehicle's error inside its funnel.
+fn draw(
+    dir: &std::path::Path,
+    world: &SwarmWorld,
+    recordings: &[Recording],
+    report: &SwarmReport,
+) -> Result<Vec<std::path::PathBuf>, Failure> {
+    let vehicles: Vec<quadsim_plot::SwarmVehicleSeries> = world
+        .vehicles()
+        .iter()
+        .zip(recordings)
+        .map(|((name, s), r)| quadsim_plot::SwarmVehicleSeries {
+            flight: quadsim_plot::FlightSeries::from_recording(name, r, &[]),
+            radius_m: s.model().bounding_radius_m(),
+        })
+        .collect();
+    let margin = report
+        .certified_margin
+        .as_ref()
+        .filter(|_| report.separation_certified)
+        .map(|m| m.min_margin_m);
+    let files = quadsim_plot::write_swarm_figures(dir, &vehicles, margin)
+        .with_context(|| format!("drawing the figures into {}", dir.display()))?;
+    Ok(files)
+}
+
+/// The live view of `--live` (fed by the log: none without one).
+fn start_live(
+    args: &RunArgs,
+    world: &SwarmWorld,
+    logged: bool,
+) -> Result<Option<super::LiveRun>, Failure> {
+    match (args.live, logged) {
+        (false, _) => Ok(None),
+        (true, false) => Err(Failure::bad_input(anyhow::anyhow!(
+            "--live with --no-log: the live view is fed by the log; allowed: --live without --no-log"
+        ))),
+        (true, true) => Ok(Some(super::LiveRun::start(
+            args.port,
+            args.speed,
+            world.name(),
+        )?)),
+    }
+}
+
+/// `report` as JSON, written to `summary.json` in the run's folder (listed among its files).
+fn write_summary(
+    folder: Option<&std::path::Path>,
+    report: &mut SwarmReport,
+) -> Result<String, Failure> {
+    let path = folder.map(|dir| dir.join("summary.json"));
+    report
+        .files
+        .extend(path.iter().map(|p| p.display().to_string()));
+    let json = serde_json::to_string_pretty(&*report).context("encoding the summary")?;
+    if let Some(path) = &path {
+        std::fs::write(path, format!("{json}\n"))
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
+    Ok(json)
 }
 
 pub(super) fn run(args: &RunArgs) -> Result<(), Failure> {
@@ -38,15 +116,7 @@ pub(super) fn run(args: &RunArgs) -> Result<(), Failure> {
     let mcap = args.mcap_options()?;
     let folder =
         (!args.no_log).then(|| crate::output::run_folder(world.name(), args.out.as_deref()));
-    let live = match (args.live, &folder) {
-        (false, _) => None,
-        (true, None) => {
-            return Err(Failure::bad_input(anyhow::anyhow!(
-                "--live with --no-log: the live view is fed by the log; allowed: --live without --no-log"
-            )));
-        }
-        (true, Some(_)) => Some(super::LiveRun::start(args.port, args.speed, world.name())?),
-    };
+    let live = start_live(args, &world, folder.is_some())?;
     let duration_s = world
         .vehicles()
         .iter()
@@ -60,14 +130,24 @@ pub(super) fn run(args: &RunArgs) -> Result<(), Failure> {
         Some(dir) => Some(crate::ros2::create_swarm_bag(&world, &dir, args.bag_rate)?),
         None => None,
     };
+    let plot_dir = args
+        .plots
+        .clone()
+        .or_else(|| folder.clone())
+        .filter(|_| !args.no_plots);
+    let mut recordings: Vec<Recording> = match plot_dir {
+        Some(_) => world
+            .vehicles()
+            .iter()
+            .map(|(_, s)| Recording::with_capacity(s.config().total_steps() as usize + 1))
+            .collect(),
+        None => Vec::new(),
+    };
     let options = quadsim_experiments::SwarmFlightOptions {
         log_dir: folder.as_deref(),
         mcap,
         tee,
-        sinks: bag
-            .as_ref()
-            .map(crate::ros2::swarm_bag_sinks)
-            .unwrap_or_default(),
+        sinks: vehicle_sinks(bag.as_ref(), &mut recordings),
         ..Default::default()
     };
     let flown = quadsim_experiments::fly_swarm(&world, options, &hooks);
@@ -79,17 +159,13 @@ pub(super) fn run(args: &RunArgs) -> Result<(), Failure> {
     if let Some(bag) = &bag {
         report.files.push(bag.folder().display().to_string());
     }
-    let json = match &folder {
-        Some(dir) => {
-            let path = dir.join("summary.json");
-            report.files.push(path.display().to_string());
-            let json = serde_json::to_string_pretty(&report).context("encoding the summary")?;
-            std::fs::write(&path, format!("{json}\n"))
-                .with_context(|| format!("writing {}", path.display()))?;
-            json
-        }
-        None => serde_json::to_string_pretty(&report).context("encoding the summary")?,
-    };
+    if let Some(dir) = &plot_dir {
+        let figures = draw(dir, &world, &recordings, &report)?;
+        report
+            .files
+            .extend(figures.iter().map(|p| p.display().to_string()));
+    }
+    let json = write_summary(folder.as_deref(), &mut report)?;
     if args.json {
         println!("{json}");
     } else {
