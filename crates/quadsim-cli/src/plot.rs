@@ -19,6 +19,9 @@ pub struct PlotArgs {
     /// Folder for the figures (default: the first log's folder).
     #[arg(long, value_name = "DIR")]
     out: Option<PathBuf>,
+    /// Of a swarm's log: the paper's figures of this vehicle (default: the swarm's figures).
+    #[arg(long, value_name = "NAME")]
+    vehicle: Option<String>,
 }
 
 fn series(path: &PathBuf) -> Result<FlightSeries, Failure> {
@@ -62,8 +65,26 @@ fn plot_swarm(args: &PlotArgs, log: &McapLog) -> Result<(), Failure> {
             first.display()
         )));
     }
+    let names = log.vehicles();
+    if let Some(name) = &args.vehicle {
+        if !names.contains(&name.as_str()) {
+            return Err(Failure::bad_input(anyhow::anyhow!(
+                "{}: --vehicle {name}: no such vehicle; allowed: {}",
+                first.display(),
+                names.join(", ")
+            )));
+        }
+        let flight = FlightSeries::from_swarm_mcap(log, name).map_err(Failure::bad_input)?;
+        let dir = figure_folder(args);
+        let files = quadsim_plot::write_figures(&dir, &flight, &[])
+            .with_context(|| format!("drawing the figures into {}", dir.display()))?;
+        for f in files {
+            println!("{}", f.display());
+        }
+        return Ok(());
+    }
     let mut vehicles = Vec::new();
-    for name in log.vehicles() {
+    for name in names {
         let flight = FlightSeries::from_swarm_mcap(log, name).map_err(Failure::bad_input)?;
         let radius_m = log
             .metadata
@@ -95,6 +116,13 @@ pub(crate) fn plot(args: &PlotArgs) -> Result<(), Failure> {
     let log = McapLog::open(first).map_err(Failure::bad_input)?;
     if !log.vehicles().is_empty() {
         return plot_swarm(args, &log);
+    }
+    if let Some(name) = &args.vehicle {
+        return Err(Failure::bad_input(anyhow::anyhow!(
+            "{}: --vehicle {name}: not a swarm's log (it has no vehicles); allowed: without \
+             --vehicle",
+            first.display()
+        )));
     }
     let main = series(first)?;
     let mut paths: Vec<PathBuf> = args.logs[1..].to_vec();

@@ -235,5 +235,16 @@ fn a_swarm_run_draws_its_paths_and_its_separation_beside_the_certified_margin() 
         .and_then(|v| v.parse().ok())
         .expect("the clearance in the figure's title");
     assert!((from_log - flown).abs() < 2e-3, "{from_log} vs {flown}");
+    // And one vehicle's paper figures; a vehicle the swarm does not have is refused by name.
+    let (code, stdout, stderr) =
+        tool::quadsim(&["plot", &log_arg, "--out", &figures_arg, "--vehicle", "q2"]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("fig4_tracking_errors.svg"), "{stdout}");
+    let (code, _, stderr) = tool::quadsim(&["plot", &log_arg, "--vehicle", "q9"]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(
+        stderr.contains("--vehicle q9: no such vehicle; allowed: q0, q1, q2, q3"),
+        "{stderr}"
+    );
     std::fs::remove_dir_all(&out).ok();
 }
