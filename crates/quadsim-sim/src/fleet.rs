@@ -231,18 +231,7 @@ impl Fleet {
         sinks: &mut [&mut dyn LogSink],
     ) -> Result<Vec<RunSummary>, SimError> {
         assert_eq!(sinks.len(), self.members.len(), "one sink per run");
-        let started = std::time::Instant::now();
-        let result = (|| {
-            while self.running() {
-                self.step_into(sinks)?;
-            }
-            Ok::<(), SimError>(())
-        })();
-        for s in sinks.iter_mut() {
-            s.finish()?;
-        }
-        result?;
-        let wall = started.elapsed().as_secs_f64();
+        let wall = fly_recorded(self, sinks, Self::running, |f, s| f.step_into(s))?;
         Ok(self.members.iter().map(|m| m.sim.summary(wall)).collect())
     }
 
@@ -255,6 +244,26 @@ impl Fleet {
         let wall = started.elapsed().as_secs_f64();
         Ok(self.members.iter().map(|m| m.sim.summary(wall)).collect())
     }
+}
+
+/// Steps `flyer` into `sinks` while it is `running`, then finishes the sinks whatever happened
+/// (the flight's error first); the wall time, s. A fleet's and a swarm's `run_recorded`.
+pub(crate) fn fly_recorded<T>(
+    flyer: &mut T,
+    sinks: &mut [&mut dyn LogSink],
+    running: impl Fn(&T) -> bool,
+    step: impl Fn(&mut T, &mut [&mut dyn LogSink]) -> Result<(), SimError>,
+) -> Result<f64, SimError> {
+    let started = std::time::Instant::now();
+    let mut flown = Ok(());
+    while flown.is_ok() && running(flyer) {
+        flown = step(flyer, sinks);
+    }
+    for s in sinks.iter_mut() {
+        s.finish()?;
+    }
+    flown?;
+    Ok(started.elapsed().as_secs_f64())
 }
 
 /// Where run `i` of a fleet (or vehicle `i` of a swarm) records a step.

@@ -115,16 +115,21 @@ pub(crate) fn options(args: &Ros2Args) -> Result<Ros2Options, Failure> {
     })
 }
 
+/// `--duration-s`, checked.
+fn duration_s(args: &Ros2Args) -> Result<Option<f64>, Failure> {
+    match args.duration_s {
+        Some(d) if !(d.is_finite() && d > 0.0) => Err(Failure::bad_input(anyhow::anyhow!(
+            "--duration-s {d}: allowed: a finite number of seconds > 0"
+        ))),
+        d => Ok(d),
+    }
+}
+
 /// The world of `args`, its duration as `--duration-s` says, and its preflight check (the
 /// warnings printed).
 fn load_world(args: &Ros2Args) -> Result<(Scenario, Preflight), Failure> {
     let mut scenario = Scenario::load(&args.world).map_err(Failure::bad_input)?;
-    if let Some(d) = args.duration_s {
-        if !(d.is_finite() && d > 0.0) {
-            return Err(Failure::bad_input(anyhow::anyhow!(
-                "--duration-s {d}: allowed: a finite number of seconds > 0"
-            )));
-        }
+    if let Some(d) = duration_s(args)? {
         scenario.set_duration_s(d);
     }
     let preflight = Preflight::check(&scenario)?;

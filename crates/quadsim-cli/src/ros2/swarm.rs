@@ -35,12 +35,7 @@ fn load(args: &Ros2Args) -> Result<SwarmWorld, Failure> {
         )));
     }
     let mut world = SwarmWorld::load(&args.world).map_err(Failure::bad_input)?;
-    if let Some(d) = args.duration_s {
-        if !(d.is_finite() && d > 0.0) {
-            return Err(Failure::bad_input(anyhow::anyhow!(
-                "--duration-s {d}: allowed: a finite number of seconds > 0"
-            )));
-        }
+    if let Some(d) = super::duration_s(args)? {
         world.set_duration_s(d);
     }
     Ok(world)

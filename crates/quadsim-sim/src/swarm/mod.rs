@@ -369,18 +369,8 @@ impl Swarm {
         sinks: &mut [&mut dyn LogSink],
     ) -> Result<SwarmSummary, SimError> {
         assert_eq!(sinks.len(), self.vehicles.len(), "one sink per vehicle");
-        let started = std::time::Instant::now();
-        let result = (|| {
-            while self.running() {
-                self.step_into(sinks)?;
-            }
-            Ok::<(), SimError>(())
-        })();
-        for s in sinks.iter_mut() {
-            s.finish()?;
-        }
-        result?;
-        Ok(self.summary(started.elapsed().as_secs_f64()))
+        let wall = crate::fleet::fly_recorded(self, sinks, Self::running, |s, k| s.step_into(k))?;
+        Ok(self.summary(wall))
     }
 
     /// Flies every vehicle to its end, unrecorded.
