@@ -13,6 +13,7 @@
 //! | a world flown by several controllers (Table 3) | [`compare::compare`] | `quadsim compare` |
 //! | UIO, SMO and RBFNN on one flight (Case 3) | [`compare_observers::compare_observers`] | `quadsim compare-observers` |
 //! | sensor robustness tables | [`robustness::robustness`] | `quadsim robustness` |
+//! | a logged flight's rotor speeds replayed open loop, the multi-step errors | [`replay::replay_multistep`] | |
 //!
 //! ```no_run
 //! use quadsim_experiments::{NoHooks, Preflight, RunOptions, run};
@@ -34,6 +35,7 @@ mod flight;
 mod hooks;
 mod log_info;
 mod preflight;
+pub mod replay;
 mod report;
 pub mod robustness;
 mod swarm_flight;
