@@ -40,7 +40,7 @@ impl FlightStack for ReplayStack {
         }
         let i = (plant.step / self.period_steps) as usize;
         match self.commands.get(i) {
-            Some(command) if command.is_finite() => StackCommand::New(command.clone()),
+            Some(command) if command.is_finite() => StackCommand::New(*command),
             Some(_) => StackCommand::NonFinite("a replayed command"),
             None => StackCommand::Hold,
         }
