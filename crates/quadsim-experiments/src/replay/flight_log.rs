@@ -145,9 +145,10 @@ fn uniform_period(path: &Path, times: &[(usize, f64)]) -> Result<f64, Experiment
         ));
     }
     let period = (times[times.len() - 1].1 - times[0].1) / (times.len() - 1) as f64;
+    let increasing = period > 0.0;
     for pair in times.windows(2) {
         let step = pair[1].1 - pair[0].1;
-        if !(period > 0.0) || (step - period).abs() > 0.01 * period {
+        if !increasing || (step - period).abs() > 0.01 * period {
             return Err(input_error(
                 path,
                 format!(
