@@ -96,7 +96,7 @@ fn a_flight_replayed_on_its_own_backend_comes_back_as_flown() {
     let heavier = model
         .with_mass(quadsim_model::MassProperties {
             mass_kg: model.mass_kg() * 1.1,
-            ..model.mass().clone()
+            ..*model.mass()
         })
         .unwrap();
     let wrong = replay_multistep(&heavier, &read, 50, ReplayOptions::default()).unwrap();
