@@ -38,6 +38,7 @@ __all__ = [
     "WorldError",
     "QuadsimError",
     "world_path",
+    "replay",
     "WORLDS",
 ]
 
@@ -53,6 +54,24 @@ def world_path(name: str) -> str:
     if name not in WORLDS:
         raise ValueError(f"world {name!r}: allowed: {', '.join(WORLDS)}")
     return os.path.join(_HERE, "worlds", f"{name}.toml")
+
+
+def replay(
+    vehicle: Union[str, "os.PathLike[str]"],
+    log: Union[str, "os.PathLike[str]"],
+    horizon: int = 50,
+    backend: str = "rapier",
+    physics_rate_hz: float = 1000.0,
+) -> Dict[str, Any]:
+    """A logged flight's rotor speeds flown open loop by quadsim's physics from every logged state,
+    ``horizon`` samples ahead: ``quadsim replay --json``'s object (``report["horizons"]``: the
+    mean position, velocity, orientation and body-rate errors at each horizon). ``vehicle`` is a
+    URDF or a world file; ``log`` a flight log CSV (``t, x, y, z, vx, vy, vz, qw, qx, qy, qz, wx,
+    wy, wz, w1 … wN``; docs/validation.md)."""
+    import json
+
+    text = _quadsim.replay_json(os.fspath(vehicle), os.fspath(log), horizon, backend, physics_rate_hz)
+    return json.loads(text)
 
 
 @dataclass(frozen=True)

@@ -197,3 +197,11 @@ def sweep_resumable(
     vary: List[str],
 ) -> Tuple[str, List[int]]: ...
 def sweep_merge(texts: List[str], names: List[str], merged: Union[str, PathLike[str]]) -> str: ...
+def replay_json(
+    vehicle: Union[str, PathLike[str]],
+    log: Union[str, PathLike[str]],
+    horizon: int = 50,
+    backend: str = "rapier",
+    physics_rate_hz: float = 1000.0,
+) -> str:
+    """``quadsim replay --json``'s object as JSON text (see ``quadsim.replay``)."""

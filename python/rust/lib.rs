@@ -7,6 +7,7 @@ mod errors;
 mod gym;
 mod py_controller;
 mod recording;
+mod replay;
 mod scenario;
 mod simulation;
 mod swarm;
@@ -25,6 +26,7 @@ fn _quadsim(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(scenario::sweep_csv, m)?)?;
     m.add_function(wrap_pyfunction!(scenario::sweep_resumable, m)?)?;
     m.add_function(wrap_pyfunction!(scenario::sweep_merge, m)?)?;
+    m.add_function(wrap_pyfunction!(replay::replay_json, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -21,6 +21,7 @@ mod interrupt;
 mod output;
 mod plot;
 mod progress;
+mod replay;
 mod robustness;
 #[cfg(feature = "ros2")]
 mod ros2;
@@ -79,6 +80,9 @@ enum Command {
     Export(export::ExportArgs),
     /// Draw the paper's figures (Figs. 3-8, SVG and PNG) from MCAP logs.
     Plot(plot::PlotArgs),
+    /// A logged flight's rotor speeds flown open loop from its logged states, and the errors
+    /// `H` samples ahead (the multi-step protocol of system-identification benchmarks).
+    Replay(replay::ReplayArgs),
     /// Real flight firmware in the loop: `quadsim sitl ardupilot <world>` flies the world's plant
     /// for ArduPilot's SITL over its JSON backend, in lockstep.
     Sitl(sitl::SitlArgs),
@@ -159,6 +163,7 @@ pub fn main() -> ExitCode {
         Command::CompareObservers(args) => compare_observers::compare_observers(&args),
         Command::Export(args) => export::export(&args),
         Command::Plot(args) => plot::plot(&args),
+        Command::Replay(args) => replay::replay(&args),
         Command::Sitl(args) => sitl::sitl(&args),
         Command::Ros2(args) => ros2::ros2(&args),
     };

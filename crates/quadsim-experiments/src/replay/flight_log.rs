@@ -50,10 +50,39 @@ impl FlightLog {
             .headers()
             .map_err(|e| input_error(path, format!("line 1: {e}")))?
             .clone();
+        let columns = Columns::of(path, &header)?;
+        let mut times = Vec::new();
+        let mut log = Self {
+            sample_period_s: 0.0,
+            states: Vec::new(),
+            rotor_speeds_rad_s: Vec::new(),
+        };
+        for (row, record) in reader.records().enumerate() {
+            let line = row + 2;
+            let record = record.map_err(|e| input_error(path, format!("line {line}: {e}")))?;
+            let (t, state, speeds) = columns.sample(path, line, &record)?;
+            times.push((line, t));
+            log.states.push(state);
+            log.rotor_speeds_rad_s.push(speeds);
+        }
+        log.sample_period_s = uniform_period(path, &times)?;
+        Ok(log)
+    }
+}
+
+/// Where the state's and the rotor speeds' columns are in a flight log's rows.
+struct Columns {
+    state: Vec<usize>,
+    rotors: Vec<usize>,
+}
+
+impl Columns {
+    /// The columns of `header`, refusing a missing one or a count of rotors out of range.
+    fn of(path: &Path, header: &csv::StringRecord) -> Result<Self, ExperimentError> {
         let index = |name: &str| header.iter().position(|h| h.trim() == name);
-        let mut columns = Vec::with_capacity(STATE_COLUMNS.len());
+        let mut state = Vec::with_capacity(STATE_COLUMNS.len());
         for name in STATE_COLUMNS {
-            columns.push(index(name).ok_or_else(|| {
+            state.push(index(name).ok_or_else(|| {
                 input_error(
                     path,
                     format!(
@@ -74,65 +103,62 @@ impl FlightLog {
                 ),
             ));
         }
-        let mut times = Vec::new();
-        let mut log = Self {
-            sample_period_s: 0.0,
-            states: Vec::new(),
-            rotor_speeds_rad_s: Vec::new(),
+        Ok(Self { state, rotors })
+    }
+
+    /// Row `record` (line `line`): its time, state and rotor speeds.
+    fn sample(
+        &self,
+        path: &Path,
+        line: usize,
+        record: &csv::StringRecord,
+    ) -> Result<(f64, VehicleState, RotorVec), ExperimentError> {
+        let value = |column: usize, name: &str| -> Result<f64, ExperimentError> {
+            let text = record.get(column).unwrap_or("").trim();
+            match text.parse::<f64>() {
+                Ok(v) if v.is_finite() => Ok(v),
+                _ => Err(input_error(
+                    path,
+                    format!("line {line}: column `{name}`: {text:?}; allowed: a finite number"),
+                )),
+            }
         };
-        for (row, record) in reader.records().enumerate() {
-            let line = row + 2;
-            let record = record.map_err(|e| input_error(path, format!("line {line}: {e}")))?;
-            let value = |column: usize, name: &str| -> Result<f64, ExperimentError> {
-                let text = record.get(column).unwrap_or("").trim();
-                match text.parse::<f64>() {
-                    Ok(v) if v.is_finite() => Ok(v),
-                    _ => Err(input_error(
-                        path,
-                        format!("line {line}: column `{name}`: {text:?}; allowed: a finite number"),
-                    )),
-                }
-            };
-            let v: Vec<f64> = columns
-                .iter()
-                .zip(STATE_COLUMNS)
-                .map(|(&c, name)| value(c, name))
-                .collect::<Result<_, _>>()?;
-            let q = Quaternion::new(v[7], v[8], v[9], v[10]);
-            if (q.norm() - 1.0).abs() > 1e-3 {
+        let v: Vec<f64> = self
+            .state
+            .iter()
+            .zip(STATE_COLUMNS)
+            .map(|(&c, name)| value(c, name))
+            .collect::<Result<_, _>>()?;
+        let q = Quaternion::new(v[7], v[8], v[9], v[10]);
+        if (q.norm() - 1.0).abs() > 1e-3 {
+            return Err(input_error(
+                path,
+                format!(
+                    "line {line}: the quaternion (qw, qx, qy, qz) has norm {:.6}; allowed: a unit \
+                     quaternion (within 1e-3)",
+                    q.norm()
+                ),
+            ));
+        }
+        let mut speeds = RotorVec::zeros(self.rotors.len());
+        for (i, &c) in self.rotors.iter().enumerate() {
+            let name = format!("w{}", i + 1);
+            let w = value(c, &name)?;
+            if w < 0.0 {
                 return Err(input_error(
                     path,
-                    format!(
-                        "line {line}: the quaternion (qw, qx, qy, qz) has norm {:.6}; allowed: a unit quaternion (within 1e-3)",
-                        q.norm()
-                    ),
+                    format!("line {line}: column `{name}`: {w}; allowed: a rotor speed ≥ 0 rad/s"),
                 ));
             }
-            let mut speeds = RotorVec::zeros(rotors.len());
-            for (i, &c) in rotors.iter().enumerate() {
-                let name = format!("w{}", i + 1);
-                let w = value(c, &name)?;
-                if w < 0.0 {
-                    return Err(input_error(
-                        path,
-                        format!(
-                            "line {line}: column `{name}`: {w}; allowed: a rotor speed ≥ 0 rad/s"
-                        ),
-                    ));
-                }
-                speeds[i] = w;
-            }
-            times.push((line, v[0]));
-            log.states.push(VehicleState {
-                position_world: Vector3::new(v[1], v[2], v[3]),
-                velocity_world: Vector3::new(v[4], v[5], v[6]),
-                attitude: UnitQuaternion::from_quaternion(q),
-                rates_body: Vector3::new(v[11], v[12], v[13]),
-            });
-            log.rotor_speeds_rad_s.push(speeds);
+            speeds[i] = w;
         }
-        log.sample_period_s = uniform_period(path, &times)?;
-        Ok(log)
+        let state = VehicleState {
+            position_world: Vector3::new(v[1], v[2], v[3]),
+            velocity_world: Vector3::new(v[4], v[5], v[6]),
+            attitude: UnitQuaternion::from_quaternion(q),
+            rates_body: Vector3::new(v[11], v[12], v[13]),
+        };
+        Ok((v[0], state, speeds))
     }
 }
 

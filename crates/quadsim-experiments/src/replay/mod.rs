@@ -16,6 +16,24 @@ pub use flight_log::{FlightLog, STATE_COLUMNS};
 
 use crate::ExperimentError;
 
+/// The vehicle of `path`: a URDF file, or a world file (`.toml`: its vehicle).
+///
+/// # Errors
+/// [`ExperimentError::World`] for a world that cannot be loaded, [`ExperimentError::Argument`]
+/// for a URDF that cannot (its file, line and element named).
+pub fn load_vehicle(path: &std::path::Path) -> Result<VehicleModel, ExperimentError> {
+    if path.extension().is_some_and(|e| e == "toml") {
+        let scenario = quadsim_world::Scenario::load(path)?;
+        return Ok((**scenario.model()).clone());
+    }
+    quadsim_model::load_urdf(path)
+        .map(|loaded| loaded.model)
+        .map_err(|e| ExperimentError::Argument {
+            argument: "vehicle",
+            message: e.to_string(),
+        })
+}
+
 /// How a logged flight is replayed: the physics' backend and rate.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ReplayOptions {
