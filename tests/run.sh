@@ -25,8 +25,8 @@ py="$venv/bin/python"
 "$py" -m pip install --quiet --upgrade pip
 # mcap + mcap-protobuf-support and websockets: the third-party readers of the logs and the live view;
 # moviepy: gymnasium's RecordVideo writes the rendered frames with it; pettingzoo: the swarm
-# environment's API test.
-deps=(numpy gymnasium pettingzoo pytest mcap mcap-protobuf-support websockets moviepy)
+# environment's API test; pandas + pyarrow: quadsim.datasets' readers of real-flight data.
+deps=(numpy gymnasium pettingzoo pytest mcap mcap-protobuf-support websockets moviepy pandas pyarrow)
 if [ "${QUADSIM_TEST_RAY:-1}" != "0" ]; then
   deps+=(ray)
 fi
