@@ -16,6 +16,7 @@ mod compare;
 mod compare_observers;
 mod export;
 mod hooks;
+mod identify;
 mod inspect;
 mod interrupt;
 mod output;
@@ -83,6 +84,9 @@ enum Command {
     /// A logged flight's rotor speeds flown open loop from its logged states, and the errors
     /// `H` samples ahead (the multi-step protocol of system-identification benchmarks).
     Replay(replay::ReplayArgs),
+    /// A vehicle's thrust constants, inertia, centre of mass, torque per thrust and drag fitted to
+    /// logged flights by least squares, written as a vehicle file with each value's uncertainty.
+    Identify(identify::IdentifyArgs),
     /// Real flight firmware in the loop: `quadsim sitl ardupilot <world>` flies the world's plant
     /// for ArduPilot's SITL over its JSON backend, in lockstep.
     Sitl(sitl::SitlArgs),
@@ -164,6 +168,7 @@ pub fn main() -> ExitCode {
         Command::Export(args) => export::export(&args),
         Command::Plot(args) => plot::plot(&args),
         Command::Replay(args) => replay::replay(&args),
+        Command::Identify(args) => identify::identify_command(&args),
         Command::Sitl(args) => sitl::sitl(&args),
         Command::Ros2(args) => ros2::ros2(&args),
     };

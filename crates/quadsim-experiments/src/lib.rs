@@ -13,7 +13,8 @@
 //! | a world flown by several controllers (Table 3) | [`compare::compare`] | `quadsim compare` |
 //! | UIO, SMO and RBFNN on one flight (Case 3) | [`compare_observers::compare_observers`] | `quadsim compare-observers` |
 //! | sensor robustness tables | [`robustness::robustness`] | `quadsim robustness` |
-//! | a logged flight's rotor speeds replayed open loop, the multi-step errors | [`replay::replay_multistep`] | |
+//! | a logged flight's rotor speeds replayed open loop, the multi-step errors | [`replay::replay_multistep`] | `quadsim replay` |
+//! | a vehicle fitted to logged flights | [`identify::identify`] | `quadsim identify` |
 //!
 //! ```no_run
 //! use quadsim_experiments::{NoHooks, Preflight, RunOptions, run};
@@ -33,6 +34,7 @@ pub mod compare_observers;
 mod error;
 mod flight;
 mod hooks;
+pub mod identify;
 mod log_info;
 mod preflight;
 pub mod replay;

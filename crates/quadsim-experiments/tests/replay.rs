@@ -5,7 +5,6 @@
 use std::path::{Path, PathBuf};
 
 use quadsim_experiments::replay::{FlightLog, ReplayOptions, replay_multistep};
-use quadsim_log::Recording;
 use quadsim_sim::BackendKind;
 use quadsim_world::Scenario;
 
@@ -51,10 +50,7 @@ type = "geometric"
 
 fn flown(dir: &Path) -> (Scenario, FlightLog) {
     let scenario = Scenario::load(iris_world(dir)).unwrap();
-    let mut sim = scenario.builder().build().unwrap();
-    let mut recording = Recording::with_capacity(4001);
-    sim.run(&mut recording).unwrap();
-    let log = FlightLog::from_recording(&recording, scenario.model(), 10).unwrap();
+    let log = FlightLog::fly(&scenario, 10).unwrap();
     (scenario, log)
 }
 

@@ -243,6 +243,27 @@ impl FlightLog {
         })
     }
 
+    /// Flies `scenario` (its own controller, trajectory and physics) and logs every
+    /// `steps_per_sample`-th physics step: a flight log quadsim made itself.
+    ///
+    /// # Errors
+    /// [`ExperimentError::World`] for a scenario that cannot be built,
+    /// [`ExperimentError::Flight`] for a run that fails, and [`FlightLog::from_recording`]'s.
+    pub fn fly(
+        scenario: &quadsim_world::Scenario,
+        steps_per_sample: usize,
+    ) -> Result<Self, ExperimentError> {
+        let mut sim = scenario.located(scenario.builder().build())?;
+        let steps = scenario.config().total_steps() as usize + 1;
+        let mut recording = quadsim_log::Recording::with_capacity(steps);
+        sim.run(&mut recording)
+            .map_err(|e| ExperimentError::Flight {
+                context: format!("flying {}", scenario.path().display()),
+                source: Box::new(e),
+            })?;
+        Self::from_recording(&recording, scenario.model(), steps_per_sample)
+    }
+
     /// Writes the log as its CSV file ([`FlightLog::read_csv`] reads it back; every value in
     /// full precision).
     ///
