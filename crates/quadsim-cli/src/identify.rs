@@ -27,6 +27,10 @@ pub struct IdentifyArgs {
     /// iyy, izz, com_x, com_y, torque_per_thrust) — what the flights cannot tell apart.
     #[arg(long, value_name = "NAMES", value_delimiter = ',')]
     hold: Vec<String>,
+    /// Pair each logged state with the rotor speeds logged this many samples before it (a log
+    /// whose speed telemetry leads its state estimate).
+    #[arg(long, value_name = "SAMPLES", default_value_t = 0)]
+    speeds_delay: usize,
     /// Print JSON instead of the table.
     #[arg(long)]
     json: bool,
@@ -84,7 +88,7 @@ pub(crate) fn identify_command(args: &IdentifyArgs) -> Result<(), Failure> {
     let logs = args
         .logs
         .iter()
-        .map(|p| FlightLog::read_csv(p))
+        .map(|p| FlightLog::read_csv(p).map(|l| l.with_speeds_delayed(args.speeds_delay)))
         .collect::<Result<Vec<_>, _>>()?;
     let held: Vec<&str> = args.hold.iter().map(String::as_str).collect();
     let fitted = identify(&model, &logs, &held).map_err(|e| {

@@ -28,6 +28,10 @@ pub struct ReplayArgs {
     /// Physics steps per second (a whole number per sample of the log).
     #[arg(long, value_name = "HZ", default_value_t = 1000.0)]
     physics_rate: f64,
+    /// Pair each logged state with the rotor speeds logged this many samples before it (a log
+    /// whose speed telemetry leads its state estimate).
+    #[arg(long, value_name = "SAMPLES", default_value_t = 0)]
+    speeds_delay: usize,
     /// Print JSON (every horizon) instead of the table.
     #[arg(long)]
     json: bool,
@@ -35,7 +39,7 @@ pub struct ReplayArgs {
 
 pub(crate) fn replay(args: &ReplayArgs) -> Result<(), Failure> {
     let model = quadsim_experiments::replay::load_vehicle(&args.vehicle)?;
-    let log = FlightLog::read_csv(&args.log)?;
+    let log = FlightLog::read_csv(&args.log)?.with_speeds_delayed(args.speeds_delay);
     let options = ReplayOptions {
         backend: args.backend,
         physics_rate_hz: args.physics_rate,

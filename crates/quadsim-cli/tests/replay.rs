@@ -50,6 +50,18 @@ fn a_logged_flight_replays_to_the_librarys_errors_and_bad_input_is_refused() {
         .collect();
     assert_eq!(rows, ["1", "10", "20"], "{text}");
 
+    // The speeds two samples later than logged: two samples fewer, so two windows fewer.
+    let delayed = tool::quadsim_json(&[
+        "replay",
+        world_arg,
+        &csv_arg,
+        "--horizon",
+        "20",
+        "--speeds-delay",
+        "2",
+        "--json",
+    ]);
+    assert_eq!(delayed["report"]["windows"], 179);
     let (code, _, stderr) = tool::quadsim(&["replay", world_arg, &csv_arg, "--horizon", "500"]);
     assert_eq!(code, 2, "{stderr}");
     assert!(

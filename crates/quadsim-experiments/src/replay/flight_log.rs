@@ -243,6 +243,19 @@ impl FlightLog {
         })
     }
 
+    /// The same flight with its rotor speeds `samples` samples later than logged: the state of
+    /// sample `k` paired with the speeds logged at `k − samples` (the first `samples` samples
+    /// dropped) — for a log whose speed telemetry leads its state (an onboard estimate that lags).
+    pub fn with_speeds_delayed(&self, samples: usize) -> Self {
+        let n = self.states.len();
+        let keep = n.saturating_sub(samples);
+        Self {
+            sample_period_s: self.sample_period_s,
+            states: self.states[n - keep..].to_vec(),
+            rotor_speeds_rad_s: self.rotor_speeds_rad_s[..keep].to_vec(),
+        }
+    }
+
     /// Flies `scenario` (its own controller, trajectory and physics) and logs every
     /// `steps_per_sample`-th physics step: a flight log quadsim made itself.
     ///
@@ -303,5 +316,28 @@ impl FlightLog {
                 .map_err(output)?;
         }
         writer.flush().map_err(|e| output(e.into()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn delayed_speeds_pair_each_state_with_the_speeds_logged_before_it() {
+        let log = FlightLog {
+            sample_period_s: 0.01,
+            states: (0..5)
+                .map(|k| VehicleState::at_rest(Vector3::new(k as f64, 0.0, 0.0)))
+                .collect(),
+            rotor_speeds_rad_s: (0..5).map(|k| RotorVec::from_slice(&[k as f64])).collect(),
+        };
+        let delayed = log.with_speeds_delayed(2);
+        assert_eq!(delayed.states.len(), 3);
+        assert_eq!(delayed.states[0].position_world.x, 2.0);
+        assert_eq!(delayed.rotor_speeds_rad_s[0][0], 0.0);
+        assert_eq!(delayed.rotor_speeds_rad_s[2][0], 2.0);
+        assert_eq!(log.with_speeds_delayed(0), log);
+        assert!(log.with_speeds_delayed(9).states.is_empty());
     }
 }
