@@ -188,24 +188,21 @@ pub fn fly_swarm(
     if let (Some(log), Some(tee)) = (&log, options.tee) {
         log.set_tee(tee);
     }
-    let mut logs = log_sinks(log.as_ref(), swarm.len());
-    let mut extras = options.sinks;
-    let mut extra = extras.iter_mut();
-    // Each vehicle's log with its extra sink beside (the boxes' objects shortened to the
-    // borrows': no coercion in `collect`).
-    let mut tees: Vec<quadsim_core::Tee<&mut dyn LogSink, Option<&mut dyn LogSink>>> = logs
-        .iter_mut()
-        .map(|l| {
-            let log: &mut dyn LogSink = &mut **l;
-            let more = extra.next().map(|e| {
-                let e: &mut dyn LogSink = &mut **e;
-                e
-            });
-            quadsim_core::Tee(log, more)
-        })
+    // Each vehicle's log with its extra sink beside.
+    let mut extras = options.sinks.into_iter();
+    let mut boxed: Vec<Box<dyn LogSink + '_>> = log_sinks(log.as_ref(), swarm.len())
+        .into_iter()
+        .map(|l| Box::new(quadsim_core::Tee(l, extras.next())) as Box<dyn LogSink + '_>)
         .collect();
     let started = std::time::Instant::now();
-    let mut sinks: Vec<&mut dyn LogSink> = tees.iter_mut().map(|t| t as &mut dyn LogSink).collect();
+    // The boxes' objects shortened to the borrows' (no coercion in `collect`).
+    let mut sinks: Vec<&mut dyn LogSink> = boxed
+        .iter_mut()
+        .map(|s| {
+            let sink: &mut dyn LogSink = &mut **s;
+            sink
+        })
+        .collect();
     let (flown, finished) = fly_steps(&mut swarm, &mut sinks, hooks);
     flown.map_err(|e| ExperimentError::Flight {
         context: format!(

@@ -36,15 +36,8 @@ impl Noise {
 /// The iris with linear drag and instant motors, flying `trajectory` from `initial` at 100 Hz.
 fn flight(dir: &Path, name: &str, initial: &str, trajectory: &str) -> (Scenario, FlightLog) {
     std::fs::create_dir_all(dir).unwrap();
-    let urdf = std::fs::read_to_string(repo().join("models/iris.urdf"))
-        .unwrap()
-        .replace("time_constant_up=\"0.0125\"", "time_constant_up=\"0\"")
-        .replace("time_constant_down=\"0.025\"", "time_constant_down=\"0\"")
-        .replace(
-            "<quadsim version=\"1\">",
-            "<quadsim version=\"1\">\n    <drag linear=\"0.12 0.15 0.25\"/>",
-        );
-    std::fs::write(dir.join("iris_drag.urdf"), urdf).unwrap();
+    let urdf = repo().join("tests/data/iris_drag_instant.urdf");
+    std::fs::copy(urdf, dir.join("iris_drag.urdf")).unwrap();
     let world = format!(
         "name = \"{name}\"\n[vehicle]\nurdf = \"iris_drag.urdf\"\nactuators = \"limited\"\n\
          [initial]\n{initial}\n[run]\nduration_s = 6.0\nphysics_rate_hz = 4000.0\n\
