@@ -24,7 +24,8 @@ pub struct IdentifyArgs {
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
     /// Keep these at the vehicle file's values instead of fitting them (comma-separated: ixx,
-    /// iyy, izz, com_x, com_y, torque_per_thrust) — what the flights cannot tell apart.
+    /// iyy, izz, com_x, com_y, torque_per_thrust), or at a value given as NAME=VALUE (izz=1.5e-4)
+    /// — what the flights cannot tell apart.
     #[arg(long, value_name = "NAMES", value_delimiter = ',')]
     hold: Vec<String>,
     /// Pair each logged state with the rotor speeds logged this many samples before it (a log
@@ -136,6 +137,12 @@ pub(crate) fn identify_command(args: &IdentifyArgs) -> Result<(), Failure> {
         label_columns: 1,
     };
     print!("{}", table.aligned());
+    if fitted.spins_reversed {
+        println!(
+            "the flights yaw the vehicle against the file's rotor spins: the torque per thrust \
+             is given positive, every rotor's spin reversed"
+        );
+    }
     if let Some(out) = &args.out {
         println!("wrote {}", out.display());
     }

@@ -5,7 +5,8 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use clap::Args;
-use quadsim_experiments::replay::{FlightLog, ReplayOptions, replay_multistep};
+use quadsim_experiments::replay::{FlightLog, ReplayOptions, replay_multistep, replay_window};
+use quadsim_plot::{ReplayWindow, write_replay_figure};
 use quadsim_sim::BackendKind;
 
 use crate::Failure;
@@ -35,6 +36,69 @@ pub struct ReplayArgs {
     /// Print JSON (every horizon) instead of the table.
     #[arg(long)]
     json: bool,
+    /// Draw a few windows, predicted against logged, into this folder (`replay_windows.svg`
+    /// and `.png`).
+    #[arg(long, value_name = "DIR")]
+    plots: Option<PathBuf>,
+    /// The windows' start times, s, comma-separated (with `--plots`; by default three, at a
+    /// quarter, half and three quarters of the log).
+    #[arg(long, value_name = "T,T,...", value_delimiter = ',')]
+    windows: Vec<f64>,
+}
+
+/// The sample each of `times_s` starts at (three through the log when none is given); a time
+/// outside the log is refused with the log's span.
+fn window_starts(times_s: &[f64], log: &FlightLog, horizon: usize) -> Result<Vec<usize>, Failure> {
+    let last = log.states.len().saturating_sub(horizon + 1);
+    if times_s.is_empty() {
+        return Ok([1, 2, 3].iter().map(|q| q * last / 4).collect());
+    }
+    let span_s = last as f64 * log.sample_period_s;
+    times_s
+        .iter()
+        .map(|&t| {
+            if t.is_finite() && (0.0..=span_s).contains(&t) {
+                Ok((t / log.sample_period_s).round() as usize)
+            } else {
+                Err(Failure::bad_input(anyhow::anyhow!(
+                    "--windows {t}: allowed: a start time in [0, {span_s:.3}] s (the log with \
+                     {horizon} samples after it)"
+                )))
+            }
+        })
+        .collect()
+}
+
+/// `--plots`: the chosen windows replayed and drawn.
+fn draw_windows(
+    args: &ReplayArgs,
+    dir: &std::path::Path,
+    model: &quadsim_model::VehicleModel,
+    log: &FlightLog,
+    options: ReplayOptions,
+) -> Result<(), Failure> {
+    let mut windows = Vec::new();
+    for start in window_starts(&args.windows, log, args.horizon)? {
+        let (measured, predicted) = replay_window(model, log, start, args.horizon, options)?;
+        windows.push(ReplayWindow {
+            start_s: start as f64 * log.sample_period_s,
+            sample_period_s: log.sample_period_s,
+            measured,
+            predicted,
+        });
+    }
+    let title = format!(
+        "{} replayed on {}: {} (logged solid, quadsim dashed)",
+        model.name,
+        args.backend,
+        args.log.display()
+    );
+    let written = write_replay_figure(dir, &title, &windows)
+        .with_context(|| format!("drawing the replay figure into {}", dir.display()))?;
+    for path in written {
+        eprintln!("wrote {}", path.display());
+    }
+    Ok(())
 }
 
 pub(crate) fn replay(args: &ReplayArgs) -> Result<(), Failure> {
@@ -45,6 +109,9 @@ pub(crate) fn replay(args: &ReplayArgs) -> Result<(), Failure> {
         physics_rate_hz: args.physics_rate,
     };
     let report = replay_multistep(&model, &log, args.horizon, options)?;
+    if let Some(dir) = &args.plots {
+        draw_windows(args, dir, &model, &log, options)?;
+    }
     if args.json {
         let json = serde_json::json!({
             "vehicle": model.name,

@@ -77,3 +77,49 @@ fn a_logged_flight_replays_to_the_librarys_errors_and_bad_input_is_refused() {
     assert!(stderr.contains("--physics-rate 1234 Hz"), "{stderr}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn replay_plots_draw_the_chosen_windows_and_refuse_one_outside_the_log() {
+    let dir = std::env::temp_dir().join(format!("quadsim-cli-replay-plots-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let world = common::repo().join("worlds/iris_hover.toml");
+    let mut scenario = quadsim_world::Scenario::load(&world).unwrap();
+    scenario.set_duration_s(1.0);
+    let mut sim = scenario.builder().build().unwrap();
+    let mut recording = quadsim_log::Recording::with_capacity(1001);
+    sim.run(&mut recording).unwrap();
+    let log = FlightLog::from_recording(&recording, scenario.model(), 10).unwrap();
+    let csv = dir.join("flight.csv");
+    log.write_csv(&csv).unwrap();
+    let csv_arg = csv.to_string_lossy().into_owned();
+    let plots = dir.join("plots");
+    let plots_arg = plots.to_string_lossy().into_owned();
+    let args = [
+        "replay",
+        "worlds/iris_hover.toml",
+        &csv_arg,
+        "--horizon",
+        "20",
+    ];
+    let (code, _, stderr) =
+        tool::quadsim(&[&args[..], &["--plots", &plots_arg, "--windows", "0.1,0.5"]].concat());
+    assert_eq!(code, 0, "{stderr}");
+    let svg = std::fs::read_to_string(plots.join("replay_windows.svg")).unwrap();
+    // Two windows of three panels, each titled with its start.
+    assert_eq!(
+        svg.matches("position, from t = 0.10 s").count(),
+        1,
+        "{svg:.300}"
+    );
+    assert_eq!(svg.matches("body rates, from t = 0.50 s").count(), 1);
+    assert!(plots.join("replay_windows.png").is_file());
+    // 101 samples, 20 after the start: the last start is 0.8 s.
+    let (code, _, stderr) =
+        tool::quadsim(&[&args[..], &["--plots", &plots_arg, "--windows", "0.9"]].concat());
+    assert_eq!(code, 2, "{stderr}");
+    assert!(
+        stderr.contains("--windows 0.9: allowed: a start time in [0, 0.800] s"),
+        "{stderr}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

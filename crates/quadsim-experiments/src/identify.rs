@@ -46,8 +46,11 @@ pub struct Identified {
     pub inertia_kg_m2: [Fitted; 3],
     /// The centre of mass in the body frame (x, y), m.
     pub com_body_m: [Fitted; 2],
-    /// Reaction torque per newton of thrust, m (the vehicle's spins kept).
+    /// Reaction torque per newton of thrust, m (≥ 0 unless held: see `spins_reversed`).
     pub torque_per_thrust_m: Fitted,
+    /// Whether the flights yaw the vehicle against its rotors' spins (the torque per thrust
+    /// fitted negative): the identified vehicle's rotors then turn the other way.
+    pub spins_reversed: bool,
     /// Sample intervals used.
     pub intervals: usize,
     /// RMS residual of the force equations, N, and of the moment equations, N·m.
@@ -261,6 +264,42 @@ fn fit_forces(
 pub const MOMENT_PARAMETERS: [&str; 6] =
     ["ixx", "iyy", "izz", "com_x", "com_y", "torque_per_thrust"];
 
+/// The index into [`MOMENT_PARAMETERS`] of `spec`, `name` (held at the vehicle file's value) or
+/// `name=value` (held at `value`, written into `values`).
+fn held_parameter(spec: &str, values: &mut [f64; 6]) -> Result<usize, ExperimentError> {
+    let (name, value) = match spec.split_once('=') {
+        Some((name, value)) => (name.trim(), Some(value.trim())),
+        None => (spec.trim(), None),
+    };
+    let refuse = |why: String| ExperimentError::Argument {
+        argument: "--hold",
+        message: why,
+    };
+    let j = MOMENT_PARAMETERS
+        .iter()
+        .position(|p| *p == name)
+        .ok_or_else(|| {
+            refuse(format!(
+                "--hold {spec}: allowed: NAME or NAME=VALUE, NAME one of {}",
+                MOMENT_PARAMETERS.join(", ")
+            ))
+        })?;
+    if let Some(text) = value {
+        let v: f64 = text
+            .parse()
+            .ok()
+            .filter(|v: &f64| v.is_finite() && (j >= 3 || *v > 0.0))
+            .ok_or_else(|| {
+                refuse(format!(
+                    "--hold {spec}: {text:?}; allowed: a number{}",
+                    if j < 3 { " > 0 (kg·m²)" } else { " (m)" }
+                ))
+            })?;
+        values[j] = v;
+    }
+    Ok(j)
+}
+
 /// `model`'s own values of [`MOMENT_PARAMETERS`].
 fn file_values(model: &VehicleModel) -> [f64; 6] {
     let j = model.mass().inertia_body;
@@ -327,14 +366,14 @@ fn ratio(a: Fitted, b: Fitted) -> Fitted {
 /// as accelerations: `ω̇_x = (Σ y_i T_i − c_y T)/J_x + κ_x ω_y ω_z` with `κ_x = (J_y − J_z)/J_x`,
 /// `ω̇_y = (−Σ x_i T_i + c_x T)/J_y + κ_y ω_z ω_x` with `κ_y = (J_z − J_x)/J_y`,
 /// `ω̇_z = (c_m/J_z) Σ s_i T_i + κ_z ω_x ω_y`; `J_z` from `κ_x` and `κ_y`, unless held. Those
-/// `held` (indices into [`MOMENT_PARAMETERS`]) keep `model`'s values.
+/// `held` (indices into [`MOMENT_PARAMETERS`]) keep their values in `file`.
 fn fit_moments(
     model: &VehicleModel,
     rows: &[Interval],
     thrust_constants: &[f64],
     held: &[usize],
+    file: [f64; 6],
 ) -> Result<(Vec<Fitted>, f64), ExperimentError> {
-    let file = file_values(model);
     let hold = |j: usize| held.contains(&j);
     let kept = |j: usize| Fitted {
         value: file[j],
@@ -471,7 +510,9 @@ fn moment_residual(
 
 /// Fits `model`'s rotor thrust constants, linear drag, inertia, centre of mass and torque per
 /// thrust to `logs` (its mass, its rotors' places and spins kept; see the module); the
-/// parameters named in `held` ([`MOMENT_PARAMETERS`]) keep `model`'s values (standard error 0).
+/// parameters named in `held` ([`MOMENT_PARAMETERS`], each `name` or `name=value`) keep
+/// `model`'s values or the value given (standard error 0). A torque per thrust fitted negative
+/// comes back positive with [`Identified::spins_reversed`] set.
 ///
 /// # Errors
 /// [`ExperimentError::Argument`] when the flights cannot identify a value (named, with its
@@ -481,17 +522,10 @@ pub fn identify(
     logs: &[FlightLog],
     held: &[&str],
 ) -> Result<Identified, ExperimentError> {
+    let mut values = file_values(model);
     let held: Vec<usize> = held
         .iter()
-        .map(|name| {
-            MOMENT_PARAMETERS
-                .iter()
-                .position(|p| p == name)
-                .ok_or_else(|| ExperimentError::Argument {
-                    argument: "--hold",
-                    message: format!("--hold {name}: allowed: {}", MOMENT_PARAMETERS.join(", ")),
-                })
-        })
+        .map(|spec| held_parameter(spec, &mut values))
         .collect::<Result<_, _>>()?;
     let rows = intervals(model, logs);
     let n_rotors = model.rotors().len();
@@ -515,8 +549,15 @@ pub fn identify(
     }
     let (thrust, shared_thrust, drag, force_rms) = fit_forces(model, &rows)?;
     let k: Vec<f64> = thrust.iter().map(|f| f.value).collect();
-    let (moments, moment_rms) = fit_moments(model, &rows, &k, &held)?;
+    let (mut moments, moment_rms) = fit_moments(model, &rows, &k, &held, values)?;
+    // A negative torque per thrust: the flights turn the vehicle the other way about z than its
+    // rotors' spins say. The value is kept positive and the spins reversed.
+    let spins_reversed = !held.contains(&5) && moments[5].value < 0.0;
+    if spins_reversed {
+        moments[5].value = -moments[5].value;
+    }
     Ok(Identified {
+        spins_reversed,
         thrust_constants: thrust,
         thrust_constant_shared: shared_thrust,
         drag_linear_per_s: drag,
@@ -565,8 +606,16 @@ impl Identified {
             "  {} identified by quadsim from {} sample intervals (quadsim identify): the mass and\n  \
              the rotors' places and spins kept from the vehicle file, the rest fitted by least\n  \
              squares; RMS residuals {:.3e} N (forces), {:.3e} N·m (moments). Each value ± its\n  \
-             standard error.\n-->\n",
-            model.name, self.intervals, self.residual_rms[0], self.residual_rms[1]
+             standard error.{}\n-->\n",
+            model.name,
+            self.intervals,
+            self.residual_rms[0],
+            self.residual_rms[1],
+            if self.spins_reversed {
+                "\n  The flights yaw the vehicle against the file's spins: every rotor turns the other way here."
+            } else {
+                ""
+            }
         ));
         x.push_str(&format!(
             "<robot name=\"{}_identified\">\n  <link name=\"base_link\">\n    <inertial>\n",
@@ -609,9 +658,9 @@ impl Identified {
                     m.max_speed_rad_s, m.time_constant_up_s, m.time_constant_down_s
                 )
             });
-            let spin = match rotor.spin {
-                quadsim_model::Spin::Ccw => "ccw",
-                quadsim_model::Spin::Cw => "cw",
+            let spin = match (rotor.spin, self.spins_reversed) {
+                (quadsim_model::Spin::Ccw, false) | (quadsim_model::Spin::Cw, true) => "ccw",
+                _ => "cw",
             };
             x.push_str(&format!(
                 "      <!-- thrust constant {} N/(rad/s)² -->\n      <rotor name=\"{}\" xyz=\"{} {} {}\" spin=\"{spin}\" motor_constant=\"{}\"{motor}/>\n",

@@ -11,6 +11,7 @@ use std::path::{Path, PathBuf};
 
 use quadsim_experiments::identify::identify;
 use quadsim_experiments::replay::FlightLog;
+use quadsim_model::{VehicleModel, parse_urdf};
 use quadsim_world::Scenario;
 
 fn repo() -> PathBuf {
@@ -111,7 +112,41 @@ fn flights_quadsim_flew_give_back_the_vehicle_within_two_percent() {
     for c in fitted.com_body_m {
         assert!(c.value.abs() < 2e-3, "{:?}", fitted.com_body_m);
     }
+    assert!(!fitted.spins_reversed);
+    spins_reversed_and_values_held(model, &logs);
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// The same flights against the vehicle file with every spin reversed: the flights say so (the
+/// torque per thrust comes back positive, the written vehicle turns its rotors as the one that
+/// flew); and `izz=VALUE` holds izz at the value given.
+fn spins_reversed_and_values_held(model: &VehicleModel, logs: &[FlightLog]) {
+    let path = repo().join("tests/data/iris_drag_instant.urdf");
+    let text = std::fs::read_to_string(&path)
+        .unwrap()
+        .replace("spin=\"cw\"", "spin=\"x\"")
+        .replace("spin=\"ccw\"", "spin=\"cw\"")
+        .replace("spin=\"x\"", "spin=\"ccw\"");
+    let reversed = parse_urdf(&text, &path).unwrap().model;
+    let fitted = identify(&reversed, logs, &[]).unwrap();
+    assert!(fitted.spins_reversed);
+    let c_m = fitted.torque_per_thrust_m.value;
+    assert!((c_m - 0.06).abs() < 0.02 * 0.06, "torque per thrust {c_m}");
+    let written = parse_urdf(&fitted.vehicle_urdf(&reversed).unwrap(), &path)
+        .unwrap()
+        .model;
+    for (a, b) in written.rotors().iter().zip(model.rotors()) {
+        assert_eq!(a.spin, b.spin, "{}", a.name);
+    }
+    let izz = 2.0 * model.mass().inertia_body[(2, 2)];
+    let held = identify(model, logs, &[&format!("izz={izz}")]).unwrap();
+    assert_eq!(held.inertia_kg_m2[2].value, izz);
+    assert_eq!(held.inertia_kg_m2[2].std_error, 0.0);
+    let e = identify(model, logs, &["izz=-1"]).unwrap_err().to_string();
+    assert!(
+        e.contains("--hold izz=-1") && e.contains("allowed: a number > 0"),
+        "{e}"
+    );
 }
 
 #[test]

@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use quadsim_experiments::replay::{FlightLog, ReplayOptions, replay_multistep};
+use quadsim_experiments::replay::{FlightLog, ReplayOptions, replay_multistep, replay_window};
 use quadsim_sim::BackendKind;
 use quadsim_world::Scenario;
 
@@ -80,6 +80,7 @@ fn a_flight_replayed_on_its_own_backend_comes_back_as_flown() {
         end.position_m < 1e-9 && end.orientation_rad < 1e-9 && end.rates_rad_s < 1e-9,
         "{end:?}"
     );
+    window_of(model, &read);
     // The model backend (the paper's equations, RK4) from the same states: close, not equal.
     let options = ReplayOptions {
         backend: BackendKind::Model,
@@ -102,6 +103,27 @@ fn a_flight_replayed_on_its_own_backend_comes_back_as_flown() {
         "{wrong_end:?}"
     );
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// One window, for figures: the logged and predicted states from sample 100, the start first in
+/// both, as close as the protocol's errors above; a window running past the log refused.
+fn window_of(model: &quadsim_model::VehicleModel, log: &FlightLog) {
+    let (measured, predicted) =
+        replay_window(model, log, 100, 50, ReplayOptions::default()).unwrap();
+    assert_eq!((measured.len(), predicted.len()), (51, 51));
+    assert_eq!(measured[0], log.states[100]);
+    assert_eq!(predicted[0], log.states[100]);
+    assert_eq!(measured[50], log.states[150]);
+    let apart = measured
+        .iter()
+        .zip(&predicted)
+        .map(|(m, p)| (m.position_world - p.position_world).norm())
+        .fold(0.0, f64::max);
+    assert!(apart < 1e-9, "{apart}");
+    let e = replay_window(model, log, 351, 50, ReplayOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("t at most 3.500 s"), "{e}");
 }
 
 #[test]

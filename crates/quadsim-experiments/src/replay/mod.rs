@@ -158,6 +158,49 @@ impl Replayer {
     }
 }
 
+/// One window of `log` replayed by `model`: from the logged state of sample `start`, `horizon`
+/// samples open loop; the logged states of samples `start ..= start + horizon` and the predicted
+/// ones (the start first in both), for figures of predicted against measured.
+///
+/// # Errors
+/// [`ExperimentError::Argument`] for a vehicle or rate the replay cannot fly, or a window the
+/// log does not hold (`--windows`); [`ExperimentError::Flight`] for a replay that could not be
+/// built.
+pub fn replay_window(
+    model: &VehicleModel,
+    log: &FlightLog,
+    start: usize,
+    horizon: usize,
+    options: ReplayOptions,
+) -> Result<(Vec<VehicleState>, Vec<VehicleState>), ExperimentError> {
+    let samples = log.states.len();
+    if horizon == 0 || start + horizon >= samples {
+        return Err(ExperimentError::Argument {
+            argument: "--windows",
+            message: format!(
+                "a window from sample {start} (t = {:.3} s), {horizon} samples long, in a log of \
+                 {samples} samples; allowed: a start with {horizon} samples after it (t at most \
+                 {:.3} s)",
+                start as f64 * log.sample_period_s,
+                (samples.saturating_sub(horizon + 1)) as f64 * log.sample_period_s
+            ),
+        });
+    }
+    let replayer = Replayer::new(model, log.sample_period_s, options)?;
+    let mut predicted = vec![log.states[start]];
+    replayer
+        .predict(
+            &log.states[start],
+            &log.rotor_speeds_rad_s[start..start + horizon],
+            &mut predicted,
+        )
+        .map_err(|e| ExperimentError::Flight {
+            context: format!("replaying the window from sample {start}"),
+            source: Box::new(e),
+        })?;
+    Ok((log.states[start..=start + horizon].to_vec(), predicted))
+}
+
 /// The multi-step protocol on `log` replayed by `model`: from the logged state at every sample,
 /// `horizon` samples open loop on the logged rotor speeds; the mean error norms of position,
 /// velocity, orientation and body rates at each horizon.
