@@ -66,9 +66,9 @@ def idsia_flight_log(
 ) -> Dict[str, Any]:
     """Writes the IDSIA flight ``parquet`` as a flight-log CSV at ``csv``: the onboard state
     (position, world velocity, attitude, body rates) and the motors' speeds in rad/s (``m1``…``m4``
-    as ``w1``…``w4``, the order of ``models/crazyflie21_brushless.urdf``), spikes replaced, from
-    the first to the last sample above ``min_altitude_m`` (the replay is ground-free), the time
-    from 0. Returns what it did: ``samples``, ``spikes`` (motor readings replaced), ``dropped``
+    as ``w1``…``w4``, the order of ``models/crazyflie21_brushless.urdf``), spikes replaced, over
+    the longest run of samples above ``min_altitude_m`` (the replay is ground-free: a flight that
+    lands and takes off again keeps its longest flight), the time from 0. Returns what it did: ``samples``, ``spikes`` (motor readings replaced), ``dropped``
     (samples outside the airborne span), ``sample_period_s``."""
     pd = _pandas()
     frame = pd.read_parquet(parquet)
@@ -77,10 +77,10 @@ def idsia_flight_log(
     if missing:
         raise ValueError(f"{os.fspath(parquet)}: no column {', '.join(missing)}: not an IDSIA benchmark flight")
     clean = _despiked(frame[motors])
-    airborne = (frame["z"] > min_altitude_m).to_numpy().nonzero()[0]
-    if len(airborne) < 2:
+    run = _longest_run((frame["z"] > min_altitude_m).to_numpy())
+    if run is None or run[1] == run[0]:
         raise ValueError(f"{os.fspath(parquet)}: fewer than 2 samples above {min_altitude_m} m")
-    first, last = int(airborne[0]), int(airborne[-1])
+    first, last = run
     span = slice(first, last + 1)
     period = float(frame["t"].diff().median())
     out = frame.loc[frame.index[span], _STATE].reset_index(drop=True)

@@ -62,3 +62,18 @@ def test_a_file_that_is_not_an_idsia_flight_is_refused(tmp_path):
     pd.DataFrame({"t": [0.0, 0.01], "x": [0.0, 0.0]}).to_parquet(parquet)
     with pytest.raises(ValueError, match="no column y, z, vx"):
         datasets.idsia_flight_log(parquet, tmp_path / "out.csv")
+
+
+def test_a_flight_that_lands_and_takes_off_again_keeps_its_longest_flight(tmp_path):
+    parquet = tmp_path / "two_hops.parquet"
+    idsia_like(parquet)
+    frame = pd.read_parquet(parquet)
+    # Up for samples 2–4, down for 5–6, up again for 7–9 … and the spike at 5 on the ground.
+    frame["z"] = [0.05, 0.05, 1.0, 1.0, 1.0, 0.05, 0.05, 1.0, 1.0, 1.0, 1.0, 0.05]
+    frame.to_parquet(parquet)
+    out = tmp_path / "flight.csv"
+    done = datasets.idsia_flight_log(parquet, out)
+    assert done["samples"] == 4 and done["dropped"] == 8
+    with open(out) as f:
+        rows = list(csv.DictReader(f))
+    assert {float(r["z"]) for r in rows} == {1.0}

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use clap::Args;
-use quadsim_experiments::identify::{Fitted, identify};
+use quadsim_experiments::identify::{Fitted, IdentifyOptions, identify_with};
 use quadsim_experiments::replay::{FlightLog, load_vehicle};
 
 use crate::Failure;
@@ -28,6 +28,10 @@ pub struct IdentifyArgs {
     /// — what the flights cannot tell apart.
     #[arg(long, value_name = "NAMES", value_delimiter = ',')]
     hold: Vec<String>,
+    /// Fit one thrust constant for all rotors (the same propellers), even where the flights
+    /// would tell them apart.
+    #[arg(long)]
+    one_thrust_constant: bool,
     /// Pair each logged state with the rotor speeds logged this many samples before it (a log
     /// whose speed telemetry leads its state estimate).
     #[arg(long, value_name = "SAMPLES", default_value_t = 0)]
@@ -92,7 +96,11 @@ pub(crate) fn identify_command(args: &IdentifyArgs) -> Result<(), Failure> {
         .map(|p| FlightLog::read_csv(p).map(|l| l.with_speeds_delayed(args.speeds_delay)))
         .collect::<Result<Vec<_>, _>>()?;
     let held: Vec<&str> = args.hold.iter().map(String::as_str).collect();
-    let fitted = identify(&model, &logs, &held).map_err(|e| {
+    let options = IdentifyOptions {
+        held: &held,
+        one_thrust_constant: args.one_thrust_constant,
+    };
+    let fitted = identify_with(&model, &logs, &options).map_err(|e| {
         Failure::bad_input(anyhow::Error::new(e).context(format!(
             "identifying {} from {}",
             args.vehicle.display(),

@@ -126,5 +126,16 @@ fn a_hover_cannot_identify_the_vehicle_and_is_refused() {
         stderr.contains("the flights cannot identify drag x: it never acts in them"),
         "{stderr}"
     );
+    // One thrust constant asked for: the drag still cannot be told. A held value that is no
+    // inertia is refused before any fit.
+    let (code, _, stderr) = tool::quadsim(&["identify", &vehicle, &hover, "--one-thrust-constant"]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("drag x: it never acts in them"), "{stderr}");
+    let (code, _, stderr) = tool::quadsim(&["identify", &vehicle, &hover, "--hold", "izz=abc"]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(
+        stderr.contains("--hold izz=abc: \"abc\"; allowed: a number > 0 (kg·m²)"),
+        "{stderr}"
+    );
     std::fs::remove_dir_all(&dir).ok();
 }

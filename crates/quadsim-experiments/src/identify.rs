@@ -230,20 +230,28 @@ fn fit_vertical(
 fn fit_forces(
     model: &VehicleModel,
     rows: &[Interval],
+    one_thrust_constant: bool,
 ) -> Result<(Vec<Fitted>, bool, [Fitted; 3], f64), ExperimentError> {
     let n_rotors = model.rotors().len();
     let m = model.mass_kg();
-    let (z, shared, rms_z) = match fit_vertical(model, rows, false) {
-        Ok((z, rms)) => (z, false, rms),
-        Err(per_rotor) => match fit_vertical(model, rows, true) {
-            Ok((z, rms)) => (z, true, rms),
-            Err(one) => {
-                return Err(ExperimentError::Argument {
-                    argument: "logs",
-                    message: format!("{per_rotor}; with one thrust constant for all rotors: {one}"),
-                });
-            }
-        },
+    let (z, shared, rms_z) = if one_thrust_constant {
+        let (z, rms) = fit_vertical(model, rows, true)?;
+        (z, true, rms)
+    } else {
+        match fit_vertical(model, rows, false) {
+            Ok((z, rms)) => (z, false, rms),
+            Err(per_rotor) => match fit_vertical(model, rows, true) {
+                Ok((z, rms)) => (z, true, rms),
+                Err(one) => {
+                    return Err(ExperimentError::Argument {
+                        argument: "logs",
+                        message: format!(
+                            "{per_rotor}; with one thrust constant for all rotors: {one}"
+                        ),
+                    });
+                }
+            },
+        }
     };
     let mut drag = [z[n_rotors]; 3];
     for axis in 0..2 {
@@ -508,20 +516,54 @@ fn moment_residual(
     (sum / (3 * rows.len()).max(1) as f64).sqrt()
 }
 
-/// Fits `model`'s rotor thrust constants, linear drag, inertia, centre of mass and torque per
-/// thrust to `logs` (its mass, its rotors' places and spins kept; see the module); the
-/// parameters named in `held` ([`MOMENT_PARAMETERS`], each `name` or `name=value`) keep
+/// How [`identify_with`] fits: the moment parameters held, and whether the rotors share one
+/// thrust constant.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct IdentifyOptions<'a> {
+    /// [`MOMENT_PARAMETERS`] kept instead of fitted, each `name` (at the vehicle file's value) or
+    /// `name=value`.
+    pub held: &'a [&'a str],
+    /// One thrust constant for all rotors (the same propellers), even where the flights would
+    /// tell the rotors apart.
+    pub one_thrust_constant: bool,
+}
+
+/// [`identify_with`] with `held` and a thrust constant per rotor where the flights tell them
+/// apart.
+///
+/// # Errors
+/// As [`identify_with`].
+pub fn identify(
+    model: &VehicleModel,
+    logs: &[FlightLog],
+    held: &[&str],
+) -> Result<Identified, ExperimentError> {
+    identify_with(
+        model,
+        logs,
+        &IdentifyOptions {
+            held,
+            one_thrust_constant: false,
+        },
+    )
+}
+
+/// Fits `model`'s rotor thrust constants (one for all with `options.one_thrust_constant`), linear
+/// drag, inertia, centre of mass and torque per thrust to `logs` (its mass, its rotors' places
+/// and spins kept; see the module); the parameters named in `options.held`
+/// ([`MOMENT_PARAMETERS`], each `name` or `name=value`) keep
 /// `model`'s values or the value given (standard error 0). A torque per thrust fitted negative
 /// comes back positive with [`Identified::spins_reversed`] set.
 ///
 /// # Errors
 /// [`ExperimentError::Argument`] when the flights cannot identify a value (named, with its
 /// value and standard error), hold fewer intervals than values, or `held` names something else.
-pub fn identify(
+pub fn identify_with(
     model: &VehicleModel,
     logs: &[FlightLog],
-    held: &[&str],
+    options: &IdentifyOptions<'_>,
 ) -> Result<Identified, ExperimentError> {
+    let held = options.held;
     let mut values = file_values(model);
     let held: Vec<usize> = held
         .iter()
@@ -547,7 +589,8 @@ pub fn identify(
             ),
         });
     }
-    let (thrust, shared_thrust, drag, force_rms) = fit_forces(model, &rows)?;
+    let (thrust, shared_thrust, drag, force_rms) =
+        fit_forces(model, &rows, options.one_thrust_constant)?;
     let k: Vec<f64> = thrust.iter().map(|f| f.value).collect();
     let (mut moments, moment_rms) = fit_moments(model, &rows, &k, &held, values)?;
     // A negative torque per thrust: the flights turn the vehicle the other way about z than its

@@ -9,7 +9,7 @@
 
 use std::path::{Path, PathBuf};
 
-use quadsim_experiments::identify::identify;
+use quadsim_experiments::identify::{IdentifyOptions, identify, identify_with};
 use quadsim_experiments::replay::FlightLog;
 use quadsim_model::{VehicleModel, parse_urdf};
 use quadsim_world::Scenario;
@@ -119,7 +119,7 @@ fn flights_quadsim_flew_give_back_the_vehicle_within_two_percent() {
 
 /// The same flights against the vehicle file with every spin reversed: the flights say so (the
 /// torque per thrust comes back positive, the written vehicle turns its rotors as the one that
-/// flew); and `izz=VALUE` holds izz at the value given.
+/// flew); `izz=VALUE` holds izz at the value given; and one thrust constant may be asked for.
 fn spins_reversed_and_values_held(model: &VehicleModel, logs: &[FlightLog]) {
     let path = repo().join("tests/data/iris_drag_instant.urdf");
     let text = std::fs::read_to_string(&path)
