@@ -112,7 +112,7 @@ fn flights_quadsim_flew_give_back_the_vehicle_within_two_percent() {
     for c in fitted.com_body_m {
         assert!(c.value.abs() < 2e-3, "{:?}", fitted.com_body_m);
     }
-    assert!(!fitted.spins_reversed);
+    assert!(!fitted.spins_reversed && !fitted.thrust_constant_shared);
     spins_reversed_and_values_held(model, &logs);
     std::fs::remove_dir_all(&dir).ok();
 }
@@ -146,7 +146,16 @@ fn spins_reversed_and_values_held(model: &VehicleModel, logs: &[FlightLog]) {
     assert!(
         e.contains("--hold izz=-1") && e.contains("allowed: a number > 0"),
         "{e}"
-    );
+    ); // One thrust constant for the iris's four equal rotors, though the flights tell them apart.
+    let options = IdentifyOptions {
+        held: &[],
+        one_thrust_constant: true,
+    };
+    let one = identify_with(model, logs, &options).unwrap();
+    assert!(one.thrust_constant_shared);
+    let k = one.thrust_constants[0].value;
+    assert!((k - 8.54858e-06).abs() < 0.02 * 8.54858e-06, "{k}");
+    assert!(one.thrust_constants.iter().all(|f| f.value == k));
 }
 
 #[test]
