@@ -646,16 +646,17 @@ impl Identified {
         let mut x = String::new();
         x.push_str("<?xml version=\"1.0\"?>\n<!--\n");
         x.push_str(&format!(
-            "  {} identified by quadsim from {} sample intervals (quadsim identify): the mass and\n  \
-             the rotors' places and spins kept from the vehicle file, the rest fitted by least\n  \
-             squares; RMS residuals {:.3e} N (forces), {:.3e} N·m (moments). Each value ± its\n  \
-             standard error.{}\n-->\n",
+            "  {}, identified by quadsim identify from {} sample intervals.\n  \
+             The mass and the rotors' places and spins are kept from the vehicle file, the rest\n  \
+             fitted by least squares; RMS residuals {:.3e} N (forces), {:.3e} N·m (moments).\n  \
+             Each value ± its standard error.{}\n-->\n",
             model.name,
             self.intervals,
             self.residual_rms[0],
             self.residual_rms[1],
             if self.spins_reversed {
-                "\n  The flights yaw the vehicle against the file's spins: every rotor turns the other way here."
+                "\n  The flights yaw the vehicle against the file's spins: every rotor turns the other\n  \
+                 way here."
             } else {
                 ""
             }
