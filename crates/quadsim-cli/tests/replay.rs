@@ -7,20 +7,29 @@ mod tool;
 
 use quadsim_experiments::replay::{FlightLog, ReplayOptions, replay_multistep};
 
-#[test]
-fn a_logged_flight_replays_to_the_librarys_errors_and_bad_input_is_refused() {
-    let dir = std::env::temp_dir().join(format!("quadsim-cli-replay-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    // A flight quadsim flew (the iris, its motors' lag on), logged at 100 Hz.
+/// A flight quadsim flew (the iris of `worlds/iris_hover.toml`, its motors' lag on) for
+/// `seconds`, logged at 100 Hz into `<dir>/flight.csv`: the world and the file.
+fn iris_flight(
+    dir: &std::path::Path,
+    seconds: f64,
+) -> (quadsim_world::Scenario, std::path::PathBuf) {
+    std::fs::create_dir_all(dir).unwrap();
     let world = common::repo().join("worlds/iris_hover.toml");
     let mut scenario = quadsim_world::Scenario::load(&world).unwrap();
-    scenario.set_duration_s(2.0);
+    scenario.set_duration_s(seconds);
     let mut sim = scenario.builder().build().unwrap();
-    let mut recording = quadsim_log::Recording::with_capacity(2001);
+    let mut recording = quadsim_log::Recording::with_capacity(1 + (seconds * 1000.0) as usize);
     sim.run(&mut recording).unwrap();
     let log = FlightLog::from_recording(&recording, scenario.model(), 10).unwrap();
     let csv = dir.join("flight.csv");
     log.write_csv(&csv).unwrap();
+    (scenario, csv)
+}
+
+#[test]
+fn a_logged_flight_replays_to_the_librarys_errors_and_bad_input_is_refused() {
+    let dir = std::env::temp_dir().join(format!("quadsim-cli-replay-{}", std::process::id()));
+    let (scenario, csv) = iris_flight(&dir, 2.0);
     let csv_arg = csv.to_string_lossy().into_owned();
     let world_arg = "worlds/iris_hover.toml";
 
@@ -81,16 +90,7 @@ fn a_logged_flight_replays_to_the_librarys_errors_and_bad_input_is_refused() {
 #[test]
 fn replay_plots_draw_the_chosen_windows_and_refuse_one_outside_the_log() {
     let dir = std::env::temp_dir().join(format!("quadsim-cli-replay-plots-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let world = common::repo().join("worlds/iris_hover.toml");
-    let mut scenario = quadsim_world::Scenario::load(&world).unwrap();
-    scenario.set_duration_s(1.0);
-    let mut sim = scenario.builder().build().unwrap();
-    let mut recording = quadsim_log::Recording::with_capacity(1001);
-    sim.run(&mut recording).unwrap();
-    let log = FlightLog::from_recording(&recording, scenario.model(), 10).unwrap();
-    let csv = dir.join("flight.csv");
-    log.write_csv(&csv).unwrap();
+    let (_, csv) = iris_flight(&dir, 1.0);
     let csv_arg = csv.to_string_lossy().into_owned();
     let plots = dir.join("plots");
     let plots_arg = plots.to_string_lossy().into_owned();
